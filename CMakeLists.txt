@@ -1,0 +1,81 @@
+cmake_minimum_required(VERSION 3.16)
+project(voxroad VERSION 0.1.0 LANGUAGES CXX)
+
+option(VOXROAD_BUILD_APPS "Build the voxroad command-line tool" ON)
+option(VOXROAD_BUILD_BENCHMARKS "Build benchmark programs" ON)
+include(CTest)  # provides BUILD_TESTING (ON by default)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(VOXROAD_CCACHE ccache)
+if(VOXROAD_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${VOXROAD_CCACHE})
+endif()
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(ZLIB REQUIRED)
+
+# Warnings for our own targets only (no global flags).
+add_library(voxroad_warnings INTERFACE)
+target_compile_options(voxroad_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+# ---- voxroad::core: grid, geometry, decomposition (Eigen only) ----
+add_library(voxroad_core
+  src/grid/occupancy_grid.cpp
+  src/grid/distance_transform.cpp
+  src/grid/forest_generator.cpp
+  src/grid/voxel_astar.cpp
+  src/geometry/hpolytope.cpp
+  src/geometry/lp.cpp
+  src/decomp/convex_grid.cpp
+  src/decomp/region.cpp
+  src/decomp/safe_corridor.cpp
+)
+add_library(voxroad::core ALIAS voxroad_core)
+set_target_properties(voxroad_core PROPERTIES EXPORT_NAME core OUTPUT_NAME voxroad_core
+                                              POSITION_INDEPENDENT_CODE ON)
+target_compile_features(voxroad_core PUBLIC cxx_std_17)
+target_include_directories(voxroad_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(voxroad_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:voxroad_warnings>)
+
+# ---- voxroad::io: map and path readers/writers ----
+add_library(voxroad_io
+  src/io/nrrd.cpp
+  src/io/path_csv.cpp
+)
+add_library(voxroad::io ALIAS voxroad_io)
+set_target_properties(voxroad_io PROPERTIES EXPORT_NAME io OUTPUT_NAME voxroad_io
+                                            POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(voxroad_io PUBLIC voxroad_core PRIVATE ZLIB::ZLIB
+                                        $<BUILD_INTERFACE:voxroad_warnings>)
+
+if(VOXROAD_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+
+# ---- install and package config: find_package(voxroad) ----
+include(CMakePackageConfigHelpers)
+install(TARGETS voxroad_core voxroad_io EXPORT voxroadTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/voxroad DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT voxroadTargets NAMESPACE voxroad:: FILE voxroadTargets.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/voxroad)
+configure_package_config_file(cmake/voxroadConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/voxroadConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/voxroad)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/voxroadConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/voxroadConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/voxroadConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/voxroad)

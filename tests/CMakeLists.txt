@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(VOXROAD_SHARED_MAPS_DIR "${PROJECT_SOURCE_DIR}/../shared/maps" CACHE PATH
+    "Folder of the shared real and benchmark maps (tests that need it skip when absent)")
+
+# One test executable per source folder: tests/<folder>/*_test.cpp.
+function(voxroad_add_test_folder folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(target voxroad_${folder}_tests)
+  add_executable(${target} ${sources})
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main voxroad_warnings)
+  target_compile_definitions(${target} PRIVATE
+    VOXROAD_SHARED_MAPS_DIR="${VOXROAD_SHARED_MAPS_DIR}"
+    VOXROAD_PROJECT_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+voxroad_add_test_folder(grid voxroad::core)
+voxroad_add_test_folder(geometry voxroad::core)
+voxroad_add_test_folder(io voxroad::io)
+voxroad_add_test_folder(decomp voxroad::io)
