@@ -17,6 +17,7 @@ endif()
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)
+find_package(Boost 1.74 REQUIRED)
 
 # Warnings for our own targets only (no global flags).
 add_library(voxroad_warnings INTERFACE)
@@ -28,10 +29,13 @@ add_library(voxroad_core
   src/grid/distance_transform.cpp
   src/grid/forest_generator.cpp
   src/grid/voxel_astar.cpp
+  src/grid/free_components.cpp
   src/geometry/hpolytope.cpp
   src/geometry/lp.cpp
+  src/geometry/lattice_volume.cpp
   src/decomp/convex_grid.cpp
   src/decomp/region.cpp
+  src/decomp/region_checks.cpp
   src/decomp/safe_corridor.cpp
 )
 add_library(voxroad::core ALIAS voxroad_core)
@@ -42,6 +46,19 @@ target_include_directories(voxroad_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(voxroad_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:voxroad_warnings>)
+
+# ---- voxroad::roadmap: cover, region graph, roadmap file (adds Boost.Graph, header-only) ----
+add_library(voxroad_roadmap
+  src/cover/cover.cpp
+  src/graph/region_graph.cpp
+  src/roadmap/roadmap_file.cpp
+  src/roadmap/build_roadmap.cpp
+)
+add_library(voxroad::roadmap ALIAS voxroad_roadmap)
+set_target_properties(voxroad_roadmap PROPERTIES EXPORT_NAME roadmap OUTPUT_NAME voxroad_roadmap
+                                                 POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(voxroad_roadmap PUBLIC voxroad_core Boost::headers
+                                      PRIVATE $<BUILD_INTERFACE:voxroad_warnings>)
 
 # ---- voxroad::io: map and path readers/writers ----
 add_library(voxroad_io
@@ -64,7 +81,7 @@ endif()
 
 # ---- install and package config: find_package(voxroad) ----
 include(CMakePackageConfigHelpers)
-install(TARGETS voxroad_core voxroad_io EXPORT voxroadTargets
+install(TARGETS voxroad_core voxroad_roadmap voxroad_io EXPORT voxroadTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

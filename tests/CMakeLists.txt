@@ -24,3 +24,20 @@ voxroad_add_test_folder(grid voxroad::core)
 voxroad_add_test_folder(geometry voxroad::core)
 voxroad_add_test_folder(io voxroad::io)
 voxroad_add_test_folder(decomp voxroad::io)
+voxroad_add_test_folder(cover voxroad::roadmap voxroad::io)
+voxroad_add_test_folder(graph voxroad::roadmap voxroad::io)
+voxroad_add_test_folder(roadmap voxroad::roadmap voxroad::io)
+
+# consumer_find_package: install voxroad into a private prefix in the build tree, then
+# configure, build and run tests/consumer against it with find_package(voxroad).
+add_test(NAME consumer_find_package
+  COMMAND "${CMAKE_COMMAND}"
+    "-DVOXROAD_BINARY_DIR=${PROJECT_BINARY_DIR}"
+    "-DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer"
+    "-DCONSUMER_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer"
+    "-DCONSUMER_PREFIX=${CMAKE_CURRENT_BINARY_DIR}/consumer-prefix"
+    "-DCONSUMER_CONFIG=$<CONFIG>"
+    "-DCONSUMER_GENERATOR=${CMAKE_GENERATOR}"
+    "-DCONSUMER_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake")
+set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 600 LABELS consumer)

@@ -40,7 +40,7 @@ inline std::filesystem::path tempDir() {
 }  // namespace voxroad::test
 
 /// Skips the current test with a message when a shared map is missing.
-#define VOXROAD_REQUIRE_SHARED(path_var, relative)                                   \
-  const std::string path_var = ::voxroad::test::sharedMap(relative);                \
-  if (path_var.empty()) GTEST_SKIP() << "shared map '" << (relative)                 \
-                                     << "' not found under " VOXROAD_SHARED_MAPS_DIR
+#define VOXROAD_REQUIRE_SHARED(path_var, relative)                   \
+  const std::string path_var = ::voxroad::test::sharedMap(relative); \
+  if (path_var.empty())                                              \
+  GTEST_SKIP() << "shared map '" << (relative) << "' not found under " VOXROAD_SHARED_MAPS_DIR

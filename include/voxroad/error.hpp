@@ -48,7 +48,7 @@ template <typename... Args>
 }  // namespace voxroad
 
 /// Checks an internal invariant (a bug in voxroad if it fails). Always on.
-#define VOXROAD_ASSERT(cond, msg)                                                       \
-  do {                                                                                  \
-    if (!(cond)) ::voxroad::detail::assertFailed(#cond, __FILE__, __LINE__, (msg));    \
+#define VOXROAD_ASSERT(cond, msg)                                                   \
+  do {                                                                              \
+    if (!(cond)) ::voxroad::detail::assertFailed(#cond, __FILE__, __LINE__, (msg)); \
   } while (false)

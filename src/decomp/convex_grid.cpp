@@ -1,1 +1,684 @@
-// placeholder
+// Convex-grid expansion (legacy rules L1-L6 and shape-aware checks S1-S4).
+//
+// The rule numbers in the comments refer to docs/convex-grid.md. The implementation keeps
+// the reference behaviour's data layout (border cell lists in insertion order, edge lines grown
+// cyclically) because the order of those lists decides which 2D seed a layer starts from, but
+// replaces its per-attempt allocations: edge lines are contiguous runs stored as (front cell,
+// length), grid membership is a per-voxel stamp, and every buffer lives in the scratch.
+#include "voxroad/decomp/convex_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "voxroad/error.hpp"
+
+namespace voxroad {
+namespace {
+
+constexpr int kFaces = 6;
+constexpr int kEdges = 12;
+
+// Face f expands along direction kFaceAxis[f] with sign kFaceSign[f]: -y, +x, +y, -x, +z, -z.
+constexpr int kFaceAxis[kFaces] = {1, 0, 1, 0, 2, 2};
+constexpr int kFaceSign[kFaces] = {-1, 1, 1, -1, 1, -1};
+// In-plane directions d_j of face f, j = 0..3 (X_f, Y_f, -X_f, -Y_f), each given as the face
+// whose expansion direction it equals (adjFace of the spec).
+constexpr int kAdjFace[kFaces][4] = {{1, 4, 3, 5}, {2, 4, 0, 5}, {3, 4, 1, 5},
+                                     {0, 4, 2, 5}, {0, 1, 2, 3}, {0, 3, 2, 1}};
+// Bounding-box edge shared by face f and face kAdjFace[f][j].
+constexpr int kAdjEdge[kFaces][4] = {{0, 1, 2, 3},  {8, 5, 0, 4}, {10, 9, 8, 11},
+                                     {2, 6, 10, 7}, {1, 5, 9, 6}, {3, 7, 11, 4}};
+// Index, in the adjacent face's own j numbering, of the direction pointing back to face f.
+constexpr int kAdjLimit[kFaces][4] = {{2, 0, 0, 0}, {2, 1, 0, 3}, {2, 2, 0, 2},
+                                      {2, 3, 0, 1}, {1, 1, 1, 1}, {3, 3, 3, 3}};
+// The two faces of each edge, in polytope row order.
+constexpr int kEdgeFaces[kEdges][2] = {{0, 1}, {0, 4}, {0, 3}, {0, 5}, {1, 5}, {1, 4},
+                                       {3, 4}, {3, 5}, {1, 2}, {2, 4}, {2, 3}, {2, 5}};
+// The first six attempts belong to the first cycle (rule S2).
+constexpr int kFirstCycleAttempts = kFaces;
+
+// A voxel with its coordinates and linear index (16 bytes; grids have < 2^31 voxels).
+struct Cell {
+  std::int32_t c[3];
+  std::int32_t lin;
+};
+
+struct Corner {
+  int slope = 0;
+  int direction = -1;  // -1: undetermined, else a face index
+  bool fixed = false;
+  int steps = 0;
+  Vec3 position = Vec3::Zero();  // world point on the chamfer plane
+};
+
+struct Border {
+  std::vector<Cell> cells;
+  int limits[4] = {0, 0, 0, 0};
+};
+
+// A double-ended run of cells with O(1) push at both ends, reused across calls.
+class CellDeque {
+ public:
+  void reset(int half_capacity) {
+    const std::size_t need = 2 * static_cast<std::size_t>(half_capacity) + 2;
+    if (buf_.size() < need) buf_.resize(need);
+    head_ = tail_ = need / 2;
+  }
+  bool empty() const { return head_ == tail_; }
+  std::size_t size() const { return tail_ - head_; }
+  const Cell& front() const { return buf_[head_]; }
+  const Cell* begin() const { return buf_.data() + head_; }
+  const Cell* end() const { return buf_.data() + tail_; }
+  void pushBack(const Cell& c) {
+    VOXROAD_ASSERT(tail_ < buf_.size(), "cell deque overflow");
+    buf_[tail_++] = c;
+  }
+  /// Appends an uninitialised cell and returns it (lets callers write fields in place).
+  Cell& appendBack() {
+    VOXROAD_ASSERT(tail_ < buf_.size(), "cell deque overflow");
+    return buf_[tail_++];
+  }
+  /// Prepends an uninitialised cell and returns it.
+  Cell& appendFront() {
+    VOXROAD_ASSERT(head_ > 0, "cell deque underflow");
+    return buf_[--head_];
+  }
+  void pushFront(const Cell& c) {
+    VOXROAD_ASSERT(head_ > 0, "cell deque underflow");
+    buf_[--head_] = c;
+  }
+  void clear() { head_ = tail_ = buf_.size() / 2; }
+  void swap(CellDeque& other) noexcept {
+    buf_.swap(other.buf_);
+    std::swap(head_, other.head_);
+    std::swap(tail_, other.tail_);
+  }
+
+ private:
+  std::vector<Cell> buf_;
+  std::size_t head_ = 0, tail_ = 0;
+};
+
+// Working state of one 2D layer growth (rule 3.3).
+struct LayerWork {
+  std::vector<Cell> layer;  // real cells in insertion order (the new border)
+  Cell line_front[4];       // edge line j: contiguous run starting here ...
+  int line_length[4];       // ... of this many cells, running along d_{j+1}
+  int line_coord[4];        // coordinate of edge line j along d_j
+  CellDeque real[4];        // real cells of edge line j
+  int last_real_coord[4];   // coordinate along d_j of the last non-empty real[j]
+  CellDeque step_real;      // real cells of the step being tried (swapped in on success)
+};
+
+}  // namespace
+
+struct ConvexGridScratch::Impl {
+  std::vector<std::uint32_t> stamp;  // stamp[v] == current: v is in the convex grid
+  std::uint32_t current = 0;
+  std::int32_t stride[3] = {1, 1, 1};
+  int dims[3] = {0, 0, 0};
+  int half_capacity = 0;
+  Border borders[kFaces];
+  Corner corners[kEdges];
+  bool valid[kFaces];
+  Cell face_voxel[kFaces];
+  LayerWork main_work;
+  LayerWork dry_work;
+  std::vector<Cell> side_cells;
+
+  void prepare(const OccupancyGrid& grid);
+  bool inGrid(std::int32_t lin) const { return stamp[static_cast<std::size_t>(lin)] == current; }
+};
+
+void ConvexGridScratch::Impl::prepare(const OccupancyGrid& grid) {
+  if (stamp.size() != grid.size()) {
+    stamp.assign(grid.size(), 0);
+    current = 0;
+  }
+  if (current == UINT32_MAX) {
+    std::fill(stamp.begin(), stamp.end(), 0);
+    current = 0;
+  }
+  ++current;  // stamp 0 never marks a voxel
+  dims[0] = grid.nx();
+  dims[1] = grid.ny();
+  dims[2] = grid.nz();
+  stride[0] = 1;
+  stride[1] = grid.nx();
+  stride[2] = grid.nx() * grid.ny();  // < 2^31: OccupancyGrid limits its size
+  half_capacity = std::max({dims[0], dims[1], dims[2]}) + 2;
+  for (LayerWork* w : {&main_work, &dry_work}) {
+    for (auto& r : w->real)
+      r.reset(half_capacity);
+    w->step_real.reset(half_capacity);
+  }
+}
+
+ConvexGridScratch::ConvexGridScratch() : impl_(std::make_unique<Impl>()) {}
+ConvexGridScratch::~ConvexGridScratch() = default;
+ConvexGridScratch::ConvexGridScratch(ConvexGridScratch&&) noexcept = default;
+ConvexGridScratch& ConvexGridScratch::operator=(ConvexGridScratch&&) noexcept = default;
+
+ExpansionMode parseExpansionMode(const std::string& name) {
+  if (name == "legacy") return ExpansionMode::kLegacy;
+  if (name == "shape_aware" || name == "shape-aware") return ExpansionMode::kShapeAware;
+  throwInputError("mode: expected 'legacy' or 'shape_aware', got '", name, "'");
+}
+
+const char* toString(ExpansionMode mode) {
+  return mode == ExpansionMode::kLegacy ? "legacy" : "shape_aware";
+}
+
+void DecompositionOptions::validate() const {
+  if (mode != ExpansionMode::kLegacy && mode != ExpansionMode::kShapeAware) {
+    throwInputError("DecompositionOptions.mode: unknown value ", static_cast<int>(mode));
+  }
+  if (max_expansions < 0) {
+    throwInputError("DecompositionOptions.max_expansions: must be >= 0, got ", max_expansions);
+  }
+}
+
+namespace {
+
+// The expansion of one seed. Holds references into the scratch.
+class Expander {
+ public:
+  Expander(const OccupancyGrid& grid, const DecompositionOptions& options,
+           ConvexGridScratch::Impl& s)
+      : grid_(grid), cells_(grid.cells().data()), options_(options), s_(s) {}
+
+  Region run(const Voxel& seed, ExpansionStats* stats);
+
+ private:
+  struct DryRun {
+    bool valid = true;
+    int slopes[4] = {0, 0, 0, 0};
+  };
+
+  std::int32_t step(int face) const { return kFaceSign[face] * s_.stride[kFaceAxis[face]]; }
+  static int coord(const Cell& c, int face) { return kFaceSign[face] * c.c[kFaceAxis[face]]; }
+  Cell moved(const Cell& c, int face) const {
+    Cell out = c;
+    out.c[kFaceAxis[face]] += kFaceSign[face];
+    out.lin += step(face);
+    return out;
+  }
+  bool inMap(const Cell& c) const {
+    return c.c[0] >= 0 && c.c[1] >= 0 && c.c[2] >= 0 && c.c[0] < s_.dims[0] &&
+           c.c[1] < s_.dims[1] && c.c[2] < s_.dims[2];
+  }
+  bool freeAt(std::int32_t lin) const { return cells_[lin] == kFree; }
+  // Shape-aware "empty": inside the map and free (other regions do not exist for a growth).
+  bool emptyAt(const Cell& c) const { return inMap(c) && freeAt(c.lin); }
+  bool sideIsEmpty(const Cell* begin, const Cell* end, int face) const;
+
+  void permittedLimits(int face, const int limits[4], const Corner* corners, int lim[4]) const;
+  bool findSeed(int face, const std::vector<Cell>& cells, const int lim[4], Cell* seed) const;
+  void growLayer(int face, const Cell& seed, const int lim[4], LayerWork& w) const;
+  static std::int64_t area(const int lim[4]) {
+    return static_cast<std::int64_t>(lim[0] + lim[2]) * (lim[1] + lim[3]);
+  }
+  static std::int64_t layerArea(const LayerWork& w) {
+    return static_cast<std::int64_t>(w.last_real_coord[0] + w.last_real_coord[2]) *
+           (w.last_real_coord[1] + w.last_real_coord[3]);
+  }
+  DryRun dryRun(int face, const std::vector<Cell>& cells, const int limits[4],
+                const Corner* corners12);
+  AttemptOutcome attempt(int face, int iteration);
+  void commit(int face, const Corner tmp[4]);
+  Region buildRegion(const Voxel& seed) const;
+
+  const OccupancyGrid& grid_;
+  const std::uint8_t* cells_;
+  const DecompositionOptions& options_;
+  ConvexGridScratch::Impl& s_;
+};
+
+bool Expander::sideIsEmpty(const Cell* begin, const Cell* end, int face) const {
+  if (begin == end) return false;
+  for (const Cell* c = begin; c != end; ++c) {
+    if (!emptyAt(moved(*c, face))) return false;
+  }
+  return true;
+}
+
+// Rule 3.1: the layer's permitted rectangle, shrunk by the chamfers of its four edges.
+void Expander::permittedLimits(int face, const int limits[4], const Corner* corners12,
+                               int lim[4]) const {
+  for (int j = 0; j < 4; ++j) {
+    const Corner& c = corners12[kAdjEdge[face][j]];
+    lim[j] = limits[j];
+    if (c.slope <= 0) continue;
+    if (c.fixed) {
+      if (c.direction != face) {
+        if (c.steps >= c.slope) lim[j] -= 1;
+      } else {
+        lim[j] -= c.slope;
+      }
+    } else if (c.direction == face) {
+      lim[j] -= c.slope;
+    }
+  }
+}
+
+// Rule 3.2: the first border cell (in list order) whose outer neighbour is a free in-map voxel
+// inside the permitted rectangle. Every in-map voxel may join (Part A.4).
+bool Expander::findSeed(int face, const std::vector<Cell>& cells, const int lim[4],
+                        Cell* seed) const {
+  for (const Cell& c : cells) {
+    const Cell q = moved(c, face);
+    if (!inMap(q) || !freeAt(q.lin)) continue;
+    bool ok = true;
+    for (int j = 0; j < 4 && ok; ++j)
+      ok = coord(q, kAdjFace[face][j]) <= lim[j];
+    if (ok) {
+      *seed = q;
+      return true;
+    }
+  }
+  return false;
+}
+
+// Rule 3.3: grow the new layer as a rectangle from its 2D seed, cycling over d_0..d_3. A cell is
+// real when the voxel under it belongs to the grid; a real occupied cell stops that direction.
+void Expander::growLayer(int face, const Cell& seed, const int lim[4], LayerWork& w) const {
+  const std::int32_t under = -step(face);
+  w.layer.clear();
+  w.layer.push_back(seed);
+  for (int j = 0; j < 4; ++j) {
+    w.line_front[j] = seed;
+    w.line_length[j] = 1;
+    w.line_coord[j] = coord(seed, kAdjFace[face][j]);
+    w.last_real_coord[j] = w.line_coord[j];
+    w.real[j].clear();
+    w.real[j].pushBack(seed);
+  }
+  bool active[4] = {true, true, true, true};
+  int remaining = 4;
+  for (int k = 0; remaining > 0; k = (k + 1) & 3) {
+    if (!active[k]) continue;
+    const int dir = kAdjFace[face][k];              // d_k
+    const int along = kAdjFace[face][(k + 1) & 3];  // lines run along d_{k+1}
+    if (w.line_coord[k] + 1 > lim[k]) {
+      active[k] = false;
+      --remaining;
+      continue;
+    }
+    // Shift edge line k by d_k and classify its cells. Cells are handled as scalars and written
+    // field by field: building a Cell on the stack and copying it stalls on store forwarding in
+    // this hot loop.
+    const Cell& old_front = w.line_front[k];
+    int dir_delta[3] = {0, 0, 0}, along_delta[3] = {0, 0, 0};
+    dir_delta[kFaceAxis[dir]] = kFaceSign[dir];
+    along_delta[kFaceAxis[along]] = kFaceSign[along];
+    const int fx = old_front.c[0] + dir_delta[0], fy = old_front.c[1] + dir_delta[1],
+              fz = old_front.c[2] + dir_delta[2];
+    const std::int32_t first_lin = old_front.lin + step(dir);
+    const std::int32_t along_step = step(along);
+    CellDeque& fresh = w.step_real;
+    fresh.clear();
+    bool blocked = false;
+    int cx = fx, cy = fy, cz = fz;
+    std::int32_t lin = first_lin;
+    const int n = w.line_length[k];
+    for (int t = 0; t < n; ++t) {
+      if (s_.inGrid(lin + under)) {
+        if (!freeAt(lin)) {
+          blocked = true;
+          break;
+        }
+        Cell& out = fresh.appendBack();
+        out.c[0] = cx;
+        out.c[1] = cy;
+        out.c[2] = cz;
+        out.lin = lin;
+      }
+      cx += along_delta[0];
+      cy += along_delta[1];
+      cz += along_delta[2];
+      lin += along_step;
+    }
+    if (blocked) {
+      active[k] = false;
+      --remaining;
+      continue;
+    }
+    const int back = n - 1;
+    const std::int32_t last_lin = first_lin + along_step * back;
+    auto setCell = [](Cell& c, int x, int y, int z, std::int32_t l) {
+      c.c[0] = x;
+      c.c[1] = y;
+      c.c[2] = z;
+      c.lin = l;
+    };
+    setCell(w.line_front[k], fx, fy, fz, first_lin);
+    w.line_coord[k] += 1;
+    w.layer.insert(w.layer.end(), fresh.begin(), fresh.end());
+    // The side lines gain the corner cells: line k-1 at its back, line k+1 at its front.
+    const int before = (k + 3) & 3, after = (k + 1) & 3;
+    w.line_length[before] += 1;
+    w.line_length[after] += 1;
+    setCell(w.line_front[after], fx + along_delta[0] * back, fy + along_delta[1] * back,
+            fz + along_delta[2] * back, last_lin);
+    if (!fresh.empty()) {
+      if (fresh.front().lin == first_lin) {
+        setCell(w.real[before].appendBack(), fx, fy, fz, first_lin);
+      }
+      if (fresh.end()[-1].lin == last_lin) {
+        setCell(w.real[after].appendFront(), fx + along_delta[0] * back, fy + along_delta[1] * back,
+                fz + along_delta[2] * back, last_lin);
+      }
+    }
+    w.real[k].swap(fresh);
+    // Only edges k, k-1 and k+1 changed.
+    for (const int j : {k, before, after}) {
+      if (!w.real[j].empty()) w.last_real_coord[j] = w.line_coord[j];
+    }
+  }
+}
+
+// The dry runs E1/E2 of rule S4: limits, 2D seed, growth, area test and the slopes that new
+// corners would get; the legacy rules L2-L6 are not applied (as in the reference).
+Expander::DryRun Expander::dryRun(int face, const std::vector<Cell>& cells, const int limits[4],
+                                  const Corner* corners12) {
+  DryRun out;
+  if (!s_.valid[face]) {
+    out.valid = false;
+    return out;
+  }
+  int lim[4];
+  permittedLimits(face, limits, corners12, lim);
+  for (int j = 0; j < 4; ++j)
+    out.slopes[j] = corners12[kAdjEdge[face][j]].slope;
+  Cell seed2d;
+  if (!findSeed(face, cells, lim, &seed2d)) return out;  // no layer: counts as valid
+  LayerWork& w = s_.dry_work;
+  growLayer(face, seed2d, lim, w);
+  if (2 * layerArea(w) < area(lim)) out.valid = false;
+  for (int j = 0; j < 4; ++j) {
+    if (w.real[j].empty() || out.slopes[j] != 0) continue;
+    const int d = limits[j] - w.line_coord[j];
+    if (d > 0) out.slopes[j] = d;
+  }
+  return out;
+}
+
+AttemptOutcome Expander::attempt(int face, int iteration) {
+  if (!s_.valid[face]) return AttemptOutcome::kFaceInactive;
+  const bool shape_aware = options_.mode == ExpansionMode::kShapeAware;
+  Border& border = s_.borders[face];
+  int lim[4];
+  permittedLimits(face, border.limits, s_.corners, lim);
+  Cell seed2d;
+  if (!findSeed(face, border.cells, lim, &seed2d)) return AttemptOutcome::kNoSeed;
+  LayerWork& w = s_.main_work;
+  growLayer(face, seed2d, lim, w);
+
+  // S1: soft rejection when the new layer's rectangle is below half of the permitted one. The
+  // extents come from the last non-empty real edge (never from an empty one, Part A.2).
+  const bool soft_area = shape_aware && 2 * layerArea(w) < area(lim);
+
+  // Rules L1-L6 on temporary copies of the four edge corners.
+  Corner tmp[4];
+  int new_state[4] = {0, 0, 0, 0};  // 1: C2 (direction unknown), 2: C1 (direction fixed)
+  bool soft_first_cycle = false;
+  for (int j = 0; j < 4; ++j)
+    tmp[j] = s_.corners[kAdjEdge[face][j]];
+  const double half = 0.5 * grid_.resolutionM();
+  for (int j = 0; j < 4; ++j) {
+    if (w.real[j].empty()) continue;
+    Corner& c = tmp[j];
+    const int d = border.limits[j] - w.line_coord[j];
+    VOXROAD_ASSERT(d >= 0, "a layer can only shrink");
+    const int other = kAdjFace[face][j];
+    if (c.slope == 0) {
+      if (d > 0) {  // L1: a new chamfer at this edge
+        const Cell& extreme = w.real[j].front();
+        Vec3 offset = Vec3::Zero();
+        offset[kFaceAxis[other]] += kFaceSign[other] * half;
+        offset[kFaceAxis[face]] -= kFaceSign[face] * half;
+        c.position = grid_.centreOf(Voxel{extreme.c[0], extreme.c[1], extreme.c[2]}) + offset;
+        c.slope = c.steps = d;
+        if (d > 1) c.direction = face;
+        new_state[j] = d > 1 ? 2 : 1;
+        if (shape_aware && iteration < kFirstCycleAttempts) soft_first_cycle = true;  // S2
+      }
+    } else if (c.fixed) {
+      if (c.direction == face || c.direction == -1) {
+        // L2 (in both modes the layer is invalid: Part A.2).
+        if (d > c.slope) {
+          s_.valid[face] = false;
+          return AttemptOutcome::kHardL2;
+        }
+      } else if (c.steps >= c.slope) {  // L3
+        if (d > 1) {
+          s_.valid[face] = false;
+          return AttemptOutcome::kHardL3;
+        }
+        c.steps = 1;
+      } else {
+        if (d != 0) {
+          s_.valid[face] = false;
+          return AttemptOutcome::kHardL3;
+        }
+        c.steps += 1;
+      }
+    } else if (c.direction == -1) {  // L4
+      if (d == 0) {
+        c.direction = other;
+        c.steps += 1;
+        c.slope += 1;
+      } else if (d == 1) {
+        c.fixed = true;
+      } else {
+        s_.valid[face] = false;
+        return AttemptOutcome::kHardL4;
+      }
+    } else if (c.direction == face) {  // L5
+      c.slope = d;
+      c.fixed = true;
+    } else {  // L6
+      if (d == 0) {
+        c.slope += 1;
+        c.steps += 1;
+      } else if (d == 1) {
+        c.fixed = true;
+        c.steps = 1;
+      } else {
+        s_.valid[face] = false;
+        return AttemptOutcome::kHardL6;
+      }
+    }
+  }
+  if (soft_area) return AttemptOutcome::kSoftArea;
+  if (soft_first_cycle) return AttemptOutcome::kSoftFirstCycle;
+
+  const bool any_new = new_state[0] || new_state[1] || new_state[2] || new_state[3];
+  if (shape_aware && any_new) {
+    // S3, first check: the cells beyond the new corner's side are all empty (C1), and for C2
+    // also the adjacent face's border row next to this face.
+    for (int j = 0; j < 4; ++j) {
+      if (!new_state[j]) continue;
+      const bool first = sideIsEmpty(w.real[j].begin(), w.real[j].end(), face);
+      bool second = true;
+      if (new_state[j] == 1) {
+        const int g = kAdjFace[face][j];
+        const int back = kAdjLimit[face][j];
+        const Border& gb = s_.borders[g];
+        s_.side_cells.clear();
+        for (const Cell& c : gb.cells) {
+          if (coord(c, kAdjFace[g][back]) == gb.limits[back]) s_.side_cells.push_back(c);
+        }
+        second = sideIsEmpty(s_.side_cells.data(), s_.side_cells.data() + s_.side_cells.size(), g);
+      }
+      if (first && second) {
+        s_.valid[face] = false;
+        return AttemptOutcome::kHardFirstCheck;
+      }
+    }
+
+    // S4, second check. E1: a dry run of the same face as if the new corners did not exist,
+    // with the new layer tentatively in the grid.
+    int new_limits[4];
+    for (int j = 0; j < 4; ++j)
+      new_limits[j] = w.last_real_coord[j];
+    Corner corners_e1[kEdges];
+    std::copy(std::begin(s_.corners), std::end(s_.corners), corners_e1);
+    for (int j = 0; j < 4; ++j) {
+      if (!new_state[j]) corners_e1[kAdjEdge[face][j]] = tmp[j];
+    }
+    for (const Cell& c : w.layer)
+      s_.stamp[static_cast<std::size_t>(c.lin)] = s_.current;
+    const DryRun e1 = dryRun(face, w.layer, new_limits, corners_e1);
+    for (const Cell& c : w.layer)
+      s_.stamp[static_cast<std::size_t>(c.lin)] = 0;
+    if (e1.valid) {
+      for (int j = 0; j < 4; ++j) {
+        if (new_state[j] == 2 && e1.slopes[j] < tmp[j].slope) {
+          s_.valid[face] = false;
+          return AttemptOutcome::kHardSecondCheckE1;
+        }
+      }
+      // E2: a dry run of the adjacent face without the new layer; if the corner vanishes in
+      // both dry runs, the layer is rejected (softly, as in the reference).
+      for (int j = 0; j < 4; ++j) {
+        if (new_state[j] != 1) continue;
+        const int g = kAdjFace[face][j];
+        const DryRun e2 = dryRun(g, s_.borders[g].cells, s_.borders[g].limits, s_.corners);
+        if (e2.valid && e2.slopes[kAdjLimit[face][j]] == 0 && e1.slopes[j] == 0) {
+          return AttemptOutcome::kSoftSecondCheckE2;
+        }
+      }
+    }
+  }
+  commit(face, tmp);
+  return AttemptOutcome::kAccepted;
+}
+
+// Rule 3.5: the layer becomes the face's border; corners are stored; faces beside an edge
+// without chamfer gain the layer's edge cells (lateral insertion); the layer joins the grid.
+void Expander::commit(int face, const Corner tmp[4]) {
+  LayerWork& w = s_.main_work;
+  Border& border = s_.borders[face];
+  border.cells.swap(w.layer);
+  for (int j = 0; j < 4; ++j) {
+    border.limits[j] = w.last_real_coord[j];
+    s_.corners[kAdjEdge[face][j]] = tmp[j];
+    if (tmp[j].slope == 0 && !w.real[j].empty() && border.limits[j] == w.line_coord[j]) {
+      Border& side = s_.borders[kAdjFace[face][j]];
+      side.cells.insert(side.cells.end(), w.real[j].begin(), w.real[j].end());
+      side.limits[kAdjLimit[face][j]] += 1;
+    }
+  }
+  s_.face_voxel[face] = border.cells.front();
+  for (const Cell& c : border.cells)
+    s_.stamp[static_cast<std::size_t>(c.lin)] = s_.current;
+}
+
+Region Expander::buildRegion(const Voxel& seed) const {
+  Region region;
+  region.seed = seed;
+  const double res = grid_.resolutionM();
+  // Box from the face voxels: each face plane bounds the outermost layer.
+  Voxel lo{s_.face_voxel[3].c[0], s_.face_voxel[0].c[1], s_.face_voxel[5].c[2]};
+  Voxel hi{s_.face_voxel[1].c[0], s_.face_voxel[2].c[1], s_.face_voxel[4].c[2]};
+  region.box = VoxelBox{lo, hi};
+  // Sorted voxel list by scanning the box in linear order (cheaper than sorting).
+  for (int z = lo.z; z <= hi.z; ++z) {
+    for (int y = lo.y; y <= hi.y; ++y) {
+      const std::size_t row = grid_.linearIndex(lo.x, y, z);
+      for (int x = 0; x <= hi.x - lo.x; ++x) {
+        if (s_.stamp[row + x] == s_.current) {
+          region.voxels.push_back(static_cast<std::uint32_t>(row + x));
+        }
+      }
+    }
+  }
+  HPolytope::Matrix A(kEdges + kFaces, 3);
+  Eigen::VectorXd b(kEdges + kFaces);
+  int rows = 0;
+  for (int e = 0; e < kEdges; ++e) {
+    const Corner& c = s_.corners[e];
+    if (c.slope <= 0) continue;
+    const int fa = kEdgeFaces[e][0], fb = kEdgeFaces[e][1];
+    const int steep = c.direction == fa ? fa : fb;
+    const int flat = steep == fa ? fb : fa;
+    Vec3 n = Vec3::Zero();
+    n[kFaceAxis[steep]] += c.slope * kFaceSign[steep];
+    n[kFaceAxis[flat]] += kFaceSign[flat];
+    A.row(rows) = n.transpose();
+    b[rows] = n.dot(c.position);
+    ++rows;
+  }
+  for (int f = 0; f < kFaces; ++f) {
+    const Cell& v = s_.face_voxel[f];
+    Vec3 n = Vec3::Zero();
+    n[kFaceAxis[f]] = kFaceSign[f];
+    const Vec3 p = grid_.centreOf(Voxel{v.c[0], v.c[1], v.c[2]}) + 0.5 * res * n;
+    A.row(rows) = n.transpose();
+    b[rows] = n.dot(p);
+    ++rows;
+  }
+  region.polytope_raw = HPolytope(A.topRows(rows), b.head(rows));
+  region.polytope =
+      options_.remove_redundant ? region.polytope_raw.removeRedundant() : region.polytope_raw;
+  if (options_.compute_interior_point) {
+    const ChebyshevBall ball = region.polytope.chebyshevCentre();
+    region.interior_point_m = ball.centre;
+    region.inscribed_radius_m = ball.radius_m;
+  } else {
+    region.interior_point_m = grid_.centreOf(seed);
+    region.inscribed_radius_m = 0.0;
+  }
+  return region;
+}
+
+Region Expander::run(const Voxel& seed, ExpansionStats* stats) {
+  const Cell s{{seed.x, seed.y, seed.z}, static_cast<std::int32_t>(grid_.linearIndex(seed))};
+  for (int f = 0; f < kFaces; ++f) {
+    Border& b = s_.borders[f];
+    b.cells.clear();
+    b.cells.push_back(s);
+    b.limits[0] = coord(s, kAdjFace[f][0]);
+    b.limits[1] = coord(s, kAdjFace[f][1]);
+    b.limits[2] = coord(s, kAdjFace[f][2]);
+    b.limits[3] = coord(s, kAdjFace[f][3]);
+    s_.valid[f] = true;
+    s_.face_voxel[f] = s;
+  }
+  for (Corner& c : s_.corners)
+    c = Corner{};
+  s_.stamp[static_cast<std::size_t>(s.lin)] = s_.current;
+  for (int i = 0; i < options_.max_expansions; ++i) {
+    const AttemptOutcome outcome = attempt(i % kFaces, i);
+    if (stats) (*stats)[outcome] += 1;
+  }
+  return buildRegion(seed);
+}
+
+}  // namespace
+
+Region growRegion(const OccupancyGrid& grid, const Voxel& seed, const DecompositionOptions& options,
+                  ConvexGridScratch& scratch, ExpansionStats* stats) {
+  options.validate();
+  if (!grid.inside(seed)) {
+    throwInputError("growRegion: seed voxel (", seed.x, ", ", seed.y, ", ", seed.z,
+                    ") is outside the map of ", grid.nx(), " x ", grid.ny(), " x ", grid.nz(),
+                    " voxels");
+  }
+  if (!grid.isFree(seed)) {
+    throwInputError("growRegion: seed voxel (", seed.x, ", ", seed.y, ", ", seed.z,
+                    ") is occupied");
+  }
+  ConvexGridScratch::Impl& s = scratch.impl();
+  s.prepare(grid);
+  return Expander(grid, options, s).run(seed, stats);
+}
+
+Region growRegion(const OccupancyGrid& grid, const Voxel& seed,
+                  const DecompositionOptions& options) {
+  ConvexGridScratch scratch;
+  return growRegion(grid, seed, options, scratch);
+}
+
+}  // namespace voxroad

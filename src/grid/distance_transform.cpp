@@ -1,1 +1,224 @@
-// placeholder
+#include "voxroad/grid/distance_transform.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+
+#include "voxroad/error.hpp"
+
+namespace voxroad {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// Lines along y and z are strided in memory; gathering this many neighbouring lines at once
+// turns each strided access into a run of contiguous floats (whole cache lines).
+constexpr std::size_t kBatch = 32;
+
+/// 1D squared distance transform of Felzenszwalb & Huttenlocher: the lower envelope of the
+/// parabolas (q - p)^2 + f(p) over all sites p with finite f. Scratch buffers are sized once.
+///
+/// The intersections are compared by cross-multiplication instead of being divided out: all
+/// values are integers, so this is exact (products stay below 2^53 for lines shorter than
+/// ~100k voxels) and avoids a division per sample, the dominant cost of the textbook version.
+class LowerEnvelope {
+ public:
+  explicit LowerEnvelope(std::size_t max_length)
+      : f_(max_length), lifted_(max_length), sites_(max_length) {}
+
+  /// Replaces line[0..n) by its 1D squared distance transform.
+  void transform(float* line, std::size_t n) {
+    std::size_t k = 0;  // number of parabolas in the envelope
+    for (std::size_t q = 0; q < n; ++q) {
+      f_[q] = line[q];
+      if (line[q] == kInf) continue;
+      const double dq = static_cast<double>(q);
+      lifted_[q] = f_[q] + dq * dq;
+      // Drop the last parabola p while q's parabola overtakes it no later than p overtook its
+      // predecessor r: (F(q) - F(p)) / (q - p) <= (F(p) - F(r)) / (p - r) with F = f + x^2.
+      while (k >= 2) {
+        const std::size_t p = sites_[k - 1], r = sites_[k - 2];
+        const double lhs = (lifted_[q] - lifted_[p]) * static_cast<double>(p - r);
+        const double rhs = (lifted_[p] - lifted_[r]) * static_cast<double>(q - p);
+        if (lhs > rhs) break;
+        --k;
+      }
+      sites_[k++] = q;
+    }
+    if (k == 0) return;  // no site on this line: every value stays +infinity
+    std::size_t j = 0;
+    for (std::size_t q = 0; q < n; ++q) {
+      const double dq = static_cast<double>(q);
+      double dj = dq - static_cast<double>(sites_[j]);
+      double best = dj * dj + f_[sites_[j]];
+      // The envelope's parabolas take over one after another as q grows.
+      while (j + 1 < k) {
+        const double dn = dq - static_cast<double>(sites_[j + 1]);
+        const double next = dn * dn + f_[sites_[j + 1]];
+        if (next > best) break;
+        best = next;
+        ++j;
+      }
+      line[q] = static_cast<float>(best);
+    }
+  }
+
+ private:
+  std::vector<double> f_;           // copy of the input line
+  std::vector<double> lifted_;      // f(q) + q^2, at sites only
+  std::vector<std::size_t> sites_;  // sites of the parabolas in the envelope, increasing
+};
+
+/// Runs the 1D transform on `count` neighbouring lines of `length` samples: line b starts at
+/// data[first + b] and its samples are `stride` apart.
+void transformLines(float* data, std::size_t first, std::size_t count, std::size_t length,
+                    std::size_t stride, std::vector<float>& batch, LowerEnvelope& envelope) {
+  for (std::size_t b0 = 0; b0 < count; b0 += kBatch) {
+    const std::size_t nb = std::min(kBatch, count - b0);
+    float* base = data + first + b0;
+    for (std::size_t t = 0; t < length; ++t) {
+      const float* src = base + t * stride;
+      for (std::size_t b = 0; b < nb; ++b) {
+        batch[b * length + t] = src[b];
+      }
+    }
+    for (std::size_t b = 0; b < nb; ++b) {
+      envelope.transform(batch.data() + b * length, length);
+    }
+    for (std::size_t t = 0; t < length; ++t) {
+      float* dst = base + t * stride;
+      for (std::size_t b = 0; b < nb; ++b) {
+        dst[b] = batch[b * length + t];
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<float> squaredDistanceTransformVoxels(const OccupancyGrid& grid) {
+  const std::size_t nx = grid.nx(), ny = grid.ny(), nz = grid.nz();
+  std::vector<float> out(grid.size());
+  if (out.empty()) return out;
+  const std::uint8_t* cells = grid.cells().data();
+
+  // Pass 1 (x): along a row the sites are binary, so two sweeps give the nearest occupied voxel.
+  for (std::size_t row = 0; row < ny * nz; ++row) {
+    const std::uint8_t* c = cells + row * nx;
+    float* d = out.data() + row * nx;
+    std::size_t last = nx;  // index of the last occupied voxel seen; nx = none yet
+    for (std::size_t i = 0; i < nx; ++i) {
+      if (c[i] != kFree) last = i;
+      d[i] = last == nx ? kInf : static_cast<float>(i - last);
+    }
+    last = nx;
+    for (std::size_t i = nx; i-- > 0;) {
+      if (c[i] != kFree) last = i;
+      if (last != nx) d[i] = std::min(d[i], static_cast<float>(last - i));
+      d[i] *= d[i];
+    }
+  }
+
+  const std::size_t max_length = std::max(ny, nz);
+  std::vector<float> batch(kBatch * max_length);
+  LowerEnvelope envelope(max_length);
+  // Pass 2 (y): for each z slice, nx lines of ny samples with stride nx.
+  if (ny > 1) {
+    for (std::size_t z = 0; z < nz; ++z) {
+      transformLines(out.data(), z * nx * ny, nx, ny, nx, batch, envelope);
+    }
+  }
+  // Pass 3 (z): for each y row, nx lines of nz samples with stride nx * ny.
+  if (nz > 1) {
+    for (std::size_t y = 0; y < ny; ++y) {
+      transformLines(out.data(), y * nx, nx, nz, nx * ny, batch, envelope);
+    }
+  }
+  return out;
+}
+
+std::vector<float> distanceTransformM(const OccupancyGrid& grid) {
+  std::vector<float> d = squaredDistanceTransformVoxels(grid);
+  const double res = grid.resolutionM();
+  for (float& v : d) {
+    v = static_cast<float>(std::sqrt(static_cast<double>(v)) * res);
+  }
+  return d;
+}
+
+OccupancyGrid inflate(const OccupancyGrid& grid, double radius_m) {
+  if (!std::isfinite(radius_m) || radius_m < 0.0) {
+    throwInputError("inflate: radius_m must be finite and non-negative, got ", radius_m);
+  }
+  if (radius_m == 0.0) return grid;
+  // Compare squared voxel distances (exact integers) so that a radius of exactly k voxels
+  // includes distance k despite float rounding of the metric distance.
+  const double radius_vox = (radius_m + 1e-9) / grid.resolutionM();
+  const double limit_sq = radius_vox * radius_vox;
+  const std::vector<float> d_sq = squaredDistanceTransformVoxels(grid);
+  OccupancyGrid out = grid;
+  std::uint8_t* cells = out.cells().data();
+  for (std::size_t i = 0; i < d_sq.size(); ++i) {
+    cells[i] = static_cast<double>(d_sq[i]) <= limit_sq ? kOccupied : kFree;
+  }
+  return out;
+}
+
+namespace {
+
+/// 1D dilation by `radius` along one axis. The array is viewed as [outer][length][inner]
+/// (inner = product of the faster axes); a running count of occupied cells per inner position
+/// over the window [a - radius, a + radius] makes the pass O(size) for any radius.
+void dilateAxis(const std::uint8_t* src, std::uint8_t* dst, std::size_t outer, std::size_t length,
+                std::size_t inner, std::size_t radius, std::vector<std::uint32_t>& counts) {
+  counts.assign(inner, 0);
+  for (std::size_t o = 0; o < outer; ++o) {
+    const std::uint8_t* s = src + o * length * inner;
+    std::uint8_t* d = dst + o * length * inner;
+    std::fill(counts.begin(), counts.end(), 0u);
+    const std::size_t initial = std::min(radius + 1, length);
+    for (std::size_t a = 0; a < initial; ++a) {
+      for (std::size_t i = 0; i < inner; ++i) {
+        counts[i] += s[a * inner + i] != kFree;
+      }
+    }
+    for (std::size_t a = 0; a < length; ++a) {
+      for (std::size_t i = 0; i < inner; ++i) {
+        d[a * inner + i] = counts[i] ? kOccupied : kFree;
+      }
+      if (a + radius + 1 < length) {
+        const std::uint8_t* add = s + (a + radius + 1) * inner;
+        for (std::size_t i = 0; i < inner; ++i) {
+          counts[i] += add[i] != kFree;
+        }
+      }
+      if (a >= radius) {
+        const std::uint8_t* remove = s + (a - radius) * inner;
+        for (std::size_t i = 0; i < inner; ++i) {
+          counts[i] -= remove[i] != kFree;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+OccupancyGrid inflateVoxels26(const OccupancyGrid& grid, int voxels) {
+  if (voxels < 0) throwInputError("inflateVoxels26: voxels must be non-negative, got ", voxels);
+  if (voxels == 0 || grid.size() == 0) return grid;
+  const std::size_t nx = grid.nx(), ny = grid.ny(), nz = grid.nz();
+  const std::size_t r = static_cast<std::size_t>(voxels);
+  // A Chebyshev ball is a cube, so the 3D dilation is three 1D dilations.
+  OccupancyGrid out = grid;
+  std::vector<std::uint8_t> tmp(grid.size());
+  std::vector<std::uint32_t> counts;
+  dilateAxis(grid.cells().data(), tmp.data(), ny * nz, nx, 1, r, counts);
+  dilateAxis(tmp.data(), out.cells().data(), nz, ny, nx, r, counts);
+  dilateAxis(out.cells().data(), tmp.data(), 1, nz, nx * ny, r, counts);
+  out.cells().swap(tmp);
+  return out;
+}
+
+}  // namespace voxroad

@@ -1,1 +1,108 @@
-// placeholder
+#include "voxroad/io/path_csv.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <string_view>
+
+#include "voxroad/error.hpp"
+
+namespace voxroad {
+namespace {
+
+std::string_view trim(std::string_view s) {
+  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+  while (!s.empty() && space(s.front())) {
+    s.remove_prefix(1);
+  }
+  while (!s.empty() && space(s.back())) {
+    s.remove_suffix(1);
+  }
+  return s;
+}
+
+/// Parses one finite double, the whole field. std::from_chars is exact (correctly rounded) and,
+/// unlike strtod, independent of the C locale's decimal separator.
+bool parseFinite(std::string_view s, double& value) {
+  if (!s.empty() && s.front() == '+' && (s.size() == 1 || s[1] != '-')) s.remove_prefix(1);
+  if (s.empty()) return false;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+  return ec == std::errc() && end == s.data() + s.size() && std::isfinite(value);
+}
+
+}  // namespace
+
+std::vector<Vec3> readPathCsv(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throwInputError("path CSV '", path, "': cannot open the file for reading");
+  std::string line;
+  std::size_t line_no = 0;
+  // The header is the first non-blank line; a UTF-8 byte order mark is tolerated.
+  std::string header;
+  while (header.empty() && std::getline(in, line)) {
+    ++line_no;
+    std::string_view l = trim(line);
+    if (line_no == 1 && l.substr(0, 3) == "\xEF\xBB\xBF") l = trim(l.substr(3));
+    for (char c : l) {
+      if (c != ' ' && c != '\t') header += c;
+    }
+  }
+  if (header != "x,y,z") {
+    throwInputError("path CSV '", path, "' line ", line_no == 0 ? 1 : line_no,
+                    ": expected the header 'x,y,z', got '", header, "'");
+  }
+  std::vector<Vec3> points;
+  while (std::getline(in, line)) {
+    ++line_no;
+    std::string_view l = trim(line);
+    if (l.empty()) continue;
+    Vec3 p;
+    for (int a = 0; a < 3; ++a) {
+      const std::size_t comma = l.find(',');
+      const bool last = a == 2;
+      if (last != (comma == std::string_view::npos)) {
+        throwInputError("path CSV '", path, "' line ", line_no,
+                        ": expected 3 comma-separated numbers x,y,z, got '", trim(line), "'");
+      }
+      const std::string_view field = trim(l.substr(0, comma));
+      if (!parseFinite(field, p[a])) {
+        throwInputError("path CSV '", path, "' line ", line_no, ": column ", "xyz"[a], " '", field,
+                        "' is not a finite number");
+      }
+      if (!last) l.remove_prefix(comma + 1);
+    }
+    points.push_back(p);
+  }
+  if (in.bad()) throwInputError("path CSV '", path, "': reading failed");
+  if (points.empty()) {
+    throwInputError("path CSV '", path, "' line ", line_no + 1,
+                    ": the path is empty (no waypoint after the header)");
+  }
+  return points;
+}
+
+void writePathCsv(const std::vector<Vec3>& points, const std::string& path) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite()) {
+      throwInputError("path CSV '", path, "': waypoint ", i, " is not finite");
+    }
+  }
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throwInputError("path CSV '", path, "': cannot open the file for writing");
+  std::string text = "x,y,z\n";
+  char buf[64];
+  for (const Vec3& p : points) {
+    for (int a = 0; a < 3; ++a) {
+      // to_chars without a precision gives the shortest text that reads back bit-identically.
+      const auto [end, ec] = std::to_chars(buf, buf + sizeof(buf), p[a]);
+      VOXROAD_ASSERT(ec == std::errc(), "to_chars failed for a double");
+      text.append(buf, end);
+      text += a < 2 ? ',' : '\n';
+    }
+  }
+  out << text;
+  out.close();
+  if (!out) throwInputError("path CSV '", path, "': writing the file failed");
+}
+
+}  // namespace voxroad

@@ -5,6 +5,12 @@
 ///
 /// All tests that decide "has interior" use an explicit tolerance (see kGeometryTolerance);
 /// rows are kept with unit-length normals.
+///
+/// Internally every LP is solved in a local frame centred on the polytope (the centre of its
+/// axis-aligned rows, or a least-squares centre of its planes), so results stay accurate to well
+/// below kGeometryTolerance for map coordinates of up to 1e4 m. The hot-path queries
+/// (contains, chebyshevCentre, removeRedundant, intersectsBoxInterior, intersects) do not
+/// allocate for polytopes of up to 64 rows (128 for intersects), apart from the returned value.
 #pragma once
 
 #include <Eigen/Core>
@@ -42,42 +48,61 @@ class HPolytope {
   using Matrix = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
   HPolytope() = default;
-  /// Builds from rows; each row of A is normalised (b scaled with it). Rows with a zero normal
-  /// are rejected by an assertion (they are a bug of the caller).
+  /// Builds from rows; each row of A is normalised (b scaled with it). Rows with a zero (or
+  /// non-finite) normal are rejected by an assertion (they are a bug of the caller), as is a
+  /// size mismatch between A and b.
   HPolytope(const Matrix& A, const Eigen::VectorXd& b);
-  /// The polytope of an axis-aligned box (6 rows: +x, -x, +y, -y, +z, -z).
+  /// The polytope of an axis-aligned box (6 rows: +x, -x, +y, -y, +z, -z). An inverted box
+  /// (lo > hi on some axis) gives an empty polytope.
   static HPolytope fromBox(const AlignedBox& box);
 
   const Matrix& A() const { return A_; }
   const Eigen::VectorXd& b() const { return b_; }
   int rows() const { return static_cast<int>(b_.size()); }
 
-  /// Appends the half-space n . x <= offset (n need not be unit; it is normalised).
+  /// Appends the half-space n . x <= offset (n need not be unit; it is normalised). A zero
+  /// normal is rejected by an assertion.
   void addHalfspace(const Eigen::Vector3d& n, double offset);
 
   /// True if every row satisfies a_i . p <= b_i + tol.
   bool contains(const Eigen::Vector3d& p, double tol = kGeometryTolerance) const;
 
-  /// Largest ball inside the polytope (a small LP). radius_m < 0 if the polytope is empty.
-  /// Requires a bounded polytope (assertion).
+  /// Largest ball inside the polytope (a small LP). radius_m < 0 if the polytope is empty; the
+  /// centre then minimises the largest row violation. Requires a polytope whose inscribed
+  /// radius is bounded (assertion); a bounded polytope always qualifies. For an unbounded
+  /// polytope with a bounded radius (a slab, say) the centre may lie very far away.
   ChebyshevBall chebyshevCentre() const;
 
   /// Returns a copy without the rows that do not touch the polytope in a facet of positive area
   /// (each row tested with one small LP against all others). Duplicate rows keep the first one.
+  ///
+  /// Precisely: rows are tested from the last to the first; row i is dropped when
+  /// `max a_i . x` over the rows still kept (except i itself, plus the cap
+  /// `a_i . x <= b_i + 1`) is `<= b_i + tol`. So a row touching the polytope only in an edge or
+  /// a vertex, or cutting off a sliver thinner than tol, is dropped; of two rows describing the
+  /// same half-space (to tol) the earlier one stays. Row order is preserved. For an empty
+  /// polytope the result is a subset of the rows that is still empty.
   HPolytope removeRedundant(double tol = kGeometryTolerance) const;
 
-  /// Vertices of the (bounded) polytope, deduplicated to tol, in a deterministic order.
-  std::vector<Eigen::Vector3d> vertices(double tol = 1e-9) const;
+  /// Vertices of the (bounded) polytope, deduplicated to tol (no two returned vertices are
+  /// closer than tol), sorted lexicographically by (x, y, z). Empty for an empty polytope.
+  /// Computed by clipping each facet polygon by all other rows, so every vertex is exact to
+  /// rounding. Requires a bounded polytope (assertion).
+  std::vector<Eigen::Vector3d> vertices(double tol = kGeometryTolerance) const;
 
-  /// Volume in m^3 of the (bounded) polytope.
+  /// Volume in m^3 of the (bounded) polytope; 0 when it is empty. Requires a bounded polytope
+  /// (assertion).
   double volume() const;
 
   /// Exact test: does the polytope intersect the box with a positive-volume intersection,
-  /// i.e. does the intersection contain a ball of radius > tol?
+  /// i.e. does the intersection contain a ball of radius > tol? Boxes sharing only a face, an
+  /// edge or a corner with the polytope do not intersect it.
   bool intersectsBoxInterior(const AlignedBox& box, double tol = kGeometryTolerance) const;
 
   /// Exact test: the intersection of the two polytopes contains a ball of radius > tol. Returns
   /// the centre and radius of the largest such ball (the Chebyshev centre of the intersection).
+  /// If the intersection contains arbitrarily large balls, the returned ball is a very large
+  /// one (radius >= 1e7 m) rather than infinity.
   std::optional<Witness> intersects(const HPolytope& other, double tol = kGeometryTolerance) const;
 
  private:
@@ -87,14 +112,27 @@ class HPolytope {
 
 /// Small dense linear programs: maximise c . x subject to A x <= b, x in R^d, d <= 4.
 /// Deterministic. Used by HPolytope; exposed for tests.
+///
+/// Method: dual simplex ("vertex walking") on a basis of d active rows, started from the
+/// artificial bounds |x_k| <= M with M = 1e7 * max(1, |b|_inf) (after scaling every row to unit
+/// length). The most violated row enters; after a run of degenerate pivots the solver switches
+/// to Bland's rule, which cannot cycle. Tolerances are relative to max(1, |b|_inf, |x|_inf).
 namespace lp {
-enum class Status { kOptimal, kInfeasible, kUnbounded };
+enum class Status {
+  kOptimal,     ///< x is an optimal point.
+  kInfeasible,  ///< No x satisfies A x <= b (within |x_k| <= M).
+  kUnbounded,   ///< The objective grows without bound (or past the artificial bound M).
+};
 struct Result {
   Status status = Status::kInfeasible;
-  Eigen::Vector4d x = Eigen::Vector4d::Zero();  ///< First d entries are the solution.
-  double value = 0.0;
+  /// First d entries are the solution. For kUnbounded: a feasible point on the artificial
+  /// bounds, far along an improving direction. For kInfeasible: zero.
+  Eigen::Vector4d x = Eigen::Vector4d::Zero();
+  double value = 0.0;  ///< c . x (0 for kInfeasible).
 };
-/// @param A row-major m x d (d = c.size(), 1 <= d <= 4); @param b size m.
+/// @param A row-major m x d (d = c.size(), 1 <= d <= 4); @param b size m; @param c objective.
+/// Rows of A with a zero (relative to the longest row) normal are checked for `0 <= b_i` and
+/// otherwise ignored. Size mismatches are rejected by an assertion.
 Result maximise(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b,
                 const Eigen::Ref<const Eigen::VectorXd>& c);
 }  // namespace lp

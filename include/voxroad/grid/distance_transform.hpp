@@ -8,10 +8,17 @@
 
 namespace voxroad {
 
+/// Squared distance, in voxel units, from each voxel centre to the centre of the nearest
+/// occupied voxel (the integer dx^2 + dy^2 + dz^2, exact while it is below 2^24; +infinity when
+/// the map has no occupied voxel). Same indexing as OccupancyGrid::cells(). Lets callers compare
+/// against a radius without the rounding of a float square root.
+std::vector<float> squaredDistanceTransformVoxels(const OccupancyGrid& grid);
+
 /// Distance (metres) from each voxel centre to the centre of the nearest occupied voxel
 /// (exact, separable squared-EDT of Felzenszwalb & Huttenlocher). Occupied voxels get 0.
 /// The map boundary is NOT treated as an obstacle here (only real occupied voxels count);
-/// a map without occupied voxels gives +infinity everywhere.
+/// a map without occupied voxels gives +infinity everywhere. O(size) time; the result is the
+/// only full-size allocation (4 bytes per voxel).
 std::vector<float> distanceTransformM(const OccupancyGrid& grid);
 
 /// Returns a copy of the grid where every voxel whose centre lies within `radius_m` of an
@@ -20,7 +27,8 @@ std::vector<float> distanceTransformM(const OccupancyGrid& grid);
 OccupancyGrid inflate(const OccupancyGrid& grid, double radius_m);
 
 /// Inflation by whole voxels in the 26-neighbourhood (Chebyshev distance <= voxels), as used by
-/// the corridor path planner ("inflated by one voxel").
+/// the corridor path planner ("inflated by one voxel"). voxels = 0 returns the grid unchanged.
+/// @throws InputError if voxels is negative.
 OccupancyGrid inflateVoxels26(const OccupancyGrid& grid, int voxels);
 
 }  // namespace voxroad

@@ -72,9 +72,7 @@ class OccupancyGrid {
     return corner_m_ + resolution_m_ * Vec3(v.x + 0.5, v.y + 0.5, v.z + 0.5);
   }
   /// World position of a voxel's minimum corner.
-  Vec3 minCornerOf(const Voxel& v) const {
-    return corner_m_ + resolution_m_ * Vec3(v.x, v.y, v.z);
-  }
+  Vec3 minCornerOf(const Voxel& v) const { return corner_m_ + resolution_m_ * Vec3(v.x, v.y, v.z); }
   /// Upper corner of the whole map box.
   Vec3 maxCornerM() const { return corner_m_ + resolution_m_ * Vec3(nx_, ny_, nz_); }
 

@@ -1,0 +1,29 @@
+// voxroad: roadmaps of convex free-space regions from 3D occupancy maps.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+#include "voxroad/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"voxroad: convex free-space regions, roadmaps and plans from 3D occupancy maps"};
+  app.require_subcommand(1);
+  voxroad::cli::GlobalOptions global;
+  app.add_flag("-q,--quiet", global.quiet, "No progress bars on stderr");
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks (print a table, optionally JSON)");
+  bench->require_subcommand(1);
+  voxroad::cli::registerCorridorCommands(app, *bench, global);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const voxroad::InputError& e) {
+    std::fprintf(stderr, "voxroad: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "voxroad: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

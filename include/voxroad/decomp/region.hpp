@@ -1,0 +1,48 @@
+/// @file
+/// Region: one convex free-space polytope grown from a seed voxel, with its convex grid.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "voxroad/geometry/hpolytope.hpp"
+#include "voxroad/grid/occupancy_grid.hpp"
+
+namespace voxroad {
+
+/// Inclusive integer voxel box [lo, hi].
+struct VoxelBox {
+  Voxel lo;
+  Voxel hi;
+  bool contains(const Voxel& v) const {
+    return v.x >= lo.x && v.y >= lo.y && v.z >= lo.z && v.x <= hi.x && v.y <= hi.y && v.z <= hi.z;
+  }
+  bool overlaps(const VoxelBox& o) const {
+    return lo.x <= o.hi.x && o.lo.x <= hi.x && lo.y <= o.hi.y && o.lo.y <= hi.y && lo.z <= o.hi.z &&
+           o.lo.z <= hi.z;
+  }
+};
+
+/// The output of one convex-grid expansion (convex_grid.md, Part A.5).
+struct Region {
+  Voxel seed;                         ///< seed voxel
+  std::vector<std::uint32_t> voxels;  ///< the convex grid: sorted linear voxel indices
+  VoxelBox box;                       ///< integer bounding box of the convex grid
+  /// Polytope rows as produced by the expansion, in metres with unit normals: one row per
+  /// chamfered bounding-box edge (in edge order 0..11), then the six box faces in face order.
+  HPolytope polytope_raw;
+  HPolytope polytope;               ///< polytope_raw without redundant rows (same set)
+  Vec3 interior_point_m;            ///< Chebyshev centre of the polytope (strictly inside)
+  double inscribed_radius_m = 0.0;  ///< radius of the largest ball inside the polytope
+
+  int rawConstraints() const { return polytope_raw.rows(); }
+  int irredundantConstraints() const { return polytope.rows(); }
+};
+
+/// World-metre axis box of a voxel box (closed).
+AlignedBox worldBox(const OccupancyGrid& grid, const VoxelBox& box);
+
+/// World-metre box of a single voxel.
+AlignedBox voxelWorldBox(const OccupancyGrid& grid, const Voxel& v);
+
+}  // namespace voxroad

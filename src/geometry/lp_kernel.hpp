@@ -1,0 +1,206 @@
+/// @file
+/// Internal dense LP kernel shared by lp::maximise and HPolytope (not installed).
+///
+/// Dual simplex on a basis of D active rows out of n real rows plus 2D artificial bounds
+/// |x_k| <= M. Every iteration refactors the D x D basis from scratch (fixed-size Eigen, no heap),
+/// which keeps rounding from accumulating across pivots.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "voxroad/error.hpp"
+#include "voxroad/geometry/hpolytope.hpp"
+
+namespace voxroad::lp::detail {
+
+/// A row counts as violated when a . x - b exceeds kFeasibilityRel * max(1, |b|_inf) +
+/// kRoundoffRel * |x|_inf. Rows are unit length, so both are distances. The first term (a few
+/// thousand ulps of the data) absorbs the rounding of x for reasonably conditioned bases and is
+/// far below kGeometryTolerance in local frames; the second (~50 ulps of x) covers the rounding
+/// of a . x at vertices far out on the artificial bounds without hiding real violations there.
+inline constexpr double kFeasibilityRel = 1e-12;
+inline constexpr double kRoundoffRel = 1e-14;
+
+/// Smallest pivot-column entry accepted by the ratio test. Pivoting replaces a basis row and
+/// multiplies the basis determinant by this entry, so tiny pivots would make it near-singular.
+inline constexpr double kPivotTolerance = 1e-9;
+
+/// Dual multipliers below this times |c|_inf count as zero (rounding of B^-T c).
+inline constexpr double kDualRel = 1e-12;
+
+/// The artificial bounds use M = this times max(1, |b|_inf): far outside any feasible set of
+/// interest, while M * epsilon stays ~1e-9 of the problem scale.
+inline constexpr double kArtificialBoundFactor = 1e7;
+
+/// Consecutive degenerate (zero-step) pivots, per dimension, after which the solver switches
+/// to Bland's rule for good. A few are normal: artificial rows with zero multiplier leave
+/// through zero steps right after the start.
+inline constexpr int kDegeneratePivotsPerDim = 3;
+
+/// Iteration cap per row. Bland's rule terminates long before it; reaching it is a bug.
+inline constexpr int kMaxIterationsPerRow = 50;
+
+/// Fixed-capacity storage that lives on the stack for up to N elements and falls back to the
+/// heap beyond (the hot paths have small N; large inputs stay correct).
+template <typename T, int N>
+class SmallBuffer {
+ public:
+  explicit SmallBuffer(int size) {
+    if (size > N) {
+      heap_.resize(static_cast<std::size_t>(size));
+      data_ = heap_.data();
+    }
+  }
+  SmallBuffer(const SmallBuffer&) = delete;
+  SmallBuffer& operator=(const SmallBuffer&) = delete;
+
+  T* data() { return data_; }
+  const T* data() const { return data_; }
+  T& operator[](int i) { return data_[i]; }
+  const T& operator[](int i) const { return data_[i]; }
+
+ private:
+  T stack_[N];
+  std::vector<T> heap_;
+  T* data_ = stack_;
+};
+
+/// Solves max c . x s.t. a_i . x <= b_i (i < n), x in R^D.
+///
+/// @param a n x D row-major; rows must have (close to) unit length, which makes violations
+///        distances and lets one tolerance serve every row.
+/// @param warmBasis optional D row indices (real rows 0..n-1, artificial rows n + 2k for
+///        x_k <= M and n + 2k + 1 for -x_k <= M) forming a dual-feasible basis, i.e.
+///        c = B^T lambda with lambda >= 0. Ignored if singular or not dual feasible.
+template <int D>
+Result solve(const double* a, const double* b, int n, const Eigen::Matrix<double, D, 1>& c,
+             const int* warmBasis = nullptr) {
+  using Vec = Eigen::Matrix<double, D, 1>;
+  using Mat = Eigen::Matrix<double, D, D>;
+
+  double dataScale = 1.0;
+  for (int i = 0; i < n; ++i) dataScale = std::max(dataScale, std::abs(b[i]));
+  const double bigM = kArtificialBoundFactor * dataScale;
+  const double dualTol = kDualRel * c.cwiseAbs().maxCoeff();
+  const int total = n + 2 * D;
+
+  // Row `index` of the extended system; returns its right-hand side.
+  const auto loadRow = [&](int index, Vec& row) -> double {
+    if (index < n) {
+      row = Eigen::Map<const Vec>(a + static_cast<std::ptrdiff_t>(D) * index);
+      return b[index];
+    }
+    const int art = index - n;
+    row.setZero();
+    row[art / 2] = (art % 2 == 0) ? 1.0 : -1.0;
+    return bigM;
+  };
+
+  Mat B;
+  Vec bB;
+  Vec row;
+  const auto loadBasis = [&](const int* basis) {
+    for (int k = 0; k < D; ++k) {
+      bB[k] = loadRow(basis[k], row);
+      B.row(k) = row.transpose();
+    }
+  };
+
+  int basis[D];
+  for (int k = 0; k < D; ++k) basis[k] = n + 2 * k + (c[k] < 0.0 ? 1 : 0);
+  if (warmBasis != nullptr) {
+    loadBasis(warmBasis);
+    if (std::abs(B.determinant()) > kPivotTolerance) {
+      const Vec lambda = B.transpose().inverse() * c;
+      if (lambda.minCoeff() >= -dualTol) std::copy(warmBasis, warmBasis + D, basis);
+    }
+  }
+
+  const auto inBasis = [&](int index) {
+    for (int k = 0; k < D; ++k) {
+      if (basis[k] == index) return true;
+    }
+    return false;
+  };
+
+  bool bland = false;
+  int degenerateRun = 0;
+  const int maxIterations = kMaxIterationsPerRow * total;
+  for (int iteration = 0;; ++iteration) {
+    VOXROAD_ASSERT(iteration < maxIterations, "dense LP did not terminate (cycling)");
+    loadBasis(basis);
+    const Mat Binv = B.inverse();
+    const Vec x = Binv * bB;
+    const Vec lambda = Binv.transpose() * c;
+    const double tol = kFeasibilityRel * dataScale + kRoundoffRel * x.cwiseAbs().maxCoeff();
+
+    // Entering row: the most violated one, or under Bland's rule the violated one of lowest
+    // index (real rows come first, so artificial rows need a look only if none is violated).
+    int enter = -1;
+    double worst = tol;
+    for (int i = 0; i < n; ++i) {
+      const double v = Eigen::Map<const Vec>(a + static_cast<std::ptrdiff_t>(D) * i).dot(x) - b[i];
+      if (v > worst && !inBasis(i)) {
+        enter = i;
+        if (bland) break;
+        worst = v;
+      }
+    }
+    if (!(bland && enter >= 0)) {
+      for (int art = 0; art < 2 * D; ++art) {
+        const double v = ((art % 2 == 0) ? x[art / 2] : -x[art / 2]) - bigM;
+        if (v > worst && !inBasis(n + art)) {
+          enter = n + art;
+          if (bland) break;
+          worst = v;
+        }
+      }
+    }
+
+    if (enter < 0) {
+      Result result;
+      result.status = Status::kOptimal;
+      result.x.template head<D>() = x;
+      result.value = c.dot(x);
+      for (int k = 0; k < D; ++k) {
+        // A binding artificial bound means the true optimum lies beyond M.
+        if (basis[k] >= n && lambda[k] > dualTol) result.status = Status::kUnbounded;
+      }
+      return result;
+    }
+
+    // Ratio test: the entering row's multiplier grows by t while lambda - t * mu stays >= 0.
+    Vec entering;
+    loadRow(enter, entering);
+    const Vec mu = Binv.transpose() * entering;
+    int leave = -1;
+    double bestStep = 0.0;
+    for (int k = 0; k < D; ++k) {
+      if (mu[k] <= kPivotTolerance) continue;
+      const double step = lambda[k] <= dualTol ? 0.0 : lambda[k] / mu[k];
+      bool take = leave < 0 || step < bestStep - dualTol;
+      if (!take && step <= bestStep + dualTol) {
+        // Tie: Bland takes the lowest row index; otherwise the largest pivot is the stablest.
+        take = bland ? basis[k] < basis[leave] : mu[k] > mu[leave];
+      }
+      if (take) {
+        leave = k;
+        bestStep = step;
+      }
+    }
+    if (leave < 0) {
+      // The dual is unbounded along this row: no combination of active rows can keep it.
+      return Result{};
+    }
+    degenerateRun = bestStep <= dualTol ? degenerateRun + 1 : 0;
+    if (degenerateRun > kDegeneratePivotsPerDim * D) bland = true;
+    basis[leave] = enter;
+  }
+}
+
+}  // namespace voxroad::lp::detail
