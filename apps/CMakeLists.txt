@@ -6,7 +6,9 @@ add_executable(voxroad
   voxroad/corridor_commands.cpp
   voxroad/progress.cpp
   voxroad/stats_table.cpp
+  voxroad/map_input.cpp
+  voxroad/roadmap_commands.cpp
 )
-target_link_libraries(voxroad PRIVATE voxroad::io CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(voxroad PRIVATE voxroad::io voxroad::roadmap CLI11::CLI11 nlohmann_json::nlohmann_json
                                       voxroad_warnings)
 install(TARGETS voxroad RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

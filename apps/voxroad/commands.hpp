@@ -13,4 +13,7 @@ struct GlobalOptions {
 /// `voxroad corridor` and `voxroad bench corridor`.
 void registerCorridorCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& global);
 
+/// `voxroad build`, `info`, `locate`, `reachable` and `voxroad bench cover`.
+void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& global);
+
 }  // namespace voxroad::cli

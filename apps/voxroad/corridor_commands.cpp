@@ -121,7 +121,8 @@ std::vector<ExpansionMode> modesFrom(const std::string& mode) {
 // Runs every method on every map, prints Table I and writes the JSON of docs/benchmarks.md.
 void runCorridorBenchmark(const std::vector<MapCase>& cases,
                           const std::vector<ExpansionMode>& modes, int max_expansions,
-                          int repetitions, const std::string& json_path, bool quiet) {
+                          int repetitions, const std::string& json_path,
+                          bool compare_with_reference, bool quiet) {
   std::vector<MethodResult> results;
   ProgressBar bar("corridor", cases.size() * modes.size(), !quiet);
   std::size_t done = 0;
@@ -215,8 +216,11 @@ void runCorridorBenchmark(const std::vector<MapCase>& cases,
             << " map(s), n = " << max_expansions << ", median of " << repetitions
             << " repetitions, 1 thread\n\n";
   table.print(std::cout);
-  std::cout << "\nAgainst the reference implementation's figures on the shared forest paths:\n\n";
-  ratios.print(std::cout);
+  if (compare_with_reference) {
+    std::cout << "\nAgainst the reference implementation's figures (shared forest maps and paths,"
+                 " same machine class):\n\n";
+    ratios.print(std::cout);
+  }
   if (!json_path.empty()) {
     std::ofstream f(json_path);
     if (!f) throwInputError("--json: cannot write '", json_path, "'");
@@ -323,7 +327,7 @@ void registerCorridorCommands(CLI::App& app, CLI::App& bench, const GlobalOption
     std::cout << "Path: " << c.path.size() << " waypoints"
               << (args->path.empty() ? " (A* on the map inflated by one voxel)" : "") << "\n";
     runCorridorBenchmark({c}, modesFrom(args->mode), args->max_expansions, args->repetitions,
-                         args->json, global.quiet);
+                         args->json, false, global.quiet);
   });
 
   auto bargs = std::make_shared<BenchArgs>();
@@ -354,7 +358,7 @@ void registerCorridorCommands(CLI::App& app, CLI::App& bench, const GlobalOption
       cases.push_back(std::move(c));
     }
     runCorridorBenchmark(cases, modesFrom(bargs->mode), bargs->max_expansions, bargs->repetitions,
-                         bargs->json, global.quiet);
+                         bargs->json, true, global.quiet);
   });
 }
 

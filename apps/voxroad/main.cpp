@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks (print a table, optionally JSON)");
   bench->require_subcommand(1);
   voxroad::cli::registerCorridorCommands(app, *bench, global);
+  voxroad::cli::registerRoadmapCommands(app, *bench, global);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

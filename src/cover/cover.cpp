@@ -1,1 +1,507 @@
-// placeholder
+#include "voxroad/cover/cover.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <thread>
+
+#include "voxroad/error.hpp"
+#include "voxroad/grid/distance_transform.hpp"
+
+namespace voxroad {
+
+SeedingStrategy parseSeedingStrategy(const std::string& name) {
+  if (name == "max_clearance") return SeedingStrategy::kMaxClearance;
+  if (name == "scan_order") return SeedingStrategy::kScanOrder;
+  throwInputError("seeding strategy: unknown value '", name,
+                  "' (expected max_clearance or scan_order)");
+}
+
+const char* toString(SeedingStrategy strategy) {
+  switch (strategy) {
+    case SeedingStrategy::kMaxClearance:
+      return "max_clearance";
+    case SeedingStrategy::kScanOrder:
+      return "scan_order";
+  }
+  return "unknown";
+}
+
+const char* toString(CoverStatus status) {
+  switch (status) {
+    case CoverStatus::kComplete:
+      return "complete";
+    case CoverStatus::kNoFreeSpace:
+      return "no_free_space";
+  }
+  return "unknown";
+}
+
+void CoverOptions::validate() const {
+  try {
+    decomposition.validate();
+  } catch (const InputError& e) {
+    throwInputError("CoverOptions.decomposition: ", e.what());
+  }
+  if (seeding != SeedingStrategy::kMaxClearance && seeding != SeedingStrategy::kScanOrder) {
+    throwInputError("CoverOptions.seeding: unknown value ", static_cast<int>(seeding));
+  }
+  if (!(centre_coverage_goal > 0.0 && centre_coverage_goal <= 1.0)) {
+    throwInputError("CoverOptions.centre_coverage_goal: must be in (0, 1], got ",
+                    centre_coverage_goal);
+  }
+  if (legacy_max_expansions < 0) {
+    throwInputError("CoverOptions.legacy_max_expansions: must be >= 0, got ",
+                    legacy_max_expansions);
+  }
+  if (threads < 0 || threads > 4096) {
+    throwInputError("CoverOptions.threads: must be in [0, 4096], got ", threads);
+  }
+}
+
+namespace {
+
+constexpr std::uint8_t kCentreCovered = 1;
+constexpr std::uint8_t kSeeded = 2;
+
+// A grown region and the voxels of its grid whose centre its polytope contains.
+struct Candidate {
+  Region region;
+  std::vector<std::uint32_t> centres;
+};
+
+// Runs job(i) for i in [0, n) on a fixed set of threads (the caller included). Persistent so
+// that the many small batches of the cover do not pay for thread creation.
+class WorkerPool {
+ public:
+  explicit WorkerPool(int threads) {
+    for (int t = 1; t < threads; ++t)
+      workers_.emplace_back([this, t] { workerLoop(t); });
+  }
+  ~WorkerPool() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    for (std::thread& w : workers_)
+      w.join();
+  }
+  int threads() const { return static_cast<int>(workers_.size()) + 1; }
+
+  // job(i, thread) for every i in [0, n); rethrows the first exception of a job.
+  void run(int n, const std::function<void(int, int)>& job) {
+    if (workers_.empty() || n <= 1) {
+      for (int i = 0; i < n; ++i)
+        job(i, 0);
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      job_ = &job;
+      n_ = n;
+      next_.store(0);
+      busy_ = static_cast<int>(workers_.size());
+      error_ = nullptr;
+      ++generation_;
+    }
+    wake_.notify_all();
+    work(0);
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [this] { return busy_ == 0; });
+    job_ = nullptr;
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  void work(int thread) {
+    for (int i = next_.fetch_add(1); i < n_; i = next_.fetch_add(1)) {
+      try {
+        (*job_)(i, thread);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!error_) error_ = std::current_exception();
+      }
+    }
+  }
+  void workerLoop(int thread) {
+    std::uint64_t seen = 0;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
+        if (stop_) return;
+        seen = generation_;
+      }
+      work(thread);
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (--busy_ == 0) done_.notify_one();
+    }
+  }
+
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  const std::function<void(int, int)>* job_ = nullptr;
+  int n_ = 0;
+  std::atomic<int> next_{0};
+  int busy_ = 0;
+  std::uint64_t generation_ = 0;
+  bool stop_ = false;
+  std::exception_ptr error_;
+};
+
+// Free voxels in seeding order.
+std::vector<std::uint32_t> seedingOrder(const OccupancyGrid& grid, SeedingStrategy strategy) {
+  std::vector<std::uint32_t> order;
+  const std::vector<std::uint8_t>& cells = grid.cells();
+  if (strategy == SeedingStrategy::kScanOrder) {
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (cells[i] == kFree) order.push_back(static_cast<std::uint32_t>(i));
+    }
+    return order;
+  }
+  // Squared clearances are small integers (or +inf without obstacles): a stable counting sort
+  // by decreasing key keeps ties in linear-index order without a comparison sort.
+  const std::vector<float> d2 = squaredDistanceTransformVoxels(grid);
+  constexpr float kMaxCountingKey = 1 << 22;
+  float max_key = 0.0f;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (cells[i] == kFree && std::isfinite(d2[i])) max_key = std::max(max_key, d2[i]);
+  }
+  auto key = [&](std::size_t i) -> std::uint32_t {
+    return std::isfinite(d2[i]) ? static_cast<std::uint32_t>(d2[i])
+                                : static_cast<std::uint32_t>(max_key) + 1;
+  };
+  if (max_key < kMaxCountingKey) {
+    const std::uint32_t buckets = static_cast<std::uint32_t>(max_key) + 2;
+    std::vector<std::uint32_t> start(buckets + 1, 0);
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (cells[i] == kFree) ++start[buckets - 1 - key(i) + 1];
+    }
+    for (std::uint32_t b = 0; b < buckets; ++b)
+      start[b + 1] += start[b];
+    order.resize(start[buckets]);
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (cells[i] == kFree) order[start[buckets - 1 - key(i)]++] = static_cast<std::uint32_t>(i);
+    }
+    return order;
+  }
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> keyed;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (cells[i] == kFree) keyed.emplace_back(key(i), static_cast<std::uint32_t>(i));
+  }
+  std::sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first > b.first : a.second < b.second;
+  });
+  for (const auto& k : keyed)
+    order.push_back(k.second);
+  return order;
+}
+
+void growCandidate(const OccupancyGrid& grid, std::uint32_t seed,
+                   const DecompositionOptions& options, ConvexGridScratch& scratch,
+                   Candidate& out) {
+  out.region = growRegion(grid, grid.voxelOfIndex(seed), options, scratch);
+  out.centres.clear();
+  // The same test as HPolytope::contains, with the rows expressed per voxel step so that the
+  // hot loop over the grid needs no coordinate decoding or allocation.
+  const HPolytope& p = out.region.polytope_raw;
+  const int rows = p.rows();
+  const VoxelBox& box = out.region.box;
+  const Vec3 lo_centre = grid.centreOf(box.lo);
+  const double res = grid.resolutionM();
+  constexpr int kMaxRows = 32;
+  VOXROAD_ASSERT(rows <= kMaxRows, "growCandidate: unexpected polytope size");
+  double slack[kMaxRows], step[3][kMaxRows];
+  for (int r = 0; r < rows; ++r) {
+    slack[r] = p.b()[r] + kGeometryTolerance - p.A().row(r).dot(lo_centre);
+    for (int a = 0; a < 3; ++a)
+      step[a][r] = p.A()(r, a) * res;
+  }
+  const std::size_t nx = static_cast<std::size_t>(grid.nx());
+  const std::size_t plane = nx * static_cast<std::size_t>(grid.ny());
+  for (std::uint32_t v : out.region.voxels) {
+    const int dz = static_cast<int>(v / plane) - box.lo.z;
+    const int dy = static_cast<int>((v % plane) / nx) - box.lo.y;
+    const int dx = static_cast<int>(v % nx) - box.lo.x;
+    bool inside = true;
+    for (int r = 0; r < rows && inside; ++r) {
+      inside = dx * step[0][r] + dy * step[1][r] + dz * step[2][r] <= slack[r];
+    }
+    if (inside) out.centres.push_back(v);
+  }
+}
+
+// Chooses a subset of the accepted regions whose grids still contain every free voxel and
+// whose polytopes contain at least `required_centres` centres (at most all the centres that
+// some accepted polytope contains). Greedy set cover: the region adding the most new grid
+// voxels plus new centres (centres only while more are required) first, ties to the earlier
+// region, lazily re-evaluated; then a reverse-deletion pass drops selected regions that are not
+// needed for either. Returns the selected indices in selection order.
+std::vector<std::size_t> selectCover(const std::vector<Candidate>& accepted, std::size_t voxels,
+                                     std::int64_t free_voxels, std::int64_t required_centres) {
+  std::vector<std::uint8_t> grid_done(voxels, 0), centre_done(voxels, 0);
+  {
+    std::int64_t coverable = 0;
+    for (const Candidate& c : accepted) {
+      for (std::uint32_t v : c.centres) {
+        coverable += centre_done[v] ? 0 : 1;
+        centre_done[v] = 1;
+      }
+    }
+    required_centres = std::min(required_centres, coverable);
+    std::fill(centre_done.begin(), centre_done.end(), 0);
+  }
+  std::int64_t grid_left = free_voxels, centres_have = 0;
+  auto gainOf = [&](const Candidate& c) {
+    std::int64_t gain = 0;
+    for (std::uint32_t v : c.region.voxels)
+      gain += grid_done[v] ? 0 : 1;
+    if (centres_have < required_centres) {
+      for (std::uint32_t v : c.centres)
+        gain += centre_done[v] ? 0 : 1;
+    }
+    return gain;
+  };
+  // Max-heap of (gain, -index): the larger gain, then the smaller index, on top.
+  std::vector<std::pair<std::int64_t, std::int64_t>> heap;
+  for (std::size_t r = 0; r < accepted.size(); ++r) {
+    heap.emplace_back(gainOf(accepted[r]), -static_cast<std::int64_t>(r));
+  }
+  std::make_heap(heap.begin(), heap.end());
+  std::vector<std::size_t> selected;
+  while (!heap.empty() && (grid_left > 0 || centres_have < required_centres)) {
+    std::pop_heap(heap.begin(), heap.end());
+    const auto top = heap.back();
+    heap.pop_back();
+    const std::size_t r = static_cast<std::size_t>(-top.second);
+    const std::int64_t gain = gainOf(accepted[r]);
+    if (gain == 0) continue;
+    if (gain < top.first) {
+      // Stale entry: gains only decrease, so re-queue it with its current gain.
+      heap.emplace_back(gain, top.second);
+      std::push_heap(heap.begin(), heap.end());
+      continue;
+    }
+    selected.push_back(r);
+    for (std::uint32_t v : accepted[r].region.voxels) {
+      grid_left -= grid_done[v] ? 0 : 1;
+      grid_done[v] = 1;
+    }
+    for (std::uint32_t v : accepted[r].centres) {
+      centres_have += centre_done[v] ? 0 : 1;
+      centre_done[v] = 1;
+    }
+  }
+  std::vector<std::int32_t> grid_count(voxels, 0), centre_count(voxels, 0);
+  for (std::size_t r : selected) {
+    for (std::uint32_t v : accepted[r].region.voxels)
+      ++grid_count[v];
+    for (std::uint32_t v : accepted[r].centres)
+      ++centre_count[v];
+  }
+  std::vector<char> keep(selected.size(), 1);
+  for (std::size_t i = selected.size(); i-- > 0;) {
+    const Candidate& c = accepted[selected[i]];
+    if (!std::all_of(c.region.voxels.begin(), c.region.voxels.end(),
+                     [&](std::uint32_t v) { return grid_count[v] >= 2; })) {
+      continue;
+    }
+    std::int64_t lost = 0;
+    for (std::uint32_t v : c.centres)
+      lost += centre_count[v] == 1 ? 1 : 0;
+    if (centres_have - lost < required_centres) continue;
+    keep[i] = 0;
+    centres_have -= lost;
+    for (std::uint32_t v : c.region.voxels)
+      --grid_count[v];
+    for (std::uint32_t v : c.centres)
+      --centre_count[v];
+  }
+  std::vector<std::size_t> kept;
+  for (std::size_t i = 0; i < selected.size(); ++i) {
+    if (keep[i]) kept.push_back(selected[i]);
+  }
+  return kept;
+}
+
+}  // namespace
+
+std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions& options,
+                                   CoverStats* stats, const std::function<void(double)>& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  options.validate();
+  if (grid.size() > std::numeric_limits<std::uint32_t>::max()) {
+    throwInputError("coverFreeSpace: the grid has ", grid.size(),
+                    " voxels, more than the supported 2^32 - 1");
+  }
+  const int threads = options.threads > 0
+                          ? options.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const std::vector<std::uint32_t> order = seedingOrder(grid, options.seeding);
+
+  // Candidates are grown without the per-region LPs; they are done for the kept regions only.
+  DecompositionOptions grow_options = options.decomposition;
+  grow_options.remove_redundant = false;
+  grow_options.compute_interior_point = false;
+
+  WorkerPool pool(threads);
+  std::vector<ConvexGridScratch> scratch(static_cast<std::size_t>(pool.threads()));
+  // Speculative batches: the next `batch` seeds that are open now are grown in parallel and then
+  // accepted in order while still open, which is exactly the sequential greedy (coverage only
+  // grows, so no voxel between two batch seeds can reopen); only growth work is wasted.
+  const std::size_t batch = pool.threads() == 1 ? 1 : static_cast<std::size_t>(4 * pool.threads());
+  std::vector<std::uint8_t> state(grid.size(), 0);
+  std::vector<Candidate> accepted;
+  std::vector<Candidate> pending(batch), pending_legacy(batch);
+  DecompositionOptions legacy_options = grow_options;
+  legacy_options.mode = ExpansionMode::kLegacy;
+  legacy_options.max_expansions = options.legacy_max_expansions;
+  std::vector<std::uint32_t> seeds;
+  int grown = 0;
+  double last_progress = 0.0;
+  std::size_t pos = 0;
+  for (;;) {
+    seeds.clear();
+    while (pos < order.size() && seeds.size() < batch) {
+      const std::uint32_t v = order[pos++];
+      if (state[v] == 0) seeds.push_back(v);
+    }
+    if (seeds.empty()) break;
+    pool.run(static_cast<int>(seeds.size()), [&](int i, int thread) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      ConvexGridScratch& own = scratch[static_cast<std::size_t>(thread)];
+      growCandidate(grid, seeds[k], grow_options, own, pending[k]);
+      if (options.legacy_candidates)
+        growCandidate(grid, seeds[k], legacy_options, own, pending_legacy[k]);
+    });
+    grown += static_cast<int>(seeds.size()) * (options.legacy_candidates ? 2 : 1);
+    for (std::size_t i = 0; i < seeds.size(); ++i) {
+      if (state[seeds[i]] != 0) continue;
+      // The seed is grid-covered by its own region even if its centre is outside the polytope.
+      state[seeds[i]] |= kSeeded;
+      const bool seed_inside =
+          std::binary_search(pending[i].centres.begin(), pending[i].centres.end(), seeds[i]);
+      for (std::uint32_t v : pending[i].centres)
+        state[v] |= kCentreCovered;
+      accepted.push_back(std::move(pending[i]));
+      if (options.legacy_candidates) {
+        // Legacy polytopes often contain centres the shape-aware ones cut off; the selection
+        // below keeps whichever of the two pays.
+        Candidate& c = pending_legacy[i];
+        for (std::uint32_t v : c.centres)
+          state[v] |= kCentreCovered;
+        accepted.push_back(std::move(c));
+      }
+      if (!seed_inside && options.retry_neighbour_seeds) {
+        // A chamfer of the seed's own polytope cut its centre off: a region grown from a free
+        // 6-neighbour often contains it.
+        const Voxel s = grid.voxelOfIndex(seeds[i]);
+        static const int kOffsets[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                           {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+        for (const auto& o : kOffsets) {
+          const Voxel nb{s.x + o[0], s.y + o[1], s.z + o[2]};
+          if (!grid.isFree(nb)) continue;
+          Candidate c;
+          growCandidate(grid, static_cast<std::uint32_t>(grid.linearIndex(nb)), grow_options,
+                        scratch[0], c);
+          ++grown;
+          if (!std::binary_search(c.centres.begin(), c.centres.end(), seeds[i])) continue;
+          for (std::uint32_t v : c.centres)
+            state[v] |= kCentreCovered;
+          accepted.push_back(std::move(c));
+          break;
+        }
+      }
+    }
+    if (progress) {
+      const double f = 0.9 * static_cast<double>(pos) / static_cast<double>(order.size());
+      if (f - last_progress >= 0.01) {
+        progress(f);
+        last_progress = f;
+      }
+    }
+  }
+
+  std::vector<std::size_t> chosen;
+  if (options.prune_redundant) {
+    const std::int64_t free_voxels = static_cast<std::int64_t>(order.size());
+    const std::int64_t required = static_cast<std::int64_t>(
+        std::ceil(options.centre_coverage_goal * static_cast<double>(free_voxels) - 1e-9));
+    chosen = selectCover(accepted, grid.size(), free_voxels, required);
+  } else {
+    for (std::size_t i = 0; i < accepted.size(); ++i)
+      chosen.push_back(i);
+  }
+  std::vector<Region> regions;
+  std::vector<std::uint8_t> grid_covered(grid.size(), 0), centre_covered(grid.size(), 0);
+  for (std::size_t i : chosen) {
+    for (std::uint32_t v : accepted[i].centres)
+      centre_covered[v] = 1;
+    regions.push_back(std::move(accepted[i].region));
+  }
+  if (progress) progress(0.95);
+
+  // The LPs that growRegion skipped for the candidates, with the caller's options.
+  pool.run(static_cast<int>(regions.size()), [&](int i, int) {
+    Region& r = regions[static_cast<std::size_t>(i)];
+    if (options.decomposition.remove_redundant) r.polytope = r.polytope_raw.removeRedundant();
+    if (options.decomposition.compute_interior_point) {
+      const ChebyshevBall ball = r.polytope.chebyshevCentre();
+      r.interior_point_m = ball.centre;
+      r.inscribed_radius_m = ball.radius_m;
+    }
+  });
+
+  if (stats) {
+    CoverStats s;
+    s.free_voxels = static_cast<std::int64_t>(order.size());
+    s.status = order.empty() ? CoverStatus::kNoFreeSpace : CoverStatus::kComplete;
+    s.regions = static_cast<int>(regions.size());
+    s.candidates_grown = grown;
+    s.regions_pruned = static_cast<int>(accepted.size() - regions.size());
+    const std::vector<double>& fractions = coverCurveFractions();
+    s.regions_at_grid_coverage.assign(fractions.size(), -1);
+    std::int64_t covered = 0;
+    std::size_t next = 0;
+    double raw_rows = 0.0, rows = 0.0;
+    for (std::size_t r = 0; r < regions.size(); ++r) {
+      for (std::uint32_t v : regions[r].voxels) {
+        if (!grid_covered[v]) {
+          grid_covered[v] = 1;
+          ++covered;
+        }
+      }
+      while (next < fractions.size() &&
+             static_cast<double>(covered) >= fractions[next] * static_cast<double>(s.free_voxels)) {
+        s.regions_at_grid_coverage[next++] = static_cast<int>(r) + 1;
+      }
+      raw_rows += regions[r].rawConstraints();
+      rows += regions[r].irredundantConstraints();
+    }
+    std::int64_t centres = 0;
+    for (std::uint8_t c : centre_covered)
+      centres += c;
+    if (s.free_voxels > 0) {
+      s.grid_coverage = static_cast<double>(covered) / static_cast<double>(s.free_voxels);
+      s.centre_coverage = static_cast<double>(centres) / static_cast<double>(s.free_voxels);
+    }
+    if (!regions.empty()) {
+      s.mean_raw_constraints = raw_rows / static_cast<double>(regions.size());
+      s.mean_irredundant_constraints = rows / static_cast<double>(regions.size());
+    }
+    s.cover_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    *stats = std::move(s);
+  }
+  if (progress) progress(1.0);
+  return regions;
+}
+
+}  // namespace voxroad

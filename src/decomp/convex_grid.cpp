@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "voxroad/error.hpp"
 
@@ -51,8 +52,48 @@ struct Corner {
   Vec3 position = Vec3::Zero();  // world point on the chamfer plane
 };
 
+// A growable array of cells written in place (no value-initialisation, no per-call allocation
+// once warm), reused across calls.
+class CellBuffer {
+ public:
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  const Cell* begin() const { return data_.get(); }
+  const Cell* end() const { return data_.get() + size_; }
+  const Cell& front() const { return data_[0]; }
+  void clear() { size_ = 0; }
+  void truncate(std::size_t n) { size_ = n; }
+  /// Makes room for `extra` more cells; appendUnchecked may then be called that many times.
+  void reserveExtra(std::size_t extra) {
+    if (size_ + extra <= capacity_) return;
+    const std::size_t capacity = std::max(2 * capacity_, size_ + extra);
+    std::unique_ptr<Cell[]> data(new Cell[capacity]);
+    std::copy(begin(), end(), data.get());
+    data_.swap(data);
+    capacity_ = capacity;
+  }
+  Cell& appendUnchecked() { return data_[size_++]; }
+  void pushBack(const Cell& c) {
+    reserveExtra(1);
+    appendUnchecked() = c;
+  }
+  void append(const Cell* first, const Cell* last) {
+    reserveExtra(static_cast<std::size_t>(last - first));
+    for (; first != last; ++first) appendUnchecked() = *first;
+  }
+  void swap(CellBuffer& other) noexcept {
+    data_.swap(other.data_);
+    std::swap(size_, other.size_);
+    std::swap(capacity_, other.capacity_);
+  }
+
+ private:
+  std::unique_ptr<Cell[]> data_;
+  std::size_t size_ = 0, capacity_ = 0;
+};
+
 struct Border {
-  std::vector<Cell> cells;
+  CellBuffer cells;
   int limits[4] = {0, 0, 0, 0};
 };
 
@@ -101,7 +142,7 @@ class CellDeque {
 
 // Working state of one 2D layer growth (rule 3.3).
 struct LayerWork {
-  std::vector<Cell> layer;  // real cells in insertion order (the new border)
+  CellBuffer layer;         // real cells in insertion order (the new border)
   Cell line_front[4];       // edge line j: contiguous run starting here ...
   int line_length[4];       // ... of this many cells, running along d_{j+1}
   int line_coord[4];        // coordinate of edge line j along d_j
@@ -213,7 +254,7 @@ class Expander {
   bool sideIsEmpty(const Cell* begin, const Cell* end, int face) const;
 
   void permittedLimits(int face, const int limits[4], const Corner* corners, int lim[4]) const;
-  bool findSeed(int face, const std::vector<Cell>& cells, const int lim[4], Cell* seed) const;
+  bool findSeed(int face, const CellBuffer& cells, const int lim[4], Cell* seed) const;
   void growLayer(int face, const Cell& seed, const int lim[4], LayerWork& w) const;
   static std::int64_t area(const int lim[4]) {
     return static_cast<std::int64_t>(lim[0] + lim[2]) * (lim[1] + lim[3]);
@@ -222,7 +263,7 @@ class Expander {
     return static_cast<std::int64_t>(w.last_real_coord[0] + w.last_real_coord[2]) *
            (w.last_real_coord[1] + w.last_real_coord[3]);
   }
-  DryRun dryRun(int face, const std::vector<Cell>& cells, const int limits[4],
+  DryRun dryRun(int face, const CellBuffer& cells, const int limits[4],
                 const Corner* corners12);
   AttemptOutcome attempt(int face, int iteration);
   void commit(int face, const Corner tmp[4]);
@@ -263,7 +304,7 @@ void Expander::permittedLimits(int face, const int limits[4], const Corner* corn
 
 // Rule 3.2: the first border cell (in list order) whose outer neighbour is a free in-map voxel
 // inside the permitted rectangle. Every in-map voxel may join (Part A.4).
-bool Expander::findSeed(int face, const std::vector<Cell>& cells, const int lim[4],
+bool Expander::findSeed(int face, const CellBuffer& cells, const int lim[4],
                         Cell* seed) const {
   for (const Cell& c : cells) {
     const Cell q = moved(c, face);
@@ -284,7 +325,7 @@ bool Expander::findSeed(int face, const std::vector<Cell>& cells, const int lim[
 void Expander::growLayer(int face, const Cell& seed, const int lim[4], LayerWork& w) const {
   const std::int32_t under = -step(face);
   w.layer.clear();
-  w.layer.push_back(seed);
+  w.layer.pushBack(seed);
   for (int j = 0; j < 4; ++j) {
     w.line_front[j] = seed;
     w.line_length[j] = 1;
@@ -321,17 +362,25 @@ void Expander::growLayer(int face, const Cell& seed, const int lim[4], LayerWork
     int cx = fx, cy = fy, cz = fz;
     std::int32_t lin = first_lin;
     const int n = w.line_length[k];
+    const std::size_t layer_size = w.layer.size();
+    w.layer.reserveExtra(static_cast<std::size_t>(n));
     for (int t = 0; t < n; ++t) {
       if (s_.inGrid(lin + under)) {
         if (!freeAt(lin)) {
           blocked = true;
           break;
         }
+        // Real cells go to the step's edge line and to the layer at once.
         Cell& out = fresh.appendBack();
         out.c[0] = cx;
         out.c[1] = cy;
         out.c[2] = cz;
         out.lin = lin;
+        Cell& kept = w.layer.appendUnchecked();
+        kept.c[0] = cx;
+        kept.c[1] = cy;
+        kept.c[2] = cz;
+        kept.lin = lin;
       }
       cx += along_delta[0];
       cy += along_delta[1];
@@ -339,6 +388,7 @@ void Expander::growLayer(int face, const Cell& seed, const int lim[4], LayerWork
       lin += along_step;
     }
     if (blocked) {
+      w.layer.truncate(layer_size);
       active[k] = false;
       --remaining;
       continue;
@@ -353,7 +403,6 @@ void Expander::growLayer(int face, const Cell& seed, const int lim[4], LayerWork
     };
     setCell(w.line_front[k], fx, fy, fz, first_lin);
     w.line_coord[k] += 1;
-    w.layer.insert(w.layer.end(), fresh.begin(), fresh.end());
     // The side lines gain the corner cells: line k-1 at its back, line k+1 at its front.
     const int before = (k + 3) & 3, after = (k + 1) & 3;
     w.line_length[before] += 1;
@@ -379,7 +428,7 @@ void Expander::growLayer(int face, const Cell& seed, const int lim[4], LayerWork
 
 // The dry runs E1/E2 of rule S4: limits, 2D seed, growth, area test and the slopes that new
 // corners would get; the legacy rules L2-L6 are not applied (as in the reference).
-Expander::DryRun Expander::dryRun(int face, const std::vector<Cell>& cells, const int limits[4],
+Expander::DryRun Expander::dryRun(int face, const CellBuffer& cells, const int limits[4],
                                   const Corner* corners12) {
   DryRun out;
   if (!s_.valid[face]) {
@@ -566,7 +615,7 @@ void Expander::commit(int face, const Corner tmp[4]) {
     s_.corners[kAdjEdge[face][j]] = tmp[j];
     if (tmp[j].slope == 0 && !w.real[j].empty() && border.limits[j] == w.line_coord[j]) {
       Border& side = s_.borders[kAdjFace[face][j]];
-      side.cells.insert(side.cells.end(), w.real[j].begin(), w.real[j].end());
+      side.cells.append(w.real[j].begin(), w.real[j].end());
       side.limits[kAdjLimit[face][j]] += 1;
     }
   }
@@ -638,7 +687,7 @@ Region Expander::run(const Voxel& seed, ExpansionStats* stats) {
   for (int f = 0; f < kFaces; ++f) {
     Border& b = s_.borders[f];
     b.cells.clear();
-    b.cells.push_back(s);
+    b.cells.pushBack(s);
     b.limits[0] = coord(s, kAdjFace[f][0]);
     b.limits[1] = coord(s, kAdjFace[f][1]);
     b.limits[2] = coord(s, kAdjFace[f][2]);

@@ -1,1 +1,259 @@
-// placeholder
+#include "voxroad/graph/region_graph.hpp"
+
+#include <algorithm>
+#include <boost/graph/connected_components.hpp>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <thread>
+#include <utility>
+
+#include "voxroad/error.hpp"
+
+namespace voxroad {
+
+namespace {
+
+double msSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+/// Fills a CSR index with offsets of type Offset (32 or 64 bits).
+template <typename Offset>
+void fillIndex(const std::vector<Region>& regions, std::size_t grid_voxels,
+               std::vector<Offset>& offsets, std::vector<std::uint32_t>& ids) {
+  offsets.assign(grid_voxels + 1, 0);
+  for (const Region& r : regions) {
+    for (std::uint32_t v : r.voxels) {
+      VOXROAD_ASSERT(v < grid_voxels, "region voxel outside the map");
+      ++offsets[v + 1];
+    }
+  }
+  for (std::size_t i = 0; i < grid_voxels; ++i)
+    offsets[i + 1] += offsets[i];
+  ids.resize(static_cast<std::size_t>(offsets[grid_voxels]));
+  // Regions are visited in ascending id order, so each voxel's list comes out sorted. The
+  // cursor array reuses offsets[v] and is shifted back afterwards.
+  for (std::size_t id = 0; id < regions.size(); ++id) {
+    for (std::uint32_t v : regions[id].voxels) {
+      ids[static_cast<std::size_t>(offsets[v]++)] = static_cast<std::uint32_t>(id);
+    }
+  }
+  for (std::size_t i = grid_voxels; i > 0; --i)
+    offsets[i] = offsets[i - 1];
+  offsets[0] = 0;
+}
+
+/// Candidate pairs (a, b), a < b, sorted, of regions sharing a voxel. A stamp per region
+/// (the last `a` that listed it) removes duplicates without a hash set.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
+    const std::vector<Region>& regions, const VoxelRegionIndex& index) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  std::vector<std::uint32_t> stamp(regions.size(), std::numeric_limits<std::uint32_t>::max());
+  std::vector<std::uint32_t> partners;
+  for (std::size_t a = 0; a < regions.size(); ++a) {
+    const auto ua = static_cast<std::uint32_t>(a);
+    partners.clear();
+    for (std::uint32_t v : regions[a].voxels) {
+      for (std::uint32_t b : index.regionsAt(v)) {
+        if (b <= ua || stamp[b] == ua) continue;
+        stamp[b] = ua;
+        partners.push_back(b);
+      }
+    }
+    std::sort(partners.begin(), partners.end());
+    for (std::uint32_t b : partners)
+      pairs.emplace_back(ua, b);
+  }
+  return pairs;
+}
+
+}  // namespace
+
+VoxelRegionIndex::VoxelRegionIndex(const std::vector<Region>& regions, std::size_t grid_voxels)
+    : grid_voxels_(grid_voxels) {
+  VOXROAD_ASSERT(regions.size() < std::numeric_limits<std::uint32_t>::max(),
+                 "too many regions for 32-bit region ids");
+  std::size_t total = 0;
+  for (const Region& r : regions)
+    total += r.voxels.size();
+  wide_ = total > std::numeric_limits<std::uint32_t>::max();
+  if (wide_) {
+    fillIndex(regions, grid_voxels, offsets64_, ids_);
+  } else {
+    fillIndex(regions, grid_voxels, offsets32_, ids_);
+  }
+}
+
+VoxelRegionIndex::Span VoxelRegionIndex::regionsAt(std::size_t linear) const {
+  VOXROAD_ASSERT(linear < grid_voxels_, "voxel index outside the indexed map");
+  const std::size_t lo = wide_ ? static_cast<std::size_t>(offsets64_[linear]) : offsets32_[linear];
+  const std::size_t hi =
+      wide_ ? static_cast<std::size_t>(offsets64_[linear + 1]) : offsets32_[linear + 1];
+  return Span{ids_.data() + lo, hi - lo};
+}
+
+std::size_t VoxelRegionIndex::memoryBytes() const {
+  return offsets32_.size() * sizeof(std::uint32_t) + offsets64_.size() * sizeof(std::uint64_t) +
+         ids_.size() * sizeof(std::uint32_t);
+}
+
+void GraphOptions::validate() const {
+  if (!std::isfinite(min_overlap_radius_m) || min_overlap_radius_m < 0.0) {
+    throwInputError("GraphOptions.min_overlap_radius_m must be finite and >= 0, got ",
+                    min_overlap_radius_m);
+  }
+  if (threads < 1) throwInputError("GraphOptions.threads must be >= 1, got ", threads);
+}
+
+RegionGraph buildRegionGraph(const OccupancyGrid& grid, const std::vector<Region>& regions,
+                             const GraphOptions& options, GraphStats* stats) {
+  options.validate();
+  const auto start = std::chrono::steady_clock::now();
+  const VoxelRegionIndex index(regions, grid.size());
+  const double index_ms = msSince(start);
+  RegionGraph graph = buildRegionGraph(grid, regions, index, options, stats);
+  if (stats) {
+    stats->index_ms = index_ms;
+    stats->graph_ms = msSince(start);
+  }
+  return graph;
+}
+
+RegionGraph buildRegionGraph(const OccupancyGrid& grid, const std::vector<Region>& regions,
+                             const VoxelRegionIndex& index, const GraphOptions& options,
+                             GraphStats* stats) {
+  options.validate();
+  VOXROAD_ASSERT(index.gridVoxels() == grid.size(), "index built for a different map");
+  const auto start = std::chrono::steady_clock::now();
+  const auto pairs = candidatePairs(regions, index);
+
+  std::vector<std::optional<Witness>> results(pairs.size());
+  auto confirm = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Region& a = regions[pairs[i].first];
+      const Region& b = regions[pairs[i].second];
+      // Sharing a voxel implies overlapping boxes; a failure means a corrupt region.
+      VOXROAD_ASSERT(a.box.overlaps(b.box), "regions share a voxel but not their boxes");
+      results[i] = a.polytope.intersects(b.polytope, options.min_overlap_radius_m);
+    }
+  };
+  const std::size_t threads =
+      std::min<std::size_t>(static_cast<std::size_t>(options.threads), pairs.size());
+  if (threads <= 1) {
+    confirm(0, pairs.size());
+  } else {
+    // Each thread writes its own slice of `results`; the assembly below is sequential, so the
+    // graph does not depend on the thread count.
+    std::vector<std::thread> workers;
+    const std::size_t chunk = (pairs.size() + threads - 1) / threads;
+    for (std::size_t t = 0; t < threads; ++t) {
+      const std::size_t begin = std::min(pairs.size(), t * chunk);
+      const std::size_t end = std::min(pairs.size(), begin + chunk);
+      workers.emplace_back(confirm, begin, end);
+    }
+    for (std::thread& w : workers)
+      w.join();
+  }
+
+  RegionGraph graph(regions.size());
+  for (std::size_t i = 0; i < regions.size(); ++i)
+    graph[i].region = static_cast<int>(i);
+  std::int64_t confirmed = 0;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    if (!results[i]) continue;
+    const auto [u, v] = pairs[i];
+    RegionEdge e;
+    e.witness_m = results[i]->point;
+    e.overlap_radius_m = results[i]->radius_m;
+    e.length_m = (regions[u].interior_point_m - regions[v].interior_point_m).norm();
+    boost::add_edge(u, v, e, graph);
+    ++confirmed;
+  }
+  if (stats) {
+    stats->candidate_pairs = static_cast<std::int64_t>(pairs.size());
+    stats->confirmed_edges = confirmed;
+    stats->rejected_pairs = stats->candidate_pairs - confirmed;
+    stats->index_ms = 0.0;
+    stats->graph_ms = msSince(start);
+  }
+  return graph;
+}
+
+ComponentLabels connectedComponents(const RegionGraph& graph) {
+  ComponentLabels out;
+  const std::size_t n = boost::num_vertices(graph);
+  std::vector<int> raw(n, 0);
+  boost::connected_components(graph, raw.data());
+  // Renumber in order of the smallest region id, independent of Boost's traversal order.
+  std::vector<int> remap(n, -1);
+  out.component.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    int& id = remap[static_cast<std::size_t>(raw[i])];
+    if (id < 0) id = out.count++;
+    out.component[i] = id;
+  }
+  return out;
+}
+
+RegionLocator::RegionLocator(const Vec3i& dims, double resolution_m, const Vec3& corner_m,
+                             const std::vector<Region>& regions, const VoxelRegionIndex& index)
+    : dims_(dims),
+      resolution_m_(resolution_m),
+      corner_m_(corner_m),
+      regions_(regions),
+      index_(index) {
+  VOXROAD_ASSERT(dims.x() > 0 && dims.y() > 0 && dims.z() > 0, "locator on an empty map");
+  VOXROAD_ASSERT(index.gridVoxels() == static_cast<std::size_t>(dims.x()) *
+                                           static_cast<std::size_t>(dims.y()) *
+                                           static_cast<std::size_t>(dims.z()),
+                 "index built for a different map");
+}
+
+std::vector<int> RegionLocator::locate(const Vec3& p_world, double tol) const {
+  VOXROAD_ASSERT(tol >= 0.0 && tol < resolution_m_ / 4, "locate tolerance out of range");
+  std::vector<int> found;
+  if (!p_world.allFinite()) return found;
+  // Per axis, the voxel coordinates whose closed slab lies within tol of p. A polytope lies in
+  // the union of its grid's closed voxel boxes, so a point within tol of the polytope is within
+  // tol of one of those boxes on every axis. Twice tol absorbs the rounding of (p - corner).
+  const double near = 2.0 * tol;
+  int lo[3];
+  int hi[3];
+  for (int axis = 0; axis < 3; ++axis) {
+    const double q = (p_world[axis] - corner_m_[axis]) / resolution_m_;
+    if (!(q > -1.0 && q < dims_[axis] + 1.0)) return found;
+    const double f = std::floor(q);
+    const double frac_m = (q - f) * resolution_m_;
+    lo[axis] = static_cast<int>(f) - (frac_m <= near ? 1 : 0);
+    hi[axis] = static_cast<int>(f) + (resolution_m_ - frac_m <= near ? 1 : 0);
+    lo[axis] = std::max(lo[axis], 0);
+    hi[axis] = std::min(hi[axis], dims_[axis] - 1);
+    if (lo[axis] > hi[axis]) return found;
+  }
+  for (int z = lo[2]; z <= hi[2]; ++z) {
+    for (int y = lo[1]; y <= hi[1]; ++y) {
+      for (int x = lo[0]; x <= hi[0]; ++x) {
+        const std::size_t linear =
+            static_cast<std::size_t>(x) +
+            static_cast<std::size_t>(dims_.x()) *
+                (static_cast<std::size_t>(y) + static_cast<std::size_t>(dims_.y()) * z);
+        for (std::uint32_t id : index_.regionsAt(linear))
+          found.push_back(static_cast<int>(id));
+      }
+    }
+  }
+  std::sort(found.begin(), found.end());
+  found.erase(std::unique(found.begin(), found.end()), found.end());
+  found.erase(std::remove_if(found.begin(), found.end(),
+                             [&](int id) {
+                               return !regions_[static_cast<std::size_t>(id)].polytope.contains(
+                                   p_world, tol);
+                             }),
+              found.end());
+  return found;
+}
+
+}  // namespace voxroad

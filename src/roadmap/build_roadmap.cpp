@@ -1,1 +1,332 @@
-// placeholder
+#include "voxroad/roadmap/build_roadmap.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <utility>
+
+#include "voxroad/error.hpp"
+#include "voxroad/grid/distance_transform.hpp"
+#include "voxroad/grid/free_components.hpp"
+
+namespace voxroad {
+
+namespace {
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Face neighbours in +x, +y, +z: each face-adjacent pair is visited once.
+constexpr int kForward[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+}  // namespace
+
+void RoadmapOptions::validate() const {
+  if (!(robot_radius_m >= 0.0) || !std::isfinite(robot_radius_m)) {
+    throwInputError("RoadmapOptions.robot_radius_m: must be >= 0 and finite, got ", robot_radius_m);
+  }
+  cover.validate();
+  graph.validate();
+}
+
+const char* toString(RoadmapStatus status) {
+  switch (status) {
+    case RoadmapStatus::kOk:
+      return "ok";
+    case RoadmapStatus::kComponentMismatch:
+      return "component_mismatch";
+    case RoadmapStatus::kNoFreeSpace:
+      return "no_free_space";
+  }
+  return "unknown";
+}
+
+double centreCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions,
+                      const VoxelRegionIndex& index) {
+  std::size_t free = 0, covered = 0;
+  for (std::size_t v = 0; v < grid.size(); ++v) {
+    if (grid.at(v) != kFree) continue;
+    ++free;
+    const Vec3 c = grid.centreOf(grid.voxelOfIndex(v));
+    for (std::uint32_t r : index.regionsAt(v)) {
+      if (regions[r].polytope.contains(c)) {
+        ++covered;
+        break;
+      }
+    }
+  }
+  return free ? static_cast<double>(covered) / static_cast<double>(free) : 1.0;
+}
+
+double gridCoverage(const OccupancyGrid& grid, const VoxelRegionIndex& index) {
+  std::size_t free = 0, covered = 0;
+  for (std::size_t v = 0; v < grid.size(); ++v) {
+    if (grid.at(v) != kFree) continue;
+    ++free;
+    if (!index.regionsAt(v).empty()) ++covered;
+  }
+  return free ? static_cast<double>(covered) / static_cast<double>(free) : 1.0;
+}
+
+namespace {
+
+// Union-find over graph components.
+class DisjointSets {
+ public:
+  explicit DisjointSets(int n) : parent_(static_cast<std::size_t>(n)) {
+    for (int i = 0; i < n; ++i)
+      parent_[static_cast<std::size_t>(i)] = i;
+  }
+  int find(int a) {
+    while (parent_[static_cast<std::size_t>(a)] != a) {
+      parent_[static_cast<std::size_t>(a)] =
+          parent_[static_cast<std::size_t>(parent_[static_cast<std::size_t>(a)])];
+      a = parent_[static_cast<std::size_t>(a)];
+    }
+    return a;
+  }
+  bool unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return false;
+    parent_[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+    return true;
+  }
+
+ private:
+  std::vector<int> parent_;
+};
+
+// The axis box of two face-adjacent free voxels as a region. Its polytope contains both voxels'
+// boxes, so it intersects, with interior, every polytope that contains a point strictly inside
+// either box: the bridge that joins two graph components touching at that face.
+Region boxRegion(const OccupancyGrid& grid, std::size_t a, std::size_t b) {
+  Region r;
+  const Voxel va = grid.voxelOfIndex(a), vb = grid.voxelOfIndex(b);
+  r.seed = va;
+  r.voxels = {static_cast<std::uint32_t>(std::min(a, b)),
+              static_cast<std::uint32_t>(std::max(a, b))};
+  r.box = VoxelBox{Voxel{std::min(va.x, vb.x), std::min(va.y, vb.y), std::min(va.z, vb.z)},
+                   Voxel{std::max(va.x, vb.x), std::max(va.y, vb.y), std::max(va.z, vb.z)}};
+  r.polytope_raw = HPolytope::fromBox(worldBox(grid, r.box));
+  r.polytope = r.polytope_raw;
+  const AlignedBox wb = worldBox(grid, r.box);
+  r.interior_point_m = 0.5 * (wb.lo + wb.hi);
+  r.inscribed_radius_m = 0.5 * grid.resolutionM();
+  return r;
+}
+
+// Fractions of a voxel at which points are tested for "some polytope has interior in this
+// voxel's box": the centre, then the centres of its eight octants.
+constexpr double kProbe[9][3] = {{0.5, 0.5, 0.5},    {0.25, 0.25, 0.25}, {0.75, 0.25, 0.25},
+                                 {0.25, 0.75, 0.25}, {0.75, 0.75, 0.25}, {0.25, 0.25, 0.75},
+                                 {0.75, 0.25, 0.75}, {0.25, 0.75, 0.75}, {0.75, 0.75, 0.75}};
+
+// Graph component of a region whose polytope contains a point strictly inside the voxel's box
+// (so the polytope meets the box with interior), or -1.
+int voxelComponent(const OccupancyGrid& grid, const std::vector<Region>& regions,
+                   const VoxelRegionIndex& index, const ComponentLabels& components,
+                   std::size_t v) {
+  const auto at = index.regionsAt(v);
+  if (at.empty()) return -1;
+  const Vec3 lo = grid.minCornerOf(grid.voxelOfIndex(v));
+  const double res = grid.resolutionM();
+  for (const auto& f : kProbe) {
+    const Vec3 p = lo + res * Vec3(f[0], f[1], f[2]);
+    for (std::uint32_t r : at) {
+      if (regions[r].polytope.contains(p, 0.0)) return components.component[r];
+    }
+  }
+  return -1;
+}
+
+// Joins graph components that lie in one free-space component with box regions of two voxels
+// (see boxRegion). Pass 1 bridges face-adjacent voxels whose boxes meet polytopes of different
+// components; pass 2 threads chains of bridges through voxels whose boxes meet no polytope.
+std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<Region>& regions,
+                                  const VoxelRegionIndex& index,
+                                  const ComponentLabels& components) {
+  std::vector<int> label(grid.size(), -1);
+  for (std::size_t v = 0; v < grid.size(); ++v) {
+    if (grid.at(v) == kFree) label[v] = voxelComponent(grid, regions, index, components, v);
+  }
+  DisjointSets sets(components.count);
+  std::vector<Region> bridges;
+  auto forEachForwardPair = [&](auto&& visit) {
+    for (int z = 0; z < grid.nz(); ++z)
+      for (int y = 0; y < grid.ny(); ++y)
+        for (int x = 0; x < grid.nx(); ++x) {
+          const std::size_t v = grid.linearIndex(x, y, z);
+          if (grid.at(v) != kFree) continue;
+          for (const auto& d : kForward) {
+            const Voxel n{x + d[0], y + d[1], z + d[2]};
+            if (grid.isFree(n)) visit(v, grid.linearIndex(n));
+          }
+        }
+  };
+  forEachForwardPair([&](std::size_t u, std::size_t v) {
+    if (label[u] >= 0 && label[v] >= 0 && sets.unite(label[u], label[v])) {
+      bridges.push_back(boxRegion(grid, u, v));
+    }
+  });
+  // Pass 2: breadth-first search from every labelled voxel through unlabelled ones; when the
+  // search from one set reaches a voxel of another set, the path becomes a chain of bridges.
+  std::vector<std::int64_t> parent(grid.size(), -1);
+  std::vector<int> origin(grid.size(), -1);  // set the search reached this voxel from
+  std::vector<std::size_t> queue;
+  for (std::size_t v = 0; v < grid.size(); ++v) {
+    if (label[v] >= 0) {
+      origin[v] = label[v];
+      queue.push_back(v);
+    }
+  }
+  auto chain = [&](std::size_t v) {  // bridges from v back to its labelled origin
+    while (parent[v] >= 0) {
+      const auto p = static_cast<std::size_t>(parent[v]);
+      bridges.push_back(boxRegion(grid, p, v));
+      v = p;
+    }
+  };
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::size_t v = queue[head];
+    const Voxel c = grid.voxelOfIndex(v);
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int sign : {-1, 1}) {
+        Voxel n = c;
+        (axis == 0 ? n.x : axis == 1 ? n.y : n.z) += sign;
+        if (!grid.isFree(n)) continue;
+        const std::size_t w = grid.linearIndex(n);
+        if (origin[w] < 0) {
+          origin[w] = origin[v];
+          parent[w] = static_cast<std::int64_t>(v);
+          queue.push_back(w);
+        } else if (sets.find(origin[w]) != sets.find(origin[v])) {
+          sets.unite(origin[w], origin[v]);
+          chain(v);
+          chain(w);
+          bridges.push_back(boxRegion(grid, v, w));
+        }
+      }
+    }
+  }
+  return bridges;
+}
+
+// The graph of `regions` from `old` (the graph of regions [0, first_new)) plus the confirmed
+// edges of regions first_new.. (candidates from the index), with all edges sorted by (u, v).
+RegionGraph addEdgesOf(const std::vector<Region>& regions, const VoxelRegionIndex& index,
+                       const RegionGraph& old, std::size_t first_new, double min_overlap_radius_m,
+                       GraphStats* stats) {
+  struct Edge {
+    std::size_t u, v;
+    RegionEdge e;
+  };
+  std::vector<Edge> edges;
+  for (auto [it, end] = boost::edges(old); it != end; ++it) {
+    std::size_t u = boost::source(*it, old), v = boost::target(*it, old);
+    if (u > v) std::swap(u, v);
+    edges.push_back({u, v, old[*it]});
+  }
+  std::vector<std::size_t> seen(regions.size(), SIZE_MAX);
+  for (std::size_t b = first_new; b < regions.size(); ++b) {
+    for (std::uint32_t voxel : regions[b].voxels) {
+      for (std::uint32_t r : index.regionsAt(voxel)) {
+        if (r == b || seen[r] == b) continue;
+        seen[r] = b;
+        if (r > b) continue;  // a later new region handles this pair
+        ++stats->candidate_pairs;
+        const std::optional<Witness> w =
+            regions[b].polytope.intersects(regions[r].polytope, min_overlap_radius_m);
+        if (!w) {
+          ++stats->rejected_pairs;
+          continue;
+        }
+        ++stats->confirmed_edges;
+        RegionEdge e;
+        e.witness_m = w->point;
+        e.overlap_radius_m = w->radius_m;
+        e.length_m = (regions[b].interior_point_m - regions[r].interior_point_m).norm();
+        edges.push_back({r, b, e});
+      }
+    }
+  }
+  std::sort(edges.begin(), edges.end(),
+            [](const Edge& a, const Edge& b) { return a.u != b.u ? a.u < b.u : a.v < b.v; });
+  RegionGraph graph(regions.size());
+  for (std::size_t i = 0; i < regions.size(); ++i)
+    graph[i].region = static_cast<int>(i);
+  for (const Edge& e : edges)
+    boost::add_edge(e.u, e.v, e.e, graph);
+  return graph;
+}
+
+}  // namespace
+
+Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, RoadmapStats* stats,
+                     const std::function<void(double)>& progress) {
+  options.validate();
+  const auto t_start = std::chrono::steady_clock::now();
+  RoadmapStats local;
+  RoadmapStats& s = stats ? *stats : local;
+  s = RoadmapStats{};
+
+  auto t0 = std::chrono::steady_clock::now();
+  const OccupancyGrid grid =
+      options.robot_radius_m > 0.0 ? inflate(map, options.robot_radius_m) : map;
+  s.inflate_ms = msSince(t0);
+
+  Roadmap roadmap;
+  roadmap.setMapFrom(grid);
+  roadmap.map.inflation_radius_m = options.robot_radius_m;
+  roadmap.map.source = options.source;
+  roadmap.map.unknown_policy = options.unknown_policy;
+  roadmap.decomposition = options.cover.decomposition;
+
+  t0 = std::chrono::steady_clock::now();
+  roadmap.regions = coverFreeSpace(grid, options.cover, &s.cover, progress);
+  s.cover_ms = msSince(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  roadmap.index = VoxelRegionIndex(roadmap.regions, grid.size());
+  roadmap.graph = buildRegionGraph(grid, roadmap.regions, roadmap.index, options.graph, &s.graph);
+  roadmap.components = connectedComponents(roadmap.graph);
+  s.graph_ms = msSince(t0);
+
+  const FreeComponents free = labelFreeComponents(grid);
+  s.free_components = free.count;
+
+  // Connectivity repair: regions of one free component that form several graph components are
+  // joined by bridge regions where those components touch.
+  t0 = std::chrono::steady_clock::now();
+  if (roadmap.components.count > free.count) {
+    std::vector<Region> bridges =
+        bridgeRegions(grid, roadmap.regions, roadmap.index, roadmap.components);
+    s.bridge_regions = static_cast<int>(bridges.size());
+    s.bridge_rounds = 1;
+    const std::size_t first_bridge = roadmap.regions.size();
+    for (Region& r : bridges)
+      roadmap.regions.push_back(std::move(r));
+    roadmap.index = VoxelRegionIndex(roadmap.regions, grid.size());
+    roadmap.graph = addEdgesOf(roadmap.regions, roadmap.index, roadmap.graph, first_bridge,
+                               options.graph.min_overlap_radius_m, &s.graph);
+    roadmap.components = connectedComponents(roadmap.graph);
+  }
+  s.bridge_ms = msSince(t0);
+
+  s.regions = static_cast<int>(roadmap.regions.size());
+  s.edges = static_cast<std::int64_t>(boost::num_edges(roadmap.graph));
+  s.graph_components = roadmap.components.count;
+  s.grid_coverage = gridCoverage(grid, roadmap.index);
+  s.centre_coverage = centreCoverage(grid, roadmap.regions, roadmap.index);
+  if (free.count == 0) {
+    s.status = RoadmapStatus::kNoFreeSpace;
+  } else {
+    s.status =
+        s.graph_components == free.count ? RoadmapStatus::kOk : RoadmapStatus::kComponentMismatch;
+  }
+  s.total_ms = msSince(t_start);
+  return roadmap;
+}
+
+}  // namespace voxroad

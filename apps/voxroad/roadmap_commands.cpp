@@ -1,0 +1,380 @@
+// `voxroad build | info | locate | reachable` and `voxroad bench cover`.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "commands.hpp"
+#include "map_input.hpp"
+#include "progress.hpp"
+#include "stats_table.hpp"
+#include "voxroad/error.hpp"
+#include "voxroad/geometry/lattice_volume.hpp"
+#include "voxroad/grid/free_components.hpp"
+#include "voxroad/roadmap/build_roadmap.hpp"
+#include "voxroad/roadmap/roadmap_file.hpp"
+
+namespace voxroad::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Finest lattice cell of the volume-coverage metric (docs/benchmarks.md §2) and the most cells
+// it may use; a larger map gets a proportionally coarser lattice.
+constexpr double kVolumeLatticeM = 0.05;
+constexpr double kMaxVolumeLatticeCells = 1.5e9;
+
+double volumeCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions) {
+  const AlignedBox box{grid.cornerM(), grid.maxCornerM()};
+  const Vec3 extent = box.hi - box.lo;
+  double cell = std::min(kVolumeLatticeM, grid.resolutionM() / 2.0);
+  const double cells = extent.prod() / (cell * cell * cell);
+  if (cells > kMaxVolumeLatticeCells) cell *= std::cbrt(cells / kMaxVolumeLatticeCells);
+  std::vector<const HPolytope*> polys;
+  polys.reserve(regions.size());
+  for (const Region& r : regions) polys.push_back(&r.polytope);
+  const double covered = unionVolumeOnLattice(polys, box, cell);
+  const double res = grid.resolutionM();
+  const double free_volume = static_cast<double>(grid.countFree()) * res * res * res;
+  return free_volume > 0.0 ? covered / free_volume : 1.0;
+}
+
+int resolveThreads(int threads) {
+  return threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+struct BuildArgs {
+  MapArgs map;
+  std::string out;
+  double robot_radius_m = 0.0;
+  std::string mode = "shape_aware";
+  int max_expansions = -1;
+  int threads = 0;
+  std::string json;
+};
+
+RoadmapOptions roadmapOptions(const std::string& mode, int max_expansions, int threads,
+                              double robot_radius_m) {
+  RoadmapOptions o;
+  o.robot_radius_m = robot_radius_m;
+  o.cover.decomposition.mode = parseExpansionMode(mode);
+  if (max_expansions >= 0) o.cover.decomposition.max_expansions = max_expansions;
+  o.cover.threads = resolveThreads(threads);
+  o.graph.threads = o.cover.threads;
+  return o;
+}
+
+json statsJson(const RoadmapStats& s, const OccupancyGrid& grid, double volume_coverage) {
+  json regions_at;
+  const auto& fractions = coverCurveFractions();
+  for (std::size_t i = 0; i < fractions.size() && i < s.cover.regions_at_grid_coverage.size();
+       ++i) {
+    regions_at[std::to_string(static_cast<int>(std::lround(fractions[i] * 100)))] =
+        s.cover.regions_at_grid_coverage[i];
+  }
+  return {{"status", toString(s.status)},
+          {"regions", s.regions},
+          {"cover_regions", s.cover.regions},
+          {"bridge_regions", s.bridge_regions},
+          {"edges", s.edges},
+          {"grid_coverage", s.grid_coverage},
+          {"centre_coverage", s.centre_coverage},
+          {"volume_coverage", volume_coverage},
+          {"regions_at", regions_at},
+          {"constraints_per_poly", s.cover.mean_raw_constraints},
+          {"constraints_per_poly_irredundant", s.cover.mean_irredundant_constraints},
+          {"graph_components", s.graph_components},
+          {"free_components", s.free_components},
+          {"inflate_ms", s.inflate_ms},
+          {"cover_ms", s.cover_ms},
+          {"graph_ms", s.graph_ms},
+          {"bridge_ms", s.bridge_ms},
+          {"total_ms", s.total_ms},
+          {"peak_rss_mb", peakRssMb()},
+          {"dims", {grid.nx(), grid.ny(), grid.nz()}},
+          {"resolution_m", grid.resolutionM()}};
+}
+
+void writeJson(const json& j, const std::string& path) {
+  std::ofstream f(path);
+  if (!f) throwInputError("--json: cannot write '", path, "'");
+  f << j.dump(2) << "\n";
+  if (!f) throwInputError("--json: error while writing '", path, "'");
+}
+
+Vec3 toVec(const std::vector<double>& v) { return Vec3(v[0], v[1], v[2]); }
+
+// The regions a query point belongs to: polytopes containing it, else (for a free voxel whose
+// centre region set misses the point) the regions whose convex grid holds its voxel.
+std::vector<int> queryRegions(const Roadmap& rm, const Vec3& p, const std::string& what) {
+  const Vec3 q = (p - rm.map.corner_m) / rm.map.resolution_m;
+  for (int a = 0; a < 3; ++a) {
+    if (!(q[a] >= 0.0 && q[a] < rm.map.dims[a])) {
+      throwInputError(what, " (", p.x(), ", ", p.y(), ", ", p.z(), ") is outside the map [",
+                      rm.map.corner_m.x(), ", ", rm.map.corner_m.y(), ", ", rm.map.corner_m.z(),
+                      "] - [", rm.map.corner_m.x() + rm.map.dims.x() * rm.map.resolution_m, ", ",
+                      rm.map.corner_m.y() + rm.map.dims.y() * rm.map.resolution_m, ", ",
+                      rm.map.corner_m.z() + rm.map.dims.z() * rm.map.resolution_m, "]");
+    }
+  }
+  if (rm.isOccupiedAt(p)) {
+    throwInputError(what, " (", p.x(), ", ", p.y(), ", ", p.z(), ") is in an occupied voxel",
+                    rm.map.inflation_radius_m > 0.0 ? " (after inflation by the robot radius)"
+                                                    : "");
+  }
+  std::vector<int> ids = rm.locate(p);
+  if (!ids.empty()) return ids;
+  const std::size_t lin =
+      static_cast<std::size_t>(q.x()) +
+      static_cast<std::size_t>(rm.map.dims.x()) *
+          (static_cast<std::size_t>(q.y()) +
+           static_cast<std::size_t>(rm.map.dims.y()) * static_cast<std::size_t>(q.z()));
+  for (std::uint32_t r : rm.index.regionsAt(lin)) ids.push_back(static_cast<int>(r));
+  return ids;
+}
+
+}  // namespace
+
+void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& global) {
+  auto args = std::make_shared<BuildArgs>();
+  CLI::App* build = app.add_subcommand("build", "Build a roadmap (regions + graph) of a map");
+  addMapOptions(*build, args->map);
+  build->add_option("-o,--output", args->out, "Roadmap file to write (.vrm)")->required();
+  build->add_option("--robot-radius", args->robot_radius_m, "Obstacle inflation (m)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  build->add_option("--mode", args->mode, "legacy | shape_aware")->capture_default_str();
+  build->add_option("--max-expansions,-n", args->max_expansions,
+                    "Face attempts per region (default: the cover's)");
+  build->add_option("--threads", args->threads, "Threads (0: all cores)")->capture_default_str();
+  build->add_option("--json", args->json, "Write build statistics as JSON");
+  build->callback([args, &global]() {
+    const OccupancyGrid map = loadMap(args->map);
+    RoadmapOptions options =
+        roadmapOptions(args->mode, args->max_expansions, args->threads, args->robot_radius_m);
+    options.source = args->map.path.empty() ? mapName(args->map) : args->map.path;
+    ProgressBar bar("cover", 1000, !global.quiet);
+    RoadmapStats stats;
+    const Roadmap rm = buildRoadmap(map, options, &stats, [&bar](double f) {
+      bar.update(static_cast<std::size_t>(f * 1000.0));
+    });
+    bar.finish();
+    saveRoadmap(rm, args->out);
+    const OccupancyGrid grid = rm.occupancyGrid();
+    const double volume = volumeCoverage(grid, rm.regions);
+    std::cout << "map " << options.source << ": " << map.nx() << " x " << map.ny() << " x "
+              << map.nz() << " voxels of " << map.resolutionM() << " m\n"
+              << format("regions %d (%d from the cover, %d bridges), edges %lld\n", stats.regions,
+                        stats.cover.regions, stats.bridge_regions,
+                        static_cast<long long>(stats.edges))
+              << format("coverage: grid %.4f %%, centres %.4f %%, volume %.3f %%\n",
+                        100 * stats.grid_coverage, 100 * stats.centre_coverage, 100 * volume)
+              << format("components: graph %d, free space %d (%s)\n", stats.graph_components,
+                        stats.free_components, toString(stats.status))
+              << format("time: cover %.1f ms, graph %.1f ms, bridges %.1f ms, total %.1f ms\n",
+                        stats.cover_ms, stats.graph_ms, stats.bridge_ms, stats.total_ms)
+              << "wrote " << args->out << std::endl;
+    if (!args->json.empty()) writeJson(statsJson(stats, grid, volume), args->json);
+    if (stats.status == RoadmapStatus::kComponentMismatch) {
+      throwInputError("the region graph has ", stats.graph_components,
+                      " components but free space has ", stats.free_components);
+    }
+  });
+
+  auto info_path = std::make_shared<std::string>();
+  CLI::App* info = app.add_subcommand("info", "Describe a roadmap file");
+  info->add_option("roadmap", *info_path, "Roadmap file (.vrm)")->required();
+  info->callback([info_path]() {
+    const Roadmap rm = loadRoadmap(*info_path);
+    double raw = 0, irr = 0;
+    for (const Region& r : rm.regions) {
+      raw += r.rawConstraints();
+      irr += r.irredundantConstraints();
+    }
+    const double n = std::max<double>(1.0, static_cast<double>(rm.regions.size()));
+    std::cout << "roadmap " << *info_path << " (format version " << kRoadmapFormatVersion
+              << ")\n"
+              << "source: " << rm.map.source << "\n"
+              << format("map: %d x %d x %d voxels of %g m, corner (%g, %g, %g)\n",
+                        rm.map.dims.x(), rm.map.dims.y(), rm.map.dims.z(), rm.map.resolution_m,
+                        rm.map.corner_m.x(), rm.map.corner_m.y(), rm.map.corner_m.z())
+              << format("inflation radius: %g m, unknown cells: %s\n", rm.map.inflation_radius_m,
+                        rm.map.unknown_policy.c_str())
+              << format("decomposition: %s, n = %d\n", toString(rm.decomposition.mode),
+                        rm.decomposition.max_expansions)
+              << format("regions: %zu (constraints per region: %.2f raw, %.2f irredundant)\n",
+                        rm.regions.size(), raw / n, irr / n)
+              << format("edges: %zu, graph components: %d\n", boost::num_edges(rm.graph),
+                        rm.componentCount());
+  });
+
+  struct PointArgs {
+    std::string path;
+    std::vector<double> p;
+    std::vector<double> to;
+  };
+  auto loc = std::make_shared<PointArgs>();
+  CLI::App* locate = app.add_subcommand("locate", "Regions whose polytope contains a point");
+  locate->add_option("roadmap", loc->path, "Roadmap file (.vrm)")->required();
+  locate->add_option("point", loc->p, "X Y Z (m)")->expected(3)->required();
+  locate->callback([loc]() {
+    const Roadmap rm = loadRoadmap(loc->path);
+    const Vec3 p = toVec(loc->p);
+    queryRegions(rm, p, "point");  // validates the point
+    const std::vector<int> ids = rm.locate(p);
+    if (ids.empty()) {
+      std::cout << "no polytope contains the point (its free voxel is covered only by convex "
+                   "grids)\n";
+    }
+    for (int id : ids) {
+      const Region& r = rm.regions[static_cast<std::size_t>(id)];
+      std::cout << format("region %d: component %d, interior point (%.3f, %.3f, %.3f), radius "
+                          "%.3f m, %d constraints\n",
+                          id, rm.componentOf(id), r.interior_point_m.x(), r.interior_point_m.y(),
+                          r.interior_point_m.z(), r.inscribed_radius_m,
+                          r.irredundantConstraints());
+    }
+  });
+
+  auto reach = std::make_shared<PointArgs>();
+  CLI::App* reachable =
+      app.add_subcommand("reachable", "What can be reached from a point (and is --to reachable)");
+  reachable->add_option("roadmap", reach->path, "Roadmap file (.vrm)")->required();
+  reachable->add_option("--from", reach->p, "X Y Z (m)")->expected(3)->required();
+  reachable->add_option("--to", reach->to, "X Y Z (m)")->expected(3);
+  reachable->callback([reach]() {
+    const Roadmap rm = loadRoadmap(reach->path);
+    const std::vector<int> from = queryRegions(rm, toVec(reach->p), "--from");
+    VOXROAD_ASSERT(!from.empty(), "a free voxel of a roadmap lies in some region's grid");
+    const int component = rm.componentOf(from.front());
+    int regions = 0;
+    for (std::size_t r = 0; r < rm.regions.size(); ++r) {
+      if (rm.componentOf(static_cast<int>(r)) == component) ++regions;
+    }
+    const OccupancyGrid grid = rm.occupancyGrid();
+    const FreeComponents free = labelFreeComponents(grid);
+    const std::size_t seed = rm.regions[static_cast<std::size_t>(from.front())].voxels.front();
+    const double res = rm.map.resolution_m;
+    const double volume =
+        static_cast<double>(free.voxel_count[static_cast<std::size_t>(free.label[seed])]) * res *
+        res * res;
+    std::cout << format("component %d: %d regions, reachable free volume %.3f m3\n", component,
+                        regions, volume);
+    if (!reach->to.empty()) {
+      const std::vector<int> to = queryRegions(rm, toVec(reach->to), "--to");
+      VOXROAD_ASSERT(!to.empty(), "a free voxel of a roadmap lies in some region's grid");
+      std::cout << "reachable: " << (rm.componentOf(to.front()) == component ? "yes" : "no")
+                << "\n";
+    }
+  });
+
+  struct CoverBenchArgs {
+    std::vector<std::string> maps;
+    int threads = 0;
+    std::string mode = "shape_aware";
+    int max_expansions = -1;
+    double robot_radius_m = 0.0;
+    std::string json;
+  };
+  auto cb = std::make_shared<CoverBenchArgs>();
+  CLI::App* bc = bench.add_subcommand("cover", "Full free-space cover and exact region graph");
+  bc->add_option("--maps", cb->maps, "Map files or folders (.nrrd)")->required();
+  bc->add_option("--threads", cb->threads, "Threads of the second run (0: all cores)")
+      ->capture_default_str();
+  bc->add_option("--mode", cb->mode, "legacy | shape_aware")->capture_default_str();
+  bc->add_option("--max-expansions,-n", cb->max_expansions, "Face attempts per region");
+  bc->add_option("--robot-radius", cb->robot_radius_m, "Obstacle inflation (m)")
+      ->capture_default_str();
+  bc->add_option("--json", cb->json, "Write the results as JSON");
+  bc->callback([cb, &global]() {
+    std::vector<std::string> files;
+    for (const std::string& in : cb->maps) {
+      if (fs::is_directory(in)) {
+        std::vector<std::string> found;
+        for (const auto& e : fs::directory_iterator(in)) {
+          if (e.is_regular_file() && e.path().extension() == ".nrrd") found.push_back(e.path());
+        }
+        std::sort(found.begin(), found.end());
+        if (found.empty()) throwInputError("--maps: no .nrrd file in folder '", in, "'");
+        files.insert(files.end(), found.begin(), found.end());
+      } else if (fs::is_regular_file(in)) {
+        files.push_back(in);
+      } else {
+        throwInputError("--maps: '", in, "' is neither a file nor a folder");
+      }
+    }
+    const int threads = resolveThreads(cb->threads);
+    json out = {{"benchmark", "cover"}, {"threads", threads}, {"maps", json::array()}};
+    json per_map;
+    TextTable table({"map", "regions", "grid %", "centre %", "volume %", "constr raw/irr",
+                     "cover ms 1T", "graph ms 1T", "cover ms NT", "graph ms NT", "edges",
+                     "comp graph/free", "RSS MB"});
+    std::vector<double> regions, grid_c, centre_c, volume_c, cover1, graph1, covern, graphn;
+    ProgressBar bar("cover", files.size(), !global.quiet);
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      MapArgs ma;
+      ma.path = files[i];
+      const std::string name = mapName(ma);
+      const OccupancyGrid map = loadMap(ma);
+      RoadmapStats one, many;
+      const Roadmap rm = buildRoadmap(
+          map, roadmapOptions(cb->mode, cb->max_expansions, 1, cb->robot_radius_m), &one);
+      buildRoadmap(map, roadmapOptions(cb->mode, cb->max_expansions, threads, cb->robot_radius_m),
+                   &many);
+      const OccupancyGrid grid = rm.occupancyGrid();
+      const double volume = volumeCoverage(grid, rm.regions);
+      json j = statsJson(one, grid, volume);
+      j["cover_ms_threads"] = many.cover_ms;
+      j["graph_ms_threads"] = many.graph_ms + many.bridge_ms;
+      j["graph_ms"] = one.graph_ms + one.bridge_ms;
+      per_map[name] = j;
+      out["maps"].push_back(name);
+      regions.push_back(one.regions);
+      grid_c.push_back(one.grid_coverage);
+      centre_c.push_back(one.centre_coverage);
+      volume_c.push_back(volume);
+      cover1.push_back(one.cover_ms);
+      graph1.push_back(one.graph_ms + one.bridge_ms);
+      covern.push_back(many.cover_ms);
+      graphn.push_back(many.graph_ms + many.bridge_ms);
+      table.addRow({name, std::to_string(one.regions), format("%.3f", 100 * one.grid_coverage),
+                    format("%.3f", 100 * one.centre_coverage), format("%.3f", 100 * volume),
+                    format("%.2f / %.2f", one.cover.mean_raw_constraints,
+                           one.cover.mean_irredundant_constraints),
+                    format("%.1f", one.cover_ms), format("%.1f", one.graph_ms + one.bridge_ms),
+                    format("%.1f", many.cover_ms), format("%.1f", many.graph_ms + many.bridge_ms),
+                    std::to_string(one.edges),
+                    format("%d / %d", one.graph_components, one.free_components),
+                    format("%.0f", peakRssMb())});
+      bar.update(i + 1);
+    }
+    bar.finish();
+    const Aggregate r = aggregate(regions);
+    table.addRow({"mean", format("%.0f", r.mean), format("%.3f", 100 * aggregate(grid_c).mean),
+                  format("%.3f", 100 * aggregate(centre_c).mean),
+                  format("%.3f", 100 * aggregate(volume_c).mean), "",
+                  format("%.1f", aggregate(cover1).mean), format("%.1f", aggregate(graph1).mean),
+                  format("%.1f", aggregate(covern).mean), format("%.1f", aggregate(graphn).mean),
+                  "", "", ""});
+    std::cout << "Free-space cover + exact region graph, " << files.size() << " map(s), mode "
+              << cb->mode << ", 1 thread (1T) and " << threads << " threads (NT)\n\n";
+    table.print(std::cout);
+    out["methods"][cb->mode]["per_map"] = per_map;
+    out["methods"][cb->mode]["summary"] = {
+        {"regions", toJson(r)},
+        {"grid_coverage", toJson(aggregate(grid_c))},
+        {"centre_coverage", toJson(aggregate(centre_c))},
+        {"volume_coverage", toJson(aggregate(volume_c))},
+        {"cover_ms", toJson(aggregate(cover1), true)},
+        {"graph_ms", toJson(aggregate(graph1), true)},
+        {"cover_ms_threads", toJson(aggregate(covern), true)},
+        {"graph_ms_threads", toJson(aggregate(graphn), true)}};
+    if (!cb->json.empty()) writeJson(out, cb->json);
+  });
+}
+
+}  // namespace voxroad::cli

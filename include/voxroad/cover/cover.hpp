@@ -1,0 +1,118 @@
+/// @file
+/// Full free-space cover: a set of safe convex regions whose convex grids contain every free
+/// voxel, and whose polytopes contain (nearly) every free voxel centre, with few regions.
+///
+/// Algorithm (docs/cover.md): free voxels are visited in a fixed seeding order (largest
+/// clearance first by default); a voxel whose centre no accepted polytope contains yet, and
+/// which has not been a seed, becomes the seed of a new region grown on the unmodified map
+/// (regions may overlap). Every free voxel is therefore either centre-covered or a seed (its own
+/// grid contains it), so grid coverage is always 100 %. A greedy set cover then keeps a subset
+/// of these regions that still grid-covers every free voxel and keeps the covered centres.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "voxroad/decomp/convex_grid.hpp"
+#include "voxroad/decomp/region.hpp"
+#include "voxroad/grid/occupancy_grid.hpp"
+
+namespace voxroad {
+
+/// Order in which free voxels are tried as seeds.
+enum class SeedingStrategy {
+  kMaxClearance,  ///< largest distance to the nearest obstacle first, ties by linear index
+  kScanOrder,     ///< linear index order
+};
+
+/// Parses "max_clearance" / "scan_order". @throws InputError naming the value.
+SeedingStrategy parseSeedingStrategy(const std::string& name);
+const char* toString(SeedingStrategy strategy);
+
+/// Options of coverFreeSpace.
+struct CoverOptions {
+  /// Options of each region's expansion. Shape-aware rules, n = 60 (measured on the forest
+  /// maps, docs/cover.md: 5,255 regions vs 5,661 for n = 36, at 1.4 times the time; n = 90 gives
+  /// 5,105 at 2.5 times). remove_redundant and compute_interior_point are honoured for the
+  /// returned regions (computed for the selected regions only).
+  DecompositionOptions decomposition = defaultDecomposition();
+  SeedingStrategy seeding = SeedingStrategy::kMaxClearance;  ///< seed order
+  /// Select a small subset of the grown regions (greedy set cover, then reverse deletion; see
+  /// docs/cover.md) instead of returning every accepted region. Keeps 100 % grid coverage and,
+  /// with centre_coverage_goal = 1, exactly the same covered centres.
+  bool prune_redundant = true;
+  /// Also grow a legacy-rule region (n = legacy_max_expansions) from every accepted seed and
+  /// let the selection choose among both kinds. Legacy polytopes contain many of the centres
+  /// that shape-aware chamfers cut off (forest maps: centre coverage 99.3 -> 99.8 %).
+  bool legacy_candidates = false;
+  int legacy_max_expansions = 36;  ///< n of the legacy candidates
+  /// Fraction of the free voxel centres the selection must keep inside the returned polytopes
+  /// (capped at what the grown candidates reach): 1 keeps every centre any candidate contains;
+  /// a lower goal lets the selection drop regions that only add centres. Grid coverage stays
+  /// 100 % regardless. Only used when prune_redundant is set.
+  double centre_coverage_goal = 1.0;
+  /// When a seed's own polytope does not contain its centre (an edge chamfer cuts it off),
+  /// also grow from its free 6-neighbours (in the order +x, -x, +y, -y, +z, -z) until one
+  /// region contains that centre. Raises centre coverage (99.36 -> 99.48 % on the forest maps)
+  /// at about twice the cover time, hence off by default.
+  bool retry_neighbour_seeds = false;
+  /// Worker threads for growing candidate regions; 0 = all hardware threads. The result is
+  /// identical for every value: the next open seeds are grown speculatively in batches and
+  /// accepted in the sequential order. Default 1: on the 2-core benchmark machine two threads
+  /// were slower (about 24 % of the speculative growths are wasted, docs/cover.md).
+  int threads = 1;
+
+  /// @throws InputError naming the first invalid field and its value.
+  void validate() const;
+
+  static DecompositionOptions defaultDecomposition() {
+    DecompositionOptions d;
+    d.mode = ExpansionMode::kShapeAware;
+    d.max_expansions = 60;
+    return d;
+  }
+};
+
+/// Outcome of a cover.
+enum class CoverStatus {
+  kComplete,     ///< every free voxel is in at least one region's convex grid
+  kNoFreeSpace,  ///< the map has no free voxel; no region
+};
+
+const char* toString(CoverStatus status);
+
+/// Figures of one cover (over the returned regions).
+struct CoverStats {
+  CoverStatus status = CoverStatus::kNoFreeSpace;
+  int regions = 0;               ///< regions returned
+  int candidates_grown = 0;      ///< regions grown, incl. unselected and speculative
+  int regions_pruned = 0;        ///< accepted regions the selection dropped
+  std::int64_t free_voxels = 0;  ///< free voxels of the map
+  double grid_coverage = 0.0;    ///< fraction of free voxels in some region's convex grid
+  double centre_coverage = 0.0;  ///< fraction of free voxel centres inside some polytope
+  /// Regions (in output order) needed to reach 50, 80, 90, 95, 99, 100 % grid coverage; -1 if
+  /// that fraction is never reached.
+  std::vector<int> regions_at_grid_coverage;
+  double mean_raw_constraints = 0.0;          ///< mean polytope_raw rows
+  double mean_irredundant_constraints = 0.0;  ///< mean polytope rows
+  double cover_ms = 0.0;                      ///< wall time of coverFreeSpace
+};
+
+/// The grid-coverage fractions of CoverStats::regions_at_grid_coverage.
+inline const std::vector<double>& coverCurveFractions() {
+  static const std::vector<double> fractions{0.5, 0.8, 0.9, 0.95, 0.99, 1.0};
+  return fractions;
+}
+
+/// Covers the free space of `grid` (see file comment). Regions are returned in selection order
+/// (seeding order when prune_redundant is off);
+/// the result depends only on the map and the options (not on `threads`). `progress`, when
+/// set, is called from the calling thread with a fraction in [0, 1] (ending with 1).
+/// @throws InputError if the options are invalid or the grid has 2^32 voxels or more.
+std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions& options = {},
+                                   CoverStats* stats = nullptr,
+                                   const std::function<void(double)>& progress = {});
+
+}  // namespace voxroad

@@ -1,0 +1,146 @@
+/// @file
+/// The region graph: one vertex per region, one edge per pair of regions whose polytopes
+/// intersect with interior, plus the voxel -> region index that finds the candidate pairs and
+/// answers point-location queries.
+///
+/// Candidate pairs are the pairs of regions whose convex grids share a voxel. This candidate set
+/// is complete: every polytope lies in the union of its own convex grid's closed voxel boxes
+/// (the safety contract of growRegion), so two polytopes whose intersection contains a ball
+/// also have convex grids sharing a voxel. Voxel sharing is not sufficient (benchmarks.md §2:
+/// 2-13 % of the voxel-sharing pairs do not intersect), so every candidate is confirmed exactly
+/// with HPolytope::intersects, which also gives the edge's witness point.
+#pragma once
+
+#include <Eigen/Core>
+#include <boost/graph/adjacency_list.hpp>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "voxroad/decomp/region.hpp"
+#include "voxroad/geometry/hpolytope.hpp"
+#include "voxroad/grid/occupancy_grid.hpp"
+
+namespace voxroad {
+
+/// Compressed (CSR) map from a voxel's linear index to the ids of the regions whose convex grid
+/// contains it, sorted ascending. Memory: one offset per map voxel plus one id per (region,
+/// voxel) pair; offsets are 32-bit unless the total number of pairs needs 64 bits.
+class VoxelRegionIndex {
+ public:
+  /// A read-only view of the region ids of one voxel (ascending).
+  struct Span {
+    const std::uint32_t* data = nullptr;
+    std::size_t count = 0;
+    const std::uint32_t* begin() const { return data; }
+    const std::uint32_t* end() const { return data + count; }
+    std::size_t size() const { return count; }
+    bool empty() const { return count == 0; }
+    std::uint32_t operator[](std::size_t i) const { return data[i]; }
+  };
+
+  VoxelRegionIndex() = default;
+  /// Builds the index of `regions` on a map of `grid_voxels` voxels. Every region voxel must be
+  /// below grid_voxels and the number of regions must fit 32 bits (assertions: both hold for
+  /// regions produced by growRegion on that map).
+  VoxelRegionIndex(const std::vector<Region>& regions, std::size_t grid_voxels);
+
+  /// Region ids (ascending) whose convex grid contains voxel `linear` (< gridVoxels()).
+  Span regionsAt(std::size_t linear) const;
+
+  /// Number of map voxels the index was built for.
+  std::size_t gridVoxels() const { return grid_voxels_; }
+  /// Total number of (region, voxel) pairs.
+  std::size_t entries() const { return ids_.size(); }
+  /// Bytes used by the index arrays.
+  std::size_t memoryBytes() const;
+
+ private:
+  std::size_t grid_voxels_ = 0;
+  bool wide_ = false;  ///< offsets64_ in use instead of offsets32_
+  std::vector<std::uint32_t> offsets32_;
+  std::vector<std::uint64_t> offsets64_;
+  std::vector<std::uint32_t> ids_;
+};
+
+/// Vertex property: the id (index into the region vector) of the vertex's region.
+struct RegionVertex {
+  int region = -1;
+};
+
+/// Edge property of two intersecting regions.
+struct RegionEdge {
+  Eigen::Vector3d witness_m = Eigen::Vector3d::Zero();  ///< a point inside both polytopes
+  double overlap_radius_m = 0.0;  ///< radius of a ball around witness_m inside both polytopes
+  double length_m = 0.0;          ///< distance between the two regions' interior points
+};
+
+/// Undirected region graph; vertex i is region i. Edges are stored sorted by (u, v), u < v.
+using RegionGraph =
+    boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, RegionVertex, RegionEdge>;
+
+/// Options of buildRegionGraph.
+struct GraphOptions {
+  /// An edge needs a ball of radius > min_overlap_radius_m (metres) inside both polytopes.
+  double min_overlap_radius_m = kGeometryTolerance;
+  /// Threads confirming candidate pairs (>= 1). The output does not depend on it.
+  int threads = 1;
+
+  /// @throws InputError naming the first invalid field and its value.
+  void validate() const;
+};
+
+/// Summary of one buildRegionGraph call.
+struct GraphStats {
+  std::int64_t candidate_pairs = 0;  ///< region pairs sharing at least one convex-grid voxel
+  std::int64_t confirmed_edges = 0;  ///< candidates whose polytopes intersect with interior
+  std::int64_t rejected_pairs = 0;   ///< candidates that do not
+  double index_ms = 0.0;             ///< time building the voxel index (0 if one was given)
+  double graph_ms = 0.0;             ///< total wall time of the call, index included
+};
+
+/// Builds the region graph of `regions` (grown on `grid`), building its own voxel index.
+/// @throws InputError if the options are invalid.
+RegionGraph buildRegionGraph(const OccupancyGrid& grid, const std::vector<Region>& regions,
+                             const GraphOptions& options = {}, GraphStats* stats = nullptr);
+
+/// Same, with a prebuilt index of `regions` on `grid`.
+/// @throws InputError if the options are invalid.
+RegionGraph buildRegionGraph(const OccupancyGrid& grid, const std::vector<Region>& regions,
+                             const VoxelRegionIndex& index, const GraphOptions& options = {},
+                             GraphStats* stats = nullptr);
+
+/// Connected components of a region graph.
+struct ComponentLabels {
+  std::vector<int> component;  ///< component id per region, 0-based, in order of first region
+  int count = 0;               ///< number of components
+};
+
+/// Connected components (boost::connected_components); component ids are numbered in the
+/// order of their smallest region id.
+ComponentLabels connectedComponents(const RegionGraph& graph);
+
+/// Point location over a set of regions: which polytopes contain a world point. Holds
+/// references to the regions and the index, which must outlive it.
+class RegionLocator {
+ public:
+  /// @param dims, resolution_m, corner_m the map the regions were grown on.
+  RegionLocator(const Vec3i& dims, double resolution_m, const Vec3& corner_m,
+                const std::vector<Region>& regions, const VoxelRegionIndex& index);
+
+  /// Ids (ascending) of the regions whose polytope contains p_world to within tol metres.
+  /// Looks at the voxel of p_world and, when p_world is within tol of that voxel's boundary,
+  /// at the neighbouring voxels it touches (so points on voxel faces, edges and corners find the
+  /// regions of every adjacent voxel). Points outside the map give no regions unless they are
+  /// within tol of it. Requires 0 <= tol < resolution_m / 4 (assertion).
+  std::vector<int> locate(const Vec3& p_world, double tol = kGeometryTolerance) const;
+
+ private:
+  Vec3i dims_;
+  double resolution_m_;
+  Vec3 corner_m_;
+  const std::vector<Region>& regions_;
+  const VoxelRegionIndex& index_;
+};
+
+}  // namespace voxroad

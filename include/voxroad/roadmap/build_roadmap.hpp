@@ -1,0 +1,73 @@
+/// @file
+/// The product's main job: map -> inflated map -> cover -> exact region graph -> Roadmap, with
+/// the connectivity contract enforced: two covered points are connected in the graph exactly
+/// when they are connected in free space (6-connectivity of free voxels).
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "voxroad/cover/cover.hpp"
+#include "voxroad/graph/region_graph.hpp"
+#include "voxroad/roadmap/roadmap.hpp"
+
+namespace voxroad {
+
+/// Options of buildRoadmap.
+struct RoadmapOptions {
+  /// Obstacles are inflated by this radius (metres) before anything else; 0 keeps the map.
+  double robot_radius_m = 0.0;
+  CoverOptions cover;  ///< seeding and decomposition
+  GraphOptions graph;  ///< exact edge confirmation
+  /// Text recorded in the roadmap (file name, generator).
+  std::string source;
+  /// How unknown cells of the source map were treated (recorded in the roadmap).
+  std::string unknown_policy = "occupied";
+
+  /// @throws InputError naming the first invalid field and its value.
+  void validate() const;
+};
+
+/// Outcome of buildRoadmap.
+enum class RoadmapStatus {
+  kOk,                 ///< graph components equal free-space components
+  kComponentMismatch,  ///< bridge rounds exhausted with some free component still split
+  kNoFreeSpace,        ///< the (inflated) map has no free voxel
+};
+const char* toString(RoadmapStatus status);
+
+/// Summary of a build (like Ceres' Summary).
+struct RoadmapStats {
+  RoadmapStatus status = RoadmapStatus::kNoFreeSpace;
+  CoverStats cover;              ///< of the cover (before bridges)
+  GraphStats graph;              ///< of the final graph
+  int regions = 0;               ///< final regions, bridges included
+  int bridge_regions = 0;        ///< regions added to join split components
+  int bridge_rounds = 0;         ///< repair passes run (0 when nothing was split)
+  std::int64_t edges = 0;        ///< final edges
+  int graph_components = 0;      ///< components of the final region graph
+  int free_components = 0;       ///< 6-connected components of free voxels
+  double grid_coverage = 0.0;    ///< final, bridges included
+  double centre_coverage = 0.0;  ///< final, bridges included
+  double inflate_ms = 0.0;       ///< obstacle inflation
+  double cover_ms = 0.0;         ///< coverFreeSpace
+  double graph_ms = 0.0;         ///< exact graph (first build)
+  double bridge_ms = 0.0;        ///< bridge rounds, graph rebuilds included
+  double total_ms = 0.0;         ///< whole call
+};
+
+/// Builds a roadmap of `map` (obstacles inflated by options.robot_radius_m first).
+/// @param progress optional callback with the fraction done (0..1) of the cover.
+/// @throws InputError if the options are invalid.
+Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options,
+                     RoadmapStats* stats = nullptr,
+                     const std::function<void(double)>& progress = {});
+
+/// Fraction of free voxel centres of `grid` that lie in at least one region's polytope.
+double centreCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions,
+                      const VoxelRegionIndex& index);
+
+/// Fraction of free voxels of `grid` that lie in at least one region's convex grid.
+double gridCoverage(const OccupancyGrid& grid, const VoxelRegionIndex& index);
+
+}  // namespace voxroad

@@ -1,0 +1,125 @@
+/// @file
+/// Roadmap: everything a query needs after the build — the map's metadata and occupancy, the
+/// regions, the region graph and the derived voxel index and component labels. Saved and loaded
+/// by roadmap_file.hpp (format: docs/roadmap-format.md).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "voxroad/decomp/convex_grid.hpp"
+#include "voxroad/decomp/region.hpp"
+#include "voxroad/error.hpp"
+#include "voxroad/graph/region_graph.hpp"
+#include "voxroad/grid/occupancy_grid.hpp"
+
+namespace voxroad {
+
+/// Metadata of the map a roadmap was built on.
+struct MapInfo {
+  Vec3i dims = Vec3i::Zero();       ///< voxels per axis
+  double resolution_m = 1.0;        ///< voxel edge (metres)
+  Vec3 corner_m = Vec3::Zero();     ///< world position of voxel (0, 0, 0)'s minimum corner
+  double inflation_radius_m = 0.0;  ///< obstacle inflation applied before the decomposition
+  std::string source;               ///< where the map came from (file name, generator)
+  std::string unknown_policy;       ///< how unknown cells of the source were treated
+
+  /// Number of voxels of the map.
+  std::size_t voxelCount() const {
+    return static_cast<std::size_t>(dims.x()) * static_cast<std::size_t>(dims.y()) *
+           static_cast<std::size_t>(dims.z());
+  }
+};
+
+/// A built roadmap.
+///
+/// `occupancy_bits` holds the occupancy of the (inflated) map the regions were grown on, one bit
+/// per voxel (bit `linear % 64` of word `linear / 64`, 1 = occupied; bits past the last voxel
+/// are 0). Queries use it to tell "the point is in an obstacle" apart from "the point is free
+/// but covered by no region", and to count the free voxels reachable from a component.
+///
+/// `index` and the component labels are derived from `regions` and `graph`; call
+/// rebuildIndex() after changing either (loadRoadmap does it).
+struct Roadmap {
+  MapInfo map;
+  DecompositionOptions decomposition;  ///< options the regions were grown with
+  std::vector<Region> regions;
+  RegionGraph graph;
+  std::vector<std::uint64_t> occupancy_bits;
+  VoxelRegionIndex index;
+  ComponentLabels components;
+
+  /// Packs the occupancy of a grid into the bit layout of `occupancy_bits`.
+  static std::vector<std::uint64_t> packOccupancy(const OccupancyGrid& grid) {
+    std::vector<std::uint64_t> bits((grid.size() + 63) / 64, 0);
+    for (std::size_t i = 0; i < grid.size(); ++i) {
+      if (grid.at(i) != kFree) bits[i / 64] |= std::uint64_t{1} << (i % 64);
+    }
+    return bits;
+  }
+
+  /// Sets `map` geometry and `occupancy_bits` from a grid (source, policy and inflation are
+  /// left as they are).
+  void setMapFrom(const OccupancyGrid& grid) {
+    map.dims = grid.dims();
+    map.resolution_m = grid.resolutionM();
+    map.corner_m = grid.cornerM();
+    occupancy_bits = packOccupancy(grid);
+  }
+
+  /// Rebuilds the voxel index and the component labels from `regions` and `graph`.
+  void rebuildIndex() {
+    VOXROAD_ASSERT(boost::num_vertices(graph) == regions.size(), "graph and regions disagree");
+    index = VoxelRegionIndex(regions, map.voxelCount());
+    components = connectedComponents(graph);
+  }
+
+  /// True if voxel `linear` (< map.voxelCount()) is occupied.
+  bool isOccupied(std::size_t linear) const {
+    VOXROAD_ASSERT(linear < map.voxelCount(), "voxel index outside the map");
+    return (occupancy_bits[linear / 64] >> (linear % 64)) & 1U;
+  }
+
+  /// True if p_world is outside the map or in an occupied voxel.
+  bool isOccupiedAt(const Vec3& p_world) const {
+    const Vec3 q = (p_world - map.corner_m) / map.resolution_m;
+    for (int axis = 0; axis < 3; ++axis) {
+      if (!(q[axis] >= 0.0 && q[axis] < map.dims[axis])) return true;
+    }
+    const auto x = static_cast<std::size_t>(q.x());
+    const auto y = static_cast<std::size_t>(q.y());
+    const auto z = static_cast<std::size_t>(q.z());
+    const auto nx = static_cast<std::size_t>(map.dims.x());
+    const auto ny = static_cast<std::size_t>(map.dims.y());
+    return isOccupied(x + nx * (y + ny * z));
+  }
+
+  /// The occupancy as a grid.
+  OccupancyGrid occupancyGrid() const {
+    OccupancyGrid grid(map.dims.x(), map.dims.y(), map.dims.z(), map.resolution_m, map.corner_m);
+    for (std::size_t i = 0; i < grid.size(); ++i)
+      grid.set(i, isOccupied(i) ? kOccupied : kFree);
+    return grid;
+  }
+
+  /// Ids (ascending) of the regions whose polytope contains p_world to within tol metres.
+  /// Requires rebuildIndex() to be current.
+  std::vector<int> locate(const Vec3& p_world, double tol = kGeometryTolerance) const {
+    return RegionLocator(map.dims, map.resolution_m, map.corner_m, regions, index)
+        .locate(p_world, tol);
+  }
+
+  /// Component id of a region (requires rebuildIndex() to be current).
+  int componentOf(int region) const {
+    VOXROAD_ASSERT(region >= 0 && static_cast<std::size_t>(region) < components.component.size(),
+                   "region id out of range");
+    return components.component[static_cast<std::size_t>(region)];
+  }
+
+  /// Number of connected components of the region graph.
+  int componentCount() const { return components.count; }
+};
+
+}  // namespace voxroad

@@ -1,0 +1,27 @@
+/// @file
+/// The roadmap file (.vrm): a versioned little-endian binary format with a trailing FNV-1a 64
+/// checksum, documented byte by byte in docs/roadmap-format.md.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "voxroad/roadmap/roadmap.hpp"
+
+namespace voxroad {
+
+/// Version written by saveRoadmap and the newest one loadRoadmap reads.
+inline constexpr std::uint32_t kRoadmapFormatVersion = 1;
+
+/// Writes `roadmap` to `path` (overwriting it).
+/// @throws InputError naming the path if the file cannot be written.
+void saveRoadmap(const Roadmap& roadmap, const std::string& path);
+
+/// Reads a roadmap written by saveRoadmap and rebuilds its index and components. Validates the
+/// whole file before returning; never returns a partial roadmap.
+/// @throws InputError naming the path and the problem (missing file, wrong magic, a newer
+/// version, truncation, out-of-range counts or indices, unsorted voxels, non-finite numbers,
+/// non-unit normals, bad edge endpoints, checksum mismatch).
+Roadmap loadRoadmap(const std::string& path);
+
+}  // namespace voxroad

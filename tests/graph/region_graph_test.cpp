@@ -1,0 +1,316 @@
+// Region graph properties against brute force on small random maps (fixed seeds): edge <=>
+// exact polytope intersection, witnesses inside both polytopes, the voxel index, point location
+// (including points on voxel faces, edges and corners), components and thread independence.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <numeric>
+#include <ostream>
+#include <set>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "graph/graph_test_maps.hpp"
+#include "voxroad/error.hpp"
+#include "voxroad/graph/region_graph.hpp"
+
+namespace voxroad {
+namespace {
+
+using test::graphTestMap;
+using test::graphTestRegions;
+using test::GraphTestRng;
+
+struct EdgeRecord {
+  int u;
+  int v;
+  RegionEdge e;
+};
+
+std::vector<EdgeRecord> edgeList(const RegionGraph& g) {
+  std::vector<EdgeRecord> out;
+  for (auto [it, end] = boost::edges(g); it != end; ++it) {
+    int u = static_cast<int>(boost::source(*it, g));
+    int v = static_cast<int>(boost::target(*it, g));
+    if (u > v) std::swap(u, v);
+    out.push_back({u, v, g[*it]});
+  }
+  return out;
+}
+
+bool shareVoxel(const Region& a, const Region& b) {
+  std::size_t i = 0, j = 0;
+  while (i < a.voxels.size() && j < b.voxels.size()) {
+    if (a.voxels[i] == b.voxels[j]) return true;
+    if (a.voxels[i] < b.voxels[j]) {
+      ++i;
+    } else {
+      ++j;
+    }
+  }
+  return false;
+}
+
+// The ball (centre, radius) lies inside the polytope to tol.
+bool ballInside(const HPolytope& p, const Eigen::Vector3d& centre, double radius, double tol) {
+  for (int i = 0; i < p.rows(); ++i) {
+    if (p.A().row(i).dot(centre) + radius > p.b()[i] + tol) return false;
+  }
+  return true;
+}
+
+std::vector<int> bruteLocate(const std::vector<Region>& regions, const Vec3& p) {
+  std::vector<int> out;
+  for (std::size_t i = 0; i < regions.size(); ++i) {
+    if (regions[i].polytope.contains(p)) out.push_back(static_cast<int>(i));
+  }
+  return out;
+}
+
+struct MapCase {
+  std::uint64_t seed;
+  int nx, ny, nz;
+  double fill;
+  int regions;
+  friend std::ostream& operator<<(std::ostream& os, const MapCase& c) {
+    return os << "seed " << c.seed << ", " << c.nx << "x" << c.ny << "x" << c.nz << ", fill "
+              << c.fill << ", " << c.regions << " regions";
+  }
+};
+
+class RegionGraphTest : public ::testing::TestWithParam<MapCase> {
+ protected:
+  void SetUp() override {
+    const MapCase& c = GetParam();
+    grid_ = graphTestMap(c.seed, c.nx, c.ny, c.nz, c.fill);
+    regions_ = graphTestRegions(grid_, c.seed, c.regions);
+    ASSERT_GT(regions_.size(), 10u);
+  }
+  OccupancyGrid grid_;
+  std::vector<Region> regions_;
+};
+
+TEST_P(RegionGraphTest, EdgesEqualBruteForceIntersections) {
+  GraphStats stats;
+  const RegionGraph graph = buildRegionGraph(grid_, regions_, GraphOptions{}, &stats);
+  ASSERT_EQ(boost::num_vertices(graph), regions_.size());
+  for (std::size_t i = 0; i < regions_.size(); ++i)
+    EXPECT_EQ(graph[i].region, static_cast<int>(i));
+
+  const std::vector<EdgeRecord> edges = edgeList(graph);
+  std::set<std::pair<int, int>> got;
+  for (const EdgeRecord& r : edges)
+    got.insert({r.u, r.v});
+  EXPECT_EQ(got.size(), edges.size()) << "duplicate edges";
+
+  std::set<std::pair<int, int>> expected;
+  std::int64_t sharing = 0;
+  const int n = static_cast<int>(regions_.size());
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      const bool share = shareVoxel(regions_[a], regions_[b]);
+      sharing += share ? 1 : 0;
+      if (regions_[a].polytope.intersects(regions_[b].polytope)) {
+        expected.insert({a, b});
+        // Completeness of the candidate set: intersecting polytopes share a grid voxel.
+        EXPECT_TRUE(share) << "regions " << a << " and " << b
+                           << " intersect without sharing a voxel";
+      }
+    }
+  }
+  EXPECT_EQ(got, expected);
+  EXPECT_EQ(stats.candidate_pairs, sharing);
+  EXPECT_EQ(stats.confirmed_edges, static_cast<std::int64_t>(expected.size()));
+  EXPECT_EQ(stats.rejected_pairs, sharing - static_cast<std::int64_t>(expected.size()));
+  EXPECT_GT(stats.graph_ms, 0.0);
+}
+
+TEST_P(RegionGraphTest, EdgesAreSortedWithValidWitnesses) {
+  const RegionGraph graph = buildRegionGraph(grid_, regions_);
+  const std::vector<EdgeRecord> edges = edgeList(graph);
+  ASSERT_FALSE(edges.empty());
+  for (std::size_t i = 1; i < edges.size(); ++i) {
+    EXPECT_LT(std::make_pair(edges[i - 1].u, edges[i - 1].v),
+              std::make_pair(edges[i].u, edges[i].v));
+  }
+  for (const EdgeRecord& r : edges) {
+    const Region& a = regions_[static_cast<std::size_t>(r.u)];
+    const Region& b = regions_[static_cast<std::size_t>(r.v)];
+    EXPECT_GT(r.e.overlap_radius_m, kGeometryTolerance);
+    EXPECT_TRUE(a.polytope.contains(r.e.witness_m));
+    EXPECT_TRUE(b.polytope.contains(r.e.witness_m));
+    EXPECT_TRUE(ballInside(a.polytope, r.e.witness_m, r.e.overlap_radius_m, 1e-9));
+    EXPECT_TRUE(ballInside(b.polytope, r.e.witness_m, r.e.overlap_radius_m, 1e-9));
+    EXPECT_DOUBLE_EQ(r.e.length_m, (a.interior_point_m - b.interior_point_m).norm());
+  }
+}
+
+TEST_P(RegionGraphTest, LargerMinimumOverlapDropsThinEdges) {
+  GraphOptions options;
+  options.min_overlap_radius_m = 0.1;
+  const RegionGraph graph = buildRegionGraph(grid_, regions_, options);
+  const std::size_t all = boost::num_edges(buildRegionGraph(grid_, regions_));
+  EXPECT_LE(boost::num_edges(graph), all);
+  for (const EdgeRecord& r : edgeList(graph))
+    EXPECT_GT(r.e.overlap_radius_m, 0.1);
+}
+
+TEST_P(RegionGraphTest, IndexMatchesBruteForce) {
+  const VoxelRegionIndex index(regions_, grid_.size());
+  std::size_t total = 0;
+  for (const Region& r : regions_)
+    total += r.voxels.size();
+  EXPECT_EQ(index.entries(), total);
+  EXPECT_EQ(index.gridVoxels(), grid_.size());
+  for (std::size_t v = 0; v < grid_.size(); ++v) {
+    std::vector<std::uint32_t> expected;
+    for (std::size_t i = 0; i < regions_.size(); ++i) {
+      if (std::binary_search(regions_[i].voxels.begin(), regions_[i].voxels.end(),
+                             static_cast<std::uint32_t>(v))) {
+        expected.push_back(static_cast<std::uint32_t>(i));
+      }
+    }
+    const auto span = index.regionsAt(v);
+    ASSERT_EQ(std::vector<std::uint32_t>(span.begin(), span.end()), expected) << "voxel " << v;
+  }
+}
+
+TEST_P(RegionGraphTest, LocateMatchesBruteForce) {
+  const VoxelRegionIndex index(regions_, grid_.size());
+  const RegionLocator locator(grid_.dims(), grid_.resolutionM(), grid_.cornerM(), regions_, index);
+  GraphTestRng rng{GetParam().seed + 17};
+  const Vec3 lo = grid_.cornerM() - Vec3::Constant(0.3);
+  const Vec3 span = grid_.maxCornerM() - grid_.cornerM() + Vec3::Constant(0.6);
+  int hits = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Vec3 p = lo + Vec3(rng.unit() * span.x(), rng.unit() * span.y(), rng.unit() * span.z());
+    const std::vector<int> expected = bruteLocate(regions_, p);
+    hits += expected.empty() ? 0 : 1;
+    ASSERT_EQ(locator.locate(p), expected) << p.transpose();
+  }
+  EXPECT_GT(hits, 100);
+  // Lattice points: voxel corners, edge midpoints and face centres, where a point touches up to
+  // eight voxels; plus points just inside and outside a voxel face.
+  int lattice_hits = 0;
+  for (int z = 0; z <= grid_.nz(); ++z) {
+    for (int y = 0; y <= grid_.ny(); ++y) {
+      for (int x = 0; x <= grid_.nx(); ++x) {
+        const Vec3 c = grid_.minCornerOf(Voxel{x, y, z});
+        const double h = 0.5 * grid_.resolutionM();
+        const Vec3 probes[] = {c,
+                               c + Vec3(h, 0, 0),
+                               c + Vec3(0, h, h),
+                               c + Vec3(h, h, 0),
+                               c + Vec3(h, 0, h),
+                               c + Vec3(5e-10, h, h),
+                               c + Vec3(-5e-10, h, h)};
+        for (const Vec3& p : probes) {
+          const std::vector<int> expected = bruteLocate(regions_, p);
+          lattice_hits += expected.empty() ? 0 : 1;
+          ASSERT_EQ(locator.locate(p), expected) << p.transpose();
+        }
+      }
+    }
+  }
+  EXPECT_GT(lattice_hits, 100);
+  // Every region's vertices are on its boundary and must be found.
+  for (std::size_t i = 0; i < regions_.size(); ++i) {
+    for (const Eigen::Vector3d& v : regions_[i].polytope.vertices()) {
+      const std::vector<int> found = locator.locate(v);
+      EXPECT_TRUE(std::binary_search(found.begin(), found.end(), static_cast<int>(i)));
+      ASSERT_EQ(found, bruteLocate(regions_, v));
+    }
+  }
+}
+
+TEST_P(RegionGraphTest, TwoThreadsGiveTheSameGraph) {
+  GraphOptions two;
+  two.threads = 2;
+  GraphOptions many;
+  many.threads = 7;
+  const std::vector<EdgeRecord> one_edges = edgeList(buildRegionGraph(grid_, regions_));
+  for (const GraphOptions& options : {two, many}) {
+    GraphStats stats;
+    const std::vector<EdgeRecord> edges =
+        edgeList(buildRegionGraph(grid_, regions_, options, &stats));
+    ASSERT_EQ(edges.size(), one_edges.size());
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      EXPECT_EQ(edges[i].u, one_edges[i].u);
+      EXPECT_EQ(edges[i].v, one_edges[i].v);
+      EXPECT_EQ(edges[i].e.witness_m, one_edges[i].e.witness_m);
+      EXPECT_EQ(edges[i].e.overlap_radius_m, one_edges[i].e.overlap_radius_m);
+      EXPECT_EQ(edges[i].e.length_m, one_edges[i].e.length_m);
+    }
+  }
+}
+
+TEST_P(RegionGraphTest, ComponentsMatchUnionFind) {
+  const RegionGraph graph = buildRegionGraph(grid_, regions_);
+  const ComponentLabels labels = connectedComponents(graph);
+  const std::size_t n = regions_.size();
+  std::vector<std::size_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](std::size_t x) {
+    while (parent[x] != x)
+      x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const EdgeRecord& r : edgeList(graph)) {
+    parent[find(static_cast<std::size_t>(r.u))] = find(static_cast<std::size_t>(r.v));
+  }
+  std::set<std::size_t> roots;
+  for (std::size_t i = 0; i < n; ++i)
+    roots.insert(find(i));
+  ASSERT_EQ(labels.component.size(), n);
+  EXPECT_EQ(labels.count, static_cast<int>(roots.size()));
+  int next = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    // Numbered in order of first region.
+    if (labels.component[i] == next) ++next;
+    EXPECT_LT(labels.component[i], next);
+    for (std::size_t j = 0; j < i; ++j) {
+      EXPECT_EQ(labels.component[i] == labels.component[j], find(i) == find(j));
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(RandomMaps, RegionGraphTest,
+                         ::testing::Values(MapCase{1, 14, 12, 10, 0.06, 80},
+                                           MapCase{2, 18, 10, 8, 0.12, 90},
+                                           MapCase{3, 12, 12, 12, 0.02, 60},
+                                           MapCase{4, 20, 9, 7, 0.18, 120}));
+
+TEST(RegionGraph, EmptyRegionSetGivesEmptyGraph) {
+  const OccupancyGrid grid(4, 4, 4, 0.5);
+  GraphStats stats;
+  const RegionGraph graph = buildRegionGraph(grid, {}, GraphOptions{}, &stats);
+  EXPECT_EQ(boost::num_vertices(graph), 0u);
+  EXPECT_EQ(stats.candidate_pairs, 0);
+  EXPECT_EQ(connectedComponents(graph).count, 0);
+}
+
+TEST(GraphOptions, ValidateNamesTheField) {
+  GraphOptions bad_threads;
+  bad_threads.threads = 0;
+  try {
+    bad_threads.validate();
+    FAIL() << "threads = 0 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("GraphOptions.threads"), std::string::npos) << e.what();
+  }
+  GraphOptions bad_radius;
+  bad_radius.min_overlap_radius_m = -1.0;
+  try {
+    bad_radius.validate();
+    FAIL() << "negative radius accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("min_overlap_radius_m"), std::string::npos) << e.what();
+  }
+  const OccupancyGrid grid(4, 4, 4, 0.5);
+  EXPECT_THROW(buildRegionGraph(grid, {}, bad_threads), InputError);
+}
+
+}  // namespace
+}  // namespace voxroad

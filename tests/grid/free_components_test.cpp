@@ -1,0 +1,110 @@
+// 6-connected free components against a brute-force BFS on random maps (fixed seeds).
+#include "voxroad/grid/free_components.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <deque>
+
+namespace voxroad {
+namespace {
+
+struct TestRng {
+  std::uint64_t state;
+  std::uint64_t next() {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return state >> 33;
+  }
+  double unit() { return static_cast<double>(next() % 1000000) / 1e6; }
+};
+
+OccupancyGrid randomMap(std::uint64_t seed, int nx, int ny, int nz, double fill) {
+  TestRng rng{seed};
+  OccupancyGrid g(nx, ny, nz, 0.1);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (rng.unit() < fill) g.set(i, kOccupied);
+  }
+  return g;
+}
+
+// BFS from each unlabelled free voxel in linear order: the same numbering rule.
+FreeComponents bruteForce(const OccupancyGrid& g) {
+  FreeComponents out;
+  out.label.assign(g.size(), -1);
+  static const int kOffsets[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                     {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (g.at(i) != kFree || out.label[i] >= 0) continue;
+    const int label = out.count++;
+    out.voxel_count.push_back(0);
+    std::deque<std::size_t> queue{i};
+    out.label[i] = label;
+    while (!queue.empty()) {
+      const Voxel v = g.voxelOfIndex(queue.front());
+      queue.pop_front();
+      ++out.voxel_count.back();
+      for (const auto& o : kOffsets) {
+        const Voxel n{v.x + o[0], v.y + o[1], v.z + o[2]};
+        if (!g.isFree(n)) continue;
+        const std::size_t ni = g.linearIndex(n);
+        if (out.label[ni] >= 0) continue;
+        out.label[ni] = label;
+        queue.push_back(ni);
+      }
+    }
+  }
+  return out;
+}
+
+void expectSame(const OccupancyGrid& g) {
+  const FreeComponents fast = labelFreeComponents(g);
+  const FreeComponents ref = bruteForce(g);
+  ASSERT_EQ(fast.count, ref.count);
+  EXPECT_EQ(fast.voxel_count, ref.voxel_count);
+  EXPECT_EQ(fast.label, ref.label);
+}
+
+TEST(FreeComponents, MatchesBruteForceOnRandomMaps) {
+  const double fills[] = {0.0, 0.2, 0.35, 0.5, 0.65, 0.8, 1.0};
+  std::uint64_t seed = 1;
+  for (double fill : fills) {
+    for (int rep = 0; rep < 6; ++rep, ++seed) {
+      SCOPED_TRACE(testing::Message() << "fill " << fill << " seed " << seed);
+      expectSame(randomMap(seed, 7 + rep, 5 + rep % 3, 4 + rep % 4, fill));
+    }
+  }
+}
+
+TEST(FreeComponents, DegenerateShapes) {
+  expectSame(randomMap(11, 1, 1, 1, 0.0));
+  expectSame(randomMap(12, 1, 1, 1, 1.0));
+  expectSame(randomMap(13, 40, 1, 1, 0.4));
+  expectSame(randomMap(14, 1, 30, 1, 0.4));
+  expectSame(randomMap(15, 1, 1, 30, 0.4));
+  expectSame(randomMap(16, 9, 1, 9, 0.45));
+}
+
+// Components joined only along y or z, and a U shape whose arms meet late in scan order.
+TEST(FreeComponents, LateMergesAndOccupiedLabels) {
+  OccupancyGrid g(5, 5, 3, 1.0);
+  for (std::size_t i = 0; i < g.size(); ++i)
+    g.set(i, kOccupied);
+  for (int y = 0; y < 5; ++y)
+    g.set(Voxel{0, y, 0}, kFree);
+  for (int y = 0; y < 5; ++y)
+    g.set(Voxel{4, y, 0}, kFree);
+  for (int x = 0; x < 5; ++x)
+    g.set(Voxel{x, 4, 0}, kFree);
+  g.set(Voxel{2, 2, 2}, kFree);
+  const FreeComponents c = labelFreeComponents(g);
+  ASSERT_EQ(c.count, 2);
+  EXPECT_EQ(c.voxel_count[0], 13);
+  EXPECT_EQ(c.voxel_count[1], 1);
+  EXPECT_EQ(c.label[g.linearIndex(Voxel{4, 0, 0})], 0);
+  EXPECT_EQ(c.label[g.linearIndex(Voxel{2, 2, 2})], 1);
+  EXPECT_EQ(c.label[g.linearIndex(Voxel{2, 2, 0})], -1);
+  expectSame(g);
+}
+
+}  // namespace
+}  // namespace voxroad

@@ -1,0 +1,147 @@
+// The roadmap builder's contract on small maps: full grid coverage, safe regions, exact edges
+// (brute force), graph components equal to free-space components, determinism.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <utility>
+
+#include "graph/graph_test_maps.hpp"
+#include "voxroad/decomp/region_checks.hpp"
+#include "voxroad/grid/free_components.hpp"
+#include "voxroad/roadmap/build_roadmap.hpp"
+
+namespace voxroad {
+namespace {
+
+using EdgeSet = std::set<std::pair<int, int>>;
+
+EdgeSet edgesOf(const RegionGraph& g) {
+  EdgeSet out;
+  for (auto [it, end] = boost::edges(g); it != end; ++it) {
+    const int u = static_cast<int>(boost::source(*it, g));
+    const int v = static_cast<int>(boost::target(*it, g));
+    out.insert({std::min(u, v), std::max(u, v)});
+  }
+  return out;
+}
+
+// Free pockets separated by walls, joined only through 1-voxel holes, plus sealed cavities.
+OccupancyGrid pocketMap() {
+  OccupancyGrid g(24, 14, 10, 0.2, Vec3(0.5, -1.0, 0.0));
+  for (int z = 0; z < 10; ++z)
+    for (int y = 0; y < 14; ++y) {
+      g.set(Voxel{8, y, z}, kOccupied);   // wall with one hole: one component
+      g.set(Voxel{16, y, z}, kOccupied);  // wall without hole: a second component
+    }
+  g.set(Voxel{8, 7, 5}, kFree);
+  // A sealed 2 x 2 x 2 cavity inside a solid block on the right.
+  for (int z = 2; z < 8; ++z)
+    for (int y = 2; y < 8; ++y)
+      for (int x = 18; x < 22; ++x) g.set(Voxel{x, y, z}, kOccupied);
+  for (int z = 4; z < 6; ++z)
+    for (int y = 4; y < 6; ++y)
+      for (int x = 19; x < 21; ++x) g.set(Voxel{x, y, z}, kFree);
+  // A thin diagonal passage of single voxels (face-connected staircase) in the left part.
+  return g;
+}
+
+void expectContract(const OccupancyGrid& g, const Roadmap& rm, const RoadmapStats& s) {
+  EXPECT_EQ(s.status, RoadmapStatus::kOk);
+  EXPECT_DOUBLE_EQ(s.grid_coverage, 1.0);
+  const FreeComponents free = labelFreeComponents(g);
+  EXPECT_EQ(s.free_components, free.count);
+  EXPECT_EQ(s.graph_components, free.count);
+  EXPECT_EQ(rm.componentCount(), free.count);
+  // Brute force: edges are exactly the pairs of polytopes that intersect with interior.
+  EdgeSet brute;
+  for (std::size_t a = 0; a < rm.regions.size(); ++a) {
+    for (std::size_t b = a + 1; b < rm.regions.size(); ++b) {
+      if (rm.regions[a].polytope.intersects(rm.regions[b].polytope)) {
+        brute.insert({static_cast<int>(a), static_cast<int>(b)});
+      }
+    }
+  }
+  EXPECT_EQ(edgesOf(rm.graph), brute);
+  for (auto [it, end] = boost::edges(rm.graph); it != end; ++it) {
+    const auto& e = rm.graph[*it];
+    EXPECT_TRUE(rm.regions[boost::source(*it, rm.graph)].polytope.contains(e.witness_m));
+    EXPECT_TRUE(rm.regions[boost::target(*it, rm.graph)].polytope.contains(e.witness_m));
+    EXPECT_GT(e.overlap_radius_m, 0.0);
+  }
+  for (const Region& r : rm.regions) EXPECT_EQ(countPenetrations(g, r), 0);
+  // Free voxels of one free component are in regions of one graph component, and vice versa.
+  std::vector<int> graph_of_free(static_cast<std::size_t>(free.count), -1);
+  for (std::size_t v = 0; v < g.size(); ++v) {
+    if (g.at(v) != kFree) continue;
+    const auto at = rm.index.regionsAt(v);
+    ASSERT_FALSE(at.empty());
+    int& seen = graph_of_free[static_cast<std::size_t>(free.label[v])];
+    for (std::uint32_t r : at) {
+      const int c = rm.componentOf(static_cast<int>(r));
+      if (seen < 0) seen = c;
+      EXPECT_EQ(seen, c) << "free component " << free.label[v] << " split in the graph";
+    }
+  }
+  EXPECT_EQ(std::set<int>(graph_of_free.begin(), graph_of_free.end()).size(),
+            static_cast<std::size_t>(free.count));
+}
+
+TEST(BuildRoadmap, PocketsAndOneVoxelHoleKeepTheConnectivityContract) {
+  const OccupancyGrid g = pocketMap();
+  RoadmapStats s;
+  RoadmapOptions options;
+  options.cover.threads = 1;
+  const Roadmap rm = buildRoadmap(g, options, &s);
+  EXPECT_EQ(labelFreeComponents(g).count, 3);
+  expectContract(g, rm, s);
+}
+
+TEST(BuildRoadmap, RandomMapsKeepTheConnectivityContract) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    SCOPED_TRACE(seed);
+    const OccupancyGrid g = test::graphTestMap(seed, 20, 16, 12, 0.12 + 0.04 * seed);
+    RoadmapStats s;
+    RoadmapOptions options;
+    options.cover.threads = 1;
+    const Roadmap rm = buildRoadmap(g, options, &s);
+    expectContract(g, rm, s);
+  }
+}
+
+TEST(BuildRoadmap, RobotRadiusInflatesFirstAndThreadsDoNotChangeTheOutput) {
+  const OccupancyGrid g = test::graphTestMap(9, 22, 18, 12, 0.04);
+  RoadmapOptions one;
+  one.robot_radius_m = 0.25;
+  one.cover.threads = 1;
+  RoadmapOptions two = one;
+  two.cover.threads = 2;
+  two.graph.threads = 2;
+  RoadmapStats s1, s2;
+  const Roadmap a = buildRoadmap(g, one, &s1);
+  const Roadmap b = buildRoadmap(g, two, &s2);
+  ASSERT_EQ(a.regions.size(), b.regions.size());
+  for (std::size_t i = 0; i < a.regions.size(); ++i) {
+    EXPECT_EQ(a.regions[i].voxels, b.regions[i].voxels);
+    EXPECT_EQ(a.regions[i].polytope.b(), b.regions[i].polytope.b());
+  }
+  EXPECT_EQ(edgesOf(a.graph), edgesOf(b.graph));
+  EXPECT_DOUBLE_EQ(a.map.inflation_radius_m, 0.25);
+  // Inflation made more voxels occupied than the input had.
+  std::size_t occupied = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) occupied += a.isOccupied(i) ? 1 : 0;
+  EXPECT_GT(occupied, g.countOccupied());
+}
+
+TEST(BuildRoadmap, InvalidOptionsNameTheField) {
+  RoadmapOptions o;
+  o.robot_radius_m = -1.0;
+  try {
+    o.validate();
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot_radius_m"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace voxroad

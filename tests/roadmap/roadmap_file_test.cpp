@@ -1,0 +1,357 @@
+// Roadmap file: save -> load round trip and every error path (missing file, wrong magic, newer
+// version, truncation at many lengths, flipped bytes, corrupted counts and fields); each error
+// must be an InputError naming the file and the problem.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "graph/graph_test_maps.hpp"
+#include "test_util.hpp"
+#include "voxroad/error.hpp"
+#include "voxroad/roadmap/roadmap_file.hpp"
+
+namespace voxroad {
+namespace {
+
+using Bytes = std::vector<std::uint8_t>;
+
+Roadmap makeRoadmap() {
+  const OccupancyGrid grid = test::graphTestMap(7, 16, 11, 9, 0.08);
+  Roadmap rm;
+  rm.setMapFrom(grid);
+  rm.map.inflation_radius_m = 0.15;
+  rm.map.source = "random map seed 7";
+  rm.map.unknown_policy = "occupied";
+  rm.decomposition.max_expansions = 36;
+  rm.regions = test::graphTestRegions(grid, 7, 70);
+  rm.graph = buildRegionGraph(grid, rm.regions);
+  rm.rebuildIndex();
+  return rm;
+}
+
+Bytes readBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return Bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void writeBytes(const std::string& path, const Bytes& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
+}
+
+std::uint64_t getU64(const Bytes& b, std::size_t at) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < 8; ++i)
+    v |= static_cast<std::uint64_t>(b[at + i]) << (8 * i);
+  return v;
+}
+std::uint32_t getU32(const Bytes& b, std::size_t at) {
+  std::uint32_t v = 0;
+  for (int i = 0; i < 4; ++i)
+    v |= static_cast<std::uint32_t>(b[at + i]) << (8 * i);
+  return v;
+}
+void putU64(Bytes& b, std::size_t at, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i)
+    b[at + i] = static_cast<std::uint8_t>(v >> (8 * i));
+}
+void putU32(Bytes& b, std::size_t at, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i)
+    b[at + i] = static_cast<std::uint8_t>(v >> (8 * i));
+}
+void putF64(Bytes& b, std::size_t at, double v) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &v, sizeof bits);
+  putU64(b, at, bits);
+}
+
+// Recomputes the trailing FNV-1a 64 checksum, so a test reaches the structural check it targets.
+void reseal(Bytes& b) {
+  std::uint64_t h = 14695981039346656037ULL;
+  for (std::size_t i = 0; i + 8 < b.size(); ++i) {
+    h ^= b[i];
+    h *= 1099511628211ULL;
+  }
+  putU64(b, b.size() - 8, h);
+}
+
+// Offsets of the file's sections, found by walking the documented layout.
+struct Layout {
+  std::size_t occupancy_count;  // u64 occupancy voxel count
+  std::size_t region_count;     // u64 region count
+  std::size_t region0;          // first region record
+  std::size_t edge_count;       // u64 edge count
+};
+
+Layout layoutOf(const Bytes& b, std::size_t edges) {
+  Layout l{};
+  std::size_t at = 68;
+  at += 4 + getU32(b, at);  // source
+  at += 4 + getU32(b, at);  // unknown policy
+  at += 8;                  // decomposition options
+  l.occupancy_count = at;
+  at += 8;
+  at += 8 + getU64(b, at);
+  l.region_count = at;
+  l.region0 = at + 8;
+  l.edge_count = b.size() - 8 - 48 * edges - 8;
+  return l;
+}
+
+void expectLoadError(const std::string& path, const std::string& problem) {
+  try {
+    loadRoadmap(path);
+    FAIL() << "loaded a bad file, expected an error containing '" << problem << "'";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find(problem), std::string::npos) << what;
+  }
+}
+
+class RoadmapFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    roadmap_ = makeRoadmap();
+    ASSERT_GT(boost::num_edges(roadmap_.graph), 10u);
+    dir_ = test::tempDir();
+    good_ = (dir_ / "good.vrm").string();
+    saveRoadmap(roadmap_, good_);
+    bytes_ = readBytes(good_);
+    layout_ = layoutOf(bytes_, boost::num_edges(roadmap_.graph));
+    ASSERT_EQ(getU64(bytes_, layout_.region_count), roadmap_.regions.size());
+    ASSERT_EQ(getU64(bytes_, layout_.edge_count), boost::num_edges(roadmap_.graph));
+  }
+  std::string variant(const std::string& name, const Bytes& bytes) const {
+    const std::string path = (dir_ / name).string();
+    writeBytes(path, bytes);
+    return path;
+  }
+
+  Roadmap roadmap_;
+  std::filesystem::path dir_;
+  std::string good_;
+  Bytes bytes_;
+  Layout layout_{};
+};
+
+void expectSamePolytope(const HPolytope& a, const HPolytope& b) {
+  ASSERT_EQ(a.rows(), b.rows());
+  // Loading renormalises each (already unit) row, which may move it by an ulp.
+  for (int i = 0; i < a.rows(); ++i) {
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(a.A()(i, k), b.A()(i, k), 1e-15);
+    EXPECT_NEAR(a.b()[i], b.b()[i], 1e-14 * (1.0 + std::abs(a.b()[i])));
+  }
+}
+
+TEST_F(RoadmapFileTest, RoundTripIsIdentical) {
+  const Roadmap loaded = loadRoadmap(good_);
+  EXPECT_EQ(loaded.map.dims, roadmap_.map.dims);
+  EXPECT_EQ(loaded.map.resolution_m, roadmap_.map.resolution_m);
+  EXPECT_EQ(loaded.map.corner_m, roadmap_.map.corner_m);
+  EXPECT_EQ(loaded.map.inflation_radius_m, roadmap_.map.inflation_radius_m);
+  EXPECT_EQ(loaded.map.source, roadmap_.map.source);
+  EXPECT_EQ(loaded.map.unknown_policy, roadmap_.map.unknown_policy);
+  EXPECT_EQ(loaded.decomposition.mode, roadmap_.decomposition.mode);
+  EXPECT_EQ(loaded.decomposition.max_expansions, roadmap_.decomposition.max_expansions);
+  EXPECT_EQ(loaded.decomposition.remove_redundant, roadmap_.decomposition.remove_redundant);
+  EXPECT_EQ(loaded.decomposition.compute_interior_point,
+            roadmap_.decomposition.compute_interior_point);
+  EXPECT_EQ(loaded.occupancy_bits, roadmap_.occupancy_bits);
+  ASSERT_EQ(loaded.regions.size(), roadmap_.regions.size());
+  for (std::size_t i = 0; i < loaded.regions.size(); ++i) {
+    const Region& a = loaded.regions[i];
+    const Region& b = roadmap_.regions[i];
+    EXPECT_EQ(a.seed, b.seed);
+    EXPECT_EQ(a.box.lo, b.box.lo);
+    EXPECT_EQ(a.box.hi, b.box.hi);
+    EXPECT_EQ(a.voxels, b.voxels);
+    EXPECT_EQ(a.interior_point_m, b.interior_point_m);
+    EXPECT_EQ(a.inscribed_radius_m, b.inscribed_radius_m);
+    expectSamePolytope(a.polytope_raw, b.polytope_raw);
+    expectSamePolytope(a.polytope, b.polytope);
+  }
+  ASSERT_EQ(boost::num_edges(loaded.graph), boost::num_edges(roadmap_.graph));
+  auto [la, lend] = boost::edges(loaded.graph);
+  auto [ra, rend] = boost::edges(roadmap_.graph);
+  for (; la != lend; ++la, ++ra) {
+    EXPECT_EQ(boost::source(*la, loaded.graph), boost::source(*ra, roadmap_.graph));
+    EXPECT_EQ(boost::target(*la, loaded.graph), boost::target(*ra, roadmap_.graph));
+    EXPECT_EQ(loaded.graph[*la].witness_m, roadmap_.graph[*ra].witness_m);
+    EXPECT_EQ(loaded.graph[*la].overlap_radius_m, roadmap_.graph[*ra].overlap_radius_m);
+    EXPECT_EQ(loaded.graph[*la].length_m, roadmap_.graph[*ra].length_m);
+  }
+  EXPECT_EQ(loaded.componentCount(), roadmap_.componentCount());
+  EXPECT_EQ(loaded.components.component, roadmap_.components.component);
+  EXPECT_EQ(loaded.index.entries(), roadmap_.index.entries());
+  // The occupancy grid survives exactly, and queries give the same answers.
+  const OccupancyGrid grid = test::graphTestMap(7, 16, 11, 9, 0.08);
+  EXPECT_EQ(loaded.occupancyGrid().cells(), grid.cells());
+  for (std::size_t i = 0; i < roadmap_.regions.size(); ++i) {
+    const Vec3& p = roadmap_.regions[i].interior_point_m;
+    EXPECT_EQ(loaded.locate(p), roadmap_.locate(p));
+    EXPECT_FALSE(loaded.isOccupiedAt(p));
+  }
+  EXPECT_TRUE(loaded.isOccupiedAt(grid.cornerM() - Vec3::Constant(0.01)));
+  // Saving the loaded roadmap again gives a file that loads to the same regions.
+  const std::string again = (dir_ / "again.vrm").string();
+  saveRoadmap(loaded, again);
+  EXPECT_EQ(loadRoadmap(again).regions.size(), loaded.regions.size());
+}
+
+TEST_F(RoadmapFileTest, MissingFile) {
+  expectLoadError((dir_ / "does_not_exist.vrm").string(), "cannot open");
+}
+
+TEST_F(RoadmapFileTest, WrongMagic) {
+  Bytes b = bytes_;
+  b[0] = 'X';
+  expectLoadError(variant("magic.vrm", b), "wrong magic");
+  expectLoadError(variant("empty.vrm", {}), "wrong magic");
+}
+
+TEST_F(RoadmapFileTest, NewerVersion) {
+  Bytes b = bytes_;
+  putU32(b, 8, 7);
+  expectLoadError(variant("newer.vrm", b), "newer version 7, this build reads up to 1");
+}
+
+TEST_F(RoadmapFileTest, EveryTruncationThrows) {
+  std::vector<std::size_t> lengths;
+  for (std::size_t n = 0; n < 120; ++n)
+    lengths.push_back(n);
+  for (std::size_t i = 0; i < 60; ++i)
+    lengths.push_back(bytes_.size() * i / 60);
+  for (std::size_t n = 1; n <= 60; ++n)
+    lengths.push_back(bytes_.size() - n);
+  const std::string path = (dir_ / "truncated.vrm").string();
+  for (std::size_t n : lengths) {
+    ASSERT_LT(n, bytes_.size());
+    writeBytes(path, Bytes(bytes_.begin(), bytes_.begin() + static_cast<std::ptrdiff_t>(n)));
+    try {
+      loadRoadmap(path);
+      FAIL() << "loaded a file truncated to " << n << " bytes";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST_F(RoadmapFileTest, FlippedByteFailsTheChecksum) {
+  Bytes b = bytes_;
+  // Lowest mantissa byte of the last edge's length: still a valid number, only the checksum
+  // can tell.
+  b[b.size() - 8 - 8] ^= 0x01;
+  expectLoadError(variant("flipped.vrm", b), "checksum mismatch");
+  Bytes c = bytes_;
+  c[c.size() - 1] ^= 0x80;
+  expectLoadError(variant("flipped_sum.vrm", c), "checksum mismatch");
+}
+
+TEST_F(RoadmapFileTest, EveryFlippedByteThrows) {
+  const std::string path = (dir_ / "flip.vrm").string();
+  for (std::size_t at = 0; at < bytes_.size(); at += 1 + bytes_.size() / 300) {
+    Bytes b = bytes_;
+    b[at] ^= 0x5A;
+    writeBytes(path, b);
+    EXPECT_THROW(loadRoadmap(path), InputError) << "byte " << at;
+  }
+}
+
+TEST_F(RoadmapFileTest, CorruptedCounts) {
+  {
+    Bytes b = bytes_;
+    putU64(b, layout_.region_count, std::uint64_t{1} << 40);
+    reseal(b);
+    expectLoadError(variant("regions.vrm", b), "region count");
+  }
+  {
+    Bytes b = bytes_;
+    putU64(b, layout_.edge_count, 0xFFFFFFFFFFFFULL);
+    reseal(b);
+    expectLoadError(variant("edges.vrm", b), "edge count");
+  }
+  {
+    Bytes b = bytes_;
+    putU64(b, layout_.occupancy_count, 5);
+    reseal(b);
+    expectLoadError(variant("occupancy.vrm", b), "occupancy voxel count");
+  }
+  {
+    Bytes b = bytes_;
+    putU32(b, layout_.region0 + 68, 0xFFFFFFFFu);  // raw row count of region 0
+    reseal(b);
+    expectLoadError(variant("rows.vrm", b), "rows");
+  }
+  {
+    Bytes b = bytes_;
+    const std::size_t raw = getU32(b, layout_.region0 + 68);
+    const std::size_t rows = getU32(b, layout_.region0 + 72);
+    const std::size_t voxels = layout_.region0 + 76 + (raw + rows) * 32;
+    putU64(b, voxels, std::uint64_t{1} << 40);
+    reseal(b);
+    expectLoadError(variant("voxels.vrm", b), "region 0 has");
+  }
+}
+
+TEST_F(RoadmapFileTest, CorruptedFields) {
+  {
+    Bytes b = bytes_;
+    putF64(b, layout_.region0 + 76, 2.0);  // first normal's x component of region 0
+    reseal(b);
+    expectLoadError(variant("normal.vrm", b), "unit normal");
+  }
+  {
+    Bytes b = bytes_;
+    putF64(b, layout_.region0 + 36, std::numeric_limits<double>::quiet_NaN());  // interior x
+    reseal(b);
+    expectLoadError(variant("nan.vrm", b), "not finite");
+  }
+  {
+    Bytes b = bytes_;
+    const std::size_t first_edge = layout_.edge_count + 8;
+    putU32(b, first_edge + 4, static_cast<std::uint32_t>(roadmap_.regions.size()));
+    reseal(b);
+    expectLoadError(variant("endpoint.vrm", b), "endpoints");
+  }
+  {
+    Bytes b = bytes_;
+    putU32(b, 12, 3);  // reserved flags
+    reseal(b);
+    expectLoadError(variant("flags.vrm", b), "reserved flags");
+  }
+  {
+    Bytes b = bytes_;
+    putU32(b, 16, 0);  // nx
+    reseal(b);
+    expectLoadError(variant("dims.vrm", b), "map dimension 0 must be positive");
+  }
+  {
+    Bytes b = bytes_;
+    b.insert(b.end() - 8, 0);  // a stray byte before the checksum
+    reseal(b);
+    expectLoadError(variant("stray.vrm", b), "unexpected bytes");
+  }
+}
+
+TEST_F(RoadmapFileTest, UnwritablePathThrows) {
+  try {
+    saveRoadmap(roadmap_, (dir_ / "no_such_dir" / "x.vrm").string());
+    FAIL() << "saved into a missing folder";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot open for writing"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace voxroad
