@@ -64,12 +64,17 @@ target_link_libraries(voxroad_roadmap PUBLIC voxroad_core Boost::headers
 add_library(voxroad_io
   src/io/nrrd.cpp
   src/io/path_csv.cpp
+  src/io/floorplan.cpp
+  src/io/movingai.cpp
 )
 add_library(voxroad::io ALIAS voxroad_io)
 set_target_properties(voxroad_io PROPERTIES EXPORT_NAME io OUTPUT_NAME voxroad_io
                                             POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(voxroad_io PUBLIC voxroad_core PRIVATE ZLIB::ZLIB
                                         $<BUILD_INTERFACE:voxroad_warnings>)
+
+include(cmake/optional_backends.cmake)
+include(cmake/export_target.cmake)
 
 if(VOXROAD_BUILD_APPS)
   add_subdirectory(apps)

@@ -27,6 +27,15 @@ voxroad_add_test_folder(decomp voxroad::io)
 voxroad_add_test_folder(cover voxroad::roadmap voxroad::io)
 voxroad_add_test_folder(graph voxroad::roadmap voxroad::io)
 voxroad_add_test_folder(roadmap voxroad::roadmap voxroad::io)
+if(TARGET voxroad_io_octomap)
+  voxroad_add_test_folder(io_octomap voxroad::io_octomap)
+endif()
+if(TARGET voxroad_io_pcl)
+  voxroad_add_test_folder(io_pcl voxroad::io_pcl)
+endif()
+if(TARGET voxroad_export)
+  voxroad_add_test_folder(export voxroad::export voxroad::roadmap voxroad::io)
+endif()
 
 # consumer_find_package: install voxroad into a private prefix in the build tree, then
 # configure, build and run tests/consumer against it with find_package(voxroad).

@@ -1,0 +1,1 @@
+# Export writers: target voxroad_export.
