@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Builds the voxroad command-line tool and runs the Safe Corridor demo: `voxroad corridor` on
-# the built-in generated forest map (no map argument), printing the paper's Table I metrics.
-# Extra arguments are passed to `voxroad corridor`, e.g. `bash scripts/demo.sh --help`.
+# Builds the voxroad command-line tool and runs the main job on the built-in forest map:
+# `voxroad build` (cover, exact region graph, roadmap file), then `voxroad reachable` on it.
+# Extra arguments are passed to `voxroad build`, e.g. `bash scripts/demo.sh --robot-radius 0.3`.
 #
 # Environment:
 #   VOXROAD_BUILD_DIR   build directory (default: <repo>/build, shared with scripts/test.sh)
@@ -21,4 +21,8 @@ fi
 cmake "${CONFIGURE[@]}"
 cmake --build "${BUILD}" --target voxroad --parallel "${JOBS}"
 
-exec "${BUILD}/apps/voxroad" corridor "$@"
+# The main job on the built-in forest map: cover the free space with shape-aware regions, build
+# the exact region graph and save the roadmap; then answer a reachability query on it.
+OUT="${BUILD}/forest.vrm"
+"${BUILD}/apps/voxroad" build -o "${OUT}" "$@"
+exec "${BUILD}/apps/voxroad" reachable "${OUT}" --from 3 6 6 --to 47 6 6

@@ -50,3 +50,33 @@ add_test(NAME consumer_find_package
     "-DCONSUMER_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
     -P "${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake")
 set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 600 LABELS consumer)
+
+# Command-line cases: exit codes and messages of the voxroad tool. Cases run in one folder; the
+# build case is a fixture the query cases need.
+if(TARGET voxroad)
+  set(cli_dir ${CMAKE_CURRENT_BINARY_DIR}/cli)
+  function(voxroad_cli_case name expect_exit expect_output)
+    add_test(NAME cli_${name}
+             COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:voxroad>;${ARGN}"
+                     -DEXPECT_EXIT=${expect_exit} "-DEXPECT_OUTPUT=${expect_output}"
+                     -DWORK_DIR=${cli_dir} -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/run_cli_case.cmake)
+    set_tests_properties(cli_${name} PROPERTIES LABELS cli)
+  endfunction()
+  voxroad_cli_case(build_missing_map nonzero "missing.nrrd" build missing.nrrd -o out.vrm -q)
+  voxroad_cli_case(build_bad_extension nonzero "unsupported extension '.xyz'"
+                   build map.xyz -o out.vrm -q)
+  voxroad_cli_case(info_missing_roadmap nonzero "roadmap file 'none.vrm'" info none.vrm)
+  voxroad_cli_case(corridor_bad_mode nonzero "expected 'legacy' or 'shape_aware', got 'fancy'"
+                   corridor --mode fancy -q)
+  voxroad_cli_case(build_forest 0 "components: graph [0-9]+, free space [0-9]+ \\(ok\\)"
+                   build -o forest.vrm -q)
+  set_tests_properties(cli_build_forest PROPERTIES FIXTURES_SETUP forest_roadmap)
+  voxroad_cli_case(reachable_yes 0 "reachable: yes" reachable forest.vrm --from 3 6 6 --to 47 6 6)
+  voxroad_cli_case(reachable_outside nonzero "--from \\(3, 6, 66\\) is outside the map"
+                   reachable forest.vrm --from 3 6 66)
+  voxroad_cli_case(locate_finds_region 0 "region [0-9]+: component 0" locate forest.vrm 3 6 6)
+  voxroad_cli_case(info_describes 0 "regions: [0-9]+ .*edges: [0-9]+, graph components: [0-9]+"
+                   info forest.vrm)
+  set_tests_properties(cli_reachable_yes cli_reachable_outside cli_locate_finds_region
+                       cli_info_describes PROPERTIES FIXTURES_REQUIRED forest_roadmap)
+endif()

@@ -9,10 +9,12 @@
 int main(int argc, char** argv) {
   CLI::App app{"voxroad: convex free-space regions, roadmaps and plans from 3D occupancy maps"};
   app.require_subcommand(1);
+  app.fallthrough();  // global flags such as --quiet may follow the subcommand
   voxroad::cli::GlobalOptions global;
   app.add_flag("-q,--quiet", global.quiet, "No progress bars on stderr");
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks (print a table, optionally JSON)");
   bench->require_subcommand(1);
+  bench->fallthrough();
   voxroad::cli::registerCorridorCommands(app, *bench, global);
   voxroad::cli::registerRoadmapCommands(app, *bench, global);
   try {

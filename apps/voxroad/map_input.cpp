@@ -24,8 +24,7 @@ OccupancyGrid loadMap(const MapArgs& args) {
   }
   const std::string ext = std::filesystem::path(args.path).extension().string();
   if (ext == ".nrrd" || ext == ".nhdr") return readNrrd(args.path);
-  throwInputError("map '", args.path, "': unsupported extension '", ext,
-                  "' (supported: .nrrd)");
+  throwInputError("map '", args.path, "': unsupported extension '", ext, "' (supported: .nrrd)");
 }
 
 std::string mapName(const MapArgs& args) {

@@ -36,7 +36,8 @@ double volumeCoverage(const OccupancyGrid& grid, const std::vector<Region>& regi
   if (cells > kMaxVolumeLatticeCells) cell *= std::cbrt(cells / kMaxVolumeLatticeCells);
   std::vector<const HPolytope*> polys;
   polys.reserve(regions.size());
-  for (const Region& r : regions) polys.push_back(&r.polytope);
+  for (const Region& r : regions)
+    polys.push_back(&r.polytope);
   const double covered = unionVolumeOnLattice(polys, box, cell);
   const double res = grid.resolutionM();
   const double free_volume = static_cast<double>(grid.countFree()) * res * res * res;
@@ -106,7 +107,9 @@ void writeJson(const json& j, const std::string& path) {
   if (!f) throwInputError("--json: error while writing '", path, "'");
 }
 
-Vec3 toVec(const std::vector<double>& v) { return Vec3(v[0], v[1], v[2]); }
+Vec3 toVec(const std::vector<double>& v) {
+  return Vec3(v[0], v[1], v[2]);
+}
 
 // The regions a query point belongs to: polytopes containing it, else (for a free voxel whose
 // centre region set misses the point) the regions whose convex grid holds its voxel.
@@ -122,9 +125,9 @@ std::vector<int> queryRegions(const Roadmap& rm, const Vec3& p, const std::strin
     }
   }
   if (rm.isOccupiedAt(p)) {
-    throwInputError(what, " (", p.x(), ", ", p.y(), ", ", p.z(), ") is in an occupied voxel",
-                    rm.map.inflation_radius_m > 0.0 ? " (after inflation by the robot radius)"
-                                                    : "");
+    throwInputError(
+        what, " (", p.x(), ", ", p.y(), ", ", p.z(), ") is in an occupied voxel",
+        rm.map.inflation_radius_m > 0.0 ? " (after inflation by the robot radius)" : "");
   }
   std::vector<int> ids = rm.locate(p);
   if (!ids.empty()) return ids;
@@ -133,7 +136,8 @@ std::vector<int> queryRegions(const Roadmap& rm, const Vec3& p, const std::strin
       static_cast<std::size_t>(rm.map.dims.x()) *
           (static_cast<std::size_t>(q.y()) +
            static_cast<std::size_t>(rm.map.dims.y()) * static_cast<std::size_t>(q.z()));
-  for (std::uint32_t r : rm.index.regionsAt(lin)) ids.push_back(static_cast<int>(r));
+  for (std::uint32_t r : rm.index.regionsAt(lin))
+    ids.push_back(static_cast<int>(r));
   return ids;
 }
 
@@ -196,12 +200,11 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       irr += r.irredundantConstraints();
     }
     const double n = std::max<double>(1.0, static_cast<double>(rm.regions.size()));
-    std::cout << "roadmap " << *info_path << " (format version " << kRoadmapFormatVersion
-              << ")\n"
+    std::cout << "roadmap " << *info_path << " (format version " << kRoadmapFormatVersion << ")\n"
               << "source: " << rm.map.source << "\n"
-              << format("map: %d x %d x %d voxels of %g m, corner (%g, %g, %g)\n",
-                        rm.map.dims.x(), rm.map.dims.y(), rm.map.dims.z(), rm.map.resolution_m,
-                        rm.map.corner_m.x(), rm.map.corner_m.y(), rm.map.corner_m.z())
+              << format("map: %d x %d x %d voxels of %g m, corner (%g, %g, %g)\n", rm.map.dims.x(),
+                        rm.map.dims.y(), rm.map.dims.z(), rm.map.resolution_m, rm.map.corner_m.x(),
+                        rm.map.corner_m.y(), rm.map.corner_m.z())
               << format("inflation radius: %g m, unknown cells: %s\n", rm.map.inflation_radius_m,
                         rm.map.unknown_policy.c_str())
               << format("decomposition: %s, n = %d\n", toString(rm.decomposition.mode),
@@ -232,11 +235,11 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     }
     for (int id : ids) {
       const Region& r = rm.regions[static_cast<std::size_t>(id)];
-      std::cout << format("region %d: component %d, interior point (%.3f, %.3f, %.3f), radius "
-                          "%.3f m, %d constraints\n",
-                          id, rm.componentOf(id), r.interior_point_m.x(), r.interior_point_m.y(),
-                          r.interior_point_m.z(), r.inscribed_radius_m,
-                          r.irredundantConstraints());
+      std::cout << format(
+          "region %d: component %d, interior point (%.3f, %.3f, %.3f), radius "
+          "%.3f m, %d constraints\n",
+          id, rm.componentOf(id), r.interior_point_m.x(), r.interior_point_m.y(),
+          r.interior_point_m.z(), r.inscribed_radius_m, r.irredundantConstraints());
     }
   });
 
@@ -364,15 +367,14 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
               << cb->mode << ", 1 thread (1T) and " << threads << " threads (NT)\n\n";
     table.print(std::cout);
     out["methods"][cb->mode]["per_map"] = per_map;
-    out["methods"][cb->mode]["summary"] = {
-        {"regions", toJson(r)},
-        {"grid_coverage", toJson(aggregate(grid_c))},
-        {"centre_coverage", toJson(aggregate(centre_c))},
-        {"volume_coverage", toJson(aggregate(volume_c))},
-        {"cover_ms", toJson(aggregate(cover1), true)},
-        {"graph_ms", toJson(aggregate(graph1), true)},
-        {"cover_ms_threads", toJson(aggregate(covern), true)},
-        {"graph_ms_threads", toJson(aggregate(graphn), true)}};
+    out["methods"][cb->mode]["summary"] = {{"regions", toJson(r)},
+                                           {"grid_coverage", toJson(aggregate(grid_c))},
+                                           {"centre_coverage", toJson(aggregate(centre_c))},
+                                           {"volume_coverage", toJson(aggregate(volume_c))},
+                                           {"cover_ms", toJson(aggregate(cover1), true)},
+                                           {"graph_ms", toJson(aggregate(graph1), true)},
+                                           {"cover_ms_threads", toJson(aggregate(covern), true)},
+                                           {"graph_ms_threads", toJson(aggregate(graphn), true)}};
     if (!cb->json.empty()) writeJson(out, cb->json);
   });
 }

@@ -79,7 +79,8 @@ class CellBuffer {
   }
   void append(const Cell* first, const Cell* last) {
     reserveExtra(static_cast<std::size_t>(last - first));
-    for (; first != last; ++first) appendUnchecked() = *first;
+    for (; first != last; ++first)
+      appendUnchecked() = *first;
   }
   void swap(CellBuffer& other) noexcept {
     data_.swap(other.data_);
@@ -142,13 +143,13 @@ class CellDeque {
 
 // Working state of one 2D layer growth (rule 3.3).
 struct LayerWork {
-  CellBuffer layer;         // real cells in insertion order (the new border)
-  Cell line_front[4];       // edge line j: contiguous run starting here ...
-  int line_length[4];       // ... of this many cells, running along d_{j+1}
-  int line_coord[4];        // coordinate of edge line j along d_j
-  CellDeque real[4];        // real cells of edge line j
-  int last_real_coord[4];   // coordinate along d_j of the last non-empty real[j]
-  CellDeque step_real;      // real cells of the step being tried (swapped in on success)
+  CellBuffer layer;        // real cells in insertion order (the new border)
+  Cell line_front[4];      // edge line j: contiguous run starting here ...
+  int line_length[4];      // ... of this many cells, running along d_{j+1}
+  int line_coord[4];       // coordinate of edge line j along d_j
+  CellDeque real[4];       // real cells of edge line j
+  int last_real_coord[4];  // coordinate along d_j of the last non-empty real[j]
+  CellDeque step_real;     // real cells of the step being tried (swapped in on success)
 };
 
 }  // namespace
@@ -166,6 +167,7 @@ struct ConvexGridScratch::Impl {
   LayerWork main_work;
   LayerWork dry_work;
   std::vector<Cell> side_cells;
+  std::size_t grid_voxels = 0;  // voxels in the convex grid so far
 
   void prepare(const OccupancyGrid& grid);
   bool inGrid(std::int32_t lin) const { return stamp[static_cast<std::size_t>(lin)] == current; }
@@ -263,8 +265,7 @@ class Expander {
     return static_cast<std::int64_t>(w.last_real_coord[0] + w.last_real_coord[2]) *
            (w.last_real_coord[1] + w.last_real_coord[3]);
   }
-  DryRun dryRun(int face, const CellBuffer& cells, const int limits[4],
-                const Corner* corners12);
+  DryRun dryRun(int face, const CellBuffer& cells, const int limits[4], const Corner* corners12);
   AttemptOutcome attempt(int face, int iteration);
   void commit(int face, const Corner tmp[4]);
   Region buildRegion(const Voxel& seed) const;
@@ -304,8 +305,7 @@ void Expander::permittedLimits(int face, const int limits[4], const Corner* corn
 
 // Rule 3.2: the first border cell (in list order) whose outer neighbour is a free in-map voxel
 // inside the permitted rectangle. Every in-map voxel may join (Part A.4).
-bool Expander::findSeed(int face, const CellBuffer& cells, const int lim[4],
-                        Cell* seed) const {
+bool Expander::findSeed(int face, const CellBuffer& cells, const int lim[4], Cell* seed) const {
   for (const Cell& c : cells) {
     const Cell q = moved(c, face);
     if (!inMap(q) || !freeAt(q.lin)) continue;
@@ -620,6 +620,7 @@ void Expander::commit(int face, const Corner tmp[4]) {
     }
   }
   s_.face_voxel[face] = border.cells.front();
+  s_.grid_voxels += border.cells.size();
   for (const Cell& c : border.cells)
     s_.stamp[static_cast<std::size_t>(c.lin)] = s_.current;
 }
@@ -633,6 +634,7 @@ Region Expander::buildRegion(const Voxel& seed) const {
   Voxel hi{s_.face_voxel[1].c[0], s_.face_voxel[2].c[1], s_.face_voxel[4].c[2]};
   region.box = VoxelBox{lo, hi};
   // Sorted voxel list by scanning the box in linear order (cheaper than sorting).
+  region.voxels.reserve(s_.grid_voxels);
   for (int z = lo.z; z <= hi.z; ++z) {
     for (int y = lo.y; y <= hi.y; ++y) {
       const std::size_t row = grid_.linearIndex(lo.x, y, z);
@@ -643,8 +645,9 @@ Region Expander::buildRegion(const Voxel& seed) const {
       }
     }
   }
-  HPolytope::Matrix A(kEdges + kFaces, 3);
-  Eigen::VectorXd b(kEdges + kFaces);
+  // At most one row per edge and per face: fixed-capacity storage, no allocation.
+  Eigen::Matrix<double, kEdges + kFaces, 3, Eigen::RowMajor> A;
+  Eigen::Matrix<double, kEdges + kFaces, 1> b;
   int rows = 0;
   for (int e = 0; e < kEdges; ++e) {
     const Corner& c = s_.corners[e];
@@ -698,6 +701,7 @@ Region Expander::run(const Voxel& seed, ExpansionStats* stats) {
   for (Corner& c : s_.corners)
     c = Corner{};
   s_.stamp[static_cast<std::size_t>(s.lin)] = s_.current;
+  s_.grid_voxels = 1;
   for (int i = 0; i < options_.max_expansions; ++i) {
     const AttemptOutcome outcome = attempt(i % kFaces, i);
     if (stats) (*stats)[outcome] += 1;

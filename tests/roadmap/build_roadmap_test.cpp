@@ -37,10 +37,12 @@ OccupancyGrid pocketMap() {
   // A sealed 2 x 2 x 2 cavity inside a solid block on the right.
   for (int z = 2; z < 8; ++z)
     for (int y = 2; y < 8; ++y)
-      for (int x = 18; x < 22; ++x) g.set(Voxel{x, y, z}, kOccupied);
+      for (int x = 18; x < 22; ++x)
+        g.set(Voxel{x, y, z}, kOccupied);
   for (int z = 4; z < 6; ++z)
     for (int y = 4; y < 6; ++y)
-      for (int x = 19; x < 21; ++x) g.set(Voxel{x, y, z}, kFree);
+      for (int x = 19; x < 21; ++x)
+        g.set(Voxel{x, y, z}, kFree);
   // A thin diagonal passage of single voxels (face-connected staircase) in the left part.
   return g;
 }
@@ -68,7 +70,8 @@ void expectContract(const OccupancyGrid& g, const Roadmap& rm, const RoadmapStat
     EXPECT_TRUE(rm.regions[boost::target(*it, rm.graph)].polytope.contains(e.witness_m));
     EXPECT_GT(e.overlap_radius_m, 0.0);
   }
-  for (const Region& r : rm.regions) EXPECT_EQ(countPenetrations(g, r), 0);
+  for (const Region& r : rm.regions)
+    EXPECT_EQ(countPenetrations(g, r), 0);
   // Free voxels of one free component are in regions of one graph component, and vice versa.
   std::vector<int> graph_of_free(static_cast<std::size_t>(free.count), -1);
   for (std::size_t v = 0; v < g.size(); ++v) {
@@ -128,7 +131,8 @@ TEST(BuildRoadmap, RobotRadiusInflatesFirstAndThreadsDoNotChangeTheOutput) {
   EXPECT_DOUBLE_EQ(a.map.inflation_radius_m, 0.25);
   // Inflation made more voxels occupied than the input had.
   std::size_t occupied = 0;
-  for (std::size_t i = 0; i < g.size(); ++i) occupied += a.isOccupied(i) ? 1 : 0;
+  for (std::size_t i = 0; i < g.size(); ++i)
+    occupied += a.isOccupied(i) ? 1 : 0;
   EXPECT_GT(occupied, g.countOccupied());
 }
 

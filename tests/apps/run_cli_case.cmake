@@ -1,0 +1,23 @@
+# Runs one voxroad command line and checks its exit code and output.
+#   -DCOMMAND="voxroad;arg;..."  -DEXPECT_EXIT=0|nonzero  -DEXPECT_OUTPUT=<regex>
+#   -DWORK_DIR=<dir> (the command runs there; created if missing, emptied when -DFRESH=1)
+if(NOT DEFINED COMMAND OR NOT DEFINED EXPECT_EXIT OR NOT DEFINED WORK_DIR)
+  message(FATAL_ERROR "run_cli_case.cmake: COMMAND, EXPECT_EXIT and WORK_DIR are required")
+endif()
+if(FRESH)
+  file(REMOVE_RECURSE "${WORK_DIR}")
+endif()
+file(MAKE_DIRECTORY "${WORK_DIR}")
+execute_process(COMMAND ${COMMAND} WORKING_DIRECTORY "${WORK_DIR}" RESULT_VARIABLE rc
+                OUTPUT_VARIABLE out ERROR_VARIABLE err)
+set(all "${out}${err}")
+if(EXPECT_EXIT STREQUAL "nonzero")
+  if(rc EQUAL 0)
+    message(FATAL_ERROR "expected a non-zero exit, got 0; output:\n${all}")
+  endif()
+elseif(NOT rc EQUAL EXPECT_EXIT)
+  message(FATAL_ERROR "expected exit ${EXPECT_EXIT}, got ${rc}; output:\n${all}")
+endif()
+if(DEFINED EXPECT_OUTPUT AND NOT all MATCHES "${EXPECT_OUTPUT}")
+  message(FATAL_ERROR "output does not match '${EXPECT_OUTPUT}':\n${all}")
+endif()
