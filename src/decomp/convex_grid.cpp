@@ -98,58 +98,17 @@ struct Border {
   int limits[4] = {0, 0, 0, 0};
 };
 
-// A double-ended run of cells with O(1) push at both ends, reused across calls.
-class CellDeque {
- public:
-  void reset(int half_capacity) {
-    const std::size_t need = 2 * static_cast<std::size_t>(half_capacity) + 2;
-    if (buf_.size() < need) buf_.resize(need);
-    head_ = tail_ = need / 2;
-  }
-  bool empty() const { return head_ == tail_; }
-  std::size_t size() const { return tail_ - head_; }
-  const Cell& front() const { return buf_[head_]; }
-  const Cell* begin() const { return buf_.data() + head_; }
-  const Cell* end() const { return buf_.data() + tail_; }
-  void pushBack(const Cell& c) {
-    VOXROAD_ASSERT(tail_ < buf_.size(), "cell deque overflow");
-    buf_[tail_++] = c;
-  }
-  /// Appends an uninitialised cell and returns it (lets callers write fields in place).
-  Cell& appendBack() {
-    VOXROAD_ASSERT(tail_ < buf_.size(), "cell deque overflow");
-    return buf_[tail_++];
-  }
-  /// Prepends an uninitialised cell and returns it.
-  Cell& appendFront() {
-    VOXROAD_ASSERT(head_ > 0, "cell deque underflow");
-    return buf_[--head_];
-  }
-  void pushFront(const Cell& c) {
-    VOXROAD_ASSERT(head_ > 0, "cell deque underflow");
-    buf_[--head_] = c;
-  }
-  void clear() { head_ = tail_ = buf_.size() / 2; }
-  void swap(CellDeque& other) noexcept {
-    buf_.swap(other.buf_);
-    std::swap(head_, other.head_);
-    std::swap(tail_, other.tail_);
-  }
-
- private:
-  std::vector<Cell> buf_;
-  std::size_t head_ = 0, tail_ = 0;
-};
-
-// Working state of one 2D layer growth (rule 3.3).
+// Working state of one 2D layer growth (rule 3.3). Edge line j is a contiguous run of cells;
+// its real cells (those above the grid) are exactly the reference's real[j] list, in the same
+// order, because grid membership does not change during a growth. So only their number is
+// tracked while growing, and the cells are read back from the line when a rule needs them.
 struct LayerWork {
   CellBuffer layer;        // real cells in insertion order (the new border)
   Cell line_front[4];      // edge line j: contiguous run starting here ...
   int line_length[4];      // ... of this many cells, running along d_{j+1}
   int line_coord[4];       // coordinate of edge line j along d_j
-  CellDeque real[4];       // real cells of edge line j
-  int last_real_coord[4];  // coordinate along d_j of the last non-empty real[j]
-  CellDeque step_real;     // real cells of the step being tried (swapped in on success)
+  int real_count[4];       // real cells of edge line j
+  int last_real_coord[4];  // coordinate along d_j of line j when it last had real cells
 };
 
 }  // namespace
@@ -159,7 +118,6 @@ struct ConvexGridScratch::Impl {
   std::uint32_t current = 0;
   std::int32_t stride[3] = {1, 1, 1};
   int dims[3] = {0, 0, 0};
-  int half_capacity = 0;
   Border borders[kFaces];
   Corner corners[kEdges];
   bool valid[kFaces];
@@ -167,6 +125,7 @@ struct ConvexGridScratch::Impl {
   LayerWork main_work;
   LayerWork dry_work;
   std::vector<Cell> side_cells;
+  CellBuffer real_cells;
   std::size_t grid_voxels = 0;  // voxels in the convex grid so far
 
   void prepare(const OccupancyGrid& grid);
@@ -189,12 +148,6 @@ void ConvexGridScratch::Impl::prepare(const OccupancyGrid& grid) {
   stride[0] = 1;
   stride[1] = grid.nx();
   stride[2] = grid.nx() * grid.ny();  // < 2^31: OccupancyGrid limits its size
-  half_capacity = std::max({dims[0], dims[1], dims[2]}) + 2;
-  for (LayerWork* w : {&main_work, &dry_work}) {
-    for (auto& r : w->real)
-      r.reset(half_capacity);
-    w->step_real.reset(half_capacity);
-  }
 }
 
 ConvexGridScratch::ConvexGridScratch() : impl_(std::make_unique<Impl>()) {}
@@ -258,6 +211,7 @@ class Expander {
   void permittedLimits(int face, const int limits[4], const Corner* corners, int lim[4]) const;
   bool findSeed(int face, const CellBuffer& cells, const int lim[4], Cell* seed) const;
   void growLayer(int face, const Cell& seed, const int lim[4], LayerWork& w) const;
+  void appendRealCells(int face, const LayerWork& w, int j, CellBuffer& out) const;
   static std::int64_t area(const int lim[4]) {
     return static_cast<std::int64_t>(lim[0] + lim[2]) * (lim[1] + lim[3]);
   }
@@ -331,56 +285,49 @@ void Expander::growLayer(int face, const Cell& seed, const int lim[4], LayerWork
     w.line_length[j] = 1;
     w.line_coord[j] = coord(seed, kAdjFace[face][j]);
     w.last_real_coord[j] = w.line_coord[j];
-    w.real[j].clear();
-    w.real[j].pushBack(seed);
+    w.real_count[j] = 1;  // the 2D seed lies above the grid
   }
   bool active[4] = {true, true, true, true};
   int remaining = 4;
   for (int k = 0; remaining > 0; k = (k + 1) & 3) {
     if (!active[k]) continue;
-    const int dir = kAdjFace[face][k];              // d_k
-    const int along = kAdjFace[face][(k + 1) & 3];  // lines run along d_{k+1}
     if (w.line_coord[k] + 1 > lim[k]) {
       active[k] = false;
       --remaining;
       continue;
     }
+    const int dir = kAdjFace[face][k];              // d_k
+    const int along = kAdjFace[face][(k + 1) & 3];  // lines run along d_{k+1}
     // Shift edge line k by d_k and classify its cells. Cells are handled as scalars and written
     // field by field: building a Cell on the stack and copying it stalls on store forwarding in
     // this hot loop.
     const Cell& old_front = w.line_front[k];
-    int dir_delta[3] = {0, 0, 0}, along_delta[3] = {0, 0, 0};
-    dir_delta[kFaceAxis[dir]] = kFaceSign[dir];
+    int along_delta[3] = {0, 0, 0};
     along_delta[kFaceAxis[along]] = kFaceSign[along];
-    const int fx = old_front.c[0] + dir_delta[0], fy = old_front.c[1] + dir_delta[1],
-              fz = old_front.c[2] + dir_delta[2];
+    int f[3] = {old_front.c[0], old_front.c[1], old_front.c[2]};
+    f[kFaceAxis[dir]] += kFaceSign[dir];
     const std::int32_t first_lin = old_front.lin + step(dir);
     const std::int32_t along_step = step(along);
-    CellDeque& fresh = w.step_real;
-    fresh.clear();
-    bool blocked = false;
-    int cx = fx, cy = fy, cz = fz;
-    std::int32_t lin = first_lin;
     const int n = w.line_length[k];
     const std::size_t layer_size = w.layer.size();
     w.layer.reserveExtra(static_cast<std::size_t>(n));
+    bool blocked = false;
+    bool first_real = false, last_real = false;
+    int cx = f[0], cy = f[1], cz = f[2];
+    std::int32_t lin = first_lin;
     for (int t = 0; t < n; ++t) {
       if (s_.inGrid(lin + under)) {
         if (!freeAt(lin)) {
           blocked = true;
           break;
         }
-        // Real cells go to the step's edge line and to the layer at once.
-        Cell& out = fresh.appendBack();
-        out.c[0] = cx;
-        out.c[1] = cy;
-        out.c[2] = cz;
-        out.lin = lin;
         Cell& kept = w.layer.appendUnchecked();
         kept.c[0] = cx;
         kept.c[1] = cy;
         kept.c[2] = cz;
         kept.lin = lin;
+        first_real |= t == 0;
+        last_real = t == n - 1;
       }
       cx += along_delta[0];
       cy += along_delta[1];
@@ -394,35 +341,49 @@ void Expander::growLayer(int face, const Cell& seed, const int lim[4], LayerWork
       continue;
     }
     const int back = n - 1;
-    const std::int32_t last_lin = first_lin + along_step * back;
-    auto setCell = [](Cell& c, int x, int y, int z, std::int32_t l) {
-      c.c[0] = x;
-      c.c[1] = y;
-      c.c[2] = z;
-      c.lin = l;
-    };
-    setCell(w.line_front[k], fx, fy, fz, first_lin);
+    Cell& front = w.line_front[k];
+    front.c[0] = f[0];
+    front.c[1] = f[1];
+    front.c[2] = f[2];
+    front.lin = first_lin;
     w.line_coord[k] += 1;
+    w.real_count[k] = static_cast<int>(w.layer.size() - layer_size);
     // The side lines gain the corner cells: line k-1 at its back, line k+1 at its front.
     const int before = (k + 3) & 3, after = (k + 1) & 3;
     w.line_length[before] += 1;
     w.line_length[after] += 1;
-    setCell(w.line_front[after], fx + along_delta[0] * back, fy + along_delta[1] * back,
-            fz + along_delta[2] * back, last_lin);
-    if (!fresh.empty()) {
-      if (fresh.front().lin == first_lin) {
-        setCell(w.real[before].appendBack(), fx, fy, fz, first_lin);
-      }
-      if (fresh.end()[-1].lin == last_lin) {
-        setCell(w.real[after].appendFront(), fx + along_delta[0] * back, fy + along_delta[1] * back,
-                fz + along_delta[2] * back, last_lin);
-      }
-    }
-    w.real[k].swap(fresh);
+    Cell& after_front = w.line_front[after];
+    after_front.c[0] = f[0] + along_delta[0] * back;
+    after_front.c[1] = f[1] + along_delta[1] * back;
+    after_front.c[2] = f[2] + along_delta[2] * back;
+    after_front.lin = first_lin + along_step * back;
+    w.real_count[before] += first_real ? 1 : 0;
+    w.real_count[after] += last_real ? 1 : 0;
     // Only edges k, k-1 and k+1 changed.
-    for (const int j : {k, before, after}) {
-      if (!w.real[j].empty()) w.last_real_coord[j] = w.line_coord[j];
-    }
+    if (w.real_count[k] > 0) w.last_real_coord[k] = w.line_coord[k];
+    if (w.real_count[before] > 0) w.last_real_coord[before] = w.line_coord[before];
+    if (w.real_count[after] > 0) w.last_real_coord[after] = w.line_coord[after];
+  }
+}
+
+// Appends the real cells of edge line j (those above the grid), in line order, to `out`.
+void Expander::appendRealCells(int face, const LayerWork& w, int j, CellBuffer& out) const {
+  const std::int32_t under = -step(face);
+  const int along = kAdjFace[face][(j + 1) & 3];
+  const int axis = kFaceAxis[along], sign = kFaceSign[along];
+  const std::int32_t along_step = step(along);
+  const Cell& front = w.line_front[j];
+  out.reserveExtra(static_cast<std::size_t>(w.real_count[j]));
+  std::int32_t lin = front.lin;
+  int a = front.c[axis];
+  for (int t = 0; t < w.line_length[j]; ++t, lin += along_step, a += sign) {
+    if (!s_.inGrid(lin + under)) continue;
+    Cell& c = out.appendUnchecked();
+    c.c[0] = front.c[0];
+    c.c[1] = front.c[1];
+    c.c[2] = front.c[2];
+    c.c[axis] = a;
+    c.lin = lin;
   }
 }
 
@@ -445,7 +406,7 @@ Expander::DryRun Expander::dryRun(int face, const CellBuffer& cells, const int l
   growLayer(face, seed2d, lim, w);
   if (2 * layerArea(w) < area(lim)) out.valid = false;
   for (int j = 0; j < 4; ++j) {
-    if (w.real[j].empty() || out.slopes[j] != 0) continue;
+    if (w.real_count[j] == 0 || out.slopes[j] != 0) continue;
     const int d = limits[j] - w.line_coord[j];
     if (d > 0) out.slopes[j] = d;
   }
@@ -475,14 +436,16 @@ AttemptOutcome Expander::attempt(int face, int iteration) {
     tmp[j] = s_.corners[kAdjEdge[face][j]];
   const double half = 0.5 * grid_.resolutionM();
   for (int j = 0; j < 4; ++j) {
-    if (w.real[j].empty()) continue;
+    if (w.real_count[j] == 0) continue;
     Corner& c = tmp[j];
     const int d = border.limits[j] - w.line_coord[j];
     VOXROAD_ASSERT(d >= 0, "a layer can only shrink");
     const int other = kAdjFace[face][j];
     if (c.slope == 0) {
       if (d > 0) {  // L1: a new chamfer at this edge
-        const Cell& extreme = w.real[j].front();
+        s_.real_cells.clear();
+        appendRealCells(face, w, j, s_.real_cells);
+        const Cell& extreme = s_.real_cells.front();
         Vec3 offset = Vec3::Zero();
         offset[kFaceAxis[other]] += kFaceSign[other] * half;
         offset[kFaceAxis[face]] -= kFaceSign[face] * half;
@@ -548,7 +511,9 @@ AttemptOutcome Expander::attempt(int face, int iteration) {
     // also the adjacent face's border row next to this face.
     for (int j = 0; j < 4; ++j) {
       if (!new_state[j]) continue;
-      const bool first = sideIsEmpty(w.real[j].begin(), w.real[j].end(), face);
+      s_.real_cells.clear();
+      appendRealCells(face, w, j, s_.real_cells);
+      const bool first = sideIsEmpty(s_.real_cells.begin(), s_.real_cells.end(), face);
       bool second = true;
       if (new_state[j] == 1) {
         const int g = kAdjFace[face][j];
@@ -613,9 +578,9 @@ void Expander::commit(int face, const Corner tmp[4]) {
   for (int j = 0; j < 4; ++j) {
     border.limits[j] = w.last_real_coord[j];
     s_.corners[kAdjEdge[face][j]] = tmp[j];
-    if (tmp[j].slope == 0 && !w.real[j].empty() && border.limits[j] == w.line_coord[j]) {
+    if (tmp[j].slope == 0 && w.real_count[j] > 0 && border.limits[j] == w.line_coord[j]) {
       Border& side = s_.borders[kAdjFace[face][j]];
-      side.cells.append(w.real[j].begin(), w.real[j].end());
+      appendRealCells(face, w, j, side.cells);
       side.limits[kAdjLimit[face][j]] += 1;
     }
   }
