@@ -17,6 +17,7 @@ endif()
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 
 # Warnings for our own targets only (no global flags).
@@ -70,7 +71,7 @@ add_library(voxroad_io
 add_library(voxroad::io ALIAS voxroad_io)
 set_target_properties(voxroad_io PROPERTIES EXPORT_NAME io OUTPUT_NAME voxroad_io
                                             POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(voxroad_io PUBLIC voxroad_core PRIVATE ZLIB::ZLIB
+target_link_libraries(voxroad_io PUBLIC voxroad_core PRIVATE ZLIB::ZLIB PNG::PNG
                                         $<BUILD_INTERFACE:voxroad_warnings>)
 
 include(cmake/optional_backends.cmake)

@@ -28,9 +28,10 @@ group core      libeigen3-dev zlib1g-dev                               # voxroad
 group tests     libgtest-dev libgmock-dev libbenchmark-dev             # tests/, benchmarks
 group apps      libboost-graph-dev nlohmann-json3-dev libcli11-dev     # graph, JSON, apps/ CLI
 group dev       clang-format                                           # formatting (.clang-format)
+group io        libpng-dev                                             # voxroad::io PNG floor plans
 # Later groups go here, e.g.:
 # group ompl    libompl-dev
-# group io-ext  libpcl-dev liboctomap-dev libassimp-dev
+group io-ext    liboctomap-dev libpcl-dev                              # io_octomap, io_pcl readers
 
 if [[ ${#PACKAGES[@]} -eq 0 ]]; then
   echo "setup.sh: no packages selected (VOXROAD_SETUP_SKIP='${VOXROAD_SETUP_SKIP:-}')"

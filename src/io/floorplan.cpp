@@ -1,1 +1,674 @@
-// placeholder
+#include "voxroad/io/floorplan.hpp"
+
+#include <png.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "voxroad/error.hpp"
+
+namespace voxroad {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::uint64_t kMaxVoxels = std::numeric_limits<std::int32_t>::max();
+
+enum class Cell : std::uint8_t { kFree, kOccupied, kUnknown };
+enum class Mode { kTrinary, kScale, kRaw };
+
+/// A decoded image: `channels` interleaved samples per pixel (1 grey, 2 grey + alpha, 3 RGB,
+/// 4 RGBA), rows top to bottom, samples in 0..maxval.
+struct Image {
+  int width = 0;
+  int height = 0;
+  int channels = 1;
+  int maxval = 255;
+  std::vector<std::uint8_t> samples;
+};
+
+/// The map_server parameters of one plan.
+struct PlanSpec {
+  double resolution_m = 0.0;
+  double origin_x_m = 0.0;
+  double origin_y_m = 0.0;
+  bool negate = false;
+  double occupied_thresh = 0.65;
+  double free_thresh = 0.196;
+  Mode mode = Mode::kTrinary;
+};
+
+std::string_view trim(std::string_view s) {
+  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+  while (!s.empty() && space(s.front())) {
+    s.remove_prefix(1);
+  }
+  while (!s.empty() && space(s.back())) {
+    s.remove_suffix(1);
+  }
+  return s;
+}
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) {
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  return out;
+}
+
+/// A printable excerpt of untrusted text for error messages.
+std::string excerpt(std::string_view s) {
+  constexpr std::size_t kMax = 40;
+  std::string out;
+  for (char c : s.substr(0, kMax)) {
+    out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
+  }
+  if (s.size() > kMax) out += "...";
+  return out;
+}
+
+std::optional<double> parseDouble(std::string_view s) {
+  s = trim(s);
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  if (s.empty()) return std::nullopt;
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+/// The whole content of a file. @throws InputError "<kind> '<path>': ..." if it cannot be read.
+std::string readWholeFile(const std::string& path, std::string_view kind) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    throwInputError(kind, " '", path,
+                    "': ", fs::exists(path, ec) ? "not a regular file" : "file not found");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throwInputError(kind, " '", path, "': cannot open the file for reading");
+  std::string bytes;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec) bytes.reserve(static_cast<std::size_t>(size));
+  bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (in.bad()) throwInputError(kind, " '", path, "': reading the file failed");
+  return bytes;
+}
+
+// ---- PGM ------------------------------------------------------------------------------------
+
+/// Throws InputError "PGM '<path>': field '<field>': <details>".
+template <typename... Args>
+[[noreturn]] void failPgm(const std::string& path, std::string_view field, const Args&... details) {
+  throwInputError("PGM '", path, "': field '", field, "': ", details...);
+}
+
+bool isSpace(char c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
+}
+
+/// Skips whitespace and '#' comments (which run to the end of the line).
+void skipSpaceAndComments(std::string_view s, std::size_t& i) {
+  while (i < s.size()) {
+    if (isSpace(s[i])) {
+      ++i;
+    } else if (s[i] == '#') {
+      while (i < s.size() && s[i] != '\n' && s[i] != '\r') {
+        ++i;
+      }
+    } else {
+      break;
+    }
+  }
+}
+
+/// Reads a non-negative decimal header integer after optional whitespace and comments.
+std::uint64_t readPgmHeaderInt(const std::string& path, std::string_view s, std::size_t& i,
+                               std::string_view field) {
+  skipSpaceAndComments(s, i);
+  if (i == s.size()) failPgm(path, field, "the file ends before this header value");
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(s.data() + i, s.data() + s.size(), v);
+  const std::size_t used = static_cast<std::size_t>(end - (s.data() + i));
+  if (ec == std::errc::result_out_of_range) {
+    failPgm(path, field, "value '", excerpt(s.substr(i, used)), "' is too large");
+  }
+  if (ec != std::errc() || (used < s.size() - i && !isSpace(s[i + used]) && s[i + used] != '#')) {
+    failPgm(path, field, "expected a non-negative decimal integer, got '",
+            excerpt(s.substr(i, std::min<std::size_t>(s.size() - i, 12))), "'");
+  }
+  i += used;
+  return v;
+}
+
+Image parsePgm(const std::string& path, std::string_view s) {
+  const bool binary = s[1] == '5';
+  std::size_t i = 2;
+  const std::uint64_t width = readPgmHeaderInt(path, s, i, "width");
+  const std::uint64_t height = readPgmHeaderInt(path, s, i, "height");
+  const std::uint64_t maxval = readPgmHeaderInt(path, s, i, "maxval");
+  if (width == 0) failPgm(path, "width", "must be positive, got 0");
+  if (height == 0) failPgm(path, "height", "must be positive, got 0");
+  if (width > kMaxVoxels || height > kMaxVoxels || width * height > kMaxVoxels) {
+    failPgm(path, "width", width, " x ", height,
+            " pixels exceed the supported maximum of 2^31 - 1");
+  }
+  if (maxval == 0 || maxval > 65535) {
+    failPgm(path, "maxval", "must be 1..255, got ", maxval);
+  }
+  if (maxval > 255) {
+    failPgm(path, "maxval", "16-bit PGM (maxval ", maxval,
+            ") is not supported; voxroad reads 8-bit plans (maxval 1..255), convert the image");
+  }
+  Image img;
+  img.width = static_cast<int>(width);
+  img.height = static_cast<int>(height);
+  img.maxval = static_cast<int>(maxval);
+  const std::size_t count = static_cast<std::size_t>(width * height);
+  if (binary) {
+    // Exactly one whitespace byte separates maxval from the raster.
+    if (i < s.size() && !isSpace(s[i])) {
+      failPgm(path, "maxval", "expected one whitespace byte after maxval, got '",
+              excerpt(s.substr(i, 1)), "'");
+    }
+    if (i < s.size()) ++i;
+    const std::size_t available = s.size() - i;
+    if (available < count) {
+      failPgm(path, "data", "truncated pixel data: expected ", count, " bytes (", width, " x ",
+              height, ") after the header, got ", available);
+    }
+    img.samples.assign(s.begin() + static_cast<std::ptrdiff_t>(i),
+                       s.begin() + static_cast<std::ptrdiff_t>(i + count));
+    for (std::size_t p = 0; p < count; ++p) {
+      if (img.samples[p] > maxval) {
+        failPgm(path, "data", "pixel value ", int{img.samples[p]}, " at column ", p % width,
+                ", row ", p / width, " exceeds maxval ", maxval);
+      }
+    }
+    return img;
+  }
+  img.samples.resize(count);
+  for (std::size_t p = 0; p < count; ++p) {
+    skipSpaceAndComments(s, i);
+    if (i == s.size()) {
+      failPgm(path, "data", "truncated pixel data: expected ", count, " values (", width, " x ",
+              height, "), got ", p);
+    }
+    unsigned v = 0;
+    const auto [end, ec] = std::from_chars(s.data() + i, s.data() + s.size(), v);
+    const std::size_t used = static_cast<std::size_t>(end - (s.data() + i));
+    if (ec != std::errc() || (used < s.size() - i && !isSpace(s[i + used]) && s[i + used] != '#')) {
+      failPgm(path, "data", "value ", p, " (column ", p % width, ", row ", p / width,
+              ") is not a decimal integer: '",
+              excerpt(s.substr(i, std::min<std::size_t>(s.size() - i, 12))), "'");
+    }
+    if (v > maxval) {
+      failPgm(path, "data", "pixel value ", v, " at column ", p % width, ", row ", p / width,
+              " exceeds maxval ", maxval);
+    }
+    img.samples[p] = static_cast<std::uint8_t>(v);
+    i += used;
+  }
+  return img;
+}
+
+// ---- PNG ------------------------------------------------------------------------------------
+
+/// State shared with the libpng callbacks. libpng reports errors by longjmp to the setjmp in
+/// decodePng, so everything that needs cleaning up lives here, outside that function's frame.
+struct PngDecoder {
+  png_structp png = nullptr;
+  png_infop info = nullptr;
+  const std::string* bytes = nullptr;
+  std::size_t pos = 0;
+  char message[256] = {};
+  Image image;
+  std::vector<png_bytep> rows;
+
+  ~PngDecoder() {
+    if (png) png_destroy_read_struct(&png, info ? &info : nullptr, nullptr);
+  }
+};
+
+void pngError(png_structp png, png_const_charp message) {
+  auto* d = static_cast<PngDecoder*>(png_get_error_ptr(png));
+  std::snprintf(d->message, sizeof(d->message), "%s", message);
+  png_longjmp(png, 1);
+}
+
+void pngWarning(png_structp, png_const_charp) {}
+
+void pngRead(png_structp png, png_bytep out, png_size_t n) {
+  auto* d = static_cast<PngDecoder*>(png_get_io_ptr(png));
+  if (d->bytes->size() - d->pos < n) png_error(png, "truncated data: the file ends early");
+  std::memcpy(out, d->bytes->data() + d->pos, n);
+  d->pos += n;
+}
+
+/// Decodes into d.image; returns false with d.message set on a libpng error. Only trivially
+/// destructible locals live here, so the longjmp of an error skips no destructor.
+bool decodePng(PngDecoder& d) {
+  if (setjmp(png_jmpbuf(d.png))) return false;
+  png_set_read_fn(d.png, &d, pngRead);
+  png_read_info(d.png, d.info);
+  const png_uint_32 width = png_get_image_width(d.png, d.info);
+  const png_uint_32 height = png_get_image_height(d.png, d.info);
+  if (width == 0 || height == 0 || std::uint64_t{width} * height > kMaxVoxels) {
+    std::snprintf(d.message, sizeof(d.message),
+                  "%u x %u pixels: sizes must be positive and at most 2^31 - 1 pixels in total",
+                  static_cast<unsigned>(width), static_cast<unsigned>(height));
+    return false;
+  }
+  png_set_expand(d.png);  // palette -> RGB, grey below 8 bits -> 8 bits, tRNS -> alpha
+  png_set_strip_16(d.png);
+  png_set_interlace_handling(d.png);
+  png_read_update_info(d.png, d.info);
+  const int channels = png_get_channels(d.png, d.info);
+  const std::size_t row_bytes = png_get_rowbytes(d.png, d.info);
+  if (channels < 1 || channels > 4 || row_bytes != std::size_t{width} * channels) {
+    std::snprintf(d.message, sizeof(d.message), "unsupported pixel layout (%d channels)", channels);
+    return false;
+  }
+  d.image.width = static_cast<int>(width);
+  d.image.height = static_cast<int>(height);
+  d.image.channels = channels;
+  d.image.maxval = 255;
+  d.image.samples.resize(row_bytes * height);
+  d.rows.resize(height);
+  for (png_uint_32 r = 0; r < height; ++r) {
+    d.rows[r] = d.image.samples.data() + row_bytes * r;
+  }
+  png_read_image(d.png, d.rows.data());
+  return true;
+}
+
+Image parsePng(const std::string& path, const std::string& bytes) {
+  PngDecoder d;
+  d.bytes = &bytes;
+  d.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &d, pngError, pngWarning);
+  if (d.png) d.info = png_create_info_struct(d.png);
+  if (!d.png || !d.info) throwInputError("PNG '", path, "': cannot initialise libpng");
+  if (!decodePng(d)) throwInputError("PNG '", path, "': ", d.message);
+  return std::move(d.image);
+}
+
+// ---- Image sniffing ---------------------------------------------------------------------------
+
+constexpr unsigned char kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+
+bool isPng(std::string_view s) {
+  return s.size() >= 8 && std::memcmp(s.data(), kPngSignature, 8) == 0;
+}
+
+bool isPnm(std::string_view s) {
+  return s.size() >= 2 && s[0] == 'P' && s[1] >= '1' && s[1] <= '7';
+}
+
+/// Decodes the bytes of a PGM or PNG file, recognised by its signature.
+Image decodeImage(const std::string& path, const std::string& bytes) {
+  if (isPng(bytes)) return parsePng(path, bytes);
+  if (isPnm(bytes)) {
+    if (bytes[1] == '5' || bytes[1] == '2') return parsePgm(path, bytes);
+    throwInputError("Image '", path, "': field 'magic': Netpbm type 'P", bytes[1],
+                    "' is not supported; voxroad reads greyscale PGM ('P5', 'P2') and PNG");
+  }
+  throwInputError("Image '", path,
+                  "': field 'magic': not a PGM ('P5' or 'P2') or PNG file; it starts with '",
+                  excerpt(std::string_view(bytes).substr(0, 8)), "'");
+}
+
+Image readImage(const std::string& path) {
+  return decodeImage(path, readWholeFile(path, "Image"));
+}
+
+bool hasImageExtension(const std::string& path) {
+  const std::string ext = lower(fs::path(path).extension().string());
+  return ext == ".pgm" || ext == ".png" || ext == ".pnm";
+}
+
+// ---- yaml -----------------------------------------------------------------------------------
+
+/// One `key: value` line of the flat map_server yaml.
+struct YamlEntry {
+  int line = 0;
+  bool is_list = false;
+  std::string scalar;
+  std::vector<std::string> items;
+};
+
+/// Throws InputError "Floorplan '<path>': line <line>: field '<field>': <details>" (no line
+/// part when line is 0).
+template <typename... Args>
+[[noreturn]] void failField(const std::string& path, int line, std::string_view field,
+                            const Args&... details) {
+  if (line > 0) {
+    throwInputError("Floorplan '", path, "': line ", line, ": field '", field, "': ", details...);
+  }
+  throwInputError("Floorplan '", path, "': field '", field, "': ", details...);
+}
+
+/// Removes a '#' comment (at the start or after whitespace, outside quotes).
+std::string_view stripComment(std::string_view line) {
+  char quote = 0;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quote) {
+      if (c == quote) quote = 0;
+    } else if (c == '\'' || c == '"') {
+      quote = c;
+    } else if (c == '#' && (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) {
+      return line.substr(0, i);
+    }
+  }
+  return line;
+}
+
+std::string_view unquote(std::string_view s) {
+  if (s.size() >= 2 && (s.front() == '\'' || s.front() == '"') && s.back() == s.front()) {
+    return s.substr(1, s.size() - 2);
+  }
+  return s;
+}
+
+std::map<std::string, YamlEntry> parseYaml(const std::string& path, std::string_view text) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  std::map<std::string, YamlEntry> entries;
+  int line_no = 0;
+  while (!text.empty()) {
+    ++line_no;
+    const std::size_t nl = text.find('\n');
+    const std::string_view raw = text.substr(0, nl);
+    text.remove_prefix(nl == std::string_view::npos ? text.size() : nl + 1);
+    const std::string_view content = stripComment(raw);
+    const std::string_view line = trim(content);
+    if (line.empty() || line == "---" || line == "...") continue;
+    if (content.front() == ' ' || content.front() == '\t') {
+      throwInputError("Floorplan '", path, "': line ", line_no, ": '", excerpt(line),
+                      "' is indented; voxroad reads flat 'key: value' map_server yaml (lists "
+                      "in [ ])");
+    }
+    const std::size_t colon = line.find(':');
+    if (colon == std::string_view::npos) {
+      throwInputError("Floorplan '", path, "': line ", line_no, ": '", excerpt(line),
+                      "' is not a 'key: value' line");
+    }
+    const std::string key(unquote(trim(line.substr(0, colon))));
+    if (key.empty()) {
+      throwInputError("Floorplan '", path, "': line ", line_no, ": empty key in '", excerpt(line),
+                      "'");
+    }
+    const std::string_view value = trim(line.substr(colon + 1));
+    YamlEntry entry;
+    entry.line = line_no;
+    if (!value.empty() && value.front() == '[') {
+      if (value.back() != ']') {
+        failField(path, line_no, key, "list '", excerpt(value),
+                  "' does not end with ']' on the same line");
+      }
+      entry.is_list = true;
+      std::string_view inner = trim(value.substr(1, value.size() - 2));
+      while (!inner.empty()) {
+        const std::size_t comma = inner.find(',');
+        const std::string_view item = trim(inner.substr(0, comma));
+        if (item.empty())
+          failField(path, line_no, key, "empty item in list '", excerpt(value), "'");
+        entry.items.emplace_back(unquote(item));
+        if (comma == std::string_view::npos) break;
+        inner.remove_prefix(comma + 1);
+        if (trim(inner).empty()) {
+          failField(path, line_no, key, "empty item in list '", excerpt(value), "'");
+        }
+      }
+    } else if (!value.empty() && value.front() == '{') {
+      failField(path, line_no, key, "mappings are not supported in a map_server yaml");
+    } else {
+      entry.scalar = std::string(unquote(value));
+    }
+    const auto [it, inserted] = entries.emplace(key, std::move(entry));
+    if (!inserted) {
+      failField(path, line_no, key, "given twice (first on line ", it->second.line, ")");
+    }
+  }
+  return entries;
+}
+
+const YamlEntry* findEntry(const std::map<std::string, YamlEntry>& entries, const char* key) {
+  const auto it = entries.find(key);
+  return it == entries.end() ? nullptr : &it->second;
+}
+
+const std::string& scalarOf(const std::string& path, const char* key, const YamlEntry& e) {
+  if (e.is_list) failField(path, e.line, key, "expected a single value, got a list");
+  if (e.scalar.empty()) failField(path, e.line, key, "empty value");
+  return e.scalar;
+}
+
+double numberOf(const std::string& path, const char* key, const YamlEntry& e) {
+  const std::string& s = scalarOf(path, key, e);
+  const std::optional<double> v = parseDouble(s);
+  if (!v) failField(path, e.line, key, "'", excerpt(s), "' is not a finite number");
+  return *v;
+}
+
+/// Reads a threshold field (default if absent), which must lie in [0, 1].
+double thresholdOf(const std::string& path, const std::map<std::string, YamlEntry>& entries,
+                   const char* key, double fallback) {
+  const YamlEntry* e = findEntry(entries, key);
+  if (!e) return fallback;
+  const double v = numberOf(path, key, *e);
+  if (v < 0.0 || v > 1.0) failField(path, e->line, key, "must lie in [0, 1], got ", v);
+  return v;
+}
+
+/// The spec and image path of a yaml plan.
+PlanSpec parseSpec(const std::string& path, const std::map<std::string, YamlEntry>& entries) {
+  PlanSpec spec;
+  const YamlEntry* res = findEntry(entries, "resolution");
+  if (!res) failField(path, 0, "resolution", "missing required field");
+  spec.resolution_m = numberOf(path, "resolution", *res);
+  if (spec.resolution_m <= 0.0) {
+    failField(path, res->line, "resolution", "must be positive, got ", spec.resolution_m);
+  }
+  if (const YamlEntry* o = findEntry(entries, "origin")) {
+    if (!o->is_list) {
+      failField(path, o->line, "origin", "expected a list [x, y, yaw], got '", excerpt(o->scalar),
+                "'");
+    }
+    // Three numbers per map_server; four are accepted (the fourth ignored) for plans such as
+    // upo_lab/robbi_1.yaml.
+    if (o->items.size() != 3 && o->items.size() != 4) {
+      failField(path, o->line, "origin", "expected [x, y, yaw] (3 numbers; a 4th is ignored), got ",
+                o->items.size(), " values");
+    }
+    double v[3];
+    for (int a = 0; a < 3; ++a) {
+      const std::optional<double> d = parseDouble(o->items[a]);
+      if (!d) {
+        failField(path, o->line, "origin", "value ", a + 1, " '", excerpt(o->items[a]),
+                  "' is not a finite number");
+      }
+      v[a] = *d;
+    }
+    if (o->items.size() == 4 && !parseDouble(o->items[3])) {
+      failField(path, o->line, "origin", "value 4 '", excerpt(o->items[3]),
+                "' is not a finite number");
+    }
+    if (v[2] != 0.0) {
+      failField(path, o->line, "origin", "yaw ", v[2],
+                " rad is not 0; voxroad grids are axis-aligned, so rotated plans are not "
+                "supported (rotate the image instead)");
+    }
+    spec.origin_x_m = v[0];
+    spec.origin_y_m = v[1];
+  }
+  if (const YamlEntry* n = findEntry(entries, "negate")) {
+    const std::string s = lower(scalarOf(path, "negate", *n));
+    if (s == "1" || s == "true") {
+      spec.negate = true;
+    } else if (s == "0" || s == "false") {
+      spec.negate = false;
+    } else {
+      failField(path, n->line, "negate", "expected 0, 1, true or false, got '", excerpt(s), "'");
+    }
+  }
+  spec.occupied_thresh = thresholdOf(path, entries, "occupied_thresh", 0.65);
+  spec.free_thresh = thresholdOf(path, entries, "free_thresh", 0.196);
+  if (spec.free_thresh > spec.occupied_thresh) {
+    const YamlEntry* f = findEntry(entries, "free_thresh");
+    failField(path, f ? f->line : 0, "free_thresh", spec.free_thresh, " is above occupied_thresh ",
+              spec.occupied_thresh);
+  }
+  if (const YamlEntry* m = findEntry(entries, "mode")) {
+    const std::string s = lower(scalarOf(path, "mode", *m));
+    if (s == "trinary") {
+      spec.mode = Mode::kTrinary;
+    } else if (s == "scale") {
+      spec.mode = Mode::kScale;
+    } else if (s == "raw") {
+      spec.mode = Mode::kRaw;
+    } else {
+      failField(path, m->line, "mode", "expected trinary, scale or raw, got '", excerpt(s), "'");
+    }
+  }
+  return spec;
+}
+
+// ---- Classification and extrusion
+// ----------------------------------------------------------------
+
+Cell threshold(double p, const PlanSpec& spec) {
+  if (p > spec.occupied_thresh) return Cell::kOccupied;
+  if (p < spec.free_thresh) return Cell::kFree;
+  return Cell::kUnknown;
+}
+
+Cell classify(const std::uint8_t* px, int channels, int maxval, const PlanSpec& spec) {
+  const bool has_alpha = channels == 2 || channels == 4;
+  const int colours = has_alpha ? channels - 1 : channels;
+  int sum = 0;
+  for (int c = 0; c < colours; ++c) {
+    sum += px[c];
+  }
+  const double mean = static_cast<double>(sum) / colours;
+  if (spec.mode == Mode::kRaw) {
+    double v = mean * 255.0 / maxval;
+    if (spec.negate) v = 255.0 - v;
+    v = std::round(v);
+    return v > 100.0 ? Cell::kUnknown : threshold(v / 100.0, spec);
+  }
+  if (spec.mode == Mode::kScale && has_alpha && px[channels - 1] == 0) return Cell::kUnknown;
+  const double p = spec.negate ? mean / maxval : (maxval - mean) / maxval;
+  return threshold(p, spec);
+}
+
+OccupancyGrid extrude(const std::string& path, const Image& img, const PlanSpec& spec,
+                      const FloorplanOptions& options) {
+  const double res = spec.resolution_m;
+  const double layers = options.height_m / res;
+  // A small tolerance so that e.g. 2.5 m / 0.05 m gives 50 layers, not 51.
+  const double nz_real = std::ceil(layers * (1.0 - 1e-12));
+  const int walls = (options.floor ? 1 : 0) + (options.ceiling ? 1 : 0);
+  const std::uint64_t plane = static_cast<std::uint64_t>(img.width) * img.height;
+  if (nz_real > static_cast<double>(kMaxVoxels) ||
+      static_cast<double>(plane) * nz_real > static_cast<double>(kMaxVoxels)) {
+    throwInputError("Floorplan '", path, "': ", img.width, " x ", img.height, " x ", nz_real,
+                    " voxels (height ", options.height_m, " m at resolution ", res,
+                    " m) exceed the supported maximum of 2^31 - 1");
+  }
+  const int nz = std::max(1, static_cast<int>(nz_real));
+  if (nz <= walls) {
+    throwInputError("Floorplan '", path, "': option 'height_m': ", options.height_m,
+                    " m at resolution ", res, " m gives ", nz,
+                    " layer(s), none left between floor and ceiling");
+  }
+  const std::uint8_t unknown = options.unknown == UnknownPolicy::kFree ? kFree : kOccupied;
+  std::vector<std::uint8_t> layer(static_cast<std::size_t>(plane));
+  const std::size_t nx = static_cast<std::size_t>(img.width);
+  for (int r = 0; r < img.height; ++r) {
+    const std::size_t y = static_cast<std::size_t>(img.height - 1 - r);  // row 0 is the top
+    const std::uint8_t* row = img.samples.data() + nx * img.channels * r;
+    for (std::size_t c = 0; c < nx; ++c) {
+      const Cell cell = classify(row + c * img.channels, img.channels, img.maxval, spec);
+      std::uint8_t value = unknown;
+      if (cell == Cell::kOccupied) value = kOccupied;
+      if (cell == Cell::kFree) value = kFree;
+      layer[c + nx * y] = value;
+    }
+  }
+  OccupancyGrid grid(img.width, img.height, nz, res, Vec3(spec.origin_x_m, spec.origin_y_m, 0.0));
+  std::vector<std::uint8_t>& cells = grid.cells();
+  for (int k = 0; k < nz; ++k) {
+    auto begin = cells.begin() + static_cast<std::ptrdiff_t>(plane * k);
+    if ((k == 0 && options.floor) || (k == nz - 1 && options.ceiling)) {
+      std::fill(begin, begin + static_cast<std::ptrdiff_t>(plane), kOccupied);
+    } else {
+      std::copy(layer.begin(), layer.end(), begin);
+    }
+  }
+  return grid;
+}
+
+}  // namespace
+
+void FloorplanOptions::validate() const {
+  if (!std::isfinite(height_m) || height_m <= 0.0) {
+    throwInputError("FloorplanOptions: height_m must be positive and finite, got ", height_m);
+  }
+  if (!std::isfinite(resolution_m) || resolution_m < 0.0) {
+    throwInputError("FloorplanOptions: resolution_m must be 0 (not given) or positive, got ",
+                    resolution_m);
+  }
+  if (unknown != UnknownPolicy::kOccupied && unknown != UnknownPolicy::kFree) {
+    throwInputError("FloorplanOptions: unknown must be UnknownPolicy::kOccupied or kFree, got ",
+                    static_cast<int>(unknown));
+  }
+}
+
+OccupancyGrid readFloorplan(const std::string& path, const FloorplanOptions& options) {
+  options.validate();
+  const std::string bytes = readWholeFile(path, "Floorplan");
+  if (isPng(bytes) || isPnm(bytes) || hasImageExtension(path)) {
+    if (options.resolution_m == 0.0) {
+      throwInputError("Floorplan '", path,
+                      "': option 'resolution_m': a bare image records no resolution; set "
+                      "FloorplanOptions::resolution_m (e.g. 0.05) or read its map_server yaml");
+    }
+    PlanSpec spec;
+    spec.resolution_m = options.resolution_m;
+    return extrude(path, decodeImage(path, bytes), spec, options);
+  }
+  const std::map<std::string, YamlEntry> entries = parseYaml(path, bytes);
+  const YamlEntry* image_entry = findEntry(entries, "image");
+  if (!image_entry) failField(path, 0, "image", "missing required field");
+  const fs::path image_name(scalarOf(path, "image", *image_entry));
+  const PlanSpec spec = parseSpec(path, entries);
+  const std::string image_path =
+      (image_name.is_absolute() ? image_name : fs::path(path).parent_path() / image_name).string();
+  std::error_code ec;
+  if (!fs::exists(image_path, ec)) {
+    failField(path, image_entry->line, "image", "image file '", image_path,
+              "' not found (a relative path is resolved against the yaml's folder)");
+  }
+  Image img;
+  try {
+    img = readImage(image_path);
+  } catch (const InputError& e) {
+    failField(path, image_entry->line, "image", e.what());
+  }
+  return extrude(path, img, spec, options);
+}
+
+}  // namespace voxroad
