@@ -8,7 +8,16 @@ add_executable(voxroad
   voxroad/stats_table.cpp
   voxroad/map_input.cpp
   voxroad/roadmap_commands.cpp
+  voxroad/export_commands.cpp
 )
-target_link_libraries(voxroad PRIVATE voxroad::io voxroad::roadmap CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(voxroad PRIVATE voxroad::io voxroad::roadmap voxroad::export CLI11::CLI11 nlohmann_json::nlohmann_json
                                       voxroad_warnings)
+# Optional readers (built when their packages are found).
+foreach(backend io_octomap io_pcl)
+  if(TARGET voxroad_${backend})
+    target_link_libraries(voxroad PRIVATE voxroad::${backend})
+    string(TOUPPER ${backend} upper)
+    target_compile_definitions(voxroad PRIVATE VOXROAD_HAVE_${upper}=1)
+  endif()
+endforeach()
 install(TARGETS voxroad RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

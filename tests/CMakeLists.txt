@@ -63,7 +63,7 @@ if(TARGET voxroad)
     set_tests_properties(cli_${name} PROPERTIES LABELS cli)
   endfunction()
   voxroad_cli_case(build_missing_map nonzero "missing.nrrd" build missing.nrrd -o out.vrm -q)
-  voxroad_cli_case(build_bad_extension nonzero "unsupported extension '.xyz'"
+  voxroad_cli_case(build_bad_extension nonzero "unsupported format '.xyz'"
                    build map.xyz -o out.vrm -q)
   voxroad_cli_case(info_missing_roadmap nonzero "roadmap file 'none.vrm'" info none.vrm)
   voxroad_cli_case(corridor_bad_mode nonzero "expected 'legacy' or 'shape_aware', got 'fancy'"

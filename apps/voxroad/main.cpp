@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "export_commands.hpp"
 #include "voxroad/error.hpp"
 
 int main(int argc, char** argv) {
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   bench->fallthrough();
   voxroad::cli::registerCorridorCommands(app, *bench, global);
   voxroad::cli::registerRoadmapCommands(app, *bench, global);
+  voxroad::cli::registerExportCommands(app, global);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

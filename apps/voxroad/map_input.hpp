@@ -1,27 +1,44 @@
-// Map input shared by the subcommands: a file by extension, or the built-in forest map.
+// Map input shared by the subcommands: a file by extension (or --format), or the built-in
+// forest map.
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "voxroad/grid/occupancy_grid.hpp"
 
 namespace voxroad::cli {
 
 struct MapArgs {
-  std::string path;  ///< empty: the built-in forest map
+  std::string path;    ///< empty: the built-in forest map
+  std::string format;  ///< empty: from the extension
   std::uint64_t forest_seed = 0;
+  double resolution_m = 0.0;  ///< bare images, point clouds; MovingAI voxel size (default 1)
+  double height_m = 2.5;      ///< floor plans: extrusion height
+  bool no_floor = false;
+  bool no_ceiling = false;
+  std::string unknown = "occupied";  ///< unknown cells: occupied | free
+  int crop_margin_voxels = -1;       ///< MovingAI: crop to the blocked box plus this margin
+  std::vector<double> crop_m;        ///< OctoMap, point clouds: x0 y0 z0 x1 y1 z1 (metres)
 };
 
-/// Adds the positional MAP argument and --forest-seed.
+/// Adds the positional MAP argument and the map options.
 void addMapOptions(CLI::App& cmd, MapArgs& args);
 
-/// Reads the map (by extension) or generates the built-in forest. @throws InputError.
+/// Adds the map options without the positional argument (for commands taking several maps).
+void addMapReadOptions(CLI::App& cmd, MapArgs& args);
+
+/// Reads the map (by --format or extension) or generates the built-in forest.
+/// @throws InputError naming the file and what is wrong.
 OccupancyGrid loadMap(const MapArgs& args);
 
 /// A short name for tables: the file stem, or "forest_seed_N".
 std::string mapName(const MapArgs& args);
+
+/// True if `path` has an extension loadMap reads.
+bool isMapFile(const std::string& path);
 
 /// Peak resident set size of this process so far (MiB).
 double peakRssMb();

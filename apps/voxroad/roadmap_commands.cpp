@@ -282,10 +282,12 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     int max_expansions = -1;
     double robot_radius_m = 0.0;
     std::string json;
+    MapArgs map;
   };
   auto cb = std::make_shared<CoverBenchArgs>();
   CLI::App* bc = bench.add_subcommand("cover", "Full free-space cover and exact region graph");
-  bc->add_option("--maps", cb->maps, "Map files or folders (.nrrd)")->required();
+  bc->add_option("--maps", cb->maps, "Map files or folders of map files")->required();
+  addMapReadOptions(*bc, cb->map);
   bc->add_option("--threads", cb->threads, "Threads of the second run (0: all cores)")
       ->capture_default_str();
   bc->add_option("--mode", cb->mode, "legacy | shape_aware")->capture_default_str();
@@ -299,10 +301,10 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       if (fs::is_directory(in)) {
         std::vector<std::string> found;
         for (const auto& e : fs::directory_iterator(in)) {
-          if (e.is_regular_file() && e.path().extension() == ".nrrd") found.push_back(e.path());
+          if (e.is_regular_file() && isMapFile(e.path())) found.push_back(e.path());
         }
         std::sort(found.begin(), found.end());
-        if (found.empty()) throwInputError("--maps: no .nrrd file in folder '", in, "'");
+        if (found.empty()) throwInputError("--maps: no map file in folder '", in, "'");
         files.insert(files.end(), found.begin(), found.end());
       } else if (fs::is_regular_file(in)) {
         files.push_back(in);
@@ -319,7 +321,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     std::vector<double> regions, grid_c, centre_c, volume_c, cover1, graph1, covern, graphn;
     ProgressBar bar("cover", files.size(), !global.quiet);
     for (std::size_t i = 0; i < files.size(); ++i) {
-      MapArgs ma;
+      MapArgs ma = cb->map;
       ma.path = files[i];
       const std::string name = mapName(ma);
       const OccupancyGrid map = loadMap(ma);

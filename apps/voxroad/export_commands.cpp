@@ -1,0 +1,95 @@
+// `voxroad export`.
+#include "export_commands.hpp"
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "voxroad/error.hpp"
+#include "voxroad/export/drake.hpp"
+#include "voxroad/export/graph_files.hpp"
+#include "voxroad/export/mesh.hpp"
+#include "voxroad/export/svg.hpp"
+#include "voxroad/io/path_csv.hpp"
+#include "voxroad/roadmap/roadmap_file.hpp"
+
+namespace voxroad::cli {
+namespace {
+
+struct ExportArgs {
+  std::string roadmap;
+  std::string format;
+  std::string out;
+  double height_m = 0.0;
+  std::string edges;
+  std::string path_csv;
+  bool ascii = false;
+};
+
+// Rejects an option given for a format it does not apply to.
+void requireFormat(const CLI::Option* option, const std::string& format,
+                   const std::string& wanted) {
+  if (option->count() > 0 && format != wanted) {
+    throwInputError(option->get_name(), " applies to --format ", wanted, " only (got --format ",
+                    format, ")");
+  }
+}
+
+}  // namespace
+
+void registerExportCommands(CLI::App& app, const GlobalOptions&) {
+  auto args = std::make_shared<ExportArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "export", "Write a roadmap for other tools: Drake YAML, PLY/OBJ mesh, GraphML/DOT, SVG");
+  cmd->add_option("roadmap", args->roadmap, "Roadmap file (.vrm)")->required();
+  cmd->add_option("-f,--format", args->format, "drake | ply | obj | graphml | dot | svg")
+      ->required()
+      ->check(CLI::IsMember({"drake", "ply", "obj", "graphml", "dot", "svg"}));
+  cmd->add_option("-o,--output", args->out, "File to write")->required();
+  CLI::Option* height =
+      cmd->add_option("--height", args->height_m, "svg: slice height z (m; default: mid-map)");
+  CLI::Option* edges = cmd->add_option(
+      "--edges", args->edges, "drake: edges JSON to write (default: OUTPUT with .edges.json)");
+  CLI::Option* path = cmd->add_option("--path", args->path_csv, "svg: path CSV (x,y,z) to draw");
+  CLI::Option* ascii = cmd->add_flag("--ascii", args->ascii, "ply: ASCII instead of binary");
+  cmd->callback([args, height, edges, path, ascii]() {
+    const std::string& format = args->format;
+    requireFormat(height, format, "svg");
+    requireFormat(path, format, "svg");
+    requireFormat(edges, format, "drake");
+    requireFormat(ascii, format, "ply");
+    const Roadmap rm = loadRoadmap(args->roadmap);
+    std::string also;
+    if (format == "drake") {
+      DrakeOptions options;
+      options.edges_path =
+          args->edges.empty()
+              ? std::filesystem::path(args->out).replace_extension(".edges.json").string()
+              : args->edges;
+      writeDrake(rm, args->out, options);
+      also = options.edges_path;
+    } else if (format == "ply") {
+      PlyOptions options;
+      options.binary = !args->ascii;
+      writePly(rm, args->out, options);
+    } else if (format == "obj") {
+      writeObj(rm, args->out);
+      also = objMaterialPath(args->out);
+    } else if (format == "graphml") {
+      writeGraphml(rm, args->out);
+    } else if (format == "dot") {
+      writeDot(rm, args->out);
+    } else {
+      SvgOptions options;
+      if (height->count() > 0) options.z_m = args->height_m;
+      if (!args->path_csv.empty()) options.path_m = readPathCsv(args->path_csv);
+      writeSvg(rm, args->out, options);
+    }
+    std::cout << "wrote " << args->out << (also.empty() ? "" : " and " + also) << " ("
+              << rm.regions.size() << " regions, " << boost::num_edges(rm.graph) << " edges)"
+              << std::endl;
+  });
+}
+
+}  // namespace voxroad::cli

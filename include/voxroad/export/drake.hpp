@@ -1,0 +1,34 @@
+/// @file
+/// Export of the regions for Drake: a YAML file that pydrake's LoadIrisRegionsYamlFile (and
+/// C++ `yaml::LoadYamlFile<IrisRegions>`) reads as a name -> HPolyhedron map, and a JSON file
+/// with the region graph's edges. Formats: docs/exports.md.
+#pragma once
+
+#include <string>
+
+#include "voxroad/roadmap/roadmap.hpp"
+
+namespace voxroad {
+
+/// Options of writeDrake.
+struct DrakeOptions {
+  /// Also write the edges JSON (writeRegionEdgesJson) to this path; empty: no edges file.
+  std::string edges_path;
+};
+
+/// Writes the regions' irredundant polytopes as a Drake IrisRegions YAML file: a mapping from
+/// regionName(i, n) to `{ambient_dimension: 3, A: [[ax, ay, az], ...], b: [...]}` in world
+/// metres, keys in region order (zero-padded names, so name order is region order). Numbers are
+/// written with round-trip precision. An empty roadmap gives an empty mapping `{}`.
+/// @throws InputError naming the path (of the YAML or of the edges file) if it cannot be
+/// written.
+void writeDrake(const Roadmap& roadmap, const std::string& path, const DrakeOptions& options = {});
+
+/// Writes the region graph's edges as JSON, each undirected edge in both directions (so
+/// 2 * edges entries, sorted by (from, to)), each with the region names and ids, the witness
+/// point (a point inside both polytopes), the overlap radius and the length (distance between
+/// the interior points), in metres.
+/// @throws InputError naming the path if it cannot be written.
+void writeRegionEdgesJson(const Roadmap& roadmap, const std::string& path);
+
+}  // namespace voxroad

@@ -1,0 +1,114 @@
+#include "voxroad/export/common.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "voxroad/error.hpp"
+
+namespace voxroad {
+namespace {
+
+// Golden-ratio conjugate: consecutive multiples are spread evenly over the hue circle.
+constexpr double kGoldenHueStep = 0.6180339887498949;
+constexpr double kFirstHue = 0.08;
+
+Rgb hsvToRgb(double hue, double saturation, double value) {
+  const double h6 = hue * 6.0;
+  const int sector = static_cast<int>(h6) % 6;
+  const double f = h6 - std::floor(h6);
+  const double p = value * (1.0 - saturation);
+  const double q = value * (1.0 - saturation * f);
+  const double t = value * (1.0 - saturation * (1.0 - f));
+  double r = 0.0, g = 0.0, b = 0.0;
+  switch (sector) {
+    case 0:
+      r = value, g = t, b = p;
+      break;
+    case 1:
+      r = q, g = value, b = p;
+      break;
+    case 2:
+      r = p, g = value, b = t;
+      break;
+    case 3:
+      r = p, g = q, b = value;
+      break;
+    case 4:
+      r = t, g = p, b = value;
+      break;
+    default:
+      r = value, g = p, b = q;
+      break;
+  }
+  const auto byte = [](double c) {
+    return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0));
+  };
+  return {byte(r), byte(g), byte(b)};
+}
+
+}  // namespace
+
+Rgb regionColour(int region) {
+  const auto id = static_cast<std::uint64_t>(std::max(region, 0));
+  // The fractional part of id * step, computed from an exact product of integers modulo a
+  // large power of two so that the result does not drift for large ids.
+  constexpr std::uint64_t kScale = std::uint64_t{1} << 32;
+  const auto step = static_cast<std::uint64_t>(kGoldenHueStep * static_cast<double>(kScale));
+  const std::uint64_t turns = (id * step) % kScale;
+  double hue = kFirstHue + static_cast<double>(turns) / static_cast<double>(kScale);
+  if (hue >= 1.0) hue -= 1.0;
+  const bool even = id % 2 == 0;
+  return hsvToRgb(hue, even ? 0.65 : 0.5, even ? 0.9 : 0.75);
+}
+
+std::string hexColour(const Rgb& colour) {
+  char text[8];
+  std::snprintf(text, sizeof text, "#%02x%02x%02x", colour.r, colour.g, colour.b);
+  return text;
+}
+
+std::string regionName(std::size_t region, std::size_t region_count) {
+  std::size_t digits = 1;
+  for (std::size_t n = region_count > 0 ? region_count - 1 : 0; n >= 10; n /= 10)
+    ++digits;
+  digits = std::max<std::size_t>(digits, 5);
+  std::string id = std::to_string(region);
+  if (id.size() < digits) id.insert(0, digits - id.size(), '0');
+  return "region_" + id;
+}
+
+std::string formatNumber(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  std::array<char, 40> buffer{};
+  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+  std::string text(buffer.data(), result.ptr);
+  const std::size_t exponent = text.find('e');
+  const std::size_t mantissa_end = exponent == std::string::npos ? text.size() : exponent;
+  if (text.find('.') == std::string::npos) text.insert(mantissa_end, ".0");
+  return text;
+}
+
+namespace detail {
+
+OutputFile::OutputFile(const std::string& path, bool binary)
+    : path_(path),
+      out_(path, binary ? std::ios::out | std::ios::binary | std::ios::trunc
+                        : std::ios::out | std::ios::trunc) {
+  if (!out_) throwInputError("cannot open '", path, "' for writing: ", std::strerror(errno));
+}
+
+void OutputFile::close() {
+  out_.flush();
+  const bool ok = static_cast<bool>(out_);
+  out_.close();
+  if (!ok || !out_) throwInputError("error while writing '", path_, "'");
+}
+
+}  // namespace detail
+}  // namespace voxroad

@@ -1,0 +1,84 @@
+#include "voxroad/export/drake.hpp"
+
+#include <algorithm>
+#include <tuple>
+#include <vector>
+
+#include "voxroad/export/common.hpp"
+
+namespace voxroad {
+namespace {
+
+void writeVector(std::ostream& out, const Eigen::Vector3d& v) {
+  out << '[' << formatNumber(v.x()) << ", " << formatNumber(v.y()) << ", " << formatNumber(v.z())
+      << ']';
+}
+
+struct DirectedEdge {
+  std::size_t from = 0;
+  std::size_t to = 0;
+  const RegionEdge* edge = nullptr;
+};
+
+}  // namespace
+
+void writeDrake(const Roadmap& roadmap, const std::string& path, const DrakeOptions& options) {
+  detail::OutputFile file(path);
+  std::ostream& out = file.stream();
+  const std::size_t n = roadmap.regions.size();
+  out << "# voxroad regions as Drake IrisRegions (name -> HPolyhedron {x : A x <= b}), world "
+         "metres; "
+      << n << " regions\n";
+  if (n == 0) out << "{}\n";
+  for (std::size_t i = 0; i < n; ++i) {
+    const HPolytope& p = roadmap.regions[i].polytope;
+    out << regionName(i, n) << ":\n  ambient_dimension: 3\n  A:";
+    if (p.rows() == 0) out << " []";
+    out << '\n';
+    for (int r = 0; r < p.rows(); ++r) {
+      out << "    - ";
+      writeVector(out, p.A().row(r).transpose());
+      out << '\n';
+    }
+    out << "  b: [";
+    for (int r = 0; r < p.rows(); ++r)
+      out << (r > 0 ? ", " : "") << formatNumber(p.b()[r]);
+    out << "]\n";
+  }
+  file.close();
+  if (!options.edges_path.empty()) writeRegionEdgesJson(roadmap, options.edges_path);
+}
+
+void writeRegionEdgesJson(const Roadmap& roadmap, const std::string& path) {
+  const RegionGraph& g = roadmap.graph;
+  std::vector<DirectedEdge> edges;
+  edges.reserve(2 * boost::num_edges(g));
+  for (auto [it, end] = boost::edges(g); it != end; ++it) {
+    const auto u = static_cast<std::size_t>(boost::source(*it, g));
+    const auto v = static_cast<std::size_t>(boost::target(*it, g));
+    edges.push_back({u, v, &g[*it]});
+    edges.push_back({v, u, &g[*it]});
+  }
+  std::sort(edges.begin(), edges.end(), [](const DirectedEdge& a, const DirectedEdge& b) {
+    return std::tie(a.from, a.to) < std::tie(b.from, b.to);
+  });
+
+  detail::OutputFile file(path);
+  std::ostream& out = file.stream();
+  const std::size_t n = roadmap.regions.size();
+  out << "{\n  \"format\": \"voxroad_region_edges\",\n  \"version\": 1,\n"
+      << "  \"units\": \"m\",\n  \"region_count\": " << n << ",\n  \"edges\": [";
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const DirectedEdge& e = edges[i];
+    out << (i > 0 ? "," : "") << "\n    {\"from\": \"" << regionName(e.from, n) << "\", \"to\": \""
+        << regionName(e.to, n) << "\", \"from_index\": " << e.from << ", \"to_index\": " << e.to
+        << ", \"witness_m\": ";
+    writeVector(out, e.edge->witness_m);
+    out << ", \"overlap_radius_m\": " << formatNumber(e.edge->overlap_radius_m)
+        << ", \"length_m\": " << formatNumber(e.edge->length_m) << '}';
+  }
+  out << (edges.empty() ? "]\n}\n" : "\n  ]\n}\n");
+  file.close();
+}
+
+}  // namespace voxroad

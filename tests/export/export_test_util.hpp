@@ -1,0 +1,64 @@
+// Shared pieces of the export tests: a small roadmap built from a small map, file reading.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "voxroad/roadmap/build_roadmap.hpp"
+
+namespace voxroad::test {
+
+/// A 12 x 10 x 6 map (0.25 m voxels, corner off the origin) with a pillar, a low block, a
+/// beam and isolated voxels, so that the cover has several regions, chamfered ones among them, and
+/// edges.
+inline OccupancyGrid smallExportMap() {
+  OccupancyGrid g(12, 10, 6, 0.25, Vec3(1.0, -2.0, 0.5));
+  for (int z = 0; z < 6; ++z)
+    for (int y = 4; y < 6; ++y)
+      for (int x = 5; x < 7; ++x)
+        g.set(Voxel{x, y, z}, kOccupied);
+  for (int z = 0; z < 2; ++z)
+    for (int y = 0; y < 3; ++y)
+      for (int x = 9; x < 12; ++x)
+        g.set(Voxel{x, y, z}, kOccupied);
+  for (int x = 0; x < 4; ++x)
+    g.set(Voxel{x, 8, 4}, kOccupied);
+  // Isolated obstacle voxels: the regions grown beside them get 45 degree chamfer rows.
+  for (const Voxel& v : {Voxel{2, 2, 2}, Voxel{3, 7, 1}, Voxel{8, 6, 3}, Voxel{10, 8, 4},
+                         Voxel{2, 5, 5}, Voxel{9, 1, 4}, Voxel{7, 2, 1}})
+    g.set(v, kOccupied);
+  return g;
+}
+
+/// The roadmap of smallExportMap() with default options (built once per test executable).
+inline const Roadmap& smallExportRoadmap() {
+  static const Roadmap roadmap = [] {
+    RoadmapStats stats;
+    Roadmap rm = buildRoadmap(smallExportMap(), RoadmapOptions{}, &stats);
+    EXPECT_EQ(stats.status, RoadmapStatus::kOk);
+    return rm;
+  }();
+  return roadmap;
+}
+
+/// Whole file as a string (binary-safe); empty if it cannot be read.
+inline std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+/// The lines of a text.
+inline std::vector<std::string> splitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    lines.push_back(line);
+  return lines;
+}
+
+}  // namespace voxroad::test
