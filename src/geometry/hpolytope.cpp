@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "lp_kernel.hpp"
@@ -16,7 +18,6 @@ namespace voxroad {
 namespace {
 
 using Vec3 = Eigen::Vector3d;
-using Vec4 = Eigen::Vector4d;
 using lp::detail::SmallBuffer;
 
 /// Polytopes up to this many rows run without heap allocation (intersections: twice that).
@@ -43,9 +44,9 @@ constexpr double kWitnessStepTolerances = 2.0;
 /// (their slack is then constant along it).
 constexpr double kParallelSlope = 1e-12;
 
-/// The start square of a facet polygon has this times the half-diagonal of the bounding box as
-/// half side, so it covers the whole section of the box by the facet plane.
-constexpr double kClipSquareMargin = 1.5;
+/// A witness must satisfy every other row with at least this slack times max(1, |b|_inf) (local
+/// frame): far above the rounding of a . x there, so the point needs no exact re-check.
+constexpr double kWitnessMarginRel = 1e-12;
 
 /// Vertices closer than max(tol, this * box size) are merged: the floor covers the rounding of
 /// the clipping when the caller passes tol = 0.
@@ -58,16 +59,30 @@ struct RowBlock {
   int n = 0;
 };
 
-const double* rowPtr(const double* a, int i) { return a + static_cast<std::ptrdiff_t>(3) * i; }
-Eigen::Map<const Vec3> rowOf(const double* a, int i) { return Eigen::Map<const Vec3>(rowPtr(a, i)); }
+const double* rowPtr(const double* a, int i) {
+  return a + static_cast<std::ptrdiff_t>(3) * i;
+}
+Eigen::Map<const Vec3> rowOf(const double* a, int i) {
+  return Eigen::Map<const Vec3>(rowPtr(a, i));
+}
 
 /// Direction code of an exactly axis-aligned unit row: 2k for +e_k, 2k + 1 for -e_k, else -1.
 int axisCode(const double* a) {
-  for (int k = 0; k < 3; ++k) {
-    if (a[(k + 1) % 3] != 0.0 || a[(k + 2) % 3] != 0.0) continue;
-    if (a[k] == 1.0) return 2 * k;
-    if (a[k] == -1.0) return 2 * k + 1;
+  const bool zero0 = a[0] == 0.0;
+  const bool zero1 = a[1] == 0.0;
+  const bool zero2 = a[2] == 0.0;
+  int k = -1;
+  if (zero1 && zero2) {
+    k = 0;
+  } else if (zero0 && zero2) {
+    k = 1;
+  } else if (zero0 && zero1) {
+    k = 2;
+  } else {
+    return -1;
   }
+  if (a[k] == 1.0) return 2 * k;
+  if (a[k] == -1.0) return 2 * k + 1;
   return -1;
 }
 
@@ -131,7 +146,8 @@ struct Ball {
 
 Ball largestBall(const RowBlock* blocks, int count, const AxisRows& axes, const Vec3& origin) {
   int n = 0;
-  for (int blk = 0; blk < count; ++blk) n += blocks[blk].n;
+  for (int blk = 0; blk < count; ++blk)
+    n += blocks[blk].n;
   SmallBuffer<double, 2 * kStackRows * 4> rows(4 * n);
   SmallBuffer<double, 2 * kStackRows> rhs(n);
   int index = 0;
@@ -198,87 +214,227 @@ bool localBounds(const double* a, const double* bLocal, int m, const AxisRows& a
   return true;
 }
 
-/// Clips a convex polygon (in 3D, on some plane) by n . x <= offset, Sutherland-Hodgman style.
-/// Points within tol of the line count as on it and are kept, so no near-duplicate points are
-/// created where the line passes through a vertex.
-void clipPolygon(std::vector<Vec3>& polygon, std::vector<Vec3>& scratch,
-                 std::vector<double>& distance, const Eigen::Map<const Vec3>& n, double offset,
-                 double tol) {
-  const int count = static_cast<int>(polygon.size());
-  distance.resize(polygon.size());
-  bool allInside = true;
-  for (int k = 0; k < count; ++k) {
-    distance[k] = n.dot(polygon[k]) - offset;
-    allInside = allInside && distance[k] <= tol;
-  }
-  if (allInside) return;
-  scratch.clear();
-  for (int k = 0; k < count; ++k) {
-    const int next = (k + 1 == count) ? 0 : k + 1;
-    const double dP = distance[k];
-    const double dQ = distance[next];
-    const bool inP = dP <= tol;
-    const bool inQ = dQ <= tol;
-    if (inP) scratch.push_back(polygon[k]);
-    // A crossing needs a new point only if the inside end is strictly inside.
-    if (inP != inQ && std::min(dP, dQ) < -tol) {
-      const double t = dP / (dP - dQ);
-      scratch.push_back(polygon[k] + t * (polygon[next] - polygon[k]));
-    }
-  }
-  polygon.swap(scratch);
+/// Monotone substitute for atan2 in [0, 4) (cheaper, enough for sorting by angle).
+double pseudoAngle(double x, double y) {
+  const double r = std::abs(x) + std::abs(y);
+  if (r == 0.0) return 0.0;
+  const double t = x / r;
+  return y >= 0.0 ? 1.0 - t : 3.0 + t;
 }
 
-/// Facet polygons of a bounded polytope in the local frame, each counter-clockwise seen from
-/// outside. Of coplanar duplicate rows only the first gets a facet.
-struct Facets {
-  std::vector<Vec3> points;  ///< Polygon vertices, facet after facet.
-  std::vector<int> start;    ///< Facet f spans points[start[f], start[f + 1]).
-  std::vector<int> row;      ///< Row of facet f.
-  int count() const { return static_cast<int>(row.size()); }
-};
+/// Initial capacity of the clipping buffers (a box with a dozen chamfers has ~30 vertices).
+constexpr std::size_t kReserveVertices = 64;
 
-Facets facetPolygons(const double* a, const double* bLocal, int m, const Vec3& lo, const Vec3& hi,
-                     double tol) {
-  Facets facets;
-  facets.start.push_back(0);
-  const Vec3 centre = 0.5 * (lo + hi);
-  const double halfSide = kClipSquareMargin * 0.5 * (hi - lo).norm() + tol;
-  std::vector<Vec3> polygon;
-  std::vector<Vec3> scratch;
-  std::vector<double> distance;
-  for (int i = 0; i < m; ++i) {
-    const auto ai = rowOf(a, i);
-    bool duplicate = false;
-    for (int j = 0; j < i && !duplicate; ++j) {
-      duplicate = (rowOf(a, j) - ai).cwiseAbs().maxCoeff() <= kSameNormalTol &&
-                  std::abs(bLocal[j] - bLocal[i]) <= tol;
+/// A convex polyhedron as vertices and faces (vertex index cycles, counter-clockwise seen from
+/// outside, each tagged with the plane it lies on), clipped by one half-space at a time.
+/// Vertices within tol of a clipping plane count as on it and are kept, so planes through
+/// vertices or edges do not create near-duplicate vertices.
+class ClippedPolyhedron {
+ public:
+  /// The box [lo, hi]; planes[code] tags the face with direction code (2k: +e_k, 2k+1: -e_k).
+  ClippedPolyhedron(const Vec3& lo, const Vec3& hi, const std::array<int, 6>& planes) {
+    // One allocation per buffer for typical regions (box plus a dozen cuts).
+    for (auto* buffer : {&verts_, &nextVerts_})
+      buffer->reserve(kReserveVertices);
+    for (auto* buffer : {&faceVerts_, &nextFaceVerts_})
+      buffer->reserve(4 * kReserveVertices);
+    for (auto* buffer : {&faceStart_, &facePlane_, &nextFaceStart_, &nextFacePlane_, &remap_}) {
+      buffer->reserve(kReserveVertices);
     }
-    if (duplicate) continue;
+    distance_.reserve(kReserveVertices);
+    cap_.reserve(kReserveVertices);
+    cutEdges_.reserve(kReserveVertices);
+    angle_.reserve(kReserveVertices);
+    for (int v = 0; v < 8; ++v) {
+      verts_.emplace_back((v & 1) ? hi.x() : lo.x(), (v & 2) ? hi.y() : lo.y(),
+                          (v & 4) ? hi.z() : lo.z());
+    }
+    faceStart_.push_back(0);
+    for (int code = 0; code < 6; ++code) {
+      const int k = code / 2;
+      const int bit = 1 << k;
+      const int side = (code % 2 == 0) ? bit : 0;
+      const int u = 1 << ((k + 1) % 3);
+      const int w = 1 << ((k + 2) % 3);
+      // (u, w, e_k) is right-handed, so side, +u, +u+w, +w runs counter-clockwise seen from +e_k.
+      std::array<int, 4> cycle{side, side | u, side | u | w, side | w};
+      if (code % 2 == 1) std::swap(cycle[1], cycle[3]);
+      faceVerts_.insert(faceVerts_.end(), cycle.begin(), cycle.end());
+      faceStart_.push_back(static_cast<int>(faceVerts_.size()));
+      facePlane_.push_back(planes[code]);
+    }
+  }
 
-    // Start square on the plane, centred at the projection of the box centre; (u, v, a_i) is a
-    // right-handed frame, so the square runs counter-clockwise seen from outside.
+  /// Keeps the part with n . x <= offset + tol; the cap face gets tag `plane`. Returns false
+  /// once nothing is left.
+  bool clip(const Vec3& n, double offset, int plane, double tol) {
+    const int count = static_cast<int>(verts_.size());
+    if (count == 0) return false;
+    distance_.resize(verts_.size());
+    int outside = 0;
+    for (int v = 0; v < count; ++v) {
+      distance_[v] = n.dot(verts_[v]) - offset;
+      outside += distance_[v] > tol ? 1 : 0;
+    }
+    if (outside == 0) return true;
+    if (outside == count) {
+      verts_.clear();
+      faceVerts_.clear();
+      faceStart_.assign(1, 0);
+      facePlane_.clear();
+      return false;
+    }
+    remap_.assign(verts_.size(), -1);
+    nextVerts_.clear();
+    cap_.clear();
+    for (int v = 0; v < count; ++v) {
+      if (distance_[v] > tol) continue;
+      remap_[v] = static_cast<int>(nextVerts_.size());
+      if (distance_[v] >= -tol) cap_.push_back(remap_[v]);
+      nextVerts_.push_back(verts_[v]);
+    }
+    cutEdges_.clear();
+    nextFaceVerts_.clear();
+    nextFaceStart_.assign(1, 0);
+    nextFacePlane_.clear();
+    for (int f = 0; f + 1 < static_cast<int>(faceStart_.size()); ++f) {
+      const int begin = faceStart_[f];
+      const int end = faceStart_[f + 1];
+      const std::size_t start = nextFaceVerts_.size();
+      for (int k = begin; k < end; ++k) {
+        const int u = faceVerts_[k];
+        const int w = faceVerts_[k + 1 == end ? begin : k + 1];
+        const bool inU = distance_[u] <= tol;
+        const bool inW = distance_[w] <= tol;
+        if (inU) nextFaceVerts_.push_back(remap_[u]);
+        // A crossing needs a new vertex only if its inside end is strictly inside.
+        if (inU != inW && std::min(distance_[u], distance_[w]) < -tol) {
+          nextFaceVerts_.push_back(cutVertex(u, w));
+        }
+      }
+      if (nextFaceVerts_.size() - start < 3) {
+        nextFaceVerts_.resize(start);
+        continue;
+      }
+      nextFaceStart_.push_back(static_cast<int>(nextFaceVerts_.size()));
+      nextFacePlane_.push_back(facePlane_[f]);
+    }
+    if (cap_.size() >= 3) addCap(n, plane);
+    verts_.swap(nextVerts_);
+    faceVerts_.swap(nextFaceVerts_);
+    faceStart_.swap(nextFaceStart_);
+    facePlane_.swap(nextFacePlane_);
+    return true;
+  }
+
+  const std::vector<Vec3>& vertices() const { return verts_; }
+  int faceCount() const { return static_cast<int>(facePlane_.size()); }
+  int facePlane(int f) const { return facePlane_[f]; }
+  /// Area vector (normal times area) of face f.
+  Vec3 faceAreaVector(int f) const {
+    const int begin = faceStart_[f];
+    const Vec3& p0 = verts_[faceVerts_[begin]];
+    Vec3 area = Vec3::Zero();
+    for (int k = begin + 1; k + 1 < faceStart_[f + 1]; ++k) {
+      area += (verts_[faceVerts_[k]] - p0).cross(verts_[faceVerts_[k + 1]] - p0);
+    }
+    return 0.5 * area;
+  }
+
+ private:
+  /// The vertex where edge (u, w) crosses the plane, shared by the edge's two faces.
+  int cutVertex(int u, int w) {
+    const int lo = std::min(u, w);
+    const int hi = std::max(u, w);
+    for (const auto& e : cutEdges_) {
+      if (e[0] == lo && e[1] == hi) return e[2];
+    }
+    VOXROAD_ASSERT(distance_[lo] * distance_[hi] < 0.0, "clipped edge does not cross the plane");
+    const double t = distance_[lo] / (distance_[lo] - distance_[hi]);
+    const int index = static_cast<int>(nextVerts_.size());
+    nextVerts_.push_back(verts_[lo] + t * (verts_[hi] - verts_[lo]));
+    cap_.push_back(index);
+    cutEdges_.push_back({lo, hi, index});
+    return index;
+  }
+
+  /// The new face on the clipping plane: its vertices sorted by angle around their centroid,
+  /// counter-clockwise seen from +n.
+  void addCap(const Vec3& n, int plane) {
+    Vec3 centre = Vec3::Zero();
+    for (int v : cap_)
+      centre += nextVerts_[v];
+    centre /= static_cast<double>(cap_.size());
     int least = 0;
     for (int k = 1; k < 3; ++k) {
-      if (std::abs(ai[k]) < std::abs(ai[least])) least = k;
+      if (std::abs(n[k]) < std::abs(n[least])) least = k;
     }
-    const Vec3 u = ai.cross(Vec3::Unit(least)).normalized();
-    const Vec3 v = ai.cross(u);
-    const Vec3 q = centre - (ai.dot(centre) - bLocal[i]) * ai;
-    polygon.assign({q - halfSide * (u + v), q + halfSide * (u - v), q + halfSide * (u + v),
-                    q - halfSide * (u - v)});
-    for (int j = 0; j < m && !polygon.empty(); ++j) {
-      if (j != i) clipPolygon(polygon, scratch, distance, rowOf(a, j), bLocal[j], tol);
+    const Vec3 u = n.cross(Vec3::Unit(least)).normalized();
+    const Vec3 w = n.cross(u);
+    angle_.clear();
+    for (int v : cap_) {
+      const Vec3 d = nextVerts_[v] - centre;
+      angle_.emplace_back(pseudoAngle(d.dot(u), d.dot(w)), v);
     }
-    if (polygon.empty()) continue;
-    facets.points.insert(facets.points.end(), polygon.begin(), polygon.end());
-    facets.start.push_back(static_cast<int>(facets.points.size()));
-    facets.row.push_back(i);
+    std::sort(angle_.begin(), angle_.end());
+    for (const auto& entry : angle_)
+      nextFaceVerts_.push_back(entry.second);
+    nextFaceStart_.push_back(static_cast<int>(nextFaceVerts_.size()));
+    nextFacePlane_.push_back(plane);
   }
-  return facets;
+
+  std::vector<Vec3> verts_;
+  std::vector<int> faceVerts_;
+  std::vector<int> faceStart_;
+  std::vector<int> facePlane_;
+  std::vector<Vec3> nextVerts_;
+  std::vector<int> nextFaceVerts_;
+  std::vector<int> nextFaceStart_;
+  std::vector<int> nextFacePlane_;
+  std::vector<double> distance_;
+  std::vector<int> remap_;
+  std::vector<int> cap_;
+  std::vector<std::array<int, 3>> cutEdges_;
+  std::vector<std::pair<double, int>> angle_;
+};
+
+/// The polytope A x <= b clipped out of its bounding box, in the local frame. Plane tags are
+/// row indices, or m + code for a bounding-box face that is not a row.
+struct LocalPolyhedron {
+  Vec3 origin = Vec3::Zero();
+  Vec3 lo = Vec3::Zero();
+  Vec3 hi = Vec3::Zero();
+  std::vector<double> offset;              ///< Local offsets of the rows, then of the 6 box faces.
+  std::optional<ClippedPolyhedron> shape;  ///< Empty if the polytope is.
+};
+
+LocalPolyhedron clipPolytope(const HPolytope::Matrix& A, const Eigen::VectorXd& b, double tol) {
+  const int m = static_cast<int>(b.size());
+  const RowBlock block{A.data(), b.data(), m};
+  const AxisRows axes = axisRows(&block, 1);
+  LocalPolyhedron out;
+  out.origin = frameOrigin(&block, 1, axes);
+  out.offset.resize(static_cast<std::size_t>(m) + 6);
+  for (int i = 0; i < m; ++i)
+    out.offset[i] = b[i] - rowOf(A.data(), i).dot(out.origin);
+  if (!localBounds(A.data(), out.offset.data(), m, axes, out.lo, out.hi)) return out;
+  std::array<int, 6> planes{};
+  for (int code = 0; code < 6; ++code) {
+    const int k = code / 2;
+    out.offset[m + code] = code % 2 == 0 ? out.hi[k] : -out.lo[k];
+    planes[code] = axes.complete() ? axes.row[code] : m + code;
+  }
+  out.shape.emplace(out.lo, out.hi, planes);
+  for (int i = 0; i < m; ++i) {
+    if (!out.shape->clip(rowOf(A.data(), i), out.offset[i], i, tol)) {
+      out.shape.reset();
+      break;
+    }
+  }
+  return out;
 }
 
-/// Rows of the polytope shifted into the frame at its own origin.
+/// The tightest axis rows of a polytope and the origin of its local frame.
 struct LocalFrame {
   Vec3 origin = Vec3::Zero();
   AxisRows axes;
@@ -293,9 +449,9 @@ LocalFrame localFrame(const HPolytope::Matrix& A, const Eigen::VectorXd& b) {
 }
 
 /// One removeRedundant pass. Rows live in the local frame, also as structure-of-arrays with
-/// the offset of dropped rows (and of the row under test) set to +inf, so the O(m) witness
-/// checks are branch-light loops. Rows sharing a normal are linked in circular lists, and the
-/// tightest alive axis rows are tracked, so that most rows are settled by O(m) checks and only
+/// the offset of dropped rows (and of the row under test) set to +inf, so that the O(m) witness
+/// checks are short branch-light loops. Rows sharing a normal are linked in circular lists and
+/// the tightest alive axis rows are tracked, so most rows are settled by O(m) checks and only
 /// the rest by an LP.
 class RedundancyPass {
  public:
@@ -308,35 +464,48 @@ class RedundancyPass {
         ny_(m_),
         nz_(m_),
         offset_(m_),
+        slack_(m_),
         code_(m_),
         sameNext_(m_),
         alive_(m_),
         lpRows_(3 * (m_ + 1)),
         lpRhs_(m_ + 1) {
-    const LocalFrame frame = localFrame(A, b);
-    axes_ = frame.axes;
+    for (int i = 0; i < m_; ++i) {
+      code_[i] = axisCode(rowPtr(a_, i));
+      axes_.consider(code_[i], i, b[i]);
+    }
+    const RowBlock block{a_, b.data(), m_};
+    const Vec3 origin = frameOrigin(&block, 1, axes_);
+    double scale = 1.0;
     SmallBuffer<int, kStackRows> representatives(m_);
     int groups = 0;
     std::array<int, 6> axisGroup{-1, -1, -1, -1, -1, -1};
     for (int i = 0; i < m_; ++i) {
-      const auto ai = rowOf(a_, i);
-      local_[i] = b[i] - ai.dot(frame.origin);
+      const double* ai = rowPtr(a_, i);
       nx_[i] = ai[0];
       ny_[i] = ai[1];
       nz_[i] = ai[2];
+      local_[i] = b[i] - (ai[0] * origin[0] + ai[1] * origin[1] + ai[2] * origin[2]);
       offset_[i] = local_[i];
-      code_[i] = axisCode(rowPtr(a_, i));
+      scale = std::max(scale, std::abs(local_[i]));
       alive_[i] = 1;
       // Circular list of the rows sharing a normal (axis rows: sharing a direction code).
       int rep = code_[i] >= 0 ? axisGroup[code_[i]] : -1;
       for (int g = 0; g < groups && rep < 0 && code_[i] < 0; ++g) {
         const int r = representatives[g];
-        if (code_[r] < 0 && (rowOf(a_, r) - ai).cwiseAbs().maxCoeff() <= kSameNormalTol) rep = r;
+        if (std::abs(nx_[r] - ai[0]) <= kSameNormalTol &&
+            std::abs(ny_[r] - ai[1]) <= kSameNormalTol &&
+            std::abs(nz_[r] - ai[2]) <= kSameNormalTol) {
+          rep = r;
+        }
       }
       if (rep < 0) {
         sameNext_[i] = i;
-        representatives[groups++] = i;
-        if (code_[i] >= 0) axisGroup[code_[i]] = i;
+        if (code_[i] >= 0) {
+          axisGroup[code_[i]] = i;
+        } else {
+          representatives[groups++] = i;
+        }
       } else {
         sameNext_[i] = sameNext_[rep];
         sameNext_[rep] = i;
@@ -345,6 +514,8 @@ class RedundancyPass {
     for (int code = 0; code < 6; ++code) {
       if (axes_.row[code] >= 0) axes_.offset[code] = local_[axes_.row[code]];
     }
+    box_ = axes_.complete();
+    margin_ = kWitnessMarginRel * scale;
   }
 
   /// Tests the rows from the last to the first, dropping the redundant ones as it goes.
@@ -365,6 +536,7 @@ class RedundancyPass {
         for (int j = sameNext_[i]; j != i; j = sameNext_[j]) {
           if (alive_[j]) axes_.consider(code, j, local_[j]);
         }
+        box_ = axes_.complete();
       }
     }
   }
@@ -386,76 +558,109 @@ class RedundancyPass {
     // 2. Certificate: the maximum of a_i . x over the box of the alive axis rows. (For an axis
     //    row that is check 1.) The maximiser, taken mid-edge for a zero component of a_i, is
     //    the box point deepest beyond the plane.
-    const bool box = axes_.complete();
-    const Vec3 centre = box ? Vec3(0.5 * (axes_.loVec() + axes_.hiVec())) : Vec3::Zero();
+    const Vec3 centre = box_ ? Vec3(0.5 * (axes_.loVec() + axes_.hiVec())) : Vec3::Zero();
     Vec3 deepest = centre;
-    if (box && code_[i] < 0) {
+    if (box_ && code_[i] < 0) {
       for (int k = 0; k < 3; ++k) {
         if (ai[k] != 0.0) deepest[k] = ai[k] > 0.0 ? axes_.hi(k) : axes_.lo(k);
       }
       if (ai.dot(deepest) <= bi + tol_) return true;
     }
-    // 3. Witness search just outside the plane, on the plane a_i . x = bi + 2 tol: any point
-    //    there satisfying every other alive row proves the maximum exceeds bi + tol. The
-    //    search runs along two lines in the plane through a base point: the point on the
-    //    segment from the deepest box point towards the box centre (for a chamfer: the middle
-    //    of its facet), or the foot of the perpendicular from the box centre (a face centre).
+    // 3. Witness search just outside the plane, on a_i . x = bi + 2 tol: a point there with
+    //    slack >= margin in every other alive row proves the maximum exceeds bi + tol. The
+    //    base point is, for a chamfer, on the segment from the deepest box point towards the
+    //    box centre (the middle of its facet when it cuts a box edge), else the foot of the
+    //    perpendicular from the box centre (a face centre). Then two lines through it.
     const double target = bi + kWitnessStepTolerances * tol_;
     Vec3 base = centre + (target - ai.dot(centre)) * ai;
     const double drop = ai.dot(deepest - centre);
     if (code_[i] < 0 && drop > 0.0) {
       base = deepest + ((ai.dot(deepest) - target) / drop) * (centre - deepest);
     }
-    // Line directions: across and along the box edge a chamfer cuts (the axis a_i lacks), or
-    // the two other axes for a box face; any orthonormal pair in the plane otherwise.
-    int least = 0;
-    for (int k = 1; k < 3; ++k) {
-      if (std::abs(ai[k]) < std::abs(ai[least])) least = k;
+    if (ai.dot(base) - bi > tol_) {
+      if (slacksAt(base)) return false;
+      // Across and along the box edge a chamfer cuts (the axis a_i lacks); the two other axes
+      // for a box face; an orthonormal pair in the plane otherwise.
+      int least = 0;
+      for (int k = 1; k < 3; ++k) {
+        if (std::abs(ai[k]) < std::abs(ai[least])) least = k;
+      }
+      const Vec3 along = ai[least] == 0.0 ? Vec3(Vec3::Unit(least))
+                                          : Vec3(ai.cross(Vec3::Unit(least)).normalized());
+      const Vec3 across = ai.cross(along);
+      if (lineHasWitness(across) || lineHasWitness(along)) return false;
     }
-    const Vec3 along = ai[least] == 0.0 ? Vec3(Vec3::Unit(least))
-                                        : Vec3(ai.cross(Vec3::Unit(least)).normalized());
-    const Vec3 across = ai.cross(along).normalized();
-    if (ai.dot(base) - bi > tol_ &&
-        (lineWitness(base, across) || lineWitness(base, along))) {
-      return false;
+    // 4. Certificate from the box and one other row (a chamfer hidden behind a deeper one).
+    if (box_ && code_[i] < 0) {
+      for (int j = 0; j < m_; ++j) {
+        if (j != i && alive_[j] && code_[j] < 0 && boxAndRowBound(ai, j) <= bi + tol_) return true;
+      }
     }
     return !lpIrredundant(i);
   }
 
-  /// Searches the line base + t d for a point satisfying every other alive row: the interval
-  /// of admissible t from one pass, then its midpoint verified exactly.
-  bool lineWitness(const Vec3& base, const Vec3& d) const {
+  /// Upper bound of a . x over the alive box cut by row j, by LP duality: the minimum over
+  /// lambda >= 0 of lambda b_j + max over the box of (a - lambda a_j) . x, a convex piecewise
+  /// linear function whose minimum lies at 0 or where a component of a - lambda a_j vanishes.
+  /// +inf if the box misses row j's half-space (the LP would be infeasible).
+  double boxAndRowBound(const Eigen::Map<const Vec3>& a, int j) const {
+    const double c[3] = {nx_[j], ny_[j], nz_[j]};
+    double lowest = 0.0;
+    for (int k = 0; k < 3; ++k)
+      lowest += c[k] * (c[k] > 0.0 ? axes_.lo(k) : axes_.hi(k));
+    if (lowest > local_[j]) return kInfinity;
+    const auto dual = [&](double lambda) {
+      double value = lambda * local_[j];
+      for (int k = 0; k < 3; ++k) {
+        const double w = a[k] - lambda * c[k];
+        value += w * (w > 0.0 ? axes_.hi(k) : axes_.lo(k));
+      }
+      return value;
+    };
+    double best = dual(0.0);
+    for (int k = 0; k < 3; ++k) {
+      if (c[k] != 0.0 && a[k] / c[k] > 0.0) best = std::min(best, dual(a[k] / c[k]));
+    }
+    return best;
+  }
+
+  /// Stores in slack_ the slack minus margin of every row at y (+inf for dropped rows and the
+  /// row under test); true if all are >= 0.
+  bool slacksAt(const Vec3& y) {
+    using Array = Eigen::Map<Eigen::ArrayXd>;
+    Array slack(slack_.data(), m_);
+    slack = Array(offset_.data(), m_) - margin_ -
+            (Array(nx_.data(), m_) * y[0] + Array(ny_.data(), m_) * y[1] +
+             Array(nz_.data(), m_) * y[2]);
+    return slack.minCoeff() >= 0.0;
+  }
+
+  /// Whether base + t d has slack >= margin in every other alive row for some t, given the
+  /// slacks at base in slack_: the admissible interval of t must be non-empty.
+  bool lineHasWitness(const Vec3& d) const {
+    const double* nx = nx_.data();
+    const double* ny = ny_.data();
+    const double* nz = nz_.data();
+    const double* slack = slack_.data();
+    const double d0 = d[0];
+    const double d1 = d[1];
+    const double d2 = d[2];
     double tMin = -kInfinity;
     double tMax = kInfinity;
     for (int j = 0; j < m_; ++j) {
-      const double slope = nx_[j] * d[0] + ny_[j] * d[1] + nz_[j] * d[2];
-      const double slack = offset_[j] - (nx_[j] * base[0] + ny_[j] * base[1] + nz_[j] * base[2]);
+      const double slope = nx[j] * d0 + ny[j] * d1 + nz[j] * d2;
       if (slope > kParallelSlope) {
-        tMax = std::min(tMax, slack / slope);
+        tMax = std::min(tMax, slack[j] / slope);
       } else if (slope < -kParallelSlope) {
-        tMin = std::max(tMin, slack / slope);
-      } else if (slack < 0.0) {
+        tMin = std::max(tMin, slack[j] / slope);
+      } else if (slack[j] < 0.0) {
         return false;
       }
     }
-    if (!(tMin < tMax)) return false;
-    double t = 0.0;
-    if (std::isfinite(tMin) && std::isfinite(tMax)) {
-      t = 0.5 * (tMin + tMax);
-    } else if (std::isfinite(tMin)) {
-      t = std::max(0.0, tMin + 1.0);
-    } else if (std::isfinite(tMax)) {
-      t = std::min(0.0, tMax - 1.0);
-    }
-    const Vec3 y = base + t * d;
-    int violated = 0;
-    for (int j = 0; j < m_; ++j) {
-      violated += (nx_[j] * y[0] + ny_[j] * y[1] + nz_[j] * y[2] > offset_[j]) ? 1 : 0;
-    }
-    return violated == 0;
+    return tMin <= tMax;
   }
 
-  /// 4. The LP max a_i . x over the other alive rows and the cap; true if it exceeds bi + tol.
+  /// 5. The LP max a_i . x over the other alive rows and the cap; true if it exceeds bi + tol.
   bool lpIrredundant(int i) {
     const auto ai = rowOf(a_, i);
     const double bi = local_[i];
@@ -488,7 +693,8 @@ class RedundancyPass {
       warm[2] = compact[c2];
       warmBasis = warm;
     }
-    const lp::Result r = lp::detail::solve<3>(lpRows_.data(), lpRhs_.data(), n, Vec3(ai), warmBasis);
+    const lp::Result r =
+        lp::detail::solve<3>(lpRows_.data(), lpRhs_.data(), n, Vec3(ai), warmBasis);
     // Infeasible others: the polytope is empty, and keeping the row keeps it empty.
     return !(r.status == lp::Status::kOptimal && r.value <= bi + tol_);
   }
@@ -496,12 +702,15 @@ class RedundancyPass {
   const double* a_;
   int m_;
   double tol_;
+  double margin_ = 0.0;
+  bool box_ = false;
   int kept_ = 0;
   SmallBuffer<double, kStackRows> local_;
   SmallBuffer<double, kStackRows> nx_;
   SmallBuffer<double, kStackRows> ny_;
   SmallBuffer<double, kStackRows> nz_;
   SmallBuffer<double, kStackRows> offset_;  ///< local_ for alive rows, +inf otherwise
+  SmallBuffer<double, kStackRows> slack_;   ///< slack minus margin at the witness base point
   SmallBuffer<int, kStackRows> code_;
   SmallBuffer<int, kStackRows> sameNext_;
   SmallBuffer<char, kStackRows> alive_;
@@ -582,20 +791,13 @@ HPolytope HPolytope::removeRedundant(double tol) const {
 }
 
 std::vector<Eigen::Vector3d> HPolytope::vertices(double tol) const {
-  const int m = rows();
-  const LocalFrame frame = localFrame(A_, b_);
-  std::vector<double> local(static_cast<std::size_t>(m));
-  for (int i = 0; i < m; ++i) local[i] = b_[i] - rowOf(A_.data(), i).dot(frame.origin);
-  Vec3 lo;
-  Vec3 hi;
-  if (!localBounds(A_.data(), local.data(), m, frame.axes, lo, hi)) return {};
-  const Facets facets = facetPolygons(A_.data(), local.data(), m, lo, hi, tol);
-
-  std::vector<Vec3> candidates = facets.points;
+  const LocalPolyhedron poly = clipPolytope(A_, b_, tol);
+  if (!poly.shape) return {};
+  std::vector<Vec3> candidates = poly.shape->vertices();
   std::sort(candidates.begin(), candidates.end(), [](const Vec3& p, const Vec3& q) {
     return std::lexicographical_compare(p.data(), p.data() + 3, q.data(), q.data() + 3);
   });
-  const double mergeTol = std::max(tol, kMergeRel * std::max(1.0, (hi - lo).norm()));
+  const double mergeTol = std::max(tol, kMergeRel * std::max(1.0, (poly.hi - poly.lo).norm()));
   std::vector<Vec3> result;
   for (const Vec3& p : candidates) {
     // Sorted by x, so only accepted points within mergeTol in x can be duplicates.
@@ -608,31 +810,27 @@ std::vector<Eigen::Vector3d> HPolytope::vertices(double tol) const {
     }
     if (!duplicate) result.push_back(p);
   }
-  for (Vec3& p : result) p += frame.origin;
+  for (Vec3& p : result)
+    p += poly.origin;
   return result;
 }
 
 double HPolytope::volume() const {
-  const int m = rows();
-  const LocalFrame frame = localFrame(A_, b_);
-  std::vector<double> local(static_cast<std::size_t>(m));
-  for (int i = 0; i < m; ++i) local[i] = b_[i] - rowOf(A_.data(), i).dot(frame.origin);
-  Vec3 lo;
-  Vec3 hi;
-  if (!localBounds(A_.data(), local.data(), m, frame.axes, lo, hi)) return 0.0;
-  const Facets facets =
-      facetPolygons(A_.data(), local.data(), m, lo, hi, kGeometryTolerance);
-  // Divergence theorem: sum over facets of (distance of the plane from the frame origin) times
-  // (facet area) / 3.
+  const LocalPolyhedron poly = clipPolytope(A_, b_, kGeometryTolerance);
+  if (!poly.shape) return 0.0;
+  // Divergence theorem: sum over faces of (offset of the face plane in the local frame) times
+  // (face area) / 3.
   double volume = 0.0;
-  for (int f = 0; f < facets.count(); ++f) {
-    const int i = facets.row[f];
-    const Vec3& p0 = facets.points[facets.start[f]];
-    Vec3 areaVector = Vec3::Zero();
-    for (int k = facets.start[f] + 1; k + 1 < facets.start[f + 1]; ++k) {
-      areaVector += (facets.points[k] - p0).cross(facets.points[k + 1] - p0);
+  for (int f = 0; f < poly.shape->faceCount(); ++f) {
+    const int plane = poly.shape->facePlane(f);
+    Vec3 normal = Vec3::Zero();
+    if (plane < rows()) {
+      normal = rowOf(A_.data(), plane);
+    } else {
+      const int code = plane - rows();
+      normal[code / 2] = code % 2 == 0 ? 1.0 : -1.0;
     }
-    volume += local[i] * 0.5 * rowOf(A_.data(), i).dot(areaVector) / 3.0;
+    volume += poly.offset[plane] * normal.dot(poly.shape->faceAreaVector(f)) / 3.0;
   }
   return std::max(volume, 0.0);
 }

@@ -37,7 +37,8 @@ Result maximiseFixed(const Eigen::Ref<const Eigen::MatrixXd>& A,
       if (b[i] < -detail::kFeasibilityRel * maxOffset) return Result{};
       continue;
     }
-    for (int k = 0; k < D; ++k) rows[n * D + k] = A(i, k) / norm;
+    for (int k = 0; k < D; ++k)
+      rows[n * D + k] = A(i, k) / norm;
     rhs[n] = b[i] / norm;
     ++n;
   }
@@ -47,14 +48,17 @@ Result maximiseFixed(const Eigen::Ref<const Eigen::MatrixXd>& A,
 
 }  // namespace
 
-Result maximise(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b,
+Result maximise(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                const Eigen::Ref<const Eigen::VectorXd>& b,
                 const Eigen::Ref<const Eigen::VectorXd>& c) {
   const auto d = c.size();
-  VOXROAD_ASSERT(d >= 1 && d <= 4, ::voxroad::detail::concat("lp::maximise supports 1..4 variables, got ", d));
+  VOXROAD_ASSERT(d >= 1 && d <= 4,
+                 ::voxroad::detail::concat("lp::maximise supports 1..4 variables, got ", d));
   VOXROAD_ASSERT(A.cols() == d, ::voxroad::detail::concat("lp::maximise: A has ", A.cols(),
-                                               " columns but c has ", d, " entries"));
-  VOXROAD_ASSERT(A.rows() == b.size(), ::voxroad::detail::concat("lp::maximise: A has ", A.rows(),
-                                                      " rows but b has ", b.size(), " entries"));
+                                                          " columns but c has ", d, " entries"));
+  VOXROAD_ASSERT(A.rows() == b.size(),
+                 ::voxroad::detail::concat("lp::maximise: A has ", A.rows(), " rows but b has ",
+                                           b.size(), " entries"));
   switch (d) {
     case 1:
       return maximiseFixed<1>(A, b, c);

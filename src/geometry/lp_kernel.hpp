@@ -45,12 +45,17 @@ inline constexpr int kDegeneratePivotsPerDim = 3;
 /// Iteration cap per row. Bland's rule terminates long before it; reaching it is a bug.
 inline constexpr int kMaxIterationsPerRow = 50;
 
+/// Problems with up to this many rows (artificial ones included) keep the basis membership
+/// flags on the stack.
+inline constexpr int kStackMembership = 256;
+
 /// Fixed-capacity storage that lives on the stack for up to N elements and falls back to the
 /// heap beyond (the hot paths have small N; large inputs stay correct).
 template <typename T, int N>
 class SmallBuffer {
  public:
   explicit SmallBuffer(int size) {
+    VOXROAD_ASSERT(size >= 0, "SmallBuffer: negative size");
     if (size > N) {
       heap_.resize(static_cast<std::size_t>(size));
       data_ = heap_.data();
@@ -84,7 +89,9 @@ Result solve(const double* a, const double* b, int n, const Eigen::Matrix<double
   using Mat = Eigen::Matrix<double, D, D>;
 
   double dataScale = 1.0;
-  for (int i = 0; i < n; ++i) dataScale = std::max(dataScale, std::abs(b[i]));
+  for (int i = 0; i < n; ++i) {
+    dataScale = std::max(dataScale, std::abs(b[i]));
+  }
   const double bigM = kArtificialBoundFactor * dataScale;
   const double dualTol = kDualRel * c.cwiseAbs().maxCoeff();
   const int total = n + 2 * D;
@@ -111,22 +118,19 @@ Result solve(const double* a, const double* b, int n, const Eigen::Matrix<double
     }
   };
 
+  // The basis and its membership flags (so that the scan skips active rows at one load each).
+  // Without a usable warm start: x_k <= M or -x_k <= M by the sign of c_k, multipliers |c_k|.
   int basis[D];
-  for (int k = 0; k < D; ++k) basis[k] = n + 2 * k + (c[k] < 0.0 ? 1 : 0);
-  if (warmBasis != nullptr) {
-    loadBasis(warmBasis);
-    if (std::abs(B.determinant()) > kPivotTolerance) {
-      const Vec lambda = B.transpose().inverse() * c;
-      if (lambda.minCoeff() >= -dualTol) std::copy(warmBasis, warmBasis + D, basis);
-    }
-  }
-
-  const auto inBasis = [&](int index) {
+  SmallBuffer<char, kStackMembership> inBasis(total);
+  const auto startBasis = [&](const int* start) {
+    std::fill(inBasis.data(), inBasis.data() + total, 0);
     for (int k = 0; k < D; ++k) {
-      if (basis[k] == index) return true;
+      basis[k] = start != nullptr ? start[k] : n + 2 * k + (c[k] < 0.0 ? 1 : 0);
+      inBasis[basis[k]] = 1;
     }
-    return false;
   };
+  bool checkWarmStart = warmBasis != nullptr;
+  startBasis(warmBasis);
 
   bool bland = false;
   int degenerateRun = 0;
@@ -134,9 +138,21 @@ Result solve(const double* a, const double* b, int n, const Eigen::Matrix<double
   for (int iteration = 0;; ++iteration) {
     VOXROAD_ASSERT(iteration < maxIterations, "dense LP did not terminate (cycling)");
     loadBasis(basis);
+    if (checkWarmStart && std::abs(B.determinant()) <= kPivotTolerance) {
+      checkWarmStart = false;
+      startBasis(nullptr);
+      continue;
+    }
     const Mat Binv = B.inverse();
     const Vec x = Binv * bB;
     const Vec lambda = Binv.transpose() * c;
+    if (checkWarmStart) {
+      checkWarmStart = false;
+      if (lambda.minCoeff() < -dualTol) {
+        startBasis(nullptr);
+        continue;
+      }
+    }
     const double tol = kFeasibilityRel * dataScale + kRoundoffRel * x.cwiseAbs().maxCoeff();
 
     // Entering row: the most violated one, or under Bland's rule the violated one of lowest
@@ -145,7 +161,7 @@ Result solve(const double* a, const double* b, int n, const Eigen::Matrix<double
     double worst = tol;
     for (int i = 0; i < n; ++i) {
       const double v = Eigen::Map<const Vec>(a + static_cast<std::ptrdiff_t>(D) * i).dot(x) - b[i];
-      if (v > worst && !inBasis(i)) {
+      if (v > worst && !inBasis[i]) {
         enter = i;
         if (bland) break;
         worst = v;
@@ -154,7 +170,7 @@ Result solve(const double* a, const double* b, int n, const Eigen::Matrix<double
     if (!(bland && enter >= 0)) {
       for (int art = 0; art < 2 * D; ++art) {
         const double v = ((art % 2 == 0) ? x[art / 2] : -x[art / 2]) - bigM;
-        if (v > worst && !inBasis(n + art)) {
+        if (v > worst && !inBasis[n + art]) {
           enter = n + art;
           if (bland) break;
           worst = v;
@@ -194,11 +210,14 @@ Result solve(const double* a, const double* b, int n, const Eigen::Matrix<double
       }
     }
     if (leave < 0) {
-      // The dual is unbounded along this row: no combination of active rows can keep it.
+      // No active row can give way: the dual is unbounded, so the entering row contradicts a
+      // nonnegative combination of the active ones and no x satisfies all rows.
       return Result{};
     }
     degenerateRun = bestStep <= dualTol ? degenerateRun + 1 : 0;
     if (degenerateRun > kDegeneratePivotsPerDim * D) bland = true;
+    inBasis[basis[leave]] = 0;
+    inBasis[enter] = 1;
     basis[leave] = enter;
   }
 }

@@ -126,7 +126,8 @@ inline std::vector<int> facetRows(const HPolytope& p, const std::vector<Eigen::V
 inline double bruteForceVolume(const HPolytope& p, const std::vector<Eigen::Vector3d>& verts) {
   if (verts.empty()) return 0.0;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& v : verts) centroid += v;
+  for (const auto& v : verts)
+    centroid += v;
   centroid /= static_cast<double>(verts.size());
   double volume = 0.0;
   for (int i : facetRows(p, verts)) {
@@ -136,7 +137,8 @@ inline double bruteForceVolume(const HPolytope& p, const std::vector<Eigen::Vect
       if (std::abs(n.dot(v) - p.b()[i]) <= 1e-7) on.push_back(v);
     }
     Eigen::Vector3d mid = Eigen::Vector3d::Zero();
-    for (const auto& v : on) mid += v;
+    for (const auto& v : on)
+      mid += v;
     mid /= static_cast<double>(on.size());
     const Eigen::Vector3d u = (on[0] - mid).normalized();
     const Eigen::Vector3d w = n.cross(u);
@@ -155,7 +157,8 @@ inline double bruteForceVolume(const HPolytope& p, const std::vector<Eigen::Vect
 
 /// A box with random "chamfer" rows (s e_a + e_b) . x <= offset as the decomposition makes
 /// them: each cuts the box edge (a, b) to a random depth, touches it exactly, or misses it.
-inline HPolytope randomChamferedBox(std::mt19937& rng, const Eigen::Vector3d& offset, int chamfers) {
+inline HPolytope randomChamferedBox(std::mt19937& rng, const Eigen::Vector3d& offset,
+                                    int chamfers) {
   std::uniform_real_distribution<double> extent(0.25, 3.0);
   std::uniform_int_distribution<int> axis(0, 2);
   std::uniform_int_distribution<int> coin(0, 1);
@@ -173,14 +176,15 @@ inline HPolytope randomChamferedBox(std::mt19937& rng, const Eigen::Vector3d& of
     n[a] = slopes[std::uniform_int_distribution<int>(0, 2)(rng)] * (coin(rng) ? 1.0 : -1.0);
     n[b] = coin(rng) ? 1.0 : -1.0;
     double support = 0.0;  // max of n . x over the box
-    for (int k = 0; k < 3; ++k) support += n[k] * (n[k] > 0 ? box.hi[k] : box.lo[k]);
+    for (int k = 0; k < 3; ++k)
+      support += n[k] * (n[k] > 0 ? box.hi[k] : box.lo[k]);
     // The edge n points to: its two lengths along a and b bound the useful depth.
     const double span = std::min(std::abs(n[a]) * (box.hi[a] - box.lo[a]),
                                  std::abs(n[b]) * (box.hi[b] - box.lo[b]));
     const int k = kind(rng);
     double off = support - depthFraction(rng) * span;
-    if (k == 0) off = support;                 // exactly through the box edge
-    if (k == 1) off = support + 0.3 * span;    // misses the box
+    if (k == 0) off = support;               // exactly through the box edge
+    if (k == 1) off = support + 0.3 * span;  // misses the box
     p.addHalfspace(n, off);
   }
   return p;

@@ -24,7 +24,9 @@ AlignedBox makeBox(const Vec3& lo, const Vec3& hi) {
   return box;
 }
 
-HPolytope unitCube() { return HPolytope::fromBox(makeBox(Vec3::Zero(), Vec3::Ones())); }
+HPolytope unitCube() {
+  return HPolytope::fromBox(makeBox(Vec3::Zero(), Vec3::Ones()));
+}
 
 /// p and q stacked.
 HPolytope stacked(const HPolytope& p, const HPolytope& q) {
@@ -54,12 +56,14 @@ void expectSameSets(const std::vector<Vec3>& got, const std::vector<Vec3>& want,
   EXPECT_EQ(got.size(), want.size());
   for (const auto& w : want) {
     double best = std::numeric_limits<double>::infinity();
-    for (const auto& g : got) best = std::min(best, (g - w).norm());
+    for (const auto& g : got)
+      best = std::min(best, (g - w).norm());
     EXPECT_LE(best, tol) << "missing vertex " << w.transpose();
   }
   for (const auto& g : got) {
     double best = std::numeric_limits<double>::infinity();
-    for (const auto& w : want) best = std::min(best, (g - w).norm());
+    for (const auto& w : want)
+      best = std::min(best, (g - w).norm());
     EXPECT_LE(best, tol) << "spurious vertex " << g.transpose();
   }
 }
@@ -107,8 +111,8 @@ TEST(HPolytope, FromBoxRowOrderAndContains) {
   EXPECT_EQ(p.A().row(3), Eigen::RowVector3d(0, -1, 0));
   EXPECT_EQ(p.b()[3], -2.0);
   EXPECT_TRUE(p.contains(Vec3(0, 3, 5)));
-  EXPECT_TRUE(p.contains(Vec3(1, 4, 7)));            // corner
-  EXPECT_TRUE(p.contains(Vec3(1 + 5e-10, 4, 7)));    // within the default tolerance
+  EXPECT_TRUE(p.contains(Vec3(1, 4, 7)));          // corner
+  EXPECT_TRUE(p.contains(Vec3(1 + 5e-10, 4, 7)));  // within the default tolerance
   EXPECT_FALSE(p.contains(Vec3(1 + 2e-9, 4, 7)));
   EXPECT_TRUE(p.contains(Vec3(1.05, 4, 7), 0.1));
   EXPECT_FALSE(p.contains(Vec3(0, 1.9, 5)));
@@ -152,7 +156,8 @@ TEST(HPolytope, ChebyshevCentreWithoutAxisRows) {
   HPolytope::Matrix A(4, 3);
   A << 1, 1, 1, 1, -1, -1, -1, 1, -1, -1, -1, 1;
   Eigen::VectorXd b(4);
-  for (int i = 0; i < 4; ++i) b[i] = A.row(i).norm() + A.row(i).dot(centre);
+  for (int i = 0; i < 4; ++i)
+    b[i] = A.row(i).norm() + A.row(i).dot(centre);
   const ChebyshevBall ball = HPolytope(A, b).chebyshevCentre();
   EXPECT_NEAR(ball.radius_m, 1.0, 1e-12);
   EXPECT_LE((ball.centre - centre).norm(), 1e-11);
@@ -254,7 +259,8 @@ TEST(HPolytope, RemoveRedundantMatchesFacetsFromVertexEnumeration) {
     const auto verts = bruteForceVertices(p);
     const std::vector<int> expected = facetRows(p, verts);
     const HPolytope r = p.removeRedundant();
-    SCOPED_TRACE(testing::Message() << "trial " << trial << "\nA=\n" << p.A() << "\nb=\n"
+    SCOPED_TRACE(testing::Message() << "trial " << trial << "\nA=\n"
+                                    << p.A() << "\nb=\n"
                                     << p.b().transpose());
     EXPECT_EQ(keptRows(p, r), expected);
     dropped += p.rows() - r.rows();
@@ -272,7 +278,8 @@ TEST(HPolytope, RemoveRedundantOnGeneralRandomPolytopes) {
   for (int trial = 0; trial < 200; ++trial) {
     HPolytope p;
     const int m = 6 + trial % 14;
-    for (int i = 0; i < m; ++i) p.addHalfspace(Vec3(gauss(rng), gauss(rng), gauss(rng)), offset(rng));
+    for (int i = 0; i < m; ++i)
+      p.addHalfspace(Vec3(gauss(rng), gauss(rng), gauss(rng)), offset(rng));
     // Enforce boundedness with a far tetrahedron.
     for (const Vec3& n : {Vec3(1, 1, 1), Vec3(1, -1, -1), Vec3(-1, 1, -1), Vec3(-1, -1, 1)}) {
       p.addHalfspace(n, 20.0);
@@ -301,6 +308,63 @@ TEST(HPolytope, RemoveRedundantOnUnboundedPolytope) {
   EXPECT_EQ(keptRows(p, p.removeRedundant()), (std::vector<int>{0, 2}));
 }
 
+/// The documented definition of removeRedundant, literally: from the last row to the first,
+/// drop row i if max a_i . x over the rows still kept (but i) and the cap is <= b_i + tol.
+std::vector<int> referenceKeptRows(const HPolytope& p, double tol) {
+  std::vector<bool> alive(static_cast<std::size_t>(p.rows()), true);
+  for (int i = p.rows() - 1; i >= 0; --i) {
+    std::vector<int> others;
+    for (int j = 0; j < p.rows(); ++j) {
+      if (j != i && alive[j]) others.push_back(j);
+    }
+    Eigen::MatrixXd A(others.size() + 1, 3);
+    Eigen::VectorXd b(others.size() + 1);
+    for (std::size_t k = 0; k < others.size(); ++k) {
+      A.row(k) = p.A().row(others[k]);
+      b[k] = p.b()[others[k]];
+    }
+    A.row(others.size()) = p.A().row(i);
+    b[others.size()] = p.b()[i] + 1.0 + 2.0 * tol;
+    const lp::Result r = lp::maximise(A, b, p.A().row(i).transpose());
+    if (r.status == lp::Status::kOptimal && r.value <= p.b()[i] + tol) alive[i] = false;
+  }
+  std::vector<int> kept;
+  for (int i = 0; i < p.rows(); ++i) {
+    if (alive[i]) kept.push_back(i);
+  }
+  return kept;
+}
+
+TEST(HPolytope, RemoveRedundantShortcutsAgreeWithTheLpDefinition) {
+  // The O(m) certificates and witnesses must never change a verdict of the plain LP test.
+  std::mt19937 rng(31337);
+  std::normal_distribution<double> gauss;
+  for (int trial = 0; trial < 400; ++trial) {
+    HPolytope p;
+    if (trial % 2 == 0) {
+      p = randomChamferedBox(rng, Vec3(0.5, -0.25, 2.0), trial % 15);
+    } else {
+      // Random rows around a box whose rows come last: the axis box is not the first thing seen.
+      for (int i = 0; i < 4 + trial % 9; ++i) {
+        p.addHalfspace(Vec3(gauss(rng), gauss(rng), gauss(rng)), 0.3 + 0.2 * std::abs(gauss(rng)));
+      }
+      const HPolytope box = HPolytope::fromBox(makeBox(Vec3::Constant(-0.5), Vec3::Constant(0.6)));
+      p = stacked(p, box);
+    }
+    SCOPED_TRACE(testing::Message() << "trial " << trial);
+    EXPECT_EQ(keptRows(p, p.removeRedundant()), referenceKeptRows(p, kGeometryTolerance));
+    EXPECT_EQ(keptRows(p, p.removeRedundant(1e-3)), referenceKeptRows(p, 1e-3));
+  }
+}
+
+TEST(HPolytope, RemoveRedundantWithZeroTolerance) {
+  HPolytope p = unitCube();
+  p.addHalfspace(Vec3(1, 1, 0), 1.5);  // cuts
+  p.addHalfspace(Vec3(1, 1, 0), 2.5);  // misses
+  p.addHalfspace(Vec3(0, 0, 1), 1.0);  // exact duplicate: max equals b, still redundant
+  EXPECT_EQ(keptRows(p, p.removeRedundant(0.0)), (std::vector<int>{0, 1, 2, 3, 4, 5, 6}));
+}
+
 TEST(HPolytope, RemoveRedundantManyTangentPlanes) {
   // 100 tangent planes of the unit sphere (every one a facet) plus 30 far planes: more rows
   // than the stack buffers hold.
@@ -312,7 +376,8 @@ TEST(HPolytope, RemoveRedundantManyTangentPlanes) {
   }
   const HPolytope r = p.removeRedundant();
   std::vector<int> first100(100);
-  for (int i = 0; i < 100; ++i) first100[i] = i;
+  for (int i = 0; i < 100; ++i)
+    first100[i] = i;
   EXPECT_EQ(keptRows(p, r), first100);
   EXPECT_NEAR(p.chebyshevCentre().radius_m, 1.0, 1e-12);
   const double volume = p.volume();
@@ -341,9 +406,9 @@ TEST(HPolytope, VerticesOfChamferedCubeByHand) {
   HPolytope p = unitCube();
   p.addHalfspace(Vec3(1, 1, 0), 1.5);
   p.addHalfspace(Vec3(-1, -1, 1), 0.75);
-  const std::vector<Vec3> want = {
-      {0, 0, 0},    {1, 0, 0},    {0, 1, 0},   {1, 0.5, 0}, {0.5, 1, 0},   {1, 0.5, 1},
-      {0.5, 1, 1},  {1, 0, 1},    {0, 1, 1},   {0.25, 0, 1}, {0, 0.25, 1}, {0, 0, 0.75}};
+  const std::vector<Vec3> want = {{0, 0, 0},   {1, 0, 0},    {0, 1, 0},    {1, 0.5, 0},
+                                  {0.5, 1, 0}, {1, 0.5, 1},  {0.5, 1, 1},  {1, 0, 1},
+                                  {0, 1, 1},   {0.25, 0, 1}, {0, 0.25, 1}, {0, 0, 0.75}};
   expectSameSets(p.vertices(), want, 1e-14);
 }
 
@@ -367,7 +432,8 @@ TEST(HPolytope, VerticesMatchBruteForce) {
     expectSameSets(verts, bruteForceVertices(p), 1e-7);
     for (std::size_t i = 0; i < verts.size(); ++i) {
       EXPECT_TRUE(p.contains(verts[i], 1e-9));
-      for (std::size_t j = 0; j < i; ++j) EXPECT_GT((verts[i] - verts[j]).norm(), 1e-9);
+      for (std::size_t j = 0; j < i; ++j)
+        EXPECT_GT((verts[i] - verts[j]).norm(), 1e-9);
     }
   }
 }
@@ -603,6 +669,39 @@ TEST(HPolytope, IntersectsUnboundedHalfspaces) {
   HPolytope c;
   c.addHalfspace(Vec3(-1, 0, 0), -1.0);  // x >= 1: touches a
   EXPECT_FALSE(a.intersects(c));
+}
+
+TEST(HPolytope, IntersectsRespectsTheTolerance) {
+  // Overlap slab of thickness 0.02: the largest ball has radius 0.01.
+  const HPolytope a = unitCube();
+  const HPolytope b = HPolytope::fromBox(makeBox(Vec3(0.98, 0, 0), Vec3(2, 1, 1)));
+  ASSERT_TRUE(a.intersects(b, 0.009).has_value());
+  EXPECT_NEAR(a.intersects(b, 0.009)->radius_m, 0.01, 1e-12);
+  EXPECT_FALSE(a.intersects(b, 0.011).has_value());
+  EXPECT_TRUE(a.intersectsBoxInterior(makeBox(Vec3(0.98, 0, 0), Vec3(2, 1, 1)), 0.009));
+  EXPECT_FALSE(a.intersectsBoxInterior(makeBox(Vec3(0.98, 0, 0), Vec3(2, 1, 1)), 0.011));
+}
+
+TEST(HPolytope, IntersectsManyRowsUseTheHeapPath) {
+  // Two 90-row polytopes circumscribing unit spheres 1.5 apart: the largest common ball has
+  // radius between 0.25 (the lens) and 1.
+  std::mt19937 rng(77);
+  std::normal_distribution<double> gauss;
+  HPolytope a;
+  HPolytope b;
+  const Vec3 shift(1.5, 0, 0);
+  for (int i = 0; i < 90; ++i) {
+    const Vec3 n = Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized();
+    a.addHalfspace(n, 1.0);
+    b.addHalfspace(n, 1.0 + n.dot(shift));
+  }
+  const auto w = a.intersects(b);
+  ASSERT_TRUE(w.has_value());
+  EXPECT_GT(w->radius_m, 0.25);
+  EXPECT_LT(w->radius_m, 1.0);
+  EXPECT_TRUE(ballInside(a, w->point, w->radius_m, 1e-9));
+  EXPECT_TRUE(ballInside(b, w->point, w->radius_m, 1e-9));
+  EXPECT_NEAR(w->radius_m, stacked(a, b).chebyshevCentre().radius_m, 1e-12);
 }
 
 TEST(HPolytope, ResultsAreDeterministic) {

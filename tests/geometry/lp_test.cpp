@@ -21,7 +21,8 @@ Eigen::MatrixXd rowsOf(std::initializer_list<std::initializer_list<double>> rows
   Eigen::Index i = 0;
   for (const auto& r : rows) {
     Eigen::Index k = 0;
-    for (double v : r) A(i, k++) = v;
+    for (double v : r)
+      A(i, k++) = v;
     ++i;
   }
   return A;
@@ -30,7 +31,8 @@ Eigen::MatrixXd rowsOf(std::initializer_list<std::initializer_list<double>> rows
 Eigen::VectorXd vec(std::initializer_list<double> values) {
   Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
   Eigen::Index i = 0;
-  for (double x : values) v[i++] = x;
+  for (double x : values)
+    v[i++] = x;
   return v;
 }
 
@@ -53,8 +55,8 @@ void expectMatchesBruteForce(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
     EXPECT_EQ(r.status, Status::kInfeasible) << "A=\n" << A << "\nb=" << b.transpose();
     return;
   }
-  ASSERT_EQ(r.status, Status::kOptimal) << "A=\n" << A << "\nb=" << b.transpose()
-                                        << "\nc=" << c.transpose();
+  ASSERT_EQ(r.status, Status::kOptimal) << "A=\n"
+                                        << A << "\nb=" << b.transpose() << "\nc=" << c.transpose();
   EXPECT_NEAR(r.value, ref.value, tol * std::max(1.0, std::abs(ref.value)));
   const Eigen::VectorXd x = r.x.head(d);
   EXPECT_NEAR(c.dot(x), r.value, 1e-12 * std::max(1.0, std::abs(r.value)));
@@ -72,7 +74,8 @@ void randomBoxedProblem(std::mt19937& rng, int d, Eigen::MatrixXd& A, Eigen::Vec
   A.setZero(m, d);
   b.setZero(m);
   for (int i = 0; i < extra; ++i) {
-    for (int k = 0; k < d; ++k) A(i, k) = gauss(rng);
+    for (int k = 0; k < d; ++k)
+      A(i, k) = gauss(rng);
     b[i] = offset(rng);
   }
   for (int k = 0; k < d; ++k) {
@@ -82,7 +85,8 @@ void randomBoxedProblem(std::mt19937& rng, int d, Eigen::MatrixXd& A, Eigen::Vec
     b[extra + 2 * k + 1] = 5.0;
   }
   std::vector<int> order(static_cast<std::size_t>(m));
-  for (int i = 0; i < m; ++i) order[i] = i;
+  for (int i = 0; i < m; ++i)
+    order[i] = i;
   std::shuffle(order.begin(), order.end(), rng);
   const Eigen::MatrixXd A0 = A;
   const Eigen::VectorXd b0 = b;
@@ -91,7 +95,8 @@ void randomBoxedProblem(std::mt19937& rng, int d, Eigen::MatrixXd& A, Eigen::Vec
     b[i] = b0[order[i]];
   }
   c.resize(d);
-  for (int k = 0; k < d; ++k) c[k] = gauss(rng);
+  for (int k = 0; k < d; ++k)
+    c[k] = gauss(rng);
 }
 
 TEST(Lp, OneDimensionalInterval) {
@@ -146,7 +151,8 @@ TEST(Lp, HighlyDegenerateIntegerProblemsMatchBruteForce) {
       Eigen::VectorXd b(extra + 2 * d);
       for (int i = 0; i < extra; ++i) {
         do {
-          for (int k = 0; k < d; ++k) A(i, k) = coefficient(rng);
+          for (int k = 0; k < d; ++k)
+            A(i, k) = coefficient(rng);
         } while (A.row(i).isZero());
         b[i] = offset(rng);
       }
@@ -159,7 +165,8 @@ TEST(Lp, HighlyDegenerateIntegerProblemsMatchBruteForce) {
         b[extra + 2 * k + 1] = 2.0;
       }
       Eigen::VectorXd c(d);
-      for (int k = 0; k < d; ++k) c[k] = coefficient(rng);
+      for (int k = 0; k < d; ++k)
+        c[k] = coefficient(rng);
       SCOPED_TRACE(testing::Message() << "d=" << d << " trial=" << trial);
       expectMatchesBruteForce(A, b, c, 1e-9);
     }
@@ -184,7 +191,8 @@ TEST(Lp, ManyRowsThroughOneVertex) {
       Eigen::VectorXd b(m);
       for (int i = 0; i < m; ++i) {
         Eigen::VectorXd n = c.normalized();
-        for (int k = 0; k < d; ++k) n[k] += 0.8 * gauss(rng);
+        for (int k = 0; k < d; ++k)
+          n[k] += 0.8 * gauss(rng);
         A.row(i) = n.transpose();
         b[i] = n.dot(v);
       }
@@ -224,18 +232,19 @@ TEST(Lp, DuplicateAndScaledRowsDoNotChangeTheResult) {
 }
 
 TEST(Lp, InfeasibleProblems) {
-  EXPECT_EQ(lp::maximise(rowsOf({{1}, {-1}}), vec({-1, -1}), vec({1})).status,
-            Status::kInfeasible);
+  EXPECT_EQ(lp::maximise(rowsOf({{1}, {-1}}), vec({-1, -1}), vec({1})).status, Status::kInfeasible);
   // Unit cube and x + y + z >= 3.5.
-  EXPECT_EQ(lp::maximise(rowsOf({{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1},
-                                 {0, 0, -1}, {-1, -1, -1}}),
-                         vec({1, 0, 1, 0, 1, 0, -3.5}), vec({0, 0, 1}))
-                .status,
-            Status::kInfeasible);
+  EXPECT_EQ(
+      lp::maximise(
+          rowsOf(
+              {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {-1, -1, -1}}),
+          vec({1, 0, 1, 0, 1, 0, -3.5}), vec({0, 0, 1}))
+          .status,
+      Status::kInfeasible);
   // Two disjoint slabs in 4D, unbounded in the other directions.
-  EXPECT_EQ(lp::maximise(rowsOf({{0, 0, 1, 0}, {0, 0, -1, 0}}), vec({-1, -1}), vec({1, 1, 1, 1}))
-                .status,
-            Status::kInfeasible);
+  EXPECT_EQ(
+      lp::maximise(rowsOf({{0, 0, 1, 0}, {0, 0, -1, 0}}), vec({-1, -1}), vec({1, 1, 1, 1})).status,
+      Status::kInfeasible);
   // Barely infeasible: the gap (1e-6) is far above the tolerance.
   EXPECT_EQ(lp::maximise(rowsOf({{1, 1}, {-1, -1}}), vec({1, -1 - 1e-6}), vec({1, 0})).status,
             Status::kInfeasible);
@@ -325,7 +334,8 @@ TEST(Lp, ManyRowsUseTheHeapPathCorrectly) {
   std::mt19937 rng(2024);
   std::normal_distribution<double> gauss;
   Eigen::MatrixXd A(300, 3);
-  for (int i = 0; i < 300; ++i) A.row(i) = Eigen::RowVector3d(gauss(rng), gauss(rng), gauss(rng));
+  for (int i = 0; i < 300; ++i)
+    A.row(i) = Eigen::RowVector3d(gauss(rng), gauss(rng), gauss(rng));
   const Eigen::VectorXd b = A.rowwise().norm();
   const Eigen::VectorXd c = vec({0.3, -0.4, 1.2});
   const lp::Result r = lp::maximise(A, b, c);

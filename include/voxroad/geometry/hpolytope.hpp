@@ -77,17 +77,22 @@ class HPolytope {
   /// (each row tested with one small LP against all others). Duplicate rows keep the first one.
   ///
   /// Precisely: rows are tested from the last to the first; row i is dropped when
-  /// `max a_i . x` over the rows still kept (except i itself, plus the cap
-  /// `a_i . x <= b_i + 1`) is `<= b_i + tol`. So a row touching the polytope only in an edge or
-  /// a vertex, or cutting off a sliver thinner than tol, is dropped; of two rows describing the
-  /// same half-space (to tol) the earlier one stays. Row order is preserved. For an empty
-  /// polytope the result is a subset of the rows that is still empty.
+  /// `max a_i . x` subject to the rows not dropped so far (except i itself) and the cap
+  /// `a_i . x <= b_i + 1 + 2 tol` (which keeps the LP bounded) is `<= b_i + tol`. So a row
+  /// touching the polytope only in an edge or a vertex, or cutting off a sliver thinner than
+  /// tol, is dropped; of two rows describing the same half-space (to tol) the earlier one
+  /// stays. Row order is preserved. For an empty polytope the result is a subset of the rows
+  /// that is still empty. Most rows are settled by O(m) sufficient conditions for the LP's
+  /// verdict (a dominating parallel row, the box of the axis-aligned rows, a witness point found
+  /// by a line search); only the rest need the LP itself.
   HPolytope removeRedundant(double tol = kGeometryTolerance) const;
 
   /// Vertices of the (bounded) polytope, deduplicated to tol (no two returned vertices are
   /// closer than tol), sorted lexicographically by (x, y, z). Empty for an empty polytope.
-  /// Computed by clipping each facet polygon by all other rows, so every vertex is exact to
-  /// rounding. Requires a bounded polytope (assertion).
+  /// Computed by clipping the bounding box (the axis-aligned rows, or 6 LPs) by every row as a
+  /// polyhedron of polygon faces; points within tol of a plane count as on it, so planes
+  /// through existing vertices or edges add no near-duplicates. Requires a bounded polytope
+  /// (assertion).
   std::vector<Eigen::Vector3d> vertices(double tol = kGeometryTolerance) const;
 
   /// Volume in m^3 of the (bounded) polytope; 0 when it is empty. Requires a bounded polytope
@@ -116,7 +121,8 @@ class HPolytope {
 /// Method: dual simplex ("vertex walking") on a basis of d active rows, started from the
 /// artificial bounds |x_k| <= M with M = 1e7 * max(1, |b|_inf) (after scaling every row to unit
 /// length). The most violated row enters; after a run of degenerate pivots the solver switches
-/// to Bland's rule, which cannot cycle. Tolerances are relative to max(1, |b|_inf, |x|_inf).
+/// to Bland's rule, which cannot cycle. A row counts as violated when its distance exceeds
+/// 1e-12 * max(1, |b|_inf) plus a rounding allowance of 1e-14 * |x|_inf.
 namespace lp {
 enum class Status {
   kOptimal,     ///< x is an optimal point.
@@ -130,10 +136,12 @@ struct Result {
   Eigen::Vector4d x = Eigen::Vector4d::Zero();
   double value = 0.0;  ///< c . x (0 for kInfeasible).
 };
-/// @param A row-major m x d (d = c.size(), 1 <= d <= 4); @param b size m; @param c objective.
+/// @param A m x d, one constraint per row (d = c.size(), 1 <= d <= 4); @param b size m;
+/// @param c objective.
 /// Rows of A with a zero (relative to the longest row) normal are checked for `0 <= b_i` and
 /// otherwise ignored. Size mismatches are rejected by an assertion.
-Result maximise(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b,
+Result maximise(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                const Eigen::Ref<const Eigen::VectorXd>& b,
                 const Eigen::Ref<const Eigen::VectorXd>& c);
 }  // namespace lp
 
