@@ -4,7 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <iterator>
 #include <string>
+
+#include "voxroad/error.hpp"
 
 namespace voxroad::test {
 
@@ -35,6 +40,35 @@ inline std::filesystem::path tempDir() {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+/// Writes `bytes` to `p` (binary, truncating) and returns `p`.
+inline std::filesystem::path writeBytes(const std::filesystem::path& p, const std::string& bytes) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out << bytes;
+  return p;
+}
+
+/// Whole file as a string (binary-safe); empty if it cannot be read.
+inline std::string readBytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+/// Expects `read(file.string())` to throw an InputError naming the file and every fragment.
+template <typename Read>
+void expectInputError(const std::filesystem::path& file, Read read,
+                      std::initializer_list<std::string> fragments) {
+  try {
+    read(file.string());
+    ADD_FAILURE() << "no exception for " << file;
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+    for (const std::string& f : fragments) {
+      EXPECT_NE(what.find(f), std::string::npos) << "missing '" << f << "' in: " << what;
+    }
+  }
 }
 
 }  // namespace voxroad::test

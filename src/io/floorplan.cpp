@@ -18,10 +18,15 @@
 #include <string_view>
 #include <vector>
 
+#include "file_util.hpp"
 #include "voxroad/error.hpp"
 
 namespace voxroad {
 namespace {
+
+using io_detail::excerpt;
+using io_detail::lower;
+using io_detail::trim;
 
 namespace fs = std::filesystem;
 
@@ -50,36 +55,6 @@ struct PlanSpec {
   double free_thresh = 0.196;
   Mode mode = Mode::kTrinary;
 };
-
-std::string_view trim(std::string_view s) {
-  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
-  while (!s.empty() && space(s.front())) {
-    s.remove_prefix(1);
-  }
-  while (!s.empty() && space(s.back())) {
-    s.remove_suffix(1);
-  }
-  return s;
-}
-
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) {
-    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  }
-  return out;
-}
-
-/// A printable excerpt of untrusted text for error messages.
-std::string excerpt(std::string_view s) {
-  constexpr std::size_t kMax = 40;
-  std::string out;
-  for (char c : s.substr(0, kMax)) {
-    out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
-  }
-  if (s.size() > kMax) out += "...";
-  return out;
-}
 
 std::optional<double> parseDouble(std::string_view s) {
   s = trim(s);

@@ -12,10 +12,13 @@
 #include <memory>
 #include <string_view>
 
+#include "file_util.hpp"
 #include "voxroad/error.hpp"
 
 namespace voxroad {
 namespace {
+
+using io_detail::excerpt;
 
 constexpr std::uint64_t kMaxVoxels = std::numeric_limits<std::int32_t>::max();
 
@@ -41,17 +44,6 @@ std::string readWholeFile(const std::string& path, std::string_view kind) {
     throwInputError(kind, " '", path, "': reading the file failed");
   }
   return bytes;
-}
-
-/// A printable excerpt of untrusted text for error messages.
-std::string excerpt(std::string_view s) {
-  constexpr std::size_t kMax = 40;
-  std::string out;
-  for (char c : s.substr(0, kMax)) {
-    out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
-  }
-  if (s.size() > kMax) out += "...";
-  return out;
 }
 
 bool isBlank(char c) {

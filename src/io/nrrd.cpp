@@ -15,10 +15,15 @@
 #include <string_view>
 #include <vector>
 
+#include "file_util.hpp"
 #include "voxroad/error.hpp"
 
 namespace voxroad {
 namespace {
+
+using io_detail::excerpt;
+using io_detail::lower;
+using io_detail::trim;
 
 constexpr std::size_t kChunkBytes = std::size_t{1} << 18;
 
@@ -26,36 +31,6 @@ constexpr std::size_t kChunkBytes = std::size_t{1} << 18;
 template <typename... Args>
 [[noreturn]] void fail(const std::string& path, std::string_view field, const Args&... details) {
   throwInputError("NRRD '", path, "': field '", field, "': ", details...);
-}
-
-std::string_view trim(std::string_view s) {
-  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
-  while (!s.empty() && space(s.front())) {
-    s.remove_prefix(1);
-  }
-  while (!s.empty() && space(s.back())) {
-    s.remove_suffix(1);
-  }
-  return s;
-}
-
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) {
-    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  }
-  return out;
-}
-
-/// A printable excerpt of untrusted text for error messages.
-std::string excerpt(std::string_view s) {
-  constexpr std::size_t kMax = 40;
-  std::string out;
-  for (char c : s.substr(0, kMax)) {
-    out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
-  }
-  if (s.size() > kMax) out += "...";
-  return out;
 }
 
 std::optional<double> parseDouble(std::string_view s) {

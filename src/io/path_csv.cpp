@@ -5,21 +5,13 @@
 #include <fstream>
 #include <string_view>
 
+#include "file_util.hpp"
 #include "voxroad/error.hpp"
 
 namespace voxroad {
 namespace {
 
-std::string_view trim(std::string_view s) {
-  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
-  while (!s.empty() && space(s.front())) {
-    s.remove_prefix(1);
-  }
-  while (!s.empty() && space(s.back())) {
-    s.remove_suffix(1);
-  }
-  return s;
-}
+using io_detail::trim;
 
 /// Parses one finite double, the whole field. std::from_chars is exact (correctly rounded) and,
 /// unlike strtod, independent of the C locale's decimal separator.

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <random>
 
+#include "test_maps.hpp"
 #include "voxroad/decomp/convex_grid.hpp"
 #include "voxroad/decomp/region_checks.hpp"
 #include "voxroad/decomp/safe_corridor.hpp"
@@ -15,33 +16,11 @@
 namespace voxroad {
 namespace {
 
-// A small deterministic generator (independent of the standard library's distributions).
-struct TestRng {
-  std::uint64_t state;
-  std::uint64_t next() {
-    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-    return state >> 33;
-  }
-  int below(int n) { return static_cast<int>(next() % static_cast<std::uint64_t>(n)); }
-  double unit() { return static_cast<double>(next() % 1000000) / 1e6; }
-};
+using test::TestRng;
 
+// Scattered voxels plus six solid blocks (large flat and stepped faces).
 OccupancyGrid randomMap(std::uint64_t seed, int nx, int ny, int nz, double fill) {
-  TestRng rng{seed};
-  OccupancyGrid g(nx, ny, nz, 0.2, Vec3(-1.0, 0.5, 2.0));
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    if (rng.unit() < fill) g.set(i, kOccupied);
-  }
-  // A few solid blocks make large flat and stepped faces.
-  for (int b = 0; b < 6; ++b) {
-    const int x0 = rng.below(nx), y0 = rng.below(ny), z0 = rng.below(nz);
-    const int sx = 1 + rng.below(5), sy = 1 + rng.below(5), sz = 1 + rng.below(5);
-    for (int z = z0; z < std::min(nz, z0 + sz); ++z)
-      for (int y = y0; y < std::min(ny, y0 + sy); ++y)
-        for (int x = x0; x < std::min(nx, x0 + sx); ++x)
-          g.set(Voxel{x, y, z}, kOccupied);
-  }
-  return g;
+  return test::randomMap(seed, nx, ny, nz, fill, {0.2, Vec3(-1.0, 0.5, 2.0), 6, 5});
 }
 
 void expectRegionContract(const OccupancyGrid& g, const Region& r) {

@@ -87,7 +87,7 @@ TEST(DrakeExport, YamlHoldsEveryPolytopeWithOrderedPaddedNames) {
   ASSERT_GE(rm.regions.size(), 3U);
   const std::string path = (test::tempDir() / "regions.yaml").string();
   writeDrake(rm, path);
-  const YamlRegions yaml = parseDrakeYaml(test::readFile(path));
+  const YamlRegions yaml = parseDrakeYaml(test::readBytes(path));
 
   ASSERT_EQ(yaml.names.size(), rm.regions.size());
   const std::regex padded("region_[0-9]{5}");
@@ -125,7 +125,7 @@ TEST(DrakeExport, NumbersRoundTripExactly) {
   boost::add_vertex(rm.graph);
   const std::string path = (test::tempDir() / "one.yaml").string();
   writeDrake(rm, path);
-  const YamlRegions yaml = parseDrakeYaml(test::readFile(path));
+  const YamlRegions yaml = parseDrakeYaml(test::readBytes(path));
   ASSERT_EQ(yaml.names, std::vector<std::string>{"region_00000"});
   const YamlPolytope& y = yaml.regions.at("region_00000");
   const HPolytope& p = rm.regions[0].polytope;
@@ -139,7 +139,7 @@ TEST(DrakeExport, NumbersRoundTripExactly) {
 TEST(DrakeExport, EmptyRoadmapIsAnEmptyMapping) {
   const std::string path = (test::tempDir() / "empty.yaml").string();
   writeDrake(Roadmap{}, path);
-  const std::string text = test::readFile(path);
+  const std::string text = test::readBytes(path);
   EXPECT_NE(text.find("\n{}\n"), std::string::npos) << text;
   EXPECT_TRUE(parseDrakeYaml(text).names.empty());
 }
@@ -152,7 +152,7 @@ TEST(DrakeExport, EdgesJsonListsBothDirections) {
   DrakeOptions options;
   options.edges_path = (dir / "edges.json").string();
   writeDrake(rm, (dir / "regions.yaml").string(), options);
-  const std::string text = test::readFile(options.edges_path);
+  const std::string text = test::readBytes(options.edges_path);
   ASSERT_FALSE(text.empty());
   EXPECT_NE(text.find("\"region_count\": " + std::to_string(rm.regions.size())), std::string::npos);
 

@@ -3,8 +3,6 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -44,12 +42,6 @@ inline const Roadmap& smallExportRoadmap() {
     return rm;
   }();
   return roadmap;
-}
-
-/// Whole file as a string (binary-safe); empty if it cannot be read.
-inline std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 /// The lines of a text.

@@ -90,7 +90,7 @@ TEST(GraphFilesExport, GraphmlReadsBackWithBoost) {
   ASSERT_GT(boost::num_edges(rm.graph), 0U);
   const std::string path = (test::tempDir() / "graph.graphml").string();
   writeGraphml(rm, path);
-  const std::string text = test::readFile(path);
+  const std::string text = test::readBytes(path);
   EXPECT_NE(text.find("edgedefault=\"undirected\""), std::string::npos);
   EXPECT_NE(text.find("attr.name=\"region\" attr.type=\"int\""), std::string::npos);
   ReadGraph g;
@@ -104,7 +104,7 @@ TEST(GraphFilesExport, DotReadsBackWithBoost) {
   const Roadmap& rm = test::smallExportRoadmap();
   const std::string path = (test::tempDir() / "graph.dot").string();
   writeDot(rm, path);
-  const std::string text = test::readFile(path);
+  const std::string text = test::readBytes(path);
   EXPECT_EQ(text.rfind("graph ", 0), 0U) << "not an undirected graph: " << text.substr(0, 40);
   EXPECT_EQ(text.find("->"), std::string::npos);
   ReadGraph g;

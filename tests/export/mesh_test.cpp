@@ -36,7 +36,7 @@ const std::vector<std::string> kPlyProperties = {
     "property int region",  "property list uchar int vertex_indices"};
 
 FileMesh readPly(const std::string& path) {
-  const std::string data = test::readFile(path);
+  const std::string data = test::readBytes(path);
   FileMesh mesh;
   const std::size_t header_end = data.find("end_header\n");
   EXPECT_NE(header_end, std::string::npos);
@@ -119,7 +119,7 @@ FileMesh readPly(const std::string& path) {
 FileMesh readObj(const std::string& path, std::vector<std::string>* materials) {
   FileMesh mesh;
   int region = -1;
-  for (const std::string& line : test::splitLines(test::readFile(path))) {
+  for (const std::string& line : test::splitLines(test::readBytes(path))) {
     std::istringstream in(line);
     std::string tag;
     in >> tag;
@@ -313,10 +313,10 @@ TEST(MeshExport, ObjHasOneObjectAndMaterialPerRegion) {
     EXPECT_EQ(used[r], regionName(r, rm.regions.size()));
 
   EXPECT_EQ(objMaterialPath(path), (dir / "regions.mtl").string());
-  EXPECT_NE(test::readFile(path).find("mtllib regions.mtl\n"), std::string::npos);
+  EXPECT_NE(test::readBytes(path).find("mtllib regions.mtl\n"), std::string::npos);
   std::map<std::string, std::array<double, 3>> kd;
   std::string current;
-  for (const std::string& line : test::splitLines(test::readFile(objMaterialPath(path)))) {
+  for (const std::string& line : test::splitLines(test::readBytes(objMaterialPath(path)))) {
     std::istringstream in(line);
     std::string tag;
     in >> tag;
@@ -339,7 +339,7 @@ TEST(MeshExport, ObjWithoutMaterialsWritesNoMtl) {
   options.write_mtl = false;
   writeObj(test::smallExportRoadmap(), (dir / "plain.obj").string(), options);
   EXPECT_FALSE(std::filesystem::exists(dir / "plain.mtl"));
-  EXPECT_EQ(test::readFile((dir / "plain.obj").string()).find("mtllib"), std::string::npos);
+  EXPECT_EQ(test::readBytes((dir / "plain.obj").string()).find("mtllib"), std::string::npos);
 }
 
 TEST(MeshExport, PaletteIsDeterministicAndNeighboursDiffer) {

@@ -95,7 +95,7 @@ TEST(SvgExport, WritesFlippedPolygonsVoxelRunsPathAndViewBox) {
   options.path_m = {Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(3.5, 1.5, 0.5)};
   const std::string path = (test::tempDir() / "slice.svg").string();
   writeSvg(rm, path, options);
-  const std::string svg = test::readFile(path);
+  const std::string svg = test::readBytes(path);
 
   const std::regex polygon(
       "<polygon id=\"(region_[0-9]+)\" fill=\"(#[0-9a-f]{6})\"[^>]* points=\"([^\"]*)\"");
@@ -146,7 +146,7 @@ TEST(SvgExport, UpperLayerShowsItsOwnVoxelsAndOnlyTheRegionsItCuts) {
   options.z_m = 1.5;
   const std::string path = (test::tempDir() / "upper.svg").string();
   writeSvg(rm, path, options);
-  const std::string svg = test::readFile(path);
+  const std::string svg = test::readBytes(path);
   EXPECT_EQ(svg.find("region_00000"), std::string::npos);
   EXPECT_NE(svg.find("<polygon id=\"region_00001\""), std::string::npos);
   EXPECT_NE(svg.find("<rect x=\"2.0\" y=\"-3.0\" width=\"1.0\" height=\"1.0\"/>"),

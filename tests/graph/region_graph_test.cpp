@@ -21,7 +21,7 @@ namespace {
 
 using test::graphTestMap;
 using test::graphTestRegions;
-using test::GraphTestRng;
+using test::TestRng;
 
 struct EdgeRecord {
   int u;
@@ -180,7 +180,7 @@ TEST_P(RegionGraphTest, IndexMatchesBruteForce) {
 TEST_P(RegionGraphTest, LocateMatchesBruteForce) {
   const VoxelRegionIndex index(regions_, grid_.size());
   const RegionLocator locator(grid_.dims(), grid_.resolutionM(), grid_.cornerM(), regions_, index);
-  GraphTestRng rng{GetParam().seed + 17};
+  TestRng rng{GetParam().seed + 17};
   const Vec3 lo = grid_.cornerM() - Vec3::Constant(0.3);
   const Vec3 span = grid_.maxCornerM() - grid_.cornerM() + Vec3::Constant(0.6);
   int hits = 0;

@@ -6,25 +6,14 @@
 #include <cstdint>
 #include <deque>
 
+#include "test_maps.hpp"
+
 namespace voxroad {
 namespace {
 
-struct TestRng {
-  std::uint64_t state;
-  std::uint64_t next() {
-    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-    return state >> 33;
-  }
-  double unit() { return static_cast<double>(next() % 1000000) / 1e6; }
-};
-
+// Scattered voxels only, no blocks.
 OccupancyGrid randomMap(std::uint64_t seed, int nx, int ny, int nz, double fill) {
-  TestRng rng{seed};
-  OccupancyGrid g(nx, ny, nz, 0.1);
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    if (rng.unit() < fill) g.set(i, kOccupied);
-  }
-  return g;
+  return test::randomMap(seed, nx, ny, nz, fill, {0.1, Vec3::Zero(), 0, 1});
 }
 
 // BFS from each unlabelled free voxel in linear order: the same numbering rule.

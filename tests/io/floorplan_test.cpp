@@ -6,9 +6,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
-#include <iterator>
 #include <string>
 #include <vector>
 
@@ -20,16 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path writeBytes(const fs::path& p, const std::string& bytes) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << bytes;
-  return p;
-}
-
-std::string readBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using test::readBytes;
+using test::writeBytes;
 
 /// A binary PGM (P5) with the given header text between magic and raster (e.g. "3 2\n255").
 std::string pgmP5(const std::string& header, const std::vector<std::uint8_t>& pixels) {
@@ -80,16 +70,8 @@ std::vector<std::string> layerRows(const OccupancyGrid& g, int k) {
 /// Expects readFloorplan to throw an InputError containing every fragment.
 void expectError(const fs::path& file, std::initializer_list<std::string> fragments,
                  const FloorplanOptions& options = threeLayers()) {
-  try {
-    readFloorplan(file.string(), options);
-    ADD_FAILURE() << "no exception for " << file;
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(file.string()), std::string::npos) << what;
-    for (const std::string& f : fragments) {
-      EXPECT_NE(what.find(f), std::string::npos) << "missing '" << f << "' in: " << what;
-    }
-  }
+  test::expectInputError(
+      file, [&](const std::string& p) { readFloorplan(p, options); }, fragments);
 }
 
 // A 3 x 2 plan; top row: occupied, free, unknown; bottom row: free, free, occupied.

@@ -6,7 +6,6 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <string>
 #include <vector>
@@ -19,33 +18,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path writeBytes(const fs::path& p, const std::string& bytes) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << bytes;
-  return p;
-}
-
-template <typename Read>
-void expectError(const fs::path& file, Read read, std::initializer_list<std::string> fragments) {
-  try {
-    read(file.string());
-    ADD_FAILURE() << "no exception for " << file;
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(file.string()), std::string::npos) << what;
-    for (const std::string& f : fragments) {
-      EXPECT_NE(what.find(f), std::string::npos) << "missing '" << f << "' in: " << what;
-    }
-  }
-}
+using test::writeBytes;
 
 void expectMapError(const fs::path& file, std::initializer_list<std::string> fragments) {
-  expectError(
+  test::expectInputError(
       file, [](const std::string& p) { readMovingAiMap(p); }, fragments);
 }
 
 void expectScenError(const fs::path& file, std::initializer_list<std::string> fragments) {
-  expectError(
+  test::expectInputError(
       file, [](const std::string& p) { readMovingAiScenarios(p); }, fragments);
 }
 

@@ -3,9 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
-#include <iterator>
 #include <random>
 #include <string>
 
@@ -17,16 +15,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-fs::path writeBytes(const fs::path& p, const std::string& bytes) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << bytes;
-  return p;
-}
+using test::readBytes;
+using test::writeBytes;
 
 OccupancyGrid randomGrid(int nx, int ny, int nz, double res, const Vec3& corner,
                          std::uint32_t seed) {
@@ -64,16 +54,8 @@ std::pair<std::string, std::string> splitNrrd(const std::string& bytes) {
 
 /// Expects readNrrd to throw an InputError naming the file and every given fragment.
 void expectReadError(const fs::path& file, std::initializer_list<std::string> fragments) {
-  try {
-    readNrrd(file.string());
-    ADD_FAILURE() << "no exception for " << file;
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(file.string()), std::string::npos) << what;
-    for (const std::string& f : fragments) {
-      EXPECT_NE(what.find(f), std::string::npos) << "missing '" << f << "' in: " << what;
-    }
-  }
+  test::expectInputError(
+      file, [](const std::string& p) { readNrrd(p); }, fragments);
 }
 
 void expectSameGrid(const OccupancyGrid& a, const OccupancyGrid& b) {

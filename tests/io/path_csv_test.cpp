@@ -5,9 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
-#include <iterator>
 #include <limits>
 #include <string>
 
@@ -19,32 +17,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-fs::path writeBytes(const fs::path& p, const std::string& bytes) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << bytes;
-  return p;
-}
+using test::readBytes;
+using test::writeBytes;
 
 bool bitEqual(double a, double b) {
   return std::memcmp(&a, &b, sizeof(double)) == 0;
 }
 
+/// Expects readPathCsv to throw an InputError naming the file and every given fragment.
 void expectReadError(const fs::path& file, std::initializer_list<std::string> fragments) {
-  try {
-    readPathCsv(file.string());
-    ADD_FAILURE() << "no exception for " << file;
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(file.string()), std::string::npos) << what;
-    for (const std::string& f : fragments) {
-      EXPECT_NE(what.find(f), std::string::npos) << "missing '" << f << "' in: " << what;
-    }
-  }
+  test::expectInputError(
+      file, [](const std::string& p) { readPathCsv(p); }, fragments);
 }
 
 TEST(PathCsv, ReadsSharedForestPathExactly) {

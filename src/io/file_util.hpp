@@ -1,0 +1,43 @@
+// Internal text helpers shared by the map and path file readers (not installed).
+#pragma once
+
+#include <cctype>
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace voxroad::io_detail {
+
+/// `s` without leading and trailing spaces, tabs, carriage returns and newlines.
+inline std::string_view trim(std::string_view s) {
+  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+  while (!s.empty() && space(s.front())) {
+    s.remove_prefix(1);
+  }
+  while (!s.empty() && space(s.back())) {
+    s.remove_suffix(1);
+  }
+  return s;
+}
+
+/// `s` in ASCII lower case.
+inline std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) {
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  return out;
+}
+
+/// A printable excerpt of untrusted text for error messages.
+inline std::string excerpt(std::string_view s) {
+  constexpr std::size_t kMax = 40;
+  std::string out;
+  for (char c : s.substr(0, kMax)) {
+    out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
+  }
+  if (s.size() > kMax) out += "...";
+  return out;
+}
+
+}  // namespace voxroad::io_detail
