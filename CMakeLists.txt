@@ -76,6 +76,7 @@ target_link_libraries(voxroad_io PUBLIC voxroad_core PRIVATE ZLIB::ZLIB PNG::PNG
 
 include(cmake/optional_backends.cmake)
 include(cmake/export_target.cmake)
+include(cmake/ompl_target.cmake)
 
 if(VOXROAD_BUILD_APPS)
   add_subdirectory(apps)

@@ -1,0 +1,1 @@
+# OMPL planner: target voxroad_ompl.
