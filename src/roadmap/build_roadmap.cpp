@@ -18,8 +18,6 @@ double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Face neighbours in +x, +y, +z: each face-adjacent pair is visited once.
-constexpr int kForward[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
 }  // namespace
 
 void RoadmapOptions::validate() const {
@@ -145,33 +143,61 @@ int voxelComponent(const OccupancyGrid& grid, const std::vector<Region>& regions
 // (see boxRegion). Pass 1 bridges face-adjacent voxels whose boxes meet polytopes of different
 // components; pass 2 threads chains of bridges through voxels whose boxes meet no polytope.
 std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<Region>& regions,
-                                  const VoxelRegionIndex& index,
-                                  const ComponentLabels& components) {
-  std::vector<int> label(grid.size(), -1);
+                                  const VoxelRegionIndex& index, const ComponentLabels& components,
+                                  int free_components) {
+  // Labels are probed lazily: a voxel whose regions all lie in one component c can only have
+  // label c or none, so a pair of such voxels with the same c never needs a bridge.
+  constexpr int kUnknown = -2;
+  std::vector<int> label(grid.size(), kUnknown);
+  auto labelOf = [&](std::size_t v) {
+    if (label[v] == kUnknown) label[v] = voxelComponent(grid, regions, index, components, v);
+    return label[v];
+  };
+  // The one component of each voxel's regions: -1 for none or several, -2 for occupied.
+  std::vector<std::int32_t> uniform(grid.size(), -2);
   for (std::size_t v = 0; v < grid.size(); ++v) {
-    if (grid.at(v) == kFree) label[v] = voxelComponent(grid, regions, index, components, v);
+    if (grid.at(v) != kFree) continue;
+    const auto at = index.regionsAt(v);
+    int c = at.empty() ? -1 : components.component[at[0]];
+    for (std::uint32_t r : at) {
+      if (components.component[r] != c) c = -1;
+    }
+    uniform[v] = c;
   }
   DisjointSets sets(components.count);
+  int set_count = components.count;
   std::vector<Region> bridges;
+  const std::size_t strides[3] = {1, static_cast<std::size_t>(grid.nx()),
+                                  static_cast<std::size_t>(grid.nx()) * grid.ny()};
+  const int dims[3] = {grid.nx(), grid.ny(), grid.nz()};
   auto forEachForwardPair = [&](auto&& visit) {
+    std::size_t v = 0;
     for (int z = 0; z < grid.nz(); ++z)
       for (int y = 0; y < grid.ny(); ++y)
-        for (int x = 0; x < grid.nx(); ++x) {
-          const std::size_t v = grid.linearIndex(x, y, z);
-          if (grid.at(v) != kFree) continue;
-          for (const auto& d : kForward) {
-            const Voxel n{x + d[0], y + d[1], z + d[2]};
-            if (grid.isFree(n)) visit(v, grid.linearIndex(n));
+        for (int x = 0; x < grid.nx(); ++x, ++v) {
+          if (uniform[v] == -2) continue;
+          const int c[3] = {x, y, z};
+          for (int axis = 0; axis < 3; ++axis) {
+            if (c[axis] + 1 >= dims[axis]) continue;
+            const std::size_t w = v + strides[axis];
+            if (uniform[w] != -2) visit(v, w);
           }
         }
   };
   forEachForwardPair([&](std::size_t u, std::size_t v) {
-    if (label[u] >= 0 && label[v] >= 0 && sets.unite(label[u], label[v])) {
+    if (uniform[u] >= 0 && uniform[u] == uniform[v]) return;
+    const int lu = labelOf(u), lv = lu >= 0 ? labelOf(v) : -1;
+    if (lu >= 0 && lv >= 0 && sets.unite(lu, lv)) {
       bridges.push_back(boxRegion(grid, u, v));
+      --set_count;
     }
   });
+  if (set_count <= free_components) return bridges;
   // Pass 2: breadth-first search from every labelled voxel through unlabelled ones; when the
   // search from one set reaches a voxel of another set, the path becomes a chain of bridges.
+  for (std::size_t v = 0; v < grid.size(); ++v) {
+    if (grid.at(v) == kFree) labelOf(v);
+  }
   std::vector<std::int64_t> parent(grid.size(), -1);
   std::vector<int> origin(grid.size(), -1);  // set the search reached this voxel from
   std::vector<std::size_t> queue;
@@ -301,7 +327,7 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
   t0 = std::chrono::steady_clock::now();
   if (roadmap.components.count > free.count) {
     std::vector<Region> bridges =
-        bridgeRegions(grid, roadmap.regions, roadmap.index, roadmap.components);
+        bridgeRegions(grid, roadmap.regions, roadmap.index, roadmap.components, free.count);
     s.bridge_regions = static_cast<int>(bridges.size());
     s.bridge_rounds = 1;
     const std::size_t first_bridge = roadmap.regions.size();
