@@ -68,7 +68,7 @@ class CellBuffer {
     if (size_ + extra <= capacity_) return;
     const std::size_t capacity = std::max(2 * capacity_, size_ + extra);
     std::unique_ptr<Cell[]> data(new Cell[capacity]);
-    std::copy(begin(), end(), data.get());
+    std::copy(data_.get(), data_.get() + size_, data.get());
     data_.swap(data);
     capacity_ = capacity;
   }
