@@ -30,8 +30,9 @@ group apps      libboost-graph-dev nlohmann-json3-dev libcli11-dev     # graph, 
 group dev       clang-format                                           # formatting (.clang-format)
 group io        libpng-dev                                             # voxroad::io PNG floor plans
 # Later groups go here, e.g.:
-# group ompl    libompl-dev
+group ompl      libompl-dev                                            # voxroad::ompl planner
 group io-ext    liboctomap-dev libpcl-dev                              # io_octomap, io_pcl readers
+group browser   chromium                                               # html export test (headless)
 
 if [[ ${#PACKAGES[@]} -eq 0 ]]; then
   echo "setup.sh: no packages selected (VOXROAD_SETUP_SKIP='${VOXROAD_SETUP_SKIP:-}')"

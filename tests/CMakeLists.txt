@@ -83,3 +83,22 @@ if(TARGET voxroad)
   set_tests_properties(cli_reachable_yes cli_reachable_outside cli_locate_finds_region
                        cli_info_describes PROPERTIES FIXTURES_REQUIRED forest_roadmap)
 endif()
+
+# HTML export: the page's content (in voxroad_export_tests, which then needs nlohmann_json) and
+# its rendering in headless Chromium (voxroad_html_browser_test, label 'browser'; skipped when
+# chromium is not installed).
+if(TARGET voxroad_export)
+  find_package(nlohmann_json 3 REQUIRED)
+  target_link_libraries(voxroad_export_tests PRIVATE nlohmann_json::nlohmann_json)
+  find_package(PNG REQUIRED)
+  add_executable(voxroad_html_browser_test export/html_browser_check.cpp)
+  target_include_directories(voxroad_html_browser_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(voxroad_html_browser_test PRIVATE voxroad::export voxroad::roadmap
+                        PNG::PNG GTest::gtest_main voxroad_warnings)
+  target_compile_definitions(voxroad_html_browser_test PRIVATE
+    VOXROAD_SHARED_MAPS_DIR="${VOXROAD_SHARED_MAPS_DIR}"
+    VOXROAD_PROJECT_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")
+  add_test(NAME html_browser COMMAND voxroad_html_browser_test)
+  set_tests_properties(html_browser PROPERTIES LABELS "browser;export" TIMEOUT 600
+                       SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+endif()

@@ -5,10 +5,13 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "voxroad/error.hpp"
+#include "voxroad/export/common.hpp"
 #include "voxroad/export/drake.hpp"
 #include "voxroad/export/graph_files.hpp"
+#include "voxroad/export/html.hpp"
 #include "voxroad/export/mesh.hpp"
 #include "voxroad/export/svg.hpp"
 #include "voxroad/io/path_csv.hpp"
@@ -25,15 +28,23 @@ struct ExportArgs {
   std::string edges;
   std::string path_csv;
   bool ascii = false;
+  std::size_t max_boxes = HtmlOptions{}.max_boxes;
+  double opacity = HtmlOptions{}.region_opacity;
+  double clip_m = 0.0;
+  bool no_edges = false;
 };
 
 // Rejects an option given for a format it does not apply to.
 void requireFormat(const CLI::Option* option, const std::string& format,
-                   const std::string& wanted) {
-  if (option->count() > 0 && format != wanted) {
-    throwInputError(option->get_name(), " applies to --format ", wanted, " only (got --format ",
-                    format, ")");
+                   const std::vector<std::string>& wanted) {
+  if (option->count() == 0) return;
+  std::string names;
+  for (const std::string& w : wanted) {
+    if (format == w) return;
+    names += (names.empty() ? "" : " or ") + w;
   }
+  throwInputError(option->get_name(), " applies to --format ", names, " only (got --format ",
+                  format, ")");
 }
 
 }  // namespace
@@ -41,24 +52,41 @@ void requireFormat(const CLI::Option* option, const std::string& format,
 void registerExportCommands(CLI::App& app, const GlobalOptions&) {
   auto args = std::make_shared<ExportArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "export", "Write a roadmap for other tools: Drake YAML, PLY/OBJ mesh, GraphML/DOT, SVG");
+      "export",
+      "Write a roadmap for other tools: Drake YAML, PLY/OBJ mesh, GraphML/DOT, SVG, HTML 3D view");
   cmd->add_option("roadmap", args->roadmap, "Roadmap file (.vrm)")->required();
-  cmd->add_option("-f,--format", args->format, "drake | ply | obj | graphml | dot | svg")
+  cmd->add_option("-f,--format", args->format, "drake | ply | obj | graphml | dot | svg | html")
       ->required()
-      ->check(CLI::IsMember({"drake", "ply", "obj", "graphml", "dot", "svg"}));
+      ->check(CLI::IsMember({"drake", "ply", "obj", "graphml", "dot", "svg", "html"}));
   cmd->add_option("-o,--output", args->out, "File to write")->required();
   CLI::Option* height =
       cmd->add_option("--height", args->height_m, "svg: slice height z (m; default: mid-map)");
   CLI::Option* edges = cmd->add_option(
       "--edges", args->edges, "drake: edges JSON to write (default: OUTPUT with .edges.json)");
-  CLI::Option* path = cmd->add_option("--path", args->path_csv, "svg: path CSV (x,y,z) to draw");
+  CLI::Option* path =
+      cmd->add_option("--path", args->path_csv, "svg, html: path CSV (x,y,z) to draw");
   CLI::Option* ascii = cmd->add_flag("--ascii", args->ascii, "ply: ASCII instead of binary");
-  cmd->callback([args, height, edges, path, ascii]() {
+  CLI::Option* max_boxes =
+      cmd->add_option("--max-boxes", args->max_boxes,
+                      "html: most boxes (x runs of exposed occupied voxels) to draw (default " +
+                          std::to_string(args->max_boxes) + "; 0: none)");
+  CLI::Option* opacity =
+      cmd->add_option("--opacity", args->opacity,
+                      "html: region opacity 0..1 (default " + formatNumber(args->opacity) + ")");
+  CLI::Option* clip = cmd->add_option("--clip-height", args->clip_m,
+                                      "html: initial cut height z (m; default: none)");
+  CLI::Option* no_edges =
+      cmd->add_flag("--no-edges", args->no_edges, "html: do not outline the regions");
+  cmd->callback([args, height, edges, path, ascii, max_boxes, opacity, clip, no_edges]() {
     const std::string& format = args->format;
-    requireFormat(height, format, "svg");
-    requireFormat(path, format, "svg");
-    requireFormat(edges, format, "drake");
-    requireFormat(ascii, format, "ply");
+    requireFormat(height, format, {"svg"});
+    requireFormat(path, format, {"svg", "html"});
+    requireFormat(edges, format, {"drake"});
+    requireFormat(ascii, format, {"ply"});
+    requireFormat(max_boxes, format, {"html"});
+    requireFormat(opacity, format, {"html"});
+    requireFormat(clip, format, {"html"});
+    requireFormat(no_edges, format, {"html"});
     const Roadmap rm = loadRoadmap(args->roadmap);
     std::string also;
     if (format == "drake") {
@@ -80,6 +108,15 @@ void registerExportCommands(CLI::App& app, const GlobalOptions&) {
       writeGraphml(rm, args->out);
     } else if (format == "dot") {
       writeDot(rm, args->out);
+    } else if (format == "html") {
+      HtmlOptions options;
+      options.region_opacity = args->opacity;
+      options.show_voxels = args->max_boxes > 0;
+      options.max_boxes = args->max_boxes;
+      options.region_edges = !args->no_edges;
+      if (clip->count() > 0) options.clip_z_m = args->clip_m;
+      if (!args->path_csv.empty()) options.path_m = readPathCsv(args->path_csv);
+      writeHtml(rm, args->out, options);
     } else {
       SvgOptions options;
       if (height->count() > 0) options.z_m = args->height_m;

@@ -1,0 +1,147 @@
+// `voxroad plan`.
+#include "plan_commands.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "voxroad/error.hpp"
+#include "voxroad/plan/roadmap_query.hpp"
+#include "voxroad/roadmap/roadmap_file.hpp"
+
+namespace voxroad::cli {
+
+namespace {
+
+using nlohmann::json;
+
+struct PlanArgs {
+  std::string path;
+  std::vector<double> from;
+  std::vector<double> to;
+  std::string json;
+  double time_limit_s = 1.0;
+  int alternatives = 3;
+};
+
+std::string pointText(const Vec3& p) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%g, %g, %g)", p.x(), p.y(), p.z());
+  return buf;
+}
+
+std::string mapBoxText(const Roadmap& rm) {
+  const Vec3 hi = rm.map.corner_m + rm.map.resolution_m * rm.map.dims.cast<double>();
+  return pointText(rm.map.corner_m) + " - " + pointText(hi);
+}
+
+/// Throws InputError for a failed end point (bad user input); other statuses return.
+void rejectBadEnds(const Roadmap& rm, const PlanResult& r, const Vec3& from, const Vec3& to) {
+  const char* inflated =
+      rm.map.inflation_radius_m > 0.0 ? " (after inflation by the robot radius)" : "";
+  switch (r.status) {
+    case PlanStatus::kStartOutside:
+      throwInputError("--from ", pointText(from), " is outside the map ", mapBoxText(rm));
+    case PlanStatus::kGoalOutside:
+      throwInputError("--to ", pointText(to), " is outside the map ", mapBoxText(rm));
+    case PlanStatus::kStartOccupied:
+      throwInputError("--from ", pointText(from), " is in an occupied voxel", inflated);
+    case PlanStatus::kGoalOccupied:
+      throwInputError("--to ", pointText(to), " is in an occupied voxel", inflated);
+    case PlanStatus::kStartNotCovered:
+      throwInputError("--from ", pointText(from),
+                      " is free but in no region and cannot be joined to one");
+    case PlanStatus::kGoalNotCovered:
+      throwInputError("--to ", pointText(to),
+                      " is free but in no region and cannot be joined to one");
+    default:
+      return;
+  }
+}
+
+json resultJson(const PlanResult& r) {
+  json waypoints = json::array();
+  for (const Vec3& p : r.waypoints)
+    waypoints.push_back({p.x(), p.y(), p.z()});
+  return {{"status", toString(r.status)},
+          {"waypoints", waypoints},
+          {"regions", r.regions},
+          {"length_m", r.length_m},
+          {"unrefined_length_m", r.unrefined_length_m},
+          {"sequences_tried", r.sequences_tried},
+          {"refine_sweeps", r.refine_sweeps},
+          {"locate_ms", r.locate_ms},
+          {"search_ms", r.search_ms},
+          {"refine_ms", r.refine_ms},
+          {"validate_ms", r.validate_ms},
+          {"total_ms", r.total_ms},
+          {"message", r.message}};
+}
+
+}  // namespace
+
+void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& global) {
+  (void)bench;
+  (void)global;
+  auto args = std::make_shared<PlanArgs>();
+  CLI::App* plan = app.add_subcommand("plan", "Shortest path through the roadmap's regions");
+  plan->add_option("roadmap", args->path, "Roadmap file (.vrm)")->required();
+  plan->add_option("--from", args->from, "Start X Y Z (m)")->expected(3)->required();
+  plan->add_option("--to", args->to, "Goal X Y Z (m)")->expected(3)->required();
+  plan->add_option("--json", args->json, "Write the result as JSON");
+  plan->add_option("--time-limit", args->time_limit_s, "Time budget of the query (s)")
+      ->capture_default_str();
+  plan->add_option("--alternatives", args->alternatives,
+                   "Re-searches with refined transition points")
+      ->capture_default_str();
+  plan->callback([args]() {
+    const Roadmap rm = loadRoadmap(args->path);
+    PlannerOptions options;
+    options.time_limit_s = args->time_limit_s;
+    options.alternatives = args->alternatives;
+    options.validate();
+    const Vec3 from(args->from[0], args->from[1], args->from[2]);
+    const Vec3 to(args->to[0], args->to[1], args->to[2]);
+    const RoadmapQuery query(rm);
+    const PlanResult r = query.plan(from, to, options);
+    rejectBadEnds(rm, r, from, to);
+    if (!args->json.empty()) {
+      std::ofstream f(args->json);
+      if (!f) throwInputError("--json: cannot write '", args->json, "'");
+      f << resultJson(r).dump(2) << "\n";
+      if (!f) throwInputError("--json: error while writing '", args->json, "'");
+    }
+    if (r.status != PlanStatus::kSolved) {
+      std::cout << "no path: " << toString(r.status) << " (" << r.message << ")\n";
+      throw CLI::RuntimeError(1);
+    }
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "length: %.4f m (through the witnesses: %.4f m), %zu waypoints\n", r.length_m,
+                  r.unrefined_length_m, r.waypoints.size());
+    std::cout << line;
+    std::snprintf(line, sizeof line,
+                  "time: %.3f ms (locate %.3f, search %.3f, refine %.3f, check %.3f; %d "
+                  "sequences)\n",
+                  r.total_ms, r.locate_ms, r.search_ms, r.refine_ms, r.validate_ms,
+                  r.sequences_tried);
+    std::cout << line;
+    for (std::size_t k = 0; k < r.waypoints.size(); ++k) {
+      const Vec3& p = r.waypoints[k];
+      if (k < r.regions.size()) {
+        std::snprintf(line, sizeof line, "  %.6f %.6f %.6f  region %d\n", p.x(), p.y(), p.z(),
+                      r.regions[k]);
+      } else {
+        std::snprintf(line, sizeof line, "  %.6f %.6f %.6f\n", p.x(), p.y(), p.z());
+      }
+      std::cout << line;
+    }
+  });
+}
+
+}  // namespace voxroad::cli

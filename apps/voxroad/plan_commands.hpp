@@ -1,0 +1,15 @@
+// `voxroad plan`: shortest paths through a roadmap's regions (docs/planning.md). Compiled only
+// when the voxroad::ompl target exists.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+
+namespace voxroad::cli {
+
+/// `voxroad plan ROADMAP.vrm --from X Y Z --to X Y Z [--json FILE] [--time-limit S]
+/// [--alternatives K]`. `bench` is reserved for `voxroad bench plan` (not registered yet).
+void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& global);
+
+}  // namespace voxroad::cli

@@ -1,0 +1,257 @@
+// Roadmap queries: validity of every path (exact and sampled re-checks), waypoints in their
+// regions, refinement never longer than the witness path and within tolerance of a brute-force
+// optimum, and the failure statuses.
+#include "voxroad/plan/roadmap_query.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "graph/graph_test_maps.hpp"
+#include "plan/plan_test_util.hpp"
+#include "voxroad/error.hpp"
+#include "voxroad/roadmap/build_roadmap.hpp"
+
+namespace voxroad {
+namespace {
+
+Roadmap buildOn(const OccupancyGrid& g, double robot_radius_m = 0.0) {
+  RoadmapOptions options;
+  options.robot_radius_m = robot_radius_m;
+  RoadmapStats stats;
+  Roadmap rm = buildRoadmap(g, options, &stats);
+  EXPECT_EQ(stats.status, RoadmapStatus::kOk);
+  return rm;
+}
+
+// Two rooms joined through a window in a wall, plus a third room sealed off by a second wall.
+OccupancyGrid roomsMap() {
+  OccupancyGrid g(30, 12, 8, 0.25, Vec3(-2.0, 1.0, 0.5));
+  for (int z = 0; z < 8; ++z)
+    for (int y = 0; y < 12; ++y) {
+      g.set(Voxel{10, y, z}, kOccupied);
+      g.set(Voxel{20, y, z}, kOccupied);
+    }
+  for (int z = 3; z < 5; ++z)
+    for (int y = 8; y < 10; ++y)
+      g.set(Voxel{10, y, z}, kFree);
+  // A pillar in the first room.
+  for (int z = 0; z < 8; ++z)
+    for (int y = 3; y < 6; ++y)
+      for (int x = 4; x < 6; ++x)
+        g.set(Voxel{x, y, z}, kOccupied);
+  return g;
+}
+
+void expectValidPath(const Roadmap& rm, const PlanResult& r, const Vec3& start, const Vec3& goal) {
+  ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+  ASSERT_GE(r.waypoints.size(), 2U);
+  ASSERT_EQ(r.regions.size() + 1, r.waypoints.size());
+  EXPECT_EQ(r.waypoints.front(), start);
+  EXPECT_EQ(r.waypoints.back(), goal);
+  for (std::size_t k = 0; k + 1 < r.waypoints.size(); ++k) {
+    if (r.regions[k] < 0) continue;
+    const HPolytope& p = rm.regions[static_cast<std::size_t>(r.regions[k])].polytope;
+    EXPECT_TRUE(p.contains(r.waypoints[k])) << k;
+    EXPECT_TRUE(p.contains(r.waypoints[k + 1])) << k;
+  }
+  test::expectPathFree(rm, r.waypoints);
+  double length = 0.0;
+  for (std::size_t k = 0; k + 1 < r.waypoints.size(); ++k)
+    length += (r.waypoints[k + 1] - r.waypoints[k]).norm();
+  EXPECT_NEAR(length, r.length_m, 1e-9);
+  EXPECT_LE(r.length_m, r.unrefined_length_m + 1e-12);
+  EXPECT_GE(r.length_m, (goal - start).norm() - 1e-12);
+}
+
+TEST(RoadmapQuery, PathsAreValidAndRefined) {
+  const Roadmap rm = buildOn(roomsMap());
+  const RoadmapQuery query(rm);
+  const Vec3 start(-1.5, 2.5, 1.0);  // room 1, behind the pillar
+  const Vec3 goal(3.0, 2.0, 2.0);    // room 2
+  const PlanResult r = query.plan(start, goal, PlannerOptions{});
+  expectValidPath(rm, r, start, goal);
+  EXPECT_LT(r.length_m, r.unrefined_length_m);  // the witness path is not the shortest here
+  // The path passes the window (x in [0.5, 0.75], y in [3, 3.5], z in [1.25, 1.75]).
+  bool through_window = false;
+  for (const Vec3& p : r.waypoints)
+    through_window |= p.x() >= 0.5 - 1e-9 && p.x() <= 0.75 + 1e-9 && p.y() >= 3.0 - 1e-9 &&
+                      p.y() <= 3.5 + 1e-9 && p.z() >= 1.25 - 1e-9 && p.z() <= 1.75 + 1e-9;
+  EXPECT_TRUE(through_window);
+}
+
+TEST(RoadmapQuery, RandomQueriesOnRandomMaps) {
+  for (std::uint64_t seed = 0; seed < 3; ++seed) {
+    const OccupancyGrid g = test::graphTestMap(seed, 16, 12, 8, 0.08);
+    const Roadmap rm = buildOn(g);
+    const RoadmapQuery query(rm);
+    std::mt19937_64 rng(seed + 11);
+    int solved = 0;
+    int unreachable = 0;
+    for (int i = 0; i < 40; ++i) {
+      const Vec3 a = test::randomFreeCentre(rm, rng);
+      const Vec3 b = test::randomFreeCentre(rm, rng);
+      PlannerOptions options;
+      options.exact_transition_search = i % 2 == 1;
+      const PlanResult r = query.plan(a, b, options);
+      if (r.status == PlanStatus::kUnreachable) {
+        ++unreachable;
+        // Proof from the components: no region of a shares a component with one of b.
+        for (const int ra : rm.locate(a))
+          for (const int rb : rm.locate(b))
+            EXPECT_NE(rm.componentOf(ra), rm.componentOf(rb));
+        continue;
+      }
+      expectValidPath(rm, r, a, b);
+      ++solved;
+    }
+    EXPECT_GT(solved, 20) << "seed " << seed << ", unreachable " << unreachable;
+  }
+}
+
+TEST(RoadmapQuery, UnreachableAndBadEnds) {
+  const Roadmap rm = buildOn(roomsMap());
+  const PlannerOptions o;
+  const Vec3 room1(-1.5, 2.5, 1.0);
+  const Vec3 sealed(4.5, 2.0, 1.0);  // x voxel 26, behind the second wall
+  EXPECT_EQ(planPath(rm, room1, sealed, o).status, PlanStatus::kUnreachable);
+  EXPECT_EQ(planPath(rm, sealed, room1, o).status, PlanStatus::kUnreachable);
+  EXPECT_EQ(planPath(rm, Vec3(-2.5, 2.0, 1.0), room1, o).status, PlanStatus::kStartOutside);
+  EXPECT_EQ(planPath(rm, room1, Vec3(0.0, 2.0, 99.0), o).status, PlanStatus::kGoalOutside);
+  const Vec3 wall(0.625, 2.0, 1.0);  // x voxel 10: the wall
+  EXPECT_EQ(planPath(rm, wall, room1, o).status, PlanStatus::kStartOccupied);
+  EXPECT_EQ(planPath(rm, room1, wall, o).status, PlanStatus::kGoalOccupied);
+  const Vec3 pillar(-0.75, 2.0, 1.0);  // x voxel 5, y voxel 4
+  EXPECT_EQ(planPath(rm, room1, pillar, o).status, PlanStatus::kGoalOccupied);
+  // Same region: a straight segment.
+  const PlanResult same = planPath(rm, room1, room1 + Vec3(0.1, 0.0, 0.0), o);
+  expectValidPath(rm, same, room1, room1 + Vec3(0.1, 0.0, 0.0));
+  EXPECT_NEAR(same.length_m, 0.1, 1e-12);
+  PlannerOptions bad;
+  bad.time_limit_s = 0.0;
+  EXPECT_THROW(planPath(rm, room1, room1, bad), InputError);
+  bad = PlannerOptions{};
+  bad.refine_tolerance_m = -1.0;
+  EXPECT_THROW(bad.validate(), InputError);
+  bad = PlannerOptions{};
+  bad.alternatives = -1;
+  EXPECT_THROW(bad.validate(), InputError);
+}
+
+TEST(RoadmapQuery, InflatedMapStatuses) {
+  // With a robot radius the inflated occupancy rules: a point next to the wall is occupied.
+  const Roadmap rm = buildOn(roomsMap(), 0.3);
+  const Vec3 near_wall(0.3, 2.0, 1.0);  // 0.2 m from the wall's face at x = 0.5
+  EXPECT_EQ(planPath(rm, near_wall, Vec3(-1.5, 2.5, 1.0), {}).status, PlanStatus::kStartOccupied);
+}
+
+// ---- refinement against known and brute-force optima on hand-made box regions ----------------
+
+Roadmap boxRegions(const std::vector<AlignedBox>& boxes) {
+  Roadmap rm;
+  for (const AlignedBox& b : boxes) {
+    Region r;
+    r.polytope = HPolytope::fromBox(b);
+    r.polytope_raw = r.polytope;
+    r.interior_point_m = 0.5 * (b.lo + b.hi);
+    rm.regions.push_back(r);
+  }
+  return rm;
+}
+
+double length(const Vec3& s, const std::vector<Vec3>& w, const Vec3& g) {
+  double l = 0.0;
+  Vec3 p = s;
+  for (const Vec3& x : w) {
+    l += (x - p).norm();
+    p = x;
+  }
+  return l + (g - p).norm();
+}
+
+TEST(Refinement, CornerOptimumOfTwoBoxes) {
+  const Roadmap rm = boxRegions({{Vec3(0, 0, 0), Vec3(1, 1, 1)}, {Vec3(0.5, 0, 0), Vec3(1, 2, 1)}});
+  const Vec3 s(0.0, 0.5, 0.5);
+  const Vec3 g(0.75, 1.9, 0.5);
+  std::vector<Vec3> w = {Vec3(0.75, 0.5, 0.5)};
+  const double before = length(s, w, g);
+  refineWaypoints(rm, {0, 1}, s, g, w, PlannerOptions{});
+  const double optimum = (Vec3(0.5, 1, 0.5) - s).norm() + (g - Vec3(0.5, 1, 0.5)).norm();
+  EXPECT_LE(length(s, w, g), before);
+  EXPECT_NEAR(length(s, w, g), optimum, 1e-6);
+  EXPECT_NEAR((w[0] - Vec3(0.5, 1, 0.5)).norm(), 0.0, 1e-3);
+}
+
+TEST(Refinement, ThreeRegionsWithinToleranceOfBruteForce) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 4; ++trial) {
+    // An L-bend of three boxes, slightly randomised, each cut by one random oblique plane
+    // that keeps the region's interior point.
+    std::vector<AlignedBox> boxes = {{Vec3(0, 0, 0), Vec3(2, 1, 1)},
+                                     {Vec3(1, 0, 0), Vec3(2, 3, 1)},
+                                     {Vec3(1, 2, 0), Vec3(4, 3, 1)}};
+    for (AlignedBox& b : boxes)
+      b.hi.z() += 0.5 * u(rng);
+    Roadmap rm = boxRegions(boxes);
+    for (Region& r : rm.regions) {
+      const Vec3 n = Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized();
+      const double keep = std::max(n.dot(Vec3(1.5, 0.5, 0.5)), n.dot(Vec3(1.5, 2.5, 0.5)));
+      r.polytope.addHalfspace(n, keep + 0.2 + 0.3 * u(rng));
+    }
+    const Vec3 s(0.1, 0.1 + 0.8 * u(rng), 0.9 * u(rng));
+    const Vec3 g(3.9, 2.1 + 0.8 * u(rng), 0.9 * u(rng));
+    if (!rm.regions[0].polytope.contains(s) || !rm.regions[2].polytope.contains(g)) continue;
+    // Feasible start: Chebyshev centres of the intersections.
+    std::vector<Vec3> w;
+    std::vector<HPolytope> q;
+    for (int k = 0; k < 2; ++k) {
+      const auto witness = rm.regions[k].polytope.intersects(rm.regions[k + 1].polytope);
+      ASSERT_TRUE(witness.has_value());
+      w.push_back(witness->point);
+      HPolytope both = rm.regions[k].polytope;
+      for (int i = 0; i < rm.regions[k + 1].polytope.rows(); ++i)
+        both.addHalfspace(rm.regions[k + 1].polytope.A().row(i).transpose(),
+                          rm.regions[k + 1].polytope.b()[i]);
+      q.push_back(both);
+    }
+    const double before = length(s, w, g);
+    PlannerOptions o;
+    o.refine_tolerance_m = 1e-7;
+    refineWaypoints(rm, {0, 1, 2}, s, g, w, o);
+    const double refined = length(s, w, g);
+    EXPECT_LE(refined, before + 1e-12);
+    EXPECT_TRUE(q[0].contains(w[0]) && q[1].contains(w[1]));
+    // Brute force: a grid over each intersection's bounding box (vertices), all pairs.
+    std::vector<std::vector<Vec3>> samples(2);
+    const int n = 14;
+    for (int k = 0; k < 2; ++k) {
+      const auto verts = q[k].vertices();
+      Vec3 lo = verts.front();
+      Vec3 hi = verts.front();
+      for (const Vec3& v : verts) {
+        lo = lo.cwiseMin(v);
+        hi = hi.cwiseMax(v);
+      }
+      for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j)
+          for (int l = 0; l <= n; ++l) {
+            const Vec3 p = lo + (hi - lo).cwiseProduct(Vec3(i, j, l) / n);
+            if (q[k].contains(p)) samples[k].push_back(p);
+          }
+      for (const Vec3& v : verts)
+        samples[k].push_back(v);
+    }
+    double brute = 1e300;
+    for (const Vec3& a : samples[0])
+      for (const Vec3& b : samples[1])
+        brute = std::min(brute, length(s, {a, b}, g));
+    EXPECT_LE(refined, brute + 1e-6) << "trial " << trial;
+    // The grid's optimum is within 2 * (half a grid diagonal) of the true one (f is
+    // 2-Lipschitz in each waypoint); refined cannot be below the true optimum.
+    EXPECT_GE(refined, brute - 0.5) << "trial " << trial;
+  }
+}
+
+}  // namespace
+}  // namespace voxroad
