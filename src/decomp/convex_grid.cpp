@@ -68,17 +68,11 @@ class CellBuffer {
     if (size_ + extra <= capacity_) return;
     const std::size_t capacity = std::max(2 * capacity_, size_ + extra);
     std::unique_ptr<Cell[]> data(new Cell[capacity]);
-    std::copy(data_.get(), data_.get() + size_, data.get());
+    std::copy(begin(), end(), data.get());
     data_.swap(data);
     capacity_ = capacity;
   }
   Cell& appendUnchecked() { return data_[size_++]; }
-  Cell* end() { return data_.get() + size_; }
-  /// Keeps `n` more cells already written past end() (after reserveExtra).
-  void grow(std::size_t n) {
-    VOXROAD_ASSERT(size_ + n <= capacity_, "cell buffer overflow");
-    size_ += n;
-  }
   void pushBack(const Cell& c) {
     reserveExtra(1);
     appendUnchecked() = c;
@@ -321,29 +315,25 @@ void Expander::growLayer(int face, const Cell& seed, const int lim[4], LayerWork
     bool first_real = false, last_real = false;
     int cx = f[0], cy = f[1], cz = f[2];
     std::int32_t lin = first_lin;
-    // Branch-free over the line (real and virtual cells mix unpredictably): every cell is
-    // written to the layer's next slot, which is kept only if the cell is real. The line lies in
-    // the map (it is inside the border's rectangle), so reading a virtual cell is safe.
-    Cell* slot = w.layer.end();
-    int kept = 0;
-    bool real = false;
     for (int t = 0; t < n; ++t) {
-      real = s_.inGrid(lin + under);
-      blocked |= real && !freeAt(lin);
-      Cell& c = slot[kept];
-      c.c[0] = cx;
-      c.c[1] = cy;
-      c.c[2] = cz;
-      c.lin = lin;
-      kept += real ? 1 : 0;
-      first_real |= t == 0 && real;
+      if (s_.inGrid(lin + under)) {
+        if (!freeAt(lin)) {
+          blocked = true;
+          break;
+        }
+        Cell& kept = w.layer.appendUnchecked();
+        kept.c[0] = cx;
+        kept.c[1] = cy;
+        kept.c[2] = cz;
+        kept.lin = lin;
+        first_real |= t == 0;
+        last_real = t == n - 1;
+      }
       cx += along_delta[0];
       cy += along_delta[1];
       cz += along_delta[2];
       lin += along_step;
     }
-    last_real = real;
-    w.layer.grow(static_cast<std::size_t>(kept));
     if (blocked) {
       w.layer.truncate(layer_size);
       active[k] = false;
@@ -383,23 +373,18 @@ void Expander::appendRealCells(int face, const LayerWork& w, int j, CellBuffer& 
   const int axis = kFaceAxis[along], sign = kFaceSign[along];
   const std::int32_t along_step = step(along);
   const Cell& front = w.line_front[j];
-  // Branch-free as in growLayer: write every cell, keep the real ones.
-  out.reserveExtra(static_cast<std::size_t>(w.line_length[j]));
-  Cell* slot = out.end();
-  int kept = 0;
+  out.reserveExtra(static_cast<std::size_t>(w.real_count[j]));
   std::int32_t lin = front.lin;
   int a = front.c[axis];
   for (int t = 0; t < w.line_length[j]; ++t, lin += along_step, a += sign) {
-    Cell& c = slot[kept];
+    if (!s_.inGrid(lin + under)) continue;
+    Cell& c = out.appendUnchecked();
     c.c[0] = front.c[0];
     c.c[1] = front.c[1];
     c.c[2] = front.c[2];
     c.c[axis] = a;
     c.lin = lin;
-    kept += s_.inGrid(lin + under) ? 1 : 0;
   }
-  VOXROAD_ASSERT(kept == w.real_count[j], "real cells miscounted");
-  out.grow(static_cast<std::size_t>(kept));
 }
 
 // The dry runs E1/E2 of rule S4: limits, 2D seed, growth, area test and the slopes that new
