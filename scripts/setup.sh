@@ -29,7 +29,7 @@ group tests     libgtest-dev libgmock-dev libbenchmark-dev             # tests/,
 group apps      libboost-graph-dev nlohmann-json3-dev libcli11-dev     # graph, JSON, apps/ CLI
 group dev       clang-format                                           # formatting (.clang-format)
 group io        libpng-dev                                             # voxroad::io PNG floor plans
-# Later groups go here, e.g.:
+# Optional readers, the planner and the browser test:
 group ompl      libompl-dev                                            # voxroad::ompl planner
 group io-ext    liboctomap-dev libpcl-dev                              # io_octomap, io_pcl readers
 group browser   chromium                                               # html export test (headless)
