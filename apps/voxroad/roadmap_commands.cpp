@@ -183,6 +183,13 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
                         stats.cover_ms, stats.graph_ms, stats.bridge_ms, stats.total_ms)
               << "wrote " << args->out << std::endl;
     if (!args->json.empty()) writeJson(statsJson(stats, grid, volume), args->json);
+    if (stats.status == RoadmapStatus::kNoFreeSpace) {
+      std::cerr << "voxroad: warning: the map has no free voxel"
+                << (args->map.unknown == "occupied" ? " (unknown cells count as occupied; "
+                                                      "--unknown free treats them as free)"
+                                                    : "")
+                << "; the roadmap is empty\n";
+    }
     if (stats.status == RoadmapStatus::kComponentMismatch) {
       throwInputError("the region graph has ", stats.graph_components,
                       " components but free space has ", stats.free_components);
