@@ -13,7 +13,7 @@ add_executable(voxroad
 target_link_libraries(voxroad PRIVATE voxroad::io voxroad::roadmap voxroad::export CLI11::CLI11 nlohmann_json::nlohmann_json
                                       voxroad_warnings)
 # Optional readers (built when their packages are found).
-foreach(backend io_octomap io_pcl)
+foreach(backend io_octomap io_pcl io_mesh)
   if(TARGET voxroad_${backend})
     target_link_libraries(voxroad PRIVATE voxroad::${backend})
     string(TOUPPER ${backend} upper)

@@ -1,15 +1,18 @@
-# Optional map readers with heavy dependencies (OctoMap, PCL): targets voxroad_io_octomap, voxroad_io_pcl.
+# Optional map readers with heavy dependencies (OctoMap, PCL, assimp): targets voxroad_io_octomap,
+# voxroad_io_pcl, voxroad_io_mesh.
 #
 # Each reader is its own library linking voxroad::io PUBLIC and its dependency PRIVATE; no public
-# header includes an OctoMap or PCL header. When a dependency is missing (or the option is OFF)
+# header includes an OctoMap, PCL or assimp header. When a dependency is missing (or the option is OFF)
 # the target is skipped with a status message and the rest of voxroad builds as usual.
-# VOXROAD_HAVE_OCTOMAP / VOXROAD_HAVE_PCL (ON/OFF) tell voxroadConfig.cmake which were built.
+# VOXROAD_HAVE_OCTOMAP / VOXROAD_HAVE_PCL / VOXROAD_HAVE_ASSIMP (ON/OFF) tell voxroadConfig.cmake which were built.
 
 option(VOXROAD_WITH_OCTOMAP "Build voxroad::io_octomap (OctoMap .bt/.ot reader) if OctoMap is found" ON)
 option(VOXROAD_WITH_PCL "Build voxroad::io_pcl (PCD/PLY point cloud reader) if PCL is found" ON)
+option(VOXROAD_WITH_ASSIMP "Build voxroad::io_mesh (DAE/OBJ/STL mesh reader) if assimp is found" ON)
 
 set(VOXROAD_HAVE_OCTOMAP OFF)
 set(VOXROAD_HAVE_PCL OFF)
+set(VOXROAD_HAVE_ASSIMP OFF)
 
 # ---- voxroad::io_octomap ----
 if(VOXROAD_WITH_OCTOMAP)
@@ -73,6 +76,31 @@ if(VOXROAD_WITH_PCL)
   endif()
 else()
   message(STATUS "voxroad: VOXROAD_WITH_PCL is OFF, skipping voxroad::io_pcl")
+endif()
+
+# ---- voxroad::io_mesh ----
+if(VOXROAD_WITH_ASSIMP)
+  find_package(assimp QUIET)
+  # assimp >= 5 exports the imported target assimp::assimp.
+  if(assimp_FOUND AND TARGET assimp::assimp)
+    add_library(voxroad_io_mesh src/io/mesh_reader.cpp)
+    add_library(voxroad::io_mesh ALIAS voxroad_io_mesh)
+    set_target_properties(voxroad_io_mesh PROPERTIES EXPORT_NAME io_mesh
+      OUTPUT_NAME voxroad_io_mesh POSITION_INDEPENDENT_CODE ON)
+    target_link_libraries(voxroad_io_mesh PUBLIC voxroad_io
+      PRIVATE assimp::assimp $<BUILD_INTERFACE:voxroad_warnings>)
+    install(TARGETS voxroad_io_mesh EXPORT voxroadTargets
+      ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+      LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+      RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    set(VOXROAD_HAVE_ASSIMP ON)
+    message(STATUS "voxroad: building voxroad::io_mesh (assimp ${assimp_VERSION})")
+  else()
+    message(STATUS "voxroad: assimp (with its CMake target 'assimp::assimp') not found, skipping "
+                   "voxroad::io_mesh (install libassimp-dev, or set -DVOXROAD_WITH_ASSIMP=OFF)")
+  endif()
+else()
+  message(STATUS "voxroad: VOXROAD_WITH_ASSIMP is OFF, skipping voxroad::io_mesh")
 endif()
 
 # ---- Tests: the backend test programs write their inputs with OctoMap's / PCL's own API ----

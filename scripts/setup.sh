@@ -31,7 +31,7 @@ group dev       clang-format                                           # formatt
 group io        libpng-dev                                             # voxroad::io PNG floor plans
 # Optional readers, the planner and the browser test:
 group ompl      libompl-dev                                            # voxroad::ompl planner
-group io-ext    liboctomap-dev libpcl-dev                              # io_octomap, io_pcl readers
+group io-ext    liboctomap-dev libpcl-dev libassimp-dev                # io_octomap, io_pcl, io_mesh readers
 group browser   chromium                                               # html export test (headless)
 
 if [[ ${#PACKAGES[@]} -eq 0 ]]; then

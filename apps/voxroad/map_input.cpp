@@ -18,6 +18,9 @@
 #if VOXROAD_HAVE_IO_PCL
 #include "voxroad/io/pointcloud_reader.hpp"
 #endif
+#if VOXROAD_HAVE_IO_MESH
+#include "voxroad/io/mesh_reader.hpp"
+#endif
 
 namespace voxroad::cli {
 
@@ -38,6 +41,7 @@ std::string formatOf(const MapArgs& args) {
   if (ext == ".3dmap") return "movingai";
   if (ext == ".bt" || ext == ".ot") return "octomap";
   if (ext == ".pcd" || ext == ".ply") return "pointcloud";
+  if (ext == ".dae" || ext == ".obj" || ext == ".stl") return "mesh";
   return ext;
 }
 
@@ -63,17 +67,19 @@ std::optional<AlignedBox> cropBox(const MapArgs& args) {
 void addMapOptions(CLI::App& cmd, MapArgs& args) {
   cmd.add_option("map", args.path,
                  "Map file: .nrrd, floor plan .yaml/.pgm/.png, MovingAI .3dmap, OctoMap .bt/.ot, "
-                 "point cloud .pcd/.ply; default: the built-in forest map");
+                 "point cloud .pcd/.ply, mesh .dae/.obj/.stl; default: the built-in forest map");
   addMapReadOptions(cmd, args);
 }
 
 void addMapReadOptions(CLI::App& cmd, MapArgs& args) {
-  cmd.add_option("--format", args.format,
-                 "nrrd | floorplan | movingai | octomap | pointcloud (default: by extension)");
+  cmd.add_option(
+      "--format", args.format,
+      "nrrd | floorplan | movingai | octomap | pointcloud | mesh (default: by extension)");
   cmd.add_option("--forest-seed", args.forest_seed, "Seed of the built-in forest map")
       ->capture_default_str();
-  cmd.add_option("--resolution", args.resolution_m,
-                 "Voxel size (m): point clouds, bare floor-plan images, MovingAI maps (default 1)");
+  cmd.add_option(
+      "--resolution", args.resolution_m,
+      "Voxel size (m): point clouds, meshes, bare floor-plan images, MovingAI maps (default 1)");
   cmd.add_option("--height", args.height_m, "Floor plans: extrusion height (m)")
       ->capture_default_str();
   cmd.add_flag("--no-floor", args.no_floor, "Floor plans: leave the bottom layer free");
@@ -82,8 +88,10 @@ void addMapReadOptions(CLI::App& cmd, MapArgs& args) {
       ->capture_default_str();
   cmd.add_option("--crop-margin", args.crop_margin_voxels,
                  "MovingAI: crop to the blocked voxels' box plus this margin (voxels)");
-  cmd.add_option("--crop", args.crop_m, "OctoMap, point clouds: crop box x0 y0 z0 x1 y1 z1 (m)")
+  cmd.add_option("--crop", args.crop_m,
+                 "OctoMap, point clouds, meshes: crop box x0 y0 z0 x1 y1 z1 (m)")
       ->expected(6);
+  cmd.add_flag("--fill", args.fill, "Meshes: also occupy the inside of closed parts");
 }
 
 OccupancyGrid loadMap(const MapArgs& args) {
@@ -132,16 +140,31 @@ OccupancyGrid loadMap(const MapArgs& args) {
     throwInputError("map '", args.path, "': this build has no point-cloud reader");
 #endif
   }
+  if (format == "mesh") {
+#if VOXROAD_HAVE_IO_MESH
+    if (!(args.resolution_m > 0.0)) {
+      throwInputError("map '", args.path, "': a mesh needs --resolution (m)");
+    }
+    MeshOptions o;
+    o.resolution_m = args.resolution_m;
+    o.crop_m = cropBox(args);
+    o.fill_closed = args.fill;
+    return readMesh(args.path, o);
+#else
+    throwInputError("map '", args.path, "': this build has no mesh reader");
+#endif
+  }
   throwInputError("map '", args.path, "': unsupported format '", format,
                   "' (supported: nrrd, floorplan (.yaml, .pgm, .png), movingai (.3dmap), "
-                  "octomap (.bt, .ot), pointcloud (.pcd, .ply))");
+                  "octomap (.bt, .ot), pointcloud (.pcd, .ply), mesh (.dae, .obj, .stl))");
 }
 
 bool isMapFile(const std::string& path) {
   MapArgs a;
   a.path = path;
   const std::string f = formatOf(a);
-  return f == "nrrd" || f == "floorplan" || f == "movingai" || f == "octomap" || f == "pointcloud";
+  return f == "nrrd" || f == "floorplan" || f == "movingai" || f == "octomap" ||
+         f == "pointcloud" || f == "mesh";
 }
 
 std::string mapName(const MapArgs& args) {
