@@ -1,4 +1,4 @@
-// `voxroad plan`.
+// `voxroad plan` (and `voxroad bench plan`, plan_bench.cpp).
 #include "plan_commands.hpp"
 
 #include <nlohmann/json.hpp>
@@ -86,8 +86,7 @@ json resultJson(const PlanResult& r) {
 }  // namespace
 
 void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& global) {
-  (void)bench;
-  (void)global;
+  registerPlanBench(bench, global);
   auto args = std::make_shared<PlanArgs>();
   CLI::App* plan = app.add_subcommand("plan", "Shortest path through the roadmap's regions");
   plan->add_option("roadmap", args->path, "Roadmap file (.vrm)")->required();

@@ -9,7 +9,10 @@
 namespace voxroad::cli {
 
 /// `voxroad plan ROADMAP.vrm --from X Y Z --to X Y Z [--json FILE] [--time-limit S]
-/// [--alternatives K]`. `bench` is reserved for `voxroad bench plan` (not registered yet).
+/// [--alternatives K]`. Also registers `voxroad bench plan` on `bench`.
 void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& global);
+
+/// `voxroad bench plan`: roadmap queries against OMPL planners and voxel A* (plan_bench.cpp).
+void registerPlanBench(CLI::App& bench, const GlobalOptions& global);
 
 }  // namespace voxroad::cli

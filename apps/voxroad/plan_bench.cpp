@@ -1,0 +1,550 @@
+// `voxroad bench plan`: roadmap queries against OMPL's sampling planners and voxel A* on the
+// same queries, validity checker and motion validator (docs/benchmarks.md §3).
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/prm/PRMstar.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/tools/benchmark/Benchmark.h>
+#include <ompl/util/Console.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "map_input.hpp"
+#include "plan_commands.hpp"
+#include "progress.hpp"
+#include "stats_table.hpp"
+#include "voxroad/error.hpp"
+#include "voxroad/grid/voxel_astar.hpp"
+#include "voxroad/io/movingai.hpp"
+#include "voxroad/plan/ompl_planner.hpp"
+#include "voxroad/plan/roadmap_query.hpp"
+#include "voxroad/plan/segment_check.hpp"
+#include "voxroad/roadmap/build_roadmap.hpp"
+
+namespace voxroad::cli {
+
+void registerPlanBench(CLI::App& bench, const GlobalOptions& global);
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+constexpr double kLengthSlackM = 1e-6;  // "length <= optimal" and "at least as short"
+constexpr std::uint64_t kPairSeed = 20240611;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+/// Linear-interpolation quantile (q in [0, 1]); 0 for no values.
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+struct Query {
+  Vec3 start = Vec3::Zero();
+  Vec3 goal = Vec3::Zero();
+  double optimal_m = -1.0;  ///< reference length; < 0 when start and goal are not connected
+};
+
+/// One method's outcome on one query.
+struct Outcome {
+  bool solved = false;
+  bool unreachable = false;  ///< reported as proven unreachable
+  double length_m = 0.0;
+  double ms = 0.0;             ///< time to the returned path (or to giving up)
+  bool recheck_ok = true;      ///< every segment free by SegmentChecker
+  double threshold_ms = -1.0;  ///< RRT* / BIT*: time to a path <= voxroad's; < 0 not reached
+  bool has_threshold = false;  ///< a threshold was set (voxroad solved the query)
+};
+
+/// Per-method results of one map.
+struct MethodRun {
+  std::string key;   ///< JSON name
+  std::string name;  ///< table name
+  bool uses_threshold = false;
+  double budget_s = 0.0;  ///< 0: not a budgeted planner
+  std::vector<Outcome> outcomes;
+};
+
+bool pathIsFree(const SegmentChecker& checker, const std::vector<Vec3>& pts) {
+  if (pts.empty()) return false;
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    if (!checker.segmentIsFree(pts[i], pts[i + 1])) return false;
+  }
+  return checker.pointIsFree(pts.front());
+}
+
+double polylineLength(const std::vector<Vec3>& pts) {
+  double len = 0.0;
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i)
+    len += (pts[i + 1] - pts[i]).norm();
+  return len;
+}
+
+std::string budgetText(double s) {
+  return format("%gs", s);
+}
+
+/// The OMPL planners of the comparison.
+enum class OmplKind { kRrtConnect, kRrtStar, kPrmStar, kBitStar };
+
+ob::PlannerPtr makePlanner(OmplKind kind, const ob::SpaceInformationPtr& si) {
+  switch (kind) {
+    case OmplKind::kRrtConnect:
+      return std::make_shared<og::RRTConnect>(si);
+    case OmplKind::kRrtStar:
+      return std::make_shared<og::RRTstar>(si);
+    case OmplKind::kPrmStar:
+      return std::make_shared<og::PRMstar>(si);
+    case OmplKind::kBitStar:
+      return std::make_shared<og::BITstar>(si);
+  }
+  return nullptr;
+}
+
+std::vector<Vec3> pathPoints(const ob::StateSpace& space, const og::PathGeometric& path) {
+  std::vector<Vec3> pts;
+  pts.reserve(path.getStateCount());
+  for (std::size_t i = 0; i < path.getStateCount(); ++i)
+    pts.push_back(statePosition(space, path.getState(i)));
+  return pts;
+}
+
+/// One OMPL query. threshold_m < 0: no cost threshold (the planner runs to its budget or, for
+/// RRTConnect, to its first path, which is then simplified within the remaining budget).
+Outcome runOmpl(OmplKind kind, const ob::SpaceInformationPtr& si, const SegmentChecker& checker,
+                const Query& q, double budget_s, double threshold_m) {
+  Outcome o;
+  const ob::StateSpace& space = *si->getStateSpace();
+  ob::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
+  setStatePosition(space, q.start, start.get());
+  setStatePosition(space, q.goal, goal.get());
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  pdef->setStartAndGoalStates(start, goal);
+  auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+  o.has_threshold = threshold_m >= 0.0;
+  bool reached = false;
+  Clock::time_point t0 = Clock::now();
+  if (o.has_threshold) {
+    objective->setCostThreshold(ob::Cost(threshold_m + kLengthSlackM));
+    pdef->setIntermediateSolutionCallback(
+        [&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost cost) {
+          if (!reached && cost.value() <= threshold_m + kLengthSlackM) {
+            reached = true;
+            o.threshold_ms = msSince(t0);
+          }
+        });
+  }
+  pdef->setOptimizationObjective(objective);
+  ob::PlannerPtr planner = makePlanner(kind, si);
+  planner->setProblemDefinition(pdef);
+  t0 = Clock::now();
+  planner->setup();
+  const ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
+      ob::timedPlannerTerminationCondition(budget_s),
+      ob::PlannerTerminationCondition([&reached] { return reached; }));
+  const ob::PlannerStatus status = planner->solve(ptc);
+  if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
+    o.ms = msSince(t0);
+    return o;
+  }
+  auto path = std::static_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
+  og::PathGeometric result(*path);
+  if (kind == OmplKind::kRrtConnect) {
+    const double left = std::max(0.0, budget_s - msSince(t0) / 1000.0);
+    og::PathSimplifier simplifier(si, pdef->getGoal(), objective);
+    simplifier.simplify(result, left);
+  }
+  o.ms = msSince(t0);
+  o.solved = true;
+  o.length_m = result.length();
+  if (o.has_threshold && o.threshold_ms < 0.0 && o.length_m <= threshold_m + kLengthSlackM) {
+    o.threshold_ms = o.ms;
+  }
+  o.recheck_ok = pathIsFree(checker, pathPoints(space, result));
+  return o;
+}
+
+/// MovingAI scenarios (start / goal voxel centres), or random free voxel-centre pairs with the
+/// voxel A* length as the reference.
+std::vector<Query> makeQueries(const std::string& path, const Roadmap& rm,
+                               const OccupancyGrid& grid, int count, bool* movingai) {
+  std::vector<Query> queries;
+  const double res = rm.map.resolution_m;
+  const std::string scen = path + ".3dscen";
+  *movingai = fs::path(path).extension() == ".3dmap";
+  if (*movingai) {
+    if (!fs::is_regular_file(scen)) throwInputError("--maps: no scenario file '", scen, "'");
+    const std::vector<MovingAiProblem> problems = readMovingAiScenarios(scen);
+    for (const MovingAiProblem& p : problems) {
+      if (static_cast<int>(queries.size()) >= count) break;
+      Query q;
+      q.start = (p.start.cast<double>().array() + 0.5).matrix() * res;
+      q.goal = (p.goal.cast<double>().array() + 0.5).matrix() * res;
+      q.optimal_m = p.optimal_length * res;
+      queries.push_back(q);
+    }
+    return queries;
+  }
+  std::vector<std::size_t> free;
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    if (grid.at(i) == kFree) free.push_back(i);
+  }
+  if (free.empty()) throwInputError("--maps: '", path, "' has no free voxel");
+  std::mt19937_64 rng(kPairSeed);
+  std::uniform_int_distribution<std::size_t> pick(0, free.size() - 1);
+  auto centre = [&](std::size_t lin) {
+    const Voxel v = grid.voxelOfIndex(lin);
+    return Vec3(grid.cornerM() + res * Vec3(v.x + 0.5, v.y + 0.5, v.z + 0.5));
+  };
+  for (int i = 0; i < count; ++i) {
+    Query q;
+    q.start = centre(free[pick(rng)]);
+    q.goal = centre(free[pick(rng)]);
+    queries.push_back(q);
+  }
+  return queries;
+}
+
+struct Summary {
+  int queries = 0;
+  int feasible = 0;
+  int solved = 0;
+  int unreachable_true = 0;
+  int unreachable_reported = 0;
+  int recheck_failures = 0;
+  std::vector<double> ratios;
+  int le_optimal = 0;
+  std::vector<double> ms;
+  int threshold_set = 0;
+  int threshold_reached = 0;
+  std::vector<double> threshold_ms;
+  std::vector<double> speedup_lower;  ///< (time to voxroad's length, or budget) / voxroad time
+};
+
+void accumulate(Summary& s, const std::vector<Query>& queries, const MethodRun& m,
+                const MethodRun* voxroad) {
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    const Query& q = queries[i];
+    const Outcome& o = m.outcomes[i];
+    ++s.queries;
+    const bool feasible = q.optimal_m >= 0.0;
+    if (feasible) ++s.feasible;
+    if (!feasible) ++s.unreachable_true;
+    if (o.unreachable) ++s.unreachable_reported;
+    s.ms.push_back(o.ms);
+    if (o.solved) {
+      ++s.solved;
+      if (!o.recheck_ok) ++s.recheck_failures;
+      if (feasible && q.optimal_m > 0.0) {
+        s.ratios.push_back(o.length_m / q.optimal_m);
+        if (o.length_m <= q.optimal_m + kLengthSlackM) ++s.le_optimal;
+      }
+    }
+    if (m.uses_threshold && o.has_threshold) {
+      ++s.threshold_set;
+      const double vox_ms = std::max(voxroad->outcomes[i].ms, 1e-6);
+      if (o.threshold_ms >= 0.0) {
+        ++s.threshold_reached;
+        s.threshold_ms.push_back(o.threshold_ms);
+        s.speedup_lower.push_back(o.threshold_ms / vox_ms);
+      } else {
+        s.speedup_lower.push_back(1000.0 * m.budget_s / vox_ms);
+      }
+    }
+  }
+}
+
+json summaryJson(const Summary& s, const MethodRun& m) {
+  const Aggregate r = aggregate(s.ratios);
+  json j = {{"queries", s.queries},
+            {"feasible", s.feasible},
+            {"solved", s.solved},
+            {"solved_fraction", s.feasible > 0 ? static_cast<double>(s.solved) / s.feasible : 1.0},
+            {"unreachable", s.unreachable_true},
+            {"unreachable_reported", s.unreachable_reported},
+            {"recheck_failures", s.recheck_failures},
+            {"length_ratio", {{"mean", r.mean}, {"median", r.median}, {"max", r.max}}},
+            {"length_le_optimal_fraction",
+             s.ratios.empty() ? 0.0 : static_cast<double>(s.le_optimal) / s.ratios.size()},
+            {"query_ms", {{"median", quantile(s.ms, 0.5)}, {"p99", quantile(s.ms, 0.99)}}}};
+  if (m.budget_s > 0.0) j["budget_s"] = m.budget_s;
+  if (m.uses_threshold) {
+    j["cost_threshold_set"] = s.threshold_set;
+    j["cost_threshold_reached"] = s.threshold_reached;
+    j["time_to_threshold_ms"] = {{"median", quantile(s.threshold_ms, 0.5)},
+                                 {"p99", quantile(s.threshold_ms, 0.99)}};
+    j["speedup_vs_voxroad_lower_bound"] = {
+        {"min", s.speedup_lower.empty()
+                    ? 0.0
+                    : *std::min_element(s.speedup_lower.begin(), s.speedup_lower.end())},
+        {"median", quantile(s.speedup_lower, 0.5)}};
+  }
+  return j;
+}
+
+void addTableRow(TextTable& table, const Summary& s, const MethodRun& m) {
+  const Aggregate r = aggregate(s.ratios);
+  std::string threshold = "";
+  if (m.uses_threshold) {
+    threshold = format("%d/%d", s.threshold_reached, s.threshold_set);
+    if (!s.threshold_ms.empty()) threshold += format(" (%.1f ms)", quantile(s.threshold_ms, 0.5));
+  }
+  std::string speedup = "";
+  if (!s.speedup_lower.empty()) {
+    const double lo = *std::min_element(s.speedup_lower.begin(), s.speedup_lower.end());
+    speedup = format(lo < 10.0 ? "%.1fx" : "%.0fx", lo);
+  }
+  table.addRow({m.name, format("%d/%d", s.solved, s.feasible),
+                format("%d/%d", s.unreachable_reported, s.unreachable_true),
+                s.ratios.empty() ? "-" : format("%.4f", r.mean),
+                s.ratios.empty() ? "-" : format("%.4f", r.median),
+                s.ratios.empty() ? "-" : format("%.4f", r.max),
+                s.ratios.empty() ? "-" : format("%.1f", 100.0 * s.le_optimal / s.ratios.size()),
+                format("%.3f", quantile(s.ms, 0.5)), format("%.3f", quantile(s.ms, 0.99)),
+                std::to_string(s.recheck_failures), threshold, speedup});
+}
+
+TextTable makeTable() {
+  return TextTable({"method", "solved", "unreach rep/true", "ratio mean", "ratio med", "ratio max",
+                    "<= opt %", "ms med", "ms p99", "recheck fail", "<= voxroad (t med)",
+                    "min speedup"});
+}
+
+struct PlanBenchArgs {
+  std::vector<std::string> maps;
+  int queries = 20;
+  std::vector<double> budgets_s{0.1};
+  std::string json;
+  std::string ompl_log;
+  int ompl_log_runs = 10;
+  double robot_radius_m = 0.0;
+  MapArgs map;
+};
+
+void writeOmplLog(const std::string& out, const std::shared_ptr<const Roadmap>& rm, const Query& q,
+                  double budget_s, int runs, const std::string& map_name) {
+  og::SimpleSetup ss(makePositionSpace(*rm));
+  setVoxelCheckers(ss.getSpaceInformation(), rm);
+  const ob::StateSpace& space = *ss.getStateSpace();
+  ob::ScopedState<> start(ss.getStateSpace()), goal(ss.getStateSpace());
+  setStatePosition(space, q.start, start.get());
+  setStatePosition(space, q.goal, goal.get());
+  ss.setStartAndGoalStates(start, goal);
+  ss.setOptimizationObjective(
+      std::make_shared<ob::PathLengthOptimizationObjective>(ss.getSpaceInformation()));
+  ss.setup();
+  ompl::tools::Benchmark b(ss, "voxroad_" + map_name);
+  const ob::SpaceInformationPtr& si = ss.getSpaceInformation();
+  b.addPlanner(std::make_shared<RoadmapPlanner>(si, rm));
+  b.addPlanner(std::make_shared<og::RRTConnect>(si));
+  b.addPlanner(std::make_shared<og::RRTstar>(si));
+  b.addPlanner(std::make_shared<og::PRMstar>(si));
+  b.addPlanner(std::make_shared<og::BITstar>(si));
+  ompl::tools::Benchmark::Request req(budget_s, 4096.0, static_cast<unsigned>(runs), 0.05, false,
+                                      false, true);
+  b.benchmark(req);
+  if (!b.saveResultsToFile(out.c_str())) throwInputError("--ompl-log: cannot write '", out, "'");
+}
+
+}  // namespace
+
+void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
+  auto a = std::make_shared<PlanBenchArgs>();
+  a->map.crop_margin_voxels = 5;
+  CLI::App* bp = bench.add_subcommand(
+      "plan", "Roadmap queries vs OMPL RRTConnect / RRT* / PRM* / BIT* and voxel A*");
+  bp->add_option("--maps", a->maps, "Map files (.3dmap with .3dmap.3dscen, .nrrd, ...)")
+      ->required();
+  addMapReadOptions(*bp, a->map);
+  bp->add_option("--queries", a->queries, "Queries per map (the first N MovingAI scenarios)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  bp->add_option("--budget-s", a->budgets_s, "Time budgets of the OMPL planners (s)")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  bp->add_option("--robot-radius", a->robot_radius_m, "Obstacle inflation (m)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  bp->add_option("--json", a->json, "Write the results as JSON");
+  bp->add_option("--ompl-log", a->ompl_log,
+                 "Write OMPL's benchmark log (Planner Arena) for the first map's middle query");
+  bp->add_option("--ompl-log-runs", a->ompl_log_runs, "Runs per planner in the OMPL log")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  bp->callback([a, &global]() {
+    ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+    const std::vector<std::pair<OmplKind, std::string>> kinds = {
+        {OmplKind::kRrtConnect, "rrt_connect"},
+        {OmplKind::kRrtStar, "rrt_star"},
+        {OmplKind::kPrmStar, "prm_star"},
+        {OmplKind::kBitStar, "bit_star"}};
+    const std::vector<std::string> labels = {"RRTConnect+simplify", "RRT*", "PRM*", "BIT*"};
+    json out = {{"benchmark", "plan"},
+                {"threads", 1},
+                {"queries_per_map", a->queries},
+                {"budgets_s", a->budgets_s},
+                {"crop_margin_voxels", a->map.crop_margin_voxels},
+                {"maps", json::array()}};
+    std::vector<std::string> keys;
+    std::vector<Summary> pooled;
+    std::vector<MethodRun> templates;
+    for (const std::string& file : a->maps) {
+      MapArgs ma = a->map;
+      ma.path = file;
+      const std::string name = mapName(ma);
+      const OccupancyGrid map = loadMap(ma);
+      RoadmapOptions ro;
+      ro.robot_radius_m = a->robot_radius_m;
+      ro.source = file;
+      RoadmapStats stats;
+      auto rm = std::make_shared<Roadmap>(buildRoadmap(map, ro, &stats));
+      const OccupancyGrid grid = rm->occupancyGrid();
+      const SegmentChecker checker(*rm);
+      const RoadmapQuery query(*rm);
+      bool movingai = false;
+      std::vector<Query> queries = makeQueries(file, *rm, grid, a->queries, &movingai);
+
+      // Voxel A* on the roadmap's occupancy (also the reference length of random pairs).
+      MethodRun astar{"voxel_astar", "voxel A*", false, 0.0, {}};
+      for (Query& q : queries) {
+        Outcome o;
+        const Clock::time_point t0 = Clock::now();
+        const std::optional<VoxelPath> p =
+            voxelAStar(grid, grid.voxelOf(q.start), grid.voxelOf(q.goal));
+        o.ms = msSince(t0);
+        if (p) {
+          o.solved = true;
+          o.length_m = p->length_m;
+          std::vector<Vec3> pts;
+          for (const Voxel& v : p->voxels)
+            pts.push_back(grid.cornerM() +
+                          grid.resolutionM() * Vec3(v.x + 0.5, v.y + 0.5, v.z + 0.5));
+          pts.front() = q.start;
+          pts.back() = q.goal;
+          o.recheck_ok = pathIsFree(checker, pts);
+          if (!movingai) q.optimal_m = p->length_m;
+        } else if (!movingai) {
+          q.optimal_m = -1.0;
+        }
+        astar.outcomes.push_back(o);
+      }
+
+      MethodRun vox{"voxroad", "voxroad", false, 0.0, {}};
+      PlannerOptions po;
+      for (const Query& q : queries) {
+        Outcome o;
+        const Clock::time_point t0 = Clock::now();
+        const PlanResult r = query.plan(q.start, q.goal, po);
+        o.ms = msSince(t0);
+        o.unreachable = r.status == PlanStatus::kUnreachable;
+        if (r.status == PlanStatus::kSolved) {
+          o.solved = true;
+          o.length_m = polylineLength(r.waypoints);
+          o.recheck_ok = pathIsFree(checker, r.waypoints);
+        }
+        vox.outcomes.push_back(o);
+      }
+
+      std::vector<MethodRun> runs{vox};
+      auto si = std::make_shared<ob::SpaceInformation>(makePositionSpace(*rm));
+      setVoxelCheckers(si, rm);
+      si->setup();
+      ProgressBar bar("plan " + name, a->budgets_s.size() * kinds.size() * queries.size(),
+                      !global.quiet);
+      std::size_t done = 0;
+      for (double budget : a->budgets_s) {
+        for (std::size_t k = 0; k < kinds.size(); ++k) {
+          const bool thr =
+              kinds[k].first == OmplKind::kRrtStar || kinds[k].first == OmplKind::kBitStar;
+          const std::string suffix = a->budgets_s.size() > 1 ? "_" + budgetText(budget) : "";
+          MethodRun m{
+              kinds[k].second + suffix, labels[k] + " " + budgetText(budget), thr, budget, {}};
+          for (std::size_t i = 0; i < queries.size(); ++i) {
+            const double threshold =
+                thr && vox.outcomes[i].solved ? vox.outcomes[i].length_m : -1.0;
+            m.outcomes.push_back(
+                runOmpl(kinds[k].first, si, checker, queries[i], budget, threshold));
+            bar.update(++done);
+          }
+          runs.push_back(std::move(m));
+        }
+      }
+      bar.finish();
+      runs.push_back(astar);
+
+      if (!a->ompl_log.empty() && out["maps"].empty() && !queries.empty()) {
+        writeOmplLog(a->ompl_log, rm, queries[queries.size() / 2], a->budgets_s.front(),
+                     a->ompl_log_runs, name);
+      }
+
+      out["maps"].push_back(name);
+      TextTable table = makeTable();
+      for (std::size_t m = 0; m < runs.size(); ++m) {
+        Summary s;
+        accumulate(s, queries, runs[m], &runs.front());
+        addTableRow(table, s, runs[m]);
+        json j = summaryJson(s, runs[m]);
+        if (m == 0) {
+          j["build_ms"] = stats.total_ms;
+          j["regions"] = stats.regions;
+          j["edges"] = stats.edges;
+        }
+        out["methods"][runs[m].key]["per_map"][name] = j;
+        if (pooled.size() <= m) {
+          pooled.emplace_back();
+          templates.push_back(runs[m]);
+        }
+        accumulate(pooled[m], queries, runs[m], &runs.front());
+      }
+      std::cout << format(
+          "map %s: %d x %d x %d voxels of %g m%s, %d regions, %lld edges, build "
+          "%.1f ms; %zu %s\n\n",
+          name.c_str(), map.nx(), map.ny(), map.nz(), map.resolutionM(),
+          movingai ? format(" (cropped, margin %d)", ma.crop_margin_voxels).c_str() : "",
+          stats.regions, static_cast<long long>(stats.edges), stats.total_ms, queries.size(),
+          movingai ? "MovingAI scenarios (reference: optimal_length)"
+                   : "random free voxel-centre pairs (reference: voxel A*)");
+      table.print(std::cout);
+      std::cout << "\n";
+    }
+    for (std::size_t m = 0; m < pooled.size(); ++m)
+      out["methods"][templates[m].key]["summary"] = summaryJson(pooled[m], templates[m]);
+    if (!a->json.empty()) {
+      std::ofstream f(a->json);
+      if (!f) throwInputError("--json: cannot write '", a->json, "'");
+      f << out.dump(2) << "\n";
+      if (!f) throwInputError("--json: error while writing '", a->json, "'");
+    }
+  });
+}
+
+}  // namespace voxroad::cli
