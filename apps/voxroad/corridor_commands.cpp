@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "map_input.hpp"
 #include "progress.hpp"
 #include "stats_table.hpp"
 #include "voxroad/decomp/region_checks.hpp"
@@ -262,26 +263,6 @@ struct BenchArgs {
   std::string json;
 };
 
-std::vector<std::string> listMaps(const std::vector<std::string>& inputs) {
-  std::vector<std::string> files;
-  for (const std::string& in : inputs) {
-    if (fs::is_directory(in)) {
-      std::vector<std::string> found;
-      for (const auto& e : fs::directory_iterator(in)) {
-        if (e.is_regular_file() && e.path().extension() == ".nrrd") found.push_back(e.path());
-      }
-      std::sort(found.begin(), found.end());
-      if (found.empty()) throwInputError("--maps: no .nrrd file in folder '", in, "'");
-      files.insert(files.end(), found.begin(), found.end());
-    } else if (fs::is_regular_file(in)) {
-      files.push_back(in);
-    } else {
-      throwInputError("--maps: '", in, "' is neither a file nor a folder");
-    }
-  }
-  return files;
-}
-
 }  // namespace
 
 void registerCorridorCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& global) {
@@ -345,7 +326,8 @@ void registerCorridorCommands(CLI::App& app, CLI::App& bench, const GlobalOption
   bc->add_option("--json", bargs->json, "Write the results as JSON to this file");
   bc->callback([bargs, &global]() {
     std::vector<MapCase> cases;
-    for (const std::string& file : listMaps(bargs->maps)) {
+    const auto isNrrd = [](const std::string& f) { return fs::path(f).extension() == ".nrrd"; };
+    for (const std::string& file : listMapFiles(bargs->maps, isNrrd, ".nrrd")) {
       MapCase c;
       c.name = fs::path(file).stem().string();
       c.grid = readNrrd(file);

@@ -172,6 +172,28 @@ std::string mapName(const MapArgs& args) {
   return std::filesystem::path(args.path).stem().string();
 }
 
+std::vector<std::string> listMapFiles(const std::vector<std::string>& inputs,
+                                      const std::function<bool(const std::string&)>& accept,
+                                      const std::string& what) {
+  std::vector<std::string> files;
+  for (const std::string& in : inputs) {
+    if (std::filesystem::is_directory(in)) {
+      std::vector<std::string> found;
+      for (const auto& e : std::filesystem::directory_iterator(in)) {
+        if (e.is_regular_file() && accept(e.path().string())) found.push_back(e.path().string());
+      }
+      std::sort(found.begin(), found.end());
+      if (found.empty()) throwInputError("--maps: no ", what, " file in folder '", in, "'");
+      files.insert(files.end(), found.begin(), found.end());
+    } else if (std::filesystem::is_regular_file(in)) {
+      files.push_back(in);
+    } else {
+      throwInputError("--maps: '", in, "' is neither a file nor a folder");
+    }
+  }
+  return files;
+}
+
 double peakRssMb() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,13 @@ std::string mapName(const MapArgs& args);
 
 /// True if `path` has an extension loadMap reads.
 bool isMapFile(const std::string& path);
+
+/// The files named by --maps: each input is a file, or a folder whose files accepted by
+/// `accept` are taken in name order. @throws InputError for a missing input or an empty folder
+/// (`what` names the kind of file in the message).
+std::vector<std::string> listMapFiles(const std::vector<std::string>& inputs,
+                                      const std::function<bool(const std::string&)>& accept,
+                                      const std::string& what);
 
 /// Peak resident set size of this process so far (MiB).
 double peakRssMb();

@@ -303,22 +303,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       ->capture_default_str();
   bc->add_option("--json", cb->json, "Write the results as JSON");
   bc->callback([cb, &global]() {
-    std::vector<std::string> files;
-    for (const std::string& in : cb->maps) {
-      if (fs::is_directory(in)) {
-        std::vector<std::string> found;
-        for (const auto& e : fs::directory_iterator(in)) {
-          if (e.is_regular_file() && isMapFile(e.path())) found.push_back(e.path());
-        }
-        std::sort(found.begin(), found.end());
-        if (found.empty()) throwInputError("--maps: no map file in folder '", in, "'");
-        files.insert(files.end(), found.begin(), found.end());
-      } else if (fs::is_regular_file(in)) {
-        files.push_back(in);
-      } else {
-        throwInputError("--maps: '", in, "' is neither a file nor a folder");
-      }
-    }
+    const std::vector<std::string> files = listMapFiles(cb->maps, isMapFile, "map");
     const int threads = resolveThreads(cb->threads);
     json out = {{"benchmark", "cover"}, {"threads", threads}, {"maps", json::array()}};
     json per_map;
