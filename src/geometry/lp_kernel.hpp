@@ -42,6 +42,15 @@ inline constexpr double kArtificialBoundFactor = 1e7;
 /// through zero steps right after the start.
 inline constexpr int kDegeneratePivotsPerDim = 3;
 
+/// Two unit rows count as duplicates when their dot product is at least 1 - kParallelRel (an
+/// angle below ~1e-7 rad) and the entering one is violated by at most kDuplicateRel times
+/// max(1, |b|_inf) beyond the feasibility tolerance.
+inline constexpr double kParallelRel = 1e-14;
+inline constexpr double kDuplicateRel = 1e-9;
+/// States of a row in the duplicate filter.
+inline constexpr char kSkipped = 1;
+inline constexpr char kNeverSkip = 2;
+
 /// Iteration cap per row. Bland's rule terminates long before it; reaching it is a bug.
 inline constexpr int kMaxIterationsPerRow = 50;
 
@@ -122,6 +131,12 @@ Result solve(const double* a, const double* b, int n, const Eigen::Matrix<double
   // Without a usable warm start: x_k <= M or -x_k <= M by the sign of c_k, multipliers |c_k|.
   int basis[D];
   SmallBuffer<char, kStackMembership> inBasis(total);
+  // Duplicate rows: a violated row with the normal of an active row and an offset within
+  // rounding of it would swap with that row forever (equal x, each violated by rounding when
+  // the other is active). It is skipped instead; at the optimum every skipped row is
+  // re-checked with kDuplicateRel and, if really violated, restored for good.
+  SmallBuffer<char, kStackMembership> skipped(total);
+  std::fill(skipped.data(), skipped.data() + total, static_cast<char>(0));
   const auto startBasis = [&](const int* start) {
     std::fill(inBasis.data(), inBasis.data() + total, 0);
     for (int k = 0; k < D; ++k) {
@@ -161,7 +176,7 @@ Result solve(const double* a, const double* b, int n, const Eigen::Matrix<double
     double worst = tol;
     for (int i = 0; i < n; ++i) {
       const double v = Eigen::Map<const Vec>(a + static_cast<std::ptrdiff_t>(D) * i).dot(x) - b[i];
-      if (v > worst && !inBasis[i]) {
+      if (v > worst && !inBasis[i] && skipped[i] != kSkipped) {
         enter = i;
         if (bland) break;
         worst = v;
@@ -179,6 +194,17 @@ Result solve(const double* a, const double* b, int n, const Eigen::Matrix<double
     }
 
     if (enter < 0) {
+      bool restored = false;
+      for (int i = 0; i < n; ++i) {
+        if (skipped[i] != kSkipped) continue;
+        const double v =
+            Eigen::Map<const Vec>(a + static_cast<std::ptrdiff_t>(D) * i).dot(x) - b[i];
+        if (v > kDuplicateRel * dataScale + tol) {
+          skipped[i] = kNeverSkip;
+          restored = true;
+        }
+      }
+      if (restored) continue;
       Result result;
       result.status = Status::kOptimal;
       result.x.template head<D>() = x;
@@ -192,7 +218,17 @@ Result solve(const double* a, const double* b, int n, const Eigen::Matrix<double
 
     // Ratio test: the entering row's multiplier grows by t while lambda - t * mu stays >= 0.
     Vec entering;
-    loadRow(enter, entering);
+    const double enterRhs = loadRow(enter, entering);
+    if (enter < n && skipped[enter] == 0 &&
+        entering.dot(x) - enterRhs <= kDuplicateRel * dataScale + tol) {
+      bool duplicate = false;
+      for (int k = 0; k < D && !duplicate; ++k)
+        duplicate = basis[k] < n && B.row(k).dot(entering) >= 1.0 - kParallelRel;
+      if (duplicate) {
+        skipped[enter] = kSkipped;
+        continue;
+      }
+    }
     const Vec mu = Binv.transpose() * entering;
     int leave = -1;
     double bestStep = 0.0;
