@@ -67,6 +67,7 @@ add_library(voxroad_io
   src/io/path_csv.cpp
   src/io/floorplan.cpp
   src/io/movingai.cpp
+  src/io/png_writer.cpp
 )
 add_library(voxroad::io ALIAS voxroad_io)
 set_target_properties(voxroad_io PROPERTIES EXPORT_NAME io OUTPUT_NAME voxroad_io

@@ -1,7 +1,8 @@
 # Export writers: target voxroad_export (alias voxroad::export).
 #
-# Drake YAML + edges JSON, PLY / OBJ meshes, GraphML / DOT graphs, SVG slices and HTML 3D pages
-# of a roadmap (docs/exports.md). Links voxroad::roadmap PUBLIC and Boost.Graph's compiled library PUBLIC:
+# Drake YAML + edges JSON, PLY / OBJ meshes, GraphML / DOT graphs, SVG and PNG slices and HTML 3D
+# pages of a roadmap (docs/exports.md). Links voxroad::io PRIVATE (the PNG encoder; no export
+# header includes it) and voxroad::roadmap PUBLIC and Boost.Graph's compiled library PUBLIC:
 # the writers only use Boost.Graph headers, but readers of the GraphML / DOT output
 # (boost::read_graphml, boost::read_graphviz, used by the tests) need the library, so linking
 # voxroad::export is enough for them. A package consumer therefore needs
@@ -72,6 +73,7 @@ add_library(voxroad_export
   src/export/mesh.cpp
   src/export/graph_files.cpp
   src/export/svg.cpp
+  src/export/png.cpp
   src/export/html.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/html_viewer_bundle.cpp
 )
@@ -79,7 +81,7 @@ add_library(voxroad::export ALIAS voxroad_export)
 set_target_properties(voxroad_export PROPERTIES EXPORT_NAME export OUTPUT_NAME voxroad_export
                                                 POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(voxroad_export PUBLIC voxroad_roadmap Boost::graph
-                                     PRIVATE $<BUILD_INTERFACE:voxroad_warnings>)
+                                     PRIVATE voxroad_io $<BUILD_INTERFACE:voxroad_warnings>)
 install(TARGETS voxroad_export EXPORT voxroadTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -83,17 +83,20 @@ if(TARGET voxroad)
   voxroad_cli_case(locate_finds_region 0 "region [0-9]+: component 0" locate forest.vrm 3 6 6)
   voxroad_cli_case(info_describes 0 "regions: [0-9]+ .*edges: [0-9]+, graph components: [0-9]+"
                    info forest.vrm)
+  voxroad_cli_case(export_png 0 "wrote forest.png \\([0-9]+ regions"
+                   export forest.vrm --format png --height 6 -o forest.png)
   set_tests_properties(cli_reachable_yes cli_reachable_outside cli_locate_finds_region
-                       cli_info_describes PROPERTIES FIXTURES_REQUIRED forest_roadmap)
+                       cli_info_describes cli_export_png
+                       PROPERTIES FIXTURES_REQUIRED forest_roadmap)
 endif()
 
 # HTML export: the page's content (in voxroad_export_tests, which then needs nlohmann_json) and
 # its rendering in headless Chromium (voxroad_html_browser_test, label 'browser'; skipped when
-# chromium is not installed).
+# chromium is not installed). The PNG export tests decode the images with libpng.
 if(TARGET voxroad_export)
   find_package(nlohmann_json 3 REQUIRED)
-  target_link_libraries(voxroad_export_tests PRIVATE nlohmann_json::nlohmann_json)
   find_package(PNG REQUIRED)
+  target_link_libraries(voxroad_export_tests PRIVATE nlohmann_json::nlohmann_json PNG::PNG)
   add_executable(voxroad_html_browser_test export/html_browser_check.cpp)
   target_include_directories(voxroad_html_browser_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(voxroad_html_browser_test PRIVATE voxroad::export voxroad::roadmap

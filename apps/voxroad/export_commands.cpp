@@ -13,6 +13,7 @@
 #include "voxroad/export/graph_files.hpp"
 #include "voxroad/export/html.hpp"
 #include "voxroad/export/mesh.hpp"
+#include "voxroad/export/png.hpp"
 #include "voxroad/export/svg.hpp"
 #include "voxroad/io/path_csv.hpp"
 #include "voxroad/roadmap/roadmap_file.hpp"
@@ -51,20 +52,21 @@ void requireFormat(const CLI::Option* option, const std::string& format,
 
 void registerExportCommands(CLI::App& app, const GlobalOptions&) {
   auto args = std::make_shared<ExportArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "export",
-      "Write a roadmap for other tools: Drake YAML, PLY/OBJ mesh, GraphML/DOT, SVG, HTML 3D view");
+  CLI::App* cmd = app.add_subcommand("export",
+                                     "Write a roadmap for other tools: Drake YAML, PLY/OBJ mesh, "
+                                     "GraphML/DOT, SVG/PNG slice, HTML 3D view");
   cmd->add_option("roadmap", args->roadmap, "Roadmap file (.vrm)")->required();
-  cmd->add_option("-f,--format", args->format, "drake | ply | obj | graphml | dot | svg | html")
+  cmd->add_option("-f,--format", args->format,
+                  "drake | ply | obj | graphml | dot | svg | png | html")
       ->required()
-      ->check(CLI::IsMember({"drake", "ply", "obj", "graphml", "dot", "svg", "html"}));
+      ->check(CLI::IsMember({"drake", "ply", "obj", "graphml", "dot", "svg", "png", "html"}));
   cmd->add_option("-o,--output", args->out, "File to write")->required();
   CLI::Option* height =
-      cmd->add_option("--height", args->height_m, "svg: slice height z (m; default: mid-map)");
+      cmd->add_option("--height", args->height_m, "svg, png: slice height z (m; default: mid-map)");
   CLI::Option* edges = cmd->add_option(
       "--edges", args->edges, "drake: edges JSON to write (default: OUTPUT with .edges.json)");
   CLI::Option* path =
-      cmd->add_option("--path", args->path_csv, "svg, html: path CSV (x,y,z) to draw");
+      cmd->add_option("--path", args->path_csv, "svg, png, html: path CSV (x,y,z) to draw");
   CLI::Option* ascii = cmd->add_flag("--ascii", args->ascii, "ply: ASCII instead of binary");
   CLI::Option* max_boxes =
       cmd->add_option("--max-boxes", args->max_boxes,
@@ -79,8 +81,8 @@ void registerExportCommands(CLI::App& app, const GlobalOptions&) {
       cmd->add_flag("--no-edges", args->no_edges, "html: do not outline the regions");
   cmd->callback([args, height, edges, path, ascii, max_boxes, opacity, clip, no_edges]() {
     const std::string& format = args->format;
-    requireFormat(height, format, {"svg"});
-    requireFormat(path, format, {"svg", "html"});
+    requireFormat(height, format, {"svg", "png"});
+    requireFormat(path, format, {"svg", "png", "html"});
     requireFormat(edges, format, {"drake"});
     requireFormat(ascii, format, {"ply"});
     requireFormat(max_boxes, format, {"html"});
@@ -117,6 +119,11 @@ void registerExportCommands(CLI::App& app, const GlobalOptions&) {
       if (clip->count() > 0) options.clip_z_m = args->clip_m;
       if (!args->path_csv.empty()) options.path_m = readPathCsv(args->path_csv);
       writeHtml(rm, args->out, options);
+    } else if (format == "png") {
+      PngOptions options;
+      if (height->count() > 0) options.z_m = args->height_m;
+      if (!args->path_csv.empty()) options.path_m = readPathCsv(args->path_csv);
+      writePng(rm, args->out, options);
     } else {
       SvgOptions options;
       if (height->count() > 0) options.z_m = args->height_m;

@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "voxroad/error.hpp"
+#include "voxroad/roadmap/roadmap.hpp"
 
 namespace voxroad {
 namespace {
@@ -108,6 +109,73 @@ void OutputFile::close() {
   const bool ok = static_cast<bool>(out_);
   out_.close();
   if (!ok || !out_) throwInputError("error while writing '", path_, "'");
+}
+
+double niceLength(double target) {
+  const double decade = std::pow(10.0, std::floor(std::log10(target)));
+  for (double f : {5.0, 2.0, 1.0}) {
+    if (f * decade <= target) return f * decade;
+  }
+  return decade;
+}
+
+SliceLayout sliceLayout(const Roadmap& roadmap, const std::string& format,
+                        std::optional<double> z_m, double fill_opacity, double width_px,
+                        const std::vector<Eigen::Vector3d>& path_m) {
+  const MapInfo& map = roadmap.map;
+  const double res = map.resolution_m;
+  SliceLayout s;
+  s.lo_m = map.corner_m;
+  s.hi_m = map.corner_m + res * map.dims.cast<double>();
+  if (map.voxelCount() == 0) throwInputError(format, ": the roadmap's map has no voxels");
+  s.z_m = z_m.value_or(0.5 * (s.lo_m.z() + s.hi_m.z()));
+  if (!(s.z_m >= s.lo_m.z() && s.z_m <= s.hi_m.z())) {
+    throwInputError(format, " height z_m = ", s.z_m, " is outside the map's z range [", s.lo_m.z(),
+                    ", ", s.hi_m.z(), "]");
+  }
+  if (!(fill_opacity >= 0.0 && fill_opacity <= 1.0))
+    throwInputError(format, " fill_opacity = ", fill_opacity, " is outside [0, 1]");
+  if (!(width_px > 0.0 && std::isfinite(width_px)))
+    throwInputError(format, " width_px = ", width_px, " must be positive");
+  for (const Eigen::Vector3d& p : path_m) {
+    if (!p.allFinite()) throwInputError(format, " path point (", p.transpose(), ") is not finite");
+  }
+  s.layer = std::clamp(static_cast<int>(std::floor((s.z_m - s.lo_m.z()) / res)), 0,
+                       std::max(map.dims.z() - 1, 0));
+  const double map_w = s.hi_m.x() - s.lo_m.x();
+  const double map_h = s.hi_m.y() - s.lo_m.y();
+  s.margin_m = 0.04 * std::max(map_w, map_h);
+  s.left_m = s.lo_m.x() - s.margin_m;
+  s.top_m = s.hi_m.y() + s.margin_m;
+  s.width_m = map_w + 2.0 * s.margin_m;
+  s.height_m = map_h + s.margin_m + 2.5 * s.margin_m;
+  s.line_m = 0.06 * s.margin_m;
+  s.bar_m = niceLength(0.25 * map_w);
+  s.bar_y_m = s.lo_m.y() - 1.2 * s.margin_m;
+  return s;
+}
+
+std::vector<VoxelRun> occupiedRuns(const Roadmap& roadmap, int layer) {
+  std::vector<VoxelRun> runs;
+  const int nx = roadmap.map.dims.x(), ny = roadmap.map.dims.y();
+  if (roadmap.map.voxelCount() == 0) return runs;
+  for (int y = 0; y < ny; ++y) {
+    const std::size_t row = static_cast<std::size_t>(nx) *
+                            (static_cast<std::size_t>(y) +
+                             static_cast<std::size_t>(ny) * static_cast<std::size_t>(layer));
+    for (int x = 0; x < nx;) {
+      if (!roadmap.isOccupied(row + static_cast<std::size_t>(x))) {
+        ++x;
+        continue;
+      }
+      int end = x + 1;
+      while (end < nx && roadmap.isOccupied(row + static_cast<std::size_t>(end)))
+        ++end;
+      runs.push_back({x, y, end - x});
+      x = end;
+    }
+  }
+  return runs;
 }
 
 }  // namespace detail

@@ -56,15 +56,6 @@ std::vector<Point2> simplify(std::vector<Point2> poly, double tol) {
   return poly;
 }
 
-// Largest 1, 2 or 5 times a power of ten not above target (> 0).
-double niceLength(double target) {
-  const double decade = std::pow(10.0, std::floor(std::log10(target)));
-  for (double f : {5.0, 2.0, 1.0}) {
-    if (f * decade <= target) return f * decade;
-  }
-  return decade;
-}
-
 std::string svgPoint(const Point2& p) {
   return formatNumber(p.x()) + ',' + formatNumber(-p.y());
 }
@@ -98,31 +89,19 @@ std::vector<Point2> sliceAtHeight(const HPolytope& polytope, double z_m, double 
 }
 
 void writeSvg(const Roadmap& roadmap, const std::string& path, const SvgOptions& options) {
+  const detail::SliceLayout layout = detail::sliceLayout(
+      roadmap, "svg", options.z_m, options.fill_opacity, options.width_px, options.path_m);
   const MapInfo& map = roadmap.map;
   const double res = map.resolution_m;
-  const Eigen::Vector3d lo = map.corner_m;
-  const Eigen::Vector3d hi = map.corner_m + res * map.dims.cast<double>();
-  if (map.voxelCount() == 0) throwInputError("svg: the roadmap's map has no voxels");
-  const double z_m = options.z_m.value_or(0.5 * (lo.z() + hi.z()));
-  if (!(z_m >= lo.z() && z_m <= hi.z())) {
-    throwInputError("svg height z_m = ", z_m, " is outside the map's z range [", lo.z(), ", ",
-                    hi.z(), "]");
-  }
-  if (!(options.fill_opacity >= 0.0 && options.fill_opacity <= 1.0))
-    throwInputError("svg fill_opacity = ", options.fill_opacity, " is outside [0, 1]");
-  if (!(options.width_px > 0.0 && std::isfinite(options.width_px)))
-    throwInputError("svg width_px = ", options.width_px, " must be positive");
-  for (const Eigen::Vector3d& p : options.path_m) {
-    if (!p.allFinite()) throwInputError("svg path point (", p.transpose(), ") is not finite");
-  }
-
+  const Eigen::Vector3d& lo = layout.lo_m;
+  const Eigen::Vector3d& hi = layout.hi_m;
+  const double z_m = layout.z_m;
   const double width_m = hi.x() - lo.x();
   const double height_m = hi.y() - lo.y();
-  const double margin_m = 0.04 * std::max(width_m, height_m);
-  const double bar_band_m = 2.5 * margin_m;
-  const double view_w = width_m + 2.0 * margin_m;
-  const double view_h = height_m + margin_m + bar_band_m;
-  const double line_m = 0.06 * margin_m;
+  const double margin_m = layout.margin_m;
+  const double view_w = layout.width_m;
+  const double view_h = layout.height_m;
+  const double line_m = layout.line_m;
 
   detail::OutputFile file(path);
   std::ostream& out = file.stream();
@@ -141,29 +120,11 @@ void writeSvg(const Roadmap& roadmap, const std::string& path, const SvgOptions&
       << "\" fill=\"none\" stroke=\"black\" stroke-width=\"" << formatNumber(line_m) << "\"/>\n";
 
   // Occupied voxels of the layer, merged into runs along x.
-  const int nx = map.dims.x(), ny = map.dims.y();
-  const int layer = std::clamp(static_cast<int>(std::floor((z_m - lo.z()) / res)), 0,
-                               std::max(map.dims.z() - 1, 0));
   out << "<g id=\"occupied\" fill=\"#808080\" stroke=\"none\">\n";
-  if (map.voxelCount() > 0) {
-    for (int y = 0; y < ny; ++y) {
-      const std::size_t row = static_cast<std::size_t>(nx) *
-                              (static_cast<std::size_t>(y) +
-                               static_cast<std::size_t>(ny) * static_cast<std::size_t>(layer));
-      for (int x = 0; x < nx;) {
-        if (!roadmap.isOccupied(row + static_cast<std::size_t>(x))) {
-          ++x;
-          continue;
-        }
-        int end = x + 1;
-        while (end < nx && roadmap.isOccupied(row + static_cast<std::size_t>(end)))
-          ++end;
-        out << "<rect x=\"" << formatNumber(lo.x() + res * x) << "\" y=\""
-            << formatNumber(-(lo.y() + res * (y + 1))) << "\" width=\""
-            << formatNumber(res * (end - x)) << "\" height=\"" << formatNumber(res) << "\"/>\n";
-        x = end;
-      }
-    }
+  for (const detail::VoxelRun& run : detail::occupiedRuns(roadmap, layout.layer)) {
+    out << "<rect x=\"" << formatNumber(lo.x() + res * run.x) << "\" y=\""
+        << formatNumber(-(lo.y() + res * (run.y + 1))) << "\" width=\""
+        << formatNumber(res * run.length) << "\" height=\"" << formatNumber(res) << "\"/>\n";
   }
   out << "</g>\n";
 
@@ -190,8 +151,8 @@ void writeSvg(const Roadmap& roadmap, const std::string& path, const SvgOptions&
     out << "\"/>\n";
   }
 
-  const double bar_m = niceLength(0.25 * width_m);
-  const double bar_y = -(lo.y() - 1.2 * margin_m);
+  const double bar_m = layout.bar_m;
+  const double bar_y = -layout.bar_y_m;
   out << "<g id=\"scale_bar\">\n<line x1=\"" << formatNumber(lo.x()) << "\" y1=\""
       << formatNumber(bar_y) << "\" x2=\"" << formatNumber(lo.x() + bar_m) << "\" y2=\""
       << formatNumber(bar_y) << "\" stroke=\"black\" stroke-width=\"" << formatNumber(3.0 * line_m)
