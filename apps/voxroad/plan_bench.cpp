@@ -203,8 +203,10 @@ std::vector<Query> makeQueries(const std::string& path, const Roadmap& rm,
   if (*movingai) {
     if (!fs::is_regular_file(scen)) throwInputError("--maps: no scenario file '", scen, "'");
     const std::vector<MovingAiProblem> problems = readMovingAiScenarios(scen);
-    for (const MovingAiProblem& p : problems) {
-      if (static_cast<int>(queries.size()) >= count) break;
+    // Evenly spaced over the file, which lists the scenarios by increasing difficulty.
+    const std::size_t n = std::min(problems.size(), static_cast<std::size_t>(count));
+    for (std::size_t i = 0; i < n; ++i) {
+      const MovingAiProblem& p = problems[i * problems.size() / n];
       Query q;
       q.start = (p.start.cast<double>().array() + 0.5).matrix() * res;
       q.goal = (p.goal.cast<double>().array() + 0.5).matrix() * res;
@@ -346,8 +348,17 @@ struct PlanBenchArgs {
   std::string ompl_log;
   int ompl_log_runs = 10;
   double robot_radius_m = 0.0;
+  std::vector<std::string> planners;  ///< empty: all
+  int alternatives = PlannerOptions{}.alternatives;
+  bool exact_search = false;
   MapArgs map;
 };
+
+const std::vector<std::string>& plannerKeys() {
+  static const std::vector<std::string> keys = {"voxroad",  "rrt_connect", "rrt_star",
+                                                "prm_star", "bit_star",    "voxel_astar"};
+  return keys;
+}
 
 void writeOmplLog(const std::string& out, const std::shared_ptr<const Roadmap>& rm, const Query& q,
                   double budget_s, int runs, const std::string& map_name) {
@@ -384,7 +395,8 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
   bp->add_option("--maps", a->maps, "Map files (.3dmap with .3dmap.3dscen, .nrrd, ...)")
       ->required();
   addMapReadOptions(*bp, a->map);
-  bp->add_option("--queries", a->queries, "Queries per map (the first N MovingAI scenarios)")
+  bp->add_option("--queries", a->queries,
+                 "Queries per map (N MovingAI scenarios evenly spaced over the file)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   bp->add_option("--budget-s", a->budgets_s, "Time budgets of the OMPL planners (s)")
@@ -394,6 +406,17 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
   bp->add_option("--robot-radius", a->robot_radius_m, "Obstacle inflation (m)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  bp->add_option("--planners", a->planners,
+                 "Methods to run (default: all): voxroad, rrt_connect, rrt_star, prm_star, "
+                 "bit_star, voxel_astar")
+      ->delimiter(',')
+      ->check(CLI::IsMember(plannerKeys()));
+  bp->add_option("--alternatives", a->alternatives,
+                 "voxroad: re-searches with refined transition points")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  bp->add_flag("--exact-search", a->exact_search,
+               "voxroad: A* with one state per (edge, direction) instead of per region");
   bp->add_option("--json", a->json, "Write the results as JSON");
   bp->add_option("--ompl-log", a->ompl_log,
                  "Write OMPL's benchmark log (Planner Arena) for the first map's middle query");
@@ -408,6 +431,10 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
         {OmplKind::kPrmStar, "prm_star"},
         {OmplKind::kBitStar, "bit_star"}};
     const std::vector<std::string> labels = {"RRTConnect+simplify", "RRT*", "PRM*", "BIT*"};
+    const auto wanted = [a](const std::string& key) {
+      return a->planners.empty() ||
+             std::find(a->planners.begin(), a->planners.end(), key) != a->planners.end();
+    };
     json out = {{"benchmark", "plan"},
                 {"threads", 1},
                 {"queries_per_map", a->queries},
@@ -436,6 +463,7 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
       // Voxel A* on the roadmap's occupancy (also the reference length of random pairs).
       MethodRun astar{"voxel_astar", "voxel A*", false, 0.0, {}};
       for (Query& q : queries) {
+        if (!wanted("voxel_astar") && movingai) break;
         Outcome o;
         const Clock::time_point t0 = Clock::now();
         const std::optional<VoxelPath> p =
@@ -460,6 +488,8 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
 
       MethodRun vox{"voxroad", "voxroad", false, 0.0, {}};
       PlannerOptions po;
+      po.alternatives = a->alternatives;
+      po.exact_transition_search = a->exact_search;
       for (const Query& q : queries) {
         Outcome o;
         const Clock::time_point t0 = Clock::now();
@@ -474,15 +504,20 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
         vox.outcomes.push_back(o);
       }
 
-      std::vector<MethodRun> runs{vox};
+      std::vector<MethodRun> runs;
+      if (wanted("voxroad")) runs.push_back(vox);
       auto si = std::make_shared<ob::SpaceInformation>(makePositionSpace(*rm));
       setVoxelCheckers(si, rm);
       si->setup();
-      ProgressBar bar("plan " + name, a->budgets_s.size() * kinds.size() * queries.size(),
+      std::size_t ompl_kinds = 0;
+      for (const auto& kind : kinds)
+        ompl_kinds += wanted(kind.second) ? 1 : 0;
+      ProgressBar bar("plan " + name, a->budgets_s.size() * ompl_kinds * queries.size(),
                       !global.quiet);
       std::size_t done = 0;
       for (double budget : a->budgets_s) {
         for (std::size_t k = 0; k < kinds.size(); ++k) {
+          if (!wanted(kinds[k].second)) continue;
           const bool thr =
               kinds[k].first == OmplKind::kRrtStar || kinds[k].first == OmplKind::kBitStar;
           const std::string suffix = a->budgets_s.size() > 1 ? "_" + budgetText(budget) : "";
@@ -499,7 +534,7 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
         }
       }
       bar.finish();
-      runs.push_back(astar);
+      if (wanted("voxel_astar")) runs.push_back(astar);
 
       if (!a->ompl_log.empty() && out["maps"].empty() && !queries.empty()) {
         writeOmplLog(a->ompl_log, rm, queries[queries.size() / 2], a->budgets_s.front(),
@@ -510,10 +545,10 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
       TextTable table = makeTable();
       for (std::size_t m = 0; m < runs.size(); ++m) {
         Summary s;
-        accumulate(s, queries, runs[m], &runs.front());
+        accumulate(s, queries, runs[m], &vox);
         addTableRow(table, s, runs[m]);
         json j = summaryJson(s, runs[m]);
-        if (m == 0) {
+        if (runs[m].key == "voxroad") {
           j["build_ms"] = stats.total_ms;
           j["regions"] = stats.regions;
           j["edges"] = stats.edges;
@@ -523,7 +558,7 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
           pooled.emplace_back();
           templates.push_back(runs[m]);
         }
-        accumulate(pooled[m], queries, runs[m], &runs.front());
+        accumulate(pooled[m], queries, runs[m], &vox);
       }
       std::cout << format(
           "map %s: %d x %d x %d voxels of %g m%s, %d regions, %lld edges, build "
