@@ -85,6 +85,13 @@ if(TARGET voxroad)
                    info forest.vrm)
   voxroad_cli_case(export_png 0 "wrote forest.png \\([0-9]+ regions"
                    export forest.vrm --format png --height 6 -o forest.png)
+  voxroad_cli_case(bench_cover_manifest 0 "tb3_low +384 x 384 x 6 +0.05 +[0-9]+ "
+                   bench cover --manifest ${CMAKE_CURRENT_SOURCE_DIR}/apps/cover_manifest_good.manifest
+                   --threads 1 -q)
+  voxroad_cli_case(bench_cover_manifest_bad_line nonzero
+                   "cover_manifest_bad.manifest' line 4: unknown option or unexpected token '--hieght'"
+                   bench cover --manifest ${CMAKE_CURRENT_SOURCE_DIR}/apps/cover_manifest_bad.manifest
+                   -q)
   set_tests_properties(cli_reachable_yes cli_reachable_outside cli_locate_finds_region
                        cli_info_describes cli_export_png
                        PROPERTIES FIXTURES_REQUIRED forest_roadmap)

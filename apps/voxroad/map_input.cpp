@@ -1,11 +1,19 @@
 #include "map_input.hpp"
 
+#include <fcntl.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <optional>
+#include <sstream>
 
 #include "voxroad/error.hpp"
 #include "voxroad/grid/forest_generator.hpp"
@@ -94,12 +102,61 @@ void addMapReadOptions(CLI::App& cmd, MapArgs& args) {
   cmd.add_flag("--fill", args.fill, "Meshes: also occupy the inside of closed parts");
 }
 
+void checkMapArgs(const MapArgs& args) {
+  unknownPolicy(args.unknown);
+  cropBox(args);
+  if (!(std::isfinite(args.resolution_m) && args.resolution_m >= 0.0)) {
+    throwInputError("--resolution: expected a positive number of metres, got ", args.resolution_m);
+  }
+  if (!(std::isfinite(args.height_m) && args.height_m > 0.0)) {
+    throwInputError("--height: expected a positive number of metres, got ", args.height_m);
+  }
+  if (args.path.empty()) return;
+  const std::string format = formatOf(args);
+  const bool has_resolution = args.resolution_m > 0.0;
+  if (format == "nrrd" || format == "movingai") return;
+  if (format == "floorplan") {
+    const std::string ext = lower(std::filesystem::path(args.path).extension().string());
+    if (ext != ".yaml" && ext != ".yml" && !has_resolution) {
+      throwInputError("map '", args.path,
+                      "': a bare floor-plan image needs --resolution (m); a yaml file gives it");
+    }
+    return;
+  }
+  if (format == "octomap") {
+#if !VOXROAD_HAVE_IO_OCTOMAP
+    throwInputError("map '", args.path, "': this build has no OctoMap reader");
+#endif
+    return;
+  }
+  if (format == "pointcloud") {
+#if !VOXROAD_HAVE_IO_PCL
+    throwInputError("map '", args.path, "': this build has no point-cloud reader");
+#endif
+    if (!has_resolution) {
+      throwInputError("map '", args.path, "': a point cloud needs --resolution (m)");
+    }
+    return;
+  }
+  if (format == "mesh") {
+#if !VOXROAD_HAVE_IO_MESH
+    throwInputError("map '", args.path, "': this build has no mesh reader");
+#endif
+    if (!has_resolution) throwInputError("map '", args.path, "': a mesh needs --resolution (m)");
+    return;
+  }
+  throwInputError("map '", args.path, "': unsupported format '", format,
+                  "' (supported: nrrd, floorplan (.yaml, .pgm, .png), movingai (.3dmap), "
+                  "octomap (.bt, .ot), pointcloud (.pcd, .ply), mesh (.dae, .obj, .stl))");
+}
+
 OccupancyGrid loadMap(const MapArgs& args) {
   if (args.path.empty()) {
     ForestOptions forest;
     forest.seed = args.forest_seed;
     return generateForest(forest);
   }
+  checkMapArgs(args);
   const std::string format = formatOf(args);
   if (format == "nrrd") return readNrrd(args.path);
   if (format == "floorplan") {
@@ -123,40 +180,27 @@ OccupancyGrid loadMap(const MapArgs& args) {
     o.unknown = unknownPolicy(args.unknown);
     o.crop_m = cropBox(args);
     return readOctomap(args.path, o);
-#else
-    throwInputError("map '", args.path, "': this build has no OctoMap reader");
 #endif
   }
   if (format == "pointcloud") {
 #if VOXROAD_HAVE_IO_PCL
-    if (!(args.resolution_m > 0.0)) {
-      throwInputError("map '", args.path, "': a point cloud needs --resolution (m)");
-    }
     PointCloudOptions o;
     o.resolution_m = args.resolution_m;
     o.crop_m = cropBox(args);
     return readPointCloud(args.path, o);
-#else
-    throwInputError("map '", args.path, "': this build has no point-cloud reader");
 #endif
   }
   if (format == "mesh") {
 #if VOXROAD_HAVE_IO_MESH
-    if (!(args.resolution_m > 0.0)) {
-      throwInputError("map '", args.path, "': a mesh needs --resolution (m)");
-    }
     MeshOptions o;
     o.resolution_m = args.resolution_m;
     o.crop_m = cropBox(args);
     o.fill_closed = args.fill;
     return readMesh(args.path, o);
-#else
-    throwInputError("map '", args.path, "': this build has no mesh reader");
 #endif
   }
-  throwInputError("map '", args.path, "': unsupported format '", format,
-                  "' (supported: nrrd, floorplan (.yaml, .pgm, .png), movingai (.3dmap), "
-                  "octomap (.bt, .ot), pointcloud (.pcd, .ply), mesh (.dae, .obj, .stl))");
+  VOXROAD_ASSERT(false, "checkMapArgs accepts only formats loadMap reads");
+  std::abort();
 }
 
 bool isMapFile(const std::string& path) {
@@ -194,10 +238,128 @@ std::vector<std::string> listMapFiles(const std::vector<std::string>& inputs,
   return files;
 }
 
+namespace {
+
+// The tokens of a manifest line: blank-separated, '...' or "..." quote, '#' at the start of a
+// token begins a comment.
+std::vector<std::string> manifestTokens(const std::string& line, const std::string& where) {
+  std::vector<std::string> tokens;
+  std::string token;
+  bool in_token = false;
+  char quote = 0;
+  for (const char c : line) {
+    if (quote != 0) {
+      if (c == quote) {
+        quote = 0;
+      } else {
+        token += c;
+      }
+    } else if (c == '\'' || c == '"') {
+      quote = c;
+      in_token = true;
+    } else if (std::isspace(static_cast<unsigned char>(c))) {
+      if (in_token) tokens.push_back(token);
+      token.clear();
+      in_token = false;
+    } else if (c == '#' && !in_token) {
+      break;
+    } else {
+      token += c;
+      in_token = true;
+    }
+  }
+  if (quote != 0) throwInputError(where, ": unterminated quote ", quote, token);
+  if (in_token) tokens.push_back(token);
+  return tokens;
+}
+
+}  // namespace
+
+std::vector<ManifestMap> readMapManifest(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throwInputError("manifest '", path, "': cannot read the file");
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  std::vector<ManifestMap> maps;
+  std::string text;
+  for (int line = 1; std::getline(in, text); ++line) {
+    const std::string where = detail::concat("manifest '", path, "' line ", line);
+    std::vector<std::string> tokens = manifestTokens(text, where);
+    if (tokens.empty()) continue;
+    ManifestMap entry;
+    entry.line = line;
+    // The line's options, by the command line's own option definitions.
+    CLI::App parser{"manifest line"};
+    parser.set_help_flag();
+    parser.add_option("map", entry.map.path, "Map file")->required();
+    addMapReadOptions(parser, entry.map);
+    parser.add_option("--name", entry.name, "Name of the map in tables and JSON");
+    std::vector<std::string> reversed(tokens.rbegin(), tokens.rend());
+    parser.allow_extras();
+    try {
+      parser.parse(reversed);
+    } catch (const CLI::ParseError& e) {
+      throwInputError(where, ": ", e.what());
+    }
+    const std::vector<std::string> extra = parser.remaining();
+    if (!extra.empty()) {
+      throwInputError(where, ": unknown option or unexpected token '", extra.front(), "'",
+                      extra.size() > 1 ? " (and what follows)" : "");
+    }
+    const std::string written = entry.map.path;
+    for (std::size_t i = 0; i < tokens.size(); ++i) {
+      if (tokens[i] == written) {
+        tokens.erase(tokens.begin() + static_cast<std::ptrdiff_t>(i));
+        break;
+      }
+    }
+    std::ostringstream options;
+    for (std::size_t i = 0; i < tokens.size(); ++i)
+      options << (i > 0 ? " " : "") << tokens[i];
+    entry.options = options.str();
+    const std::filesystem::path p(written);
+    entry.map.path =
+        (p.is_absolute() || folder.empty() ? p : folder / p).lexically_normal().string();
+    std::error_code ec;
+    if (std::filesystem::is_directory(entry.map.path, ec)) {
+      throwInputError(where, ": '", written, "' is a folder; list one map file per line");
+    }
+    if (!std::filesystem::is_regular_file(entry.map.path, ec)) {
+      throwInputError(where, ": map file '", written, "' not found (looked for '", entry.map.path,
+                      "')");
+    }
+    try {
+      checkMapArgs(entry.map);
+    } catch (const InputError& e) {
+      throwInputError(where, ": ", e.what());
+    }
+    maps.push_back(std::move(entry));
+  }
+  if (maps.empty()) throwInputError("manifest '", path, "': no map listed");
+  return maps;
+}
+
 double peakRssMb() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) {
+      return std::stod(line.substr(6)) / 1024.0;  // kB
+    }
+  }
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux reports KiB
+}
+
+bool resetPeakRss() {
+#ifdef __GLIBC__
+  malloc_trim(0);  // give freed heap back first, so the new mark starts from what is in use
+#endif
+  const int fd = ::open("/proc/self/clear_refs", O_WRONLY);
+  if (fd < 0) return false;
+  const bool ok = ::write(fd, "5", 1) == 1;  // 5: reset the peak RSS (VmHWM)
+  ::close(fd);
+  return ok;
 }
 
 }  // namespace voxroad::cli

@@ -49,7 +49,33 @@ std::vector<std::string> listMapFiles(const std::vector<std::string>& inputs,
                                       const std::function<bool(const std::string&)>& accept,
                                       const std::string& what);
 
-/// Peak resident set size of this process so far (MiB).
+/// Checks what loadMap can check without reading the file: a known format, --unknown, --crop,
+/// and --resolution where the format needs it. @throws InputError naming the option or file.
+void checkMapArgs(const MapArgs& args);
+
+/// One map of a manifest (see readMapManifest).
+struct ManifestMap {
+  MapArgs map;          ///< path resolved against the manifest's folder, plus the line's options
+  std::string name;     ///< --name on the line; empty: mapName
+  std::string options;  ///< the line's options as written (after the path)
+  int line = 0;         ///< line number in the manifest (1-based)
+};
+
+/// Reads a map manifest: one map per line, a path (relative paths are taken from the manifest's
+/// folder) followed by that map's read options in the command-line syntax of addMapReadOptions
+/// (parsed by the same option definitions), plus `--name NAME` for tables. Each line starts from
+/// the default options. Tokens are separated by blanks; '...' or "..." quote a token; `#` starts
+/// a comment; blank lines are ignored.
+/// @throws InputError naming the manifest, the line number and the offending token for an
+/// unknown option, a bad value, a missing or unreadable map file, or a manifest without maps.
+std::vector<ManifestMap> readMapManifest(const std::string& path);
+
+/// Peak resident set size of this process (MiB): since the last resetPeakRss when that worked,
+/// else since the process started.
 double peakRssMb();
+
+/// Returns freed heap memory to the system (glibc) and resets the peak RSS high-water mark
+/// (Linux /proc/self/clear_refs); false if the reset is not possible.
+bool resetPeakRss();
 
 }  // namespace voxroad::cli

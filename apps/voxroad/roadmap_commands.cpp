@@ -1,10 +1,15 @@
 // `voxroad build | info | locate | reachable` and `voxroad bench cover`.
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <set>
 #include <thread>
 
 #include "commands.hpp"
@@ -284,6 +289,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
 
   struct CoverBenchArgs {
     std::vector<std::string> maps;
+    std::string manifest;
     int threads = 0;
     std::string mode = "shape_aware";
     int max_expansions = -1;
@@ -293,7 +299,12 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
   };
   auto cb = std::make_shared<CoverBenchArgs>();
   CLI::App* bc = bench.add_subcommand("cover", "Full free-space cover and exact region graph");
-  bc->add_option("--maps", cb->maps, "Map files or folders of map files")->required();
+  bc->add_option("--maps", cb->maps,
+                 "Map files or folders of map files, all read with the options below");
+  bc->add_option("--manifest", cb->manifest,
+                 "Text file, one map per line: a path (relative to the file's folder) and that "
+                 "map's read options (e.g. --resolution 0.1), optionally --name NAME; # comments")
+      ->check(CLI::ExistingFile);
   addMapReadOptions(*bc, cb->map);
   bc->add_option("--threads", cb->threads, "Threads of the second run (0: all cores)")
       ->capture_default_str();
@@ -303,20 +314,86 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       ->capture_default_str();
   bc->add_option("--json", cb->json, "Write the results as JSON");
   bc->callback([cb, &global]() {
-    const std::vector<std::string> files = listMapFiles(cb->maps, isMapFile, "map");
+    if (cb->maps.empty() && cb->manifest.empty()) {
+      throwInputError("bench cover: give the maps with --maps and/or --manifest");
+    }
+    struct CoverMap {
+      MapArgs map;
+      std::string name;
+      std::string options;  // manifest maps: the line's read options
+      bool explicit_name = false;
+      int line = 0;
+    };
+    std::vector<CoverMap> maps;
+    if (!cb->maps.empty()) {
+      for (const std::string& f : listMapFiles(cb->maps, isMapFile, "map")) {
+        CoverMap m;
+        m.map = cb->map;
+        m.map.path = f;
+        checkMapArgs(m.map);  // before any map is built
+        maps.push_back(std::move(m));
+      }
+    }
+    if (!cb->manifest.empty()) {
+      for (ManifestMap& e : readMapManifest(cb->manifest)) {
+        CoverMap m;
+        m.map = std::move(e.map);
+        m.name = std::move(e.name);
+        m.explicit_name = !m.name.empty();
+        m.options = std::move(e.options);
+        m.line = e.line;
+        maps.push_back(std::move(m));
+      }
+    }
+    // Table and JSON names: the file stem; stems that clash (every ROS map called map.yaml) get
+    // their folder in front, and what still clashes a number.
+    std::map<std::string, std::set<std::string>> folders_of_stem;
+    for (CoverMap& m : maps) {
+      if (m.explicit_name) continue;
+      m.name = mapName(m.map);
+      std::error_code ec;
+      const fs::path folder = fs::weakly_canonical(fs::absolute(m.map.path), ec).parent_path();
+      folders_of_stem[m.name].insert(folder.string());
+    }
+    for (CoverMap& m : maps) {
+      if (m.explicit_name || folders_of_stem[m.name].size() < 2) continue;
+      const std::string folder = fs::path(m.map.path).parent_path().filename().string();
+      if (!folder.empty()) m.name = folder + "/" + m.name;
+    }
+    std::map<std::string, int> seen;
+    for (const CoverMap& m : maps) {
+      if (m.explicit_name && ++seen[m.name] > 1) {
+        throwInputError("manifest '", cb->manifest, "' line ", m.line, ": --name '", m.name,
+                        "' is already used by another map");
+      }
+    }
+    for (CoverMap& m : maps) {
+      if (m.explicit_name) continue;
+      const std::string base = m.name;
+      for (int n = 2; seen[m.name] > 0; ++n)
+        m.name = base + "_" + std::to_string(n);
+      ++seen[m.name];
+    }
+
     const int threads = resolveThreads(cb->threads);
+    const bool per_map_rss = resetPeakRss();
+    const bool log_lines = !global.quiet && !isatty(STDERR_FILENO);
     json out = {{"benchmark", "cover"}, {"threads", threads}, {"maps", json::array()}};
     json per_map;
-    TextTable table({"map", "regions", "grid %", "centre %", "volume %", "constr raw/irr",
-                     "cover ms 1T", "graph ms 1T", "cover ms NT", "graph ms NT", "edges",
+    TextTable table({"map", "voxels", "res m", "regions", "edges", "grid %", "centre %", "volume %",
+                     "constr raw/irr", "cover ms 1T", "graph ms 1T", "cover ms NT", "graph ms NT",
                      "comp graph/free", "RSS MB"});
     std::vector<double> regions, grid_c, centre_c, volume_c, cover1, graph1, covern, graphn;
-    ProgressBar bar("cover", files.size(), !global.quiet);
-    for (std::size_t i = 0; i < files.size(); ++i) {
-      MapArgs ma = cb->map;
-      ma.path = files[i];
-      const std::string name = mapName(ma);
-      const OccupancyGrid map = loadMap(ma);
+    ProgressBar bar("cover", maps.size(), !global.quiet);
+    const auto run_start = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < maps.size(); ++i) {
+      const CoverMap& m = maps[i];
+      resetPeakRss();
+      const auto map_start = std::chrono::steady_clock::now();
+      const OccupancyGrid map = loadMap(m.map);
+      const double load_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - map_start)
+              .count();
       RoadmapStats one, many;
       const Roadmap rm = buildRoadmap(
           map, roadmapOptions(cb->mode, cb->max_expansions, 1, cb->robot_radius_m), &one);
@@ -328,8 +405,11 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       j["cover_ms_threads"] = many.cover_ms;
       j["graph_ms_threads"] = many.graph_ms + many.bridge_ms;
       j["graph_ms"] = one.graph_ms + one.bridge_ms;
-      per_map[name] = j;
-      out["maps"].push_back(name);
+      j["load_ms"] = load_ms;
+      j["path"] = m.map.path;
+      if (!cb->manifest.empty() && m.line > 0) j["read_options"] = m.options;
+      per_map[m.name] = j;
+      out["maps"].push_back(m.name);
       regions.push_back(one.regions);
       grid_c.push_back(one.grid_coverage);
       centre_c.push_back(one.centre_coverage);
@@ -338,27 +418,42 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       graph1.push_back(one.graph_ms + one.bridge_ms);
       covern.push_back(many.cover_ms);
       graphn.push_back(many.graph_ms + many.bridge_ms);
-      table.addRow({name, std::to_string(one.regions), format("%.3f", 100 * one.grid_coverage),
+      table.addRow({m.name, format("%d x %d x %d", grid.nx(), grid.ny(), grid.nz()),
+                    format("%g", grid.resolutionM()), std::to_string(one.regions),
+                    std::to_string(one.edges), format("%.3f", 100 * one.grid_coverage),
                     format("%.3f", 100 * one.centre_coverage), format("%.3f", 100 * volume),
                     format("%.2f / %.2f", one.cover.mean_raw_constraints,
                            one.cover.mean_irredundant_constraints),
                     format("%.1f", one.cover_ms), format("%.1f", one.graph_ms + one.bridge_ms),
                     format("%.1f", many.cover_ms), format("%.1f", many.graph_ms + many.bridge_ms),
-                    std::to_string(one.edges),
                     format("%d / %d", one.graph_components, one.free_components),
                     format("%.0f", peakRssMb())});
+      if (log_lines) {
+        const double map_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - map_start).count();
+        const double run_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
+        std::cerr << format(
+                         "cover [%zu/%zu] %s: %d regions, components %d / %d, %.1f s "
+                         "(%.0f s so far), RSS %.0f MB\n",
+                         i + 1, maps.size(), m.name.c_str(), one.regions, one.graph_components,
+                         one.free_components, map_s, run_s, peakRssMb())
+                  << std::flush;
+      }
       bar.update(i + 1);
     }
     bar.finish();
     const Aggregate r = aggregate(regions);
-    table.addRow({"mean", format("%.0f", r.mean), format("%.3f", 100 * aggregate(grid_c).mean),
-                  format("%.3f", 100 * aggregate(centre_c).mean),
-                  format("%.3f", 100 * aggregate(volume_c).mean), "",
-                  format("%.1f", aggregate(cover1).mean), format("%.1f", aggregate(graph1).mean),
-                  format("%.1f", aggregate(covern).mean), format("%.1f", aggregate(graphn).mean),
-                  "", "", ""});
-    std::cout << "Free-space cover + exact region graph, " << files.size() << " map(s), mode "
-              << cb->mode << ", 1 thread (1T) and " << threads << " threads (NT)\n\n";
+    table.addRow(
+        {"mean", "", "", format("%.0f", r.mean), "", format("%.3f", 100 * aggregate(grid_c).mean),
+         format("%.3f", 100 * aggregate(centre_c).mean),
+         format("%.3f", 100 * aggregate(volume_c).mean), "", format("%.1f", aggregate(cover1).mean),
+         format("%.1f", aggregate(graph1).mean), format("%.1f", aggregate(covern).mean),
+         format("%.1f", aggregate(graphn).mean), "", ""});
+    std::cout << "Free-space cover + exact region graph, " << maps.size() << " map(s), mode "
+              << cb->mode << ", 1 thread (1T) and " << threads << " threads (NT); RSS: "
+              << (per_map_rss ? "peak of each map's load and builds" : "peak of the process so far")
+              << "\n\n";
     table.print(std::cout);
     out["methods"][cb->mode]["per_map"] = per_map;
     out["methods"][cb->mode]["summary"] = {{"regions", toJson(r)},
