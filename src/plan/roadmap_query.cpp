@@ -1,11 +1,12 @@
 #include "voxroad/plan/roadmap_query.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <queue>
-#include <unordered_map>
 #include <utility>
 
 #include "voxroad/error.hpp"
@@ -39,93 +40,112 @@ double pathLength(const Vec3& start, const std::vector<Vec3>& inner, const Vec3&
   return length + (goal - prev).norm();
 }
 
-/// Unit direction of x - p, or zero when x == p (a valid subgradient of |x - p| there).
-Vec3 unitFrom(const Vec3& p, const Vec3& x) {
-  const Vec3 d = x - p;
-  const double n = d.norm();
-  return n > 1e-15 ? Vec3(d / n) : Vec3::Zero();
-}
 
 bool inBoth(const HPolytope& p, const HPolytope& q, const Vec3& x) {
   return p.contains(x) && q.contains(x);
 }
 
-/// min |x - a| + |x - c| subject to x in P ∩ Q, from the feasible point x0.
+/// min |x - a| + |x - c| subject to x in P ∩ Q, from the feasible point x0; exact.
 ///
-/// Fast path: if the segment a -> c meets P ∩ Q, the optimum is |a - c| and the point of that
-/// piece nearest to x0 is returned. Otherwise Kelley's cutting planes on the epigraph: the LP
-/// min t s.t. x in P ∩ Q, t >= |a - c|, t >= f(y_j) + g_j . (x - y_j) (one cut per iterate)
-/// gives a lower bound, the best iterate an upper bound; stop when the gap is <= gap_tol_m.
-/// Never returns a point worse than x0. Solved in a frame centred on x0.
+/// If the segment a -> c meets P ∩ Q the optimum is |a - c| and the point of that piece nearest
+/// to x0 is returned. Otherwise the optimum x* lies on the boundary, in the relative interior of
+/// a facet, an edge or at a vertex, and is found among closed-form candidates:
+/// - per row (plane): the minimiser over the plane (the plane's crossing with the segment from
+///   a to c mirrored to a's side); x* is it when x* lies inside that facet;
+/// - per pair of rows (a line u): the minimiser over the line, t* = t_a + (t_c - t_a) r_a /
+///   (r_a + r_c) with t the positions along the line and r the distances to it (unrolling the
+///   two half-planes around the line), clamped to the line's piece inside P ∩ Q; this covers
+///   x* inside an edge and, through the clamp, at a vertex.
+/// The feasible candidate of least cost is x* (up to rounding). Never returns a point worse
+/// than x0. About 100 closed-form candidates for two 7-row polytopes, no LP.
 Vec3 solveWaypoint(const HPolytope& p, const HPolytope& q, const Vec3& a, const Vec3& c,
-                   const Vec3& x0, double gap_tol_m, int max_iterations) {
+                   const Vec3& x0) {
   const auto f = [&](const Vec3& x) { return (x - a).norm() + (x - c).norm(); };
-  // Fast path: clip the segment a + s (c - a), s in [0, 1], by every row.
-  {
-    const Vec3 d = c - a;
-    double lo = 0.0;
-    double hi = 1.0;
-    const auto clip = [&](const HPolytope& poly) {
-      for (int i = 0; i < poly.rows() && lo <= hi; ++i) {
-        const Vec3 n = poly.A().row(i).transpose();
-        const double nd = n.dot(d);
-        const double slack = poly.b()[i] - n.dot(a);
-        if (std::abs(nd) < 1e-15) {
-          if (slack < 0.0) hi = -1.0;
-        } else if (nd > 0.0) {
-          hi = std::min(hi, slack / nd);
-        } else {
-          lo = std::max(lo, slack / nd);
-        }
+  const int m = p.rows() + q.rows();
+  constexpr int kStackRows = 48;
+  Eigen::Vector4d stack_rows[kStackRows];
+  std::vector<Eigen::Vector4d> heap_rows;
+  Eigen::Vector4d* rows = stack_rows;
+  if (m > kStackRows) {
+    heap_rows.resize(static_cast<std::size_t>(m));
+    rows = heap_rows.data();
+  }
+  int n = 0;
+  for (const HPolytope* poly : {&p, &q}) {
+    for (int i = 0; i < poly->rows(); ++i)
+      rows[n++] << poly->A()(i, 0), poly->A()(i, 1), poly->A()(i, 2), poly->b()[i];
+  }
+  // The piece [lo, hi] of the line o + t d inside P ∩ Q (lo > hi: empty).
+  const auto clipLine = [&](const Vec3& o, const Vec3& d, double lo, double hi, int skip1,
+                            int skip2) {
+    for (int i = 0; i < n && lo <= hi; ++i) {
+      if (i == skip1 || i == skip2) continue;
+      const Vec3 nrm = rows[i].head<3>();
+      const double nd = nrm.dot(d);
+      const double slack = rows[i].w() - nrm.dot(o);
+      if (std::abs(nd) < 1e-15) {
+        if (slack < -kGeometryTolerance) hi = -std::numeric_limits<double>::infinity();
+      } else if (nd > 0.0) {
+        hi = std::min(hi, slack / nd);
+      } else {
+        lo = std::max(lo, slack / nd);
       }
-    };
-    clip(p);
-    clip(q);
+    }
+    return std::make_pair(lo, hi);
+  };
+  // Fast path: the segment a -> c meets P ∩ Q.
+  const Vec3 ac = c - a;
+  {
+    const auto [lo, hi] = clipLine(a, ac, 0.0, 1.0, -1, -1);
     if (lo <= hi) {
-      const double dd = d.squaredNorm();
-      const double s0 = dd > 0.0 ? d.dot(x0 - a) / dd : 0.0;
-      const Vec3 x = a + std::clamp(s0, lo, hi) * d;
+      const double dd = ac.squaredNorm();
+      const double s0 = dd > 0.0 ? ac.dot(x0 - a) / dd : 0.0;
+      const Vec3 x = a + std::clamp(s0, lo, hi) * ac;
       if (inBoth(p, q, x) && f(x) <= f(x0)) return x;
     }
   }
-
-  const int fixed_rows = p.rows() + q.rows() + 1;
-  Eigen::MatrixXd lp_a(fixed_rows + max_iterations + 1, 4);
-  Eigen::VectorXd lp_b(fixed_rows + max_iterations + 1);
-  int m = 0;
-  for (const HPolytope* poly : {&p, &q}) {
-    for (int i = 0; i < poly->rows(); ++i, ++m) {
-      const Vec3 n = poly->A().row(i).transpose();
-      lp_a.row(m) << n.x(), n.y(), n.z(), 0.0;
-      lp_b[m] = poly->b()[i] - n.dot(x0);
-    }
-  }
-  lp_a.row(m) << 0.0, 0.0, 0.0, -1.0;
-  lp_b[m] = -(a - c).norm();
-  ++m;
-  const Eigen::Vector4d objective(0.0, 0.0, 0.0, -1.0);
   Vec3 best = x0;
   double best_f = f(x0);
-  const auto addCut = [&](const Vec3& x) {
-    const Vec3 g = unitFrom(a, x) + unitFrom(c, x);
-    const Vec3 y = x - x0;
-    lp_a.row(m) << g.x(), g.y(), g.z(), -1.0;
-    lp_b[m] = g.dot(y) - f(x);
-    ++m;
-  };
-  addCut(x0);
-  for (int it = 0; it < max_iterations; ++it) {
-    const lp::Result r = lp::maximise(lp_a.topRows(m), lp_b.head(m), objective);
-    if (r.status != lp::Status::kOptimal) break;
-    const double lower = -r.value;
-    const Vec3 x = x0 + r.x.head<3>();
+  const auto offer = [&](const Vec3& x) {
     const double fx = f(x);
     if (fx < best_f && inBoth(p, q, x)) {
       best = x;
       best_f = fx;
     }
-    if (best_f - lower <= gap_tol_m) break;
-    addCut(x);
+  };
+  for (int i = 0; i < n; ++i) {
+    const Vec3 ni = rows[i].head<3>();
+    const double da = ni.dot(a) - rows[i].w();
+    const double dc = ni.dot(c) - rows[i].w();
+    // Mirror c to a's side; the segment a -> c' crosses the plane at the plane's minimiser.
+    const Vec3 cm = (da * dc > 0.0) ? Vec3(c - 2.0 * dc * ni) : c;
+    const double dcm = ni.dot(cm) - rows[i].w();
+    if (std::abs(da - dcm) > 1e-15) offer(a + (da / (da - dcm)) * (cm - a));
+  }
+  for (int i = 0; i < n; ++i) {
+    const Vec3 ni = rows[i].head<3>();
+    for (int j = i + 1; j < n; ++j) {
+      const Vec3 nj = rows[j].head<3>();
+      Vec3 u = ni.cross(nj);
+      const double un = u.norm();
+      if (un < 1e-9) continue;  // parallel planes
+      u /= un;
+      // The point of the line nearest to x0: ni.o = bi, nj.o = bj, u.o = u.x0.
+      Eigen::Matrix3d m3;
+      m3.row(0) = ni.transpose();
+      m3.row(1) = nj.transpose();
+      m3.row(2) = u.transpose();
+      const Vec3 o = m3.inverse() * Vec3(rows[i].w(), rows[j].w(), u.dot(x0));
+      const auto [lo, hi] = clipLine(o, u, -std::numeric_limits<double>::infinity(),
+                                     std::numeric_limits<double>::infinity(), i, j);
+      if (!(lo <= hi)) continue;
+      const double ta = (a - o).dot(u);
+      const double tc = (c - o).dot(u);
+      const double ra = (a - o - ta * u).norm();
+      const double rc = (c - o - tc * u).norm();
+      const double t = ra + rc > 1e-15 ? ta + (tc - ta) * ra / (ra + rc) : 0.5 * (ta + tc);
+      offer(o + std::clamp(t, lo, hi) * u);
+    }
   }
   return best;
 }
@@ -136,7 +156,6 @@ int refine(const Roadmap& roadmap, const std::vector<int>& sequence, const Vec3&
   VOXROAD_ASSERT(waypoints.size() + 1 == sequence.size(), "one waypoint per transition");
   const std::size_t n = waypoints.size();
   if (n == 0) return 0;
-  const double gap_tol = 0.1 * options.refine_tolerance_m;
   double length = pathLength(start, waypoints, goal);
   int sweeps = 0;
   for (; sweeps < options.refine_max_sweeps; ++sweeps) {
@@ -148,8 +167,7 @@ int refine(const Roadmap& roadmap, const std::vector<int>& sequence, const Vec3&
       const Vec3& c = k + 1 == n ? goal : waypoints[k + 1];
       const HPolytope& p = roadmap.regions[static_cast<std::size_t>(sequence[k])].polytope;
       const HPolytope& q = roadmap.regions[static_cast<std::size_t>(sequence[k + 1])].polytope;
-      waypoints[k] =
-          solveWaypoint(p, q, a, c, waypoints[k], gap_tol, options.subproblem_max_iterations);
+      waypoints[k] = solveWaypoint(p, q, a, c, waypoints[k]);
     }
     const double next = pathLength(start, waypoints, goal);
     const double gain = length - next;
@@ -162,13 +180,30 @@ int refine(const Roadmap& roadmap, const std::vector<int>& sequence, const Vec3&
   return sweeps;
 }
 
-/// A located query end: the regions containing it (or the one it is joined to).
+/// A located query end: the regions containing it, or, when it lies in none, the regions it
+/// is joined to by a free straight segment.
 struct End {
   PlanStatus status = PlanStatus::kSolved;
   std::vector<int> regions;
-  bool joined = false;        ///< joined to regions.front() by a free segment to its interior point
-  Vec3 point = Vec3::Zero();  ///< where the search starts (the end, or the interior point)
+  /// Per region: where the path enters (start) or leaves (goal) it — the end itself, or the
+  /// joining segment's end on the region's boundary.
+  std::vector<Vec3> points;
+  bool joined = false;  ///< the end lies in no region; points are joined to it
 };
+
+/// First point of the segment p -> c (c inside `poly`) that lies in `poly`, nudged a
+/// millionth of the segment inside; c when the clip is degenerate.
+Vec3 entryPoint(const HPolytope& poly, const Vec3& p, const Vec3& c) {
+  const Vec3 d = c - p;
+  double lo = 0.0;
+  for (int i = 0; i < poly.rows(); ++i) {
+    const Vec3 n = poly.A().row(i).transpose();
+    const double nd = n.dot(d);
+    if (nd < 0.0) lo = std::max(lo, (poly.b()[i] - n.dot(p)) / nd);
+  }
+  const Vec3 x = p + std::min(1.0, lo + 1e-6) * d;
+  return poly.contains(x) ? x : c;
+}
 
 }  // namespace
 
@@ -182,9 +217,6 @@ void PlannerOptions::validate() const {
                     refine_tolerance_m);
   if (refine_max_sweeps < 1)
     throwInputError("planner option refine_max_sweeps: expected >= 1, got ", refine_max_sweeps);
-  if (subproblem_max_iterations < 1)
-    throwInputError("planner option subproblem_max_iterations: expected >= 1, got ",
-                    subproblem_max_iterations);
   if (!(std::isfinite(locate_tolerance_m) && locate_tolerance_m >= 0.0))
     throwInputError("planner option locate_tolerance_m: expected a finite value >= 0, got ",
                     locate_tolerance_m);
@@ -220,10 +252,18 @@ struct RoadmapQuery::Impl {
   struct Arc {
     int to;
     int edge;
+    Vec3 witness;  ///< the edge's witness, kept here so that a region's arcs are read in order
   };
   std::vector<std::vector<Arc>> adjacency;  ///< per region
   std::vector<Vec3> witness;                ///< per edge
   std::vector<std::pair<int, int>> ends;    ///< per edge (u, v)
+  /// Rows (normal, offset) of every region's polytope, packed: region r owns
+  /// rows[row_begin[r] .. row_begin[r + 1]).
+  std::vector<Eigen::Vector4d> rows;
+  std::vector<std::size_t> row_begin;
+  /// World box of every region's convex grid, which contains its polytope (the six box faces
+  /// are among its rows): a cheap lower bound on the distance to a transition point.
+  std::vector<AlignedBox> boxes;
 };
 
 RoadmapQuery::RoadmapQuery(const Roadmap& roadmap)
@@ -234,14 +274,29 @@ RoadmapQuery::RoadmapQuery(const Roadmap& roadmap)
     throwInputError("roadmap query: the roadmap's index is not current (call rebuildIndex())");
   }
   impl_->adjacency.resize(n);
+  impl_->row_begin.reserve(n + 1);
+  impl_->boxes.reserve(n);
+  const double res = roadmap.map.resolution_m;
+  for (const Region& region : roadmap.regions) {
+    impl_->row_begin.push_back(impl_->rows.size());
+    const VoxelBox& b = region.box;
+    impl_->boxes.push_back(
+        {roadmap.map.corner_m + res * Vec3(b.lo.x, b.lo.y, b.lo.z),
+         roadmap.map.corner_m + res * Vec3(b.hi.x + 1.0, b.hi.y + 1.0, b.hi.z + 1.0)});
+    const HPolytope& poly = region.polytope;
+    for (int i = 0; i < poly.rows(); ++i) {
+      impl_->rows.emplace_back(poly.A()(i, 0), poly.A()(i, 1), poly.A()(i, 2), poly.b()[i]);
+    }
+  }
+  impl_->row_begin.push_back(impl_->rows.size());
   for (auto [it, end] = boost::edges(roadmap.graph); it != end; ++it) {
     const int u = static_cast<int>(boost::source(*it, roadmap.graph));
     const int v = static_cast<int>(boost::target(*it, roadmap.graph));
     const int e = static_cast<int>(impl_->witness.size());
     impl_->witness.push_back(roadmap.graph[*it].witness_m);
     impl_->ends.emplace_back(u, v);
-    impl_->adjacency[static_cast<std::size_t>(u)].push_back({v, e});
-    impl_->adjacency[static_cast<std::size_t>(v)].push_back({u, e});
+    impl_->adjacency[static_cast<std::size_t>(u)].push_back({v, e, impl_->witness.back()});
+    impl_->adjacency[static_cast<std::size_t>(v)].push_back({u, e, impl_->witness.back()});
   }
 }
 
@@ -261,7 +316,6 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
 
   const auto locateEnd = [&](const Vec3& p, bool is_start) {
     End end;
-    end.point = p;
     const Vec3 q = (p - rm.map.corner_m) / rm.map.resolution_m;
     bool inside = q.allFinite();
     for (int axis = 0; axis < 3 && inside; ++axis)
@@ -275,29 +329,31 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
       return end;
     }
     end.regions = rm.locate(p, tol);
-    if (!end.regions.empty()) return end;
-    // Free but in no polytope: join it to a region of its voxel's convex grids by a free
-    // straight segment to that region's interior point (nearest first).
+    if (!end.regions.empty()) {
+      end.points.assign(end.regions.size(), p);
+      return end;
+    }
+    // Free but in no polytope: join it to every region of its voxel's convex grids whose
+    // boundary it sees by a free straight segment (towards the region's interior point).
     const auto nx = static_cast<std::size_t>(rm.map.dims.x());
     const auto ny = static_cast<std::size_t>(rm.map.dims.y());
     const std::size_t linear =
         static_cast<std::size_t>(q.x()) +
         nx * (static_cast<std::size_t>(q.y()) + ny * static_cast<std::size_t>(q.z()));
-    std::vector<std::pair<double, int>> candidates;
     for (const std::uint32_t r : rm.index.regionsAt(linear)) {
-      candidates.emplace_back((rm.regions[r].interior_point_m - p).norm(), static_cast<int>(r));
-    }
-    std::sort(candidates.begin(), candidates.end());
-    for (const auto& [distance, r] : candidates) {
-      const Vec3& c = rm.regions[static_cast<std::size_t>(r)].interior_point_m;
-      if (checker_.segmentIsFree(p, c)) {
-        end.regions = {r};
-        end.joined = true;
-        end.point = c;
-        return end;
+      const Region& region = rm.regions[r];
+      for (const Vec3& c :
+           {entryPoint(region.polytope, p, region.interior_point_m), region.interior_point_m}) {
+        if (checker_.segmentIsFree(p, c)) {
+          end.regions.push_back(static_cast<int>(r));
+          end.points.push_back(c);
+          break;
+        }
       }
     }
-    end.status = is_start ? PlanStatus::kStartNotCovered : PlanStatus::kGoalNotCovered;
+    end.joined = true;
+    if (end.regions.empty())
+      end.status = is_start ? PlanStatus::kStartNotCovered : PlanStatus::kGoalNotCovered;
     return end;
   };
 
@@ -326,56 +382,133 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
                 "no region containing the start shares a graph component with one containing "
                 "the goal");
   }
-  std::vector<char> is_goal_region(rm.regions.size(), 0);
-  for (const int r : g.regions)
-    is_goal_region[static_cast<std::size_t>(r)] = 1;
+  // goal_index[r]: 1 + the index of region r in g.regions, 0 for other regions.
+  std::vector<int> goal_index(rm.regions.size(), 0);
+  for (std::size_t i = 0; i < g.regions.size(); ++i)
+    goal_index[static_cast<std::size_t>(g.regions[i])] = static_cast<int>(i) + 1;
+  // Joining segments' lengths (zero for an end inside its regions).
+  const auto startOffset = [&](std::size_t i) { return (start - s.points[i]).norm(); };
+  const auto goalOffset = [&](std::size_t i) { return (goal - g.points[i]).norm(); };
+  // Admissible and consistent: every path ends at the goal.
+  const auto h = [&](const Vec3& x) { return (x - goal).norm(); };
 
-  // ---- A* over transition states -------------------------------------------------------------
-  // State 2e + 0 enters ends[e].second through edge e, 2e + 1 enters ends[e].first; state
-  // 2E + i is start region i; state 2E + S is the goal. Point of an edge state: transitionOf(e).
-  const std::size_t edge_count = impl_->witness.size();
-  const std::size_t first_start = 2 * edge_count;
-  const std::size_t goal_state = first_start + s.regions.size();
   // Transition point of each edge: its witness, or the refined waypoint of an earlier sequence
-  // (alternatives); only the overridden edges are stored.
-  std::unordered_map<int, Vec3> refined;
+  // (alternatives): override_slot[e] indexes override_points (allocated on first use).
+  std::vector<int> override_slot;
+  std::vector<Vec3> override_points;
   const auto transitionOf = [&](int e) -> const Vec3& {
-    if (!refined.empty()) {
-      const auto it = refined.find(e);
-      if (it != refined.end()) return it->second;
+    if (!override_slot.empty()) {
+      const int slot = override_slot[static_cast<std::size_t>(e)];
+      if (slot >= 0) return override_points[static_cast<std::size_t>(slot)];
     }
     return impl_->witness[static_cast<std::size_t>(e)];
   };
+  const auto overrideTransition = [&](int e, const Vec3& point) {
+    if (override_slot.empty()) override_slot.assign(impl_->witness.size(), -1);
+    int& slot = override_slot[static_cast<std::size_t>(e)];
+    if (slot < 0) {
+      slot = static_cast<int>(override_points.size());
+      override_points.push_back(point);
+    } else {
+      override_points[static_cast<std::size_t>(slot)] = point;
+    }
+  };
+  // The edge's transition point moved towards the point of the segment here -> goal nearest
+  // to it, as far as the intersection of the edge's two polytopes allows (row clipping).
+  // The edge's transition point moved towards the point of the segment here -> target
+  // nearest to it, as far as the intersection of the edge's two polytopes allows (row
+  // clipping), then slid along the face(s) that stopped it: at most three moves.
+  const auto pulledTransition = [&](const Impl::Arc& arc, int from, const Vec3& here,
+                                    const Vec3& target) -> Vec3 {
+    Vec3 x = override_slot.empty() ? arc.witness : transitionOf(arc.edge);
+    const Vec3 d = target - here;
+    const double dd = d.squaredNorm();
+    Vec3 blocked[2];
+    int blocked_count = 0;
+    for (int move = 0; move < 3; ++move) {
+      const double t = dd > 0.0 ? std::clamp((x - here).dot(d) / dd, 0.0, 1.0) : 0.0;
+      Vec3 dir = here + t * d - x;
+      if (blocked_count == 1) {
+        dir -= dir.dot(blocked[0]) * blocked[0];
+      } else if (blocked_count == 2) {
+        const Vec3 line = blocked[0].cross(blocked[1]);
+        const double ll = line.squaredNorm();
+        if (ll < 1e-12) break;
+        dir = (dir.dot(line) / ll) * line;
+      }
+      if (dir.squaredNorm() < 1e-24) break;
+      double step = 1.0;
+      const Eigen::Vector4d* stop_row = nullptr;
+      for (const int reg : {from, arc.to}) {
+        const auto r = static_cast<std::size_t>(reg);
+        for (std::size_t i = impl_->row_begin[r]; i < impl_->row_begin[r + 1]; ++i) {
+          const Eigen::Vector4d& row = impl_->rows[i];
+          const double nd = row.x() * dir.x() + row.y() * dir.y() + row.z() * dir.z();
+          const double slack =
+              std::max(0.0, row.w() - (row.x() * x.x() + row.y() * x.y() + row.z() * x.z()));
+          // slack / nd < step without a division for the rows that do not stop the move.
+          if (nd > 1e-12 && slack < step * nd) {
+            step = slack / nd;
+            stop_row = &row;
+          }
+        }
+      }
+      x += step * dir;
+      if (stop_row == nullptr || blocked_count == 2) break;
+      blocked[blocked_count++] = stop_row->head<3>();
+    }
+    return x;
+  };
+
+  /// One region sequence with its transition points and the end points it uses.
+  struct Candidate {
+    std::vector<int> sequence;
+    std::vector<int> edges;
+    std::vector<Vec3> points;  ///< one per edge
+    std::size_t start_index = 0;
+    std::size_t goal_index = 0;
+  };
+  const auto totalLength = [&](const Candidate& c) {
+    return startOffset(c.start_index) +
+           pathLength(s.points[c.start_index], c.points, g.points[c.goal_index]) +
+           goalOffset(c.goal_index);
+  };
+
+  // ---- A* over transition states (exact_transition_search) ---------------------------------
+  // State 2e + 0 enters ends[e].second through edge e, 2e + 1 enters ends[e].first; state
+  // 2E + i is start region i; state 2E + S is the goal.
+  const std::size_t edge_count = impl_->witness.size();
+  const std::size_t first_start = 2 * edge_count;
+  const std::size_t goal_state = first_start + s.regions.size();
   const auto regionOf = [&](std::size_t state) {
     if (state >= first_start) return s.regions[state - first_start];
     const auto& e = impl_->ends[state / 2];
     return state % 2 == 0 ? e.second : e.first;
   };
   const auto pointOf = [&](std::size_t state) -> const Vec3& {
-    return state >= first_start ? s.point : transitionOf(static_cast<int>(state / 2));
+    return state >= first_start ? s.points[state - first_start]
+                                : transitionOf(static_cast<int>(state / 2));
   };
   std::vector<double> cost;
   std::vector<std::size_t> parent;
   std::vector<char> closed;
-
-  // Returns the region sequence and the transition edges of the best path, or empty on stop.
-  const auto search = [&](std::vector<int>& sequence, std::vector<int>& edges) {
+  const auto searchEdges = [&](Candidate& out) {
     const auto ts = Clock::now();
     cost.assign(goal_state + 1, std::numeric_limits<double>::infinity());
     parent.resize(goal_state + 1);
     closed.assign(goal_state + 1, 0);
     using Item = std::pair<double, std::size_t>;
     std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
-    const auto h = [&](const Vec3& p) { return (p - g.point).norm(); };
     for (std::size_t i = 0; i < s.regions.size(); ++i) {
-      cost[first_start + i] = 0.0;
+      cost[first_start + i] = startOffset(i);
       parent[first_start + i] = first_start + i;
-      open.emplace(h(s.point), first_start + i);
+      open.emplace(cost[first_start + i] + h(s.points[i]), first_start + i);
     }
+    std::size_t goal_choice = 0;
     bool found = false;
     std::size_t pops = 0;
     while (!open.empty()) {
-      const auto [f, state] = open.top();
+      const std::size_t state = open.top().second;
       open.pop();
       if (closed[state]) continue;
       closed[state] = 1;
@@ -387,173 +520,334 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
       const int region = regionOf(state);
       const Vec3& here = pointOf(state);
       const double base = cost[state];
-      const auto relax = [&](std::size_t next, const Vec3& there) {
-        const double c = base + (there - here).norm();
-        if (c < cost[next]) {
-          cost[next] = c;
-          parent[next] = state;
-          open.emplace(c + h(there), next);
+      const int gi = goal_index[static_cast<std::size_t>(region)];
+      if (gi > 0) {
+        const auto i = static_cast<std::size_t>(gi - 1);
+        const double c = base + (g.points[i] - here).norm() + goalOffset(i);
+        if (c < cost[goal_state]) {
+          cost[goal_state] = c;
+          parent[goal_state] = state;
+          goal_choice = i;
+          open.emplace(c, goal_state);
         }
-      };
-      if (is_goal_region[static_cast<std::size_t>(region)]) relax(goal_state, g.point);
+      }
       const int via = state >= first_start ? -1 : static_cast<int>(state / 2);
       for (const Impl::Arc& arc : impl_->adjacency[static_cast<std::size_t>(region)]) {
         if (arc.edge == via) continue;
         const auto& e = impl_->ends[static_cast<std::size_t>(arc.edge)];
         const std::size_t next =
             2 * static_cast<std::size_t>(arc.edge) + (arc.to == e.second ? 0 : 1);
-        if (!closed[next]) relax(next, transitionOf(arc.edge));
+        if (closed[next]) continue;
+        const Vec3& there = transitionOf(arc.edge);
+        const double c = base + (there - here).norm();
+        if (c < cost[next]) {
+          cost[next] = c;
+          parent[next] = state;
+          open.emplace(c + h(there), next);
+        }
       }
     }
     result.search_ms += msSince(ts);
-    sequence.clear();
-    edges.clear();
+    result.search_expansions += static_cast<long long>(pops);
     if (!found) return false;
-    std::size_t state = parent[goal_state];
     std::vector<std::size_t> chain;
-    for (;;) {
+    for (std::size_t state = parent[goal_state];; state = parent[state]) {
       chain.push_back(state);
       if (parent[state] == state) break;
-      state = parent[state];
     }
     std::reverse(chain.begin(), chain.end());
+    out = Candidate{};
     for (const std::size_t st : chain) {
-      sequence.push_back(regionOf(st));
-      if (st < first_start) edges.push_back(static_cast<int>(st / 2));
+      out.sequence.push_back(regionOf(st));
+      if (st < first_start) {
+        out.edges.push_back(static_cast<int>(st / 2));
+        out.points.push_back(pointOf(st));
+      }
     }
+    out.start_index = chain.front() - first_start;
+    out.goal_index = goal_choice;
     return true;
   };
 
-  // Region-level A* (the default): one state per region, entered at the transition point of
-  // the edge it was first reached through (the cheaper search of docs/planning.md).
+  // ---- region-level A* (the default) --------------------------------------------------------
+  // One state per region, entered at the transition point of the edge it was first reached
+  // through; with pull_transitions that point is moved towards the straight line to the goal.
   const std::size_t region_count = rm.regions.size();
   std::vector<double> rcost(region_count + 1);
   std::vector<int> rparent(region_count + 1);
   std::vector<int> rentry(region_count + 1);  // entry edge, -1 for a start region
+  std::vector<Vec3> rpoint(region_count);     // entry point
   std::vector<char> rclosed(region_count + 1);
-  const auto searchRegions = [&](std::vector<int>& sequence, std::vector<int>& edges) {
+  // Per expanded region r, its arcs' (lower bound, arc index) in lazy_pool[lazy_begin[r],
+  // lazy_end[r]), sorted.
+  std::vector<std::pair<double, std::size_t>> lazy_pool;
+  std::vector<std::size_t> lazy_begin(region_count);
+  std::vector<std::size_t> lazy_end(region_count);
+  // index_in_s / index_in_g: 1 + the region's index in s.regions / g.regions, 0 otherwise.
+  std::vector<int> index_in_s(region_count, 0);
+  for (std::size_t i = 0; i < s.regions.size(); ++i)
+    index_in_s[static_cast<std::size_t>(s.regions[i])] = static_cast<int>(i) + 1;
+  const std::vector<int>& index_in_g = goal_index;
+  // backward: from the goal's regions to the start's (a different sequence is often found,
+  // since entry points depend on the direction); the candidate is returned start to goal.
+  const auto searchRegions = [&](Candidate& out, bool backward) {
     const auto ts = Clock::now();
+    const End& from = backward ? g : s;
+    const Vec3& from_point = backward ? goal : start;
+    const std::vector<int>& target_index = backward ? index_in_s : index_in_g;
+    const End& to = backward ? s : g;
+    const Vec3& target = backward ? start : goal;
     std::fill(rcost.begin(), rcost.end(), std::numeric_limits<double>::infinity());
     std::fill(rclosed.begin(), rclosed.end(), 0);
-    using Item = std::pair<double, int>;
+    lazy_pool.clear();
+    // Lazy evaluation: an expanded region's arcs get a lower bound of their cost (the distance
+    // to the intersection of the two regions' boxes) and are sorted by it; only the cheapest
+    // unevaluated arc of each region is queued. When it reaches the top of the queue its
+    // transition point is computed, it is queued again with its true cost, and the region's
+    // next arc is queued. Bounds never exceed true costs, so regions are closed as by an eager
+    // search, with a fraction of the transition points and queue operations.
+    struct Item {
+      double f;
+      int node;
+      int from;  ///< region the arc leaves (-1: an evaluated entry)
+      int arc;   ///< position of the arc in lazy_pool
+      bool operator>(const Item& o) const {
+        if (f != o.f) return f > o.f;
+        if (node != o.node) return node > o.node;
+        if (from != o.from) return from > o.from;
+        return arc > o.arc;
+      }
+    };
     std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
     const int goal_node = static_cast<int>(region_count);
-    const auto h = [&](const Vec3& p) { return (p - g.point).norm(); };
-    const auto entryPoint = [&](int r) -> const Vec3& {
-      const int e = rentry[static_cast<std::size_t>(r)];
-      return e < 0 ? s.point : transitionOf(e);
-    };
-    for (const int r : s.regions) {
-      rcost[static_cast<std::size_t>(r)] = 0.0;
-      rparent[static_cast<std::size_t>(r)] = -1;
-      rentry[static_cast<std::size_t>(r)] = -1;
-      open.emplace(h(s.point), r);
+    const auto hTo = [&](const Vec3& x) { return (x - target).norm(); };
+    for (std::size_t i = 0; i < from.regions.size(); ++i) {
+      const auto r = static_cast<std::size_t>(from.regions[i]);
+      rcost[r] = (from_point - from.points[i]).norm();
+      rparent[r] = -1;
+      rentry[r] = -1;
+      rpoint[r] = from.points[i];
+      open.push({rcost[r] + hTo(from.points[i]), from.regions[i], -1, -1});
     }
+    std::size_t target_choice = 0;
     bool found = false;
     std::size_t pops = 0;
     while (!open.empty()) {
-      const int r = open.top().second;
+      const Item item = open.top();
       open.pop();
+      const int r = item.node;
+      if (item.from >= 0) {
+        const auto p = static_cast<std::size_t>(item.from);
+        const auto q = static_cast<std::size_t>(item.arc) + 1;
+        if (q < lazy_end[p]) {
+          open.push({lazy_pool[q].first, impl_->adjacency[p][lazy_pool[q].second].to, item.from,
+                     static_cast<int>(q)});
+        }
+      }
       if (rclosed[static_cast<std::size_t>(r)]) continue;
+      if (item.from >= 0) {
+        // Evaluate the arc item.from -> r.
+        const auto p = static_cast<std::size_t>(item.from);
+        const Impl::Arc& arc =
+            impl_->adjacency[p][lazy_pool[static_cast<std::size_t>(item.arc)].second];
+        const Vec3& here = rpoint[p];
+        const Vec3 there = options.pull_transitions ? pulledTransition(arc, item.from, here, target)
+                                                    : transitionOf(arc.edge);
+        const double c = rcost[p] + (there - here).norm();
+        const auto next = static_cast<std::size_t>(r);
+        if (c < rcost[next]) {
+          rcost[next] = c;
+          rparent[next] = item.from;
+          rentry[next] = arc.edge;
+          rpoint[next] = there;
+          open.push({c + hTo(there), r, -1, -1});
+        }
+        continue;
+      }
+      if (r != goal_node && item.f > rcost[static_cast<std::size_t>(r)] +
+                                         hTo(rpoint[static_cast<std::size_t>(r)]) + 1e-12) {
+        continue;  // a stale entry of an improved region
+      }
       rclosed[static_cast<std::size_t>(r)] = 1;
       if (r == goal_node) {
         found = true;
         break;
       }
       if (++pops % 256 == 0 && stop()) break;
-      const Vec3& here = entryPoint(r);
+      const Vec3 here = rpoint[static_cast<std::size_t>(r)];
       const double base = rcost[static_cast<std::size_t>(r)];
-      if (is_goal_region[static_cast<std::size_t>(r)]) {
-        const double c = base + (g.point - here).norm();
+      const int ti = target_index[static_cast<std::size_t>(r)];
+      if (ti > 0) {
+        const auto i = static_cast<std::size_t>(ti - 1);
+        const double c = base + (to.points[i] - here).norm() + (target - to.points[i]).norm();
         if (c < rcost[region_count]) {
           rcost[region_count] = c;
           rparent[region_count] = r;
-          open.emplace(c, goal_node);
+          target_choice = i;
+          open.push({c, goal_node, -1, -1});
         }
       }
-      for (const Impl::Arc& arc : impl_->adjacency[static_cast<std::size_t>(r)]) {
-        const auto next = static_cast<std::size_t>(arc.to);
-        if (rclosed[next]) continue;
-        const Vec3& there = transitionOf(arc.edge);
-        const double c = base + (there - here).norm();
-        if (c < rcost[next]) {
-          rcost[next] = c;
-          rparent[next] = r;
-          rentry[next] = arc.edge;
-          open.emplace(c + h(there), arc.to);
-        }
+      const auto& arcs = impl_->adjacency[static_cast<std::size_t>(r)];
+      const AlignedBox& b1 = impl_->boxes[static_cast<std::size_t>(r)];
+      lazy_begin[static_cast<std::size_t>(r)] = lazy_pool.size();
+      for (std::size_t k = 0; k < arcs.size(); ++k) {
+        const auto next = static_cast<std::size_t>(arcs[k].to);
+        // Reached already at no more than this region's cost: no transition point can improve.
+        if (rclosed[next] || rcost[next] <= base) continue;
+        const AlignedBox& b2 = impl_->boxes[next];
+        const Vec3 nearest = here.cwiseMax(b1.lo.cwiseMax(b2.lo)).cwiseMin(b1.hi.cwiseMin(b2.hi));
+        const double bound = base + (nearest - here).norm();
+        const double f = bound + hTo(nearest);
+        if (bound >= rcost[next] || f >= rcost[region_count]) continue;
+        lazy_pool.emplace_back(f, k);
+      }
+      const std::size_t first_arc = lazy_begin[static_cast<std::size_t>(r)];
+      lazy_end[static_cast<std::size_t>(r)] = lazy_pool.size();
+      if (first_arc < lazy_pool.size()) {
+        std::sort(lazy_pool.begin() + static_cast<std::ptrdiff_t>(first_arc), lazy_pool.end());
+        open.push({lazy_pool[first_arc].first, arcs[lazy_pool[first_arc].second].to, r,
+                   static_cast<int>(first_arc)});
       }
     }
     result.search_ms += msSince(ts);
-    sequence.clear();
-    edges.clear();
+    result.search_expansions += static_cast<long long>(pops);
     if (!found) return false;
+    // Collected from the target back to the origin, i.e. start to goal when backward.
+    out = Candidate{};
     for (int r = rparent[region_count]; r >= 0; r = rparent[static_cast<std::size_t>(r)]) {
-      sequence.push_back(r);
-      if (rentry[static_cast<std::size_t>(r)] >= 0)
-        edges.push_back(rentry[static_cast<std::size_t>(r)]);
+      out.sequence.push_back(r);
+      const int e = rentry[static_cast<std::size_t>(r)];
+      if (e >= 0) {
+        out.edges.push_back(e);
+        out.points.push_back(rpoint[static_cast<std::size_t>(r)]);
+      }
     }
-    std::reverse(sequence.begin(), sequence.end());
-    std::reverse(edges.begin(), edges.end());
+    if (!backward) {
+      std::reverse(out.sequence.begin(), out.sequence.end());
+      std::reverse(out.edges.begin(), out.edges.end());
+      std::reverse(out.points.begin(), out.points.end());
+    }
+    const std::size_t origin_choice =
+        static_cast<std::size_t>((backward ? index_in_g : index_in_s)[static_cast<std::size_t>(
+                                     backward ? out.sequence.back() : out.sequence.front())] -
+                                 1);
+    out.start_index = backward ? target_choice : origin_choice;
+    out.goal_index = backward ? origin_choice : target_choice;
     return true;
   };
-  const auto searchChosen = [&](std::vector<int>& sequence, std::vector<int>& edges) {
-    return options.exact_transition_search ? search(sequence, edges)
-                                           : searchRegions(sequence, edges);
+  const auto searchChosen = [&](Candidate& out) {
+    return options.exact_transition_search ? searchEdges(out) : searchRegions(out, false);
   };
 
-  std::vector<int> sequence;
-  std::vector<int> edges;
-  if (!searchChosen(sequence, edges)) return fail(PlanStatus::kTimeout, "time limit before a path");
-
-  const auto collect = [&](const std::vector<int>& es) {
+  Candidate first;
+  if (!searchChosen(first)) return fail(PlanStatus::kTimeout, "time limit before a path");
+  Candidate best = first;
+  double best_length = totalLength(first);
+  result.unrefined_length_m = best_length;
+  // Shortcut through one region: when a region contains two path points P_i and P_j (j > i + 1;
+  // P_0 the start point, then the transitions, then the goal point), the regions between them
+  // are replaced by it — the segment P_i -> P_j lies in it, so the path only gets shorter.
+  // Greedy: the farthest P_j for each i, in one pass; returns whether anything changed.
+  const auto shortcut = [&](Candidate& c) {
     std::vector<Vec3> pts;
-    for (const int e : es)
-      pts.push_back(transitionOf(e));
-    return pts;
+    pts.push_back(s.points[c.start_index]);
+    pts.insert(pts.end(), c.points.begin(), c.points.end());
+    pts.push_back(g.points[c.goal_index]);
+    const std::size_t m = c.sequence.size();  // segments; pts has m + 1 points
+    Candidate out;
+    out.start_index = c.start_index;
+    out.goal_index = c.goal_index;
+    bool changed = false;
+    std::size_t i = 0;
+    while (i < m) {
+      int region = c.sequence[i];
+      std::size_t j = i + 1;
+      for (const int r : rm.locate(pts[i], tol)) {
+        if (i == 0 && (s.joined || index_in_s[static_cast<std::size_t>(r)] == 0)) continue;
+        const HPolytope& poly = rm.regions[static_cast<std::size_t>(r)].polytope;
+        for (std::size_t k = m; k > j; --k) {
+          if (k == m && (g.joined || index_in_g[static_cast<std::size_t>(r)] == 0)) continue;
+          if (poly.contains(pts[k])) {
+            region = r;
+            j = k;
+            break;
+          }
+        }
+      }
+      if (j > i + 1) {
+        changed = true;
+        if (i == 0)
+          out.start_index =
+              static_cast<std::size_t>(index_in_s[static_cast<std::size_t>(region)] - 1);
+        if (j == m)
+          out.goal_index =
+              static_cast<std::size_t>(index_in_g[static_cast<std::size_t>(region)] - 1);
+      }
+      out.sequence.push_back(region);
+      if (j < m) {
+        out.points.push_back(pts[j]);
+        int edge = -1;
+        for (const Impl::Arc& arc : impl_->adjacency[static_cast<std::size_t>(region)]) {
+          if (arc.to == c.sequence[j]) edge = arc.edge;
+        }
+        out.edges.push_back(edge);
+      }
+      i = j;
+    }
+    if (changed) c = std::move(out);
+    return changed;
   };
-  std::vector<Vec3> best_points = collect(edges);
-  std::vector<int> best_sequence = sequence;
-  double best_length = pathLength(s.point, best_points, g.point);
-  result.unrefined_length_m = best_length + (start - s.point).norm() + (goal - g.point).norm();
+
+  // Round 0 refines the first sequence; round 1 (region search) the backward search's; later
+  // rounds re-search with every refined transition point so far as the edges' costs.
   std::vector<std::vector<int>> tried;
+  Candidate current = first;
   for (int round = 0; round <= options.alternatives; ++round) {
-    tried.push_back(sequence);
-    std::vector<Vec3> points = collect(edges);
+    if (round > 0) {
+      if (stop()) break;
+      const bool backward = round == 1 && !options.exact_transition_search;
+      if (!(backward ? searchRegions(current, true) : searchChosen(current))) break;
+      if (std::find(tried.begin(), tried.end(), current.sequence) != tried.end()) {
+        if (backward) continue;
+        break;
+      }
+    }
+    tried.push_back(current.sequence);
     const auto tr = Clock::now();
-    result.refine_sweeps += refine(rm, sequence, s.point, g.point, points, options, &stop);
+    result.refine_sweeps += refine(rm, current.sequence, s.points[current.start_index],
+                                   g.points[current.goal_index], current.points, options, &stop);
+    for (int pass = 0; pass < 4 && !stop() && shortcut(current); ++pass) {
+      result.refine_sweeps += refine(rm, current.sequence, s.points[current.start_index],
+                                     g.points[current.goal_index], current.points, options, &stop);
+    }
     result.refine_ms += msSince(tr);
     ++result.sequences_tried;
-    const double length = pathLength(s.point, points, g.point);
+    const double length = totalLength(current);
     if (length < best_length) {
       best_length = length;
-      best_points = points;
-      best_sequence = sequence;
+      best = current;
     }
-    if (round == options.alternatives || stop()) break;
-    // Re-search with the refined transition points as the edges' costs.
-    for (std::size_t k = 0; k < edges.size(); ++k)
-      refined[edges[k]] = points[k];
-    if (!searchChosen(sequence, edges)) break;
-    if (std::find(tried.begin(), tried.end(), sequence) != tried.end()) break;
+    for (std::size_t k = 0; k < current.edges.size(); ++k) {
+      if (current.edges[k] >= 0) overrideTransition(current.edges[k], current.points[k]);
+    }
   }
 
   // ---- assemble and validate -------------------------------------------------------------------
   const auto tv = Clock::now();
-  const auto assemble = [&](const std::vector<Vec3>& inner, const std::vector<int>& seq) {
+  const auto assemble = [&](const Candidate& c) {
     result.waypoints.clear();
     result.regions.clear();
     if (s.joined) {
       result.waypoints.push_back(start);
       result.regions.push_back(-1);
     }
-    result.waypoints.push_back(s.point);
-    for (std::size_t k = 0; k < inner.size(); ++k) {
-      result.waypoints.push_back(inner[k]);
-      result.regions.push_back(seq[k]);
+    result.waypoints.push_back(s.points[c.start_index]);
+    for (std::size_t k = 0; k < c.points.size(); ++k) {
+      result.waypoints.push_back(c.points[k]);
+      result.regions.push_back(c.sequence[k]);
     }
-    result.waypoints.push_back(g.point);
-    result.regions.push_back(seq.back());
+    result.waypoints.push_back(g.points[c.goal_index]);
+    result.regions.push_back(c.sequence.back());
     if (g.joined) {
       result.waypoints.push_back(goal);
       result.regions.push_back(-1);
@@ -569,14 +863,8 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
     }
     return true;
   };
-  bool ok = assemble(best_points, best_sequence);
-  if (!ok) {
-    // Fall back on the first search's path through the witnesses.
-    std::vector<int> seq;
-    std::vector<int> es;
-    refined.clear();
-    if (searchChosen(seq, es)) ok = assemble(collect(es), seq);
-  }
+  // Fall back on the first search's unrefined path.
+  bool ok = assemble(best) || assemble(first);
   result.validate_ms = msSince(tv);
   if (!ok) {
     result.waypoints.clear();

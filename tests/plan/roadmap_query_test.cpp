@@ -5,6 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
 #include <random>
 
 #include "graph/graph_test_maps.hpp"
@@ -145,6 +149,133 @@ TEST(RoadmapQuery, InflatedMapStatuses) {
   EXPECT_EQ(planPath(rm, near_wall, Vec3(-1.5, 2.5, 1.0), {}).status, PlanStatus::kStartOccupied);
 }
 
+double length(const Vec3& s, const std::vector<Vec3>& w, const Vec3& g) {
+  double l = 0.0;
+  Vec3 p = s;
+  for (const Vec3& x : w) {
+    l += (x - p).norm();
+    p = x;
+  }
+  return l + (g - p).norm();
+}
+
+TEST(RoadmapQuery, UncoveredEndsJoinAtTheRegionBoundary) {
+  // Free voxel centres inside no polytope (chamfered corners) are joined by a free segment
+  // that stops where it enters the region, not at the region's interior point.
+  int joined = 0;
+  for (std::uint64_t seed = 0; seed < 4; ++seed) {
+    const OccupancyGrid g = test::graphTestMap(seed, 16, 12, 8, 0.08);
+    const Roadmap rm = buildOn(g);
+    const RoadmapQuery query(rm);
+    const OccupancyGrid occ = rm.occupancyGrid();
+    std::mt19937_64 rng(seed + 3);
+    for (std::size_t i = 0; i < occ.size() && joined < 40; ++i) {
+      if (occ.at(i) != kFree) continue;
+      const Voxel v = occ.voxelOfIndex(i);
+      const Vec3 p = occ.cornerM() + occ.resolutionM() * Vec3(v.x + 0.5, v.y + 0.5, v.z + 0.5);
+      if (!rm.locate(p).empty()) continue;
+      const Vec3 goal = test::randomFreeCentre(rm, rng);
+      const PlanResult r = query.plan(p, goal, PlannerOptions{});
+      if (r.status == PlanStatus::kUnreachable) continue;
+      expectValidPath(rm, r, p, goal);
+      ASSERT_GE(r.regions.size(), 2U);
+      EXPECT_EQ(r.regions.front(), -1);
+      const Region& region = rm.regions[static_cast<std::size_t>(r.regions[1])];
+      EXPECT_TRUE(region.polytope.contains(r.waypoints[1]));
+      EXPECT_LE((r.waypoints[1] - p).norm(), (region.interior_point_m - p).norm() + 1e-12);
+      ++joined;
+    }
+  }
+  EXPECT_GT(joined, 10);
+}
+
+// Every simple region sequence of up to max_depth regions from a region containing s to one
+// containing g, each refined: the best length (a brute-force optimum over those sequences).
+double bruteForceSequenceLength(const Roadmap& rm, const Vec3& s, const Vec3& g,
+                                std::size_t max_depth) {
+  const std::size_t n = rm.regions.size();
+  std::vector<std::vector<std::pair<int, Vec3>>> adjacency(n);
+  for (auto [it, end] = boost::edges(rm.graph); it != end; ++it) {
+    const auto u = static_cast<int>(boost::source(*it, rm.graph));
+    const auto v = static_cast<int>(boost::target(*it, rm.graph));
+    adjacency[static_cast<std::size_t>(u)].emplace_back(v, rm.graph[*it].witness_m);
+    adjacency[static_cast<std::size_t>(v)].emplace_back(u, rm.graph[*it].witness_m);
+  }
+  const std::vector<int> goal_regions = rm.locate(g);
+  PlannerOptions o;
+  o.refine_tolerance_m = 1e-8;
+  o.refine_max_sweeps = 400;
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<int> sequence;
+  std::vector<Vec3> witnesses;
+  std::vector<char> used(n, 0);
+  std::function<void(int)> visit = [&](int r) {
+    if (std::find(goal_regions.begin(), goal_regions.end(), r) != goal_regions.end()) {
+      std::vector<Vec3> w = witnesses;
+      refineWaypoints(rm, sequence, s, g, w, o);
+      best = std::min(best, length(s, w, g));
+    }
+    if (sequence.size() >= max_depth) return;
+    for (const auto& [next, witness] : adjacency[static_cast<std::size_t>(r)]) {
+      if (used[static_cast<std::size_t>(next)]) continue;
+      used[static_cast<std::size_t>(next)] = 1;
+      sequence.push_back(next);
+      witnesses.push_back(witness);
+      visit(next);
+      sequence.pop_back();
+      witnesses.pop_back();
+      used[static_cast<std::size_t>(next)] = 0;
+    }
+  };
+  for (const int r : rm.locate(s)) {
+    used[static_cast<std::size_t>(r)] = 1;
+    sequence = {r};
+    witnesses.clear();
+    visit(r);
+    used[static_cast<std::size_t>(r)] = 0;
+  }
+  return best;
+}
+
+TEST(RoadmapQuery, SequenceSearchNearBruteForceOnSmallRoadmaps) {
+  // Small maps (about 30 regions) where every sequence of up to 5 regions can be refined: the
+  // default search (pulled transitions, backward search, shortcuts) must find a path within
+  // 1 mm of the best of them on most queries, never far above it, and clearly more often than
+  // the plain witness search.
+  int queries = 0;
+  int near_default = 0;
+  int near_plain = 0;
+  double worst_ratio = 0.0;
+  PlannerOptions plain;
+  plain.pull_transitions = false;
+  plain.alternatives = 0;
+  for (std::uint64_t seed = 0; seed < 6; ++seed) {
+    const OccupancyGrid g = test::graphTestMap(seed + 40, 10, 8, 4, 0.1);
+    const Roadmap rm = buildOn(g);
+    if (rm.regions.size() > 40) continue;
+    const RoadmapQuery query(rm);
+    std::mt19937_64 rng(seed + 17);
+    for (int i = 0; i < 12; ++i) {
+      const Vec3 a = test::randomFreeCentre(rm, rng);
+      const Vec3 b = test::randomFreeCentre(rm, rng);
+      if (rm.locate(a).empty() || rm.locate(b).empty()) continue;
+      const PlanResult r = query.plan(a, b, PlannerOptions{});
+      if (r.status != PlanStatus::kSolved) continue;
+      const double brute = bruteForceSequenceLength(rm, a, b, 5);
+      if (!std::isfinite(brute)) continue;
+      ++queries;
+      near_default += r.length_m <= brute + 1e-3 ? 1 : 0;
+      near_plain += query.plan(a, b, plain).length_m <= brute + 1e-3 ? 1 : 0;
+      worst_ratio = std::max(worst_ratio, r.length_m / brute);
+    }
+  }
+  ASSERT_GT(queries, 30);
+  // Measured: 63 / 72 within 1 mm, worst 1.2 % above; the witness search: 47 / 72.
+  EXPECT_GE(near_default, static_cast<int>(0.85 * queries)) << near_default << "/" << queries;
+  EXPECT_LE(worst_ratio, 1.02);
+  EXPECT_GT(near_default, near_plain + queries / 10) << "plain " << near_plain << "/" << queries;
+}
+
 // ---- refinement against known and brute-force optima on hand-made box regions ----------------
 
 Roadmap boxRegions(const std::vector<AlignedBox>& boxes) {
@@ -157,16 +288,6 @@ Roadmap boxRegions(const std::vector<AlignedBox>& boxes) {
     rm.regions.push_back(r);
   }
   return rm;
-}
-
-double length(const Vec3& s, const std::vector<Vec3>& w, const Vec3& g) {
-  double l = 0.0;
-  Vec3 p = s;
-  for (const Vec3& x : w) {
-    l += (x - p).norm();
-    p = x;
-  }
-  return l + (g - p).norm();
 }
 
 TEST(Refinement, CornerOptimumOfTwoBoxes) {

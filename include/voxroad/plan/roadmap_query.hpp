@@ -1,13 +1,13 @@
 /// @file
 /// Shortest-path queries through a roadmap's convex regions, without OMPL types.
 ///
-/// A query locates the start and the goal, runs A* over the region graph (edge weight: the
-/// distance between successive transition points start -> witness -> ... -> goal; heuristic:
-/// the Euclidean distance to the goal, admissible and consistent), then
-/// refines the chosen region sequence to the shortest path with one waypoint in each
+/// A query locates the start and the goal, runs A* over the region graph (one state per region;
+/// edge weight: the distance between successive transition points, each an edge's witness
+/// pulled towards the straight line to the goal; heuristic: the Euclidean distance to the
+/// goal), refines the chosen region sequence to the shortest path with one waypoint in each
 /// consecutive intersection (a convex problem, solved by block-coordinate descent with exact
-/// cutting-plane subproblems, docs/planning.md), and finally re-searches with the refined
-/// transition points as edge costs to try a few alternative sequences. Every returned path
+/// closed-form subproblems), shortcuts through regions that contain two path points, and tries
+/// the backward search and re-searches as alternatives (docs/planning.md). Every returned path
 /// stays in the union of its regions and is re-checked by SegmentChecker.
 #pragma once
 
@@ -27,21 +27,27 @@ struct PlannerOptions {
   /// sequence the query reports kTimeout; once a path exists, refinement and alternatives stop
   /// early and the best path so far is returned.
   double time_limit_s = 1.0;
-  /// Re-searches with refined transition points after the first refined path (>= 0).
-  int alternatives = 3;
+  /// Further region sequences after the first (>= 0): the first is the backward search's
+  /// (from the goal to the start; region-level search only), the others re-search with every
+  /// refined transition point so far as the edges' costs.
+  int alternatives = 1;
   /// Refinement stops when a full sweep over the waypoints shortens the path by less than this
-  /// (metres, > 0). Each waypoint subproblem is solved to a certified gap of a tenth of it.
-  double refine_tolerance_m = 1e-6;
+  /// (metres, > 0). Each waypoint subproblem is solved exactly (closed-form candidates).
+  double refine_tolerance_m = 1e-4;
   /// Upper bound on refinement sweeps per sequence (>= 1).
   int refine_max_sweeps = 100;
-  /// Upper bound on cutting-plane iterations per waypoint subproblem (>= 1).
-  int subproblem_max_iterations = 60;
   /// false (default): A* with one state per region, entered at the transition point of the
   /// edge it was first reached through — fast (about the region count of states) but the
   /// witness path it finds is not always the shortest one. true: one state per (edge,
   /// direction), the exact shortest path through the transition points (about 2 x edges
   /// states; roughly 10-100 times slower on the forest roadmap).
   bool exact_transition_search = false;
+  /// Region-level search only. true (default): the transition point of an edge is the edge's
+  /// witness moved towards the straight line from the region's entry point to the goal, as
+  /// far as the intersection allows — the cost of a region sequence then follows the path
+  /// refinement would find much more closely (docs/planning.md has the figures). false: the
+  /// witness itself.
+  bool pull_transitions = true;
   /// Tolerance (metres) for "a point lies in a region's polytope" when locating the start and
   /// the goal (>= 0, below a quarter voxel).
   double locate_tolerance_m = kGeometryTolerance;
@@ -69,8 +75,10 @@ const char* toString(PlanStatus status);
 struct PlanResult {
   PlanStatus status = PlanStatus::kTimeout;
   /// Start, then one point per transition, then the goal (empty unless kSolved). When the start
-  /// (goal) lies in no region but was joined to one by a free straight segment, the region's
-  /// interior point follows the start (precedes the goal) as an extra waypoint.
+  /// (goal) lies in no region but was joined to one by a free straight segment, the joining
+  /// segment's end in that region (on the segment to its interior point, just inside the
+  /// boundary, or the interior point itself) follows the start (precedes the goal) as an extra
+  /// waypoint.
   std::vector<Vec3> waypoints;
   /// regions[i] contains the segment waypoints[i] -> waypoints[i + 1] (size waypoints - 1);
   /// -1 for a joining segment outside every region (checked by SegmentChecker only).
@@ -79,6 +87,7 @@ struct PlanResult {
   double unrefined_length_m = 0.0;  ///< first A* path through the witnesses, before refinement
   int sequences_tried = 0;          ///< region sequences refined (first one included)
   int refine_sweeps = 0;            ///< total refinement sweeps
+  long long search_expansions = 0;  ///< states expanded by all A* searches
   double locate_ms = 0.0;           ///< locating the start and the goal
   double search_ms = 0.0;           ///< all A* searches
   double refine_ms = 0.0;           ///< all refinements
