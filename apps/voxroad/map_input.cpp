@@ -87,7 +87,8 @@ void addMapReadOptions(CLI::App& cmd, MapArgs& args) {
       ->capture_default_str();
   cmd.add_option(
       "--resolution", args.resolution_m,
-      "Voxel size (m): point clouds, meshes, bare floor-plan images, MovingAI maps (default 1)");
+      "Voxel size (m): point clouds, meshes, bare floor-plan images, MovingAI maps (default "
+      "1); floor-plan yaml: resample the plan (any occupied pixel occupies its cell)");
   cmd.add_option("--height", args.height_m, "Floor plans: extrusion height (m)")
       ->capture_default_str();
   cmd.add_flag("--no-floor", args.no_floor, "Floor plans: leave the bottom layer free");

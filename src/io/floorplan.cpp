@@ -549,17 +549,71 @@ Cell classify(const std::uint8_t* px, int channels, int maxval, const PlanSpec& 
   return threshold(p, spec);
 }
 
+/// The plan's layer (nx x ny cells of plan_res, x fastest, y up) resampled to cells of res
+/// (conservatively: a cell is occupied if any plan cell it overlaps is occupied, or if it
+/// reaches beyond the plan); returns the new sizes in *nx, *ny.
+std::vector<std::uint8_t> resampleLayer(const std::vector<std::uint8_t>& layer, int* nx, int* ny,
+                                        double plan_res, double res) {
+  const auto cells = [&](int n) {
+    return std::max(1, static_cast<int>(std::ceil(n * plan_res / res * (1.0 - 1e-12))));
+  };
+  const int mx = cells(*nx);
+  const int my = cells(*ny);
+  // The plan cells [first, last] a coarse cell k overlaps along one axis of n plan cells
+  // (last >= n: it reaches beyond the plan). A relative slack keeps exact alignments exact.
+  const auto span = [&](int k, int n, int* first, int* last) {
+    const double lo = k * res / plan_res;
+    const double hi = (k + 1) * res / plan_res;
+    *first = static_cast<int>(std::floor(lo + 1e-9));
+    *last = static_cast<int>(std::ceil(hi - 1e-9)) - 1;
+    return *last < n;
+  };
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(mx) * static_cast<std::size_t>(my));
+  for (int j = 0; j < my; ++j) {
+    int y0 = 0;
+    int y1 = 0;
+    const bool inside_y = span(j, *ny, &y0, &y1);
+    for (int i = 0; i < mx; ++i) {
+      int x0 = 0;
+      int x1 = 0;
+      const bool inside_x = span(i, *nx, &x0, &x1);
+      bool occupied = !(inside_x && inside_y);
+      for (int y = y0; y <= std::min(y1, *ny - 1) && !occupied; ++y) {
+        for (int x = x0; x <= std::min(x1, *nx - 1) && !occupied; ++x) {
+          occupied =
+              layer[static_cast<std::size_t>(x) +
+                    static_cast<std::size_t>(*nx) * static_cast<std::size_t>(y)] == kOccupied;
+        }
+      }
+      out[static_cast<std::size_t>(i) +
+          static_cast<std::size_t>(mx) * static_cast<std::size_t>(j)] =
+          occupied ? kOccupied : kFree;
+    }
+  }
+  *nx = mx;
+  *ny = my;
+  return out;
+}
+
 OccupancyGrid extrude(const std::string& path, const Image& img, const PlanSpec& spec,
-                      const FloorplanOptions& options) {
-  const double res = spec.resolution_m;
+                      const FloorplanOptions& options, bool resample) {
+  const double res = resample ? options.resolution_m : spec.resolution_m;
   const double layers = options.height_m / res;
   // A small tolerance so that e.g. 2.5 m / 0.05 m gives 50 layers, not 51.
   const double nz_real = std::ceil(layers * (1.0 - 1e-12));
   const int walls = (options.floor ? 1 : 0) + (options.ceiling ? 1 : 0);
-  const std::uint64_t plane = static_cast<std::uint64_t>(img.width) * img.height;
+  int width = img.width;
+  int height = img.height;
+  if (resample) {
+    width = std::max(
+        1, static_cast<int>(std::ceil(img.width * spec.resolution_m / res * (1.0 - 1e-12))));
+    height = std::max(
+        1, static_cast<int>(std::ceil(img.height * spec.resolution_m / res * (1.0 - 1e-12))));
+  }
+  const std::uint64_t plane = static_cast<std::uint64_t>(width) * height;
   if (nz_real > static_cast<double>(kMaxVoxels) ||
       static_cast<double>(plane) * nz_real > static_cast<double>(kMaxVoxels)) {
-    throwInputError("Floorplan '", path, "': ", img.width, " x ", img.height, " x ", nz_real,
+    throwInputError("Floorplan '", path, "': ", width, " x ", height, " x ", nz_real,
                     " voxels (height ", options.height_m, " m at resolution ", res,
                     " m) exceed the supported maximum of 2^31 - 1");
   }
@@ -570,7 +624,8 @@ OccupancyGrid extrude(const std::string& path, const Image& img, const PlanSpec&
                     " layer(s), none left between floor and ceiling");
   }
   const std::uint8_t unknown = options.unknown == UnknownPolicy::kFree ? kFree : kOccupied;
-  std::vector<std::uint8_t> layer(static_cast<std::size_t>(plane));
+  std::vector<std::uint8_t> layer(static_cast<std::size_t>(img.width) *
+                                  static_cast<std::size_t>(img.height));
   const std::size_t nx = static_cast<std::size_t>(img.width);
   for (int r = 0; r < img.height; ++r) {
     const std::size_t y = static_cast<std::size_t>(img.height - 1 - r);  // row 0 is the top
@@ -583,7 +638,13 @@ OccupancyGrid extrude(const std::string& path, const Image& img, const PlanSpec&
       layer[c + nx * y] = value;
     }
   }
-  OccupancyGrid grid(img.width, img.height, nz, res, Vec3(spec.origin_x_m, spec.origin_y_m, 0.0));
+  if (resample) {
+    int rx = img.width;
+    int ry = img.height;
+    layer = resampleLayer(layer, &rx, &ry, spec.resolution_m, res);
+    VOXROAD_ASSERT(rx == width && ry == height, "floor-plan resampling sizes");
+  }
+  OccupancyGrid grid(width, height, nz, res, Vec3(spec.origin_x_m, spec.origin_y_m, 0.0));
   std::vector<std::uint8_t>& cells = grid.cells();
   for (int k = 0; k < nz; ++k) {
     auto begin = cells.begin() + static_cast<std::ptrdiff_t>(plane * k);
@@ -623,7 +684,7 @@ OccupancyGrid readFloorplan(const std::string& path, const FloorplanOptions& opt
     }
     PlanSpec spec;
     spec.resolution_m = options.resolution_m;
-    return extrude(path, decodeImage(path, bytes), spec, options);
+    return extrude(path, decodeImage(path, bytes), spec, options, false);
   }
   const std::map<std::string, YamlEntry> entries = parseYaml(path, bytes);
   const YamlEntry* image_entry = findEntry(entries, "image");
@@ -643,7 +704,10 @@ OccupancyGrid readFloorplan(const std::string& path, const FloorplanOptions& opt
   } catch (const InputError& e) {
     failField(path, image_entry->line, "image", e.what());
   }
-  return extrude(path, img, spec, options);
+  const bool resample =
+      options.resolution_m > 0.0 &&
+      std::abs(options.resolution_m - spec.resolution_m) > 1e-12 * spec.resolution_m;
+  return extrude(path, img, spec, options, resample);
 }
 
 }  // namespace voxroad

@@ -129,6 +129,34 @@ TEST(FloorplanTest, TrinaryUnknownFollowsThePolicy) {
             kPlanRowsUnknownFree);
 }
 
+TEST(FloorplanTest, ResolutionOptionResamplesAYamlPlanConservatively) {
+  // A 4 x 3 plan at 0.1 m, top row first: "#...", "....", "...#".
+  const fs::path dir = test::tempDir();
+  writeBytes(dir / "plan.pgm",
+             pgmP5("4 3\n255", {0, 254, 254, 254, 254, 254, 254, 254, 254, 254, 254, 0}));
+  writeBytes(dir / "plan.yaml", yaml("plan.pgm"));
+  const std::string y = (dir / "plan.yaml").string();
+  FloorplanOptions o = threeLayers();
+  o.resolution_m = 0.1;  // the yaml's own resolution: unchanged
+  EXPECT_EQ(layerRows(readFloorplan(y, o), 1), (std::vector<std::string>{"#...", "....", "...#"}));
+  // Coarser: 2 x 2 cells of 0.2 m; a cell is occupied if any pixel under it is, and the top
+  // row reaches beyond the plan's 0.3 m (occupied).
+  o.resolution_m = 0.2;
+  o.height_m = 0.6;
+  const OccupancyGrid coarse = readFloorplan(y, o);
+  EXPECT_EQ(coarse.nx(), 2);
+  EXPECT_EQ(coarse.ny(), 2);
+  EXPECT_EQ(coarse.nz(), 3);
+  EXPECT_DOUBLE_EQ(coarse.resolutionM(), 0.2);
+  EXPECT_EQ(layerRows(coarse, 1), (std::vector<std::string>{"##", ".#"}));
+  // Finer: every pixel becomes 2 x 2 cells of 0.05 m, nothing more.
+  o.resolution_m = 0.05;
+  o.height_m = 0.15;
+  const OccupancyGrid fine = readFloorplan(y, o);
+  EXPECT_EQ(layerRows(fine, 1), (std::vector<std::string>{"##......", "##......", "........",
+                                                          "........", "......##", "......##"}));
+}
+
 TEST(FloorplanTest, NegateSwapsBlackAndWhite) {
   const fs::path dir = test::tempDir();
   writeBytes(dir / "plan.pgm", pgmP5("3 1\n255", {0, 255, 205}));

@@ -29,8 +29,11 @@ struct FloorplanOptions {
   bool floor = true;
   /// Make the top layer (z voxel nz - 1) occupied everywhere.
   bool ceiling = true;
-  /// Cell size in metres for a bare image (no yaml); 0 means "not given", which is an error for
-  /// a bare image. Ignored when reading a yaml, whose `resolution` is used.
+  /// Cell size in metres. For a bare image (no yaml) it is the image's pixel size (0, "not
+  /// given", is an error). For a yaml, 0 keeps the yaml's `resolution`; any other value
+  /// resamples the plan to it, conservatively: a cell is occupied if any plan pixel it
+  /// overlaps is occupied (unknown pixels count per `unknown`) or if it reaches beyond the
+  /// plan, so no occupied pixel is lost (e.g. 0.06 m for a 0.03 m plan too large to extrude).
   double resolution_m = 0.0;
   /// What unknown cells become.
   UnknownPolicy unknown = UnknownPolicy::kOccupied;
