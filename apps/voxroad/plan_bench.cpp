@@ -392,7 +392,8 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
   a->map.crop_margin_voxels = 5;
   CLI::App* bp = bench.add_subcommand(
       "plan", "Roadmap queries vs OMPL RRTConnect / RRT* / PRM* / BIT* and voxel A*");
-  bp->add_option("--maps", a->maps, "Map files (.3dmap with .3dmap.3dscen, .nrrd, ...)")
+  bp->add_option("--maps", a->maps,
+                 "Map files or folders of map files (.3dmap with .3dmap.3dscen, .nrrd, ...)")
       ->required();
   addMapReadOptions(*bp, a->map);
   bp->add_option("--queries", a->queries,
@@ -444,7 +445,7 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
     std::vector<std::string> keys;
     std::vector<Summary> pooled;
     std::vector<MethodRun> templates;
-    for (const std::string& file : a->maps) {
+    for (const std::string& file : listMapFiles(a->maps, isMapFile, "map")) {
       MapArgs ma = a->map;
       ma.path = file;
       const std::string name = mapName(ma);
