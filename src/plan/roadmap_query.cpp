@@ -40,7 +40,6 @@ double pathLength(const Vec3& start, const std::vector<Vec3>& inner, const Vec3&
   return length + (goal - prev).norm();
 }
 
-
 bool inBoth(const HPolytope& p, const HPolytope& q, const Vec3& x) {
   return p.contains(x) && q.contains(x);
 }
@@ -113,6 +112,15 @@ Vec3 solveWaypoint(const HPolytope& p, const HPolytope& q, const Vec3& a, const 
       best_f = fx;
     }
   };
+  // Per plane: its minimiser's value, a lower bound of f on the plane and so on every edge in
+  // it; an edge whose two planes' bounds are not below the best value so far is skipped.
+  double plane_bound[kStackRows];
+  std::vector<double> heap_bound;
+  double* bound = plane_bound;
+  if (m > kStackRows) {
+    heap_bound.resize(static_cast<std::size_t>(m));
+    bound = heap_bound.data();
+  }
   for (int i = 0; i < n; ++i) {
     const Vec3 ni = rows[i].head<3>();
     const double da = ni.dot(a) - rows[i].w();
@@ -120,11 +128,14 @@ Vec3 solveWaypoint(const HPolytope& p, const HPolytope& q, const Vec3& a, const 
     // Mirror c to a's side; the segment a -> c' crosses the plane at the plane's minimiser.
     const Vec3 cm = (da * dc > 0.0) ? Vec3(c - 2.0 * dc * ni) : c;
     const double dcm = ni.dot(cm) - rows[i].w();
+    bound[i] = (cm - a).norm();
     if (std::abs(da - dcm) > 1e-15) offer(a + (da / (da - dcm)) * (cm - a));
   }
   for (int i = 0; i < n; ++i) {
+    if (bound[i] >= best_f) continue;
     const Vec3 ni = rows[i].head<3>();
     for (int j = i + 1; j < n; ++j) {
+      if (bound[j] >= best_f) continue;
       const Vec3 nj = rows[j].head<3>();
       Vec3 u = ni.cross(nj);
       const double un = u.norm();

@@ -11,6 +11,25 @@
 
 namespace voxroad::test {
 
+/// The slice tests' roadmap: a 4 x 4 x 2 map of 1 m voxels at the origin; occupied: (3, 0, 0),
+/// the run (0..1, 3, 0), and (2, 2, 1) in the upper layer only. Two box regions:
+/// [0, 3]^2 x [0, 1] and [2, 4] x [1, 2] x [0, 2].
+inline Roadmap handBuiltSliceRoadmap() {
+  OccupancyGrid grid(4, 4, 2, 1.0);
+  grid.set(Voxel{3, 0, 0}, kOccupied);
+  grid.set(Voxel{0, 3, 0}, kOccupied);
+  grid.set(Voxel{1, 3, 0}, kOccupied);
+  grid.set(Voxel{2, 2, 1}, kOccupied);
+  Roadmap rm;
+  rm.setMapFrom(grid);
+  rm.regions.resize(2);
+  rm.regions[0].polytope = HPolytope::fromBox({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(3, 3, 1)});
+  rm.regions[1].polytope = HPolytope::fromBox({Eigen::Vector3d(2, 1, 0), Eigen::Vector3d(4, 2, 2)});
+  boost::add_vertex(rm.graph);
+  boost::add_vertex(rm.graph);
+  return rm;
+}
+
 /// A 12 x 10 x 6 map (0.25 m voxels, corner off the origin) with a pillar, a low block, a
 /// beam and isolated voxels, so that the cover has several regions, chamfered ones among them, and
 /// edges.

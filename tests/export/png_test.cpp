@@ -83,25 +83,6 @@ int brightness(const Rgb& c) {
   return c.r + c.g + c.b;
 }
 
-// The hand-built roadmap of svg_test.cpp: a 4 x 4 x 2 map of 1 m voxels at the origin;
-// occupied: (3, 0, 0), the run (0..1, 3, 0) and (2, 2, 1). Region 0 = [0, 3]^2 x [0, 1],
-// region 1 = [2, 4] x [1, 2] x [0, 2].
-Roadmap handBuiltRoadmap() {
-  OccupancyGrid grid(4, 4, 2, 1.0);
-  grid.set(Voxel{3, 0, 0}, kOccupied);
-  grid.set(Voxel{0, 3, 0}, kOccupied);
-  grid.set(Voxel{1, 3, 0}, kOccupied);
-  grid.set(Voxel{2, 2, 1}, kOccupied);
-  Roadmap rm;
-  rm.setMapFrom(grid);
-  rm.regions.resize(2);
-  rm.regions[0].polytope = HPolytope::fromBox({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(3, 3, 1)});
-  rm.regions[1].polytope = HPolytope::fromBox({Eigen::Vector3d(2, 1, 0), Eigen::Vector3d(4, 2, 2)});
-  boost::add_vertex(rm.graph);
-  boost::add_vertex(rm.graph);
-  return rm;
-}
-
 // Layout of the 4 m x 4 m map (docs/exports.md): margin 4 % of 4 m = 0.16 m; the picture spans
 // x in [-0.16, 4.16] and y in [-0.4, 4.16] (the scale bar band is 2.5 margins). At 432 px
 // wide that is 100 px per metre and 456 px high.
@@ -125,7 +106,7 @@ constexpr Rgb kWhite{255, 255, 255};
 constexpr Rgb kGrey{128, 128, 128};
 
 TEST(PngExport, DrawsVoxelsBlendedRegionsOutlinesPathAndScaleBar) {
-  const Roadmap rm = handBuiltRoadmap();
+  const Roadmap rm = test::handBuiltSliceRoadmap();
   PngOptions options;
   options.z_m = 0.5;
   options.width_px = kWidthPx;
@@ -184,7 +165,7 @@ TEST(PngExport, DrawsVoxelsBlendedRegionsOutlinesPathAndScaleBar) {
 }
 
 TEST(PngExport, UpperLayerShowsItsOwnVoxelsAndOnlyTheRegionsItCuts) {
-  const Roadmap rm = handBuiltRoadmap();
+  const Roadmap rm = test::handBuiltSliceRoadmap();
   PngOptions options;
   options.z_m = 1.5;
   options.width_px = kWidthPx;
@@ -227,7 +208,7 @@ void expectMessage(const std::function<void()>& write, const std::vector<std::st
 }
 
 TEST(PngExport, BadOptionsAndUnwritablePathsThrow) {
-  const Roadmap rm = handBuiltRoadmap();
+  const Roadmap rm = test::handBuiltSliceRoadmap();
   const auto dir = test::tempDir();
   const std::string file = (dir / "a.png").string();
   PngOptions above;

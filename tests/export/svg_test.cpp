@@ -70,26 +70,8 @@ TEST(SvgExport, SliceOfAChamferedSlantedBoxIsTheExpectedPentagon) {
   EXPECT_TRUE(sameCycle(top, {{0, 0}, {1, 0}, {1, 2}, {0, 2}}, 1e-12)) << show(top);
 }
 
-// A 4 x 4 x 2 map of 1 m voxels at the origin; occupied: (3, 0, 0) and the run (0..1, 3, 0),
-// and (2, 2, 1) in the upper layer only. Two box regions.
-Roadmap handBuiltRoadmap() {
-  OccupancyGrid grid(4, 4, 2, 1.0);
-  grid.set(Voxel{3, 0, 0}, kOccupied);
-  grid.set(Voxel{0, 3, 0}, kOccupied);
-  grid.set(Voxel{1, 3, 0}, kOccupied);
-  grid.set(Voxel{2, 2, 1}, kOccupied);
-  Roadmap rm;
-  rm.setMapFrom(grid);
-  rm.regions.resize(2);
-  rm.regions[0].polytope = HPolytope::fromBox({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(3, 3, 1)});
-  rm.regions[1].polytope = HPolytope::fromBox({Eigen::Vector3d(2, 1, 0), Eigen::Vector3d(4, 2, 2)});
-  boost::add_vertex(rm.graph);
-  boost::add_vertex(rm.graph);
-  return rm;
-}
-
 TEST(SvgExport, WritesFlippedPolygonsVoxelRunsPathAndViewBox) {
-  const Roadmap rm = handBuiltRoadmap();
+  const Roadmap rm = test::handBuiltSliceRoadmap();
   SvgOptions options;
   options.z_m = 0.5;
   options.path_m = {Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(3.5, 1.5, 0.5)};
@@ -141,7 +123,7 @@ TEST(SvgExport, WritesFlippedPolygonsVoxelRunsPathAndViewBox) {
 }
 
 TEST(SvgExport, UpperLayerShowsItsOwnVoxelsAndOnlyTheRegionsItCuts) {
-  const Roadmap rm = handBuiltRoadmap();
+  const Roadmap rm = test::handBuiltSliceRoadmap();
   SvgOptions options;
   options.z_m = 1.5;
   const std::string path = (test::tempDir() / "upper.svg").string();
@@ -186,7 +168,7 @@ TEST(SvgExport, SliceOfABuiltRoadmapCoversTheFreeVoxelCentresOfItsLayer) {
 }
 
 TEST(SvgExport, BadOptionsAndUnwritablePathsThrow) {
-  const Roadmap rm = handBuiltRoadmap();
+  const Roadmap rm = test::handBuiltSliceRoadmap();
   const auto dir = test::tempDir();
   SvgOptions above;
   above.z_m = 2.5;
