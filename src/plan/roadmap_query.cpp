@@ -750,6 +750,102 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
     return options.exact_transition_search ? searchEdges(out) : searchRegions(out, false);
   };
 
+  // ---- assemble and validate -------------------------------------------------------------------
+  const auto assemble = [&](const Candidate& c) {
+    result.waypoints.clear();
+    result.regions.clear();
+    if (s.joined) {
+      result.waypoints.push_back(start);
+      result.regions.push_back(-1);
+    }
+    result.waypoints.push_back(s.points[c.start_index]);
+    for (std::size_t k = 0; k < c.points.size(); ++k) {
+      result.waypoints.push_back(c.points[k]);
+      result.regions.push_back(c.sequence[k]);
+    }
+    result.waypoints.push_back(g.points[c.goal_index]);
+    result.regions.push_back(c.sequence.back());
+    if (g.joined) {
+      result.waypoints.push_back(goal);
+      result.regions.push_back(-1);
+    }
+    for (std::size_t k = 0; k + 1 < result.waypoints.size(); ++k) {
+      const int r = result.regions[k];
+      if (r >= 0) {
+        const HPolytope& poly = rm.regions[static_cast<std::size_t>(r)].polytope;
+        if (!poly.contains(result.waypoints[k]) || !poly.contains(result.waypoints[k + 1]))
+          return false;
+      }
+      if (!checker_.segmentIsFree(result.waypoints[k], result.waypoints[k + 1])) return false;
+    }
+    return true;
+  };
+  const auto finish = [&]() {
+    result.length_m = 0.0;
+    for (std::size_t k = 0; k + 1 < result.waypoints.size(); ++k)
+      result.length_m += (result.waypoints[k + 1] - result.waypoints[k]).norm();
+    result.status = PlanStatus::kSolved;
+    result.total_ms = msSince(t0);
+    return result;
+  };
+
+  // Straight line: walk the segment start -> goal through the regions, each time taking the
+  // region at the current point that contains the longest further piece of it. When the walk
+  // reaches the goal the straight segment (the shortest possible path) lies in the union of
+  // those regions and no search is needed.
+  const auto walkStraight = [&](Candidate& out) {
+    if (s.joined || g.joined) return false;
+    const Vec3 d = goal - start;
+    out = Candidate{};
+    double t = 0.0;
+    for (int step = 0; step < 256; ++step) {
+      const Vec3 here = start + t * d;
+      const std::vector<int> candidates = step == 0 ? s.regions : rm.locate(here, tol);
+      double best_t = t;
+      int best_r = -1;
+      for (const int r : candidates) {
+        const auto rr = static_cast<std::size_t>(r);
+        double exit_t = 1.0;
+        for (std::size_t i = impl_->row_begin[rr]; i < impl_->row_begin[rr + 1]; ++i) {
+          const Eigen::Vector4d& row = impl_->rows[i];
+          const double nd = row.head<3>().dot(d);
+          if (nd > 0.0) exit_t = std::min(exit_t, (row.w() - row.head<3>().dot(start)) / nd);
+        }
+        if (exit_t > best_t) {
+          best_t = exit_t;
+          best_r = r;
+        }
+      }
+      if (best_r < 0 || best_t <= t + 1e-12) return false;
+      out.sequence.push_back(best_r);
+      t = best_t;
+      if (t >= 1.0) {
+        const int gi = index_in_g[static_cast<std::size_t>(best_r)];
+        if (gi == 0) return false;
+        out.start_index =
+            static_cast<std::size_t>(index_in_s[static_cast<std::size_t>(out.sequence[0])] - 1);
+        out.goal_index = static_cast<std::size_t>(gi - 1);
+        return true;
+      }
+      out.points.push_back(start + t * d);
+      out.edges.push_back(-1);
+    }
+    return false;
+  };
+  {
+    const auto ts = Clock::now();
+    Candidate straight;
+    const bool walked = walkStraight(straight);
+    result.search_ms += msSince(ts);
+    if (walked) {
+      result.unrefined_length_m = totalLength(straight);
+      const auto tv = Clock::now();
+      const bool valid = assemble(straight);
+      result.validate_ms = msSince(tv);
+      if (valid) return finish();
+    }
+  }
+
   Candidate first;
   if (!searchChosen(first)) return fail(PlanStatus::kTimeout, "time limit before a path");
   Candidate best = first;
@@ -843,51 +939,16 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
     }
   }
 
-  // ---- assemble and validate -------------------------------------------------------------------
-  const auto tv = Clock::now();
-  const auto assemble = [&](const Candidate& c) {
-    result.waypoints.clear();
-    result.regions.clear();
-    if (s.joined) {
-      result.waypoints.push_back(start);
-      result.regions.push_back(-1);
-    }
-    result.waypoints.push_back(s.points[c.start_index]);
-    for (std::size_t k = 0; k < c.points.size(); ++k) {
-      result.waypoints.push_back(c.points[k]);
-      result.regions.push_back(c.sequence[k]);
-    }
-    result.waypoints.push_back(g.points[c.goal_index]);
-    result.regions.push_back(c.sequence.back());
-    if (g.joined) {
-      result.waypoints.push_back(goal);
-      result.regions.push_back(-1);
-    }
-    for (std::size_t k = 0; k + 1 < result.waypoints.size(); ++k) {
-      const int r = result.regions[k];
-      if (r >= 0) {
-        const HPolytope& poly = rm.regions[static_cast<std::size_t>(r)].polytope;
-        if (!poly.contains(result.waypoints[k]) || !poly.contains(result.waypoints[k + 1]))
-          return false;
-      }
-      if (!checker_.segmentIsFree(result.waypoints[k], result.waypoints[k + 1])) return false;
-    }
-    return true;
-  };
   // Fall back on the first search's unrefined path.
-  bool ok = assemble(best) || assemble(first);
+  const auto tv = Clock::now();
+  const bool ok = assemble(best) || assemble(first);
   result.validate_ms = msSince(tv);
   if (!ok) {
     result.waypoints.clear();
     result.regions.clear();
     return fail(PlanStatus::kValidationFailed, "every candidate path failed the segment check");
   }
-  result.length_m = 0.0;
-  for (std::size_t k = 0; k + 1 < result.waypoints.size(); ++k)
-    result.length_m += (result.waypoints[k + 1] - result.waypoints[k]).norm();
-  result.status = PlanStatus::kSolved;
-  result.total_ms = msSince(t0);
-  return result;
+  return finish();
 }
 
 PlanResult planPath(const Roadmap& roadmap, const Vec3& start, const Vec3& goal,

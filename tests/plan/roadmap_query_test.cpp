@@ -113,6 +113,32 @@ TEST(RoadmapQuery, RandomQueriesOnRandomMaps) {
   }
 }
 
+TEST(RoadmapQuery, VisiblePairsGetTheStraightSegment) {
+  // When the straight segment lies in the union of the regions the query returns it (the walk
+  // along it through the regions), so its length is the distance, without a search.
+  int visible = 0;
+  int straight = 0;
+  for (std::uint64_t seed = 0; seed < 3; ++seed) {
+    const Roadmap rm = buildOn(test::graphTestMap(seed, 16, 12, 8, 0.05));
+    const RoadmapQuery query(rm);
+    std::mt19937_64 rng(seed + 29);
+    for (int i = 0; i < 200; ++i) {
+      const Vec3 a = test::randomFreeCentre(rm, rng);
+      const Vec3 b = test::randomFreeCentre(rm, rng);
+      if (rm.locate(a).empty() || rm.locate(b).empty() || !query.checker().segmentIsFree(a, b))
+        continue;
+      const PlanResult r = query.plan(a, b, PlannerOptions{});
+      expectValidPath(rm, r, a, b);
+      ++visible;
+      straight += r.length_m <= (b - a).norm() + 1e-9 ? 1 : 0;
+    }
+  }
+  ASSERT_GT(visible, 50);
+  // Measured: 316 / 354 (the others cross a chamfered corner outside every polytope); without
+  // the walk, search and refinement found the straight segment on 172 / 354.
+  EXPECT_GE(straight, static_cast<int>(0.85 * visible)) << straight << "/" << visible;
+}
+
 TEST(RoadmapQuery, UnreachableAndBadEnds) {
   const Roadmap rm = buildOn(roomsMap());
   const PlannerOptions o;

@@ -1,7 +1,8 @@
 /// @file
 /// Shortest-path queries through a roadmap's convex regions, without OMPL types.
 ///
-/// A query locates the start and the goal, runs A* over the region graph (one state per region;
+/// A query locates the start and the goal, returns the straight segment when it lies in the
+/// union of the regions, and otherwise runs A* over the region graph (one state per region;
 /// edge weight: the distance between successive transition points, each an edge's witness
 /// pulled towards the straight line to the goal; heuristic: the Euclidean distance to the
 /// goal), refines the chosen region sequence to the shortest path with one waypoint in each
