@@ -264,6 +264,10 @@ struct RoadmapQuery::Impl {
     int to;
     int edge;
     Vec3 witness;  ///< the edge's witness, kept here so that a region's arcs are read in order
+    /// The intersection of the two regions' grid boxes (which contains the polytopes'
+    /// intersection), rounded outwards to float: the search's lower bounds.
+    Eigen::Vector3f lo;
+    Eigen::Vector3f hi;
   };
   std::vector<std::vector<Arc>> adjacency;  ///< per region
   std::vector<Vec3> witness;                ///< per edge
@@ -272,9 +276,6 @@ struct RoadmapQuery::Impl {
   /// rows[row_begin[r] .. row_begin[r + 1]).
   std::vector<Eigen::Vector4d> rows;
   std::vector<std::size_t> row_begin;
-  /// World box of every region's convex grid, which contains its polytope (the six box faces
-  /// are among its rows): a cheap lower bound on the distance to a transition point.
-  std::vector<AlignedBox> boxes;
 };
 
 RoadmapQuery::RoadmapQuery(const Roadmap& roadmap)
@@ -286,14 +287,16 @@ RoadmapQuery::RoadmapQuery(const Roadmap& roadmap)
   }
   impl_->adjacency.resize(n);
   impl_->row_begin.reserve(n + 1);
-  impl_->boxes.reserve(n);
+  // World box of every region's convex grid, which contains its polytope (the six box faces
+  // are among its rows).
+  std::vector<AlignedBox> boxes;
+  boxes.reserve(n);
   const double res = roadmap.map.resolution_m;
   for (const Region& region : roadmap.regions) {
     impl_->row_begin.push_back(impl_->rows.size());
     const VoxelBox& b = region.box;
-    impl_->boxes.push_back(
-        {roadmap.map.corner_m + res * Vec3(b.lo.x, b.lo.y, b.lo.z),
-         roadmap.map.corner_m + res * Vec3(b.hi.x + 1.0, b.hi.y + 1.0, b.hi.z + 1.0)});
+    boxes.push_back({roadmap.map.corner_m + res * Vec3(b.lo.x, b.lo.y, b.lo.z),
+                     roadmap.map.corner_m + res * Vec3(b.hi.x + 1.0, b.hi.y + 1.0, b.hi.z + 1.0)});
     const HPolytope& poly = region.polytope;
     for (int i = 0; i < poly.rows(); ++i) {
       impl_->rows.emplace_back(poly.A()(i, 0), poly.A()(i, 1), poly.A()(i, 2), poly.b()[i]);
@@ -306,8 +309,19 @@ RoadmapQuery::RoadmapQuery(const Roadmap& roadmap)
     const int e = static_cast<int>(impl_->witness.size());
     impl_->witness.push_back(roadmap.graph[*it].witness_m);
     impl_->ends.emplace_back(u, v);
-    impl_->adjacency[static_cast<std::size_t>(u)].push_back({v, e, impl_->witness.back()});
-    impl_->adjacency[static_cast<std::size_t>(v)].push_back({u, e, impl_->witness.back()});
+    const AlignedBox& bu = boxes[static_cast<std::size_t>(u)];
+    const AlignedBox& bv = boxes[static_cast<std::size_t>(v)];
+    const Vec3 lo = bu.lo.cwiseMax(bv.lo);
+    const Vec3 hi = bu.hi.cwiseMin(bv.hi);
+    Eigen::Vector3f lo_f;
+    Eigen::Vector3f hi_f;
+    for (int k = 0; k < 3; ++k) {
+      lo_f[k] = std::nextafter(static_cast<float>(lo[k]), -std::numeric_limits<float>::infinity());
+      hi_f[k] = std::nextafter(static_cast<float>(hi[k]), std::numeric_limits<float>::infinity());
+    }
+    const Vec3& w = impl_->witness.back();
+    impl_->adjacency[static_cast<std::size_t>(u)].push_back({v, e, w, lo_f, hi_f});
+    impl_->adjacency[static_cast<std::size_t>(v)].push_back({u, e, w, lo_f, hi_f});
   }
 }
 
@@ -699,14 +713,13 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
         }
       }
       const auto& arcs = impl_->adjacency[static_cast<std::size_t>(r)];
-      const AlignedBox& b1 = impl_->boxes[static_cast<std::size_t>(r)];
       lazy_begin[static_cast<std::size_t>(r)] = lazy_pool.size();
       for (std::size_t k = 0; k < arcs.size(); ++k) {
         const auto next = static_cast<std::size_t>(arcs[k].to);
         // Reached already at no more than this region's cost: no transition point can improve.
         if (rclosed[next] || rcost[next] <= base) continue;
-        const AlignedBox& b2 = impl_->boxes[next];
-        const Vec3 nearest = here.cwiseMax(b1.lo.cwiseMax(b2.lo)).cwiseMin(b1.hi.cwiseMin(b2.hi));
+        const Vec3 nearest =
+            here.cwiseMax(arcs[k].lo.cast<double>()).cwiseMin(arcs[k].hi.cast<double>());
         const double bound = base + (nearest - here).norm();
         const double f = bound + hTo(nearest);
         if (bound >= rcost[next] || f >= rcost[region_count]) continue;
