@@ -296,7 +296,9 @@ TEST(RoadmapQuery, SequenceSearchNearBruteForceOnSmallRoadmaps) {
     }
   }
   ASSERT_GT(queries, 30);
-  // Measured: 63 / 72 within 1 mm, worst 1.2 % above; the witness search: 47 / 72.
+  // Measured: 66 / 72 within 1 mm, worst 1.1 % above; the witness search without alternatives
+  // (straight-line walk and shortcuts included): 55 / 72; default search without alternatives:
+  // 61 / 72, worst 7.1 % above.
   EXPECT_GE(near_default, static_cast<int>(0.85 * queries)) << near_default << "/" << queries;
   EXPECT_LE(worst_ratio, 1.02);
   EXPECT_GT(near_default, near_plain + queries / 10) << "plain " << near_plain << "/" << queries;
