@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "file_util.hpp"
+#include "libpng_callbacks.hpp"
 #include "voxroad/error.hpp"
 
 namespace voxroad {
@@ -218,14 +219,6 @@ struct PngDecoder {
   }
 };
 
-void pngError(png_structp png, png_const_charp message) {
-  auto* d = static_cast<PngDecoder*>(png_get_error_ptr(png));
-  std::snprintf(d->message, sizeof(d->message), "%s", message);
-  png_longjmp(png, 1);
-}
-
-void pngWarning(png_structp, png_const_charp) {}
-
 void pngRead(png_structp png, png_bytep out, png_size_t n) {
   auto* d = static_cast<PngDecoder*>(png_get_io_ptr(png));
   if (d->bytes->size() - d->pos < n) png_error(png, "truncated data: the file ends early");
@@ -273,7 +266,8 @@ bool decodePng(PngDecoder& d) {
 Image parsePng(const std::string& path, const std::string& bytes) {
   PngDecoder d;
   d.bytes = &bytes;
-  d.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &d, pngError, pngWarning);
+  d.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &d, detail::pngErrorToState<PngDecoder>,
+                                 detail::pngIgnoreWarning);
   if (d.png) d.info = png_create_info_struct(d.png);
   if (!d.png || !d.info) throwInputError("PNG '", path, "': cannot initialise libpng");
   if (!decodePng(d)) throwInputError("PNG '", path, "': ", d.message);

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "libpng_callbacks.hpp"
 #include "voxroad/error.hpp"
 
 namespace voxroad {
@@ -28,14 +29,6 @@ struct PngEncoder {
     if (file) std::fclose(file);
   }
 };
-
-void pngError(png_structp png, png_const_charp message) {
-  auto* e = static_cast<PngEncoder*>(png_get_error_ptr(png));
-  std::snprintf(e->message, sizeof(e->message), "%s", message);
-  png_longjmp(png, 1);
-}
-
-void pngWarning(png_structp, png_const_charp) {}
 
 void pngWrite(png_structp png, png_bytep data, png_size_t n) {
   auto* e = static_cast<PngEncoder*>(png_get_io_ptr(png));
@@ -92,7 +85,8 @@ void writePngRgba(const std::string& path, int width, int height,
   if (!e.file) {
     throwInputError("PNG '", path, "': cannot open the file for writing: ", std::strerror(errno));
   }
-  e.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &e, pngError, pngWarning);
+  e.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &e, detail::pngErrorToState<PngEncoder>,
+                                  detail::pngIgnoreWarning);
   if (e.png) e.info = png_create_info_struct(e.png);
   if (!e.png || !e.info) throwInputError("PNG '", path, "': cannot initialise libpng");
   if (!encodePng(e, width, height)) throwInputError("PNG '", path, "': ", e.message);
