@@ -173,6 +173,10 @@ RoadmapPlanner::RoadmapPlanner(const ob::SpaceInformationPtr& si,
                        &RoadmapPlanner::getRefineTolerance, "1e-9:1e-6:1e-2");
   declareParam<int>("refine_max_sweeps", this, &RoadmapPlanner::setRefineMaxSweeps,
                     &RoadmapPlanner::getRefineMaxSweeps, "1:1:1000");
+  declareParam<bool>("pull_transitions", this, &RoadmapPlanner::setPullTransitions,
+                     &RoadmapPlanner::getPullTransitions, "0,1");
+  declareParam<bool>("exact_transition_search", this, &RoadmapPlanner::setExactTransitionSearch,
+                     &RoadmapPlanner::getExactTransitionSearch, "0,1");
 }
 
 RoadmapPlanner::~RoadmapPlanner() {
@@ -205,6 +209,18 @@ void RoadmapPlanner::setRefineTolerance(double tolerance_m) {
 void RoadmapPlanner::setRefineMaxSweeps(int sweeps) {
   PlannerOptions o = options_;
   o.refine_max_sweeps = sweeps;
+  setOptions(o);
+}
+
+void RoadmapPlanner::setPullTransitions(bool pull) {
+  PlannerOptions o = options_;
+  o.pull_transitions = pull;
+  setOptions(o);
+}
+
+void RoadmapPlanner::setExactTransitionSearch(bool exact) {
+  PlannerOptions o = options_;
+  o.exact_transition_search = exact;
   setOptions(o);
 }
 

@@ -139,6 +139,11 @@ TEST_F(OmplPlanner, PlannerDataAndParams) {
   EXPECT_EQ(s.planner->getAlternatives(), 5);
   EXPECT_TRUE(s.planner->params().setParam("refine_tolerance", "1e-5"));
   EXPECT_DOUBLE_EQ(s.planner->getRefineTolerance(), 1e-5);
+  EXPECT_TRUE(s.planner->getPullTransitions());
+  EXPECT_TRUE(s.planner->params().setParam("pull_transitions", "0"));
+  EXPECT_FALSE(s.planner->getPullTransitions());
+  EXPECT_TRUE(s.planner->params().setParam("exact_transition_search", "1"));
+  EXPECT_TRUE(s.planner->getExactTransitionSearch());
   EXPECT_TRUE(s.planner->getSpecs().optimizingPaths);
   EXPECT_FALSE(s.planner->getSpecs().approximateSolutions);
 }

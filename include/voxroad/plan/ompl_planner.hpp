@@ -124,6 +124,10 @@ class RoadmapPlanner : public ompl::base::Planner {
   double getRefineTolerance() const { return options_.refine_tolerance_m; }
   void setRefineMaxSweeps(int sweeps);
   int getRefineMaxSweeps() const { return options_.refine_max_sweeps; }
+  void setPullTransitions(bool pull);
+  bool getPullTransitions() const { return options_.pull_transitions; }
+  void setExactTransitionSearch(bool exact);
+  bool getExactTransitionSearch() const { return options_.exact_transition_search; }
 
   /// Status and details of the last solve() (PlanResult::message says why it failed).
   PlanStatus lastPlanStatus() const { return last_.status; }
