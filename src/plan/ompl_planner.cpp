@@ -195,33 +195,23 @@ void RoadmapPlanner::setOptions(const PlannerOptions& options) {
 }
 
 void RoadmapPlanner::setAlternatives(int alternatives) {
-  PlannerOptions o = options_;
-  o.alternatives = alternatives;
-  setOptions(o);
+  setOption(&PlannerOptions::alternatives, alternatives);
 }
 
 void RoadmapPlanner::setRefineTolerance(double tolerance_m) {
-  PlannerOptions o = options_;
-  o.refine_tolerance_m = tolerance_m;
-  setOptions(o);
+  setOption(&PlannerOptions::refine_tolerance_m, tolerance_m);
 }
 
 void RoadmapPlanner::setRefineMaxSweeps(int sweeps) {
-  PlannerOptions o = options_;
-  o.refine_max_sweeps = sweeps;
-  setOptions(o);
+  setOption(&PlannerOptions::refine_max_sweeps, sweeps);
 }
 
 void RoadmapPlanner::setPullTransitions(bool pull) {
-  PlannerOptions o = options_;
-  o.pull_transitions = pull;
-  setOptions(o);
+  setOption(&PlannerOptions::pull_transitions, pull);
 }
 
 void RoadmapPlanner::setExactTransitionSearch(bool exact) {
-  PlannerOptions o = options_;
-  o.exact_transition_search = exact;
-  setOptions(o);
+  setOption(&PlannerOptions::exact_transition_search, exact);
 }
 
 void RoadmapPlanner::setup() {

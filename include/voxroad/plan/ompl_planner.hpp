@@ -134,6 +134,14 @@ class RoadmapPlanner : public ompl::base::Planner {
   const PlanResult& lastResult() const { return last_; }
 
  private:
+  /// Sets one field of the options, validated like setOptions.
+  template <typename T>
+  void setOption(T PlannerOptions::*field, T value) {
+    PlannerOptions o = options_;
+    o.*field = value;
+    setOptions(o);
+  }
+
   std::shared_ptr<const Roadmap> roadmap_;
   std::unique_ptr<RoadmapQuery> query_;
   PlannerOptions options_;
