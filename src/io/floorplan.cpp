@@ -543,16 +543,16 @@ Cell classify(const std::uint8_t* px, int channels, int maxval, const PlanSpec& 
   return threshold(p, spec);
 }
 
-/// The plan's layer (nx x ny cells of plan_res, x fastest, y up) resampled to cells of res
-/// (conservatively: a cell is occupied if any plan cell it overlaps is occupied, or if it
-/// reaches beyond the plan); returns the new sizes in *nx, *ny.
-std::vector<std::uint8_t> resampleLayer(const std::vector<std::uint8_t>& layer, int* nx, int* ny,
-                                        double plan_res, double res) {
-  const auto cells = [&](int n) {
-    return std::max(1, static_cast<int>(std::ceil(n * plan_res / res * (1.0 - 1e-12))));
-  };
-  const int mx = cells(*nx);
-  const int my = cells(*ny);
+/// Cells of res along an axis of n plan cells of plan_res (the last one may reach beyond).
+int resampledCells(int n, double plan_res, double res) {
+  return std::max(1, static_cast<int>(std::ceil(n * plan_res / res * (1.0 - 1e-12))));
+}
+
+/// The plan's layer (nx x ny cells of plan_res, x fastest, y up) resampled to mx x my cells of
+/// res (resampledCells), conservatively: a cell is occupied if any plan cell it overlaps is
+/// occupied, or if it reaches beyond the plan.
+std::vector<std::uint8_t> resampleLayer(const std::vector<std::uint8_t>& layer, int nx, int ny,
+                                        int mx, int my, double plan_res, double res) {
   // The plan cells [first, last] a coarse cell k overlaps along one axis of n plan cells
   // (last >= n: it reaches beyond the plan). A relative slack keeps exact alignments exact.
   const auto span = [&](int k, int n, int* first, int* last) {
@@ -566,17 +566,16 @@ std::vector<std::uint8_t> resampleLayer(const std::vector<std::uint8_t>& layer, 
   for (int j = 0; j < my; ++j) {
     int y0 = 0;
     int y1 = 0;
-    const bool inside_y = span(j, *ny, &y0, &y1);
+    const bool inside_y = span(j, ny, &y0, &y1);
     for (int i = 0; i < mx; ++i) {
       int x0 = 0;
       int x1 = 0;
-      const bool inside_x = span(i, *nx, &x0, &x1);
+      const bool inside_x = span(i, nx, &x0, &x1);
       bool occupied = !(inside_x && inside_y);
-      for (int y = y0; y <= std::min(y1, *ny - 1) && !occupied; ++y) {
-        for (int x = x0; x <= std::min(x1, *nx - 1) && !occupied; ++x) {
-          occupied =
-              layer[static_cast<std::size_t>(x) +
-                    static_cast<std::size_t>(*nx) * static_cast<std::size_t>(y)] == kOccupied;
+      for (int y = y0; y <= std::min(y1, ny - 1) && !occupied; ++y) {
+        for (int x = x0; x <= std::min(x1, nx - 1) && !occupied; ++x) {
+          occupied = layer[static_cast<std::size_t>(x) +
+                           static_cast<std::size_t>(nx) * static_cast<std::size_t>(y)] == kOccupied;
         }
       }
       out[static_cast<std::size_t>(i) +
@@ -584,8 +583,6 @@ std::vector<std::uint8_t> resampleLayer(const std::vector<std::uint8_t>& layer, 
           occupied ? kOccupied : kFree;
     }
   }
-  *nx = mx;
-  *ny = my;
   return out;
 }
 
@@ -599,10 +596,8 @@ OccupancyGrid extrude(const std::string& path, const Image& img, const PlanSpec&
   int width = img.width;
   int height = img.height;
   if (resample) {
-    width = std::max(
-        1, static_cast<int>(std::ceil(img.width * spec.resolution_m / res * (1.0 - 1e-12))));
-    height = std::max(
-        1, static_cast<int>(std::ceil(img.height * spec.resolution_m / res * (1.0 - 1e-12))));
+    width = resampledCells(img.width, spec.resolution_m, res);
+    height = resampledCells(img.height, spec.resolution_m, res);
   }
   const std::uint64_t plane = static_cast<std::uint64_t>(width) * height;
   if (nz_real > static_cast<double>(kMaxVoxels) ||
@@ -633,10 +628,7 @@ OccupancyGrid extrude(const std::string& path, const Image& img, const PlanSpec&
     }
   }
   if (resample) {
-    int rx = img.width;
-    int ry = img.height;
-    layer = resampleLayer(layer, &rx, &ry, spec.resolution_m, res);
-    VOXROAD_ASSERT(rx == width && ry == height, "floor-plan resampling sizes");
+    layer = resampleLayer(layer, img.width, img.height, width, height, spec.resolution_m, res);
   }
   OccupancyGrid grid(width, height, nz, res, Vec3(spec.origin_x_m, spec.origin_y_m, 0.0));
   std::vector<std::uint8_t>& cells = grid.cells();

@@ -407,10 +407,14 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
                 "no region containing the start shares a graph component with one containing "
                 "the goal");
   }
-  // goal_index[r]: 1 + the index of region r in g.regions, 0 for other regions.
-  std::vector<int> goal_index(rm.regions.size(), 0);
+  // index_in_s[r] / index_in_g[r]: 1 + the index of region r in s.regions / g.regions, 0 for
+  // other regions.
+  std::vector<int> index_in_s(rm.regions.size(), 0);
+  for (std::size_t i = 0; i < s.regions.size(); ++i)
+    index_in_s[static_cast<std::size_t>(s.regions[i])] = static_cast<int>(i) + 1;
+  std::vector<int> index_in_g(rm.regions.size(), 0);
   for (std::size_t i = 0; i < g.regions.size(); ++i)
-    goal_index[static_cast<std::size_t>(g.regions[i])] = static_cast<int>(i) + 1;
+    index_in_g[static_cast<std::size_t>(g.regions[i])] = static_cast<int>(i) + 1;
   // Joining segments' lengths (zero for an end inside its regions).
   const auto startOffset = [&](std::size_t i) { return (start - s.points[i]).norm(); };
   const auto goalOffset = [&](std::size_t i) { return (goal - g.points[i]).norm(); };
@@ -545,7 +549,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
       const int region = regionOf(state);
       const Vec3& here = pointOf(state);
       const double base = cost[state];
-      const int gi = goal_index[static_cast<std::size_t>(region)];
+      const int gi = index_in_g[static_cast<std::size_t>(region)];
       if (gi > 0) {
         const auto i = static_cast<std::size_t>(gi - 1);
         const double c = base + (g.points[i] - here).norm() + goalOffset(i);
@@ -608,11 +612,6 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
   std::vector<std::pair<double, std::size_t>> lazy_pool;
   std::vector<std::size_t> lazy_begin(region_count);
   std::vector<std::size_t> lazy_end(region_count);
-  // index_in_s / index_in_g: 1 + the region's index in s.regions / g.regions, 0 otherwise.
-  std::vector<int> index_in_s(region_count, 0);
-  for (std::size_t i = 0; i < s.regions.size(); ++i)
-    index_in_s[static_cast<std::size_t>(s.regions[i])] = static_cast<int>(i) + 1;
-  const std::vector<int>& index_in_g = goal_index;
   // backward: from the goal's regions to the start's (a different sequence is often found,
   // since entry points depend on the direction); the candidate is returned start to goal.
   const auto searchRegions = [&](Candidate& out, bool backward) {
