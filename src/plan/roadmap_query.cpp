@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <queue>
+#include <unordered_map>
 #include <utility>
 
 #include "voxroad/error.hpp"
@@ -422,26 +423,16 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
   const auto h = [&](const Vec3& x) { return (x - goal).norm(); };
 
   // Transition point of each edge: its witness, or the refined waypoint of an earlier sequence
-  // (alternatives): override_slot[e] indexes override_points (allocated on first use).
-  std::vector<int> override_slot;
-  std::vector<Vec3> override_points;
+  // (alternatives), kept in `overrides` (a few dozen edges: no per-edge array to clear).
+  std::unordered_map<int, Vec3> overrides;
   const auto transitionOf = [&](int e) -> const Vec3& {
-    if (!override_slot.empty()) {
-      const int slot = override_slot[static_cast<std::size_t>(e)];
-      if (slot >= 0) return override_points[static_cast<std::size_t>(slot)];
+    if (!overrides.empty()) {
+      const auto it = overrides.find(e);
+      if (it != overrides.end()) return it->second;
     }
     return impl_->witness[static_cast<std::size_t>(e)];
   };
-  const auto overrideTransition = [&](int e, const Vec3& point) {
-    if (override_slot.empty()) override_slot.assign(impl_->witness.size(), -1);
-    int& slot = override_slot[static_cast<std::size_t>(e)];
-    if (slot < 0) {
-      slot = static_cast<int>(override_points.size());
-      override_points.push_back(point);
-    } else {
-      override_points[static_cast<std::size_t>(slot)] = point;
-    }
-  };
+  const auto overrideTransition = [&](int e, const Vec3& point) { overrides[e] = point; };
   // The edge's transition point moved towards the point of the segment here -> goal nearest
   // to it, as far as the intersection of the edge's two polytopes allows (row clipping).
   // The edge's transition point moved towards the point of the segment here -> target
@@ -449,7 +440,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
   // clipping), then slid along the face(s) that stopped it: at most three moves.
   const auto pulledTransition = [&](const Impl::Arc& arc, int from, const Vec3& here,
                                     const Vec3& target) -> Vec3 {
-    Vec3 x = override_slot.empty() ? arc.witness : transitionOf(arc.edge);
+    Vec3 x = overrides.empty() ? arc.witness : transitionOf(arc.edge);
     const Vec3 d = target - here;
     const double dd = d.squaredNorm();
     Vec3 blocked[2];
@@ -607,8 +598,9 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
   std::vector<int> rentry(region_count + 1);  // entry edge, -1 for a start region
   std::vector<Vec3> rpoint(region_count);     // entry point
   std::vector<char> rclosed(region_count + 1);
-  // Per expanded region r, its arcs' (lower bound, arc index) in lazy_pool[lazy_begin[r],
-  // lazy_end[r]), sorted.
+  // Per expanded region r, its unevaluated arcs' (lower bound, arc index) in
+  // lazy_pool[lazy_begin[r], lazy_end[r]), a min-heap (only ~10 % of them are ever evaluated,
+  // so sorting them all costs more).
   std::vector<std::pair<double, std::size_t>> lazy_pool;
   std::vector<std::size_t> lazy_begin(region_count);
   std::vector<std::size_t> lazy_end(region_count);
@@ -625,8 +617,8 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
     std::fill(rclosed.begin(), rclosed.end(), 0);
     lazy_pool.clear();
     // Lazy evaluation: an expanded region's arcs get a lower bound of their cost (the distance
-    // to the intersection of the two regions' boxes) and are sorted by it; only the cheapest
-    // unevaluated arc of each region is queued. When it reaches the top of the queue its
+    // to the intersection of the two regions' boxes) and are kept in a heap by it; only the
+    // cheapest unevaluated arc of each region is queued. When it reaches the top of the queue its
     // transition point is computed, it is queued again with its true cost, and the region's
     // next arc is queued. Bounds never exceed true costs, so regions are closed as by an eager
     // search, with a fraction of the transition points and queue operations.
@@ -634,7 +626,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
       double f;
       int node;
       int from;  ///< region the arc leaves (-1: an evaluated entry)
-      int arc;   ///< position of the arc in lazy_pool
+      int arc;   ///< index of the arc in from's adjacency
       bool operator>(const Item& o) const {
         if (f != o.f) return f > o.f;
         if (node != o.node) return node > o.node;
@@ -661,19 +653,21 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
       open.pop();
       const int r = item.node;
       if (item.from >= 0) {
+        // The item is the top of its region's heap: remove it and queue the next one.
         const auto p = static_cast<std::size_t>(item.from);
-        const auto q = static_cast<std::size_t>(item.arc) + 1;
-        if (q < lazy_end[p]) {
-          open.push({lazy_pool[q].first, impl_->adjacency[p][lazy_pool[q].second].to, item.from,
-                     static_cast<int>(q)});
+        const auto first = lazy_pool.begin() + static_cast<std::ptrdiff_t>(lazy_begin[p]);
+        std::pop_heap(first, lazy_pool.begin() + static_cast<std::ptrdiff_t>(lazy_end[p]),
+                      std::greater<>());
+        if (--lazy_end[p] > lazy_begin[p]) {
+          open.push({first->first, impl_->adjacency[p][first->second].to, item.from,
+                     static_cast<int>(first->second)});
         }
       }
       if (rclosed[static_cast<std::size_t>(r)]) continue;
       if (item.from >= 0) {
         // Evaluate the arc item.from -> r.
         const auto p = static_cast<std::size_t>(item.from);
-        const Impl::Arc& arc =
-            impl_->adjacency[p][lazy_pool[static_cast<std::size_t>(item.arc)].second];
+        const Impl::Arc& arc = impl_->adjacency[p][static_cast<std::size_t>(item.arc)];
         const Vec3& here = rpoint[p];
         const Vec3 there = options.pull_transitions ? pulledTransition(arc, item.from, here, target)
                                                     : transitionOf(arc.edge);
@@ -727,9 +721,10 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
       const std::size_t first_arc = lazy_begin[static_cast<std::size_t>(r)];
       lazy_end[static_cast<std::size_t>(r)] = lazy_pool.size();
       if (first_arc < lazy_pool.size()) {
-        std::sort(lazy_pool.begin() + static_cast<std::ptrdiff_t>(first_arc), lazy_pool.end());
+        std::make_heap(lazy_pool.begin() + static_cast<std::ptrdiff_t>(first_arc), lazy_pool.end(),
+                       std::greater<>());
         open.push({lazy_pool[first_arc].first, arcs[lazy_pool[first_arc].second].to, r,
-                   static_cast<int>(first_arc)});
+                   static_cast<int>(lazy_pool[first_arc].second)});
       }
     }
     result.search_ms += msSince(ts);

@@ -265,13 +265,17 @@ double bruteForceSequenceLength(const Roadmap& rm, const Vec3& s, const Vec3& g,
 
 TEST(RoadmapQuery, SequenceSearchNearBruteForceOnSmallRoadmaps) {
   // Small maps (about 30 regions) where every sequence of up to 5 regions can be refined: the
-  // default search (pulled transitions, backward search, shortcuts) must find a path within
-  // 1 mm of the best of them on most queries, never far above it, and clearly more often than
-  // the plain witness search.
+  // search with one alternative (pulled transitions, backward search, shortcuts) must find a
+  // path within 1 mm of the best of them on most queries, never far above it, and clearly more
+  // often than the plain witness search; the default (no alternative) nearly as often.
   int queries = 0;
+  int near_one = 0;
   int near_default = 0;
   int near_plain = 0;
   double worst_ratio = 0.0;
+  double worst_default_ratio = 0.0;
+  PlannerOptions one;
+  one.alternatives = 1;
   PlannerOptions plain;
   plain.pull_transitions = false;
   plain.alternatives = 0;
@@ -285,23 +289,29 @@ TEST(RoadmapQuery, SequenceSearchNearBruteForceOnSmallRoadmaps) {
       const Vec3 a = test::randomFreeCentre(rm, rng);
       const Vec3 b = test::randomFreeCentre(rm, rng);
       if (rm.locate(a).empty() || rm.locate(b).empty()) continue;
-      const PlanResult r = query.plan(a, b, PlannerOptions{});
+      const PlanResult r = query.plan(a, b, one);
       if (r.status != PlanStatus::kSolved) continue;
       const double brute = bruteForceSequenceLength(rm, a, b, 5);
       if (!std::isfinite(brute)) continue;
       ++queries;
-      near_default += r.length_m <= brute + 1e-3 ? 1 : 0;
+      near_one += r.length_m <= brute + 1e-3 ? 1 : 0;
       near_plain += query.plan(a, b, plain).length_m <= brute + 1e-3 ? 1 : 0;
       worst_ratio = std::max(worst_ratio, r.length_m / brute);
+      const double default_length = query.plan(a, b, PlannerOptions{}).length_m;
+      near_default += default_length <= brute + 1e-3 ? 1 : 0;
+      worst_default_ratio = std::max(worst_default_ratio, default_length / brute);
     }
   }
   ASSERT_GT(queries, 30);
-  // Measured: 66 / 72 within 1 mm, worst 1.1 % above; the witness search without alternatives
-  // (straight-line walk and shortcuts included): 55 / 72; default search without alternatives:
-  // 61 / 72, worst 7.1 % above.
-  EXPECT_GE(near_default, static_cast<int>(0.85 * queries)) << near_default << "/" << queries;
+  // Measured: one alternative 66 / 72 within 1 mm, worst 1.1 % above; the witness search
+  // without alternatives (straight-line walk and shortcuts included): 55 / 72; the default (no
+  // alternative): 61 / 72, worst 7.1 % above.
+  EXPECT_GE(near_one, static_cast<int>(0.85 * queries)) << near_one << "/" << queries;
   EXPECT_LE(worst_ratio, 1.02);
-  EXPECT_GT(near_default, near_plain + queries / 10) << "plain " << near_plain << "/" << queries;
+  EXPECT_GT(near_one, near_plain + queries / 10) << "plain " << near_plain << "/" << queries;
+  EXPECT_GE(near_default, static_cast<int>(0.8 * queries)) << near_default << "/" << queries;
+  EXPECT_GT(near_default, near_plain) << "plain " << near_plain << "/" << queries;
+  EXPECT_LE(worst_default_ratio, 1.1);
 }
 
 // ---- refinement against known and brute-force optima on hand-made box regions ----------------

@@ -30,8 +30,13 @@ struct PlannerOptions {
   double time_limit_s = 1.0;
   /// Further region sequences after the first (>= 0): the first is the backward search's
   /// (from the goal to the start; region-level search only), the others re-search with every
-  /// refined transition point so far as the edges' costs.
-  int alternatives = 1;
+  /// refined transition point so far as the edges' costs. Each costs about one more search
+  /// (about twice the query time for 1). Default 0: on the 500 MovingAI scenarios the paths
+  /// are no longer than the 26-connected optimum equally often (499) with or without one
+  /// alternative and 0.4 % longer on average on Complex; against the best sequence on small
+  /// roadmaps one alternative helps the worst case (1.1 % instead of 7.1 % above;
+  /// docs/planning.md). `voxroad plan` uses 3.
+  int alternatives = 0;
   /// Refinement stops when a full sweep over the waypoints shortens the path by less than this
   /// (metres, > 0). Each waypoint subproblem is solved exactly (closed-form candidates).
   double refine_tolerance_m = 1e-4;
