@@ -69,10 +69,28 @@ namespace {
 constexpr std::uint8_t kCentreCovered = 1;
 constexpr std::uint8_t kSeeded = 2;
 
-// A grown region and the voxels of its grid whose centre its polytope contains.
+// A grown region and the voxels of its grid whose centre its polytope contains, as one bit
+// per grid voxel (bit i of word i / 64: region.voxels[i]; a candidate's grid is kept until the
+// selection, so this is most of the cover's memory after the grids themselves).
 struct Candidate {
   Region region;
-  std::vector<std::uint32_t> centres;
+  std::vector<std::uint64_t> centre_bits;
+
+  bool centreInside(std::size_t i) const { return (centre_bits[i / 64] >> (i % 64)) & 1U; }
+  // f(v) for every grid voxel v whose centre is inside, in increasing order.
+  template <class F>
+  void forEachCentre(F&& f) const {
+    for (std::size_t w = 0; w < centre_bits.size(); ++w) {
+      for (std::uint64_t bits = centre_bits[w]; bits != 0; bits &= bits - 1)
+        f(region.voxels[w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits))]);
+    }
+  }
+  // Whether the polytope contains the centre of grid voxel v (false if v is not in the grid).
+  bool containsCentre(std::uint32_t v) const {
+    const auto it = std::lower_bound(region.voxels.begin(), region.voxels.end(), v);
+    return it != region.voxels.end() && *it == v &&
+           centreInside(static_cast<std::size_t>(it - region.voxels.begin()));
+  }
 };
 
 // Runs job(i) for i in [0, n) on a fixed set of threads (the caller included). Persistent so
@@ -208,7 +226,7 @@ void growCandidate(const OccupancyGrid& grid, std::uint32_t seed,
                    const DecompositionOptions& options, ConvexGridScratch& scratch,
                    Candidate& out) {
   out.region = growRegion(grid, grid.voxelOfIndex(seed), options, scratch);
-  out.centres.clear();
+  out.centre_bits.assign((out.region.voxels.size() + 63) / 64, 0);
   // The same test as HPolytope::contains, with the rows expressed per voxel step so that the
   // hot loop over the grid needs no coordinate decoding or allocation.
   const HPolytope& p = out.region.polytope_raw;
@@ -226,7 +244,8 @@ void growCandidate(const OccupancyGrid& grid, std::uint32_t seed,
   }
   const std::size_t nx = static_cast<std::size_t>(grid.nx());
   const std::size_t plane = nx * static_cast<std::size_t>(grid.ny());
-  for (std::uint32_t v : out.region.voxels) {
+  for (std::size_t i = 0; i < out.region.voxels.size(); ++i) {
+    const std::uint32_t v = out.region.voxels[i];
     const int dz = static_cast<int>(v / plane) - box.lo.z;
     const int dy = static_cast<int>((v % plane) / nx) - box.lo.y;
     const int dx = static_cast<int>(v % nx) - box.lo.x;
@@ -234,7 +253,7 @@ void growCandidate(const OccupancyGrid& grid, std::uint32_t seed,
     for (int r = 0; r < rows && inside; ++r) {
       inside = dx * step[0][r] + dy * step[1][r] + dz * step[2][r] <= slack[r];
     }
-    if (inside) out.centres.push_back(v);
+    if (inside) out.centre_bits[i / 64] |= std::uint64_t{1} << (i % 64);
   }
 }
 
@@ -250,10 +269,10 @@ std::vector<std::size_t> selectCover(const std::vector<Candidate>& accepted, std
   {
     std::int64_t coverable = 0;
     for (const Candidate& c : accepted) {
-      for (std::uint32_t v : c.centres) {
+      c.forEachCentre([&](std::uint32_t v) {
         coverable += centre_done[v] ? 0 : 1;
         centre_done[v] = 1;
-      }
+      });
     }
     required_centres = std::min(required_centres, coverable);
     std::fill(centre_done.begin(), centre_done.end(), 0);
@@ -261,11 +280,15 @@ std::vector<std::size_t> selectCover(const std::vector<Candidate>& accepted, std
   std::int64_t grid_left = free_voxels, centres_have = 0;
   auto gainOf = [&](const Candidate& c) {
     std::int64_t gain = 0;
-    for (std::uint32_t v : c.region.voxels)
-      gain += grid_done[v] ? 0 : 1;
+    const std::vector<std::uint32_t>& grid_voxels = c.region.voxels;
     if (centres_have < required_centres) {
-      for (std::uint32_t v : c.centres)
-        gain += centre_done[v] ? 0 : 1;
+      for (std::size_t i = 0; i < grid_voxels.size(); ++i) {
+        const std::uint32_t v = grid_voxels[i];
+        gain += (grid_done[v] ? 0 : 1) + (c.centreInside(i) && !centre_done[v] ? 1 : 0);
+      }
+    } else {
+      for (std::uint32_t v : grid_voxels)
+        gain += grid_done[v] ? 0 : 1;
     }
     return gain;
   };
@@ -294,17 +317,16 @@ std::vector<std::size_t> selectCover(const std::vector<Candidate>& accepted, std
       grid_left -= grid_done[v] ? 0 : 1;
       grid_done[v] = 1;
     }
-    for (std::uint32_t v : accepted[r].centres) {
+    accepted[r].forEachCentre([&](std::uint32_t v) {
       centres_have += centre_done[v] ? 0 : 1;
       centre_done[v] = 1;
-    }
+    });
   }
   std::vector<std::int32_t> grid_count(voxels, 0), centre_count(voxels, 0);
   for (std::size_t r : selected) {
     for (std::uint32_t v : accepted[r].region.voxels)
       ++grid_count[v];
-    for (std::uint32_t v : accepted[r].centres)
-      ++centre_count[v];
+    accepted[r].forEachCentre([&](std::uint32_t v) { ++centre_count[v]; });
   }
   std::vector<char> keep(selected.size(), 1);
   for (std::size_t i = selected.size(); i-- > 0;) {
@@ -314,15 +336,13 @@ std::vector<std::size_t> selectCover(const std::vector<Candidate>& accepted, std
       continue;
     }
     std::int64_t lost = 0;
-    for (std::uint32_t v : c.centres)
-      lost += centre_count[v] == 1 ? 1 : 0;
+    c.forEachCentre([&](std::uint32_t v) { lost += centre_count[v] == 1 ? 1 : 0; });
     if (centres_have - lost < required_centres) continue;
     keep[i] = 0;
     centres_have -= lost;
     for (std::uint32_t v : c.region.voxels)
       --grid_count[v];
-    for (std::uint32_t v : c.centres)
-      --centre_count[v];
+    c.forEachCentre([&](std::uint32_t v) { --centre_count[v]; });
   }
   std::vector<std::size_t> kept;
   for (std::size_t i = 0; i < selected.size(); ++i) {
@@ -386,17 +406,14 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
       if (state[seeds[i]] != 0) continue;
       // The seed is grid-covered by its own region even if its centre is outside the polytope.
       state[seeds[i]] |= kSeeded;
-      const bool seed_inside =
-          std::binary_search(pending[i].centres.begin(), pending[i].centres.end(), seeds[i]);
-      for (std::uint32_t v : pending[i].centres)
-        state[v] |= kCentreCovered;
+      const bool seed_inside = pending[i].containsCentre(seeds[i]);
+      pending[i].forEachCentre([&](std::uint32_t v) { state[v] |= kCentreCovered; });
       accepted.push_back(std::move(pending[i]));
       if (options.legacy_candidates) {
         // Legacy polytopes often contain centres the shape-aware ones cut off; the selection
         // below keeps whichever of the two pays.
         Candidate& c = pending_legacy[i];
-        for (std::uint32_t v : c.centres)
-          state[v] |= kCentreCovered;
+        c.forEachCentre([&](std::uint32_t v) { state[v] |= kCentreCovered; });
         accepted.push_back(std::move(c));
       }
       if (!seed_inside && options.retry_neighbour_seeds) {
@@ -412,9 +429,8 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
           growCandidate(grid, static_cast<std::uint32_t>(grid.linearIndex(nb)), grow_options,
                         scratch[0], c);
           ++grown;
-          if (!std::binary_search(c.centres.begin(), c.centres.end(), seeds[i])) continue;
-          for (std::uint32_t v : c.centres)
-            state[v] |= kCentreCovered;
+          if (!c.containsCentre(seeds[i])) continue;
+          c.forEachCentre([&](std::uint32_t v) { state[v] |= kCentreCovered; });
           accepted.push_back(std::move(c));
           break;
         }
@@ -442,8 +458,7 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
   std::vector<Region> regions;
   std::vector<std::uint8_t> grid_covered(grid.size(), 0), centre_covered(grid.size(), 0);
   for (std::size_t i : chosen) {
-    for (std::uint32_t v : accepted[i].centres)
-      centre_covered[v] = 1;
+    accepted[i].forEachCentre([&](std::uint32_t v) { centre_covered[v] = 1; });
     regions.push_back(std::move(accepted[i].region));
   }
   if (progress) progress(0.95);
