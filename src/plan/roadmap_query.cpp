@@ -601,7 +601,13 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
   // Per expanded region r, its unevaluated arcs' (lower bound, arc index) in
   // lazy_pool[lazy_begin[r], lazy_end[r]), a min-heap (only ~10 % of them are ever evaluated,
   // so sorting them all costs more).
-  std::vector<std::pair<double, std::size_t>> lazy_pool;
+  struct LazyArc {
+    double f;  ///< lower bound of the arc's f
+    int arc;   ///< index in the region's adjacency
+    int to;    ///< the arc's region (kept here: reading the arc again would miss the cache)
+    bool operator>(const LazyArc& o) const { return f != o.f ? f > o.f : arc > o.arc; }
+  };
+  std::vector<LazyArc> lazy_pool;
   std::vector<std::size_t> lazy_begin(region_count);
   std::vector<std::size_t> lazy_end(region_count);
   // backward: from the goal's regions to the start's (a different sequence is often found,
@@ -659,8 +665,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
         std::pop_heap(first, lazy_pool.begin() + static_cast<std::ptrdiff_t>(lazy_end[p]),
                       std::greater<>());
         if (--lazy_end[p] > lazy_begin[p]) {
-          open.push({first->first, impl_->adjacency[p][first->second].to, item.from,
-                     static_cast<int>(first->second)});
+          open.push({first->f, first->to, item.from, first->arc});
         }
       }
       if (rclosed[static_cast<std::size_t>(r)]) continue;
@@ -716,15 +721,15 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
         const double bound = base + (nearest - here).norm();
         const double f = bound + hTo(nearest);
         if (bound >= rcost[next] || f >= rcost[region_count]) continue;
-        lazy_pool.emplace_back(f, k);
+        lazy_pool.push_back({f, static_cast<int>(k), arcs[k].to});
       }
       const std::size_t first_arc = lazy_begin[static_cast<std::size_t>(r)];
       lazy_end[static_cast<std::size_t>(r)] = lazy_pool.size();
       if (first_arc < lazy_pool.size()) {
         std::make_heap(lazy_pool.begin() + static_cast<std::ptrdiff_t>(first_arc), lazy_pool.end(),
                        std::greater<>());
-        open.push({lazy_pool[first_arc].first, arcs[lazy_pool[first_arc].second].to, r,
-                   static_cast<int>(lazy_pool[first_arc].second)});
+        const LazyArc& top = lazy_pool[first_arc];
+        open.push({top.f, top.to, r, top.arc});
       }
     }
     result.search_ms += msSince(ts);
