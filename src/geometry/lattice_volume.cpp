@@ -11,7 +11,24 @@ namespace voxroad {
 
 namespace {
 constexpr double kMaxLatticeCells = 17179869184.0;  // 2^34: 2 GiB of bits
+
+/// Sets bits first..last (inclusive) of a bit array, a word at a time.
+void setBits(std::vector<std::uint64_t>& bits, std::uint64_t first, std::uint64_t last) {
+  const std::uint64_t w0 = first >> 6;
+  const std::uint64_t w1 = last >> 6;
+  const std::uint64_t head = ~std::uint64_t{0} << (first & 63);
+  const std::uint64_t tail = ~std::uint64_t{0} >> (63 - (last & 63));
+  if (w0 == w1) {
+    bits[w0] |= head & tail;
+    return;
+  }
+  bits[w0] |= head;
+  for (std::uint64_t w = w0 + 1; w < w1; ++w)
+    bits[w] = ~std::uint64_t{0};
+  bits[w1] |= tail;
 }
+
+}  // namespace
 
 double unionVolumeOnLattice(const std::vector<const HPolytope*>& polytopes, const AlignedBox& clip,
                             double cell_m) {
@@ -74,11 +91,9 @@ double unionVolumeOnLattice(const std::vector<const HPolytope*>& polytopes, cons
         if (empty || xlo > xhi) continue;
         const std::int64_t i0 = firstIndexAtOrAbove(0, xlo);
         const std::int64_t i1 = lastIndexAtOrBelow(0, xhi);
+        if (i0 > i1) continue;
         const std::int64_t base = n[0] * (j + n[1] * k);
-        for (std::int64_t i = i0; i <= i1; ++i) {
-          const std::uint64_t idx = static_cast<std::uint64_t>(base + i);
-          bits[idx >> 6] |= std::uint64_t{1} << (idx & 63);
-        }
+        setBits(bits, static_cast<std::uint64_t>(base + i0), static_cast<std::uint64_t>(base + i1));
       }
     }
   }
