@@ -75,9 +75,12 @@ struct RegionEdge {
   double length_m = 0.0;          ///< distance between the two regions' interior points
 };
 
-/// Undirected region graph; vertex i is region i. Edges are stored sorted by (u, v), u < v.
+/// Undirected region graph; vertex i is region i. Edges are stored sorted by (u, v), u < v, in
+/// one vector (EdgeList vecS: one allocation for all edges instead of a list node per edge; the
+/// graph is built once and never loses edges).
 using RegionGraph =
-    boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, RegionVertex, RegionEdge>;
+    boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, RegionVertex, RegionEdge,
+                          boost::no_property, boost::vecS>;
 
 /// Options of buildRegionGraph.
 struct GraphOptions {
