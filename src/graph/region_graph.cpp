@@ -122,9 +122,10 @@ RegionGraph buildRegionGraph(const OccupancyGrid& grid, const std::vector<Region
   return graph;
 }
 
-RegionGraph buildRegionGraph(const OccupancyGrid& grid, const std::vector<Region>& regions,
-                             const VoxelRegionIndex& index, const GraphOptions& options,
-                             GraphStats* stats) {
+std::vector<RegionEdgeRecord> confirmedEdges(const OccupancyGrid& grid,
+                                             const std::vector<Region>& regions,
+                                             const VoxelRegionIndex& index,
+                                             const GraphOptions& options, GraphStats* stats) {
   options.validate();
   VOXROAD_ASSERT(index.gridVoxels() == grid.size(), "index built for a different map");
   const auto start = std::chrono::steady_clock::now();
@@ -158,20 +159,19 @@ RegionGraph buildRegionGraph(const OccupancyGrid& grid, const std::vector<Region
       w.join();
   }
 
-  RegionGraph graph(regions.size());
-  for (std::size_t i = 0; i < regions.size(); ++i)
-    graph[i].region = static_cast<int>(i);
-  std::int64_t confirmed = 0;
+  std::vector<RegionEdgeRecord> edges;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     if (!results[i]) continue;
     const auto [u, v] = pairs[i];
-    RegionEdge e;
-    e.witness_m = results[i]->point;
-    e.overlap_radius_m = results[i]->radius_m;
-    e.length_m = (regions[u].interior_point_m - regions[v].interior_point_m).norm();
-    boost::add_edge(u, v, e, graph);
-    ++confirmed;
+    RegionEdgeRecord e;
+    e.u = u;
+    e.v = v;
+    e.edge.witness_m = results[i]->point;
+    e.edge.overlap_radius_m = results[i]->radius_m;
+    e.edge.length_m = (regions[u].interior_point_m - regions[v].interior_point_m).norm();
+    edges.push_back(e);
   }
+  const auto confirmed = static_cast<std::int64_t>(edges.size());
   if (stats) {
     stats->candidate_pairs = static_cast<std::int64_t>(pairs.size());
     stats->confirmed_edges = confirmed;
@@ -179,7 +179,57 @@ RegionGraph buildRegionGraph(const OccupancyGrid& grid, const std::vector<Region
     stats->index_ms = 0.0;
     stats->graph_ms = msSince(start);
   }
+  return edges;
+}
+
+RegionGraph makeRegionGraph(std::size_t region_count, const std::vector<RegionEdgeRecord>& edges) {
+  RegionGraph graph(region_count);
+  for (std::size_t i = 0; i < region_count; ++i)
+    graph[i].region = static_cast<int>(i);
+  for (const RegionEdgeRecord& e : edges) {
+    VOXROAD_ASSERT(e.u < e.v && e.v < region_count, "edge record out of range or not u < v");
+    boost::add_edge(e.u, e.v, e.edge, graph);
+  }
   return graph;
+}
+
+RegionGraph buildRegionGraph(const OccupancyGrid& grid, const std::vector<Region>& regions,
+                             const VoxelRegionIndex& index, const GraphOptions& options,
+                             GraphStats* stats) {
+  const auto start = std::chrono::steady_clock::now();
+  RegionGraph graph =
+      makeRegionGraph(regions.size(), confirmedEdges(grid, regions, index, options, stats));
+  if (stats) stats->graph_ms = msSince(start);
+  return graph;
+}
+
+ComponentLabels connectedComponents(std::size_t region_count,
+                                    const std::vector<RegionEdgeRecord>& edges) {
+  // Union-find with parents pointing to smaller ids: a root is its component's smallest region,
+  // so numbering roots in increasing order gives connectedComponents(graph)'s numbers.
+  std::vector<std::uint32_t> parent(region_count);
+  for (std::size_t i = 0; i < region_count; ++i)
+    parent[i] = static_cast<std::uint32_t>(i);
+  const auto find = [&](std::uint32_t x) {
+    while (parent[x] != x) {
+      parent[x] = parent[parent[x]];
+      x = parent[x];
+    }
+    return x;
+  };
+  for (const RegionEdgeRecord& e : edges) {
+    const std::uint32_t a = find(e.u);
+    const std::uint32_t b = find(e.v);
+    if (a < b) parent[b] = a;
+    if (b < a) parent[a] = b;
+  }
+  ComponentLabels out;
+  out.component.resize(region_count);
+  for (std::size_t i = 0; i < region_count; ++i) {
+    const std::uint32_t root = find(static_cast<std::uint32_t>(i));
+    out.component[i] = root == i ? out.count++ : out.component[root];
+  }
+  return out;
 }
 
 ComponentLabels connectedComponents(const RegionGraph& graph) {

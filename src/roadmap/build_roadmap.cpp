@@ -239,21 +239,12 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
   return bridges;
 }
 
-// The graph of `regions` from `old` (the graph of regions [0, first_new)) plus the confirmed
-// edges of regions first_new.. (candidates from the index), with all edges sorted by (u, v).
-RegionGraph addEdgesOf(const std::vector<Region>& regions, const VoxelRegionIndex& index,
-                       const RegionGraph& old, std::size_t first_new, double min_overlap_radius_m,
-                       GraphStats* stats) {
-  struct Edge {
-    std::size_t u, v;
-    RegionEdge e;
-  };
-  std::vector<Edge> edges;
-  for (auto [it, end] = boost::edges(old); it != end; ++it) {
-    std::size_t u = boost::source(*it, old), v = boost::target(*it, old);
-    if (u > v) std::swap(u, v);
-    edges.push_back({u, v, old[*it]});
-  }
+// Appends to `edges` (sorted by (u, v), the edges of regions [0, first_new)) the confirmed
+// edges of regions first_new.. (candidates from the index), keeping them sorted by (u, v).
+void addEdgesOf(const std::vector<Region>& regions, const VoxelRegionIndex& index,
+                std::size_t first_new, double min_overlap_radius_m,
+                std::vector<RegionEdgeRecord>& edges, GraphStats* stats) {
+  const std::size_t old_count = edges.size();
   std::vector<std::size_t> seen(regions.size(), SIZE_MAX);
   for (std::size_t b = first_new; b < regions.size(); ++b) {
     for (std::uint32_t voxel : regions[b].voxels) {
@@ -269,22 +260,22 @@ RegionGraph addEdgesOf(const std::vector<Region>& regions, const VoxelRegionInde
           continue;
         }
         ++stats->confirmed_edges;
-        RegionEdge e;
-        e.witness_m = w->point;
-        e.overlap_radius_m = w->radius_m;
-        e.length_m = (regions[b].interior_point_m - regions[r].interior_point_m).norm();
-        edges.push_back({r, b, e});
+        RegionEdgeRecord e;
+        e.u = r;
+        e.v = static_cast<std::uint32_t>(b);
+        e.edge.witness_m = w->point;
+        e.edge.overlap_radius_m = w->radius_m;
+        e.edge.length_m = (regions[b].interior_point_m - regions[r].interior_point_m).norm();
+        edges.push_back(e);
       }
     }
   }
-  std::sort(edges.begin(), edges.end(),
-            [](const Edge& a, const Edge& b) { return a.u != b.u ? a.u < b.u : a.v < b.v; });
-  RegionGraph graph(regions.size());
-  for (std::size_t i = 0; i < regions.size(); ++i)
-    graph[i].region = static_cast<int>(i);
-  for (const Edge& e : edges)
-    boost::add_edge(e.u, e.v, e.e, graph);
-  return graph;
+  const auto byEnds = [](const RegionEdgeRecord& x, const RegionEdgeRecord& y) {
+    return x.u != y.u ? x.u < y.u : x.v < y.v;
+  };
+  const auto middle = edges.begin() + static_cast<std::ptrdiff_t>(old_count);
+  std::sort(middle, edges.end(), byEnds);
+  std::inplace_merge(edges.begin(), middle, edges.end(), byEnds);
 }
 
 }  // namespace
@@ -313,10 +304,12 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
   roadmap.regions = coverFreeSpace(grid, options.cover, &s.cover, progress);
   s.cover_ms = msSince(t0);
 
+  // The edges stay a plain sorted list until the repair is done; the Boost graph is built once.
   t0 = std::chrono::steady_clock::now();
   roadmap.index = VoxelRegionIndex(roadmap.regions, grid.size());
-  roadmap.graph = buildRegionGraph(grid, roadmap.regions, roadmap.index, options.graph, &s.graph);
-  roadmap.components = connectedComponents(roadmap.graph);
+  std::vector<RegionEdgeRecord> edges =
+      confirmedEdges(grid, roadmap.regions, roadmap.index, options.graph, &s.graph);
+  roadmap.components = connectedComponents(roadmap.regions.size(), edges);
   s.graph_ms = msSince(t0);
 
   const FreeComponents free = labelFreeComponents(grid);
@@ -334,11 +327,15 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
     for (Region& r : bridges)
       roadmap.regions.push_back(std::move(r));
     roadmap.index = VoxelRegionIndex(roadmap.regions, grid.size());
-    roadmap.graph = addEdgesOf(roadmap.regions, roadmap.index, roadmap.graph, first_bridge,
-                               options.graph.min_overlap_radius_m, &s.graph);
-    roadmap.components = connectedComponents(roadmap.graph);
+    addEdgesOf(roadmap.regions, roadmap.index, first_bridge, options.graph.min_overlap_radius_m,
+               edges, &s.graph);
+    roadmap.components = connectedComponents(roadmap.regions.size(), edges);
   }
   s.bridge_ms = msSince(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  roadmap.graph = makeRegionGraph(roadmap.regions.size(), edges);
+  s.graph_ms += msSince(t0);
 
   s.regions = static_cast<int>(roadmap.regions.size());
   s.edges = static_cast<std::int64_t>(boost::num_edges(roadmap.graph));

@@ -102,6 +102,26 @@ struct GraphStats {
   double graph_ms = 0.0;             ///< total wall time of the call, index included
 };
 
+/// One confirmed edge between regions u < v.
+struct RegionEdgeRecord {
+  std::uint32_t u = 0;
+  std::uint32_t v = 0;
+  RegionEdge edge;
+};
+
+/// The confirmed edges of the region graph of `regions` on `grid`, sorted by (u, v): what
+/// buildRegionGraph puts into the graph, without building it (the roadmap builder repairs
+/// connectivity on this list and builds the Boost graph once).
+/// @throws InputError if the options are invalid.
+std::vector<RegionEdgeRecord> confirmedEdges(const OccupancyGrid& grid,
+                                             const std::vector<Region>& regions,
+                                             const VoxelRegionIndex& index,
+                                             const GraphOptions& options = {},
+                                             GraphStats* stats = nullptr);
+
+/// The region graph with `region_count` vertices and these edges, added in their order.
+RegionGraph makeRegionGraph(std::size_t region_count, const std::vector<RegionEdgeRecord>& edges);
+
 /// Builds the region graph of `regions` (grown on `grid`), building its own voxel index.
 /// @throws InputError if the options are invalid.
 RegionGraph buildRegionGraph(const OccupancyGrid& grid, const std::vector<Region>& regions,
@@ -122,6 +142,10 @@ struct ComponentLabels {
 /// Connected components (boost::connected_components); component ids are numbered in the
 /// order of their smallest region id.
 ComponentLabels connectedComponents(const RegionGraph& graph);
+
+/// The same labels for the graph of `region_count` regions and these edges (union-find).
+ComponentLabels connectedComponents(std::size_t region_count,
+                                    const std::vector<RegionEdgeRecord>& edges);
 
 /// Point location over a set of regions: which polytopes contain a world point. Holds
 /// references to the regions and the index, which must outlive it.

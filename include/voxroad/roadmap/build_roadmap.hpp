@@ -51,8 +51,8 @@ struct RoadmapStats {
   double centre_coverage = 0.0;  ///< final, bridges included
   double inflate_ms = 0.0;       ///< obstacle inflation
   double cover_ms = 0.0;         ///< coverFreeSpace
-  double graph_ms = 0.0;         ///< exact graph (first build)
-  double bridge_ms = 0.0;        ///< bridge rounds, graph rebuilds included
+  double graph_ms = 0.0;         ///< exact edges of the cover's regions and the final Boost graph
+  double bridge_ms = 0.0;        ///< bridges, their edges and the components after them
   double total_ms = 0.0;         ///< whole call
 };
 
