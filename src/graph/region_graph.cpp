@@ -57,10 +57,13 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
     const auto ua = static_cast<std::uint32_t>(a);
     partners.clear();
     for (std::uint32_t v : regions[a].voxels) {
-      for (std::uint32_t b : index.regionsAt(v)) {
-        if (b <= ua || stamp[b] == ua) continue;
-        stamp[b] = ua;
-        partners.push_back(b);
+      // The voxel's ids are ascending: only those after a are partners to list here.
+      const VoxelRegionIndex::Span at = index.regionsAt(v);
+      for (const std::uint32_t* b = std::upper_bound(at.begin(), at.end(), ua); b != at.end();
+           ++b) {
+        if (stamp[*b] == ua) continue;
+        stamp[*b] = ua;
+        partners.push_back(*b);
       }
     }
     std::sort(partners.begin(), partners.end());
