@@ -169,17 +169,27 @@ int refine(const Roadmap& roadmap, const std::vector<int>& sequence, const Vec3&
   const std::size_t n = waypoints.size();
   if (n == 0) return 0;
   double length = pathLength(start, waypoints, goal);
+  // settled[k]: waypoint k is its subproblem's answer for its neighbours' current positions, so
+  // solving it again would not move it (skipped until a neighbour moves).
+  std::vector<char> settled(n, 0);
   int sweeps = 0;
   for (; sweeps < options.refine_max_sweeps; ++sweeps) {
     if (stop && (*stop)()) break;
     const bool forward = sweeps % 2 == 0;
     for (std::size_t step = 0; step < n; ++step) {
       const std::size_t k = forward ? step : n - 1 - step;
+      if (settled[k]) continue;
       const Vec3& a = k == 0 ? start : waypoints[k - 1];
       const Vec3& c = k + 1 == n ? goal : waypoints[k + 1];
       const HPolytope& p = roadmap.regions[static_cast<std::size_t>(sequence[k])].polytope;
       const HPolytope& q = roadmap.regions[static_cast<std::size_t>(sequence[k + 1])].polytope;
-      waypoints[k] = solveWaypoint(p, q, a, c, waypoints[k]);
+      const Vec3 moved = solveWaypoint(p, q, a, c, waypoints[k]);
+      settled[k] = 1;
+      if (moved != waypoints[k]) {
+        waypoints[k] = moved;
+        if (k > 0) settled[k - 1] = 0;
+        if (k + 1 < n) settled[k + 1] = 0;
+      }
     }
     const double next = pathLength(start, waypoints, goal);
     const double gain = length - next;
@@ -464,10 +474,11 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
         for (std::size_t i = impl_->row_begin[r]; i < impl_->row_begin[r + 1]; ++i) {
           const Eigen::Vector4d& row = impl_->rows[i];
           const double nd = row.x() * dir.x() + row.y() * dir.y() + row.z() * dir.z();
+          if (nd <= 1e-12) continue;  // the move does not approach this row's plane
           const double slack =
               std::max(0.0, row.w() - (row.x() * x.x() + row.y() * x.y() + row.z() * x.z()));
           // slack / nd < step without a division for the rows that do not stop the move.
-          if (nd > 1e-12 && slack < step * nd) {
+          if (slack < step * nd) {
             step = slack / nd;
             stop_row = &row;
           }
@@ -719,8 +730,9 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
         const Vec3 nearest =
             here.cwiseMax(arcs[k].lo.cast<double>()).cwiseMin(arcs[k].hi.cast<double>());
         const double bound = base + (nearest - here).norm();
+        if (bound >= rcost[next]) continue;
         const double f = bound + hTo(nearest);
-        if (bound >= rcost[next] || f >= rcost[region_count]) continue;
+        if (f >= rcost[region_count]) continue;
         lazy_pool.push_back({f, static_cast<int>(k), arcs[k].to});
       }
       const std::size_t first_arc = lazy_begin[static_cast<std::size_t>(r)];
