@@ -651,7 +651,24 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
         return arc > o.arc;
       }
     };
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+    // A binary min-heap of its own: a popped arc is usually followed by its region's next arc,
+    // which replaces the top in one sift instead of a pop and a push.
+    std::vector<Item> open;
+    const auto push = [&](const Item& x) {
+      open.push_back(x);
+      std::push_heap(open.begin(), open.end(), std::greater<>());
+    };
+    const auto replaceTop = [&](const Item& x) {
+      const std::size_t n = open.size();
+      std::size_t i = 0;
+      for (std::size_t c = 1; c < n; c = 2 * i + 1) {
+        if (c + 1 < n && open[c] > open[c + 1]) ++c;
+        if (!(x > open[c])) break;
+        open[i] = open[c];
+        i = c;
+      }
+      open[i] = x;
+    };
     const int goal_node = static_cast<int>(region_count);
     const auto hTo = [&](const Vec3& x) { return (x - target).norm(); };
     for (std::size_t i = 0; i < from.regions.size(); ++i) {
@@ -660,15 +677,14 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
       rparent[r] = -1;
       rentry[r] = -1;
       rpoint[r] = from.points[i];
-      open.push({rcost[r] + hTo(from.points[i]), from.regions[i], -1, -1});
+      push({rcost[r] + hTo(from.points[i]), from.regions[i], -1, -1});
     }
     std::size_t target_choice = 0;
     bool found = false;
     std::size_t pops = 0;
     while (!open.empty()) {
-      const Item item = open.top();
-      open.pop();
-      const int r = item.node;
+      const Item item = open.front();
+      bool replaced = false;
       if (item.from >= 0) {
         // The item is the top of its region's heap: remove it and queue the next one.
         const auto p = static_cast<std::size_t>(item.from);
@@ -676,9 +692,15 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
         std::pop_heap(first, lazy_pool.begin() + static_cast<std::ptrdiff_t>(lazy_end[p]),
                       std::greater<>());
         if (--lazy_end[p] > lazy_begin[p]) {
-          open.push({first->f, first->to, item.from, first->arc});
+          replaceTop({first->f, first->to, item.from, first->arc});
+          replaced = true;
         }
       }
+      if (!replaced) {
+        std::pop_heap(open.begin(), open.end(), std::greater<>());
+        open.pop_back();
+      }
+      const int r = item.node;
       if (rclosed[static_cast<std::size_t>(r)]) continue;
       if (item.from >= 0) {
         // Evaluate the arc item.from -> r.
@@ -694,7 +716,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
           rparent[next] = item.from;
           rentry[next] = arc.edge;
           rpoint[next] = there;
-          open.push({c + hTo(there), r, -1, -1});
+          push({c + hTo(there), r, -1, -1});
         }
         continue;
       }
@@ -718,7 +740,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
           rcost[region_count] = c;
           rparent[region_count] = r;
           target_choice = i;
-          open.push({c, goal_node, -1, -1});
+          push({c, goal_node, -1, -1});
         }
       }
       const auto& arcs = impl_->adjacency[static_cast<std::size_t>(r)];
@@ -741,7 +763,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
         std::make_heap(lazy_pool.begin() + static_cast<std::ptrdiff_t>(first_arc), lazy_pool.end(),
                        std::greater<>());
         const LazyArc& top = lazy_pool[first_arc];
-        open.push({top.f, top.to, r, top.arc});
+        push({top.f, top.to, r, top.arc});
       }
     }
     result.search_ms += msSince(ts);
