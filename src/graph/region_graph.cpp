@@ -4,12 +4,14 @@
 #include <boost/graph/connected_components.hpp>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <thread>
 #include <utility>
 
 #include "voxroad/error.hpp"
+#include "voxroad/graph/disjoint_sets.hpp"
 
 namespace voxroad {
 
@@ -71,6 +73,18 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
       pairs.emplace_back(ua, b);
   }
   return pairs;
+}
+
+/// The edge record of regions u < v with the witness ball of their intersection.
+RegionEdgeRecord edgeRecord(const std::vector<Region>& regions, std::uint32_t u, std::uint32_t v,
+                            const Witness& w) {
+  RegionEdgeRecord e;
+  e.u = u;
+  e.v = v;
+  e.edge.witness_m = w.point;
+  e.edge.overlap_radius_m = w.radius_m;
+  e.edge.length_m = (regions[u].interior_point_m - regions[v].interior_point_m).norm();
+  return e;
 }
 
 }  // namespace
@@ -164,15 +178,8 @@ std::vector<RegionEdgeRecord> confirmedEdges(const OccupancyGrid& grid,
 
   std::vector<RegionEdgeRecord> edges;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
-    if (!results[i]) continue;
-    const auto [u, v] = pairs[i];
-    RegionEdgeRecord e;
-    e.u = u;
-    e.v = v;
-    e.edge.witness_m = results[i]->point;
-    e.edge.overlap_radius_m = results[i]->radius_m;
-    e.edge.length_m = (regions[u].interior_point_m - regions[v].interior_point_m).norm();
-    edges.push_back(e);
+    if (results[i])
+      edges.push_back(edgeRecord(regions, pairs[i].first, pairs[i].second, *results[i]));
   }
   const auto confirmed = static_cast<std::int64_t>(edges.size());
   if (stats) {
@@ -183,6 +190,36 @@ std::vector<RegionEdgeRecord> confirmedEdges(const OccupancyGrid& grid,
     stats->graph_ms = msSince(start);
   }
   return edges;
+}
+
+void appendEdgesOf(const std::vector<Region>& regions, const VoxelRegionIndex& index,
+                   std::size_t first_new, const GraphOptions& options,
+                   std::vector<RegionEdgeRecord>& edges, GraphStats* stats) {
+  options.validate();
+  const std::size_t old_count = edges.size();
+  std::vector<std::size_t> seen(regions.size(), SIZE_MAX);
+  for (std::size_t b = first_new; b < regions.size(); ++b) {
+    for (std::uint32_t voxel : regions[b].voxels) {
+      for (std::uint32_t r : index.regionsAt(voxel)) {
+        if (r == b || seen[r] == b) continue;
+        seen[r] = b;
+        if (r > b) continue;  // a later new region handles this pair
+        const std::optional<Witness> w =
+            regions[b].polytope.intersects(regions[r].polytope, options.min_overlap_radius_m);
+        if (stats) {
+          ++stats->candidate_pairs;
+          ++(w ? stats->confirmed_edges : stats->rejected_pairs);
+        }
+        if (w) edges.push_back(edgeRecord(regions, r, static_cast<std::uint32_t>(b), *w));
+      }
+    }
+  }
+  const auto byEnds = [](const RegionEdgeRecord& x, const RegionEdgeRecord& y) {
+    return x.u != y.u ? x.u < y.u : x.v < y.v;
+  };
+  const auto middle = edges.begin() + static_cast<std::ptrdiff_t>(old_count);
+  std::sort(middle, edges.end(), byEnds);
+  std::inplace_merge(edges.begin(), middle, edges.end(), byEnds);
 }
 
 RegionGraph makeRegionGraph(std::size_t region_count, const std::vector<RegionEdgeRecord>& edges) {
@@ -208,28 +245,15 @@ RegionGraph buildRegionGraph(const OccupancyGrid& grid, const std::vector<Region
 
 ComponentLabels connectedComponents(std::size_t region_count,
                                     const std::vector<RegionEdgeRecord>& edges) {
-  // Union-find with parents pointing to smaller ids: a root is its component's smallest region,
-  // so numbering roots in increasing order gives connectedComponents(graph)'s numbers.
-  std::vector<std::uint32_t> parent(region_count);
-  for (std::size_t i = 0; i < region_count; ++i)
-    parent[i] = static_cast<std::uint32_t>(i);
-  const auto find = [&](std::uint32_t x) {
-    while (parent[x] != x) {
-      parent[x] = parent[parent[x]];
-      x = parent[x];
-    }
-    return x;
-  };
-  for (const RegionEdgeRecord& e : edges) {
-    const std::uint32_t a = find(e.u);
-    const std::uint32_t b = find(e.v);
-    if (a < b) parent[b] = a;
-    if (b < a) parent[a] = b;
-  }
+  // Each set's root is its smallest region, so numbering roots in increasing order gives
+  // connectedComponents(graph)'s numbers.
+  DisjointSets sets(region_count);
+  for (const RegionEdgeRecord& e : edges)
+    sets.unite(e.u, e.v);
   ComponentLabels out;
   out.component.resize(region_count);
   for (std::size_t i = 0; i < region_count; ++i) {
-    const std::uint32_t root = find(static_cast<std::uint32_t>(i));
+    const std::size_t root = sets.find(i);
     out.component[i] = root == i ? out.count++ : out.component[root];
   }
   return out;

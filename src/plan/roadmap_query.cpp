@@ -443,8 +443,6 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
     return impl_->witness[static_cast<std::size_t>(e)];
   };
   const auto overrideTransition = [&](int e, const Vec3& point) { overrides[e] = point; };
-  // The edge's transition point moved towards the point of the segment here -> goal nearest
-  // to it, as far as the intersection of the edge's two polytopes allows (row clipping).
   // The edge's transition point moved towards the point of the segment here -> target
   // nearest to it, as far as the intersection of the edge's two polytopes allows (row
   // clipping), then slid along the face(s) that stopped it: at most three moves.

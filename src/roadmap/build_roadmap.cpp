@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "voxroad/error.hpp"
+#include "voxroad/graph/disjoint_sets.hpp"
 #include "voxroad/grid/distance_transform.hpp"
 #include "voxroad/grid/free_components.hpp"
 
@@ -68,33 +69,6 @@ double gridCoverage(const OccupancyGrid& grid, const VoxelRegionIndex& index) {
 }
 
 namespace {
-
-// Union-find over graph components.
-class DisjointSets {
- public:
-  explicit DisjointSets(int n) : parent_(static_cast<std::size_t>(n)) {
-    for (int i = 0; i < n; ++i)
-      parent_[static_cast<std::size_t>(i)] = i;
-  }
-  int find(int a) {
-    while (parent_[static_cast<std::size_t>(a)] != a) {
-      parent_[static_cast<std::size_t>(a)] =
-          parent_[static_cast<std::size_t>(parent_[static_cast<std::size_t>(a)])];
-      a = parent_[static_cast<std::size_t>(a)];
-    }
-    return a;
-  }
-  bool unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return false;
-    parent_[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-    return true;
-  }
-
- private:
-  std::vector<int> parent_;
-};
 
 // The axis box of two face-adjacent free voxels as a region. Its polytope contains both voxels'
 // boxes, so it intersects, with interior, every polytope that contains a point strictly inside
@@ -164,7 +138,7 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
     }
     uniform[v] = c;
   }
-  DisjointSets sets(components.count);
+  DisjointSets sets(static_cast<std::size_t>(components.count));
   int set_count = components.count;
   std::vector<Region> bridges;
   const std::size_t strides[3] = {1, static_cast<std::size_t>(grid.nx()),
@@ -187,7 +161,8 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
   forEachForwardPair([&](std::size_t u, std::size_t v) {
     if (uniform[u] >= 0 && uniform[u] == uniform[v]) return;
     const int lu = labelOf(u), lv = lu >= 0 ? labelOf(v) : -1;
-    if (lu >= 0 && lv >= 0 && sets.unite(lu, lv)) {
+    if (lu >= 0 && lv >= 0 &&
+        sets.unite(static_cast<std::size_t>(lu), static_cast<std::size_t>(lv))) {
       bridges.push_back(boxRegion(grid, u, v));
       --set_count;
     }
@@ -227,8 +202,8 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
           origin[w] = origin[v];
           parent[w] = static_cast<std::int64_t>(v);
           queue.push_back(w);
-        } else if (sets.find(origin[w]) != sets.find(origin[v])) {
-          sets.unite(origin[w], origin[v]);
+        } else if (sets.unite(static_cast<std::size_t>(origin[w]),
+                              static_cast<std::size_t>(origin[v]))) {
           chain(v);
           chain(w);
           bridges.push_back(boxRegion(grid, v, w));
@@ -237,45 +212,6 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
     }
   }
   return bridges;
-}
-
-// Appends to `edges` (sorted by (u, v), the edges of regions [0, first_new)) the confirmed
-// edges of regions first_new.. (candidates from the index), keeping them sorted by (u, v).
-void addEdgesOf(const std::vector<Region>& regions, const VoxelRegionIndex& index,
-                std::size_t first_new, double min_overlap_radius_m,
-                std::vector<RegionEdgeRecord>& edges, GraphStats* stats) {
-  const std::size_t old_count = edges.size();
-  std::vector<std::size_t> seen(regions.size(), SIZE_MAX);
-  for (std::size_t b = first_new; b < regions.size(); ++b) {
-    for (std::uint32_t voxel : regions[b].voxels) {
-      for (std::uint32_t r : index.regionsAt(voxel)) {
-        if (r == b || seen[r] == b) continue;
-        seen[r] = b;
-        if (r > b) continue;  // a later new region handles this pair
-        ++stats->candidate_pairs;
-        const std::optional<Witness> w =
-            regions[b].polytope.intersects(regions[r].polytope, min_overlap_radius_m);
-        if (!w) {
-          ++stats->rejected_pairs;
-          continue;
-        }
-        ++stats->confirmed_edges;
-        RegionEdgeRecord e;
-        e.u = r;
-        e.v = static_cast<std::uint32_t>(b);
-        e.edge.witness_m = w->point;
-        e.edge.overlap_radius_m = w->radius_m;
-        e.edge.length_m = (regions[b].interior_point_m - regions[r].interior_point_m).norm();
-        edges.push_back(e);
-      }
-    }
-  }
-  const auto byEnds = [](const RegionEdgeRecord& x, const RegionEdgeRecord& y) {
-    return x.u != y.u ? x.u < y.u : x.v < y.v;
-  };
-  const auto middle = edges.begin() + static_cast<std::ptrdiff_t>(old_count);
-  std::sort(middle, edges.end(), byEnds);
-  std::inplace_merge(edges.begin(), middle, edges.end(), byEnds);
 }
 
 }  // namespace
@@ -327,8 +263,7 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
     for (Region& r : bridges)
       roadmap.regions.push_back(std::move(r));
     roadmap.index = VoxelRegionIndex(roadmap.regions, grid.size());
-    addEdgesOf(roadmap.regions, roadmap.index, first_bridge, options.graph.min_overlap_radius_m,
-               edges, &s.graph);
+    appendEdgesOf(roadmap.regions, roadmap.index, first_bridge, options.graph, edges, &s.graph);
     roadmap.components = connectedComponents(roadmap.regions.size(), edges);
   }
   s.bridge_ms = msSince(t0);

@@ -276,6 +276,35 @@ TEST_P(RegionGraphTest, ComponentsMatchUnionFind) {
   }
 }
 
+TEST_P(RegionGraphTest, EdgeListFunctionsAgreeWithTheGraph) {
+  // Components from the edge list equal those of the Boost graph, and appending the edges of
+  // the last regions to the edge list of the others gives the full edge list.
+  const VoxelRegionIndex index(regions_, grid_.size());
+  const std::vector<RegionEdgeRecord> all = confirmedEdges(grid_, regions_, index);
+  const ComponentLabels from_graph = connectedComponents(makeRegionGraph(regions_.size(), all));
+  const ComponentLabels from_edges = connectedComponents(regions_.size(), all);
+  EXPECT_EQ(from_edges.count, from_graph.count);
+  EXPECT_EQ(from_edges.component, from_graph.component);
+
+  const std::size_t first_new = regions_.size() - 5;
+  std::vector<RegionEdgeRecord> edges;
+  for (const RegionEdgeRecord& e : all) {
+    if (e.v < first_new) edges.push_back(e);
+  }
+  GraphStats stats;
+  appendEdgesOf(regions_, index, first_new, GraphOptions{}, edges, &stats);
+  ASSERT_EQ(edges.size(), all.size());
+  const auto new_edges = std::count_if(all.begin(), all.end(),
+                                       [&](const RegionEdgeRecord& e) { return e.v >= first_new; });
+  EXPECT_EQ(stats.confirmed_edges, new_edges);
+  EXPECT_EQ(stats.candidate_pairs, stats.confirmed_edges + stats.rejected_pairs);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(edges[i].u, all[i].u);
+    EXPECT_EQ(edges[i].v, all[i].v);
+    EXPECT_EQ(edges[i].edge.witness_m, all[i].edge.witness_m);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(RandomMaps, RegionGraphTest,
                          ::testing::Values(MapCase{1, 14, 12, 10, 0.06, 80},
                                            MapCase{2, 18, 10, 8, 0.12, 90},
