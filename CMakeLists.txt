@@ -51,6 +51,7 @@ target_link_libraries(voxroad_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFAC
 # ---- voxroad::roadmap: cover, region graph, roadmap file (adds Boost.Graph, header-only) ----
 add_library(voxroad_roadmap
   src/cover/cover.cpp
+  src/cover/cover_bound.cpp
   src/graph/region_graph.cpp
   src/roadmap/roadmap_file.cpp
   src/roadmap/build_roadmap.cpp

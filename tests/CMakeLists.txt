@@ -88,6 +88,9 @@ if(TARGET voxroad)
   voxroad_cli_case(bench_cover_manifest 0 "tb3_low +384 x 384 x 6 +0.05 +[0-9]+ "
                    bench cover --manifest ${CMAKE_CURRENT_SOURCE_DIR}/apps/cover_manifest_good.manifest
                    --threads 1 -q)
+  voxroad_cli_case(bench_cover_bound 0 "regions >= +max centre %.*tb3_low .* [0-9]+ +[0-9]+ +[0-9.]+"
+                   bench cover --manifest ${CMAKE_CURRENT_SOURCE_DIR}/apps/cover_manifest_good.manifest
+                   --threads 1 --bound -q)
   voxroad_cli_case(bench_cover_manifest_bad_line nonzero
                    "cover_manifest_bad.manifest' line 4: unknown option or unexpected token '--hieght'"
                    bench cover --manifest ${CMAKE_CURRENT_SOURCE_DIR}/apps/cover_manifest_bad.manifest

@@ -16,6 +16,7 @@
 #include "map_input.hpp"
 #include "progress.hpp"
 #include "stats_table.hpp"
+#include "voxroad/cover/cover_bound.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/geometry/lattice_volume.hpp"
 #include "voxroad/grid/free_components.hpp"
@@ -294,6 +295,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     std::string mode = "shape_aware";
     int max_expansions = -1;
     double robot_radius_m = 0.0;
+    bool bound = false;
     std::string json;
     MapArgs map;
   };
@@ -312,6 +314,10 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
   bc->add_option("--max-expansions,-n", cb->max_expansions, "Face attempts per region");
   bc->add_option("--robot-radius", cb->robot_radius_m, "Obstacle inflation (m)")
       ->capture_default_str();
+  bc->add_flag("--bound", cb->bound,
+               "Also grow a region from every free voxel (all threads) for the lower bound on "
+               "the regions of any cover and the largest reachable centre coverage "
+               "(docs/cover.md; about 8 bytes of memory per grid voxel of all those regions)");
   bc->add_option("--json", cb->json, "Write the results as JSON");
   bc->callback([cb, &global]() {
     if (cb->maps.empty() && cb->manifest.empty()) {
@@ -380,9 +386,16 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     const bool log_lines = !global.quiet && !isatty(STDERR_FILENO);
     json out = {{"benchmark", "cover"}, {"threads", threads}, {"maps", json::array()}};
     json per_map;
-    TextTable table({"map", "voxels", "res m", "regions", "edges", "grid %", "centre %", "volume %",
-                     "constr raw/irr", "cover ms 1T", "graph ms 1T", "cover ms NT", "graph ms NT",
-                     "comp graph/free", "RSS MB"});
+    std::vector<std::string> columns{
+        "map",         "voxels",      "res m",       "regions",         "edges",
+        "grid %",      "centre %",    "volume %",    "constr raw/irr",  "cover ms 1T",
+        "graph ms 1T", "cover ms NT", "graph ms NT", "comp graph/free", "RSS MB"};
+    if (cb->bound) {
+      columns.push_back("regions >=");
+      columns.push_back("max centre %");
+    }
+    TextTable table(columns);
+    std::vector<double> bounds, max_centre;
     std::vector<double> regions, grid_c, centre_c, volume_c, cover1, graph1, covern, graphn;
     ProgressBar bar("cover", maps.size(), !global.quiet);
     const auto run_start = std::chrono::steady_clock::now();
@@ -408,6 +421,20 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       j["load_ms"] = load_ms;
       j["path"] = m.map.path;
       if (!cb->manifest.empty() && m.line > 0) j["read_options"] = m.options;
+      const double rss_mb = peakRssMb();  // of the builds, before the bound's own memory
+      if (cb->bound) {
+        const CoverBound b =
+            coverBound(grid,
+                       roadmapOptions(cb->mode, cb->max_expansions, threads, cb->robot_radius_m)
+                           .cover.decomposition,
+                       threads);
+        j["region_lower_bound"] = b.region_lower_bound;
+        j["max_centre_coverage"] = b.max_centre_coverage;
+        j["single_grid_voxels"] = b.single_grid_voxels;
+        j["bound_ms"] = b.bound_ms;
+        bounds.push_back(static_cast<double>(b.region_lower_bound));
+        max_centre.push_back(b.max_centre_coverage);
+      }
       per_map[m.name] = j;
       out["maps"].push_back(m.name);
       regions.push_back(one.regions);
@@ -418,16 +445,27 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       graph1.push_back(one.graph_ms + one.bridge_ms);
       covern.push_back(many.cover_ms);
       graphn.push_back(many.graph_ms + many.bridge_ms);
-      table.addRow({m.name, format("%d x %d x %d", grid.nx(), grid.ny(), grid.nz()),
-                    format("%g", grid.resolutionM()), std::to_string(one.regions),
-                    std::to_string(one.edges), format("%.3f", 100 * one.grid_coverage),
-                    format("%.3f", 100 * one.centre_coverage), format("%.3f", 100 * volume),
-                    format("%.2f / %.2f", one.cover.mean_raw_constraints,
-                           one.cover.mean_irredundant_constraints),
-                    format("%.1f", one.cover_ms), format("%.1f", one.graph_ms + one.bridge_ms),
-                    format("%.1f", many.cover_ms), format("%.1f", many.graph_ms + many.bridge_ms),
-                    format("%d / %d", one.graph_components, one.free_components),
-                    format("%.0f", peakRssMb())});
+      std::vector<std::string> row{m.name,
+                                   format("%d x %d x %d", grid.nx(), grid.ny(), grid.nz()),
+                                   format("%g", grid.resolutionM()),
+                                   std::to_string(one.regions),
+                                   std::to_string(one.edges),
+                                   format("%.3f", 100 * one.grid_coverage),
+                                   format("%.3f", 100 * one.centre_coverage),
+                                   format("%.3f", 100 * volume),
+                                   format("%.2f / %.2f", one.cover.mean_raw_constraints,
+                                          one.cover.mean_irredundant_constraints),
+                                   format("%.1f", one.cover_ms),
+                                   format("%.1f", one.graph_ms + one.bridge_ms),
+                                   format("%.1f", many.cover_ms),
+                                   format("%.1f", many.graph_ms + many.bridge_ms),
+                                   format("%d / %d", one.graph_components, one.free_components),
+                                   format("%.0f", rss_mb)};
+      if (cb->bound) {
+        row.push_back(std::to_string(static_cast<std::int64_t>(bounds.back())));
+        row.push_back(format("%.3f", 100 * max_centre.back()));
+      }
+      table.addRow(row);
       if (log_lines) {
         const double map_s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - map_start).count();
@@ -444,12 +482,26 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     }
     bar.finish();
     const Aggregate r = aggregate(regions);
-    table.addRow(
-        {"mean", "", "", format("%.0f", r.mean), "", format("%.3f", 100 * aggregate(grid_c).mean),
-         format("%.3f", 100 * aggregate(centre_c).mean),
-         format("%.3f", 100 * aggregate(volume_c).mean), "", format("%.1f", aggregate(cover1).mean),
-         format("%.1f", aggregate(graph1).mean), format("%.1f", aggregate(covern).mean),
-         format("%.1f", aggregate(graphn).mean), "", ""});
+    std::vector<std::string> mean_row{"mean",
+                                      "",
+                                      "",
+                                      format("%.0f", r.mean),
+                                      "",
+                                      format("%.3f", 100 * aggregate(grid_c).mean),
+                                      format("%.3f", 100 * aggregate(centre_c).mean),
+                                      format("%.3f", 100 * aggregate(volume_c).mean),
+                                      "",
+                                      format("%.1f", aggregate(cover1).mean),
+                                      format("%.1f", aggregate(graph1).mean),
+                                      format("%.1f", aggregate(covern).mean),
+                                      format("%.1f", aggregate(graphn).mean),
+                                      "",
+                                      ""};
+    if (cb->bound) {
+      mean_row.push_back(format("%.0f", aggregate(bounds).mean));
+      mean_row.push_back(format("%.3f", 100 * aggregate(max_centre).mean));
+    }
+    table.addRow(mean_row);
     std::cout << "Free-space cover + exact region graph, " << maps.size() << " map(s), mode "
               << cb->mode << ", 1 thread (1T) and " << threads << " threads (NT); RSS: "
               << (per_map_rss ? "peak of each map's load and builds" : "peak of the process so far")
@@ -464,6 +516,10 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
                                            {"graph_ms", toJson(aggregate(graph1), true)},
                                            {"cover_ms_threads", toJson(aggregate(covern), true)},
                                            {"graph_ms_threads", toJson(aggregate(graphn), true)}};
+    if (cb->bound) {
+      out["methods"][cb->mode]["summary"]["region_lower_bound"] = toJson(aggregate(bounds));
+      out["methods"][cb->mode]["summary"]["max_centre_coverage"] = toJson(aggregate(max_centre));
+    }
     if (!cb->json.empty()) writeJson(out, cb->json);
   });
 }

@@ -226,35 +226,7 @@ void growCandidate(const OccupancyGrid& grid, std::uint32_t seed,
                    const DecompositionOptions& options, ConvexGridScratch& scratch,
                    Candidate& out) {
   out.region = growRegion(grid, grid.voxelOfIndex(seed), options, scratch);
-  out.centre_bits.assign((out.region.voxels.size() + 63) / 64, 0);
-  // The same test as HPolytope::contains, with the rows expressed per voxel step so that the
-  // hot loop over the grid needs no coordinate decoding or allocation.
-  const HPolytope& p = out.region.polytope_raw;
-  const int rows = p.rows();
-  const VoxelBox& box = out.region.box;
-  const Vec3 lo_centre = grid.centreOf(box.lo);
-  const double res = grid.resolutionM();
-  constexpr int kMaxRows = 32;
-  VOXROAD_ASSERT(rows <= kMaxRows, "growCandidate: unexpected polytope size");
-  double slack[kMaxRows], step[3][kMaxRows];
-  for (int r = 0; r < rows; ++r) {
-    slack[r] = p.b()[r] + kGeometryTolerance - p.A().row(r).dot(lo_centre);
-    for (int a = 0; a < 3; ++a)
-      step[a][r] = p.A()(r, a) * res;
-  }
-  const std::size_t nx = static_cast<std::size_t>(grid.nx());
-  const std::size_t plane = nx * static_cast<std::size_t>(grid.ny());
-  for (std::size_t i = 0; i < out.region.voxels.size(); ++i) {
-    const std::uint32_t v = out.region.voxels[i];
-    const int dz = static_cast<int>(v / plane) - box.lo.z;
-    const int dy = static_cast<int>((v % plane) / nx) - box.lo.y;
-    const int dx = static_cast<int>(v % nx) - box.lo.x;
-    bool inside = true;
-    for (int r = 0; r < rows && inside; ++r) {
-      inside = dx * step[0][r] + dy * step[1][r] + dz * step[2][r] <= slack[r];
-    }
-    if (inside) out.centre_bits[i / 64] |= std::uint64_t{1} << (i % 64);
-  }
+  out.centre_bits = gridCentresInside(grid, out.region);
 }
 
 // Chooses a subset of the accepted regions whose grids still contain every free voxel and

@@ -45,4 +45,9 @@ AlignedBox worldBox(const OccupancyGrid& grid, const VoxelBox& box);
 /// World-metre box of a single voxel.
 AlignedBox voxelWorldBox(const OccupancyGrid& grid, const Voxel& v);
 
+/// Which grid voxels' centres the raw polytope contains: bit i % 64 of word i / 64 is set when
+/// region.polytope_raw contains the centre of grid.voxelOfIndex(region.voxels[i]) (the test of
+/// HPolytope::contains, tolerance kGeometryTolerance, evaluated per voxel step of the grid box).
+std::vector<std::uint64_t> gridCentresInside(const OccupancyGrid& grid, const Region& region);
+
 }  // namespace voxroad
