@@ -22,30 +22,73 @@ double msSince(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
-/// Fills a CSR index with offsets of type Offset (32 or 64 bits).
+/// Voxels per block of the index build: a block's lists (about 9 regions per free voxel on the
+/// MovingAI maps) stay in the L2 cache while they are written.
+constexpr std::size_t kIndexBlockVoxels = 4096;
+
+/// Fills a CSR index with offsets of type Offset (32 or 64 bits), block by block of linear
+/// voxel indices, so that offsets and ids are written in order: each block takes the regions
+/// with voxels in it in ascending id order (each voxel's list comes out sorted), counts, then
+/// writes its lists, and moves every region on to the block of its next voxel. Writing region by
+/// region instead scatters into the whole index (on a 27 M voxel map with 179 M entries, most
+/// writes miss the cache).
 template <typename Offset>
 void fillIndex(const std::vector<Region>& regions, std::size_t grid_voxels,
-               std::vector<Offset>& offsets, std::vector<std::uint32_t>& ids) {
-  offsets.assign(grid_voxels + 1, 0);
-  for (const Region& r : regions) {
-    for (std::uint32_t v : r.voxels) {
-      VOXROAD_ASSERT(v < grid_voxels, "region voxel outside the map");
-      ++offsets[v + 1];
+               HugePageVector<Offset>& offsets, HugePageVector<std::uint32_t>& ids) {
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  std::size_t total = 0;
+  for (const Region& r : regions)
+    total += r.voxels.size();
+  offsets.resize(grid_voxels + 1);
+  ids.resize(total);
+  const std::size_t blocks = (grid_voxels + kIndexBlockVoxels - 1) / kIndexBlockVoxels;
+  // Regions waiting for a block: singly linked lists through next_region, one per block.
+  std::vector<std::uint32_t> head(blocks, kNone), next_region(regions.size(), kNone);
+  std::vector<std::size_t> cursor(regions.size(), 0);  // next voxel of each region
+  const auto queue = [&](std::uint32_t id) {
+    const std::vector<std::uint32_t>& voxels = regions[id].voxels;
+    if (cursor[id] == voxels.size()) return;
+    VOXROAD_ASSERT(voxels[cursor[id]] < grid_voxels, "region voxel outside the map");
+    const std::size_t block = voxels[cursor[id]] / kIndexBlockVoxels;
+    next_region[id] = head[block];
+    head[block] = id;
+  };
+  for (std::size_t id = regions.size(); id-- > 0;)
+    queue(static_cast<std::uint32_t>(id));
+  std::vector<std::uint32_t> here;
+  std::vector<Offset> fill(kIndexBlockVoxels);
+  Offset written = 0;
+  for (std::size_t block = 0; block < blocks; ++block) {
+    here.clear();
+    for (std::uint32_t id = head[block]; id != kNone; id = next_region[id])
+      here.push_back(id);
+    std::sort(here.begin(), here.end());
+    const std::size_t first = block * kIndexBlockVoxels;
+    const std::size_t last = std::min(grid_voxels, first + kIndexBlockVoxels);
+    std::fill(fill.begin(), fill.end(), 0);
+    for (const std::uint32_t id : here) {
+      const std::vector<std::uint32_t>& voxels = regions[id].voxels;
+      for (std::size_t k = cursor[id]; k < voxels.size() && voxels[k] < last; ++k)
+        ++fill[voxels[k] - first];
+    }
+    for (std::size_t i = 0; i < last - first; ++i) {
+      offsets[first + i] = written;
+      const Offset count = fill[i];
+      fill[i] = written;
+      written += count;
+    }
+    for (const std::uint32_t id : here) {
+      const std::vector<std::uint32_t>& voxels = regions[id].voxels;
+      std::size_t k = cursor[id];
+      for (; k < voxels.size() && voxels[k] < last; ++k)
+        ids[static_cast<std::size_t>(fill[voxels[k] - first]++)] = id;
+      VOXROAD_ASSERT(k == voxels.size() || voxels[k] >= last, "region voxels not increasing");
+      cursor[id] = k;
+      queue(id);
     }
   }
-  for (std::size_t i = 0; i < grid_voxels; ++i)
-    offsets[i + 1] += offsets[i];
-  ids.resize(static_cast<std::size_t>(offsets[grid_voxels]));
-  // Regions are visited in ascending id order, so each voxel's list comes out sorted. The
-  // cursor array reuses offsets[v] and is shifted back afterwards.
-  for (std::size_t id = 0; id < regions.size(); ++id) {
-    for (std::uint32_t v : regions[id].voxels) {
-      ids[static_cast<std::size_t>(offsets[v]++)] = static_cast<std::uint32_t>(id);
-    }
-  }
-  for (std::size_t i = grid_voxels; i > 0; --i)
-    offsets[i] = offsets[i - 1];
-  offsets[0] = 0;
+  offsets[grid_voxels] = written;
+  VOXROAD_ASSERT(static_cast<std::size_t>(written) == total, "region voxels not increasing");
 }
 
 /// Candidate pairs (a, b), a < b, sorted, of regions sharing a voxel. A stamp per region

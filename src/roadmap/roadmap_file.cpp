@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "voxroad/error.hpp"
+#include "voxroad/huge_page_allocator.hpp"
 
 namespace voxroad {
 
@@ -98,7 +99,7 @@ class Writer {
 /// problem and the byte offset.
 class Reader {
  public:
-  Reader(const std::string& path, const std::vector<std::uint8_t>& bytes, std::size_t end)
+  Reader(const std::string& path, const HugePageVector<std::uint8_t>& bytes, std::size_t end)
       : path_(path), bytes_(bytes), end_(end) {}
 
   template <typename... Args>
@@ -191,7 +192,7 @@ class Reader {
 
  private:
   const std::string& path_;
-  const std::vector<std::uint8_t>& bytes_;
+  const HugePageVector<std::uint8_t>& bytes_;
   std::size_t end_;
   std::size_t pos_ = 0;
 };
@@ -258,6 +259,11 @@ Region readRegion(Reader& in, std::size_t id, const Vec3i& dims, std::size_t vox
   const std::size_t limit = in.pos() + static_cast<std::size_t>(bytes);
   r.voxels.resize(static_cast<std::size_t>(count));
   std::uint64_t value = 0;
+  // The voxel's coordinates, carried along with the deltas (a division only when a delta
+  // leaves the row).
+  const auto nx = static_cast<std::uint64_t>(dims.x());
+  const auto ny = static_cast<std::uint64_t>(dims.y());
+  std::uint64_t x = 0, y = 0, z = 0;
   for (std::size_t i = 0; i < r.voxels.size(); ++i) {
     const std::uint64_t delta = in.varint(limit, "region voxels");
     if (i > 0 && delta == 0) in.fail("region ", id, " voxels are not strictly increasing");
@@ -266,10 +272,18 @@ Region readRegion(Reader& in, std::size_t id, const Vec3i& dims, std::size_t vox
     }
     value += delta;
     r.voxels[i] = static_cast<std::uint32_t>(value);
-    const Voxel v{static_cast<int>(value % dims.x()),
-                  static_cast<int>((value / dims.x()) % dims.y()),
-                  static_cast<int>(value / (static_cast<std::uint64_t>(dims.x()) * dims.y()))};
-    if (!r.box.contains(v)) in.fail("region ", id, " has a voxel outside its box");
+    x += delta;
+    if (x >= nx) {
+      y += x / nx;
+      x %= nx;
+      if (y >= ny) {
+        z += y / ny;
+        y %= ny;
+      }
+    }
+    if (!r.box.contains(Voxel{static_cast<int>(x), static_cast<int>(y), static_cast<int>(z)})) {
+      in.fail("region ", id, " has a voxel outside its box");
+    }
   }
   if (in.pos() != limit) in.fail("region ", id, " voxel bytes do not match their length");
   const std::uint64_t seed_linear =
@@ -283,11 +297,22 @@ Region readRegion(Reader& in, std::size_t id, const Vec3i& dims, std::size_t vox
   return r;
 }
 
-std::vector<std::uint8_t> readFile(const std::string& path) {
+HugePageVector<std::uint8_t> readFile(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
   if (!file) throwInputError("roadmap file '", path, "': cannot open for reading");
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(file)),
-                                  std::istreambuf_iterator<char>());
+  // One read of the whole file when its size is known (a regular file); byte by byte when it
+  // cannot seek (a pipe).
+  HugePageVector<std::uint8_t> bytes;
+  std::streamoff size = -1;
+  if (file.seekg(0, std::ios::end)) size = file.tellg();
+  if (size >= 0 && file.seekg(0, std::ios::beg)) {
+    bytes.resize(static_cast<std::size_t>(size));
+    file.read(reinterpret_cast<char*>(bytes.data()), size);
+    if (file.gcount() != size) throwInputError("roadmap file '", path, "': read error");
+  } else {
+    file.clear();
+    bytes.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+  }
   if (file.bad()) throwInputError("roadmap file '", path, "': read error");
   return bytes;
 }
@@ -389,7 +414,7 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
 }
 
 Roadmap loadRoadmap(const std::string& path) {
-  const std::vector<std::uint8_t> bytes = readFile(path);
+  const HugePageVector<std::uint8_t> bytes = readFile(path);
   constexpr std::size_t kPrefix = sizeof kMagic + 4;
   if (bytes.size() < kPrefix || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
     if (bytes.size() >= sizeof kMagic && std::memcmp(bytes.data(), kMagic, sizeof kMagic) == 0) {

@@ -311,6 +311,37 @@ INSTANTIATE_TEST_SUITE_P(RandomMaps, RegionGraphTest,
                                            MapCase{3, 12, 12, 12, 0.02, 60},
                                            MapCase{4, 20, 9, 7, 0.18, 120}));
 
+// The index is built block by block of 4096 voxels: voxel lists of arbitrary sorted sets (not
+// grown regions) spanning many blocks, with gaps, block-boundary voxels and an empty tail.
+TEST(VoxelRegionIndex, ManyBlocksMatchBruteForce) {
+  const std::size_t voxels = 5 * 4096 + 123;
+  TestRng rng{99};
+  std::vector<Region> regions(60);
+  for (Region& r : regions) {
+    const std::size_t first = rng.below(static_cast<int>(voxels - 20000));
+    for (std::size_t v = first; v < voxels - 300; v += 1 + rng.below(40))
+      r.voxels.push_back(static_cast<std::uint32_t>(v));
+  }
+  regions[0].voxels = {0, 4095, 4096, 8191, 8192, 12288};
+  regions[1].voxels = {4095};
+  const VoxelRegionIndex index(regions, voxels);
+  std::size_t total = 0;
+  for (const Region& r : regions)
+    total += r.voxels.size();
+  EXPECT_EQ(index.entries(), total);
+  for (std::size_t v = 0; v < voxels; ++v) {
+    std::vector<std::uint32_t> expected;
+    for (std::size_t i = 0; i < regions.size(); ++i) {
+      if (std::binary_search(regions[i].voxels.begin(), regions[i].voxels.end(),
+                             static_cast<std::uint32_t>(v))) {
+        expected.push_back(static_cast<std::uint32_t>(i));
+      }
+    }
+    const auto span = index.regionsAt(v);
+    ASSERT_EQ(std::vector<std::uint32_t>(span.begin(), span.end()), expected) << "voxel " << v;
+  }
+}
+
 TEST(RegionGraph, EmptyRegionSetGivesEmptyGraph) {
   const OccupancyGrid grid(4, 4, 4, 0.5);
   GraphStats stats;

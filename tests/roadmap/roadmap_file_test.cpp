@@ -2,6 +2,7 @@
 // version, truncation at many lengths, flipped bytes, corrupted counts and fields); each error
 // must be an InputError naming the file and the problem.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <cstdint>
@@ -11,6 +12,7 @@
 #include <iterator>
 #include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "graph/graph_test_maps.hpp"
@@ -207,6 +209,39 @@ TEST_F(RoadmapFileTest, RoundTripIsIdentical) {
   const std::string again = (dir_ / "again.vrm").string();
   saveRoadmap(loaded, again);
   EXPECT_EQ(loadRoadmap(again).regions.size(), loaded.regions.size());
+}
+
+// A file whose size is unknown until read (a pipe, as with `voxroad info <(...)`) is read to
+// its end; the truncated pipe still fails the checks.
+TEST_F(RoadmapFileTest, ReadsFromAPipe) {
+  for (const bool truncated : {false, true}) {
+    const std::string fifo = (dir_ / (truncated ? "short.fifo" : "whole.fifo")).string();
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+    const std::size_t n = truncated ? bytes_.size() / 2 : bytes_.size();
+    std::thread writer([&] {
+      std::ofstream out(fifo, std::ios::binary);
+      out.write(reinterpret_cast<const char*>(bytes_.data()), static_cast<std::streamsize>(n));
+    });
+    // The reader takes the whole stream before it checks anything, so the writer never
+    // blocks; join before asserting.
+    std::size_t regions = 0, entries = 0;
+    std::string error;
+    try {
+      const Roadmap loaded = loadRoadmap(fifo);
+      regions = loaded.regions.size();
+      entries = loaded.index.entries();
+    } catch (const InputError& e) {
+      error = e.what();
+    }
+    writer.join();
+    if (truncated) {
+      EXPECT_NE(error.find("truncated"), std::string::npos) << error;
+    } else {
+      EXPECT_EQ(error, "");
+      EXPECT_EQ(regions, roadmap_.regions.size());
+      EXPECT_EQ(entries, roadmap_.index.entries());
+    }
+  }
 }
 
 TEST_F(RoadmapFileTest, MissingFile) {

@@ -20,6 +20,7 @@
 #include "voxroad/decomp/region.hpp"
 #include "voxroad/geometry/hpolytope.hpp"
 #include "voxroad/grid/occupancy_grid.hpp"
+#include "voxroad/huge_page_allocator.hpp"
 
 namespace voxroad {
 
@@ -58,9 +59,10 @@ class VoxelRegionIndex {
  private:
   std::size_t grid_voxels_ = 0;
   bool wide_ = false;  ///< offsets64_ in use instead of offsets32_
-  std::vector<std::uint32_t> offsets32_;
-  std::vector<std::uint64_t> offsets64_;
-  std::vector<std::uint32_t> ids_;
+  // Hundreds of MB on large maps: huge pages make their first touch far cheaper.
+  HugePageVector<std::uint32_t> offsets32_;
+  HugePageVector<std::uint64_t> offsets64_;
+  HugePageVector<std::uint32_t> ids_;
 };
 
 /// Vertex property: the id (index into the region vector) of the vertex's region.
