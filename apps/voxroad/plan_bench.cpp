@@ -350,6 +350,7 @@ struct PlanBenchArgs {
   double robot_radius_m = 0.0;
   std::vector<std::string> planners;  ///< empty: all
   int alternatives = PlannerOptions{}.alternatives;
+  double heuristic_weight = PlannerOptions{}.heuristic_weight;
   bool exact_search = false;
   MapArgs map;
 };
@@ -416,6 +417,9 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
                  "voxroad: re-searches with refined transition points")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  bp->add_option("--heuristic-weight", a->heuristic_weight,
+                 "voxroad: weight >= 1 on the search heuristic (1: plain A*)")
+      ->capture_default_str();
   bp->add_flag("--exact-search", a->exact_search,
                "voxroad: A* with one state per (edge, direction) instead of per region");
   bp->add_option("--json", a->json, "Write the results as JSON");
@@ -441,6 +445,10 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
                 {"queries_per_map", a->queries},
                 {"budgets_s", a->budgets_s},
                 {"crop_margin_voxels", a->map.crop_margin_voxels},
+                {"voxroad_options",
+                 {{"alternatives", a->alternatives},
+                  {"heuristic_weight", a->heuristic_weight},
+                  {"exact_transition_search", a->exact_search}}},
                 {"maps", json::array()}};
     std::vector<std::string> keys;
     std::vector<Summary> pooled;
@@ -490,7 +498,9 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
       MethodRun vox{"voxroad", "voxroad", false, 0.0, {}};
       PlannerOptions po;
       po.alternatives = a->alternatives;
+      po.heuristic_weight = a->heuristic_weight;
       po.exact_transition_search = a->exact_search;
+      po.validate();
       for (const Query& q : queries) {
         Outcome o;
         const Clock::time_point t0 = Clock::now();

@@ -27,6 +27,7 @@ struct PlanArgs {
   std::string json;
   double time_limit_s = 1.0;
   int alternatives = 3;
+  double heuristic_weight = PlannerOptions{}.heuristic_weight;
 };
 
 std::string pointText(const Vec3& p) {
@@ -98,11 +99,15 @@ void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& g
   plan->add_option("--alternatives", args->alternatives,
                    "Re-searches with refined transition points")
       ->capture_default_str();
+  plan->add_option("--heuristic-weight", args->heuristic_weight,
+                   "Weight >= 1 on the search heuristic (1: plain A*)")
+      ->capture_default_str();
   plan->callback([args]() {
     const Roadmap rm = loadRoadmap(args->path);
     PlannerOptions options;
     options.time_limit_s = args->time_limit_s;
     options.alternatives = args->alternatives;
+    options.heuristic_weight = args->heuristic_weight;
     options.validate();
     const Vec3 from(args->from[0], args->from[1], args->from[2]);
     const Vec3 to(args->to[0], args->to[1], args->to[2]);

@@ -169,6 +169,8 @@ RoadmapPlanner::RoadmapPlanner(const ob::SpaceInformationPtr& si,
   specs_.recognizedGoal = ob::GOAL_SAMPLEABLE_REGION;
   declareParam<int>("alternatives", this, &RoadmapPlanner::setAlternatives,
                     &RoadmapPlanner::getAlternatives, "0:1:20");
+  declareParam<double>("heuristic_weight", this, &RoadmapPlanner::setHeuristicWeight,
+                       &RoadmapPlanner::getHeuristicWeight, "1:0.01:3");
   declareParam<double>("refine_tolerance", this, &RoadmapPlanner::setRefineTolerance,
                        &RoadmapPlanner::getRefineTolerance, "1e-9:1e-6:1e-2");
   declareParam<int>("refine_max_sweeps", this, &RoadmapPlanner::setRefineMaxSweeps,
@@ -196,6 +198,10 @@ void RoadmapPlanner::setOptions(const PlannerOptions& options) {
 
 void RoadmapPlanner::setAlternatives(int alternatives) {
   setOption(&PlannerOptions::alternatives, alternatives);
+}
+
+void RoadmapPlanner::setHeuristicWeight(double weight) {
+  setOption(&PlannerOptions::heuristic_weight, weight);
 }
 
 void RoadmapPlanner::setRefineTolerance(double tolerance_m) {

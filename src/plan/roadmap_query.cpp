@@ -234,6 +234,9 @@ void PlannerOptions::validate() const {
     throwInputError("planner option time_limit_s: expected a finite value > 0, got ", time_limit_s);
   if (alternatives < 0)
     throwInputError("planner option alternatives: expected >= 0, got ", alternatives);
+  if (!(std::isfinite(heuristic_weight) && heuristic_weight >= 1.0))
+    throwInputError("planner option heuristic_weight: expected a finite value >= 1, got ",
+                    heuristic_weight);
   if (!(std::isfinite(refine_tolerance_m) && refine_tolerance_m > 0.0))
     throwInputError("planner option refine_tolerance_m: expected a finite value > 0, got ",
                     refine_tolerance_m);
@@ -429,8 +432,9 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
   // Joining segments' lengths (zero for an end inside its regions).
   const auto startOffset = [&](std::size_t i) { return (start - s.points[i]).norm(); };
   const auto goalOffset = [&](std::size_t i) { return (goal - g.points[i]).norm(); };
-  // Admissible and consistent: every path ends at the goal.
-  const auto h = [&](const Vec3& x) { return (x - goal).norm(); };
+  // Admissible and consistent (times heuristic_weight): every path ends at the goal.
+  const double weight = options.heuristic_weight;
+  const auto h = [&](const Vec3& x) { return weight * (x - goal).norm(); };
 
   // Transition point of each edge: its witness, or the refined waypoint of an earlier sequence
   // (alternatives), kept in `overrides` (a few dozen edges: no per-edge array to clear).
@@ -631,12 +635,14 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
     std::fill(rcost.begin(), rcost.end(), std::numeric_limits<double>::infinity());
     std::fill(rclosed.begin(), rclosed.end(), 0);
     lazy_pool.clear();
-    // Lazy evaluation: an expanded region's arcs get a lower bound of their cost (the distance
-    // to the intersection of the two regions' boxes) and are kept in a heap by it; only the
-    // cheapest unevaluated arc of each region is queued. When it reaches the top of the queue its
-    // transition point is computed, it is queued again with its true cost, and the region's
-    // next arc is queued. Bounds never exceed true costs, so regions are closed as by an eager
-    // search, with a fraction of the transition points and queue operations.
+    // Lazy evaluation: an expanded region's arcs get an estimate of their f (a lower bound of
+    // the cost, the distance to the intersection of the two regions' boxes, plus the heuristic
+    // at that nearest box point) and are kept in a heap by it; only the cheapest unevaluated arc
+    // of each region is queued. When it reaches the top of the queue its transition point is
+    // computed, it is queued again with its true cost, and the region's next arc is queued. The
+    // heuristic part is not a bound (another point of the box may be nearer the target), so
+    // this is not an exact A* over the search's own costs; the admissible estimate was measured
+    // and gave longer paths after refinement (docs/planning.md).
     struct Item {
       double f;
       int node;
@@ -668,7 +674,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
       open[i] = x;
     };
     const int goal_node = static_cast<int>(region_count);
-    const auto hTo = [&](const Vec3& x) { return (x - target).norm(); };
+    const auto hTo = [&](const Vec3& x) { return weight * (x - target).norm(); };
     for (std::size_t i = 0; i < from.regions.size(); ++i) {
       const auto r = static_cast<std::size_t>(from.regions[i]);
       rcost[r] = (from_point - from.points[i]).norm();

@@ -137,6 +137,9 @@ TEST_F(OmplPlanner, PlannerDataAndParams) {
   }
   EXPECT_TRUE(s.planner->params().setParam("alternatives", "5"));
   EXPECT_EQ(s.planner->getAlternatives(), 5);
+  EXPECT_DOUBLE_EQ(s.planner->getHeuristicWeight(), PlannerOptions{}.heuristic_weight);
+  EXPECT_TRUE(s.planner->params().setParam("heuristic_weight", "1.2"));
+  EXPECT_DOUBLE_EQ(s.planner->getHeuristicWeight(), 1.2);
   EXPECT_TRUE(s.planner->params().setParam("refine_tolerance", "1e-5"));
   EXPECT_DOUBLE_EQ(s.planner->getRefineTolerance(), 1e-5);
   EXPECT_TRUE(s.planner->getPullTransitions());

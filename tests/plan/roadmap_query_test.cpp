@@ -166,6 +166,16 @@ TEST(RoadmapQuery, UnreachableAndBadEnds) {
   bad = PlannerOptions{};
   bad.alternatives = -1;
   EXPECT_THROW(bad.validate(), InputError);
+  bad = PlannerOptions{};
+  bad.heuristic_weight = 0.9;
+  try {
+    bad.validate();
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("heuristic_weight: expected a finite value >= 1, got 0.9"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(RoadmapQuery, InflatedMapStatuses) {
@@ -268,17 +278,25 @@ TEST(RoadmapQuery, SequenceSearchNearBruteForceOnSmallRoadmaps) {
   // search with one alternative (pulled transitions, backward search, shortcuts) must find a
   // path within 1 mm of the best of them on most queries, never far above it, and clearly more
   // often than the plain witness search; the default (no alternative) nearly as often.
+  // The search itself is judged with plain A* (heuristic weight 1); the default weighted
+  // search is checked separately against its own measured bounds.
   int queries = 0;
   int near_one = 0;
+  int near_unweighted = 0;
   int near_default = 0;
   int near_plain = 0;
   double worst_ratio = 0.0;
+  double worst_unweighted_ratio = 0.0;
   double worst_default_ratio = 0.0;
   PlannerOptions one;
   one.alternatives = 1;
+  one.heuristic_weight = 1.0;
+  PlannerOptions unweighted;
+  unweighted.heuristic_weight = 1.0;
   PlannerOptions plain;
   plain.pull_transitions = false;
   plain.alternatives = 0;
+  plain.heuristic_weight = 1.0;
   for (std::uint64_t seed = 0; seed < 6; ++seed) {
     const OccupancyGrid g = test::graphTestMap(seed + 40, 10, 8, 4, 0.1);
     const Roadmap rm = buildOn(g);
@@ -297,21 +315,29 @@ TEST(RoadmapQuery, SequenceSearchNearBruteForceOnSmallRoadmaps) {
       near_one += r.length_m <= brute + 1e-3 ? 1 : 0;
       near_plain += query.plan(a, b, plain).length_m <= brute + 1e-3 ? 1 : 0;
       worst_ratio = std::max(worst_ratio, r.length_m / brute);
+      const double unweighted_length = query.plan(a, b, unweighted).length_m;
+      near_unweighted += unweighted_length <= brute + 1e-3 ? 1 : 0;
+      worst_unweighted_ratio = std::max(worst_unweighted_ratio, unweighted_length / brute);
       const double default_length = query.plan(a, b, PlannerOptions{}).length_m;
       near_default += default_length <= brute + 1e-3 ? 1 : 0;
       worst_default_ratio = std::max(worst_default_ratio, default_length / brute);
     }
   }
   ASSERT_GT(queries, 30);
-  // Measured: one alternative 66 / 72 within 1 mm, worst 1.1 % above; the witness search
-  // without alternatives (straight-line walk and shortcuts included): 55 / 72; the default (no
-  // alternative): 61 / 72, worst 7.1 % above.
+  // Measured (weight 1): one alternative 66 / 72 within 1 mm, worst 1.1 % above; the witness
+  // search without alternatives (straight-line walk and shortcuts included): 55 / 72; no
+  // alternative: 61 / 72, worst 7.1 % above. The default (weight 1.05, no alternative):
+  // 63 / 72 within 1 mm, worst 11.6 % above (a sequence within 5 % of the best search cost that
+  // refines worse: the price of the weight, 0.1-0.3 % of mean length on the benchmark maps).
   EXPECT_GE(near_one, static_cast<int>(0.85 * queries)) << near_one << "/" << queries;
   EXPECT_LE(worst_ratio, 1.02);
   EXPECT_GT(near_one, near_plain + queries / 10) << "plain " << near_plain << "/" << queries;
+  EXPECT_GE(near_unweighted, static_cast<int>(0.8 * queries)) << near_unweighted << "/" << queries;
+  EXPECT_GT(near_unweighted, near_plain) << "plain " << near_plain << "/" << queries;
+  EXPECT_LE(worst_unweighted_ratio, 1.1);
   EXPECT_GE(near_default, static_cast<int>(0.8 * queries)) << near_default << "/" << queries;
   EXPECT_GT(near_default, near_plain) << "plain " << near_plain << "/" << queries;
-  EXPECT_LE(worst_default_ratio, 1.1);
+  EXPECT_LE(worst_default_ratio, 1.15);
 }
 
 // ---- refinement against known and brute-force optima on hand-made box regions ----------------

@@ -120,6 +120,8 @@ class RoadmapPlanner : public ompl::base::Planner {
 
   void setAlternatives(int alternatives);
   int getAlternatives() const { return options_.alternatives; }
+  void setHeuristicWeight(double weight);
+  double getHeuristicWeight() const { return options_.heuristic_weight; }
   void setRefineTolerance(double tolerance_m);
   double getRefineTolerance() const { return options_.refine_tolerance_m; }
   void setRefineMaxSweeps(int sweeps);

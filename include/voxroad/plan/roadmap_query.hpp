@@ -37,6 +37,11 @@ struct PlannerOptions {
   /// roadmaps one alternative helps the worst case (1.1 % instead of 7.1 % above;
   /// docs/planning.md). `voxroad plan` uses 3.
   int alternatives = 0;
+  /// Weight w >= 1 on the A* heuristic (weighted A*): the search then settles for a region
+  /// sequence whose search cost is within w of the best one's and expands far fewer regions
+  /// on long queries. 1 = plain A*. Refinement removes most of the difference: default 1.05,
+  /// measured on the MovingAI and forest maps in docs/planning.md.
+  double heuristic_weight = 1.05;
   /// Refinement stops when a full sweep over the waypoints shortens the path by less than this
   /// (metres, > 0). Each waypoint subproblem is solved exactly (closed-form candidates).
   double refine_tolerance_m = 1e-4;
