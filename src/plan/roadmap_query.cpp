@@ -274,18 +274,33 @@ const char* toString(PlanStatus status) {
 }
 
 struct RoadmapQuery::Impl {
+  /// 32 bytes: the search scans every arc of each expanded region (about 70 on BC1) and
+  /// evaluates few, so only what the scan needs is here (the witness is read by edge).
   struct Arc {
     int to;
     int edge;
-    Vec3 witness;  ///< the edge's witness, kept here so that a region's arcs are read in order
     /// The intersection of the two regions' grid boxes (which contains the polytopes'
     /// intersection), rounded outwards to float: the search's lower bounds.
     Eigen::Vector3f lo;
     Eigen::Vector3f hi;
   };
-  std::vector<std::vector<Arc>> adjacency;  ///< per region
-  std::vector<Vec3> witness;                ///< per edge
-  std::vector<std::pair<int, int>> ends;    ///< per edge (u, v)
+  /// The arcs of every region, region r's in arcs[arc_begin[r] .. arc_begin[r + 1]).
+  std::vector<Arc> arcs;
+  std::vector<std::size_t> arc_begin;
+  struct ArcRange {
+    const Arc* first;
+    const Arc* last;
+    const Arc* begin() const { return first; }
+    const Arc* end() const { return last; }
+    std::size_t size() const { return static_cast<std::size_t>(last - first); }
+    const Arc& operator[](std::size_t k) const { return first[k]; }
+  };
+  ArcRange arcsOf(int r) const {
+    const auto i = static_cast<std::size_t>(r);
+    return {arcs.data() + arc_begin[i], arcs.data() + arc_begin[i + 1]};
+  }
+  std::vector<Vec3> witness;              ///< per edge
+  std::vector<std::pair<int, int>> ends;  ///< per edge (u, v)
   /// Rows (normal, offset) of every region's polytope, packed: region r owns
   /// rows[row_begin[r] .. row_begin[r + 1]).
   std::vector<Eigen::Vector4d> rows;
@@ -299,7 +314,6 @@ RoadmapQuery::RoadmapQuery(const Roadmap& roadmap)
       roadmap.index.gridVoxels() != roadmap.map.voxelCount()) {
     throwInputError("roadmap query: the roadmap's index is not current (call rebuildIndex())");
   }
-  impl_->adjacency.resize(n);
   impl_->row_begin.reserve(n + 1);
   // World box of every region's convex grid, which contains its polytope (the six box faces
   // are among its rows).
@@ -317,6 +331,17 @@ RoadmapQuery::RoadmapQuery(const Roadmap& roadmap)
     }
   }
   impl_->row_begin.push_back(impl_->rows.size());
+  // Arcs in edge order per region (both directions of each edge), laid out by region.
+  std::vector<std::size_t>& arc_begin = impl_->arc_begin;
+  arc_begin.assign(n + 1, 0);
+  for (auto [it, end] = boost::edges(roadmap.graph); it != end; ++it) {
+    ++arc_begin[boost::source(*it, roadmap.graph) + 1];
+    ++arc_begin[boost::target(*it, roadmap.graph) + 1];
+  }
+  for (std::size_t r = 0; r < n; ++r)
+    arc_begin[r + 1] += arc_begin[r];
+  impl_->arcs.resize(arc_begin[n]);
+  std::vector<std::size_t> fill(arc_begin.begin(), arc_begin.end() - 1);
   for (auto [it, end] = boost::edges(roadmap.graph); it != end; ++it) {
     const int u = static_cast<int>(boost::source(*it, roadmap.graph));
     const int v = static_cast<int>(boost::target(*it, roadmap.graph));
@@ -333,9 +358,8 @@ RoadmapQuery::RoadmapQuery(const Roadmap& roadmap)
       lo_f[k] = std::nextafter(static_cast<float>(lo[k]), -std::numeric_limits<float>::infinity());
       hi_f[k] = std::nextafter(static_cast<float>(hi[k]), std::numeric_limits<float>::infinity());
     }
-    const Vec3& w = impl_->witness.back();
-    impl_->adjacency[static_cast<std::size_t>(u)].push_back({v, e, w, lo_f, hi_f});
-    impl_->adjacency[static_cast<std::size_t>(v)].push_back({u, e, w, lo_f, hi_f});
+    impl_->arcs[fill[static_cast<std::size_t>(u)]++] = {v, e, lo_f, hi_f};
+    impl_->arcs[fill[static_cast<std::size_t>(v)]++] = {u, e, lo_f, hi_f};
   }
 }
 
@@ -452,7 +476,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
   // clipping), then slid along the face(s) that stopped it: at most three moves.
   const auto pulledTransition = [&](const Impl::Arc& arc, int from, const Vec3& here,
                                     const Vec3& target) -> Vec3 {
-    Vec3 x = overrides.empty() ? arc.witness : transitionOf(arc.edge);
+    Vec3 x = transitionOf(arc.edge);
     const Vec3 d = target - here;
     const double dd = d.squaredNorm();
     Vec3 blocked[2];
@@ -565,7 +589,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
         }
       }
       const int via = state >= first_start ? -1 : static_cast<int>(state / 2);
-      for (const Impl::Arc& arc : impl_->adjacency[static_cast<std::size_t>(region)]) {
+      for (const Impl::Arc& arc : impl_->arcsOf(region)) {
         if (arc.edge == via) continue;
         const auto& e = impl_->ends[static_cast<std::size_t>(arc.edge)];
         const std::size_t next =
@@ -709,7 +733,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
       if (item.from >= 0) {
         // Evaluate the arc item.from -> r.
         const auto p = static_cast<std::size_t>(item.from);
-        const Impl::Arc& arc = impl_->adjacency[p][static_cast<std::size_t>(item.arc)];
+        const Impl::Arc& arc = impl_->arcsOf(item.from)[static_cast<std::size_t>(item.arc)];
         const Vec3& here = rpoint[p];
         const Vec3 there = options.pull_transitions ? pulledTransition(arc, item.from, here, target)
                                                     : transitionOf(arc.edge);
@@ -747,7 +771,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
           push({c, goal_node, -1, -1});
         }
       }
-      const auto& arcs = impl_->adjacency[static_cast<std::size_t>(r)];
+      const Impl::ArcRange arcs = impl_->arcsOf(r);
       lazy_begin[static_cast<std::size_t>(r)] = lazy_pool.size();
       for (std::size_t k = 0; k < arcs.size(); ++k) {
         const auto next = static_cast<std::size_t>(arcs[k].to);
@@ -944,7 +968,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
       if (j < m) {
         out.points.push_back(pts[j]);
         int edge = -1;
-        for (const Impl::Arc& arc : impl_->adjacency[static_cast<std::size_t>(region)]) {
+        for (const Impl::Arc& arc : impl_->arcsOf(region)) {
           if (arc.to == c.sequence[j]) edge = arc.edge;
         }
         out.edges.push_back(edge);
