@@ -157,17 +157,18 @@ TEST_P(RegionGraphTest, LargerMinimumOverlapDropsThinEdges) {
     EXPECT_GT(r.e.overlap_radius_m, 0.1);
 }
 
-TEST_P(RegionGraphTest, IndexMatchesBruteForce) {
-  const VoxelRegionIndex index(regions_, grid_.size());
+// Every voxel's ids equal the regions (ascending) whose voxel list holds it.
+void expectIndexMatchesBruteForce(const VoxelRegionIndex& index, const std::vector<Region>& regions,
+                                  std::size_t voxels) {
   std::size_t total = 0;
-  for (const Region& r : regions_)
+  for (const Region& r : regions)
     total += r.voxels.size();
   EXPECT_EQ(index.entries(), total);
-  EXPECT_EQ(index.gridVoxels(), grid_.size());
-  for (std::size_t v = 0; v < grid_.size(); ++v) {
+  EXPECT_EQ(index.gridVoxels(), voxels);
+  for (std::size_t v = 0; v < voxels; ++v) {
     std::vector<std::uint32_t> expected;
-    for (std::size_t i = 0; i < regions_.size(); ++i) {
-      if (std::binary_search(regions_[i].voxels.begin(), regions_[i].voxels.end(),
+    for (std::size_t i = 0; i < regions.size(); ++i) {
+      if (std::binary_search(regions[i].voxels.begin(), regions[i].voxels.end(),
                              static_cast<std::uint32_t>(v))) {
         expected.push_back(static_cast<std::uint32_t>(i));
       }
@@ -175,6 +176,11 @@ TEST_P(RegionGraphTest, IndexMatchesBruteForce) {
     const auto span = index.regionsAt(v);
     ASSERT_EQ(std::vector<std::uint32_t>(span.begin(), span.end()), expected) << "voxel " << v;
   }
+}
+
+TEST_P(RegionGraphTest, IndexMatchesBruteForce) {
+  const VoxelRegionIndex index(regions_, grid_.size());
+  expectIndexMatchesBruteForce(index, regions_, grid_.size());
 }
 
 TEST_P(RegionGraphTest, LocateMatchesBruteForce) {
@@ -325,21 +331,7 @@ TEST(VoxelRegionIndex, ManyBlocksMatchBruteForce) {
   regions[0].voxels = {0, 4095, 4096, 8191, 8192, 12288};
   regions[1].voxels = {4095};
   const VoxelRegionIndex index(regions, voxels);
-  std::size_t total = 0;
-  for (const Region& r : regions)
-    total += r.voxels.size();
-  EXPECT_EQ(index.entries(), total);
-  for (std::size_t v = 0; v < voxels; ++v) {
-    std::vector<std::uint32_t> expected;
-    for (std::size_t i = 0; i < regions.size(); ++i) {
-      if (std::binary_search(regions[i].voxels.begin(), regions[i].voxels.end(),
-                             static_cast<std::uint32_t>(v))) {
-        expected.push_back(static_cast<std::uint32_t>(i));
-      }
-    }
-    const auto span = index.regionsAt(v);
-    ASSERT_EQ(std::vector<std::uint32_t>(span.begin(), span.end()), expected) << "voxel " << v;
-  }
+  expectIndexMatchesBruteForce(index, regions, voxels);
 }
 
 TEST(RegionGraph, EmptyRegionSetGivesEmptyGraph) {
