@@ -15,6 +15,37 @@
 namespace voxroad {
 
 namespace {
+
+// Morton (Z-order) code of a voxel-box centre: x, y, z bits interleaved (21 bits each, enough
+// for 2^20 voxels per axis since the centre is taken as lo + hi).
+std::uint64_t mortonKey(const VoxelBox& box) {
+  const auto spread = [](std::uint64_t v) {
+    v &= 0x1FFFFF;
+    v = (v | v << 32) & 0x1F00000000FFFFULL;
+    v = (v | v << 16) & 0x1F0000FF0000FFULL;
+    v = (v | v << 8) & 0x100F00F00F00F00FULL;
+    v = (v | v << 4) & 0x10C30C30C30C30C3ULL;
+    v = (v | v << 2) & 0x1249249249249249ULL;
+    return v;
+  };
+  return spread(static_cast<std::uint64_t>(box.lo.x + box.hi.x)) |
+         spread(static_cast<std::uint64_t>(box.lo.y + box.hi.y)) << 1 |
+         spread(static_cast<std::uint64_t>(box.lo.z + box.hi.z)) << 2;
+}
+
+// Regions in Z-order of their boxes (stable): regions close in space get close ids, so the
+// per-region arrays of the graph build and of the queries are read with locality.
+void sortSpatially(std::vector<Region>& regions) {
+  std::vector<std::pair<std::uint64_t, std::size_t>> keys(regions.size());
+  for (std::size_t i = 0; i < regions.size(); ++i)
+    keys[i] = {mortonKey(regions[i].box), i};
+  std::sort(keys.begin(), keys.end());
+  std::vector<Region> sorted;
+  sorted.reserve(regions.size());
+  for (const auto& k : keys)
+    sorted.push_back(std::move(regions[k.second]));
+  regions = std::move(sorted);
+}
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -238,6 +269,7 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
 
   t0 = std::chrono::steady_clock::now();
   roadmap.regions = coverFreeSpace(grid, options.cover, &s.cover, progress);
+  sortSpatially(roadmap.regions);
   s.cover_ms = msSince(t0);
 
   // The edges stay a plain sorted list until the repair is done; the Boost graph is built once.

@@ -4,8 +4,10 @@
 
 #include <set>
 #include <utility>
+#include <vector>
 
 #include "graph/graph_test_maps.hpp"
+#include "voxroad/cover/cover.hpp"
 #include "voxroad/decomp/region_checks.hpp"
 #include "voxroad/grid/free_components.hpp"
 #include "voxroad/roadmap/build_roadmap.hpp"
@@ -134,6 +136,37 @@ TEST(BuildRoadmap, RobotRadiusInflatesFirstAndThreadsDoNotChangeTheOutput) {
   for (std::size_t i = 0; i < g.size(); ++i)
     occupied += a.isOccupied(i) ? 1 : 0;
   EXPECT_GT(occupied, g.countOccupied());
+}
+
+// The roadmap keeps the cover's regions, reordered along a Z-order curve of their boxes:
+// consecutive ids are much closer in space than in the cover's selection order.
+TEST(BuildRoadmap, RegionsAreTheCoversInSpatialOrder) {
+  const OccupancyGrid g = test::graphTestMap(3, 40, 30, 12, 0.06);
+  RoadmapOptions options;
+  options.cover.threads = 1;
+  RoadmapStats s;
+  const Roadmap rm = buildRoadmap(g, options, &s);
+  const std::vector<Region> cover = coverFreeSpace(g, options.cover);
+  ASSERT_GT(cover.size(), 50u);
+  ASSERT_EQ(static_cast<std::size_t>(s.cover.regions), cover.size());
+  std::multiset<std::vector<std::uint32_t>> from_cover, in_roadmap;
+  for (std::size_t i = 0; i < cover.size(); ++i) {
+    from_cover.insert(cover[i].voxels);
+    in_roadmap.insert(rm.regions[i].voxels);
+  }
+  EXPECT_EQ(in_roadmap, from_cover);
+  const auto meanStep = [](const std::vector<Region>& regions, std::size_t n) {
+    double sum = 0.0;
+    for (std::size_t i = 1; i < n; ++i) {
+      const VoxelBox& a = regions[i - 1].box;
+      const VoxelBox& b = regions[i].box;
+      sum += Vec3(a.lo.x + a.hi.x - b.lo.x - b.hi.x, a.lo.y + a.hi.y - b.lo.y - b.hi.y,
+                  a.lo.z + a.hi.z - b.lo.z - b.hi.z)
+                 .norm();
+    }
+    return sum / static_cast<double>(n - 1);
+  };
+  EXPECT_LT(meanStep(rm.regions, cover.size()), 0.5 * meanStep(cover, cover.size()));
 }
 
 TEST(BuildRoadmap, InvalidOptionsNameTheField) {

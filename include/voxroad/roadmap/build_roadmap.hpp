@@ -56,7 +56,10 @@ struct RoadmapStats {
   double total_ms = 0.0;         ///< whole call
 };
 
-/// Builds a roadmap of `map` (obstacles inflated by options.robot_radius_m first).
+/// Builds a roadmap of `map` (obstacles inflated by options.robot_radius_m first). Region ids:
+/// the cover's regions in Z-order (Morton code) of their grid boxes, then the bridges. Nearby
+/// regions get nearby ids, so the per-region arrays of the graph build and of the queries are
+/// read with locality (BC1: graph 11.2 -> 6.0 s, bridges 4.5 -> 3.0 s; docs/benchmarks.md §2).
 /// @param progress optional callback with the fraction done (0..1) of the cover.
 /// @throws InputError if the options are invalid.
 Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options,
