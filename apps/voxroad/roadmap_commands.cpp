@@ -60,13 +60,15 @@ struct BuildArgs {
   double robot_radius_m = 0.0;
   std::string mode = "shape_aware";
   int max_expansions = -1;
+  int centre_repair_radius = 0;
   int threads = 0;
   std::string json;
 };
 
 RoadmapOptions roadmapOptions(const std::string& mode, int max_expansions, int threads,
-                              double robot_radius_m) {
+                              double robot_radius_m, int centre_repair_radius) {
   RoadmapOptions o;
+  o.cover.centre_repair_radius = centre_repair_radius;
   o.robot_radius_m = robot_radius_m;
   o.cover.decomposition.mode = parseExpansionMode(mode);
   if (max_expansions >= 0) o.cover.decomposition.max_expansions = max_expansions;
@@ -160,12 +162,17 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
   build->add_option("--mode", args->mode, "legacy | shape_aware")->capture_default_str();
   build->add_option("--max-expansions,-n", args->max_expansions,
                     "Face attempts per region (default: the cover's)");
+  build
+      ->add_option("--centre-repair", args->centre_repair_radius,
+                   "Regrow near centres the cover's polytopes miss, within this radius (0-3 "
+                   "voxels; docs/cover.md)")
+      ->capture_default_str();
   build->add_option("--threads", args->threads, "Threads (0: all cores)")->capture_default_str();
   build->add_option("--json", args->json, "Write build statistics as JSON");
   build->callback([args, &global]() {
     const OccupancyGrid map = loadMap(args->map);
-    RoadmapOptions options =
-        roadmapOptions(args->mode, args->max_expansions, args->threads, args->robot_radius_m);
+    RoadmapOptions options = roadmapOptions(args->mode, args->max_expansions, args->threads,
+                                            args->robot_radius_m, args->centre_repair_radius);
     options.source = args->map.path.empty() ? mapName(args->map) : args->map.path;
     ProgressBar bar("cover", 1000, !global.quiet);
     RoadmapStats stats;
@@ -294,6 +301,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     int threads = 0;
     std::string mode = "shape_aware";
     int max_expansions = -1;
+    int centre_repair_radius = 0;
     double robot_radius_m = 0.0;
     bool bound = false;
     std::string json;
@@ -312,6 +320,9 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       ->capture_default_str();
   bc->add_option("--mode", cb->mode, "legacy | shape_aware")->capture_default_str();
   bc->add_option("--max-expansions,-n", cb->max_expansions, "Face attempts per region");
+  bc->add_option("--centre-repair", cb->centre_repair_radius,
+                 "Regrow near centres the cover's polytopes miss, within this radius (0-3 voxels)")
+      ->capture_default_str();
   bc->add_option("--robot-radius", cb->robot_radius_m, "Obstacle inflation (m)")
       ->capture_default_str();
   bc->add_flag("--bound", cb->bound,
@@ -408,9 +419,13 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - map_start)
               .count();
       RoadmapStats one, many;
-      const Roadmap rm = buildRoadmap(
-          map, roadmapOptions(cb->mode, cb->max_expansions, 1, cb->robot_radius_m), &one);
-      buildRoadmap(map, roadmapOptions(cb->mode, cb->max_expansions, threads, cb->robot_radius_m),
+      const Roadmap rm = buildRoadmap(map,
+                                      roadmapOptions(cb->mode, cb->max_expansions, 1,
+                                                     cb->robot_radius_m, cb->centre_repair_radius),
+                                      &one);
+      buildRoadmap(map,
+                   roadmapOptions(cb->mode, cb->max_expansions, threads, cb->robot_radius_m,
+                                  cb->centre_repair_radius),
                    &many);
       const OccupancyGrid grid = rm.occupancyGrid();
       const double volume = volumeCoverage(grid, rm.regions);
@@ -423,11 +438,11 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       if (!cb->manifest.empty() && m.line > 0) j["read_options"] = m.options;
       const double rss_mb = peakRssMb();  // of the builds, before the bound's own memory
       if (cb->bound) {
-        const CoverBound b =
-            coverBound(grid,
-                       roadmapOptions(cb->mode, cb->max_expansions, threads, cb->robot_radius_m)
-                           .cover.decomposition,
-                       threads);
+        const CoverBound b = coverBound(grid,
+                                        roadmapOptions(cb->mode, cb->max_expansions, threads,
+                                                       cb->robot_radius_m, cb->centre_repair_radius)
+                                            .cover.decomposition,
+                                        threads);
         j["region_lower_bound"] = b.region_lower_bound;
         j["max_centre_coverage"] = b.max_centre_coverage;
         j["single_grid_voxels"] = b.single_grid_voxels;

@@ -1,6 +1,7 @@
 #include "voxroad/cover/cover.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -58,6 +59,10 @@ void CoverOptions::validate() const {
   if (legacy_max_expansions < 0) {
     throwInputError("CoverOptions.legacy_max_expansions: must be >= 0, got ",
                     legacy_max_expansions);
+  }
+  if (centre_repair_radius < 0 || centre_repair_radius > 3) {
+    throwInputError("CoverOptions.centre_repair_radius: must be in [0, 3], got ",
+                    centre_repair_radius);
   }
   if (threads < 0 || threads > 4096) {
     throwInputError("CoverOptions.threads: must be in [0, 4096], got ", threads);
@@ -378,7 +383,6 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
       if (state[seeds[i]] != 0) continue;
       // The seed is grid-covered by its own region even if its centre is outside the polytope.
       state[seeds[i]] |= kSeeded;
-      const bool seed_inside = pending[i].containsCentre(seeds[i]);
       pending[i].forEachCentre([&](std::uint32_t v) { state[v] |= kCentreCovered; });
       accepted.push_back(std::move(pending[i]));
       if (options.legacy_candidates) {
@@ -388,31 +392,42 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
         c.forEachCentre([&](std::uint32_t v) { state[v] |= kCentreCovered; });
         accepted.push_back(std::move(c));
       }
-      if (!seed_inside && options.retry_neighbour_seeds) {
-        // A chamfer of the seed's own polytope cut its centre off: a region grown from a free
-        // 6-neighbour often contains it.
-        const Voxel s = grid.voxelOfIndex(seeds[i]);
-        static const int kOffsets[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
-                                           {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
-        for (const auto& o : kOffsets) {
-          const Voxel nb{s.x + o[0], s.y + o[1], s.z + o[2]};
-          if (!grid.isFree(nb)) continue;
-          Candidate c;
-          growCandidate(grid, static_cast<std::uint32_t>(grid.linearIndex(nb)), grow_options,
-                        scratch[0], c);
-          ++grown;
-          if (!c.containsCentre(seeds[i])) continue;
-          c.forEachCentre([&](std::uint32_t v) { state[v] |= kCentreCovered; });
-          accepted.push_back(std::move(c));
-          break;
-        }
-      }
     }
     if (progress) {
       const double f = 0.9 * static_cast<double>(pos) / static_cast<double>(order.size());
       if (f - last_progress >= 0.01) {
         progress(f);
         last_progress = f;
+      }
+    }
+  }
+
+  if (options.centre_repair_radius > 0) {
+    // Centres still outside every polytope (chamfers cut them off): a region grown from a
+    // nearby free voxel often contains them. Neighbours nearest first, then in index order.
+    const int radius = options.centre_repair_radius;
+    std::vector<std::array<int, 3>> offsets;
+    for (int dz = -radius; dz <= radius; ++dz)
+      for (int dy = -radius; dy <= radius; ++dy)
+        for (int dx = -radius; dx <= radius; ++dx)
+          if (dx != 0 || dy != 0 || dz != 0) offsets.push_back({dx, dy, dz});
+    std::stable_sort(offsets.begin(), offsets.end(), [](const auto& a, const auto& b) {
+      return a[0] * a[0] + a[1] * a[1] + a[2] * a[2] < b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
+    });
+    for (const std::uint32_t v : order) {
+      if (state[v] & kCentreCovered) continue;
+      const Voxel c = grid.voxelOfIndex(v);
+      for (const auto& o : offsets) {
+        const Voxel nb{c.x + o[0], c.y + o[1], c.z + o[2]};
+        if (!grid.isFree(nb)) continue;
+        Candidate candidate;
+        growCandidate(grid, static_cast<std::uint32_t>(grid.linearIndex(nb)), grow_options,
+                      scratch[0], candidate);
+        ++grown;
+        if (!candidate.containsCentre(v)) continue;
+        candidate.forEachCentre([&](std::uint32_t u) { state[u] |= kCentreCovered; });
+        accepted.push_back(std::move(candidate));
+        break;
       }
     }
   }

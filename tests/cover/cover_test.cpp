@@ -145,7 +145,7 @@ TEST(Cover, OptionVariants) {
   options.prune_redundant = true;
   options.seeding = SeedingStrategy::kScanOrder;
   checkCover(g, options);
-  options.retry_neighbour_seeds = true;
+  options.centre_repair_radius = 1;
   checkCover(g, options);
   options.legacy_candidates = true;
   options.centre_coverage_goal = 0.9;
@@ -179,6 +179,30 @@ TEST(Cover, CentreCoverageGoal) {
   EXPECT_LE(part.regions, all.regions);
   EXPECT_GE(part.centre_coverage, std::min(0.9, all.centre_coverage) - 1e-12);
   EXPECT_EQ(bruteForceCounts(g, regions).grid, part.free_voxels);
+}
+
+// The repair only adds candidates: centre coverage never drops and rises on maps with chamfered
+// corners; the result does not depend on the thread count.
+TEST(Cover, CentreRepairRaisesCentreCoverage) {
+  int raised = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const OccupancyGrid g = randomMap(seed + 30, 18, 14, 10, 0.15);
+    CoverOptions options;
+    options.threads = 1;
+    CoverStats plain, repaired, repaired2;
+    coverFreeSpace(g, options, &plain);
+    options.centre_repair_radius = 1;
+    const std::vector<Region> one = coverFreeSpace(g, options, &repaired);
+    options.threads = 2;
+    const std::vector<Region> two = coverFreeSpace(g, options, &repaired2);
+    EXPECT_GE(repaired.centre_coverage, plain.centre_coverage - 1e-12) << "map " << seed;
+    raised += repaired.centre_coverage > plain.centre_coverage ? 1 : 0;
+    EXPECT_EQ(bruteForceCounts(g, one).grid, repaired.free_voxels);
+    ASSERT_EQ(one.size(), two.size());
+    for (std::size_t i = 0; i < one.size(); ++i)
+      EXPECT_EQ(one[i].voxels, two[i].voxels);
+  }
+  EXPECT_GE(raised, 2);
 }
 
 TEST(Cover, DisconnectedPocketsAndThinPassages) {
@@ -230,6 +254,16 @@ TEST(CoverOptions, ValidateNamesTheField) {
   o = CoverOptions{};
   o.centre_coverage_goal = 0.0;
   EXPECT_THROW(o.validate(), InputError);
+  o = CoverOptions{};
+  o.centre_repair_radius = 4;
+  try {
+    o.validate();
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("centre_repair_radius: must be in [0, 3], got 4"),
+              std::string::npos)
+        << e.what();
+  }
   o = CoverOptions{};
   o.decomposition.max_expansions = -3;
   try {

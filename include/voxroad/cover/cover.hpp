@@ -53,11 +53,13 @@ struct CoverOptions {
   /// a lower goal lets the selection drop regions that only add centres. Grid coverage stays
   /// 100 % regardless. Only used when prune_redundant is set.
   double centre_coverage_goal = 1.0;
-  /// When a seed's own polytope does not contain its centre (an edge chamfer cuts it off),
-  /// also grow from its free 6-neighbours (in the order +x, -x, +y, -y, +z, -z) until one
-  /// region contains that centre. Raises centre coverage (99.36 -> 99.48 % on the forest maps)
-  /// at about twice the cover time, hence off by default.
-  bool retry_neighbour_seeds = false;
+  /// Centre repair (0 = off, at most 3): after the seeding walk, for every free voxel whose
+  /// centre no grown polytope contains (an edge chamfer cut it off), grow regions from the
+  /// free voxels within this Chebyshev distance (nearest first) until one contains it; the
+  /// selection then keeps what pays. Radius 1 on the forest maps: centre coverage 99.34 ->
+  /// 99.5 % for about 1 % more regions and about twice the cover time (docs/cover.md),
+  /// hence off by default.
+  int centre_repair_radius = 0;
   /// Worker threads for growing candidate regions; 0 = all hardware threads. The result is
   /// identical for every value: the next open seeds are grown speculatively in batches and
   /// accepted in the sequential order. Default 1: on the 2-core benchmark machine two threads
