@@ -71,6 +71,17 @@ void expectInputError(const std::filesystem::path& file, Read read,
   }
 }
 
+/// Expects `call()` to throw an InputError whose message contains `fragment`.
+template <typename Call>
+void expectInputErrorWith(Call call, const std::string& fragment) {
+  try {
+    call();
+    ADD_FAILURE() << "expected InputError containing '" << fragment << "'";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace voxroad::test
 
 /// Skips the current test with a message when a shared map is missing.

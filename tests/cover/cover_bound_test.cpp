@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "test_maps.hpp"
+#include "test_util.hpp"
 #include "voxroad/cover/cover.hpp"
 #include "voxroad/error.hpp"
 
@@ -140,13 +141,8 @@ TEST(CoverBound, ThreadsDoNotChangeTheResult) {
 
 TEST(CoverBound, InvalidArgumentsAreInputErrors) {
   const OccupancyGrid g = randomMap(2, 6, 6, 6, 0.2);
-  try {
-    coverBound(g, CoverOptions::defaultDecomposition(), -1);
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("threads must be >= 0, got -1"), std::string::npos)
-        << e.what();
-  }
+  test::expectInputErrorWith([&] { coverBound(g, CoverOptions::defaultDecomposition(), -1); },
+                             "threads must be >= 0, got -1");
   DecompositionOptions bad;
   bad.max_expansions = -3;
   EXPECT_THROW(coverBound(g, bad), InputError);

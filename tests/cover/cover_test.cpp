@@ -256,14 +256,8 @@ TEST(CoverOptions, ValidateNamesTheField) {
   EXPECT_THROW(o.validate(), InputError);
   o = CoverOptions{};
   o.centre_repair_radius = 4;
-  try {
-    o.validate();
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("centre_repair_radius: must be in [0, 3], got 4"),
-              std::string::npos)
-        << e.what();
-  }
+  test::expectInputErrorWith([&] { o.validate(); },
+                             "centre_repair_radius: must be in [0, 3], got 4");
   o = CoverOptions{};
   o.decomposition.max_expansions = -3;
   try {

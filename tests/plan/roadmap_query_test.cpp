@@ -13,6 +13,7 @@
 
 #include "graph/graph_test_maps.hpp"
 #include "plan/plan_test_util.hpp"
+#include "test_util.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/roadmap/build_roadmap.hpp"
 
@@ -168,14 +169,8 @@ TEST(RoadmapQuery, UnreachableAndBadEnds) {
   EXPECT_THROW(bad.validate(), InputError);
   bad = PlannerOptions{};
   bad.heuristic_weight = 0.9;
-  try {
-    bad.validate();
-    ADD_FAILURE() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("heuristic_weight: expected a finite value >= 1, got 0.9"),
-              std::string::npos)
-        << e.what();
-  }
+  test::expectInputErrorWith([&] { bad.validate(); },
+                             "heuristic_weight: expected a finite value >= 1, got 0.9");
 }
 
 TEST(RoadmapQuery, InflatedMapStatuses) {
