@@ -76,23 +76,31 @@ class Writer {
       f64(p.b()[i]);
     }
   }
-  /// Appends an unsigned LEB128 varint to `out`.
-  static void varint(std::vector<std::uint8_t>& out, std::uint64_t v) {
+  /// Appends an unsigned LEB128 varint.
+  void varint(std::uint64_t v) {
     while (v >= 0x80) {
-      out.push_back(static_cast<std::uint8_t>(v | 0x80));
+      bytes_.push_back(static_cast<std::uint8_t>(v | 0x80));
       v >>= 7;
     }
-    out.push_back(static_cast<std::uint8_t>(v));
+    bytes_.push_back(static_cast<std::uint8_t>(v));
   }
-  /// Appends a length-prefixed (u64) block.
-  void block(const std::vector<std::uint8_t>& b) {
-    u64(b.size());
-    bytes_.insert(bytes_.end(), b.begin(), b.end());
+  /// Starts a length-prefixed (u64) block: returns where its length goes (endBlock fills it).
+  std::size_t beginBlock() {
+    u64(0);
+    return bytes_.size();
   }
-  std::vector<std::uint8_t>& bytes() { return bytes_; }
+  void endBlock(std::size_t start) {
+    const std::uint64_t length = bytes_.size() - start;
+    for (int i = 0; i < 8; ++i)
+      bytes_[start - 8 + static_cast<std::size_t>(i)] =
+          static_cast<std::uint8_t>(length >> (8 * i));
+  }
+  /// Capacity for what is still to come (pages are only touched when written).
+  void reserveMore(std::size_t bytes) { bytes_.reserve(bytes_.size() + bytes); }
+  const HugePageVector<std::uint8_t>& bytes() const { return bytes_; }
 
  private:
-  std::vector<std::uint8_t> bytes_;
+  HugePageVector<std::uint8_t> bytes_;
 };
 
 /// Bounds-checked little-endian reader; every failure throws InputError naming the file, the
@@ -348,19 +356,27 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
 
   // Occupancy: run lengths alternating free / occupied, starting with free.
   out.u64(voxel_count);
-  std::vector<std::uint8_t> block;
+  const std::size_t occupancy = out.beginBlock();
   bool occupied = false;
   std::uint64_t run = 0;
   for (std::size_t i = 0; i < voxel_count; ++i) {
     if (roadmap.isOccupied(i) != occupied) {
-      Writer::varint(block, run);
+      out.varint(run);
       occupied = !occupied;
       run = 0;
     }
     ++run;
   }
-  Writer::varint(block, run);
-  out.block(block);
+  out.varint(run);
+  out.endBlock(occupancy);
+
+  // At most 5 bytes per voxel delta, fixed fields and rows per region, 48 bytes per edge.
+  std::size_t upper = 16 + kEdgeBytes * boost::num_edges(roadmap.graph);
+  for (const Region& r : roadmap.regions) {
+    upper += kRegionFixedBytes + 64 + 5 * r.voxels.size() +
+             kRowBytes * static_cast<std::size_t>(r.polytope_raw.rows() + r.polytope.rows());
+  }
+  out.reserveMore(upper);
 
   out.u64(roadmap.regions.size());
   for (const Region& r : roadmap.regions) {
@@ -374,14 +390,14 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
     out.rows(r.polytope_raw);
     out.rows(r.polytope);
     out.u64(r.voxels.size());
-    block.clear();
+    const std::size_t voxels = out.beginBlock();
     std::uint32_t previous = 0;
     for (std::size_t i = 0; i < r.voxels.size(); ++i) {
       VOXROAD_ASSERT(i == 0 || r.voxels[i] > previous, "region voxels not strictly sorted");
-      Writer::varint(block, r.voxels[i] - previous);
+      out.varint(r.voxels[i] - previous);
       previous = r.voxels[i];
     }
-    out.block(block);
+    out.endBlock(voxels);
   }
 
   // Edges sorted by (u, v) with u < v, so the file does not depend on Boost's edge order.
@@ -402,8 +418,8 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
     out.f64(e->overlap_radius_m);
     out.f64(e->length_m);
   }
-  std::vector<std::uint8_t>& bytes = out.bytes();
-  out.u64(fnv1a64(bytes.data(), bytes.size()));
+  out.u64(fnv1a64(out.bytes().data(), out.bytes().size()));
+  const HugePageVector<std::uint8_t>& bytes = out.bytes();
 
   std::ofstream file(path, std::ios::binary | std::ios::trunc);
   if (!file) throwInputError("roadmap file '", path, "': cannot open for writing");
