@@ -98,6 +98,15 @@ if(TARGET voxroad)
   set_tests_properties(cli_reachable_yes cli_reachable_outside cli_locate_finds_region
                        cli_info_describes cli_export_png
                        PROPERTIES FIXTURES_REQUIRED forest_roadmap)
+  if(TARGET voxroad_ompl)
+    voxroad_cli_case(plan_path 0 "length: [0-9.]+ m .*region [0-9]+"
+                     plan forest.vrm --from 3 6 6 --to 47 6 6)
+    voxroad_cli_case(plan_bad_weight nonzero
+                     "heuristic_weight: expected a finite value >= 1, got 0.5"
+                     plan forest.vrm --from 3 6 6 --to 47 6 6 --heuristic-weight 0.5)
+    set_tests_properties(cli_plan_path cli_plan_bad_weight
+                         PROPERTIES FIXTURES_REQUIRED forest_roadmap)
+  endif()
 endif()
 
 # HTML export: the page's content (in voxroad_export_tests, which then needs nlohmann_json) and
