@@ -414,20 +414,45 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
     std::stable_sort(offsets.begin(), offsets.end(), [](const auto& a, const auto& b) {
       return a[0] * a[0] + a[1] * a[1] + a[2] * a[2] < b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
     });
+    std::vector<std::uint32_t> open;
     for (const std::uint32_t v : order) {
-      if (state[v] & kCentreCovered) continue;
-      const Voxel c = grid.voxelOfIndex(v);
-      for (const auto& o : offsets) {
-        const Voxel nb{c.x + o[0], c.y + o[1], c.z + o[2]};
-        if (!grid.isFree(nb)) continue;
-        Candidate candidate;
-        growCandidate(grid, static_cast<std::uint32_t>(grid.linearIndex(nb)), grow_options,
-                      scratch[0], candidate);
-        ++grown;
-        if (!candidate.containsCentre(v)) continue;
-        candidate.forEachCentre([&](std::uint32_t u) { state[u] |= kCentreCovered; });
-        accepted.push_back(std::move(candidate));
-        break;
+      if (!(state[v] & kCentreCovered)) open.push_back(v);
+    }
+    // The search for one centre depends on the map only, so a batch of open centres is searched
+    // in parallel and accepted in order, skipping centres an earlier acceptance covered: exactly
+    // the sequential result.
+    std::vector<std::uint32_t> targets;
+    std::vector<Candidate> found(batch);
+    std::vector<int> tries(batch);
+    std::vector<char> success(batch);
+    for (std::size_t next = 0; next < open.size();) {
+      targets.clear();
+      while (next < open.size() && targets.size() < batch) {
+        const std::uint32_t v = open[next++];
+        if (!(state[v] & kCentreCovered)) targets.push_back(v);
+      }
+      pool.run(static_cast<int>(targets.size()), [&](int i, int thread) {
+        const auto k = static_cast<std::size_t>(i);
+        const Voxel c = grid.voxelOfIndex(targets[k]);
+        tries[k] = 0;
+        success[k] = 0;
+        for (const auto& o : offsets) {
+          const Voxel nb{c.x + o[0], c.y + o[1], c.z + o[2]};
+          if (!grid.isFree(nb)) continue;
+          growCandidate(grid, static_cast<std::uint32_t>(grid.linearIndex(nb)), grow_options,
+                        scratch[static_cast<std::size_t>(thread)], found[k]);
+          ++tries[k];
+          if (found[k].containsCentre(targets[k])) {
+            success[k] = 1;
+            break;
+          }
+        }
+      });
+      for (std::size_t k = 0; k < targets.size(); ++k) {
+        grown += tries[k];
+        if (!success[k] || (state[targets[k]] & kCentreCovered)) continue;
+        found[k].forEachCentre([&](std::uint32_t u) { state[u] |= kCentreCovered; });
+        accepted.push_back(std::move(found[k]));
       }
     }
   }
