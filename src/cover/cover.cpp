@@ -255,33 +255,57 @@ std::vector<std::size_t> selectCover(const std::vector<Candidate>& accepted, std
     std::fill(centre_done.begin(), centre_done.end(), 0);
   }
   std::int64_t grid_left = free_voxels, centres_have = 0;
-  auto gainOf = [&](const Candidate& c) {
-    std::int64_t gain = 0;
-    const std::vector<std::uint32_t>& grid_voxels = c.region.voxels;
-    if (centres_have < required_centres) {
-      for (std::size_t i = 0; i < grid_voxels.size(); ++i) {
-        const std::uint32_t v = grid_voxels[i];
-        gain += (grid_done[v] ? 0 : 1) + (c.centreInside(i) && !centre_done[v] ? 1 : 0);
+  // Gains kept up to date instead of recounted: per candidate its uncovered grid voxels and
+  // uncovered centres, decremented through voxel -> candidates lists when a voxel or centre
+  // gets covered (each list entry is visited once per kind). The gain is grid + centres while
+  // more centres are required, then grid only.
+  const std::size_t n = accepted.size();
+  std::vector<std::int64_t> grid_gain(n, 0), centre_gain(n, 0);
+  std::vector<std::uint32_t> start(voxels + 1, 0);
+  for (std::size_t r = 0; r < n; ++r) {
+    for (const std::uint32_t v : accepted[r].region.voxels)
+      ++start[v + 1];
+  }
+  for (std::size_t v = 0; v < voxels; ++v)
+    start[v + 1] += start[v];
+  // holders[start[v] ..]: (candidate << 1 | centre inside) of every candidate whose grid holds v.
+  std::vector<std::uint32_t> holders(start[voxels]);
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t r = 0; r < n; ++r) {
+      const Candidate& c = accepted[r];
+      for (std::size_t i = 0; i < c.region.voxels.size(); ++i) {
+        const std::uint32_t inside = c.centreInside(i) ? 1U : 0U;
+        holders[fill[c.region.voxels[i]]++] = static_cast<std::uint32_t>(r) << 1 | inside;
+        grid_gain[r] += 1;
+        centre_gain[r] += inside;
       }
-    } else {
-      for (std::uint32_t v : grid_voxels)
-        gain += grid_done[v] ? 0 : 1;
     }
-    return gain;
+  }
+  bool centres_count = centres_have < required_centres;
+  const auto gainOf = [&](std::size_t r) {
+    return grid_gain[r] + (centres_count ? centre_gain[r] : 0);
   };
   // Max-heap of (gain, -index): the larger gain, then the smaller index, on top.
   std::vector<std::pair<std::int64_t, std::int64_t>> heap;
-  for (std::size_t r = 0; r < accepted.size(); ++r) {
-    heap.emplace_back(gainOf(accepted[r]), -static_cast<std::int64_t>(r));
+  for (std::size_t r = 0; r < n; ++r) {
+    heap.emplace_back(gainOf(r), -static_cast<std::int64_t>(r));
   }
   std::make_heap(heap.begin(), heap.end());
   std::vector<std::size_t> selected;
   while (!heap.empty() && (grid_left > 0 || centres_have < required_centres)) {
+    if (centres_count && centres_have >= required_centres) {
+      // Centres no longer count: every gain drops to its grid part.
+      centres_count = false;
+      for (auto& entry : heap)
+        entry.first = gainOf(static_cast<std::size_t>(-entry.second));
+      std::make_heap(heap.begin(), heap.end());
+    }
     std::pop_heap(heap.begin(), heap.end());
     const auto top = heap.back();
     heap.pop_back();
     const std::size_t r = static_cast<std::size_t>(-top.second);
-    const std::int64_t gain = gainOf(accepted[r]);
+    const std::int64_t gain = gainOf(r);
     if (gain == 0) continue;
     if (gain < top.first) {
       // Stale entry: gains only decrease, so re-queue it with its current gain.
@@ -290,14 +314,22 @@ std::vector<std::size_t> selectCover(const std::vector<Candidate>& accepted, std
       continue;
     }
     selected.push_back(r);
-    for (std::uint32_t v : accepted[r].region.voxels) {
-      grid_left -= grid_done[v] ? 0 : 1;
-      grid_done[v] = 1;
+    const Candidate& c = accepted[r];
+    for (std::size_t i = 0; i < c.region.voxels.size(); ++i) {
+      const std::uint32_t v = c.region.voxels[i];
+      if (!grid_done[v]) {
+        grid_done[v] = 1;
+        --grid_left;
+        for (std::uint32_t k = start[v]; k < start[v + 1]; ++k)
+          --grid_gain[holders[k] >> 1];
+      }
+      if (c.centreInside(i) && !centre_done[v]) {
+        centre_done[v] = 1;
+        ++centres_have;
+        for (std::uint32_t k = start[v]; k < start[v + 1]; ++k)
+          centre_gain[holders[k] >> 1] -= holders[k] & 1U;
+      }
     }
-    accepted[r].forEachCentre([&](std::uint32_t v) {
-      centres_have += centre_done[v] ? 0 : 1;
-      centre_done[v] = 1;
-    });
   }
   std::vector<std::int32_t> grid_count(voxels, 0), centre_count(voxels, 0);
   for (std::size_t r : selected) {
