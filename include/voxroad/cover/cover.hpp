@@ -57,8 +57,8 @@ struct CoverOptions {
   /// centre no grown polytope contains (an edge chamfer cut it off), grow regions from the
   /// free voxels within this Chebyshev distance (nearest first) until one contains it; the
   /// selection then keeps what pays. Radius 1 on the forest maps: centre coverage 99.34 ->
-  /// 99.5 % for about 1 % more regions and about twice the cover time (docs/cover.md),
-  /// hence off by default.
+  /// 99.52-99.58 % for 0.8 % more regions at 2.2-2.7 times the cover time on one thread
+  /// (docs/cover.md), hence off by default. The result does not depend on `threads`.
   int centre_repair_radius = 0;
   /// Worker threads for growing candidate regions; 0 = all hardware threads. The result is
   /// identical for every value: the next open seeds are grown speculatively in batches and
