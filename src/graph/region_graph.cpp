@@ -130,6 +130,49 @@ RegionEdgeRecord edgeRecord(const std::vector<Region>& regions, std::uint32_t u,
   return e;
 }
 
+// The pairs whose polytopes intersect with interior (LPs on options.threads threads, each on
+// its own slice; the records are assembled in pair order, so the result does not depend on
+// the thread count).
+std::vector<RegionEdgeRecord> confirmPairs(
+    const std::vector<Region>& regions,
+    const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs,
+    const GraphOptions& options) {
+  std::vector<std::optional<Witness>> results(pairs.size());
+  auto confirm = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Region& a = regions[pairs[i].first];
+      const Region& b = regions[pairs[i].second];
+      // Sharing a voxel implies overlapping boxes; a failure means a corrupt region.
+      VOXROAD_ASSERT(a.box.overlaps(b.box), "regions share a voxel but not their boxes");
+      results[i] = a.polytope.intersects(b.polytope, options.min_overlap_radius_m);
+    }
+  };
+  const std::size_t threads =
+      std::min<std::size_t>(static_cast<std::size_t>(options.threads), pairs.size());
+  if (threads <= 1) {
+    confirm(0, pairs.size());
+  } else {
+    // Each thread writes its own slice of `results`; the assembly below is sequential, so the
+    // graph does not depend on the thread count.
+    std::vector<std::thread> workers;
+    const std::size_t chunk = (pairs.size() + threads - 1) / threads;
+    for (std::size_t t = 0; t < threads; ++t) {
+      const std::size_t begin = std::min(pairs.size(), t * chunk);
+      const std::size_t end = std::min(pairs.size(), begin + chunk);
+      workers.emplace_back(confirm, begin, end);
+    }
+    for (std::thread& w : workers)
+      w.join();
+  }
+
+  std::vector<RegionEdgeRecord> edges;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    if (results[i])
+      edges.push_back(edgeRecord(regions, pairs[i].first, pairs[i].second, *results[i]));
+  }
+  return edges;
+}
+
 }  // namespace
 
 VoxelRegionIndex::VoxelRegionIndex(const std::vector<Region>& regions, std::size_t grid_voxels)
@@ -190,45 +233,11 @@ std::vector<RegionEdgeRecord> confirmedEdges(const OccupancyGrid& grid,
   VOXROAD_ASSERT(index.gridVoxels() == grid.size(), "index built for a different map");
   const auto start = std::chrono::steady_clock::now();
   const auto pairs = candidatePairs(regions, index);
-
-  std::vector<std::optional<Witness>> results(pairs.size());
-  auto confirm = [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      const Region& a = regions[pairs[i].first];
-      const Region& b = regions[pairs[i].second];
-      // Sharing a voxel implies overlapping boxes; a failure means a corrupt region.
-      VOXROAD_ASSERT(a.box.overlaps(b.box), "regions share a voxel but not their boxes");
-      results[i] = a.polytope.intersects(b.polytope, options.min_overlap_radius_m);
-    }
-  };
-  const std::size_t threads =
-      std::min<std::size_t>(static_cast<std::size_t>(options.threads), pairs.size());
-  if (threads <= 1) {
-    confirm(0, pairs.size());
-  } else {
-    // Each thread writes its own slice of `results`; the assembly below is sequential, so the
-    // graph does not depend on the thread count.
-    std::vector<std::thread> workers;
-    const std::size_t chunk = (pairs.size() + threads - 1) / threads;
-    for (std::size_t t = 0; t < threads; ++t) {
-      const std::size_t begin = std::min(pairs.size(), t * chunk);
-      const std::size_t end = std::min(pairs.size(), begin + chunk);
-      workers.emplace_back(confirm, begin, end);
-    }
-    for (std::thread& w : workers)
-      w.join();
-  }
-
-  std::vector<RegionEdgeRecord> edges;
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    if (results[i])
-      edges.push_back(edgeRecord(regions, pairs[i].first, pairs[i].second, *results[i]));
-  }
-  const auto confirmed = static_cast<std::int64_t>(edges.size());
+  std::vector<RegionEdgeRecord> edges = confirmPairs(regions, pairs, options);
   if (stats) {
     stats->candidate_pairs = static_cast<std::int64_t>(pairs.size());
-    stats->confirmed_edges = confirmed;
-    stats->rejected_pairs = stats->candidate_pairs - confirmed;
+    stats->confirmed_edges = static_cast<std::int64_t>(edges.size());
+    stats->rejected_pairs = stats->candidate_pairs - stats->confirmed_edges;
     stats->index_ms = 0.0;
     stats->graph_ms = msSince(start);
   }
@@ -239,7 +248,8 @@ void appendEdgesOf(const std::vector<Region>& regions, const VoxelRegionIndex& i
                    std::size_t first_new, const GraphOptions& options,
                    std::vector<RegionEdgeRecord>& edges, GraphStats* stats) {
   options.validate();
-  const std::size_t old_count = edges.size();
+  // Pairs (r, b), r < b, with b new, in increasing b and then in voxel order of b.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   std::vector<std::size_t> seen(regions.size(), SIZE_MAX);
   for (std::size_t b = first_new; b < regions.size(); ++b) {
     for (std::uint32_t voxel : regions[b].voxels) {
@@ -247,16 +257,18 @@ void appendEdgesOf(const std::vector<Region>& regions, const VoxelRegionIndex& i
         if (r == b || seen[r] == b) continue;
         seen[r] = b;
         if (r > b) continue;  // a later new region handles this pair
-        const std::optional<Witness> w =
-            regions[b].polytope.intersects(regions[r].polytope, options.min_overlap_radius_m);
-        if (stats) {
-          ++stats->candidate_pairs;
-          ++(w ? stats->confirmed_edges : stats->rejected_pairs);
-        }
-        if (w) edges.push_back(edgeRecord(regions, r, static_cast<std::uint32_t>(b), *w));
+        pairs.emplace_back(r, static_cast<std::uint32_t>(b));
       }
     }
   }
+  const std::vector<RegionEdgeRecord> added = confirmPairs(regions, pairs, options);
+  if (stats) {
+    stats->candidate_pairs += static_cast<std::int64_t>(pairs.size());
+    stats->confirmed_edges += static_cast<std::int64_t>(added.size());
+    stats->rejected_pairs += static_cast<std::int64_t>(pairs.size() - added.size());
+  }
+  const std::size_t old_count = edges.size();
+  edges.insert(edges.end(), added.begin(), added.end());
   const auto byEnds = [](const RegionEdgeRecord& x, const RegionEdgeRecord& y) {
     return x.u != y.u ? x.u < y.u : x.v < y.v;
   };

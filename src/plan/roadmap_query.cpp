@@ -635,11 +635,11 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
   std::vector<int> rentry(region_count + 1);  // entry edge, -1 for a start region
   std::vector<Vec3> rpoint(region_count);     // entry point
   std::vector<char> rclosed(region_count + 1);
-  // Per expanded region r, its unevaluated arcs' (lower bound, arc index) in
+  // Per expanded region r, its unevaluated arcs' (estimated f, arc index) in
   // lazy_pool[lazy_begin[r], lazy_end[r]), a min-heap (only ~10 % of them are ever evaluated,
   // so sorting them all costs more).
   struct LazyArc {
-    double f;  ///< lower bound of the arc's f
+    double f;  ///< estimate of the arc's f (see the lazy evaluation below; not a bound)
     int arc;   ///< index in the region's adjacency
     int to;    ///< the arc's region (kept here: reading the arc again would miss the cache)
     bool operator>(const LazyArc& o) const { return f != o.f ? f > o.f : arc > o.arc; }
