@@ -45,6 +45,50 @@ bool inBoth(const HPolytope& p, const HPolytope& q, const Vec3& x) {
   return p.contains(x) && q.contains(x);
 }
 
+/// Karush-Kuhn-Tucker test for min |x - a| + |x - c| over the rows (unit normal, offset) at a
+/// feasible x: the negative gradient is a non-negative combination of the normals of the rows
+/// active at x (to 1e-9). Sufficient for optimality (the problem is convex). false when more
+/// than three rows are active or their normals are nearly dependent (the caller then keeps
+/// enumerating).
+bool isSubproblemOptimal(const Eigen::Vector4d* rows, int n, const Vec3& a, const Vec3& c,
+                         const Vec3& x) {
+  constexpr double kActive = 1e-9;
+  constexpr double kResidual = 1e-9;
+  const Vec3 xa = x - a;
+  const Vec3 xc = x - c;
+  const double la = xa.norm();
+  const double lc = xc.norm();
+  if (la < 1e-12 || lc < 1e-12) return true;  // f(x) = |a - c|, the unconstrained minimum
+  const Vec3 g = -(xa / la + xc / lc);
+  if (g.squaredNorm() < kResidual * kResidual) return true;  // on the segment a -> c
+  Vec3 normal[3];
+  int active = 0;
+  for (int i = 0; i < n; ++i) {
+    const Vec3 ni = rows[i].head<3>();
+    if (rows[i].w() - ni.dot(x) > kActive) continue;
+    if (active == 3) return false;
+    normal[active++] = ni;
+  }
+  Eigen::Matrix3d basis = Eigen::Matrix3d::Zero();
+  for (int k = 0; k < active; ++k)
+    basis.col(k) = normal[k];
+  Vec3 lambda = Vec3::Zero();
+  if (active == 1) {
+    lambda.x() = g.dot(normal[0]);
+  } else if (active == 2) {
+    const Eigen::Matrix2d gram = basis.leftCols<2>().transpose() * basis.leftCols<2>();
+    const double det = gram.determinant();
+    if (det < 1e-12) return false;
+    lambda.head<2>() = gram.inverse() * (basis.leftCols<2>().transpose() * g);
+  } else if (active == 3) {
+    const double det = basis.determinant();
+    if (std::abs(det) < 1e-6) return false;
+    lambda = basis.inverse() * g;
+  }
+  if ((lambda.array() < -kResidual).any()) return false;
+  return (basis * lambda - g).norm() <= kResidual;
+}
+
 /// min |x - a| + |x - c| subject to x in P ∩ Q, from the feasible point x0; exact.
 ///
 /// If the segment a -> c meets P ∩ Q the optimum is |a - c| and the point of that piece nearest
@@ -56,10 +100,14 @@ bool inBoth(const HPolytope& p, const HPolytope& q, const Vec3& x) {
 ///   (r_a + r_c) with t the positions along the line and r the distances to it (unrolling the
 ///   two half-planes around the line), clamped to the line's piece inside P ∩ Q; this covers
 ///   x* inside an edge and, through the clamp, at a vertex.
-/// The feasible candidate of least cost is x* (up to rounding). Never returns a point worse
-/// than x0. About 100 closed-form candidates for two 7-row polytopes, no LP.
+/// The feasible candidate of least cost is x* (up to rounding). The search stops early at a
+/// candidate that satisfies the optimality conditions (isSubproblemOptimal; sufficient, the
+/// problem being convex): the facets are tried first, then the edges of rows active at x0,
+/// where the optimum usually stays from one sweep to the next. Never returns a point worse than
+/// x0. At most about 100 closed-form candidates for two 7-row polytopes, no LP.
 Vec3 solveWaypoint(const HPolytope& p, const HPolytope& q, const Vec3& a, const Vec3& c,
-                   const Vec3& x0) {
+                   const Vec3& x0, bool& on_segment) {
+  on_segment = false;
   const auto f = [&](const Vec3& x) { return (x - a).norm() + (x - c).norm(); };
   const int m = p.rows() + q.rows();
   constexpr int kStackRows = 48;
@@ -101,7 +149,10 @@ Vec3 solveWaypoint(const HPolytope& p, const HPolytope& q, const Vec3& a, const 
       const double dd = ac.squaredNorm();
       const double s0 = dd > 0.0 ? ac.dot(x0 - a) / dd : 0.0;
       const Vec3 x = a + std::clamp(s0, lo, hi) * ac;
-      if (inBoth(p, q, x) && f(x) <= f(x0)) return x;
+      if (inBoth(p, q, x) && f(x) <= f(x0)) {
+        on_segment = true;
+        return x;
+      }
     }
   }
   Vec3 best = x0;
@@ -111,7 +162,9 @@ Vec3 solveWaypoint(const HPolytope& p, const HPolytope& q, const Vec3& a, const 
     if (fx < best_f && inBoth(p, q, x)) {
       best = x;
       best_f = fx;
+      return true;
     }
+    return false;
   };
   // Per plane: its minimiser's value, a lower bound of f on the plane and so on every edge in
   // it; an edge whose two planes' bounds are not below the best value so far is skipped.
@@ -132,10 +185,29 @@ Vec3 solveWaypoint(const HPolytope& p, const HPolytope& q, const Vec3& a, const 
     bound[i] = (cm - a).norm();
     if (std::abs(da - dcm) > 1e-15) offer(a + (da / (da - dcm)) * (cm - a));
   }
+  if (isSubproblemOptimal(rows, n, a, c, best)) return best;
+  // Rows active at x0 first (their edges usually hold the optimum), then the others; each pair
+  // once.
+  int order[kStackRows];
+  std::vector<int> heap_order;
+  int* rank = order;
+  if (m > kStackRows) {
+    heap_order.resize(static_cast<std::size_t>(m));
+    rank = heap_order.data();
+  }
+  int first_inactive = 0;
   for (int i = 0; i < n; ++i) {
+    if (rows[i].w() - rows[i].head<3>().dot(x0) <= 1e-7) rank[first_inactive++] = i;
+  }
+  for (int i = 0, k = first_inactive; i < n; ++i) {
+    if (rows[i].w() - rows[i].head<3>().dot(x0) > 1e-7) rank[k++] = i;
+  }
+  for (int ii = 0; ii < n; ++ii) {
+    const int i = rank[ii];
     if (bound[i] >= best_f) continue;
     const Vec3 ni = rows[i].head<3>();
-    for (int j = i + 1; j < n; ++j) {
+    for (int jj = ii + 1; jj < n; ++jj) {
+      const int j = rank[jj];
       if (bound[j] >= best_f) continue;
       const Vec3 nj = rows[j].head<3>();
       Vec3 u = ni.cross(nj);
@@ -156,10 +228,58 @@ Vec3 solveWaypoint(const HPolytope& p, const HPolytope& q, const Vec3& a, const 
       const double ra = (a - o - ta * u).norm();
       const double rc = (c - o - tc * u).norm();
       const double t = ra + rc > 1e-15 ? ta + (tc - ta) * ra / (ra + rc) : 0.5 * (ta + tc);
-      offer(o + std::clamp(t, lo, hi) * u);
+      if (offer(o + std::clamp(t, lo, hi) * u) && isSubproblemOptimal(rows, n, a, c, best))
+        return best;
     }
   }
   return best;
+}
+
+/// The piece [lo, hi] of o + t d, t in [lo, hi], inside the polytope (lo > hi: empty).
+void clipToPolytope(const HPolytope& poly, const Vec3& o, const Vec3& d, double& lo, double& hi) {
+  for (int i = 0; i < poly.rows() && lo <= hi; ++i) {
+    const Vec3 n = poly.A().row(i).transpose();
+    const double nd = n.dot(d);
+    const double slack = poly.b()[i] - n.dot(o);
+    if (std::abs(nd) < 1e-15) {
+      if (slack < -kGeometryTolerance) hi = -std::numeric_limits<double>::infinity();
+    } else if (nd > 0.0) {
+      hi = std::min(hi, slack / nd);
+    } else {
+      lo = std::max(lo, slack / nd);
+    }
+  }
+}
+
+/// Moves waypoints k..j onto the segment from waypoint k - 1 (or the start) to waypoint j + 1
+/// (or the goal), in order along it, when each one's intersection meets the segment; returns
+/// false (and changes nothing) otherwise or when the run would not get shorter.
+bool straightenRun(const Roadmap& roadmap, const std::vector<int>& sequence, const Vec3& start,
+                   const Vec3& goal, std::size_t k, std::size_t j, std::vector<Vec3>& waypoints) {
+  const Vec3 from = k == 0 ? start : waypoints[k - 1];
+  const Vec3 to = j + 1 == waypoints.size() ? goal : waypoints[j + 1];
+  const Vec3 d = to - from;
+  double old_length = (waypoints[k] - from).norm() + (to - waypoints[j]).norm();
+  for (std::size_t i = k; i < j; ++i)
+    old_length += (waypoints[i + 1] - waypoints[i]).norm();
+  if (!(d.norm() < old_length - 1e-12)) return false;
+  Vec3 moved[64];
+  if (j - k + 1 > 64) return false;
+  double t = 0.0;
+  for (std::size_t i = k; i <= j; ++i) {
+    const HPolytope& p = roadmap.regions[static_cast<std::size_t>(sequence[i])].polytope;
+    const HPolytope& q = roadmap.regions[static_cast<std::size_t>(sequence[i + 1])].polytope;
+    double lo = t;
+    double hi = 1.0;
+    clipToPolytope(p, from, d, lo, hi);
+    clipToPolytope(q, from, d, lo, hi);
+    if (!(lo <= hi)) return false;
+    t = lo;
+    moved[i - k] = from + t * d;
+    if (!inBoth(p, q, moved[i - k])) return false;
+  }
+  std::copy(moved, moved + (j - k + 1), waypoints.begin() + static_cast<std::ptrdiff_t>(k));
+  return true;
 }
 
 int refine(const Roadmap& roadmap, const std::vector<int>& sequence, const Vec3& start,
@@ -172,6 +292,8 @@ int refine(const Roadmap& roadmap, const std::vector<int>& sequence, const Vec3&
   // settled[k]: waypoint k is its subproblem's answer for its neighbours' current positions, so
   // solving it again would not move it (skipped until a neighbour moves).
   std::vector<char> settled(n, 0);
+  // straight[k]: waypoint k's last solve found the segment between its neighbours.
+  std::vector<char> straight(n, 0);
   int sweeps = 0;
   for (; sweeps < options.refine_max_sweeps; ++sweeps) {
     if (stop && (*stop)()) break;
@@ -183,13 +305,35 @@ int refine(const Roadmap& roadmap, const std::vector<int>& sequence, const Vec3&
       const Vec3& c = k + 1 == n ? goal : waypoints[k + 1];
       const HPolytope& p = roadmap.regions[static_cast<std::size_t>(sequence[k])].polytope;
       const HPolytope& q = roadmap.regions[static_cast<std::size_t>(sequence[k + 1])].polytope;
-      const Vec3 moved = solveWaypoint(p, q, a, c, waypoints[k]);
+      bool on_segment = false;
+      const Vec3 moved = solveWaypoint(p, q, a, c, waypoints[k], on_segment);
+      straight[k] = on_segment ? 1 : 0;
       settled[k] = 1;
       if (moved != waypoints[k]) {
         waypoints[k] = moved;
         if (k > 0) settled[k - 1] = 0;
         if (k + 1 < n) settled[k + 1] = 0;
       }
+    }
+    // Runs of two or more waypoints that each lie on the segment between their neighbours: put
+    // them all on the segment between the run's two neighbours when every one of their
+    // intersections meets it in order (the run then costs exactly that segment's length). This
+    // straightens in one step what the sweeps would only smooth a little per sweep.
+    for (std::size_t k = 0; k < n;) {
+      if (!straight[k]) {
+        ++k;
+        continue;
+      }
+      std::size_t j = k;
+      while (j + 1 < n && straight[j + 1])
+        ++j;
+      if (j > k && straightenRun(roadmap, sequence, start, goal, k, j, waypoints)) {
+        for (std::size_t i = k; i <= j; ++i)
+          settled[i] = 1;
+        if (k > 0) settled[k - 1] = 0;
+        if (j + 1 < n) settled[j + 1] = 0;
+      }
+      k = j + 1;
     }
     const double next = pathLength(start, waypoints, goal);
     const double gain = length - next;

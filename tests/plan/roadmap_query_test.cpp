@@ -362,6 +362,87 @@ TEST(Refinement, CornerOptimumOfTwoBoxes) {
   EXPECT_NEAR((w[0] - Vec3(0.5, 1, 0.5)).norm(), 0.0, 1e-3);
 }
 
+TEST(Refinement, OneWaypointMatchesBruteForce) {
+  // Two boxes, each cut by two random oblique planes, and random ends: the single waypoint's
+  // subproblem is solved exactly, so the refined length is never above any feasible sample of
+  // the intersection and within the grid's error of the best one.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int checked = 0;
+  int bent = 0;  // trials whose optimum is not the straight segment
+  for (int trial = 0; trial < 120; ++trial) {
+    Roadmap rm = boxRegions({{Vec3(0, 0, 0), Vec3(2, 1 + u(rng), 1 + u(rng))},
+                             {Vec3(1 + 0.5 * u(rng), 0, 0), Vec3(3, 2, 1 + u(rng))}});
+    const Vec3 keep(1.6, 0.5, 0.5);  // inside both boxes; every cut keeps it
+    for (Region& r : rm.regions) {
+      for (int cut = 0; cut < 2; ++cut) {
+        const Vec3 n = Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized();
+        r.polytope.addHalfspace(n, n.dot(keep) + 0.1 + 0.4 * u(rng));
+      }
+    }
+    // Ends: random points of the two regions away from their intersection.
+    Vec3 s(0, 0, 0);
+    Vec3 g(0, 0, 0);
+    for (int tries = 0; tries < 100 && !rm.regions[0].polytope.contains(s); ++tries)
+      s = Vec3(0.1 + 0.8 * u(rng), u(rng), u(rng));
+    for (int tries = 0; tries < 100 && !rm.regions[1].polytope.contains(g); ++tries)
+      g = Vec3(2.1 + 0.8 * u(rng), 1.2 + 0.8 * u(rng), u(rng));
+    if (!rm.regions[0].polytope.contains(s) || !rm.regions[1].polytope.contains(g)) continue;
+    const auto witness = rm.regions[0].polytope.intersects(rm.regions[1].polytope);
+    ASSERT_TRUE(witness.has_value());
+    std::vector<Vec3> w = {witness->point};
+    PlannerOptions o;
+    o.refine_tolerance_m = 1e-9;
+    refineWaypoints(rm, {0, 1}, s, g, w, o);
+    ASSERT_TRUE(rm.regions[0].polytope.contains(w[0]) && rm.regions[1].polytope.contains(w[0]));
+    const double refined = length(s, w, g);
+    const int n = 40;
+    const Vec3 lo(0, 0, 0);
+    const Vec3 hi(3, 2, 2);
+    double brute = std::numeric_limits<double>::infinity();
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j <= n; ++j)
+        for (int l = 0; l <= n; ++l) {
+          const Vec3 x = lo + (hi - lo).cwiseProduct(Vec3(i, j, l) / n);
+          if (rm.regions[0].polytope.contains(x) && rm.regions[1].polytope.contains(x))
+            brute = std::min(brute, length(s, {x}, g));
+        }
+    ASSERT_TRUE(std::isfinite(brute));
+    EXPECT_LE(refined, brute + 1e-9) << "trial " << trial;
+    // f is 2-Lipschitz; the grid's half diagonal is below 0.05.
+    EXPECT_GE(refined, brute - 0.1) << "trial " << trial;
+    ++checked;
+    bent += refined > (g - s).norm() + 1e-6 ? 1 : 0;
+  }
+  EXPECT_GE(checked, 40);
+  EXPECT_GE(bent, 10);
+}
+
+TEST(Refinement, StraightCorridorInFewSweeps) {
+  // Forty overlapping boxes along x, all containing the line from the start to the goal, and
+  // zig-zag first waypoints: the optimum is the straight segment. Smoothing one waypoint at a
+  // time would need hundreds of sweeps; the run straightening needs a few.
+  std::vector<AlignedBox> boxes;
+  for (int i = 0; i < 40; ++i)
+    boxes.push_back({Vec3(i, 0, 0), Vec3(i + 1.5, 1, 1)});
+  const Roadmap rm = boxRegions(boxes);
+  std::vector<int> sequence(boxes.size());
+  for (std::size_t i = 0; i < sequence.size(); ++i)
+    sequence[i] = static_cast<int>(i);
+  std::vector<Vec3> w;
+  for (int i = 0; i + 1 < 40; ++i)
+    w.emplace_back(i + 1.25, i % 2 == 0 ? 0.05 : 0.95, i % 3 == 0 ? 0.1 : 0.9);
+  const Vec3 s(0.1, 0.5, 0.5);
+  const Vec3 g(41.4, 0.5, 0.5);
+  const int sweeps = refineWaypoints(rm, sequence, s, g, w, PlannerOptions{});
+  EXPECT_NEAR(length(s, w, g), (g - s).norm(), 1e-6);
+  EXPECT_LE(sweeps, 4);
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    EXPECT_TRUE(rm.regions[k].polytope.contains(w[k]) && rm.regions[k + 1].polytope.contains(w[k]))
+        << "waypoint " << k;
+  }
+}
+
 TEST(Refinement, ThreeRegionsWithinToleranceOfBruteForce) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(0.0, 1.0);

@@ -7,7 +7,7 @@
 /// pulled towards the straight line to the goal; heuristic: the Euclidean distance to the
 /// goal), refines the chosen region sequence to the shortest path with one waypoint in each
 /// consecutive intersection (a convex problem, solved by block-coordinate descent with exact
-/// closed-form subproblems), shortcuts through regions that contain two path points, and tries
+/// closed-form subproblems, runs of collinear waypoints straightened in one step), shortcuts through regions that contain two path points, and tries
 /// the backward search and re-searches as alternatives (docs/planning.md). Every returned path
 /// stays in the union of its regions and is re-checked by SegmentChecker.
 #pragma once
