@@ -45,6 +45,27 @@ bool inBoth(const HPolytope& p, const HPolytope& q, const Vec3& x) {
   return p.contains(x) && q.contains(x);
 }
 
+/// Scratch space for n elements, on the stack up to the size of a usual polytope pair.
+template <class T>
+class ScratchArray {
+ public:
+  explicit ScratchArray(int n) {
+    if (n > kStackSize) {
+      heap_.resize(static_cast<std::size_t>(n));
+      data_ = heap_.data();
+    }
+  }
+  ScratchArray(const ScratchArray&) = delete;
+  ScratchArray& operator=(const ScratchArray&) = delete;
+  T* data() { return data_; }
+
+ private:
+  static constexpr int kStackSize = 48;
+  T stack_[kStackSize];
+  std::vector<T> heap_;
+  T* data_ = stack_;
+};
+
 /// Karush-Kuhn-Tucker test for min |x - a| + |x - c| over the rows (unit normal, offset) at a
 /// feasible x: the negative gradient is a non-negative combination of the normals of the rows
 /// active at x (to 1e-9). Sufficient for optimality (the problem is convex). false when more
@@ -110,14 +131,8 @@ Vec3 solveWaypoint(const HPolytope& p, const HPolytope& q, const Vec3& a, const 
   on_segment = false;
   const auto f = [&](const Vec3& x) { return (x - a).norm() + (x - c).norm(); };
   const int m = p.rows() + q.rows();
-  constexpr int kStackRows = 48;
-  Eigen::Vector4d stack_rows[kStackRows];
-  std::vector<Eigen::Vector4d> heap_rows;
-  Eigen::Vector4d* rows = stack_rows;
-  if (m > kStackRows) {
-    heap_rows.resize(static_cast<std::size_t>(m));
-    rows = heap_rows.data();
-  }
+  ScratchArray<Eigen::Vector4d> row_buffer(m);
+  Eigen::Vector4d* rows = row_buffer.data();
   int n = 0;
   for (const HPolytope* poly : {&p, &q}) {
     for (int i = 0; i < poly->rows(); ++i)
@@ -168,13 +183,8 @@ Vec3 solveWaypoint(const HPolytope& p, const HPolytope& q, const Vec3& a, const 
   };
   // Per plane: its minimiser's value, a lower bound of f on the plane and so on every edge in
   // it; an edge whose two planes' bounds are not below the best value so far is skipped.
-  double plane_bound[kStackRows];
-  std::vector<double> heap_bound;
-  double* bound = plane_bound;
-  if (m > kStackRows) {
-    heap_bound.resize(static_cast<std::size_t>(m));
-    bound = heap_bound.data();
-  }
+  ScratchArray<double> bound_buffer(m);
+  double* bound = bound_buffer.data();
   for (int i = 0; i < n; ++i) {
     const Vec3 ni = rows[i].head<3>();
     const double da = ni.dot(a) - rows[i].w();
@@ -188,13 +198,8 @@ Vec3 solveWaypoint(const HPolytope& p, const HPolytope& q, const Vec3& a, const 
   if (isSubproblemOptimal(rows, n, a, c, best)) return best;
   // Rows active at x0 first (their edges usually hold the optimum), then the others; each pair
   // once.
-  int order[kStackRows];
-  std::vector<int> heap_order;
-  int* rank = order;
-  if (m > kStackRows) {
-    heap_order.resize(static_cast<std::size_t>(m));
-    rank = heap_order.data();
-  }
+  ScratchArray<int> rank_buffer(m);
+  int* rank = rank_buffer.data();
   int first_inactive = 0;
   for (int i = 0; i < n; ++i) {
     if (rows[i].w() - rows[i].head<3>().dot(x0) <= 1e-7) rank[first_inactive++] = i;

@@ -379,6 +379,12 @@ TEST(Refinement, OneWaypointMatchesBruteForce) {
         const Vec3 n = Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized();
         r.polytope.addHalfspace(n, n.dot(keep) + 0.1 + 0.4 * u(rng));
       }
+      // Every fourth trial: 25 rows that touch nothing (the box is within 4 m of `keep`), so
+      // the pair has more rows than the solver keeps on the stack.
+      for (int loose = 0; trial % 4 == 0 && loose < 25; ++loose) {
+        const Vec3 n = Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized();
+        r.polytope.addHalfspace(n, n.dot(keep) + 4.0 + u(rng));
+      }
     }
     // Ends: random points of the two regions away from their intersection.
     Vec3 s(0, 0, 0);
