@@ -454,6 +454,22 @@ struct RoadmapQuery::Impl {
   /// rows[row_begin[r] .. row_begin[r + 1]).
   std::vector<Eigen::Vector4d> rows;
   std::vector<std::size_t> row_begin;
+  /// World box of every region's convex grid, which contains its polytope (the six box faces
+  /// are among its rows).
+  std::vector<AlignedBox> boxes;
+
+  /// HPolytope::contains of region r's polytope, after a test against its box (most points
+  /// the shortcut tries are far from the region).
+  bool contains(int r, const Vec3& p, double tol = kGeometryTolerance) const {
+    const auto i = static_cast<std::size_t>(r);
+    const AlignedBox& box = boxes[i];
+    if ((p.array() < box.lo.array() - tol).any() || (p.array() > box.hi.array() + tol).any())
+      return false;
+    for (std::size_t k = row_begin[i]; k < row_begin[i + 1]; ++k) {
+      if (rows[k].head<3>().dot(p) > rows[k].w() + tol) return false;
+    }
+    return true;
+  }
 };
 
 RoadmapQuery::RoadmapQuery(const Roadmap& roadmap)
@@ -464,9 +480,7 @@ RoadmapQuery::RoadmapQuery(const Roadmap& roadmap)
     throwInputError("roadmap query: the roadmap's index is not current (call rebuildIndex())");
   }
   impl_->row_begin.reserve(n + 1);
-  // World box of every region's convex grid, which contains its polytope (the six box faces
-  // are among its rows).
-  std::vector<AlignedBox> boxes;
+  std::vector<AlignedBox>& boxes = impl_->boxes;
   boxes.reserve(n);
   const double res = roadmap.map.resolution_m;
   for (const Region& region : roadmap.regions) {
@@ -1094,10 +1108,9 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
       std::size_t j = i + 1;
       for (const int r : rm.locate(pts[i], tol)) {
         if (i == 0 && (s.joined || index_in_s[static_cast<std::size_t>(r)] == 0)) continue;
-        const HPolytope& poly = rm.regions[static_cast<std::size_t>(r)].polytope;
         for (std::size_t k = m; k > j; --k) {
           if (k == m && (g.joined || index_in_g[static_cast<std::size_t>(r)] == 0)) continue;
-          if (poly.contains(pts[k])) {
+          if (impl_->contains(r, pts[k])) {
             region = r;
             j = k;
             break;
