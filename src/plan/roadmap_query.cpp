@@ -68,13 +68,15 @@ class ScratchArray {
 
 /// Karush-Kuhn-Tucker test for min |x - a| + |x - c| over the rows (unit normal, offset) at a
 /// feasible x: the negative gradient is a non-negative combination of the normals of the rows
-/// active at x (to 1e-9). Sufficient for optimality (the problem is convex). false when more
-/// than three rows are active or their normals are nearly dependent (the caller then keeps
+/// active at x (to 1e-9), and the multipliers times the rows' slacks stay below 1e-8 m (the
+/// most x can then be above the optimum, the problem being convex). false when more than three
+/// distinct planes are active or their normals are nearly dependent (the caller then keeps
 /// enumerating).
 bool isSubproblemOptimal(const Eigen::Vector4d* rows, int n, const Vec3& a, const Vec3& c,
                          const Vec3& x) {
   constexpr double kActive = 1e-9;
   constexpr double kResidual = 1e-9;
+  constexpr double kMaxGap = 1e-8;
   const Vec3 xa = x - a;
   const Vec3 xc = x - c;
   const double la = xa.norm();
@@ -83,11 +85,19 @@ bool isSubproblemOptimal(const Eigen::Vector4d* rows, int n, const Vec3& a, cons
   const Vec3 g = -(xa / la + xc / lc);
   if (g.squaredNorm() < kResidual * kResidual) return true;  // on the segment a -> c
   Vec3 normal[3];
+  double slack[3];
   int active = 0;
   for (int i = 0; i < n; ++i) {
     const Vec3 ni = rows[i].head<3>();
-    if (rows[i].w() - ni.dot(x) > kActive) continue;
+    const double si = rows[i].w() - ni.dot(x);
+    if (si > kActive) continue;
+    // A plane both polytopes share (the same face) counts once.
+    bool repeated = false;
+    for (int k = 0; k < active; ++k)
+      repeated |= normal[k].dot(ni) > 1.0 - 1e-12;
+    if (repeated) continue;
     if (active == 3) return false;
+    slack[active] = si;
     normal[active++] = ni;
   }
   Eigen::Matrix3d basis = Eigen::Matrix3d::Zero();
@@ -107,7 +117,13 @@ bool isSubproblemOptimal(const Eigen::Vector4d* rows, int n, const Vec3& a, cons
     lambda = basis.inverse() * g;
   }
   if ((lambda.array() < -kResidual).any()) return false;
-  return (basis * lambda - g).norm() <= kResidual;
+  if ((basis * lambda - g).norm() > kResidual) return false;
+  // The rows count as active up to kActive of slack; lambda . slack bounds what that costs
+  // (large multipliers come with nearly opposite or coplanar normals).
+  double gap = 0.0;
+  for (int k = 0; k < active; ++k)
+    gap += std::abs(lambda[k] * slack[k]);
+  return gap <= kMaxGap;
 }
 
 /// min |x - a| + |x - c| subject to x in P ∩ Q, from the feasible point x0; exact.
@@ -264,26 +280,45 @@ bool straightenRun(const Roadmap& roadmap, const std::vector<int>& sequence, con
   const Vec3 from = k == 0 ? start : waypoints[k - 1];
   const Vec3 to = j + 1 == waypoints.size() ? goal : waypoints[j + 1];
   const Vec3 d = to - from;
+  const double dd = d.squaredNorm();
   double old_length = (waypoints[k] - from).norm() + (to - waypoints[j]).norm();
   for (std::size_t i = k; i < j; ++i)
     old_length += (waypoints[i + 1] - waypoints[i]).norm();
-  if (!(d.norm() < old_length - 1e-12)) return false;
-  Vec3 moved[64];
-  if (j - k + 1 > 64) return false;
-  double t = 0.0;
-  for (std::size_t i = k; i <= j; ++i) {
-    const HPolytope& p = roadmap.regions[static_cast<std::size_t>(sequence[i])].polytope;
-    const HPolytope& q = roadmap.regions[static_cast<std::size_t>(sequence[i + 1])].polytope;
-    double lo = t;
-    double hi = 1.0;
-    clipToPolytope(p, from, d, lo, hi);
-    clipToPolytope(q, from, d, lo, hi);
-    if (!(lo <= hi)) return false;
-    t = lo;
-    moved[i - k] = from + t * d;
-    if (!inBoth(p, q, moved[i - k])) return false;
+  if (!(std::sqrt(dd) < old_length - 1e-12)) return false;
+  // Each waypoint's piece [lo_i, hi_i] of the segment; a non-decreasing choice exists iff the
+  // running maximum of lo stays below the running minimum of hi taken from the end.
+  const std::size_t count = j - k + 1;
+  ScratchArray<double> lo_buffer(static_cast<int>(count));
+  ScratchArray<double> hi_buffer(static_cast<int>(count));
+  double* lo = lo_buffer.data();
+  double* hi = hi_buffer.data();
+  for (std::size_t i = 0; i < count; ++i) {
+    lo[i] = i == 0 ? 0.0 : lo[i - 1];
+    hi[i] = 1.0;
+    clipToPolytope(roadmap.regions[static_cast<std::size_t>(sequence[k + i])].polytope, from, d,
+                   lo[i], hi[i]);
+    clipToPolytope(roadmap.regions[static_cast<std::size_t>(sequence[k + i + 1])].polytope, from, d,
+                   lo[i], hi[i]);
+    if (!(lo[i] <= hi[i])) return false;
   }
-  std::copy(moved, moved + (j - k + 1), waypoints.begin() + static_cast<std::ptrdiff_t>(k));
+  for (std::size_t i = count - 1; i-- > 0;)
+    hi[i] = std::min(hi[i], hi[i + 1]);
+  // Each waypoint goes to the point of its piece nearest its old position (not to the piece's
+  // start: that could put it on its neighbour, where single-waypoint moves stall).
+  ScratchArray<Vec3> moved_buffer(static_cast<int>(count));
+  Vec3* moved = moved_buffer.data();
+  double t = 0.0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const double own = dd > 0.0 ? (waypoints[k + i] - from).dot(d) / dd : 0.0;
+    t = std::clamp(own, std::max(lo[i], t), hi[i]);
+    moved[i] = from + t * d;
+    if (!inBoth(roadmap.regions[static_cast<std::size_t>(sequence[k + i])].polytope,
+                roadmap.regions[static_cast<std::size_t>(sequence[k + i + 1])].polytope,
+                moved[i])) {
+      return false;
+    }
+  }
+  std::copy(moved, moved + count, waypoints.begin() + static_cast<std::ptrdiff_t>(k));
   return true;
 }
 
@@ -463,7 +498,9 @@ struct RoadmapQuery::Impl {
   bool contains(int r, const Vec3& p, double tol = kGeometryTolerance) const {
     const auto i = static_cast<std::size_t>(r);
     const AlignedBox& box = boxes[i];
-    if ((p.array() < box.lo.array() - tol).any() || (p.array() > box.hi.array() + tol).any())
+    // Padded: the box faces and the polytope's face rows may round differently.
+    const double pad = tol + 1e-9;
+    if ((p.array() < box.lo.array() - pad).any() || (p.array() > box.hi.array() + pad).any())
       return false;
     for (std::size_t k = row_begin[i]; k < row_begin[i + 1]; ++k) {
       if (rows[k].head<3>().dot(p) > rows[k].w() + tol) return false;
