@@ -352,6 +352,7 @@ struct PlanBenchArgs {
   int alternatives = PlannerOptions{}.alternatives;
   double heuristic_weight = PlannerOptions{}.heuristic_weight;
   bool exact_search = false;
+  bool forward_only = false;
   MapArgs map;
 };
 
@@ -422,6 +423,8 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
       ->capture_default_str();
   bp->add_flag("--exact-search", a->exact_search,
                "voxroad: A* with one state per (edge, direction) instead of per region");
+  bp->add_flag("--forward-only", a->forward_only,
+               "voxroad: always search from the start (no choice of direction)");
   bp->add_option("--json", a->json, "Write the results as JSON");
   bp->add_option("--ompl-log", a->ompl_log,
                  "Write OMPL's benchmark log (Planner Arena) for the first map's middle query");
@@ -448,7 +451,8 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
                 {"voxroad_options",
                  {{"alternatives", a->alternatives},
                   {"heuristic_weight", a->heuristic_weight},
-                  {"exact_transition_search", a->exact_search}}},
+                  {"exact_transition_search", a->exact_search},
+                  {"choose_direction", !a->forward_only}}},
                 {"maps", json::array()}};
     std::vector<std::string> keys;
     std::vector<Summary> pooled;
@@ -500,6 +504,7 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
       po.alternatives = a->alternatives;
       po.heuristic_weight = a->heuristic_weight;
       po.exact_transition_search = a->exact_search;
+      po.choose_direction = !a->forward_only;
       po.validate();
       for (const Query& q : queries) {
         Outcome o;

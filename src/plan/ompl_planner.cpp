@@ -179,6 +179,8 @@ RoadmapPlanner::RoadmapPlanner(const ob::SpaceInformationPtr& si,
                      &RoadmapPlanner::getPullTransitions, "0,1");
   declareParam<bool>("exact_transition_search", this, &RoadmapPlanner::setExactTransitionSearch,
                      &RoadmapPlanner::getExactTransitionSearch, "0,1");
+  declareParam<bool>("choose_direction", this, &RoadmapPlanner::setChooseDirection,
+                     &RoadmapPlanner::getChooseDirection, "0,1");
 }
 
 RoadmapPlanner::~RoadmapPlanner() {
@@ -218,6 +220,10 @@ void RoadmapPlanner::setPullTransitions(bool pull) {
 
 void RoadmapPlanner::setExactTransitionSearch(bool exact) {
   setOption(&PlannerOptions::exact_transition_search, exact);
+}
+
+void RoadmapPlanner::setChooseDirection(bool choose) {
+  setOption(&PlannerOptions::choose_direction, choose);
 }
 
 void RoadmapPlanner::setup() {

@@ -1020,8 +1020,9 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
     out.goal_index = backward ? origin_choice : target_choice;
     return true;
   };
+  bool first_backward = false;  // the region-level search of round 0 runs from the goal
   const auto searchChosen = [&](Candidate& out) {
-    return options.exact_transition_search ? searchEdges(out) : searchRegions(out, false);
+    return options.exact_transition_search ? searchEdges(out) : searchRegions(out, first_backward);
   };
 
   // ---- assemble and validate -------------------------------------------------------------------
@@ -1067,14 +1068,19 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
   // region at the current point that contains the longest further piece of it. When the walk
   // reaches the goal the straight segment (the shortest possible path) lies in the union of
   // those regions and no search is needed.
-  const auto walkStraight = [&](Candidate& out) {
-    if (s.joined || g.joined) return false;
-    const Vec3 d = goal - start;
-    out = Candidate{};
+  // Greedy walk along the segment a -> b through the regions, from `first` (the regions holding
+  // a): each step takes the region that holds the current point and keeps the segment longest.
+  // Returns the parameter in [0, 1] where it stopped (1: the segment lies in the regions of
+  // `sequence`, the walk's exit points in `exits`).
+  const auto walkStraight = [&](const std::vector<int>& first, const Vec3& a, const Vec3& b,
+                                std::vector<int>& sequence, std::vector<Vec3>& exits) {
+    const Vec3 d = b - a;
+    sequence.clear();
+    exits.clear();
     double t = 0.0;
     for (int step = 0; step < 256; ++step) {
-      const Vec3 here = start + t * d;
-      const std::vector<int> candidates = step == 0 ? s.regions : rm.locate(here, tol);
+      const Vec3 here = a + t * d;
+      const std::vector<int> candidates = step == 0 ? first : rm.locate(here, tol);
       double best_t = t;
       int best_r = -1;
       for (const int r : candidates) {
@@ -1083,33 +1089,40 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
         for (std::size_t i = impl_->row_begin[rr]; i < impl_->row_begin[rr + 1]; ++i) {
           const Eigen::Vector4d& row = impl_->rows[i];
           const double nd = row.head<3>().dot(d);
-          if (nd > 0.0) exit_t = std::min(exit_t, (row.w() - row.head<3>().dot(start)) / nd);
+          if (nd > 0.0) exit_t = std::min(exit_t, (row.w() - row.head<3>().dot(a)) / nd);
         }
         if (exit_t > best_t) {
           best_t = exit_t;
           best_r = r;
         }
       }
-      if (best_r < 0 || best_t <= t + 1e-12) return false;
-      out.sequence.push_back(best_r);
+      if (best_r < 0 || best_t <= t + 1e-12) return t;
+      sequence.push_back(best_r);
       t = best_t;
-      if (t >= 1.0) {
-        const int gi = index_in_g[static_cast<std::size_t>(best_r)];
-        if (gi == 0) return false;
-        out.start_index =
-            static_cast<std::size_t>(index_in_s[static_cast<std::size_t>(out.sequence[0])] - 1);
-        out.goal_index = static_cast<std::size_t>(gi - 1);
-        return true;
-      }
-      out.points.push_back(start + t * d);
-      out.edges.push_back(-1);
+      if (t >= 1.0) return 1.0;
+      exits.push_back(a + t * d);
     }
-    return false;
+    return t;
+  };
+  // The straight segment start -> goal as a candidate, when the walk covers it.
+  double forward_reach = 0.0;
+  const auto straightCandidate = [&](Candidate& out) {
+    if (s.joined || g.joined) return false;
+    out = Candidate{};
+    forward_reach = walkStraight(s.regions, start, goal, out.sequence, out.points);
+    if (forward_reach < 1.0) return false;
+    const int gi = index_in_g[static_cast<std::size_t>(out.sequence.back())];
+    if (gi == 0) return false;
+    out.edges.assign(out.points.size(), -1);
+    out.start_index =
+        static_cast<std::size_t>(index_in_s[static_cast<std::size_t>(out.sequence[0])] - 1);
+    out.goal_index = static_cast<std::size_t>(gi - 1);
+    return true;
   };
   {
     const auto ts = Clock::now();
     Candidate straight;
-    const bool walked = walkStraight(straight);
+    const bool walked = straightCandidate(straight);
     result.search_ms += msSince(ts);
     if (walked) {
       result.unrefined_length_m = totalLength(straight);
@@ -1117,6 +1130,16 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
       const bool valid = assemble(straight);
       result.validate_ms = msSince(tv);
       if (valid) return finish();
+    }
+    // A search floods the free space in front of obstacles near its target (there the
+    // heuristic is low but the way round is long), so it runs from the end whose straight view
+    // of the other end is blocked sooner: measured by the same walk from the goal.
+    if (options.choose_direction && !options.exact_transition_search && !s.joined && !g.joined) {
+      const auto tw = Clock::now();
+      std::vector<int> sequence;
+      std::vector<Vec3> exits;
+      first_backward = walkStraight(g.regions, goal, start, sequence, exits) < forward_reach;
+      result.search_ms += msSince(tw);
     }
   }
 
@@ -1186,7 +1209,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
     if (round > 0) {
       if (stop()) break;
       const bool backward = round == 1 && !options.exact_transition_search;
-      if (!(backward ? searchRegions(current, true) : searchChosen(current))) break;
+      if (!(backward ? searchRegions(current, !first_backward) : searchChosen(current))) break;
       if (std::find(tried.begin(), tried.end(), current.sequence) != tried.end()) {
         if (backward) continue;
         break;

@@ -147,6 +147,9 @@ TEST_F(OmplPlanner, PlannerDataAndParams) {
   EXPECT_FALSE(s.planner->getPullTransitions());
   EXPECT_TRUE(s.planner->params().setParam("exact_transition_search", "1"));
   EXPECT_TRUE(s.planner->getExactTransitionSearch());
+  EXPECT_TRUE(s.planner->getChooseDirection());
+  EXPECT_TRUE(s.planner->params().setParam("choose_direction", "0"));
+  EXPECT_FALSE(s.planner->getChooseDirection());
   EXPECT_TRUE(s.planner->getSpecs().optimizingPaths);
   EXPECT_FALSE(s.planner->getSpecs().approximateSolutions);
 }

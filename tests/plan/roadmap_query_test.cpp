@@ -97,7 +97,8 @@ TEST(RoadmapQuery, RandomQueriesOnRandomMaps) {
       const Vec3 a = test::randomFreeCentre(rm, rng);
       const Vec3 b = test::randomFreeCentre(rm, rng);
       PlannerOptions options;
-      options.exact_transition_search = i % 2 == 1;
+      options.exact_transition_search = i % 3 == 1;
+      options.choose_direction = i % 3 != 2;
       const PlanResult r = query.plan(a, b, options);
       if (r.status == PlanStatus::kUnreachable) {
         ++unreachable;
@@ -112,6 +113,37 @@ TEST(RoadmapQuery, RandomQueriesOnRandomMaps) {
     }
     EXPECT_GT(solved, 20) << "seed " << seed << ", unreachable " << unreachable;
   }
+}
+
+TEST(RoadmapQuery, SearchRunsFromTheObstructedEnd) {
+  // The goal sits in a cup whose wall faces the start and whose opening faces away. From the
+  // start the search would flood the open space in front of the wall; from the goal it leaves
+  // the cup and runs in the open. Both directions give valid paths of similar length.
+  OccupancyGrid g(48, 28, 4, 0.5, Vec3(0.0, 0.0, 0.0));
+  for (int z = 0; z < 4; ++z) {
+    for (int y = 6; y <= 21; ++y)
+      g.set(Voxel{34, y, z}, kOccupied);
+    for (int x = 34; x <= 42; ++x) {
+      g.set(Voxel{x, 6, z}, kOccupied);
+      g.set(Voxel{x, 21, z}, kOccupied);
+    }
+  }
+  const Roadmap rm = buildOn(g);
+  const RoadmapQuery query(rm);
+  const Vec3 start(1.25, 7.25, 1.0);
+  const Vec3 goal(18.75, 6.75, 1.0);
+  PlannerOptions forward_only;
+  forward_only.choose_direction = false;
+  const PlanResult fwd = query.plan(start, goal, forward_only);
+  const PlanResult chosen = query.plan(start, goal, PlannerOptions{});
+  expectValidPath(rm, fwd, start, goal);
+  expectValidPath(rm, chosen, start, goal);
+  EXPECT_LT(chosen.search_expansions, fwd.search_expansions);
+  EXPECT_NEAR(chosen.length_m, fwd.length_m, 0.02 * fwd.length_m);
+  // From the goal's side the roles swap: the search already runs from the cup.
+  const PlanResult back = query.plan(goal, start, forward_only);
+  expectValidPath(rm, back, goal, start);
+  EXPECT_LE(back.search_expansions, fwd.search_expansions);
 }
 
 TEST(RoadmapQuery, VisiblePairsGetTheStraightSegment) {

@@ -130,6 +130,8 @@ class RoadmapPlanner : public ompl::base::Planner {
   bool getPullTransitions() const { return options_.pull_transitions; }
   void setExactTransitionSearch(bool exact);
   bool getExactTransitionSearch() const { return options_.exact_transition_search; }
+  void setChooseDirection(bool choose);
+  bool getChooseDirection() const { return options_.choose_direction; }
 
   /// Status and details of the last solve() (PlanResult::message says why it failed).
   PlanStatus lastPlanStatus() const { return last_.status; }

@@ -7,9 +7,10 @@
 /// pulled towards the straight line to the goal; heuristic: the Euclidean distance to the
 /// goal), refines the chosen region sequence to the shortest path with one waypoint in each
 /// consecutive intersection (a convex problem, solved by block-coordinate descent with exact
-/// closed-form subproblems, runs of collinear waypoints straightened in one step), shortcuts through regions that contain two path points, and tries
-/// the backward search and re-searches as alternatives (docs/planning.md). Every returned path
-/// stays in the union of its regions and is re-checked by SegmentChecker.
+/// closed-form subproblems, runs of collinear waypoints straightened in one step), shortcuts
+/// through regions that contain two path points, and tries the backward search and re-searches as
+/// alternatives (docs/planning.md). Every returned path stays in the union of its regions and is
+/// re-checked by SegmentChecker.
 #pragma once
 
 #include <functional>
@@ -28,8 +29,8 @@ struct PlannerOptions {
   /// sequence the query reports kTimeout; once a path exists, refinement and alternatives stop
   /// early and the best path so far is returned.
   double time_limit_s = 1.0;
-  /// Further region sequences after the first (>= 0): the first is the backward search's
-  /// (from the goal to the start; region-level search only), the others re-search with every
+  /// Further region sequences after the first (>= 0): the first is the search's in the other
+  /// direction (region-level search only), the others re-search with every
   /// refined transition point so far as the edges' costs. Each costs about one more search
   /// (about twice the query time for 1). Default 0: on the 500 MovingAI scenarios the paths
   /// are no longer than the 26-connected optimum equally often (499) with or without one
@@ -59,6 +60,13 @@ struct PlannerOptions {
   /// refinement would find much more closely (docs/planning.md has the figures). false: the
   /// witness itself.
   bool pull_transitions = true;
+  /// Region-level search only. true (default): the first search runs from the goal to the start
+  /// when the straight segment between them, walked through the regions from the goal, leaves
+  /// them sooner than walked from the start. A search floods the free space in front of
+  /// obstacles near its target (low heuristic, long way round), so starting at the more
+  /// obstructed end expands fewer regions: about a third fewer on the large MovingAI maps
+  /// (docs/planning.md). false: always from the start.
+  bool choose_direction = true;
   /// Tolerance (metres) for "a point lies in a region's polytope" when locating the start and
   /// the goal (>= 0, below a quarter voxel).
   double locate_tolerance_m = kGeometryTolerance;
