@@ -351,20 +351,20 @@ TEST(RoadmapQuery, SequenceSearchNearBruteForceOnSmallRoadmaps) {
     }
   }
   ASSERT_GT(queries, 30);
-  // Measured (weight 1): one alternative 66 / 72 within 1 mm, worst 1.1 % above; the witness
+  // Measured (weight 1): one alternative 65 / 72 within 1 mm, worst 1.1 % above; the witness
   // search without alternatives (straight-line walk and shortcuts included): 55 / 72; no
-  // alternative: 61 / 72, worst 7.1 % above. The default (weight 1.05, no alternative):
-  // 63 / 72 within 1 mm, worst 11.6 % above (a sequence within 5 % of the best search cost that
-  // refines worse: the price of the weight, 0.1-0.3 % of mean length on the benchmark maps).
+  // alternative: 63 / 72, worst 2.7 % above. The default (weight 1.05, no alternative):
+  // 63 / 72 within 1 mm, worst 1.6 % above. Before the choice of search direction: 66, 61
+  // (worst 7.1 %) and 63 (worst 11.6 %).
   EXPECT_GE(near_one, static_cast<int>(0.85 * queries)) << near_one << "/" << queries;
   EXPECT_LE(worst_ratio, 1.02);
   EXPECT_GT(near_one, near_plain + queries / 10) << "plain " << near_plain << "/" << queries;
   EXPECT_GE(near_unweighted, static_cast<int>(0.8 * queries)) << near_unweighted << "/" << queries;
   EXPECT_GT(near_unweighted, near_plain) << "plain " << near_plain << "/" << queries;
-  EXPECT_LE(worst_unweighted_ratio, 1.1);
+  EXPECT_LE(worst_unweighted_ratio, 1.05);
   EXPECT_GE(near_default, static_cast<int>(0.8 * queries)) << near_default << "/" << queries;
   EXPECT_GT(near_default, near_plain) << "plain " << near_plain << "/" << queries;
-  EXPECT_LE(worst_default_ratio, 1.15);
+  EXPECT_LE(worst_default_ratio, 1.05);
 }
 
 // ---- refinement against known and brute-force optima on hand-made box regions ----------------

@@ -35,8 +35,8 @@ struct PlannerOptions {
   /// (about twice the query time for 1). Default 0: on the 500 MovingAI scenarios the paths
   /// are no longer than the 26-connected optimum equally often (499) with or without one
   /// alternative and 0.4 % longer on average on Complex; against the best sequence on small
-  /// roadmaps one alternative helps the worst case (1.1 % instead of 7.1 % above;
-  /// docs/planning.md). `voxroad plan` uses 3.
+  /// roadmaps one alternative helps the worst case (1.1 % instead of 2.7 % above with plain
+  /// A*; docs/planning.md). `voxroad plan` uses 3.
   int alternatives = 0;
   /// Weight w >= 1 on the A* heuristic (weighted A*): the search then settles for a region
   /// sequence whose search cost is within w of the best one's and expands far fewer regions
