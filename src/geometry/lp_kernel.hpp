@@ -15,6 +15,7 @@
 
 #include "voxroad/error.hpp"
 #include "voxroad/geometry/hpolytope.hpp"
+#include "voxroad/small_buffer.hpp"
 
 namespace voxroad::lp::detail {
 
@@ -58,31 +59,7 @@ inline constexpr int kMaxIterationsPerRow = 50;
 /// flags on the stack.
 inline constexpr int kStackMembership = 256;
 
-/// Fixed-capacity storage that lives on the stack for up to N elements and falls back to the
-/// heap beyond (the hot paths have small N; large inputs stay correct).
-template <typename T, int N>
-class SmallBuffer {
- public:
-  explicit SmallBuffer(int size) {
-    VOXROAD_ASSERT(size >= 0, "SmallBuffer: negative size");
-    if (size > N) {
-      heap_.resize(static_cast<std::size_t>(size));
-      data_ = heap_.data();
-    }
-  }
-  SmallBuffer(const SmallBuffer&) = delete;
-  SmallBuffer& operator=(const SmallBuffer&) = delete;
-
-  T* data() { return data_; }
-  const T* data() const { return data_; }
-  T& operator[](int i) { return data_[i]; }
-  const T& operator[](int i) const { return data_[i]; }
-
- private:
-  T stack_[N];
-  std::vector<T> heap_;
-  T* data_ = stack_;
-};
+using voxroad::SmallBuffer;
 
 /// Solves max c . x s.t. a_i . x <= b_i (i < n), x in R^D.
 ///

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "voxroad/error.hpp"
+#include "voxroad/small_buffer.hpp"
 
 namespace voxroad {
 
@@ -45,26 +46,8 @@ bool inBoth(const HPolytope& p, const HPolytope& q, const Vec3& x) {
   return p.contains(x) && q.contains(x);
 }
 
-/// Scratch space for n elements, on the stack up to the size of a usual polytope pair.
-template <class T>
-class ScratchArray {
- public:
-  explicit ScratchArray(int n) {
-    if (n > kStackSize) {
-      heap_.resize(static_cast<std::size_t>(n));
-      data_ = heap_.data();
-    }
-  }
-  ScratchArray(const ScratchArray&) = delete;
-  ScratchArray& operator=(const ScratchArray&) = delete;
-  T* data() { return data_; }
-
- private:
-  static constexpr int kStackSize = 48;
-  T stack_[kStackSize];
-  std::vector<T> heap_;
-  T* data_ = stack_;
-};
+/// Scratch arrays of a polytope pair's rows stay on the stack up to this many rows.
+constexpr int kStackRows = 48;
 
 /// Karush-Kuhn-Tucker test for min |x - a| + |x - c| over the rows (unit normal, offset) at a
 /// feasible x: the negative gradient is a non-negative combination of the normals of the rows
@@ -147,7 +130,7 @@ Vec3 solveWaypoint(const HPolytope& p, const HPolytope& q, const Vec3& a, const 
   on_segment = false;
   const auto f = [&](const Vec3& x) { return (x - a).norm() + (x - c).norm(); };
   const int m = p.rows() + q.rows();
-  ScratchArray<Eigen::Vector4d> row_buffer(m);
+  SmallBuffer<Eigen::Vector4d, kStackRows> row_buffer(m);
   Eigen::Vector4d* rows = row_buffer.data();
   int n = 0;
   for (const HPolytope* poly : {&p, &q}) {
@@ -199,7 +182,7 @@ Vec3 solveWaypoint(const HPolytope& p, const HPolytope& q, const Vec3& a, const 
   };
   // Per plane: its minimiser's value, a lower bound of f on the plane and so on every edge in
   // it; an edge whose two planes' bounds are not below the best value so far is skipped.
-  ScratchArray<double> bound_buffer(m);
+  SmallBuffer<double, kStackRows> bound_buffer(m);
   double* bound = bound_buffer.data();
   for (int i = 0; i < n; ++i) {
     const Vec3 ni = rows[i].head<3>();
@@ -214,7 +197,7 @@ Vec3 solveWaypoint(const HPolytope& p, const HPolytope& q, const Vec3& a, const 
   if (isSubproblemOptimal(rows, n, a, c, best)) return best;
   // Rows active at x0 first (their edges usually hold the optimum), then the others; each pair
   // once.
-  ScratchArray<int> rank_buffer(m);
+  SmallBuffer<int, kStackRows> rank_buffer(m);
   int* rank = rank_buffer.data();
   int first_inactive = 0;
   for (int i = 0; i < n; ++i) {
@@ -288,8 +271,8 @@ bool straightenRun(const Roadmap& roadmap, const std::vector<int>& sequence, con
   // Each waypoint's piece [lo_i, hi_i] of the segment; a non-decreasing choice exists iff the
   // running maximum of lo stays below the running minimum of hi taken from the end.
   const std::size_t count = j - k + 1;
-  ScratchArray<double> lo_buffer(static_cast<int>(count));
-  ScratchArray<double> hi_buffer(static_cast<int>(count));
+  SmallBuffer<double, kStackRows> lo_buffer(static_cast<int>(count));
+  SmallBuffer<double, kStackRows> hi_buffer(static_cast<int>(count));
   double* lo = lo_buffer.data();
   double* hi = hi_buffer.data();
   for (std::size_t i = 0; i < count; ++i) {
@@ -305,7 +288,7 @@ bool straightenRun(const Roadmap& roadmap, const std::vector<int>& sequence, con
     hi[i] = std::min(hi[i], hi[i + 1]);
   // Each waypoint goes to the point of its piece nearest its old position (not to the piece's
   // start: that could put it on its neighbour, where single-waypoint moves stall).
-  ScratchArray<Vec3> moved_buffer(static_cast<int>(count));
+  SmallBuffer<Vec3, kStackRows> moved_buffer(static_cast<int>(count));
   Vec3* moved = moved_buffer.data();
   double t = 0.0;
   for (std::size_t i = 0; i < count; ++i) {
