@@ -46,6 +46,20 @@ bool inBoth(const HPolytope& p, const HPolytope& q, const Vec3& x) {
   return p.contains(x) && q.contains(x);
 }
 
+/// Narrows [lo, hi] to the part of the line o + t d where n . x <= offset holds (lo > hi:
+/// empty). A line parallel to the plane keeps all or nothing.
+void clipToRow(const Vec3& n, double offset, const Vec3& o, const Vec3& d, double& lo, double& hi) {
+  const double nd = n.dot(d);
+  const double slack = offset - n.dot(o);
+  if (std::abs(nd) < 1e-15) {
+    if (slack < -kGeometryTolerance) hi = -std::numeric_limits<double>::infinity();
+  } else if (nd > 0.0) {
+    hi = std::min(hi, slack / nd);
+  } else {
+    lo = std::max(lo, slack / nd);
+  }
+}
+
 /// Scratch arrays of a polytope pair's rows stay on the stack up to this many rows.
 constexpr int kStackRows = 48;
 
@@ -141,17 +155,7 @@ Vec3 solveWaypoint(const HPolytope& p, const HPolytope& q, const Vec3& a, const 
   const auto clipLine = [&](const Vec3& o, const Vec3& d, double lo, double hi, int skip1,
                             int skip2) {
     for (int i = 0; i < n && lo <= hi; ++i) {
-      if (i == skip1 || i == skip2) continue;
-      const Vec3 nrm = rows[i].head<3>();
-      const double nd = nrm.dot(d);
-      const double slack = rows[i].w() - nrm.dot(o);
-      if (std::abs(nd) < 1e-15) {
-        if (slack < -kGeometryTolerance) hi = -std::numeric_limits<double>::infinity();
-      } else if (nd > 0.0) {
-        hi = std::min(hi, slack / nd);
-      } else {
-        lo = std::max(lo, slack / nd);
-      }
+      if (i != skip1 && i != skip2) clipToRow(rows[i].head<3>(), rows[i].w(), o, d, lo, hi);
     }
     return std::make_pair(lo, hi);
   };
@@ -241,18 +245,8 @@ Vec3 solveWaypoint(const HPolytope& p, const HPolytope& q, const Vec3& a, const 
 
 /// The piece [lo, hi] of o + t d, t in [lo, hi], inside the polytope (lo > hi: empty).
 void clipToPolytope(const HPolytope& poly, const Vec3& o, const Vec3& d, double& lo, double& hi) {
-  for (int i = 0; i < poly.rows() && lo <= hi; ++i) {
-    const Vec3 n = poly.A().row(i).transpose();
-    const double nd = n.dot(d);
-    const double slack = poly.b()[i] - n.dot(o);
-    if (std::abs(nd) < 1e-15) {
-      if (slack < -kGeometryTolerance) hi = -std::numeric_limits<double>::infinity();
-    } else if (nd > 0.0) {
-      hi = std::min(hi, slack / nd);
-    } else {
-      lo = std::max(lo, slack / nd);
-    }
-  }
+  for (int i = 0; i < poly.rows() && lo <= hi; ++i)
+    clipToRow(poly.A().row(i).transpose(), poly.b()[i], o, d, lo, hi);
 }
 
 /// Moves waypoints k..j onto the segment from waypoint k - 1 (or the start) to waypoint j + 1
