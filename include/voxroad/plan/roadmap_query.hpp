@@ -2,15 +2,16 @@
 /// Shortest-path queries through a roadmap's convex regions, without OMPL types.
 ///
 /// A query locates the start and the goal, returns the straight segment when it lies in the
-/// union of the regions, and otherwise runs A* over the region graph (one state per region;
-/// edge weight: the distance between successive transition points, each an edge's witness
-/// pulled towards the straight line to the goal; heuristic: the Euclidean distance to the
-/// goal), refines the chosen region sequence to the shortest path with one waypoint in each
-/// consecutive intersection (a convex problem, solved by block-coordinate descent with exact
-/// closed-form subproblems, runs of collinear waypoints straightened in one step), shortcuts
-/// through regions that contain two path points, and tries the backward search and re-searches as
-/// alternatives (docs/planning.md). Every returned path stays in the union of its regions and is
-/// re-checked by SegmentChecker.
+/// union of the regions, and otherwise runs A* over the region graph, from the end whose straight
+/// view of the other is blocked sooner (one state per region; edge weight: the distance between
+/// successive transition points, each an edge's witness pulled towards the straight line to the
+/// search's target; heuristic: the Euclidean distance to the target), refines the chosen region
+/// sequence to the shortest path with one waypoint in each consecutive intersection (a convex
+/// problem, solved by block-coordinate descent with exact closed-form subproblems, runs of
+/// collinear waypoints straightened in one step), shortcuts through regions that contain two path
+/// points, and tries the search in the other direction and re-searches as alternatives
+/// (docs/planning.md). Every returned path stays in the union of its regions and is re-checked by
+/// SegmentChecker.
 #pragma once
 
 #include <functional>
