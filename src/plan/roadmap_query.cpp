@@ -203,13 +203,16 @@ Vec3 solveWaypoint(const HPolytope& p, const HPolytope& q, const Vec3& a, const 
   // once.
   SmallBuffer<int, kStackRows> rank_buffer(m);
   int* rank = rank_buffer.data();
-  int first_inactive = 0;
+  int active = 0;
+  int inactive = 0;
   for (int i = 0; i < n; ++i) {
-    if (rows[i].w() - rows[i].head<3>().dot(x0) <= 1e-7) rank[first_inactive++] = i;
+    if (rows[i].w() - rows[i].head<3>().dot(x0) <= 1e-7) {
+      rank[active++] = i;
+    } else {
+      rank[n - 1 - inactive++] = i;
+    }
   }
-  for (int i = 0, k = first_inactive; i < n; ++i) {
-    if (rows[i].w() - rows[i].head<3>().dot(x0) > 1e-7) rank[k++] = i;
-  }
+  std::reverse(rank + active, rank + n);  // the inactive rows in row order too
   for (int ii = 0; ii < n; ++ii) {
     const int i = rank[ii];
     if (bound[i] >= best_f) continue;
@@ -1041,14 +1044,11 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
     return result;
   };
 
-  // Straight line: walk the segment start -> goal through the regions, each time taking the
-  // region at the current point that contains the longest further piece of it. When the walk
-  // reaches the goal the straight segment (the shortest possible path) lies in the union of
-  // those regions and no search is needed.
-  // Greedy walk along the segment a -> b through the regions, from `first` (the regions holding
-  // a): each step takes the region that holds the current point and keeps the segment longest.
-  // Returns the parameter in [0, 1] where it stopped (1: the segment lies in the regions of
-  // `sequence`, the walk's exit points in `exits`).
+  // Straight line: walk the segment a -> b through the regions, from `first` (the regions
+  // holding a), each time taking the region at the current point that contains the longest
+  // further piece of it. Returns the parameter in [0, 1] where it stopped; 1: the segment lies
+  // in the regions of `sequence` (exit points in `exits`). From the start to the goal, that
+  // straight segment (the shortest possible path) needs no search.
   const auto walkStraight = [&](const std::vector<int>& first, const Vec3& a, const Vec3& b,
                                 std::vector<int>& sequence, std::vector<Vec3>& exits) {
     const Vec3 d = b - a;
@@ -1178,17 +1178,18 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
     return changed;
   };
 
-  // Round 0 refines the first sequence; round 1 (region search) the backward search's; later
-  // rounds re-search with every refined transition point so far as the edges' costs.
+  // Round 0 refines the first sequence; round 1 (region search) the search in the other direction;
+  // later rounds re-search with every refined transition point so far as the edges' costs.
   std::vector<std::vector<int>> tried;
   Candidate current = first;
   for (int round = 0; round <= options.alternatives; ++round) {
     if (round > 0) {
       if (stop()) break;
-      const bool backward = round == 1 && !options.exact_transition_search;
-      if (!(backward ? searchRegions(current, !first_backward) : searchChosen(current))) break;
+      const bool other_direction = round == 1 && !options.exact_transition_search;
+      if (!(other_direction ? searchRegions(current, !first_backward) : searchChosen(current)))
+        break;
       if (std::find(tried.begin(), tried.end(), current.sequence) != tried.end()) {
-        if (backward) continue;
+        if (other_direction) continue;
         break;
       }
     }
