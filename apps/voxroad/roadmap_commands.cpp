@@ -54,28 +54,53 @@ int resolveThreads(int threads) {
   return threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
-struct BuildArgs {
-  MapArgs map;
-  std::string out;
+// The cover options `build` and `bench cover` share.
+struct CoverArgs {
   double robot_radius_m = 0.0;
   std::string mode = "shape_aware";
   int max_expansions = -1;
-  int centre_repair_radius = 0;
-  int threads = 0;
-  std::string json;
+  bool no_centre_repair = false;
+  int centre_repair_expansions = CoverOptions{}.centre_repair_expansions;
+  double centre_goal = CoverOptions{}.centre_coverage_goal;
 };
 
-RoadmapOptions roadmapOptions(const std::string& mode, int max_expansions, int threads,
-                              double robot_radius_m, int centre_repair_radius) {
+void addCoverOptions(CLI::App& app, CoverArgs& args) {
+  app.add_option("--robot-radius", args.robot_radius_m, "Obstacle inflation (m)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--mode", args.mode, "legacy | shape_aware")->capture_default_str();
+  app.add_option("--max-expansions,-n", args.max_expansions,
+                 "Face attempts per region (default: the cover's)");
+  app.add_flag("--no-centre-repair", args.no_centre_repair,
+               "Do not regrow the seeds whose centre their region cuts off (docs/cover.md)");
+  app.add_option("--centre-repair-expansions", args.centre_repair_expansions,
+                 "Face attempts of a centre repair region")
+      ->capture_default_str();
+  app.add_option("--centre-goal", args.centre_goal,
+                 "Fraction of the free voxel centres the selected regions must contain")
+      ->capture_default_str();
+}
+
+RoadmapOptions roadmapOptions(const CoverArgs& args, int threads) {
   RoadmapOptions o;
-  o.cover.centre_repair_radius = centre_repair_radius;
-  o.robot_radius_m = robot_radius_m;
-  o.cover.decomposition.mode = parseExpansionMode(mode);
-  if (max_expansions >= 0) o.cover.decomposition.max_expansions = max_expansions;
+  o.robot_radius_m = args.robot_radius_m;
+  o.cover.decomposition.mode = parseExpansionMode(args.mode);
+  if (args.max_expansions >= 0) o.cover.decomposition.max_expansions = args.max_expansions;
+  o.cover.centre_repair = !args.no_centre_repair;
+  o.cover.centre_repair_expansions = args.centre_repair_expansions;
+  o.cover.centre_coverage_goal = args.centre_goal;
   o.cover.threads = resolveThreads(threads);
   o.graph.threads = o.cover.threads;
   return o;
 }
+
+struct BuildArgs {
+  MapArgs map;
+  std::string out;
+  CoverArgs cover;
+  int threads = 0;
+  std::string json;
+};
 
 json statsJson(const RoadmapStats& s, const OccupancyGrid& grid, double volume_coverage) {
   json regions_at;
@@ -156,23 +181,12 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
   CLI::App* build = app.add_subcommand("build", "Build a roadmap (regions + graph) of a map");
   addMapOptions(*build, args->map);
   build->add_option("-o,--output", args->out, "Roadmap file to write (.vrm)")->required();
-  build->add_option("--robot-radius", args->robot_radius_m, "Obstacle inflation (m)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  build->add_option("--mode", args->mode, "legacy | shape_aware")->capture_default_str();
-  build->add_option("--max-expansions,-n", args->max_expansions,
-                    "Face attempts per region (default: the cover's)");
-  build
-      ->add_option("--centre-repair", args->centre_repair_radius,
-                   "Regrow near centres the cover's polytopes miss, within this radius (0-3 "
-                   "voxels; docs/cover.md)")
-      ->capture_default_str();
+  addCoverOptions(*build, args->cover);
   build->add_option("--threads", args->threads, "Threads (0: all cores)")->capture_default_str();
   build->add_option("--json", args->json, "Write build statistics as JSON");
   build->callback([args, &global]() {
     const OccupancyGrid map = loadMap(args->map);
-    RoadmapOptions options = roadmapOptions(args->mode, args->max_expansions, args->threads,
-                                            args->robot_radius_m, args->centre_repair_radius);
+    RoadmapOptions options = roadmapOptions(args->cover, args->threads);
     options.source = args->map.path.empty() ? mapName(args->map) : args->map.path;
     ProgressBar bar("cover", 1000, !global.quiet);
     RoadmapStats stats;
@@ -299,10 +313,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     std::vector<std::string> maps;
     std::string manifest;
     int threads = 0;
-    std::string mode = "shape_aware";
-    int max_expansions = -1;
-    int centre_repair_radius = 0;
-    double robot_radius_m = 0.0;
+    CoverArgs cover;
     bool bound = false;
     std::string json;
     MapArgs map;
@@ -318,13 +329,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
   addMapReadOptions(*bc, cb->map);
   bc->add_option("--threads", cb->threads, "Threads of the second run (0: all cores)")
       ->capture_default_str();
-  bc->add_option("--mode", cb->mode, "legacy | shape_aware")->capture_default_str();
-  bc->add_option("--max-expansions,-n", cb->max_expansions, "Face attempts per region");
-  bc->add_option("--centre-repair", cb->centre_repair_radius,
-                 "Regrow near centres the cover's polytopes miss, within this radius (0-3 voxels)")
-      ->capture_default_str();
-  bc->add_option("--robot-radius", cb->robot_radius_m, "Obstacle inflation (m)")
-      ->capture_default_str();
+  addCoverOptions(*bc, cb->cover);
   bc->add_flag("--bound", cb->bound,
                "Also grow a region from every free voxel (all threads) for the lower bound on "
                "the regions of any cover and the largest reachable centre coverage "
@@ -419,14 +424,8 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - map_start)
               .count();
       RoadmapStats one, many;
-      const Roadmap rm = buildRoadmap(map,
-                                      roadmapOptions(cb->mode, cb->max_expansions, 1,
-                                                     cb->robot_radius_m, cb->centre_repair_radius),
-                                      &one);
-      buildRoadmap(map,
-                   roadmapOptions(cb->mode, cb->max_expansions, threads, cb->robot_radius_m,
-                                  cb->centre_repair_radius),
-                   &many);
+      const Roadmap rm = buildRoadmap(map, roadmapOptions(cb->cover, 1), &one);
+      buildRoadmap(map, roadmapOptions(cb->cover, threads), &many);
       const OccupancyGrid grid = rm.occupancyGrid();
       const double volume = volumeCoverage(grid, rm.regions);
       json j = statsJson(one, grid, volume);
@@ -438,11 +437,8 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       if (!cb->manifest.empty() && m.line > 0) j["read_options"] = m.options;
       const double rss_mb = peakRssMb();  // of the builds, before the bound's own memory
       if (cb->bound) {
-        const CoverBound b = coverBound(grid,
-                                        roadmapOptions(cb->mode, cb->max_expansions, threads,
-                                                       cb->robot_radius_m, cb->centre_repair_radius)
-                                            .cover.decomposition,
-                                        threads);
+        const CoverBound b =
+            coverBound(grid, roadmapOptions(cb->cover, threads).cover.decomposition, threads);
         j["region_lower_bound"] = b.region_lower_bound;
         j["max_centre_coverage"] = b.max_centre_coverage;
         j["single_grid_voxels"] = b.single_grid_voxels;
@@ -518,22 +514,24 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     }
     table.addRow(mean_row);
     std::cout << "Free-space cover + exact region graph, " << maps.size() << " map(s), mode "
-              << cb->mode << ", 1 thread (1T) and " << threads << " threads (NT); RSS: "
+              << cb->cover.mode << ", 1 thread (1T) and " << threads << " threads (NT); RSS: "
               << (per_map_rss ? "peak of each map's load and builds" : "peak of the process so far")
               << "\n\n";
     table.print(std::cout);
-    out["methods"][cb->mode]["per_map"] = per_map;
-    out["methods"][cb->mode]["summary"] = {{"regions", toJson(r)},
-                                           {"grid_coverage", toJson(aggregate(grid_c))},
-                                           {"centre_coverage", toJson(aggregate(centre_c))},
-                                           {"volume_coverage", toJson(aggregate(volume_c))},
-                                           {"cover_ms", toJson(aggregate(cover1), true)},
-                                           {"graph_ms", toJson(aggregate(graph1), true)},
-                                           {"cover_ms_threads", toJson(aggregate(covern), true)},
-                                           {"graph_ms_threads", toJson(aggregate(graphn), true)}};
+    out["methods"][cb->cover.mode]["per_map"] = per_map;
+    out["methods"][cb->cover.mode]["summary"] = {
+        {"regions", toJson(r)},
+        {"grid_coverage", toJson(aggregate(grid_c))},
+        {"centre_coverage", toJson(aggregate(centre_c))},
+        {"volume_coverage", toJson(aggregate(volume_c))},
+        {"cover_ms", toJson(aggregate(cover1), true)},
+        {"graph_ms", toJson(aggregate(graph1), true)},
+        {"cover_ms_threads", toJson(aggregate(covern), true)},
+        {"graph_ms_threads", toJson(aggregate(graphn), true)}};
     if (cb->bound) {
-      out["methods"][cb->mode]["summary"]["region_lower_bound"] = toJson(aggregate(bounds));
-      out["methods"][cb->mode]["summary"]["max_centre_coverage"] = toJson(aggregate(max_centre));
+      out["methods"][cb->cover.mode]["summary"]["region_lower_bound"] = toJson(aggregate(bounds));
+      out["methods"][cb->cover.mode]["summary"]["max_centre_coverage"] =
+          toJson(aggregate(max_centre));
     }
     if (!cb->json.empty()) writeJson(out, cb->json);
   });

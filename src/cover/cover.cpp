@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -60,9 +61,9 @@ void CoverOptions::validate() const {
     throwInputError("CoverOptions.legacy_max_expansions: must be >= 0, got ",
                     legacy_max_expansions);
   }
-  if (centre_repair_radius < 0 || centre_repair_radius > 3) {
-    throwInputError("CoverOptions.centre_repair_radius: must be in [0, 3], got ",
-                    centre_repair_radius);
+  if (centre_repair_expansions < 0) {
+    throwInputError("CoverOptions.centre_repair_expansions: must be >= 0, got ",
+                    centre_repair_expansions);
   }
   if (threads < 0 || threads > 4096) {
     throwInputError("CoverOptions.threads: must be in [0, 4096], got ", threads);
@@ -434,29 +435,22 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
     }
   }
 
-  if (options.centre_repair_radius > 0) {
-    // Centres still outside every polytope (chamfers cut them off): a region grown from a
-    // nearby free voxel often contains them. Neighbours nearest first, then in index order.
-    const int radius = options.centre_repair_radius;
-    std::vector<std::array<int, 3>> offsets;
-    for (int dz = -radius; dz <= radius; ++dz)
-      for (int dy = -radius; dy <= radius; ++dy)
-        for (int dx = -radius; dx <= radius; ++dx)
-          if (dx != 0 || dy != 0 || dz != 0) offsets.push_back({dx, dy, dz});
-    std::stable_sort(offsets.begin(), offsets.end(), [](const auto& a, const auto& b) {
-      return a[0] * a[0] + a[1] * a[1] + a[2] * a[2] < b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
-    });
+  if (options.centre_repair) {
+    // Centres still outside every polytope: an edge chamfer of a later attempt cut them off,
+    // mostly the seed's own. A region grown from that voxel with fewer attempts is chamfered
+    // less and contains it; halving the attempts ends at 0, the voxel's own box.
+    DecompositionOptions repair_options = grow_options;
+    repair_options.max_expansions = options.centre_repair_expansions;
     std::vector<std::uint32_t> open;
     for (const std::uint32_t v : order) {
       if (!(state[v] & kCentreCovered)) open.push_back(v);
     }
-    // The search for one centre depends on the map only, so a batch of open centres is searched
-    // in parallel and accepted in order, skipping centres an earlier acceptance covered: exactly
-    // the sequential result.
+    // A repair depends on the map only, so a batch of open centres is repaired in parallel and
+    // accepted in order, skipping centres an earlier acceptance covered: exactly the
+    // sequential result.
     std::vector<std::uint32_t> targets;
     std::vector<Candidate> found(batch);
     std::vector<int> tries(batch);
-    std::vector<char> success(batch);
     for (std::size_t next = 0; next < open.size();) {
       targets.clear();
       while (next < open.size() && targets.size() < batch) {
@@ -465,24 +459,17 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
       }
       pool.run(static_cast<int>(targets.size()), [&](int i, int thread) {
         const auto k = static_cast<std::size_t>(i);
-        const Voxel c = grid.voxelOfIndex(targets[k]);
-        tries[k] = 0;
-        success[k] = 0;
-        for (const auto& o : offsets) {
-          const Voxel nb{c.x + o[0], c.y + o[1], c.z + o[2]};
-          if (!grid.isFree(nb)) continue;
-          growCandidate(grid, static_cast<std::uint32_t>(grid.linearIndex(nb)), grow_options,
-                        scratch[static_cast<std::size_t>(thread)], found[k]);
-          ++tries[k];
-          if (found[k].containsCentre(targets[k])) {
-            success[k] = 1;
-            break;
-          }
+        DecompositionOptions o = repair_options;
+        for (tries[k] = 1;; ++tries[k], o.max_expansions /= 2) {
+          growCandidate(grid, targets[k], o, scratch[static_cast<std::size_t>(thread)], found[k]);
+          if (found[k].containsCentre(targets[k]) || o.max_expansions == 0) break;
         }
+        // With no attempt the region is the voxel's own box, which contains its centre.
+        assert(found[k].containsCentre(targets[k]));
       });
       for (std::size_t k = 0; k < targets.size(); ++k) {
         grown += tries[k];
-        if (!success[k] || (state[targets[k]] & kCentreCovered)) continue;
+        if (state[targets[k]] & kCentreCovered) continue;
         found[k].forEachCentre([&](std::uint32_t u) { state[u] |= kCentreCovered; });
         accepted.push_back(std::move(found[k]));
       }

@@ -63,10 +63,17 @@ TEST(CoverBound, PackingSharesNoGridAndNeverExceedsACover) {
                                      [&](std::uint32_t v) { return holds(grid, v); });
         ASSERT_LE(n, 1) << "a grid holds two packing voxels";
       }
+      // The repair's regions have fewer attempts, so their grids are inside grids of the bound
+      // (which still holds) but their polytopes are not bounded by it.
       CoverStats stats;
       const std::vector<Region> cover = coverFreeSpace(g, o, &stats);
       EXPECT_LE(b.region_lower_bound, static_cast<std::int64_t>(cover.size()));
-      EXPECT_GE(b.max_centre_coverage, stats.centre_coverage - 1e-12);
+      o.centre_repair = false;
+      o.centre_coverage_goal = 1.0;
+      CoverStats plain;
+      EXPECT_LE(b.region_lower_bound,
+                static_cast<std::int64_t>(coverFreeSpace(g, o, &plain).size()));
+      EXPECT_GE(b.max_centre_coverage, plain.centre_coverage - 1e-12);
       EXPECT_LE(b.max_centre_coverage, 1.0);
     }
   }

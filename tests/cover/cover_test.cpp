@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -145,7 +146,10 @@ TEST(Cover, OptionVariants) {
   options.prune_redundant = true;
   options.seeding = SeedingStrategy::kScanOrder;
   checkCover(g, options);
-  options.centre_repair_radius = 1;
+  options.centre_repair = false;
+  checkCover(g, options);
+  options.centre_repair = true;
+  options.centre_repair_expansions = 0;
   checkCover(g, options);
   options.legacy_candidates = true;
   options.centre_coverage_goal = 0.9;
@@ -159,6 +163,7 @@ TEST(Cover, PruningNeverAddsRegions) {
   const OccupancyGrid g = randomMap(5, 16, 12, 10, 0.18);
   CoverOptions options;
   options.threads = 1;
+  options.centre_coverage_goal = 1.0;
   CoverStats pruned, raw;
   coverFreeSpace(g, options, &pruned);
   options.prune_redundant = false;
@@ -181,28 +186,41 @@ TEST(Cover, CentreCoverageGoal) {
   EXPECT_EQ(bruteForceCounts(g, regions).grid, part.free_voxels);
 }
 
-// The repair only adds candidates: centre coverage never drops and rises on maps with chamfered
-// corners; the result does not depend on the thread count.
-TEST(Cover, CentreRepairRaisesCentreCoverage) {
+// With the repair every centre is inside some candidate, so a goal of 1 keeps them all; without
+// it some are lost on maps with chamfered corners. The result does not depend on the threads.
+TEST(Cover, CentreRepairReachesEveryCentre) {
   int raised = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     const OccupancyGrid g = randomMap(seed + 30, 18, 14, 10, 0.15);
     CoverOptions options;
     options.threads = 1;
+    options.centre_coverage_goal = 1.0;
+    options.centre_repair = false;
     CoverStats plain, repaired, repaired2;
     coverFreeSpace(g, options, &plain);
-    options.centre_repair_radius = 1;
+    options.centre_repair = true;
     const std::vector<Region> one = coverFreeSpace(g, options, &repaired);
     options.threads = 2;
     const std::vector<Region> two = coverFreeSpace(g, options, &repaired2);
-    EXPECT_GE(repaired.centre_coverage, plain.centre_coverage - 1e-12) << "map " << seed;
-    raised += repaired.centre_coverage > plain.centre_coverage ? 1 : 0;
+    EXPECT_DOUBLE_EQ(repaired.centre_coverage, 1.0) << "map " << seed;
+    EXPECT_EQ(bruteForceCounts(g, one).centre, repaired.free_voxels) << "map " << seed;
+    raised += plain.centre_coverage < 1.0 ? 1 : 0;
     EXPECT_EQ(bruteForceCounts(g, one).grid, repaired.free_voxels);
     ASSERT_EQ(one.size(), two.size());
     for (std::size_t i = 0; i < one.size(); ++i)
       EXPECT_EQ(one[i].voxels, two[i].voxels);
   }
   EXPECT_GE(raised, 2);
+}
+
+// The default goal keeps at least that share of the centres.
+TEST(Cover, DefaultGoalKeepsItsShareOfTheCentres) {
+  const OccupancyGrid g = randomMap(40, 20, 16, 12, 0.15);
+  CoverStats stats;
+  const std::vector<Region> regions = coverFreeSpace(g, {}, &stats);
+  const double goal = CoverOptions{}.centre_coverage_goal;
+  EXPECT_GE(static_cast<double>(bruteForceCounts(g, regions).centre),
+            std::ceil(goal * static_cast<double>(stats.free_voxels) - 1e-9));
 }
 
 TEST(Cover, DisconnectedPocketsAndThinPassages) {
@@ -255,9 +273,9 @@ TEST(CoverOptions, ValidateNamesTheField) {
   o.centre_coverage_goal = 0.0;
   EXPECT_THROW(o.validate(), InputError);
   o = CoverOptions{};
-  o.centre_repair_radius = 4;
+  o.centre_repair_expansions = -2;
   test::expectInputErrorWith([&] { o.validate(); },
-                             "centre_repair_radius: must be in [0, 3], got 4");
+                             "centre_repair_expansions: must be >= 0, got -2");
   o = CoverOptions{};
   o.decomposition.max_expansions = -3;
   try {

@@ -49,17 +49,21 @@ struct CoverOptions {
   bool legacy_candidates = false;
   int legacy_max_expansions = 36;  ///< n of the legacy candidates
   /// Fraction of the free voxel centres the selection must keep inside the returned polytopes
-  /// (capped at what the grown candidates reach): 1 keeps every centre any candidate contains;
-  /// a lower goal lets the selection drop regions that only add centres. Grid coverage stays
-  /// 100 % regardless. Only used when prune_redundant is set.
-  double centre_coverage_goal = 1.0;
-  /// Centre repair (0 = off, at most 3): after the seeding walk, for every free voxel whose
-  /// centre no grown polytope contains (an edge chamfer cut it off), grow regions from the
-  /// free voxels within this Chebyshev distance (nearest first) until one contains it; the
-  /// selection then keeps what pays. Radius 1 on the forest maps: centre coverage 99.34 ->
-  /// 99.52-99.58 % for 0.8 % more regions at 2.2-2.7 times the cover time on one thread
-  /// (docs/cover.md), hence off by default. The result does not depend on `threads`.
-  int centre_repair_radius = 0;
+  /// (capped at what the grown candidates reach); 1 keeps every centre any candidate contains.
+  /// Below 1 the selection may drop regions that only add centres. Grid coverage stays 100 %
+  /// regardless. Only used when prune_redundant is set. Forest maps with the centre repair
+  /// (docs/cover.md): 1 gives 100 % of the centres with 7.5 % more regions than 0.997, which
+  /// keeps 99.7 % of the centres and 99.2 % of the free volume.
+  double centre_coverage_goal = 0.997;
+  /// Centre repair: when the seeding walk ends, the free voxels whose centre no grown polytope
+  /// contains are seeds whose own region's edge chamfers (from later attempts) cut it off. Each
+  /// seeds one more candidate with only `centre_repair_expansions` attempts, which is chamfered
+  /// less and contains it (else the attempts are halved, down to the voxel's own box). Every centre
+  /// is then inside some candidate; the selection keeps what `centre_coverage_goal` asks for.
+  /// Forest maps: centre coverage 99.34 -> 99.70 %, volume 98.89 -> 99.21 %, 0.3 % fewer regions,
+  /// about 10 % more cover time (docs/cover.md).
+  bool centre_repair = true;
+  int centre_repair_expansions = 8;  ///< attempts of a repair candidate
   /// Worker threads for growing candidate regions; 0 = all hardware threads. The result is
   /// identical for every value: the next open seeds are grown speculatively in batches and
   /// accepted in the sequential order. Default 1: on the 2-core benchmark machine two threads

@@ -32,7 +32,8 @@ struct CoverBound {
   /// Free voxels (linear indices, in the order chosen) no two of which share any grown grid.
   std::vector<std::uint32_t> packing;
   /// Fraction of free voxel centres inside the raw polytope of at least one grown region: no
-  /// cover with these options has a larger centre coverage.
+  /// cover whose regions all have these options has a larger centre coverage (the cover's
+  /// centre repair adds regions with fewer attempts, which this does not bound).
   double max_centre_coverage = 0.0;
   double bound_ms = 0.0;  ///< wall time
 };
