@@ -42,7 +42,47 @@ double pathLength(const Vec3& start, const std::vector<Vec3>& inner, const Vec3&
   return length + (goal - prev).norm();
 }
 
-bool inBoth(const HPolytope& p, const HPolytope& q, const Vec3& x) {
+/// One polytope's rows (unit normal, offset) in a packed array.
+struct RowSpan {
+  const Eigen::Vector4d* first = nullptr;
+  int count = 0;
+  const Eigen::Vector4d* begin() const { return first; }
+  const Eigen::Vector4d* end() const { return first + count; }
+  /// The test of HPolytope::contains.
+  bool contains(const Vec3& x, double tol = kGeometryTolerance) const {
+    for (const Eigen::Vector4d& row : *this) {
+      if (row.head<3>().dot(x) > row.w() + tol) return false;
+    }
+    return true;
+  }
+};
+
+/// Every region's polytope rows in one array. The query reads these rather than the regions'
+/// own matrices, which a roadmap built in the same process has spread over the heap (BC1:
+/// queries 20 % slower than on the same roadmap loaded from its file).
+class PackedRows {
+ public:
+  explicit PackedRows(const std::vector<Region>& regions) {
+    begin_.reserve(regions.size() + 1);
+    for (const Region& region : regions) {
+      begin_.push_back(rows_.size());
+      const HPolytope& poly = region.polytope;
+      for (int i = 0; i < poly.rows(); ++i)
+        rows_.emplace_back(poly.A()(i, 0), poly.A()(i, 1), poly.A()(i, 2), poly.b()[i]);
+    }
+    begin_.push_back(rows_.size());
+  }
+  RowSpan of(int r) const {
+    const auto i = static_cast<std::size_t>(r);
+    return {rows_.data() + begin_[i], static_cast<int>(begin_[i + 1] - begin_[i])};
+  }
+
+ private:
+  std::vector<Eigen::Vector4d> rows_;
+  std::vector<std::size_t> begin_;  ///< region r owns rows_[begin_[r] .. begin_[r + 1])
+};
+
+bool inBoth(const RowSpan& p, const RowSpan& q, const Vec3& x) {
   return p.contains(x) && q.contains(x);
 }
 
@@ -139,18 +179,15 @@ bool isSubproblemOptimal(const Eigen::Vector4d* rows, int n, const Vec3& a, cons
 /// problem being convex): the facets are tried first, then the edges of rows active at x0,
 /// where the optimum usually stays from one sweep to the next. Never returns a point worse than
 /// x0. At most about 100 closed-form candidates for two 7-row polytopes, no LP.
-Vec3 solveWaypoint(const HPolytope& p, const HPolytope& q, const Vec3& a, const Vec3& c,
-                   const Vec3& x0, bool& on_segment) {
+Vec3 solveWaypoint(const RowSpan& p, const RowSpan& q, const Vec3& a, const Vec3& c, const Vec3& x0,
+                   bool& on_segment) {
   on_segment = false;
   const auto f = [&](const Vec3& x) { return (x - a).norm() + (x - c).norm(); };
-  const int m = p.rows() + q.rows();
+  const int m = p.count + q.count;
   SmallBuffer<Eigen::Vector4d, kStackRows> row_buffer(m);
   Eigen::Vector4d* rows = row_buffer.data();
-  int n = 0;
-  for (const HPolytope* poly : {&p, &q}) {
-    for (int i = 0; i < poly->rows(); ++i)
-      rows[n++] << poly->A()(i, 0), poly->A()(i, 1), poly->A()(i, 2), poly->b()[i];
-  }
+  std::copy(q.begin(), q.end(), std::copy(p.begin(), p.end(), rows));
+  const int n = m;
   // The piece [lo, hi] of the line o + t d inside P ∩ Q (lo > hi: empty).
   const auto clipLine = [&](const Vec3& o, const Vec3& d, double lo, double hi, int skip1,
                             int skip2) {
@@ -247,15 +284,15 @@ Vec3 solveWaypoint(const HPolytope& p, const HPolytope& q, const Vec3& a, const 
 }
 
 /// The piece [lo, hi] of o + t d, t in [lo, hi], inside the polytope (lo > hi: empty).
-void clipToPolytope(const HPolytope& poly, const Vec3& o, const Vec3& d, double& lo, double& hi) {
-  for (int i = 0; i < poly.rows() && lo <= hi; ++i)
-    clipToRow(poly.A().row(i).transpose(), poly.b()[i], o, d, lo, hi);
+void clipToPolytope(const RowSpan& poly, const Vec3& o, const Vec3& d, double& lo, double& hi) {
+  for (int i = 0; i < poly.count && lo <= hi; ++i)
+    clipToRow(poly.first[i].head<3>(), poly.first[i].w(), o, d, lo, hi);
 }
 
 /// Moves waypoints k..j onto the segment from waypoint k - 1 (or the start) to waypoint j + 1
 /// (or the goal), in order along it, when each one's intersection meets the segment; returns
 /// false (and changes nothing) otherwise or when the run would not get shorter.
-bool straightenRun(const Roadmap& roadmap, const std::vector<int>& sequence, const Vec3& start,
+bool straightenRun(const PackedRows& packed, const std::vector<int>& sequence, const Vec3& start,
                    const Vec3& goal, std::size_t k, std::size_t j, std::vector<Vec3>& waypoints) {
   const Vec3 from = k == 0 ? start : waypoints[k - 1];
   const Vec3 to = j + 1 == waypoints.size() ? goal : waypoints[j + 1];
@@ -275,10 +312,8 @@ bool straightenRun(const Roadmap& roadmap, const std::vector<int>& sequence, con
   for (std::size_t i = 0; i < count; ++i) {
     lo[i] = i == 0 ? 0.0 : lo[i - 1];
     hi[i] = 1.0;
-    clipToPolytope(roadmap.regions[static_cast<std::size_t>(sequence[k + i])].polytope, from, d,
-                   lo[i], hi[i]);
-    clipToPolytope(roadmap.regions[static_cast<std::size_t>(sequence[k + i + 1])].polytope, from, d,
-                   lo[i], hi[i]);
+    clipToPolytope(packed.of(sequence[k + i]), from, d, lo[i], hi[i]);
+    clipToPolytope(packed.of(sequence[k + i + 1]), from, d, lo[i], hi[i]);
     if (!(lo[i] <= hi[i])) return false;
   }
   for (std::size_t i = count - 1; i-- > 0;)
@@ -292,17 +327,13 @@ bool straightenRun(const Roadmap& roadmap, const std::vector<int>& sequence, con
     const double own = dd > 0.0 ? (waypoints[k + i] - from).dot(d) / dd : 0.0;
     t = std::clamp(own, std::max(lo[i], t), hi[i]);
     moved[i] = from + t * d;
-    if (!inBoth(roadmap.regions[static_cast<std::size_t>(sequence[k + i])].polytope,
-                roadmap.regions[static_cast<std::size_t>(sequence[k + i + 1])].polytope,
-                moved[i])) {
-      return false;
-    }
+    if (!inBoth(packed.of(sequence[k + i]), packed.of(sequence[k + i + 1]), moved[i])) return false;
   }
   std::copy(moved, moved + count, waypoints.begin() + static_cast<std::ptrdiff_t>(k));
   return true;
 }
 
-int refine(const Roadmap& roadmap, const std::vector<int>& sequence, const Vec3& start,
+int refine(const PackedRows& packed, const std::vector<int>& sequence, const Vec3& start,
            const Vec3& goal, std::vector<Vec3>& waypoints, const PlannerOptions& options,
            const StopRule* stop) {
   VOXROAD_ASSERT(waypoints.size() + 1 == sequence.size(), "one waypoint per transition");
@@ -323,10 +354,9 @@ int refine(const Roadmap& roadmap, const std::vector<int>& sequence, const Vec3&
       if (settled[k]) continue;
       const Vec3& a = k == 0 ? start : waypoints[k - 1];
       const Vec3& c = k + 1 == n ? goal : waypoints[k + 1];
-      const HPolytope& p = roadmap.regions[static_cast<std::size_t>(sequence[k])].polytope;
-      const HPolytope& q = roadmap.regions[static_cast<std::size_t>(sequence[k + 1])].polytope;
       bool on_segment = false;
-      const Vec3 moved = solveWaypoint(p, q, a, c, waypoints[k], on_segment);
+      const Vec3 moved = solveWaypoint(packed.of(sequence[k]), packed.of(sequence[k + 1]), a, c,
+                                       waypoints[k], on_segment);
       straight[k] = on_segment ? 1 : 0;
       settled[k] = 1;
       if (moved != waypoints[k]) {
@@ -347,7 +377,7 @@ int refine(const Roadmap& roadmap, const std::vector<int>& sequence, const Vec3&
       std::size_t j = k;
       while (j + 1 < n && straight[j + 1])
         ++j;
-      if (j > k && straightenRun(roadmap, sequence, start, goal, k, j, waypoints)) {
+      if (j > k && straightenRun(packed, sequence, start, goal, k, j, waypoints)) {
         for (std::size_t i = k; i <= j; ++i)
           settled[i] = 1;
         if (k > 0) settled[k - 1] = 0;
@@ -465,10 +495,8 @@ struct RoadmapQuery::Impl {
   }
   std::vector<Vec3> witness;              ///< per edge
   std::vector<std::pair<int, int>> ends;  ///< per edge (u, v)
-  /// Rows (normal, offset) of every region's polytope, packed: region r owns
-  /// rows[row_begin[r] .. row_begin[r + 1]).
-  std::vector<Eigen::Vector4d> rows;
-  std::vector<std::size_t> row_begin;
+  explicit Impl(const Roadmap& roadmap) : packed(roadmap.regions) {}
+  PackedRows packed;  ///< every region's polytope rows
   /// World box of every region's convex grid, which contains its polytope (the six box faces
   /// are among its rows).
   std::vector<AlignedBox> boxes;
@@ -482,35 +510,25 @@ struct RoadmapQuery::Impl {
     const double pad = tol + 1e-9;
     if ((p.array() < box.lo.array() - pad).any() || (p.array() > box.hi.array() + pad).any())
       return false;
-    for (std::size_t k = row_begin[i]; k < row_begin[i + 1]; ++k) {
-      if (rows[k].head<3>().dot(p) > rows[k].w() + tol) return false;
-    }
-    return true;
+    return packed.of(r).contains(p, tol);
   }
 };
 
 RoadmapQuery::RoadmapQuery(const Roadmap& roadmap)
-    : roadmap_(roadmap), checker_(roadmap), impl_(std::make_unique<Impl>()) {
+    : roadmap_(roadmap), checker_(roadmap), impl_(std::make_unique<Impl>(roadmap)) {
   const std::size_t n = roadmap.regions.size();
   if (boost::num_vertices(roadmap.graph) != n || roadmap.components.component.size() != n ||
       roadmap.index.gridVoxels() != roadmap.map.voxelCount()) {
     throwInputError("roadmap query: the roadmap's index is not current (call rebuildIndex())");
   }
-  impl_->row_begin.reserve(n + 1);
   std::vector<AlignedBox>& boxes = impl_->boxes;
   boxes.reserve(n);
   const double res = roadmap.map.resolution_m;
   for (const Region& region : roadmap.regions) {
-    impl_->row_begin.push_back(impl_->rows.size());
     const VoxelBox& b = region.box;
     boxes.push_back({roadmap.map.corner_m + res * Vec3(b.lo.x, b.lo.y, b.lo.z),
                      roadmap.map.corner_m + res * Vec3(b.hi.x + 1.0, b.hi.y + 1.0, b.hi.z + 1.0)});
-    const HPolytope& poly = region.polytope;
-    for (int i = 0; i < poly.rows(); ++i) {
-      impl_->rows.emplace_back(poly.A()(i, 0), poly.A()(i, 1), poly.A()(i, 2), poly.b()[i]);
-    }
   }
-  impl_->row_begin.push_back(impl_->rows.size());
   // Arcs in edge order per region (both directions of each edge), laid out by region.
   std::vector<std::size_t>& arc_begin = impl_->arc_begin;
   arc_begin.assign(n + 1, 0);
@@ -676,9 +694,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
       double step = 1.0;
       const Eigen::Vector4d* stop_row = nullptr;
       for (const int reg : {from, arc.to}) {
-        const auto r = static_cast<std::size_t>(reg);
-        for (std::size_t i = impl_->row_begin[r]; i < impl_->row_begin[r + 1]; ++i) {
-          const Eigen::Vector4d& row = impl_->rows[i];
+        for (const Eigen::Vector4d& row : impl_->packed.of(reg)) {
           const double nd = row.x() * dir.x() + row.y() * dir.y() + row.z() * dir.z();
           if (nd <= 1e-12) continue;  // the move does not approach this row's plane
           const double slack =
@@ -1027,7 +1043,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
     for (std::size_t k = 0; k + 1 < result.waypoints.size(); ++k) {
       const int r = result.regions[k];
       if (r >= 0) {
-        const HPolytope& poly = rm.regions[static_cast<std::size_t>(r)].polytope;
+        const RowSpan poly = impl_->packed.of(r);
         if (!poly.contains(result.waypoints[k]) || !poly.contains(result.waypoints[k + 1]))
           return false;
       }
@@ -1061,10 +1077,8 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
       double best_t = t;
       int best_r = -1;
       for (const int r : candidates) {
-        const auto rr = static_cast<std::size_t>(r);
         double exit_t = 1.0;
-        for (std::size_t i = impl_->row_begin[rr]; i < impl_->row_begin[rr + 1]; ++i) {
-          const Eigen::Vector4d& row = impl_->rows[i];
+        for (const Eigen::Vector4d& row : impl_->packed.of(r)) {
           const double nd = row.head<3>().dot(d);
           if (nd > 0.0) exit_t = std::min(exit_t, (row.w() - row.head<3>().dot(a)) / nd);
         }
@@ -1195,10 +1209,10 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
     }
     tried.push_back(current.sequence);
     const auto tr = Clock::now();
-    result.refine_sweeps += refine(rm, current.sequence, s.points[current.start_index],
+    result.refine_sweeps += refine(impl_->packed, current.sequence, s.points[current.start_index],
                                    g.points[current.goal_index], current.points, options, &stop);
     for (int pass = 0; pass < 4 && !stop() && shortcut(current); ++pass) {
-      result.refine_sweeps += refine(rm, current.sequence, s.points[current.start_index],
+      result.refine_sweeps += refine(impl_->packed, current.sequence, s.points[current.start_index],
                                      g.points[current.goal_index], current.points, options, &stop);
     }
     result.refine_ms += msSince(tr);
@@ -1234,7 +1248,7 @@ PlanResult planPath(const Roadmap& roadmap, const Vec3& start, const Vec3& goal,
 int refineWaypoints(const Roadmap& roadmap, const std::vector<int>& sequence, const Vec3& start,
                     const Vec3& goal, std::vector<Vec3>& waypoints, const PlannerOptions& options) {
   options.validate();
-  return refine(roadmap, sequence, start, goal, waypoints, options, nullptr);
+  return refine(PackedRows(roadmap.regions), sequence, start, goal, waypoints, options, nullptr);
 }
 
 }  // namespace voxroad
