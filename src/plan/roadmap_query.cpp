@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <queue>
 #include <unordered_map>
 #include <utility>
@@ -512,6 +514,69 @@ struct RoadmapQuery::Impl {
       return false;
     return packed.of(r).contains(p, tol);
   }
+
+  /// An unevaluated arc of an expanded region r, in lazy_pool[lazy_begin[r], lazy_end[r]), a
+  /// min-heap (only ~10 % of them are ever evaluated, so sorting them all costs more).
+  struct LazyArc {
+    double f;  ///< estimate of the arc's f (see the lazy evaluation; not a bound)
+    int arc;   ///< index in the region's adjacency
+    int to;    ///< the arc's region (kept here: reading the arc again would miss the cache)
+    bool operator>(const LazyArc& o) const { return f != o.f ? f > o.f : arc > o.arc; }
+  };
+  /// An entry of the search's open list.
+  struct Item {
+    double f;
+    int node;
+    int from;  ///< region the arc leaves (-1: an evaluated entry)
+    int arc;   ///< index of the arc in from's adjacency
+    bool operator>(const Item& o) const {
+      if (f != o.f) return f > o.f;
+      if (node != o.node) return node > o.node;
+      if (from != o.from) return from > o.from;
+      return arc > o.arc;
+    }
+  };
+  /// The region search's arrays over all regions. Kept between queries: allocating and
+  /// zeroing them for each query cost page faults and memory traffic in the order of a tenth
+  /// of a BC1 query. One per concurrent query.
+  struct Workspace {
+    std::vector<double> cost;
+    std::vector<int> parent;
+    std::vector<int> entry;   ///< entry edge, -1 for a start region
+    std::vector<Vec3> point;  ///< entry point
+    std::vector<char> closed;
+    std::vector<std::size_t> lazy_begin;
+    std::vector<std::size_t> lazy_end;
+    std::vector<LazyArc> lazy_pool;
+    std::vector<Item> open;
+  };
+  /// A workspace taken from the idle ones (or a new one) for one query, given back at the end.
+  class Lease {
+   public:
+    explicit Lease(Impl& impl) : impl_(impl) {
+      {
+        const std::lock_guard<std::mutex> lock(impl_.workspace_mutex);
+        if (!impl_.idle.empty()) {
+          workspace_ = std::move(impl_.idle.back());
+          impl_.idle.pop_back();
+        }
+      }
+      if (!workspace_) workspace_ = std::make_unique<Workspace>();
+    }
+    ~Lease() {
+      const std::lock_guard<std::mutex> lock(impl_.workspace_mutex);
+      impl_.idle.push_back(std::move(workspace_));
+    }
+    Lease(const Lease&) = delete;
+    Lease& operator=(const Lease&) = delete;
+    Workspace& operator*() const { return *workspace_; }
+
+   private:
+    Impl& impl_;
+    std::unique_ptr<Workspace> workspace_;
+  };
+  std::mutex workspace_mutex;
+  std::vector<std::unique_ptr<Workspace>> idle;
 };
 
 RoadmapQuery::RoadmapQuery(const Roadmap& roadmap)
@@ -826,23 +891,27 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
   // One state per region, entered at the transition point of the edge it was first reached
   // through; with pull_transitions that point is moved towards the straight line to the goal.
   const std::size_t region_count = rm.regions.size();
-  std::vector<double> rcost(region_count + 1);
-  std::vector<int> rparent(region_count + 1);
-  std::vector<int> rentry(region_count + 1);  // entry edge, -1 for a start region
-  std::vector<Vec3> rpoint(region_count);     // entry point
-  std::vector<char> rclosed(region_count + 1);
-  // Per expanded region r, its unevaluated arcs' (estimated f, arc index) in
-  // lazy_pool[lazy_begin[r], lazy_end[r]), a min-heap (only ~10 % of them are ever evaluated,
-  // so sorting them all costs more).
-  struct LazyArc {
-    double f;  ///< estimate of the arc's f (see the lazy evaluation below; not a bound)
-    int arc;   ///< index in the region's adjacency
-    int to;    ///< the arc's region (kept here: reading the arc again would miss the cache)
-    bool operator>(const LazyArc& o) const { return f != o.f ? f > o.f : arc > o.arc; }
-  };
-  std::vector<LazyArc> lazy_pool;
-  std::vector<std::size_t> lazy_begin(region_count);
-  std::vector<std::size_t> lazy_end(region_count);
+  const Impl::Lease lease(*impl_);
+  Impl::Workspace& workspace = *lease;
+  // Sized once per workspace; every search resets cost and closed, and writes the others
+  // before it reads them.
+  workspace.cost.resize(region_count + 1);
+  workspace.parent.resize(region_count + 1);
+  workspace.entry.resize(region_count + 1);
+  workspace.point.resize(region_count);
+  workspace.closed.resize(region_count + 1);
+  workspace.lazy_begin.resize(region_count);
+  workspace.lazy_end.resize(region_count);
+  std::vector<double>& rcost = workspace.cost;
+  std::vector<int>& rparent = workspace.parent;
+  std::vector<int>& rentry = workspace.entry;
+  std::vector<Vec3>& rpoint = workspace.point;
+  std::vector<char>& rclosed = workspace.closed;
+  using LazyArc = Impl::LazyArc;
+  using Item = Impl::Item;
+  std::vector<LazyArc>& lazy_pool = workspace.lazy_pool;
+  std::vector<std::size_t>& lazy_begin = workspace.lazy_begin;
+  std::vector<std::size_t>& lazy_end = workspace.lazy_end;
   // backward: from the goal's regions to the start's (a different sequence is often found,
   // since entry points depend on the direction); the candidate is returned start to goal.
   const auto searchRegions = [&](Candidate& out, bool backward) {
@@ -863,21 +932,10 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
     // heuristic part is not a bound (another point of the box may be nearer the target), so
     // this is not an exact A* over the search's own costs; the admissible estimate was measured
     // and gave longer paths after refinement (docs/planning.md).
-    struct Item {
-      double f;
-      int node;
-      int from;  ///< region the arc leaves (-1: an evaluated entry)
-      int arc;   ///< index of the arc in from's adjacency
-      bool operator>(const Item& o) const {
-        if (f != o.f) return f > o.f;
-        if (node != o.node) return node > o.node;
-        if (from != o.from) return from > o.from;
-        return arc > o.arc;
-      }
-    };
     // A binary min-heap of its own: a popped arc is usually followed by its region's next arc,
     // which replaces the top in one sift instead of a pop and a push.
-    std::vector<Item> open;
+    std::vector<Item>& open = workspace.open;
+    open.clear();
     const auto push = [&](const Item& x) {
       open.push_back(x);
       std::push_heap(open.begin(), open.end(), std::greater<>());

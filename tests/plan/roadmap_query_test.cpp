@@ -10,6 +10,9 @@
 #include <functional>
 #include <limits>
 #include <random>
+#include <thread>
+#include <utility>
+#include <vector>
 
 #include "graph/graph_test_maps.hpp"
 #include "plan/plan_test_util.hpp"
@@ -113,6 +116,45 @@ TEST(RoadmapQuery, RandomQueriesOnRandomMaps) {
     }
     EXPECT_GT(solved, 20) << "seed " << seed << ", unreachable " << unreachable;
   }
+}
+
+// The engine keeps its search arrays between queries: a query must not depend on the ones
+// before it, nor on queries running at the same time on other threads.
+TEST(RoadmapQuery, ReusedAndConcurrentQueriesMatchFreshOnes) {
+  const Roadmap rm = buildOn(test::graphTestMap(4, 18, 12, 8, 0.1));
+  std::mt19937_64 rng(5);
+  std::vector<std::pair<Vec3, Vec3>> pairs;
+  for (int i = 0; i < 24; ++i)
+    pairs.emplace_back(test::randomFreeCentre(rm, rng), test::randomFreeCentre(rm, rng));
+  std::vector<PlanResult> fresh;
+  for (const auto& [a, b] : pairs)
+    fresh.push_back(RoadmapQuery(rm).plan(a, b, PlannerOptions{}));
+  const RoadmapQuery shared(rm);
+  std::vector<PlanResult> reused(pairs.size()), threaded(pairs.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    reused[i] = shared.plan(pairs[i].first, pairs[i].second, PlannerOptions{});
+  {
+    std::vector<std::thread> threads;
+    for (std::size_t t = 0; t < 3; ++t) {
+      threads.emplace_back([&, t] {
+        for (std::size_t i = t; i < pairs.size(); i += 3)
+          threaded[i] = shared.plan(pairs[i].first, pairs[i].second, PlannerOptions{});
+      });
+    }
+    for (std::thread& thread : threads)
+      thread.join();
+  }
+  int solved = 0;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    SCOPED_TRACE(testing::Message() << "pair " << i);
+    EXPECT_EQ(reused[i].status, fresh[i].status);
+    EXPECT_EQ(threaded[i].status, fresh[i].status);
+    EXPECT_EQ(reused[i].waypoints, fresh[i].waypoints);
+    EXPECT_EQ(threaded[i].waypoints, fresh[i].waypoints);
+    EXPECT_EQ(threaded[i].regions, fresh[i].regions);
+    solved += fresh[i].status == PlanStatus::kSolved ? 1 : 0;
+  }
+  EXPECT_GT(solved, 12);
 }
 
 TEST(RoadmapQuery, SearchRunsFromTheObstructedEnd) {
