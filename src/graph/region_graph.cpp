@@ -345,6 +345,17 @@ RegionLocator::RegionLocator(const Vec3i& dims, double resolution_m, const Vec3&
 }
 
 std::vector<int> RegionLocator::locate(const Vec3& p_world, double tol) const {
+  std::vector<int> found = candidates(p_world, tol);
+  found.erase(std::remove_if(found.begin(), found.end(),
+                             [&](int id) {
+                               return !regions_[static_cast<std::size_t>(id)].polytope.contains(
+                                   p_world, tol);
+                             }),
+              found.end());
+  return found;
+}
+
+std::vector<int> RegionLocator::candidates(const Vec3& p_world, double tol) const {
   VOXROAD_ASSERT(tol >= 0.0 && tol < resolution_m_ / 4, "locate tolerance out of range");
   std::vector<int> found;
   if (!p_world.allFinite()) return found;
@@ -379,12 +390,6 @@ std::vector<int> RegionLocator::locate(const Vec3& p_world, double tol) const {
   }
   std::sort(found.begin(), found.end());
   found.erase(std::unique(found.begin(), found.end()), found.end());
-  found.erase(std::remove_if(found.begin(), found.end(),
-                             [&](int id) {
-                               return !regions_[static_cast<std::size_t>(id)].polytope.contains(
-                                   p_world, tol);
-                             }),
-              found.end());
   return found;
 }
 

@@ -497,8 +497,12 @@ struct RoadmapQuery::Impl {
   }
   std::vector<Vec3> witness;              ///< per edge
   std::vector<std::pair<int, int>> ends;  ///< per edge (u, v)
-  explicit Impl(const Roadmap& roadmap) : packed(roadmap.regions) {}
+  explicit Impl(const Roadmap& roadmap)
+      : packed(roadmap.regions),
+        locator(roadmap.map.dims, roadmap.map.resolution_m, roadmap.map.corner_m, roadmap.regions,
+                roadmap.index) {}
   PackedRows packed;  ///< every region's polytope rows
+  RegionLocator locator;
   /// World box of every region's convex grid, which contains its polytope (the six box faces
   /// are among its rows).
   std::vector<AlignedBox> boxes;
@@ -513,6 +517,15 @@ struct RoadmapQuery::Impl {
     if ((p.array() < box.lo.array() - pad).any() || (p.array() > box.hi.array() + pad).any())
       return false;
     return packed.of(r).contains(p, tol);
+  }
+
+  /// Roadmap::locate with the packed rows.
+  std::vector<int> locate(const Vec3& p, double tol) const {
+    std::vector<int> found = locator.candidates(p, tol);
+    found.erase(
+        std::remove_if(found.begin(), found.end(), [&](int r) { return !contains(r, p, tol); }),
+        found.end());
+    return found;
   }
 
   /// An unevaluated arc of an expanded region r, in lazy_pool[lazy_begin[r], lazy_end[r]), a
@@ -654,7 +667,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
       end.status = is_start ? PlanStatus::kStartOccupied : PlanStatus::kGoalOccupied;
       return end;
     }
-    end.regions = rm.locate(p, tol);
+    end.regions = impl_->locate(p, tol);
     if (!end.regions.empty()) {
       end.points.assign(end.regions.size(), p);
       return end;
@@ -1131,7 +1144,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
     double t = 0.0;
     for (int step = 0; step < 256; ++step) {
       const Vec3 here = a + t * d;
-      const std::vector<int> candidates = step == 0 ? first : rm.locate(here, tol);
+      const std::vector<int> candidates = step == 0 ? first : impl_->locate(here, tol);
       double best_t = t;
       int best_r = -1;
       for (const int r : candidates) {
@@ -1215,7 +1228,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
     while (i < m) {
       int region = c.sequence[i];
       std::size_t j = i + 1;
-      for (const int r : rm.locate(pts[i], tol)) {
+      for (const int r : impl_->locate(pts[i], tol)) {
         if (i == 0 && (s.joined || index_in_s[static_cast<std::size_t>(r)] == 0)) continue;
         for (std::size_t k = m; k > j; --k) {
           if (k == m && (g.joined || index_in_g[static_cast<std::size_t>(r)] == 0)) continue;

@@ -171,6 +171,10 @@ class RegionLocator {
   /// within tol of it. Requires 0 <= tol < resolution_m / 4 (assertion).
   std::vector<int> locate(const Vec3& p_world, double tol = kGeometryTolerance) const;
 
+  /// Ids (ascending) of the regions whose convex grid holds one of the voxels locate() looks
+  /// at: a superset of locate()'s result, for callers with their own containment test.
+  std::vector<int> candidates(const Vec3& p_world, double tol = kGeometryTolerance) const;
+
  private:
   Vec3i dims_;
   double resolution_m_;
