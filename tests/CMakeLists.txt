@@ -74,6 +74,12 @@ if(TARGET voxroad)
   voxroad_cli_case(info_missing_roadmap nonzero "roadmap file 'none.vrm'" info none.vrm)
   voxroad_cli_case(corridor_bad_mode nonzero "expected 'legacy' or 'shape_aware', got 'fancy'"
                    corridor --mode fancy -q)
+  voxroad_cli_case(build_bad_centre_goal nonzero
+                   "CoverOptions.centre_coverage_goal: must be in \\(0, 1\\], got 1.5"
+                   build -o goal.vrm --centre-goal 1.5 -q)
+  voxroad_cli_case(build_bad_repair_expansions nonzero
+                   "CoverOptions.centre_repair_expansions: must be >= 0, got -1"
+                   build -o repair.vrm --centre-repair-expansions -1 -q)
   voxroad_cli_case(build_forest 0 "components: graph [0-9]+, free space [0-9]+ \\(ok\\)"
                    build -o forest.vrm -q)
   set_tests_properties(cli_build_forest PROPERTIES FIXTURES_SETUP forest_roadmap)

@@ -562,6 +562,8 @@ struct RoadmapQuery::Impl {
     std::vector<std::size_t> lazy_end;
     std::vector<LazyArc> lazy_pool;
     std::vector<Item> open;
+    /// Regions whose cost the last search set: cost is infinite and closed 0 everywhere else.
+    std::vector<int> touched;
   };
   /// A workspace taken from the idle ones (or a new one) for one query, given back at the end.
   class Lease {
@@ -906,13 +908,13 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
   const std::size_t region_count = rm.regions.size();
   const Impl::Lease lease(*impl_);
   Impl::Workspace& workspace = *lease;
-  // Sized once per workspace; every search resets cost and closed, and writes the others
-  // before it reads them.
-  workspace.cost.resize(region_count + 1);
+  // Sized once per workspace; every search resets cost and closed where the previous one set
+  // them, and writes the others before it reads them.
+  workspace.cost.resize(region_count + 1, std::numeric_limits<double>::infinity());
   workspace.parent.resize(region_count + 1);
   workspace.entry.resize(region_count + 1);
   workspace.point.resize(region_count);
-  workspace.closed.resize(region_count + 1);
+  workspace.closed.resize(region_count + 1, 0);
   workspace.lazy_begin.resize(region_count);
   workspace.lazy_end.resize(region_count);
   std::vector<double>& rcost = workspace.cost;
@@ -920,6 +922,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
   std::vector<int>& rentry = workspace.entry;
   std::vector<Vec3>& rpoint = workspace.point;
   std::vector<char>& rclosed = workspace.closed;
+  std::vector<int>& touched = workspace.touched;
   using LazyArc = Impl::LazyArc;
   using Item = Impl::Item;
   std::vector<LazyArc>& lazy_pool = workspace.lazy_pool;
@@ -934,8 +937,17 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
     const std::vector<int>& target_index = backward ? index_in_s : index_in_g;
     const End& to = backward ? s : g;
     const Vec3& target = backward ? start : goal;
-    std::fill(rcost.begin(), rcost.end(), std::numeric_limits<double>::infinity());
-    std::fill(rclosed.begin(), rclosed.end(), 0);
+    // Only the regions an earlier search reached have a cost or a closed flag to clear.
+    for (const int r : touched) {
+      rcost[static_cast<std::size_t>(r)] = std::numeric_limits<double>::infinity();
+      rclosed[static_cast<std::size_t>(r)] = 0;
+    }
+    touched.clear();
+    const auto setCost = [&](std::size_t r, double c) {
+      if (rcost[r] == std::numeric_limits<double>::infinity())
+        touched.push_back(static_cast<int>(r));
+      rcost[r] = c;
+    };
     lazy_pool.clear();
     // Lazy evaluation: an expanded region's arcs get an estimate of their f (a lower bound of
     // the cost, the distance to the intersection of the two regions' boxes, plus the heuristic
@@ -968,7 +980,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
     const auto hTo = [&](const Vec3& x) { return weight * (x - target).norm(); };
     for (std::size_t i = 0; i < from.regions.size(); ++i) {
       const auto r = static_cast<std::size_t>(from.regions[i]);
-      rcost[r] = (from_point - from.points[i]).norm();
+      setCost(r, (from_point - from.points[i]).norm());
       rparent[r] = -1;
       rentry[r] = -1;
       rpoint[r] = from.points[i];
@@ -1007,7 +1019,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
         const double c = rcost[p] + (there - here).norm();
         const auto next = static_cast<std::size_t>(r);
         if (c < rcost[next]) {
-          rcost[next] = c;
+          setCost(next, c);
           rparent[next] = item.from;
           rentry[next] = arc.edge;
           rpoint[next] = there;
@@ -1032,7 +1044,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
         const auto i = static_cast<std::size_t>(ti - 1);
         const double c = base + (to.points[i] - here).norm() + (target - to.points[i]).norm();
         if (c < rcost[region_count]) {
-          rcost[region_count] = c;
+          setCost(region_count, c);
           rparent[region_count] = r;
           target_choice = i;
           push({c, goal_node, -1, -1});
