@@ -53,15 +53,17 @@ struct CoverOptions {
   /// Below 1 the selection may drop regions that only add centres. Grid coverage stays 100 %
   /// regardless. Only used when prune_redundant is set. Forest maps with the centre repair
   /// (docs/cover.md): 1 gives 100 % of the centres with 7.5 % more regions than 0.997, which
-  /// keeps 99.7 % of the centres and 99.2 % of the free volume.
+  /// keeps 99.7 % of the centres and 99.2 % of the free volume. Maps whose n = 60 regions hold
+  /// fewer centres (floor plans: diagonal walls) pay more regions for the same goal
+  /// (docs/benchmarks.md §4: willow-full +23 % regions at 0.997, +7 % at 0.995).
   double centre_coverage_goal = 0.997;
   /// Centre repair: when the seeding walk ends, the free voxels whose centre no grown polytope
   /// contains are seeds whose own region's edge chamfers (from later attempts) cut it off. Each
   /// seeds one more candidate with only `centre_repair_expansions` attempts, which is chamfered
   /// less and contains it (else the attempts are halved, down to the voxel's own box). Every centre
   /// is then inside some candidate; the selection keeps what `centre_coverage_goal` asks for.
-  /// Forest maps: centre coverage 99.34 -> 99.70 %, volume 98.89 -> 99.21 %, 0.3 % fewer regions,
-  /// about 10 % more cover time (docs/cover.md).
+  /// Forest maps, with the default goal: centre coverage 99.34 -> 99.70 %, volume 98.89 ->
+  /// 99.21 %, 0.2 % fewer regions, 26 % fewer edges, the same cover time (docs/cover.md).
   bool centre_repair = true;
   int centre_repair_expansions = 8;  ///< attempts of a repair candidate
   /// Worker threads for growing candidate regions; 0 = all hardware threads. The result is

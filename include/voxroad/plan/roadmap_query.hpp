@@ -116,9 +116,10 @@ struct PlanResult {
   std::string message;              ///< human-readable reason when not kSolved
 };
 
-/// Reusable query engine on one roadmap: precomputes the adjacency of the region graph once.
-/// Holds a reference to the roadmap, which must outlive it and stay unchanged. Queries are
-/// const and may run concurrently.
+/// Reusable query engine on one roadmap: precomputes the adjacency of the region graph and
+/// packs the polytopes once. Holds a reference to the roadmap, which must outlive it and stay
+/// unchanged. Queries are const and may run concurrently; the engine keeps the search's arrays
+/// (about 60 bytes per region) between queries, one set per query running at the same time.
 class RoadmapQuery {
  public:
   /// @throws InputError if the roadmap's index is not current (rebuildIndex()).
