@@ -227,14 +227,24 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
   CLI::App* info = app.add_subcommand("info", "Describe a roadmap file");
   info->add_option("roadmap", *info_path, "Roadmap file (.vrm)")->required();
   info->callback([info_path]() {
-    const Roadmap rm = loadRoadmap(*info_path);
+    std::uint32_t version = 0;
+    const Roadmap rm = loadRoadmap(*info_path, &version);
     double raw = 0, irr = 0;
     for (const Region& r : rm.regions) {
       raw += r.rawConstraints();
       irr += r.irredundantConstraints();
     }
     const double n = std::max<double>(1.0, static_cast<double>(rm.regions.size()));
-    std::cout << "roadmap " << *info_path << " (format version " << kRoadmapFormatVersion << ")\n"
+    std::string cover = "not recorded (format version 1)";
+    if (rm.cover) {
+      const CoverOptions& c = *rm.cover;
+      const std::string repair =
+          c.centre_repair ? format("n = %d", c.centre_repair_expansions) : std::string("off");
+      cover = format("seeding %s, %s, centre repair %s, centre goal %g%s", toString(c.seeding),
+                     c.prune_redundant ? "selection" : "no selection", repair.c_str(),
+                     c.centre_coverage_goal, c.legacy_candidates ? ", legacy candidates" : "");
+    }
+    std::cout << "roadmap " << *info_path << " (format version " << version << ")\n"
               << "source: " << rm.map.source << "\n"
               << format("map: %d x %d x %d voxels of %g m, corner (%g, %g, %g)\n", rm.map.dims.x(),
                         rm.map.dims.y(), rm.map.dims.z(), rm.map.resolution_m, rm.map.corner_m.x(),
@@ -243,6 +253,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
                         rm.map.unknown_policy.c_str())
               << format("decomposition: %s, n = %d\n", toString(rm.decomposition.mode),
                         rm.decomposition.max_expansions)
+              << "cover: " << cover << "\n"
               << format("regions: %zu (constraints per region: %.2f raw, %.2f irredundant)\n",
                         rm.regions.size(), raw / n, irr / n)
               << format("edges: %zu, graph components: %d\n", boost::num_edges(rm.graph),

@@ -266,6 +266,8 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
   roadmap.map.source = options.source;
   roadmap.map.unknown_policy = options.unknown_policy;
   roadmap.decomposition = options.cover.decomposition;
+  roadmap.cover = options.cover;
+  roadmap.cover->threads = CoverOptions{}.threads;  // not part of the result
 
   t0 = std::chrono::steady_clock::now();
   roadmap.regions = coverFreeSpace(grid, options.cover, &s.cover, progress);

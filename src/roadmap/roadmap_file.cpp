@@ -354,6 +354,18 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
   out.u8(0);
   out.i32(d.max_expansions);
 
+  // Cover options (version 2): all zero when not recorded.
+  const std::optional<CoverOptions>& c = roadmap.cover;
+  out.u8(c ? 1 : 0);
+  out.u8(c && c->seeding == SeedingStrategy::kScanOrder ? 1 : 0);
+  out.u8(c ? static_cast<std::uint8_t>((c->prune_redundant ? 1 : 0) |
+                                       (c->legacy_candidates ? 2 : 0) | (c->centre_repair ? 4 : 0))
+           : 0);
+  out.u8(0);
+  out.i32(c ? c->legacy_max_expansions : 0);
+  out.i32(c ? c->centre_repair_expansions : 0);
+  out.f64(c ? c->centre_coverage_goal : 0.0);
+
   // Occupancy: run lengths alternating free / occupied, starting with free.
   out.u64(voxel_count);
   const std::size_t occupancy = out.beginBlock();
@@ -429,7 +441,7 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
   if (!file) throwInputError("roadmap file '", path, "': write failed");
 }
 
-Roadmap loadRoadmap(const std::string& path) {
+Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out) {
   const HugePageVector<std::uint8_t> bytes = readFile(path);
   constexpr std::size_t kPrefix = sizeof kMagic + 4;
   if (bytes.size() < kPrefix || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
@@ -452,6 +464,7 @@ Roadmap loadRoadmap(const std::string& path) {
                     ", this build reads up to ", kRoadmapFormatVersion);
   }
   if (version == 0) throwInputError("roadmap file '", path, "': invalid version 0");
+  if (version_out) *version_out = version;
   if (in.u32("reserved flags") != 0) in.fail("reserved flags must be 0");
 
   Roadmap rm;
@@ -488,6 +501,39 @@ Roadmap loadRoadmap(const std::string& path) {
     d.validate();
   } catch (const InputError& e) {
     in.fail("invalid decomposition options: ", e.what());
+  }
+
+  if (version >= 2) {
+    const std::uint8_t known = in.u8("cover options flag");
+    if (known > 1) in.fail("cover options flag must be 0 or 1, got ", static_cast<int>(known));
+    const std::uint8_t seeding = in.u8("seeding");
+    const std::uint8_t flags = in.u8("cover flags");
+    const std::uint8_t reserved = in.u8("reserved cover byte");
+    CoverOptions c;
+    c.decomposition = d;
+    c.legacy_max_expansions = in.i32("legacy_max_expansions");
+    c.centre_repair_expansions = in.i32("centre_repair_expansions");
+    c.centre_coverage_goal = in.f64("centre_coverage_goal");
+    if (known == 0) {
+      if (seeding != 0 || flags != 0 || reserved != 0 || c.legacy_max_expansions != 0 ||
+          c.centre_repair_expansions != 0 || c.centre_coverage_goal != 0.0) {
+        in.fail("cover options not recorded but their fields are not 0");
+      }
+    } else {
+      if (seeding > 1) in.fail("seeding must be 0 or 1, got ", static_cast<int>(seeding));
+      if (flags > 7) in.fail("cover flags have unknown bits: ", static_cast<int>(flags));
+      if (reserved != 0) in.fail("reserved cover byte must be 0");
+      c.seeding = seeding == 0 ? SeedingStrategy::kMaxClearance : SeedingStrategy::kScanOrder;
+      c.prune_redundant = (flags & 1) != 0;
+      c.legacy_candidates = (flags & 2) != 0;
+      c.centre_repair = (flags & 4) != 0;
+      try {
+        c.validate();
+      } catch (const InputError& e) {
+        in.fail("invalid cover options: ", e.what());
+      }
+      rm.cover = c;
+    }
   }
 
   if (in.u64("occupancy voxel count") != voxel_count) {

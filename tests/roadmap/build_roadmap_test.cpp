@@ -51,6 +51,8 @@ OccupancyGrid pocketMap() {
 
 void expectContract(const OccupancyGrid& g, const Roadmap& rm, const RoadmapStats& s) {
   EXPECT_EQ(s.status, RoadmapStatus::kOk);
+  ASSERT_TRUE(rm.cover.has_value()) << "the roadmap records its cover options";
+  EXPECT_EQ(rm.cover->decomposition.max_expansions, rm.decomposition.max_expansions);
   EXPECT_DOUBLE_EQ(s.grid_coverage, 1.0);
   const FreeComponents free = labelFreeComponents(g);
   EXPECT_EQ(s.free_components, free.count);

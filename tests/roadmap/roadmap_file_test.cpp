@@ -33,6 +33,15 @@ Roadmap makeRoadmap() {
   rm.map.source = "random map seed 7";
   rm.map.unknown_policy = "occupied";
   rm.decomposition.max_expansions = 36;
+  // Cover options other than the defaults, so that every field's round trip shows.
+  CoverOptions cover;
+  cover.decomposition = rm.decomposition;
+  cover.seeding = SeedingStrategy::kScanOrder;
+  cover.legacy_candidates = true;
+  cover.legacy_max_expansions = 20;
+  cover.centre_repair_expansions = 5;
+  cover.centre_coverage_goal = 0.99;
+  rm.cover = cover;
   rm.regions = test::graphTestRegions(grid, 7, 70);
   rm.graph = buildRegionGraph(grid, rm.regions);
   rm.rebuildIndex();
@@ -100,6 +109,7 @@ Layout layoutOf(const Bytes& b, std::size_t edges) {
   at += 4 + getU32(b, at);  // source
   at += 4 + getU32(b, at);  // unknown policy
   at += 8;                  // decomposition options
+  at += 20;                 // cover options
   l.occupancy_count = at;
   at += 8;
   at += 8 + getU64(b, at);
@@ -169,6 +179,16 @@ TEST_F(RoadmapFileTest, RoundTripIsIdentical) {
   EXPECT_EQ(loaded.decomposition.remove_redundant, roadmap_.decomposition.remove_redundant);
   EXPECT_EQ(loaded.decomposition.compute_interior_point,
             roadmap_.decomposition.compute_interior_point);
+  ASSERT_TRUE(roadmap_.cover.has_value());
+  ASSERT_TRUE(loaded.cover.has_value());
+  EXPECT_EQ(loaded.cover->seeding, roadmap_.cover->seeding);
+  EXPECT_EQ(loaded.cover->prune_redundant, roadmap_.cover->prune_redundant);
+  EXPECT_EQ(loaded.cover->legacy_candidates, roadmap_.cover->legacy_candidates);
+  EXPECT_EQ(loaded.cover->legacy_max_expansions, roadmap_.cover->legacy_max_expansions);
+  EXPECT_EQ(loaded.cover->centre_repair, roadmap_.cover->centre_repair);
+  EXPECT_EQ(loaded.cover->centre_repair_expansions, roadmap_.cover->centre_repair_expansions);
+  EXPECT_EQ(loaded.cover->centre_coverage_goal, roadmap_.cover->centre_coverage_goal);
+  EXPECT_EQ(loaded.cover->decomposition.max_expansions, roadmap_.decomposition.max_expansions);
   EXPECT_EQ(loaded.occupancy_bits, roadmap_.occupancy_bits);
   ASSERT_EQ(loaded.regions.size(), roadmap_.regions.size());
   for (std::size_t i = 0; i < loaded.regions.size(); ++i) {
@@ -258,7 +278,59 @@ TEST_F(RoadmapFileTest, WrongMagic) {
 TEST_F(RoadmapFileTest, NewerVersion) {
   Bytes b = bytes_;
   putU32(b, 8, 7);
-  expectLoadError(variant("newer.vrm", b), "newer version 7, this build reads up to 1");
+  expectLoadError(variant("newer.vrm", b), "newer version 7, this build reads up to 2");
+}
+
+// A version-1 file (no cover options) still loads, to the same regions and edges; a roadmap
+// without recorded cover options saves and loads as such.
+TEST_F(RoadmapFileTest, ReadsVersionOneAndUnrecordedCoverOptions) {
+  Bytes v1 = bytes_;
+  const std::size_t cover_at = layout_.occupancy_count - 20;
+  v1.erase(v1.begin() + static_cast<std::ptrdiff_t>(cover_at),
+           v1.begin() + static_cast<std::ptrdiff_t>(cover_at + 20));
+  putU32(v1, 8, 1);
+  reseal(v1);
+  std::uint32_t version = 0;
+  const Roadmap old = loadRoadmap(variant("v1.vrm", v1), &version);
+  EXPECT_EQ(version, 1u);
+  EXPECT_FALSE(old.cover.has_value());
+  EXPECT_EQ(old.regions.size(), roadmap_.regions.size());
+  EXPECT_EQ(boost::num_edges(old.graph), boost::num_edges(roadmap_.graph));
+  const std::string again = (dir_ / "unrecorded.vrm").string();
+  saveRoadmap(old, again);
+  const Roadmap reloaded = loadRoadmap(again, &version);
+  EXPECT_EQ(version, kRoadmapFormatVersion);
+  EXPECT_FALSE(reloaded.cover.has_value());
+  EXPECT_EQ(reloaded.regions.size(), roadmap_.regions.size());
+}
+
+TEST_F(RoadmapFileTest, CorruptedCoverOptions) {
+  const std::size_t at = layout_.occupancy_count - 20;
+  {
+    Bytes b = bytes_;
+    putF64(b, at + 12, 1.5);  // centre_coverage_goal
+    reseal(b);
+    expectLoadError(variant("goal.vrm", b),
+                    "invalid cover options: CoverOptions.centre_coverage_goal: must be in (0, 1]");
+  }
+  {
+    Bytes b = bytes_;
+    b[at + 1] = 5;  // seeding
+    reseal(b);
+    expectLoadError(variant("seeding.vrm", b), "seeding must be 0 or 1, got 5");
+  }
+  {
+    Bytes b = bytes_;
+    b[at + 2] |= 8;  // an unknown flag
+    reseal(b);
+    expectLoadError(variant("cover_flags.vrm", b), "cover flags have unknown bits");
+  }
+  {
+    Bytes b = bytes_;
+    b[at] = 0;  // not recorded, yet the fields are set
+    reseal(b);
+    expectLoadError(variant("unrecorded.vrm", b), "cover options not recorded");
+  }
 }
 
 TEST_F(RoadmapFileTest, EveryTruncationThrows) {

@@ -6,9 +6,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "voxroad/cover/cover.hpp"
 #include "voxroad/decomp/convex_grid.hpp"
 #include "voxroad/decomp/region.hpp"
 #include "voxroad/error.hpp"
@@ -45,6 +47,10 @@ struct MapInfo {
 struct Roadmap {
   MapInfo map;
   DecompositionOptions decomposition;  ///< options the regions were grown with
+  /// The cover options that chose the regions (their `decomposition` equals the one above;
+  /// `threads` is not recorded). Empty for a roadmap read from a version-1 file or assembled
+  /// by hand.
+  std::optional<CoverOptions> cover;
   std::vector<Region> regions;
   RegionGraph graph;
   std::vector<std::uint64_t> occupancy_bits;

@@ -10,8 +10,9 @@
 
 namespace voxroad {
 
-/// Version written by saveRoadmap and the newest one loadRoadmap reads.
-inline constexpr std::uint32_t kRoadmapFormatVersion = 1;
+/// Version written by saveRoadmap and the newest one loadRoadmap reads (it reads every older
+/// one too; version 1 has no cover options).
+inline constexpr std::uint32_t kRoadmapFormatVersion = 2;
 
 /// Writes `roadmap` to `path` (overwriting it).
 /// @throws InputError naming the path if the file cannot be written.
@@ -22,6 +23,7 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path);
 /// @throws InputError naming the path and the problem (missing file, wrong magic, a newer
 /// version, truncation, out-of-range counts or indices, unsorted voxels, non-finite numbers,
 /// non-unit normals, bad edge endpoints, checksum mismatch).
-Roadmap loadRoadmap(const std::string& path);
+/// @param version when set, receives the file's format version.
+Roadmap loadRoadmap(const std::string& path, std::uint32_t* version = nullptr);
 
 }  // namespace voxroad
