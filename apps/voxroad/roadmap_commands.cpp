@@ -71,11 +71,13 @@ void addCoverOptions(CLI::App& app, CoverArgs& args) {
   app.add_option("--mode", args.mode, "legacy | shape_aware")->capture_default_str();
   app.add_option("--max-expansions,-n", args.max_expansions,
                  "Face attempts per region (default: the cover's)");
-  app.add_flag("--no-centre-repair", args.no_centre_repair,
-               "Do not regrow the seeds whose centre their region cuts off (docs/cover.md)");
+  CLI::Option* no_repair =
+      app.add_flag("--no-centre-repair", args.no_centre_repair,
+                   "Do not regrow the seeds whose centre their region cuts off (docs/cover.md)");
   app.add_option("--centre-repair-expansions", args.centre_repair_expansions,
                  "Face attempts of a centre repair region")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->excludes(no_repair);
   app.add_option("--centre-goal", args.centre_goal,
                  "Fraction of the free voxel centres the selected regions must contain")
       ->capture_default_str();
@@ -235,7 +237,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       irr += r.irredundantConstraints();
     }
     const double n = std::max<double>(1.0, static_cast<double>(rm.regions.size()));
-    std::string cover = "not recorded (format version 1)";
+    std::string cover = version == 1 ? "not recorded (format version 1)" : "not recorded";
     if (rm.cover) {
       const CoverOptions& c = *rm.cover;
       const std::string repair =

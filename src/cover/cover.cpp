@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -439,8 +438,11 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
     // Centres still outside every polytope: an edge chamfer of a later attempt cut them off,
     // mostly the seed's own. A region grown from that voxel with fewer attempts is chamfered
     // less and contains it; halving the attempts ends at 0, the voxel's own box.
+    // Fewer attempts than the walk's regions: with as many, the seed's own region would grow
+    // again.
     DecompositionOptions repair_options = grow_options;
-    repair_options.max_expansions = options.centre_repair_expansions;
+    repair_options.max_expansions =
+        std::min(options.centre_repair_expansions, std::max(0, grow_options.max_expansions - 1));
     std::vector<std::uint32_t> open;
     for (const std::uint32_t v : order) {
       if (!(state[v] & kCentreCovered)) open.push_back(v);
@@ -464,8 +466,8 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
           growCandidate(grid, targets[k], o, scratch[static_cast<std::size_t>(thread)], found[k]);
           if (found[k].containsCentre(targets[k]) || o.max_expansions == 0) break;
         }
-        // With no attempt the region is the voxel's own box, which contains its centre.
-        assert(found[k].containsCentre(targets[k]));
+        VOXROAD_ASSERT(found[k].containsCentre(targets[k]),
+                       "a region of no attempt is the voxel's own box, which contains its centre");
       });
       for (std::size_t k = 0; k < targets.size(); ++k) {
         grown += tries[k];

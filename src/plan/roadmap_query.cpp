@@ -519,12 +519,13 @@ struct RoadmapQuery::Impl {
     return packed.of(r).contains(p, tol);
   }
 
-  /// Roadmap::locate with the packed rows.
+  /// Roadmap::locate with the packed rows (no box test: within tol of the rows a point may lie
+  /// further than tol outside the box when a box face was redundant).
   std::vector<int> locate(const Vec3& p, double tol) const {
     std::vector<int> found = locator.candidates(p, tol);
-    found.erase(
-        std::remove_if(found.begin(), found.end(), [&](int r) { return !contains(r, p, tol); }),
-        found.end());
+    found.erase(std::remove_if(found.begin(), found.end(),
+                               [&](int r) { return !packed.of(r).contains(p, tol); }),
+                found.end());
     return found;
   }
 
@@ -564,6 +565,9 @@ struct RoadmapQuery::Impl {
     std::vector<Item> open;
     /// Regions whose cost the last search set: cost is infinite and closed 0 everywhere else.
     std::vector<int> touched;
+    std::vector<int> index_in_s;   ///< per region, see plan()
+    std::vector<int> index_in_g;   ///< per region, see plan()
+    std::vector<int> end_regions;  ///< regions of the last query's ends: index_in_* 0 elsewhere
   };
   /// A workspace taken from the idle ones (or a new one) for one query, given back at the end.
   class Lease {
@@ -574,9 +578,12 @@ struct RoadmapQuery::Impl {
         if (!impl_.idle.empty()) {
           workspace_ = std::move(impl_.idle.back());
           impl_.idle.pop_back();
+          return;
         }
+        // Room for every workspace in the pool, so that giving one back cannot throw.
+        impl_.idle.reserve(++impl_.workspaces);
       }
-      if (!workspace_) workspace_ = std::make_unique<Workspace>();
+      workspace_ = std::make_unique<Workspace>();
     }
     ~Lease() {
       const std::lock_guard<std::mutex> lock(impl_.workspace_mutex);
@@ -592,6 +599,7 @@ struct RoadmapQuery::Impl {
   };
   std::mutex workspace_mutex;
   std::vector<std::unique_ptr<Workspace>> idle;
+  std::size_t workspaces = 0;  ///< created so far (idle's capacity is at least this)
 };
 
 RoadmapQuery::RoadmapQuery(const Roadmap& roadmap)
@@ -723,12 +731,22 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
                 "no region containing the start shares a graph component with one containing "
                 "the goal");
   }
+  const Impl::Lease lease(*impl_);
+  Impl::Workspace& workspace = *lease;
   // index_in_s[r] / index_in_g[r]: 1 + the index of region r in s.regions / g.regions, 0 for
-  // other regions.
-  std::vector<int> index_in_s(rm.regions.size(), 0);
+  // other regions (cleared where the previous query of this workspace set them).
+  std::vector<int>& index_in_s = workspace.index_in_s;
+  std::vector<int>& index_in_g = workspace.index_in_g;
+  index_in_s.resize(rm.regions.size(), 0);
+  index_in_g.resize(rm.regions.size(), 0);
+  for (const int r : workspace.end_regions) {
+    index_in_s[static_cast<std::size_t>(r)] = 0;
+    index_in_g[static_cast<std::size_t>(r)] = 0;
+  }
+  workspace.end_regions.assign(s.regions.begin(), s.regions.end());
+  workspace.end_regions.insert(workspace.end_regions.end(), g.regions.begin(), g.regions.end());
   for (std::size_t i = 0; i < s.regions.size(); ++i)
     index_in_s[static_cast<std::size_t>(s.regions[i])] = static_cast<int>(i) + 1;
-  std::vector<int> index_in_g(rm.regions.size(), 0);
   for (std::size_t i = 0; i < g.regions.size(); ++i)
     index_in_g[static_cast<std::size_t>(g.regions[i])] = static_cast<int>(i) + 1;
   // Joining segments' lengths (zero for an end inside its regions).
@@ -906,8 +924,6 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
   // One state per region, entered at the transition point of the edge it was first reached
   // through; with pull_transitions that point is moved towards the straight line to the goal.
   const std::size_t region_count = rm.regions.size();
-  const Impl::Lease lease(*impl_);
-  Impl::Workspace& workspace = *lease;
   // Sized once per workspace; every search resets cost and closed where the previous one set
   // them, and writes the others before it reads them.
   workspace.cost.resize(region_count + 1, std::numeric_limits<double>::infinity());

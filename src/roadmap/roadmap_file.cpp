@@ -356,6 +356,9 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
 
   // Cover options (version 2): all zero when not recorded.
   const std::optional<CoverOptions>& c = roadmap.cover;
+  VOXROAD_ASSERT(!c || (c->decomposition.mode == d.mode &&
+                        c->decomposition.max_expansions == d.max_expansions),
+                 "the cover options' decomposition differs from the roadmap's");
   out.u8(c ? 1 : 0);
   out.u8(c && c->seeding == SeedingStrategy::kScanOrder ? 1 : 0);
   out.u8(c ? static_cast<std::uint8_t>((c->prune_redundant ? 1 : 0) |
@@ -464,7 +467,6 @@ Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out) {
                     ", this build reads up to ", kRoadmapFormatVersion);
   }
   if (version == 0) throwInputError("roadmap file '", path, "': invalid version 0");
-  if (version_out) *version_out = version;
   if (in.u32("reserved flags") != 0) in.fail("reserved flags must be 0");
 
   Roadmap rm;
@@ -504,25 +506,31 @@ Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out) {
   }
 
   if (version >= 2) {
-    const std::uint8_t known = in.u8("cover options flag");
-    if (known > 1) in.fail("cover options flag must be 0 or 1, got ", static_cast<int>(known));
-    const std::uint8_t seeding = in.u8("seeding");
-    const std::uint8_t flags = in.u8("cover flags");
-    const std::uint8_t reserved = in.u8("reserved cover byte");
+    const bool recorded = in.flag("cover options flag");
     CoverOptions c;
     c.decomposition = d;
+    const std::uint8_t seeding = in.u8("seeding");
+    if (seeding > 1 || (!recorded && seeding != 0)) {
+      in.fail("seeding must be ", recorded ? "0 or 1" : "0 (options not recorded)", ", got ",
+              static_cast<int>(seeding));
+    }
+    const std::uint8_t flags = in.u8("cover flags");
+    if (flags > 7 || (!recorded && flags != 0)) {
+      in.fail("cover flags must be ", recorded ? "below 8" : "0 (options not recorded)", ", got ",
+              static_cast<int>(flags));
+    }
+    if (in.u8("reserved cover byte") != 0) in.fail("reserved cover byte must be 0");
     c.legacy_max_expansions = in.i32("legacy_max_expansions");
     c.centre_repair_expansions = in.i32("centre_repair_expansions");
     c.centre_coverage_goal = in.f64("centre_coverage_goal");
-    if (known == 0) {
-      if (seeding != 0 || flags != 0 || reserved != 0 || c.legacy_max_expansions != 0 ||
-          c.centre_repair_expansions != 0 || c.centre_coverage_goal != 0.0) {
-        in.fail("cover options not recorded but their fields are not 0");
+    if (!recorded) {
+      if (c.legacy_max_expansions != 0 || c.centre_repair_expansions != 0 ||
+          c.centre_coverage_goal != 0.0) {
+        in.fail(
+            "cover options not recorded but legacy_max_expansions, "
+            "centre_repair_expansions or centre_coverage_goal is not 0");
       }
     } else {
-      if (seeding > 1) in.fail("seeding must be 0 or 1, got ", static_cast<int>(seeding));
-      if (flags > 7) in.fail("cover flags have unknown bits: ", static_cast<int>(flags));
-      if (reserved != 0) in.fail("reserved cover byte must be 0");
       c.seeding = seeding == 0 ? SeedingStrategy::kMaxClearance : SeedingStrategy::kScanOrder;
       c.prune_redundant = (flags & 1) != 0;
       c.legacy_candidates = (flags & 2) != 0;
@@ -618,6 +626,7 @@ Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out) {
     throwInputError("roadmap file '", path, "': checksum mismatch (file corrupted)");
   }
   rm.rebuildIndex();
+  if (version_out) *version_out = version;
   return rm;
 }
 

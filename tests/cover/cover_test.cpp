@@ -213,6 +213,19 @@ TEST(Cover, CentreRepairReachesEveryCentre) {
   EXPECT_GE(raised, 2);
 }
 
+// Asked for more repair attempts than the walk has, the repair still reaches every centre.
+TEST(Cover, CentreRepairWithMoreAttemptsThanTheWalk) {
+  const OccupancyGrid g = randomMap(33, 18, 14, 10, 0.15);
+  CoverOptions options;
+  options.centre_coverage_goal = 1.0;
+  options.decomposition.max_expansions = 6;
+  options.centre_repair_expansions = 50;
+  CoverStats stats;
+  const std::vector<Region> regions = coverFreeSpace(g, options, &stats);
+  EXPECT_DOUBLE_EQ(stats.centre_coverage, 1.0);
+  EXPECT_EQ(bruteForceCounts(g, regions).centre, stats.free_voxels);
+}
+
 // The default goal keeps at least that share of the centres.
 TEST(Cover, DefaultGoalKeepsItsShareOfTheCentres) {
   const OccupancyGrid g = randomMap(40, 20, 16, 12, 0.15);

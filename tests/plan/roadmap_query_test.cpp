@@ -131,8 +131,13 @@ TEST(RoadmapQuery, ReusedAndConcurrentQueriesMatchFreshOnes) {
     fresh.push_back(RoadmapQuery(rm).plan(a, b, PlannerOptions{}));
   const RoadmapQuery shared(rm);
   std::vector<PlanResult> reused(pairs.size()), threaded(pairs.size());
-  for (std::size_t i = 0; i < pairs.size(); ++i)
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    // Before each one, a query told to stop at its first poll leaves its state behind.
+    int polls = 0;
+    shared.plan(pairs[(i + 7) % pairs.size()].first, pairs[(i + 7) % pairs.size()].second,
+                PlannerOptions{}, [&] { return ++polls > 0; });
     reused[i] = shared.plan(pairs[i].first, pairs[i].second, PlannerOptions{});
+  }
   {
     std::vector<std::thread> threads;
     for (std::size_t t = 0; t < 3; ++t) {

@@ -323,13 +323,13 @@ TEST_F(RoadmapFileTest, CorruptedCoverOptions) {
     Bytes b = bytes_;
     b[at + 2] |= 8;  // an unknown flag
     reseal(b);
-    expectLoadError(variant("cover_flags.vrm", b), "cover flags have unknown bits");
+    expectLoadError(variant("cover_flags.vrm", b), "cover flags must be below 8");
   }
   {
     Bytes b = bytes_;
     b[at] = 0;  // not recorded, yet the fields are set
     reseal(b);
-    expectLoadError(variant("unrecorded.vrm", b), "cover options not recorded");
+    expectLoadError(variant("unrecorded.vrm", b), "seeding must be 0 (options not recorded)");
   }
 }
 

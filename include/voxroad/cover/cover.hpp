@@ -65,7 +65,8 @@ struct CoverOptions {
   /// Forest maps, with the default goal: centre coverage 99.34 -> 99.70 %, volume 98.89 ->
   /// 99.21 %, 0.2 % fewer regions, 26 % fewer edges, the same cover time (docs/cover.md).
   bool centre_repair = true;
-  int centre_repair_expansions = 8;  ///< attempts of a repair candidate
+  /// Attempts of a repair candidate (at most decomposition.max_expansions - 1 are used).
+  int centre_repair_expansions = 8;
   /// Worker threads for growing candidate regions; 0 = all hardware threads. The result is
   /// identical for every value: the next open seeds are grown speculatively in batches and
   /// accepted in the sequential order. Default 1: on the 2-core benchmark machine two threads
