@@ -435,11 +435,10 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
   }
 
   if (options.centre_repair) {
-    // Centres still outside every polytope: an edge chamfer of a later attempt cut them off,
-    // mostly the seed's own. A region grown from that voxel with fewer attempts is chamfered
-    // less and contains it; halving the attempts ends at 0, the voxel's own box.
-    // Fewer attempts than the walk's regions: with as many, the seed's own region would grow
-    // again.
+    // Centres still outside every polytope are seeds whose own region's later attempts
+    // chamfered them off. A region grown from the seed with fewer attempts (always fewer than
+    // the walk's, which would regrow the same region) is chamfered less and contains it;
+    // halving the attempts ends at 0, the voxel's own box.
     DecompositionOptions repair_options = grow_options;
     repair_options.max_expansions =
         std::min(options.centre_repair_expansions, std::max(0, grow_options.max_expansions - 1));

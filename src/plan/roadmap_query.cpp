@@ -1176,11 +1176,9 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
       double best_t = t;
       int best_r = -1;
       for (const int r : candidates) {
+        double entry_t = -std::numeric_limits<double>::infinity();
         double exit_t = 1.0;
-        for (const Eigen::Vector4d& row : impl_->packed.of(r)) {
-          const double nd = row.head<3>().dot(d);
-          if (nd > 0.0) exit_t = std::min(exit_t, (row.w() - row.head<3>().dot(a)) / nd);
-        }
+        clipToPolytope(impl_->packed.of(r), a, d, entry_t, exit_t);
         if (exit_t > best_t) {
           best_t = exit_t;
           best_r = r;
