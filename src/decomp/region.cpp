@@ -1,5 +1,7 @@
 #include "voxroad/decomp/region.hpp"
 
+#include <algorithm>
+
 #include "voxroad/error.hpp"
 
 namespace voxroad {
@@ -16,7 +18,8 @@ AlignedBox voxelWorldBox(const OccupancyGrid& grid, const Voxel& v) {
 }
 
 std::vector<std::uint64_t> gridCentresInside(const OccupancyGrid& grid, const Region& region) {
-  std::vector<std::uint64_t> bits((region.voxels.size() + 63) / 64, 0);
+  const std::size_t count = region.voxels.size();
+  std::vector<std::uint64_t> bits((count + 63) / 64, 0);
   // The rows expressed per voxel step, so that the loop over the grid needs no coordinate
   // conversion to metres.
   const HPolytope& p = region.polytope_raw;
@@ -24,23 +27,39 @@ std::vector<std::uint64_t> gridCentresInside(const OccupancyGrid& grid, const Re
   const VoxelBox& box = region.box;
   const Vec3 lo_centre = grid.centreOf(box.lo);
   const double res = grid.resolutionM();
+  const int extent[3] = {box.hi.x - box.lo.x, box.hi.y - box.lo.y, box.hi.z - box.lo.z};
   constexpr int kMaxRows = 32;
   VOXROAD_ASSERT(rows <= kMaxRows, "gridCentresInside: unexpected polytope size");
+  // Only rows that some centre of the box can violate are tested per voxel: the box faces and
+  // most chamfers hold at every corner centre of the box, with a margin far above the rounding
+  // of the three-term sums, so they hold at every centre in it.
+  constexpr double kMargin = 1e-9;
   double slack[kMaxRows], step[3][kMaxRows];
+  int active = 0;
   for (int r = 0; r < rows; ++r) {
-    slack[r] = p.b()[r] + kGeometryTolerance - p.A().row(r).dot(lo_centre);
-    for (int a = 0; a < 3; ++a)
-      step[a][r] = p.A()(r, a) * res;
+    double row_slack = p.b()[r] + kGeometryTolerance - p.A().row(r).dot(lo_centre);
+    double corner_max = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      step[a][active] = p.A()(r, a) * res;
+      corner_max += std::max(0.0, extent[a] * step[a][active]);
+    }
+    if (corner_max + kMargin > row_slack) slack[active++] = row_slack;
+  }
+  if (active == 0) {
+    for (std::size_t w = 0; w < bits.size(); ++w)
+      bits[w] = ~std::uint64_t{0};
+    if (count % 64 != 0) bits.back() = (std::uint64_t{1} << (count % 64)) - 1;
+    return bits;
   }
   const std::size_t nx = static_cast<std::size_t>(grid.nx());
   const std::size_t plane = nx * static_cast<std::size_t>(grid.ny());
-  for (std::size_t i = 0; i < region.voxels.size(); ++i) {
+  for (std::size_t i = 0; i < count; ++i) {
     const std::uint32_t v = region.voxels[i];
     const int dz = static_cast<int>(v / plane) - box.lo.z;
     const int dy = static_cast<int>((v % plane) / nx) - box.lo.y;
     const int dx = static_cast<int>(v % nx) - box.lo.x;
     bool inside = true;
-    for (int r = 0; r < rows && inside; ++r) {
+    for (int r = 0; r < active && inside; ++r) {
       inside = dx * step[0][r] + dy * step[1][r] + dz * step[2][r] <= slack[r];
     }
     if (inside) bits[i / 64] |= std::uint64_t{1} << (i % 64);
