@@ -91,29 +91,106 @@ void fillIndex(const std::vector<Region>& regions, std::size_t grid_voxels,
   VOXROAD_ASSERT(static_cast<std::size_t>(written) == total, "region voxels not increasing");
 }
 
-/// Candidate pairs (a, b), a < b, sorted, of regions sharing a voxel. A stamp per region
-/// (the last `a` that listed it) removes duplicates without a hash set.
+/// Candidate pairs (a, b), a < b, sorted, of regions sharing a voxel. Pairs of overlapping
+/// boxes come from a sweep along the map's longest axis; each is then tested for a shared voxel
+/// against a stamp of a's voxels, scanning only b's voxels between the linear indices of the
+/// two boxes' intersection corners (a shared voxel lies in both boxes), which stops at the
+/// first hit. Listing partners voxel by voxel through the index instead visits every pair once
+/// per shared voxel, about 130 times per pair on the forest maps.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
-    const std::vector<Region>& regions, const VoxelRegionIndex& index) {
+    const OccupancyGrid& grid, const std::vector<Region>& regions) {
+  const std::size_t n = regions.size();
+  const Vec3i dims = grid.dims();
+  const int axis = dims.x() >= dims.y() && dims.x() >= dims.z() ? 0 : dims.y() >= dims.z() ? 1 : 2;
+  const auto at = [](const Voxel& v, int k) { return k == 0 ? v.x : k == 1 ? v.y : v.z; };
+  const auto lo = [&](std::size_t r) { return at(regions[r].box.lo, axis); };
+  const auto hi = [&](std::size_t r) { return at(regions[r].box.hi, axis); };
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t r = 0; r < n; ++r)
+    order[r] = static_cast<std::uint32_t>(r);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t x, std::uint32_t y) { return lo(x) < lo(y); });
+  // Pairs of overlapping boxes. The boxes still open along the axis are kept by value, one
+  // array per coordinate, and both tests are branch-free: with a few hundred open boxes per
+  // region, mispredicted branches made up most of the sweep's time.
+  const int across[2] = {(axis + 1) % 3, (axis + 2) % 3};
+  std::vector<int> open_hi(n), open_lo1(n), open_hi1(n), open_lo2(n), open_hi2(n);
+  std::vector<std::uint32_t> open_id(n);
+  std::size_t open = 0;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping;
+  std::size_t found = 0;
+  for (const std::uint32_t r : order) {
+    const VoxelBox& box = regions[r].box;
+    const int begin = lo(r);
+    const int lo1 = at(box.lo, across[0]), hi1 = at(box.hi, across[0]);
+    const int lo2 = at(box.lo, across[1]), hi2 = at(box.hi, across[1]);
+    if (overlapping.size() < found + open) overlapping.resize(2 * (found + open));
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < open; ++k) {
+      const int h = open_hi[k], l1 = open_lo1[k], h1 = open_hi1[k], l2 = open_lo2[k],
+                h2 = open_hi2[k];
+      const std::uint32_t id = open_id[k];
+      const bool still_open = h >= begin;
+      open_hi[kept] = h;
+      open_lo1[kept] = l1;
+      open_hi1[kept] = h1;
+      open_lo2[kept] = l2;
+      open_hi2[kept] = h2;
+      open_id[kept] = id;
+      kept += still_open;
+      // Boxes opened earlier start at or before this one along the axis.
+      overlapping[found] = {std::min(r, id), std::max(r, id)};
+      found += still_open & (l1 <= hi1) & (lo1 <= h1) & (l2 <= hi2) & (lo2 <= h2);
+    }
+    open = kept;
+    open_hi[open] = hi(r);
+    open_lo1[open] = lo1;
+    open_hi1[open] = hi1;
+    open_lo2[open] = lo2;
+    open_hi2[open] = hi2;
+    open_id[open] = r;
+    ++open;
+  }
+  overlapping.resize(found);
+  std::vector<std::uint32_t> start(n + 1, 0);
+  for (const auto& p : overlapping)
+    ++start[p.first + 1];
+  for (std::size_t r = 0; r < n; ++r)
+    start[r + 1] += start[r];
+  std::vector<std::uint32_t> partners(overlapping.size());
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (const auto& p : overlapping)
+      partners[fill[p.first]++] = p.second;
+  }
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-  std::vector<std::uint32_t> stamp(regions.size(), std::numeric_limits<std::uint32_t>::max());
-  std::vector<std::uint32_t> partners;
-  for (std::size_t a = 0; a < regions.size(); ++a) {
-    const auto ua = static_cast<std::uint32_t>(a);
-    partners.clear();
-    for (std::uint32_t v : regions[a].voxels) {
-      // The voxel's ids are ascending: only those after a are partners to list here.
-      const VoxelRegionIndex::Span at = index.regionsAt(v);
-      for (const std::uint32_t* b = std::upper_bound(at.begin(), at.end(), ua); b != at.end();
-           ++b) {
-        if (stamp[*b] == ua) continue;
-        stamp[*b] = ua;
-        partners.push_back(*b);
+  // The voxels of region a as bits (a few tens of kB: stays in the cache while b's are tested).
+  std::vector<std::uint64_t> in_a((grid.size() + 63) / 64, 0);
+  for (std::size_t a = 0; a < n; ++a) {
+    const VoxelBox& box_a = regions[a].box;
+    for (const std::uint32_t v : regions[a].voxels)
+      in_a[v / 64] |= std::uint64_t{1} << (v % 64);
+    const auto begin = partners.begin() + start[a];
+    const auto end = partners.begin() + start[a + 1];
+    std::sort(begin, end);
+    for (auto it = begin; it != end; ++it) {
+      const Region& b = regions[*it];
+      const std::size_t first =
+          grid.linearIndex(std::max(box_a.lo.x, b.box.lo.x), std::max(box_a.lo.y, b.box.lo.y),
+                           std::max(box_a.lo.z, b.box.lo.z));
+      const std::size_t last =
+          grid.linearIndex(std::min(box_a.hi.x, b.box.hi.x), std::min(box_a.hi.y, b.box.hi.y),
+                           std::min(box_a.hi.z, b.box.hi.z));
+      for (auto v = std::lower_bound(b.voxels.begin(), b.voxels.end(), first);
+           v != b.voxels.end() && *v <= last; ++v) {
+        if ((in_a[*v / 64] >> (*v % 64)) & 1U) {
+          pairs.emplace_back(static_cast<std::uint32_t>(a), *it);
+          break;
+        }
       }
     }
-    std::sort(partners.begin(), partners.end());
-    for (std::uint32_t b : partners)
-      pairs.emplace_back(ua, b);
+    for (const std::uint32_t v : regions[a].voxels)
+      in_a[v / 64] = 0;
   }
   return pairs;
 }
@@ -232,7 +309,7 @@ std::vector<RegionEdgeRecord> confirmedEdges(const OccupancyGrid& grid,
   options.validate();
   VOXROAD_ASSERT(index.gridVoxels() == grid.size(), "index built for a different map");
   const auto start = std::chrono::steady_clock::now();
-  const auto pairs = candidatePairs(regions, index);
+  const auto pairs = candidatePairs(grid, regions);
   std::vector<RegionEdgeRecord> edges = confirmPairs(regions, pairs, options);
   if (stats) {
     stats->candidate_pairs = static_cast<std::int64_t>(pairs.size());
