@@ -166,6 +166,12 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   // The voxels of region a as bits (a few tens of kB: stays in the cache while b's are tested).
   std::vector<std::uint64_t> in_a((grid.size() + 63) / 64, 0);
+  const auto inA = [&](std::size_t v) { return (in_a[v / 64] >> (v % 64)) & 1U; };
+  const auto fillsBox = [](const Region& r) {
+    return r.voxels.size() == static_cast<std::size_t>(r.box.hi.x - r.box.lo.x + 1) *
+                                  static_cast<std::size_t>(r.box.hi.y - r.box.lo.y + 1) *
+                                  static_cast<std::size_t>(r.box.hi.z - r.box.lo.z + 1);
+  };
   for (std::size_t a = 0; a < n; ++a) {
     const VoxelBox& box_a = regions[a].box;
     for (const std::uint32_t v : regions[a].voxels)
@@ -175,15 +181,26 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
     std::sort(begin, end);
     for (auto it = begin; it != end; ++it) {
       const Region& b = regions[*it];
-      const std::size_t first =
-          grid.linearIndex(std::max(box_a.lo.x, b.box.lo.x), std::max(box_a.lo.y, b.box.lo.y),
-                           std::max(box_a.lo.z, b.box.lo.z));
-      const std::size_t last =
-          grid.linearIndex(std::min(box_a.hi.x, b.box.hi.x), std::min(box_a.hi.y, b.box.hi.y),
-                           std::min(box_a.hi.z, b.box.hi.z));
-      for (auto v = std::lower_bound(b.voxels.begin(), b.voxels.end(), first);
+      const VoxelBox shared{
+          Voxel{std::max(box_a.lo.x, b.box.lo.x), std::max(box_a.lo.y, b.box.lo.y),
+                std::max(box_a.lo.z, b.box.lo.z)},
+          Voxel{std::min(box_a.hi.x, b.box.hi.x), std::min(box_a.hi.y, b.box.hi.y),
+                std::min(box_a.hi.z, b.box.hi.z)}};
+      // First the voxel in the middle of the boxes' intersection (shared by most pairs; a grid
+      // that fills its box holds it without a search), then every voxel of b in the linear
+      // range of the intersection.
+      const std::size_t middle =
+          grid.linearIndex((shared.lo.x + shared.hi.x) / 2, (shared.lo.y + shared.hi.y) / 2,
+                           (shared.lo.z + shared.hi.z) / 2);
+      if (inA(middle) && (fillsBox(b) || std::binary_search(b.voxels.begin(), b.voxels.end(),
+                                                            static_cast<std::uint32_t>(middle)))) {
+        pairs.emplace_back(static_cast<std::uint32_t>(a), *it);
+        continue;
+      }
+      const std::size_t last = grid.linearIndex(shared.hi);
+      for (auto v = std::lower_bound(b.voxels.begin(), b.voxels.end(), grid.linearIndex(shared.lo));
            v != b.voxels.end() && *v <= last; ++v) {
-        if ((in_a[*v / 64] >> (*v % 64)) & 1U) {
+        if (inA(*v)) {
           pairs.emplace_back(static_cast<std::uint32_t>(a), *it);
           break;
         }
