@@ -667,8 +667,30 @@ Region Expander::run(const Voxel& seed, ExpansionStats* stats) {
     c = Corner{};
   s_.stamp[static_cast<std::size_t>(s.lin)] = s_.current;
   s_.grid_voxels = 1;
+  // An attempt reads only the state that commits and stopped faces change (borders, limits,
+  // corners, grid membership, active faces) plus, in the first cycle, the attempt number (S2).
+  // So a later attempt of a face with no commit and no stopped face since its last rejection
+  // would repeat that rejection: it is not run again. Saturated regions spend most of their
+  // attempts there.
+  constexpr std::int64_t kNever = -1;
+  std::int64_t changes = 0;  // commits and stopped faces so far
+  std::int64_t rejected_at[kFaces] = {kNever, kNever, kNever, kNever, kNever, kNever};
+  AttemptOutcome rejection[kFaces] = {};
   for (int i = 0; i < options_.max_expansions; ++i) {
-    const AttemptOutcome outcome = attempt(i % kFaces, i);
+    const int face = i % kFaces;
+    AttemptOutcome outcome;
+    if (rejected_at[face] == changes) {
+      outcome = rejection[face];
+    } else {
+      const bool was_active = s_.valid[face];
+      outcome = attempt(face, i);
+      if (outcome == AttemptOutcome::kAccepted || was_active != s_.valid[face]) {
+        ++changes;
+      } else if (i >= kFirstCycleAttempts) {
+        rejected_at[face] = changes;
+        rejection[face] = outcome;
+      }
+    }
     if (stats) (*stats)[outcome] += 1;
   }
   return buildRegion(seed);
