@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <deque>
 #include <exception>
 #include <limits>
 #include <mutex>
@@ -13,6 +14,7 @@
 
 #include "voxroad/error.hpp"
 #include "voxroad/grid/distance_transform.hpp"
+#include "voxroad/huge_page_allocator.hpp"
 
 namespace voxroad {
 
@@ -231,6 +233,9 @@ void growCandidate(const OccupancyGrid& grid, std::uint32_t seed,
                    const DecompositionOptions& options, ConvexGridScratch& scratch,
                    Candidate& out) {
   out.region = growRegion(grid, grid.voxelOfIndex(seed), options, scratch);
+  // Only the raw rows are used until the kept regions are finished; releasing the copy at once
+  // lets the next candidates reuse its memory.
+  out.region.polytope = HPolytope();
   out.centre_bits = gridCentresInside(grid, out.region);
 }
 
@@ -240,7 +245,7 @@ void growCandidate(const OccupancyGrid& grid, std::uint32_t seed,
 // voxels plus new centres (centres only while more are required) first, ties to the earlier
 // region, lazily re-evaluated; then a reverse-deletion pass drops selected regions that are not
 // needed for either. Returns the selected indices in selection order.
-std::vector<std::size_t> selectCover(const std::vector<Candidate>& accepted, std::size_t voxels,
+std::vector<std::size_t> selectCover(const std::deque<Candidate>& accepted, std::size_t voxels,
                                      std::int64_t free_voxels, std::int64_t required_centres) {
   std::vector<std::uint8_t> grid_done(voxels, 0), centre_done(voxels, 0);
   {
@@ -261,7 +266,11 @@ std::vector<std::size_t> selectCover(const std::vector<Candidate>& accepted, std
   // more centres are required, then grid only.
   const std::size_t n = accepted.size();
   std::vector<std::int64_t> grid_gain(n, 0), centre_gain(n, 0);
-  std::vector<std::uint32_t> start(voxels + 1, 0);
+  // Fresh memory costs a page fault per 4 KiB page (about 12 us on the benchmark VM; these
+  // arrays are ~20 MB on a forest map), so they come in huge pages, and the two per-voxel
+  // arrays of the index are reused as the per-voxel counts of the reverse-deletion pass.
+  HugePageVector<std::uint32_t> per_voxel(2 * (voxels + 1), 0);
+  std::uint32_t* const start = per_voxel.data();
   for (std::size_t r = 0; r < n; ++r) {
     for (const std::uint32_t v : accepted[r].region.voxels)
       ++start[v + 1];
@@ -269,9 +278,10 @@ std::vector<std::size_t> selectCover(const std::vector<Candidate>& accepted, std
   for (std::size_t v = 0; v < voxels; ++v)
     start[v + 1] += start[v];
   // holders[start[v] ..]: (candidate << 1 | centre inside) of every candidate whose grid holds v.
-  std::vector<std::uint32_t> holders(start[voxels]);
+  HugePageVector<std::uint32_t> holders(start[voxels]);
   {
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    std::uint32_t* const fill = per_voxel.data() + voxels + 1;
+    std::copy(start, start + voxels, fill);
     for (std::size_t r = 0; r < n; ++r) {
       const Candidate& c = accepted[r];
       for (std::size_t i = 0; i < c.region.voxels.size(); ++i) {
@@ -331,7 +341,9 @@ std::vector<std::size_t> selectCover(const std::vector<Candidate>& accepted, std
       }
     }
   }
-  std::vector<std::int32_t> grid_count(voxels, 0), centre_count(voxels, 0);
+  std::fill(per_voxel.begin(), per_voxel.end(), 0);
+  std::uint32_t* const grid_count = per_voxel.data();
+  std::uint32_t* const centre_count = per_voxel.data() + voxels + 1;
   for (std::size_t r : selected) {
     for (std::uint32_t v : accepted[r].region.voxels)
       ++grid_count[v];
@@ -387,7 +399,8 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
   // grows, so no voxel between two batch seeds can reopen); only growth work is wasted.
   const std::size_t batch = pool.threads() == 1 ? 1 : static_cast<std::size_t>(4 * pool.threads());
   std::vector<std::uint8_t> state(grid.size(), 0);
-  std::vector<Candidate> accepted;
+  // A deque: growing it never moves (and so never touches fresh memory for) earlier candidates.
+  std::deque<Candidate> accepted;
   std::vector<Candidate> pending(batch), pending_legacy(batch);
   DecompositionOptions legacy_options = grow_options;
   legacy_options.mode = ExpansionMode::kLegacy;
@@ -488,6 +501,7 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
       chosen.push_back(i);
   }
   std::vector<Region> regions;
+  regions.reserve(chosen.size());
   std::vector<std::uint8_t> grid_covered(grid.size(), 0), centre_covered(grid.size(), 0);
   for (std::size_t i : chosen) {
     accepted[i].forEachCentre([&](std::uint32_t v) { centre_covered[v] = 1; });
@@ -498,7 +512,8 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
   // The LPs that growRegion skipped for the candidates, with the caller's options.
   pool.run(static_cast<int>(regions.size()), [&](int i, int) {
     Region& r = regions[static_cast<std::size_t>(i)];
-    if (options.decomposition.remove_redundant) r.polytope = r.polytope_raw.removeRedundant();
+    r.polytope =
+        options.decomposition.remove_redundant ? r.polytope_raw.removeRedundant() : r.polytope_raw;
     if (options.decomposition.compute_interior_point) {
       const ChebyshevBall ball = r.polytope.chebyshevCentre();
       r.interior_point_m = ball.centre;

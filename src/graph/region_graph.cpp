@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <thread>
@@ -225,45 +226,49 @@ RegionEdgeRecord edgeRecord(const std::vector<Region>& regions, std::uint32_t u,
 }
 
 // The pairs whose polytopes intersect with interior (LPs on options.threads threads, each on
-// its own slice; the records are assembled in pair order, so the result does not depend on
-// the thread count).
+// its own contiguous slice of the pairs; the slices' records are joined in slice order, so the
+// result does not depend on the thread count).
 std::vector<RegionEdgeRecord> confirmPairs(
     const std::vector<Region>& regions,
     const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs,
     const GraphOptions& options) {
-  std::vector<std::optional<Witness>> results(pairs.size());
-  auto confirm = [&](std::size_t begin, std::size_t end) {
+  auto confirm = [&](std::size_t begin, std::size_t end, std::vector<RegionEdgeRecord>& out) {
+    // Most candidate pairs intersect: room for all of them costs no page that is not written.
+    out.reserve(end - begin);
     for (std::size_t i = begin; i < end; ++i) {
-      const Region& a = regions[pairs[i].first];
-      const Region& b = regions[pairs[i].second];
+      const auto [u, v] = pairs[i];
+      const Region& a = regions[u];
+      const Region& b = regions[v];
       // Sharing a voxel implies overlapping boxes; a failure means a corrupt region.
       VOXROAD_ASSERT(a.box.overlaps(b.box), "regions share a voxel but not their boxes");
-      results[i] = a.polytope.intersects(b.polytope, options.min_overlap_radius_m);
+      if (const std::optional<Witness> w =
+              a.polytope.intersects(b.polytope, options.min_overlap_radius_m))
+        out.push_back(edgeRecord(regions, u, v, *w));
     }
   };
   const std::size_t threads =
       std::min<std::size_t>(static_cast<std::size_t>(options.threads), pairs.size());
-  if (threads <= 1) {
-    confirm(0, pairs.size());
-  } else {
-    // Each thread writes its own slice of `results`; the assembly below is sequential, so the
-    // graph does not depend on the thread count.
-    std::vector<std::thread> workers;
-    const std::size_t chunk = (pairs.size() + threads - 1) / threads;
-    for (std::size_t t = 0; t < threads; ++t) {
-      const std::size_t begin = std::min(pairs.size(), t * chunk);
-      const std::size_t end = std::min(pairs.size(), begin + chunk);
-      workers.emplace_back(confirm, begin, end);
-    }
-    for (std::thread& w : workers)
-      w.join();
-  }
-
   std::vector<RegionEdgeRecord> edges;
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    if (results[i])
-      edges.push_back(edgeRecord(regions, pairs[i].first, pairs[i].second, *results[i]));
+  if (threads <= 1) {
+    confirm(0, pairs.size(), edges);
+    return edges;
   }
+  std::vector<std::vector<RegionEdgeRecord>> slices(threads);
+  std::vector<std::thread> workers;
+  const std::size_t chunk = (pairs.size() + threads - 1) / threads;
+  for (std::size_t t = 0; t < threads; ++t) {
+    const std::size_t begin = std::min(pairs.size(), t * chunk);
+    const std::size_t end = std::min(pairs.size(), begin + chunk);
+    workers.emplace_back(confirm, begin, end, std::ref(slices[t]));
+  }
+  for (std::thread& w : workers)
+    w.join();
+  std::size_t total = 0;
+  for (const auto& slice : slices)
+    total += slice.size();
+  edges.reserve(total);
+  for (const auto& slice : slices)
+    edges.insert(edges.end(), slice.begin(), slice.end());
   return edges;
 }
 
@@ -355,26 +360,48 @@ void appendEdgesOf(const std::vector<Region>& regions, const VoxelRegionIndex& i
       }
     }
   }
-  const std::vector<RegionEdgeRecord> added = confirmPairs(regions, pairs, options);
+  std::vector<RegionEdgeRecord> added = confirmPairs(regions, pairs, options);
   if (stats) {
     stats->candidate_pairs += static_cast<std::int64_t>(pairs.size());
     stats->confirmed_edges += static_cast<std::int64_t>(added.size());
     stats->rejected_pairs += static_cast<std::int64_t>(pairs.size() - added.size());
   }
-  const std::size_t old_count = edges.size();
-  edges.insert(edges.end(), added.begin(), added.end());
+  // A merge from the back into the grown vector: the few new edges move the old ones once,
+  // without the temporary copy of the whole list that std::inplace_merge makes.
   const auto byEnds = [](const RegionEdgeRecord& x, const RegionEdgeRecord& y) {
     return x.u != y.u ? x.u < y.u : x.v < y.v;
   };
-  const auto middle = edges.begin() + static_cast<std::ptrdiff_t>(old_count);
-  std::sort(middle, edges.end(), byEnds);
-  std::inplace_merge(edges.begin(), middle, edges.end(), byEnds);
+  std::sort(added.begin(), added.end(), byEnds);
+  std::size_t old_end = edges.size();
+  std::size_t new_end = added.size();
+  edges.resize(old_end + new_end);
+  for (std::size_t out = edges.size(); new_end > 0;) {
+    if (old_end > 0 && byEnds(added[new_end - 1], edges[old_end - 1])) {
+      edges[--out] = edges[--old_end];
+    } else {
+      edges[--out] = added[--new_end];
+    }
+  }
 }
 
 RegionGraph makeRegionGraph(std::size_t region_count, const std::vector<RegionEdgeRecord>& edges) {
   RegionGraph graph(region_count);
   for (std::size_t i = 0; i < region_count; ++i)
     graph[i].region = static_cast<int>(i);
+  // The edge vector of Boost's adjacency_list (EdgeList vecS) and each vertex's out-edge vector
+  // are sized before the edges go in: growing them by doubling writes about twice their final
+  // size in fresh memory, at a page fault per 4 KiB.
+  graph.m_edges.reserve(edges.size());
+  {
+    std::vector<std::uint32_t> degree(region_count, 0);
+    for (const RegionEdgeRecord& e : edges) {
+      VOXROAD_ASSERT(e.u < e.v && e.v < region_count, "edge record out of range or not u < v");
+      ++degree[e.u];
+      ++degree[e.v];
+    }
+    for (std::size_t i = 0; i < region_count; ++i)
+      graph.m_vertices[i].m_out_edges.reserve(degree[i]);
+  }
   for (const RegionEdgeRecord& e : edges) {
     VOXROAD_ASSERT(e.u < e.v && e.v < region_count, "edge record out of range or not u < v");
     boost::add_edge(e.u, e.v, e.edge, graph);
