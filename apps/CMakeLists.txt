@@ -3,6 +3,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_executable(voxroad
   voxroad/main.cpp
+  voxroad/heap_pages.cpp
   voxroad/corridor_commands.cpp
   voxroad/progress.cpp
   voxroad/stats_table.cpp

@@ -1,16 +1,19 @@
 // voxroad: roadmaps of convex free-space regions from 3D occupancy maps.
 #include <CLI/CLI.hpp>
+#include <cstddef>
 #include <cstdio>
 #include <exception>
 
 #include "commands.hpp"
 #include "export_commands.hpp"
+#include "heap_pages.hpp"
 #ifdef VOXROAD_HAVE_OMPL
 #include "plan_commands.hpp"
 #endif
 #include "voxroad/error.hpp"
 
 int main(int argc, char** argv) {
+  voxroad::cli::adviseHugePagesForHeap(std::size_t{1} << 30);
   CLI::App app{"voxroad: convex free-space regions, roadmaps and plans from 3D occupancy maps"};
   app.require_subcommand(1);
   app.fallthrough();  // global flags such as --quiet may follow the subcommand
