@@ -207,11 +207,25 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
   std::vector<std::int64_t> parent(grid.size(), -1);
   std::vector<int> origin(grid.size(), -1);  // set the search reached this voxel from
   std::vector<std::size_t> queue;
-  for (std::size_t v = 0; v < grid.size(); ++v) {
-    if (label[v] >= 0) {
-      origin[v] = label[v];
-      queue.push_back(v);
+  // Pass 1 already joined every pair of face-adjacent labelled voxels, so the search starts
+  // only from labelled voxels next to an unlabelled free one (in the same order; the others
+  // would find nothing to do).
+  const auto forEachFreeNeighbour = [&](std::size_t v, auto&& visit) {
+    const Voxel c = grid.voxelOfIndex(v);
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int sign : {-1, 1}) {
+        Voxel n = c;
+        (axis == 0 ? n.x : axis == 1 ? n.y : n.z) += sign;
+        if (grid.isFree(n)) visit(grid.linearIndex(n));
+      }
     }
+  };
+  for (std::size_t v = 0; v < grid.size(); ++v) {
+    if (label[v] < 0) continue;
+    origin[v] = label[v];
+    bool next_to_unlabelled = false;
+    forEachFreeNeighbour(v, [&](std::size_t w) { next_to_unlabelled |= label[w] < 0; });
+    if (next_to_unlabelled) queue.push_back(v);
   }
   auto chain = [&](std::size_t v) {  // bridges from v back to its labelled origin
     while (parent[v] >= 0) {
@@ -222,25 +236,18 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
   };
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const std::size_t v = queue[head];
-    const Voxel c = grid.voxelOfIndex(v);
-    for (int axis = 0; axis < 3; ++axis) {
-      for (int sign : {-1, 1}) {
-        Voxel n = c;
-        (axis == 0 ? n.x : axis == 1 ? n.y : n.z) += sign;
-        if (!grid.isFree(n)) continue;
-        const std::size_t w = grid.linearIndex(n);
-        if (origin[w] < 0) {
-          origin[w] = origin[v];
-          parent[w] = static_cast<std::int64_t>(v);
-          queue.push_back(w);
-        } else if (sets.unite(static_cast<std::size_t>(origin[w]),
-                              static_cast<std::size_t>(origin[v]))) {
-          chain(v);
-          chain(w);
-          bridges.push_back(boxRegion(grid, v, w));
-        }
+    forEachFreeNeighbour(v, [&](std::size_t w) {
+      if (origin[w] < 0) {
+        origin[w] = origin[v];
+        parent[w] = static_cast<std::int64_t>(v);
+        queue.push_back(w);
+      } else if (sets.unite(static_cast<std::size_t>(origin[w]),
+                            static_cast<std::size_t>(origin[v]))) {
+        chain(v);
+        chain(w);
+        bridges.push_back(boxRegion(grid, v, w));
       }
-    }
+    });
   }
   return bridges;
 }
