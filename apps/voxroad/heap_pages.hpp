@@ -14,4 +14,7 @@ namespace voxroad::cli {
 /// No effect where the kernel's THP setting is "never", without glibc, or when the tunable is set.
 void adviseHugePagesForHeap(std::size_t bytes);
 
+/// What the tool advises at start and again after giving freed memory back (resetPeakRss).
+constexpr std::size_t kAdvisedHeapBytes = std::size_t{1} << 30;
+
 }  // namespace voxroad::cli

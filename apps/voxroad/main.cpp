@@ -1,6 +1,5 @@
 // voxroad: roadmaps of convex free-space regions from 3D occupancy maps.
 #include <CLI/CLI.hpp>
-#include <cstddef>
 #include <cstdio>
 #include <exception>
 
@@ -13,7 +12,7 @@
 #include "voxroad/error.hpp"
 
 int main(int argc, char** argv) {
-  voxroad::cli::adviseHugePagesForHeap(std::size_t{1} << 30);
+  voxroad::cli::adviseHugePagesForHeap(voxroad::cli::kAdvisedHeapBytes);
   CLI::App app{"voxroad: convex free-space regions, roadmaps and plans from 3D occupancy maps"};
   app.require_subcommand(1);
   app.fallthrough();  // global flags such as --quiet may follow the subcommand

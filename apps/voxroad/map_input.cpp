@@ -15,6 +15,7 @@
 #include <optional>
 #include <sstream>
 
+#include "heap_pages.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/grid/forest_generator.hpp"
 #include "voxroad/io/floorplan.hpp"
@@ -356,6 +357,7 @@ bool resetPeakRss() {
 #ifdef __GLIBC__
   malloc_trim(0);  // give freed heap back first, so the new mark starts from what is in use
 #endif
+  adviseHugePagesForHeap(kAdvisedHeapBytes);  // the trim also gave back the advised heap
   const int fd = ::open("/proc/self/clear_refs", O_WRONLY);
   if (fd < 0) return false;
   const bool ok = ::write(fd, "5", 1) == 1;  // 5: reset the peak RSS (VmHWM)
