@@ -53,11 +53,20 @@ std::vector<std::uint64_t> gridCentresInside(const OccupancyGrid& grid, const Re
   }
   const std::size_t nx = static_cast<std::size_t>(grid.nx());
   const std::size_t plane = nx * static_cast<std::size_t>(grid.ny());
+  // Coordinates are decoded once per run of consecutive voxels along x (the list is sorted).
+  int dx = 0, dy = 0, dz = 0;
+  const int width = box.hi.x - box.lo.x;
+  std::uint32_t previous = 0;
   for (std::size_t i = 0; i < count; ++i) {
     const std::uint32_t v = region.voxels[i];
-    const int dz = static_cast<int>(v / plane) - box.lo.z;
-    const int dy = static_cast<int>((v % plane) / nx) - box.lo.y;
-    const int dx = static_cast<int>(v % nx) - box.lo.x;
+    if (i > 0 && v == previous + 1 && dx < width) {
+      ++dx;
+    } else {
+      dz = static_cast<int>(v / plane) - box.lo.z;
+      dy = static_cast<int>((v % plane) / nx) - box.lo.y;
+      dx = static_cast<int>(v % nx) - box.lo.x;
+    }
+    previous = v;
     bool inside = true;
     for (int r = 0; r < active && inside; ++r) {
       inside = dx * step[0][r] + dy * step[1][r] + dz * step[2][r] <= slack[r];
