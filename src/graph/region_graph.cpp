@@ -289,6 +289,70 @@ VoxelRegionIndex::VoxelRegionIndex(const std::vector<Region>& regions, std::size
   }
 }
 
+namespace {
+
+// The CSR of `offsets`/`ids` with the (voxel, id) pairs of `added` (sorted, ids above all
+// present ones) inserted at the end of their voxels' lists, into `out_offsets`/`out_ids`.
+template <typename In, typename Out>
+void insertEntries(const HugePageVector<In>& offsets, const HugePageVector<std::uint32_t>& ids,
+                   const std::vector<std::pair<std::uint32_t, std::uint32_t>>& added,
+                   HugePageVector<Out>& out_offsets, HugePageVector<std::uint32_t>& out_ids) {
+  const std::size_t voxels = offsets.size() - 1;
+  out_offsets.resize(voxels + 1);
+  out_ids.resize(ids.size() + added.size());
+  std::size_t shift = 0, next_voxel = 0;
+  const auto copyUpTo = [&](std::size_t end_voxel) {  // voxels [next_voxel, end_voxel)
+    for (std::size_t v = next_voxel; v < end_voxel; ++v)
+      out_offsets[v] = static_cast<Out>(offsets[v] + shift);
+    const std::size_t lo = offsets[next_voxel], hi = offsets[end_voxel];
+    std::copy(ids.begin() + static_cast<std::ptrdiff_t>(lo),
+              ids.begin() + static_cast<std::ptrdiff_t>(hi),
+              out_ids.begin() + static_cast<std::ptrdiff_t>(lo + shift));
+    next_voxel = end_voxel;
+  };
+  for (std::size_t k = 0; k < added.size();) {
+    const std::size_t v = added[k].first;
+    copyUpTo(v + 1);
+    for (; k < added.size() && added[k].first == v; ++k)
+      out_ids[static_cast<std::size_t>(offsets[v + 1]) + shift++] = added[k].second;
+  }
+  copyUpTo(voxels);
+  out_offsets[voxels] = static_cast<Out>(offsets[voxels] + shift);
+}
+
+}  // namespace
+
+void VoxelRegionIndex::append(const std::vector<Region>& regions, std::size_t first_new) {
+  VOXROAD_ASSERT(
+      first_new <= regions.size() && regions.size() < std::numeric_limits<std::uint32_t>::max(),
+      "append: region ids out of range");
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> added;
+  for (std::size_t id = first_new; id < regions.size(); ++id) {
+    for (const std::uint32_t v : regions[id].voxels) {
+      VOXROAD_ASSERT(v < grid_voxels_, "region voxel outside the map");
+      added.emplace_back(v, static_cast<std::uint32_t>(id));
+    }
+  }
+  if (added.empty()) return;
+  std::sort(added.begin(), added.end());
+  HugePageVector<std::uint32_t> ids;
+  const bool wide = wide_ || ids_.size() + added.size() > std::numeric_limits<std::uint32_t>::max();
+  if (wide_) {
+    HugePageVector<std::uint64_t> offsets;
+    insertEntries(offsets64_, ids_, added, offsets, ids);
+    offsets64_.swap(offsets);
+  } else if (wide) {
+    insertEntries(offsets32_, ids_, added, offsets64_, ids);
+    offsets32_ = HugePageVector<std::uint32_t>();
+  } else {
+    HugePageVector<std::uint32_t> offsets;
+    insertEntries(offsets32_, ids_, added, offsets, ids);
+    offsets32_.swap(offsets);
+  }
+  wide_ = wide;
+  ids_.swap(ids);
+}
+
 VoxelRegionIndex::Span VoxelRegionIndex::regionsAt(std::size_t linear) const {
   VOXROAD_ASSERT(linear < grid_voxels_, "voxel index outside the indexed map");
   const std::size_t lo = wide_ ? static_cast<std::size_t>(offsets64_[linear]) : offsets32_[linear];

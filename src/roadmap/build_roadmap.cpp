@@ -303,7 +303,7 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
     const std::size_t first_bridge = roadmap.regions.size();
     for (Region& r : bridges)
       roadmap.regions.push_back(std::move(r));
-    roadmap.index = VoxelRegionIndex(roadmap.regions, grid.size());
+    roadmap.index.append(roadmap.regions, first_bridge);
     appendEdgesOf(roadmap.regions, roadmap.index, first_bridge, options.graph, edges, &s.graph);
     roadmap.components = connectedComponents(roadmap.regions.size(), edges);
   }

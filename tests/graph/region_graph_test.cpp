@@ -334,6 +334,30 @@ TEST(VoxelRegionIndex, ManyBlocksMatchBruteForce) {
   expectIndexMatchesBruteForce(index, regions, voxels);
 }
 
+// Appending regions to an index gives the index of all regions, for 32-bit offsets and for the
+// empty map corners (first and last voxel), several new regions on one voxel and none at all.
+TEST(VoxelRegionIndex, AppendEqualsANewIndex) {
+  const std::size_t voxels = 3 * 4096 + 17;
+  TestRng rng{7};
+  std::vector<Region> regions(40);
+  for (Region& r : regions) {
+    const std::size_t first = rng.below(static_cast<int>(voxels - 2000));
+    for (std::size_t v = first; v < voxels; v += 1 + rng.below(30))
+      r.voxels.push_back(static_cast<std::uint32_t>(v));
+  }
+  regions[35].voxels = {0, 1};
+  regions[36].voxels = {static_cast<std::uint32_t>(voxels - 1)};
+  regions[37].voxels = {500, 501};
+  regions[38].voxels = {500};
+  regions[39].voxels = {};
+  const std::vector<Region> first(regions.begin(), regions.begin() + 35);
+  VoxelRegionIndex index(first, voxels);
+  index.append(first, first.size());  // nothing new
+  expectIndexMatchesBruteForce(index, first, voxels);
+  index.append(regions, first.size());
+  expectIndexMatchesBruteForce(index, regions, voxels);
+}
+
 TEST(RegionGraph, EmptyRegionSetGivesEmptyGraph) {
   const OccupancyGrid grid(4, 4, 4, 0.5);
   GraphStats stats;

@@ -46,6 +46,11 @@ class VoxelRegionIndex {
   /// regions produced by growRegion on that map).
   VoxelRegionIndex(const std::vector<Region>& regions, std::size_t grid_voxels);
 
+  /// Adds regions[first_new ..] (ids first_new, ...) to the index of regions[0 .. first_new).
+  /// Cheaper than a new index when few voxels are added (the connectivity bridges): one pass
+  /// that moves the existing lists, instead of reading every region again.
+  void append(const std::vector<Region>& regions, std::size_t first_new);
+
   /// Region ids (ascending) whose convex grid contains voxel `linear` (< gridVoxels()).
   Span regionsAt(std::size_t linear) const;
 
