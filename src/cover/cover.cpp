@@ -267,7 +267,7 @@ std::vector<std::size_t> selectCover(const std::deque<Candidate>& accepted, std:
   const std::size_t n = accepted.size();
   std::vector<std::int64_t> grid_gain(n, 0), centre_gain(n, 0);
   // Fresh memory costs a page fault per 4 KiB page (about 12 us on the benchmark VM; these
-  // arrays are ~20 MB on a forest map), so they come in huge pages, and the two per-voxel
+  // arrays are ~15 MB on a forest map), so they come in huge pages, and the two per-voxel
   // arrays of the index are reused as the per-voxel counts of the reverse-deletion pass.
   HugePageVector<std::uint32_t> per_voxel(2 * (voxels + 1), 0);
   std::uint32_t* const start = per_voxel.data();

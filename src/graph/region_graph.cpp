@@ -94,10 +94,9 @@ void fillIndex(const std::vector<Region>& regions, std::size_t grid_voxels,
 
 /// Candidate pairs (a, b), a < b, sorted, of regions sharing a voxel. Pairs of overlapping
 /// boxes come from a sweep along the map's longest axis; each is then tested for a shared voxel
-/// against a stamp of a's voxels, scanning only b's voxels between the linear indices of the
-/// two boxes' intersection corners (a shared voxel lies in both boxes), which stops at the
-/// first hit. Listing partners voxel by voxel through the index instead visits every pair once
-/// per shared voxel, about 130 times per pair on the forest maps.
+/// (which lies in both boxes) against a's voxels as bits, stopping at the first hit. Listing
+/// partners voxel by voxel through the index instead visits every pair once per shared voxel,
+/// about 130 times per pair on the forest maps.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
     const OccupancyGrid& grid, const std::vector<Region>& regions) {
   const std::size_t n = regions.size();
