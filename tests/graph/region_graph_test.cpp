@@ -317,34 +317,36 @@ INSTANTIATE_TEST_SUITE_P(RandomMaps, RegionGraphTest,
                                            MapCase{3, 12, 12, 12, 0.02, 60},
                                            MapCase{4, 20, 9, 7, 0.18, 120}));
 
-// The index is built block by block of 4096 voxels: voxel lists of arbitrary sorted sets (not
-// grown regions) spanning many blocks, with gaps, block-boundary voxels and an empty tail.
-TEST(VoxelRegionIndex, ManyBlocksMatchBruteForce) {
-  const std::size_t voxels = 5 * 4096 + 123;
-  TestRng rng{99};
-  std::vector<Region> regions(60);
+// `count` regions whose voxels are random sorted sets (not grown regions): each starts below
+// `start_below` and runs up to `end` in steps of 1 to `max_step` voxels.
+std::vector<Region> randomVoxelSets(std::size_t count, std::size_t start_below, std::size_t end,
+                                    int max_step, std::uint64_t seed) {
+  TestRng rng{seed};
+  std::vector<Region> regions(count);
   for (Region& r : regions) {
-    const std::size_t first = rng.below(static_cast<int>(voxels - 20000));
-    for (std::size_t v = first; v < voxels - 300; v += 1 + rng.below(40))
+    const std::size_t first = rng.below(static_cast<int>(start_below));
+    for (std::size_t v = first; v < end; v += 1 + rng.below(max_step))
       r.voxels.push_back(static_cast<std::uint32_t>(v));
   }
+  return regions;
+}
+
+// The index is built block by block of 4096 voxels: voxel lists spanning many blocks, with
+// gaps, block-boundary voxels and an empty tail.
+TEST(VoxelRegionIndex, ManyBlocksMatchBruteForce) {
+  const std::size_t voxels = 5 * 4096 + 123;
+  std::vector<Region> regions = randomVoxelSets(60, voxels - 20000, voxels - 300, 40, 99);
   regions[0].voxels = {0, 4095, 4096, 8191, 8192, 12288};
   regions[1].voxels = {4095};
   const VoxelRegionIndex index(regions, voxels);
   expectIndexMatchesBruteForce(index, regions, voxels);
 }
 
-// Appending regions to an index gives the index of all regions, for 32-bit offsets and for the
-// empty map corners (first and last voxel), several new regions on one voxel and none at all.
+// Appending regions to an index gives the index of all regions: new regions on the first and
+// the last voxel of the map, several on one voxel, an empty one, and an append of nothing.
 TEST(VoxelRegionIndex, AppendEqualsANewIndex) {
   const std::size_t voxels = 3 * 4096 + 17;
-  TestRng rng{7};
-  std::vector<Region> regions(40);
-  for (Region& r : regions) {
-    const std::size_t first = rng.below(static_cast<int>(voxels - 2000));
-    for (std::size_t v = first; v < voxels; v += 1 + rng.below(30))
-      r.voxels.push_back(static_cast<std::uint32_t>(v));
-  }
+  std::vector<Region> regions = randomVoxelSets(40, voxels - 2000, voxels, 30, 7);
   regions[35].voxels = {0, 1};
   regions[36].voxels = {static_cast<std::uint32_t>(voxels - 1)};
   regions[37].voxels = {500, 501};
