@@ -64,11 +64,22 @@ struct RowSpan {
 /// queries 20 % slower than on the same roadmap loaded from its file).
 class PackedRows {
  public:
-  explicit PackedRows(const std::vector<Region>& regions) {
+  /// The rows of every region or, with `only`, of those regions alone (the others get none).
+  explicit PackedRows(const std::vector<Region>& regions, const std::vector<int>* only = nullptr) {
+    std::vector<char> wanted;
+    if (only) {
+      wanted.assign(regions.size(), 0);
+      for (const int r : *only) {
+        VOXROAD_ASSERT(r >= 0 && static_cast<std::size_t>(r) < regions.size(),
+                       "PackedRows: region id out of range");
+        wanted[static_cast<std::size_t>(r)] = 1;
+      }
+    }
     begin_.reserve(regions.size() + 1);
-    for (const Region& region : regions) {
+    for (std::size_t r = 0; r < regions.size(); ++r) {
       begin_.push_back(rows_.size());
-      const HPolytope& poly = region.polytope;
+      if (only && !wanted[r]) continue;
+      const HPolytope& poly = regions[r].polytope;
       for (int i = 0; i < poly.rows(); ++i)
         rows_.emplace_back(poly.A()(i, 0), poly.A()(i, 1), poly.A()(i, 2), poly.b()[i]);
     }
@@ -1345,7 +1356,10 @@ PlanResult planPath(const Roadmap& roadmap, const Vec3& start, const Vec3& goal,
 int refineWaypoints(const Roadmap& roadmap, const std::vector<int>& sequence, const Vec3& start,
                     const Vec3& goal, std::vector<Vec3>& waypoints, const PlannerOptions& options) {
   options.validate();
-  return refine(PackedRows(roadmap.regions), sequence, start, goal, waypoints, options, nullptr);
+  // Only the sequence's regions are read: packing the whole roadmap would cost more than the
+  // refinement on a large map.
+  return refine(PackedRows(roadmap.regions, &sequence), sequence, start, goal, waypoints, options,
+                nullptr);
 }
 
 }  // namespace voxroad
