@@ -240,115 +240,123 @@ void growCandidate(const OccupancyGrid& grid, std::uint32_t seed,
 }
 
 // Chooses a subset of the accepted regions whose grids still contain every free voxel and
-// whose polytopes contain at least `required_centres` centres (at most all the centres that
-// some accepted polytope contains). Greedy set cover: the region adding the most new grid
-// voxels plus new centres (centres only while more are required) first, ties to the earlier
-// region, lazily re-evaluated; then a reverse-deletion pass drops selected regions that are not
-// needed for either. Returns the selected indices in selection order.
+// whose polytopes contain at least `required_centres` centres (at most `coverable`, the
+// centres that some accepted polytope contains). Greedy set cover: the region adding the most
+// new grid voxels plus new centres (centres only while more are required) first, ties to the
+// earlier region; then a reverse-deletion pass drops selected regions that are not needed for
+// either. Returns the selected indices in selection order.
 std::vector<std::size_t> selectCover(const std::deque<Candidate>& accepted, std::size_t voxels,
-                                     std::int64_t free_voxels, std::int64_t required_centres) {
-  std::vector<std::uint8_t> grid_done(voxels, 0), centre_done(voxels, 0);
-  {
-    std::int64_t coverable = 0;
-    for (const Candidate& c : accepted) {
-      c.forEachCentre([&](std::uint32_t v) {
-        coverable += centre_done[v] ? 0 : 1;
-        centre_done[v] = 1;
-      });
-    }
-    required_centres = std::min(required_centres, coverable);
-    std::fill(centre_done.begin(), centre_done.end(), 0);
-  }
+                                     std::int64_t free_voxels, std::int64_t coverable,
+                                     std::int64_t required_centres) {
+  required_centres = std::min(required_centres, coverable);
+  constexpr std::uint8_t kGridDone = 1, kCentreDone = 2;
+  std::vector<std::uint8_t> done(voxels, 0);
   std::int64_t grid_left = free_voxels, centres_have = 0;
-  // Gains kept up to date instead of recounted: per candidate its uncovered grid voxels and
-  // uncovered centres, decremented through voxel -> candidates lists when a voxel or centre
-  // gets covered (each list entry is visited once per kind). The gain is grid + centres while
-  // more centres are required, then grid only.
-  const std::size_t n = accepted.size();
-  std::vector<std::int64_t> grid_gain(n, 0), centre_gain(n, 0);
-  // Fresh memory costs a page fault per 4 KiB page (about 12 us on the benchmark VM; these
-  // arrays are ~15 MB on a forest map), so they come in huge pages, and the two per-voxel
-  // arrays of the index are reused as the per-voxel counts of the reverse-deletion pass.
-  HugePageVector<std::uint32_t> per_voxel(2 * (voxels + 1), 0);
-  std::uint32_t* const start = per_voxel.data();
-  for (std::size_t r = 0; r < n; ++r) {
-    for (const std::uint32_t v : accepted[r].region.voxels)
-      ++start[v + 1];
-  }
-  for (std::size_t v = 0; v < voxels; ++v)
-    start[v + 1] += start[v];
-  // holders[start[v] ..]: (candidate << 1 | centre inside) of every candidate whose grid holds v.
-  HugePageVector<std::uint32_t> holders(start[voxels]);
-  {
-    std::uint32_t* const fill = per_voxel.data() + voxels + 1;
-    std::copy(start, start + voxels, fill);
-    for (std::size_t r = 0; r < n; ++r) {
-      const Candidate& c = accepted[r];
-      for (std::size_t i = 0; i < c.region.voxels.size(); ++i) {
-        const std::uint32_t inside = c.centreInside(i) ? 1U : 0U;
-        holders[fill[c.region.voxels[i]]++] = static_cast<std::uint32_t>(r) << 1 | inside;
-        grid_gain[r] += 1;
-        centre_gain[r] += inside;
-      }
-    }
-  }
   bool centres_count = centres_have < required_centres;
-  const auto gainOf = [&](std::size_t r) {
-    return grid_gain[r] + (centres_count ? centre_gain[r] : 0);
+  // Lazy greedy: the heap holds an upper bound of each region's gain (gains only fall), and
+  // the region on top is recounted; it is chosen if its gain still reaches its key, which makes
+  // it the largest gain, ties to the smaller index, else it goes back with the recounted gain.
+  // A recount reads only the entries that still counted at the previous one: alive[r] holds
+  // (voxel << 1 | centre inside; grids have < 2^31 voxels) of those grid voxels of r, built
+  // at r's first recount from its grid and compacted at every later one, so each entry is
+  // dropped once. (Keeping every gain current through voxel -> region lists instead costs a
+  // scattered write per (region, voxel) pair to build them: 1.4-1.9x slower, measured.)
+  const std::size_t n = accepted.size();
+  std::vector<std::vector<std::uint32_t>> alive(n);
+  std::vector<std::uint8_t> listed(n, 0);
+  const auto recount = [&](std::size_t r) {
+    std::int64_t gain = 0;
+    const std::uint8_t centre_flag = centres_count ? kCentreDone : 0;
+    // The gain an entry adds: 1 for a new grid voxel, 1 for a new centre while they count.
+    const auto adds = [&](std::uint32_t e) {
+      const std::uint8_t d = done[e >> 1];
+      return static_cast<int>(!(d & kGridDone)) +
+             static_cast<int>((e & 1U) && centre_flag && !(d & kCentreDone));
+    };
+    std::vector<std::uint32_t>& list = alive[r];
+    if (!listed[r]) {
+      listed[r] = 1;
+      const Candidate& c = accepted[r];
+      list.resize(c.region.voxels.size());
+      std::size_t w = 0;
+      for (std::size_t i = 0; i < c.region.voxels.size(); ++i) {
+        const std::uint32_t e = c.region.voxels[i] << 1 | (c.centreInside(i) ? 1U : 0U);
+        const int a = adds(e);
+        list[w] = e;
+        w += a > 0 ? 1 : 0;
+        gain += a;
+      }
+      list.resize(w);
+      list.shrink_to_fit();
+    } else {
+      std::size_t w = 0;
+      for (const std::uint32_t e : list) {
+        const int a = adds(e);
+        list[w] = e;
+        w += a > 0 ? 1 : 0;
+        gain += a;
+      }
+      list.resize(w);
+    }
+    return gain;
   };
-  // Max-heap of (gain, -index): the larger gain, then the smaller index, on top.
   std::vector<std::pair<std::int64_t, std::int64_t>> heap;
+  heap.reserve(n);
   for (std::size_t r = 0; r < n; ++r) {
-    heap.emplace_back(gainOf(r), -static_cast<std::int64_t>(r));
+    const Candidate& c = accepted[r];
+    std::int64_t bound = static_cast<std::int64_t>(c.region.voxels.size());
+    for (const std::uint64_t w : c.centre_bits)
+      bound += centres_count ? __builtin_popcountll(w) : 0;
+    heap.emplace_back(bound, -static_cast<std::int64_t>(r));
   }
   std::make_heap(heap.begin(), heap.end());
   std::vector<std::size_t> selected;
   while (!heap.empty() && (grid_left > 0 || centres_have < required_centres)) {
-    if (centres_count && centres_have >= required_centres) {
-      // Centres no longer count: every gain drops to its grid part.
-      centres_count = false;
-      for (auto& entry : heap)
-        entry.first = gainOf(static_cast<std::size_t>(-entry.second));
-      std::make_heap(heap.begin(), heap.end());
-    }
+    // Once enough centres are in, gains drop to their grid part; the keys stay upper bounds.
+    centres_count = centres_have < required_centres;
     std::pop_heap(heap.begin(), heap.end());
     const auto top = heap.back();
     heap.pop_back();
     const std::size_t r = static_cast<std::size_t>(-top.second);
-    const std::int64_t gain = gainOf(r);
-    if (gain == 0) continue;
+    const std::int64_t gain = recount(r);
+    if (gain == 0) {
+      std::vector<std::uint32_t>().swap(alive[r]);
+      continue;
+    }
     if (gain < top.first) {
-      // Stale entry: gains only decrease, so re-queue it with its current gain.
       heap.emplace_back(gain, top.second);
       std::push_heap(heap.begin(), heap.end());
       continue;
     }
     selected.push_back(r);
+    for (const std::uint32_t e : alive[r]) {
+      std::uint8_t& d = done[e >> 1];
+      grid_left -= (d & kGridDone) ? 0 : 1;
+      d |= kGridDone;
+      if ((e & 1U) && !(d & kCentreDone)) {
+        d |= kCentreDone;
+        ++centres_have;
+      }
+    }
+    std::vector<std::uint32_t>().swap(alive[r]);
+  }
+  std::vector<std::vector<std::uint32_t>>().swap(alive);
+  // Reverse deletion over the selection's own voxel counts (huge pages: fresh memory costs a
+  // page fault per 4 KiB page, about 12 us on the benchmark VM).
+  HugePageVector<std::uint32_t> per_voxel(2 * voxels, 0);
+  std::uint32_t* const grid_count = per_voxel.data();
+  std::uint32_t* const centre_count = per_voxel.data() + voxels;
+  for (std::size_t r : selected) {
     const Candidate& c = accepted[r];
     for (std::size_t i = 0; i < c.region.voxels.size(); ++i) {
       const std::uint32_t v = c.region.voxels[i];
-      if (!grid_done[v]) {
-        grid_done[v] = 1;
-        --grid_left;
-        for (std::uint32_t k = start[v]; k < start[v + 1]; ++k)
-          --grid_gain[holders[k] >> 1];
-      }
-      if (c.centreInside(i) && !centre_done[v]) {
-        centre_done[v] = 1;
-        ++centres_have;
-        for (std::uint32_t k = start[v]; k < start[v + 1]; ++k)
-          centre_gain[holders[k] >> 1] -= holders[k] & 1U;
-      }
+      ++grid_count[v];
+      centre_count[v] += c.centreInside(i) ? 1 : 0;
     }
   }
-  std::fill(per_voxel.begin(), per_voxel.end(), 0);
-  std::uint32_t* const grid_count = per_voxel.data();
-  std::uint32_t* const centre_count = per_voxel.data() + voxels + 1;
-  for (std::size_t r : selected) {
-    for (std::uint32_t v : accepted[r].region.voxels)
-      ++grid_count[v];
-    accepted[r].forEachCentre([&](std::uint32_t v) { ++centre_count[v]; });
-  }
+  centres_have = 0;
+  for (std::size_t v = 0; v < voxels; ++v)
+    centres_have += centre_count[v] > 0 ? 1 : 0;
   std::vector<char> keep(selected.size(), 1);
   for (std::size_t i = selected.size(); i-- > 0;) {
     const Candidate& c = accepted[selected[i]];
@@ -495,7 +503,10 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
     const std::int64_t free_voxels = static_cast<std::int64_t>(order.size());
     const std::int64_t required = static_cast<std::int64_t>(
         std::ceil(options.centre_coverage_goal * static_cast<double>(free_voxels) - 1e-9));
-    chosen = selectCover(accepted, grid.size(), free_voxels, required);
+    std::int64_t coverable = 0;  // centres inside some accepted polytope
+    for (const std::uint32_t v : order)
+      coverable += (state[v] & kCentreCovered) ? 1 : 0;
+    chosen = selectCover(accepted, grid.size(), free_voxels, coverable, required);
   } else {
     for (std::size_t i = 0; i < accepted.size(); ++i)
       chosen.push_back(i);
