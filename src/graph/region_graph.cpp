@@ -41,6 +41,9 @@ void fillIndex(const std::vector<Region>& regions, std::size_t grid_voxels,
   for (const Region& r : regions)
     total += r.voxels.size();
   offsets.resize(grid_voxels + 1);
+  // Room for the connectivity bridges that VoxelRegionIndex::append inserts in place (address
+  // space only until used).
+  ids.reserve(total + total / 64 + 4096);
   ids.resize(total);
   const std::size_t blocks = (grid_voxels + kIndexBlockVoxels - 1) / kIndexBlockVoxels;
   // Regions waiting for a block: singly linked lists through next_region, one per block.
@@ -319,6 +322,37 @@ void insertEntries(const HugePageVector<In>& offsets, const HugePageVector<std::
   out_offsets[voxels] = static_cast<Out>(offsets[voxels] + shift);
 }
 
+// Inserts the same pairs in place: from the last insertion point down, the lists above it move
+// up by the number of pairs still to insert below, and the voxel's new ids follow its list.
+// Touches only the lists and offsets above the first inserted voxel and allocates nothing while
+// `ids` has the capacity.
+template <typename Offset>
+void insertEntriesInPlace(HugePageVector<Offset>& offsets, HugePageVector<std::uint32_t>& ids,
+                          const std::vector<std::pair<std::uint32_t, std::uint32_t>>& added) {
+  const std::size_t voxels = offsets.size() - 1;
+  const std::size_t old_size = ids.size();
+  ids.resize(old_size + added.size());
+  // offsets[upper ..] are final; offsets[voxels] is the end of the last list.
+  std::size_t shift = added.size(), tail_end = old_size, upper = voxels + 1;
+  for (std::size_t j = added.size(); j > 0;) {
+    const std::size_t v = added[j - 1].first;
+    std::size_t first = j - 1;
+    while (first > 0 && added[first - 1].first == v)
+      --first;
+    const std::size_t lo = offsets[v + 1];  // where the lists above v start now
+    const auto at = [&](std::size_t i) { return ids.begin() + static_cast<std::ptrdiff_t>(i); };
+    std::copy_backward(at(lo), at(tail_end), at(tail_end + shift));
+    for (std::size_t u = v + 1; u < upper; ++u)
+      offsets[u] = static_cast<Offset>(offsets[u] + shift);
+    shift -= j - first;
+    for (std::size_t k = first; k < j; ++k)
+      ids[lo + shift + (k - first)] = added[k].second;
+    tail_end = lo;
+    upper = v + 1;
+    j = first;
+  }
+}
+
 }  // namespace
 
 void VoxelRegionIndex::append(const std::vector<Region>& regions, std::size_t first_new) {
@@ -334,22 +368,17 @@ void VoxelRegionIndex::append(const std::vector<Region>& regions, std::size_t fi
   }
   if (added.empty()) return;
   std::sort(added.begin(), added.end());
-  HugePageVector<std::uint32_t> ids;
-  const bool wide = wide_ || ids_.size() + added.size() > std::numeric_limits<std::uint32_t>::max();
   if (wide_) {
-    HugePageVector<std::uint64_t> offsets;
-    insertEntries(offsets64_, ids_, added, offsets, ids);
-    offsets64_.swap(offsets);
-  } else if (wide) {
+    insertEntriesInPlace(offsets64_, ids_, added);
+  } else if (ids_.size() + added.size() <= std::numeric_limits<std::uint32_t>::max()) {
+    insertEntriesInPlace(offsets32_, ids_, added);
+  } else {  // the offsets outgrow 32 bits
+    HugePageVector<std::uint32_t> ids;
     insertEntries(offsets32_, ids_, added, offsets64_, ids);
     offsets32_ = HugePageVector<std::uint32_t>();
-  } else {
-    HugePageVector<std::uint32_t> offsets;
-    insertEntries(offsets32_, ids_, added, offsets, ids);
-    offsets32_.swap(offsets);
+    wide_ = true;
+    ids_.swap(ids);
   }
-  wide_ = wide;
-  ids_.swap(ids);
 }
 
 VoxelRegionIndex::Span VoxelRegionIndex::regionsAt(std::size_t linear) const {

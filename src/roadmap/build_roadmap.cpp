@@ -11,6 +11,7 @@
 #include "voxroad/graph/disjoint_sets.hpp"
 #include "voxroad/grid/distance_transform.hpp"
 #include "voxroad/grid/free_components.hpp"
+#include "voxroad/huge_page_allocator.hpp"
 
 namespace voxroad {
 
@@ -152,14 +153,16 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
                                   int free_components) {
   // Labels are probed lazily: a voxel whose regions all lie in one component c can only have
   // label c or none, so a pair of such voxels with the same c never needs a bridge.
+  // The per-voxel arrays are hundreds of MB on large maps: huge pages make their first touch
+  // several times cheaper (huge_page_allocator.hpp).
   constexpr int kUnknown = -2;
-  std::vector<int> label(grid.size(), kUnknown);
+  HugePageVector<std::int32_t> label(grid.size(), kUnknown);
   auto labelOf = [&](std::size_t v) {
     if (label[v] == kUnknown) label[v] = voxelComponent(grid, regions, index, components, v);
     return label[v];
   };
   // The one component of each voxel's regions: -1 for none or several, -2 for occupied.
-  std::vector<std::int32_t> uniform(grid.size(), -2);
+  HugePageVector<std::int32_t> uniform(grid.size(), -2);
   for (std::size_t v = 0; v < grid.size(); ++v) {
     if (grid.at(v) != kFree) continue;
     const auto at = index.regionsAt(v);
@@ -204,28 +207,40 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
   for (std::size_t v = 0; v < grid.size(); ++v) {
     if (grid.at(v) == kFree) labelOf(v);
   }
-  std::vector<std::int64_t> parent(grid.size(), -1);
-  std::vector<int> origin(grid.size(), -1);  // set the search reached this voxel from
+  // The search's per-voxel state: the set it reached the voxel from (uniform is no longer
+  // needed, so its storage is reused) and the voxel it came from (grids have < 2^31 voxels).
+  HugePageVector<std::int32_t>& origin = uniform;
+  std::fill(origin.begin(), origin.end(), -1);
+  HugePageVector<std::int32_t> parent(grid.size(), -1);
   std::vector<std::size_t> queue;
-  // Pass 1 already joined every pair of face-adjacent labelled voxels, so the search starts
-  // only from labelled voxels next to an unlabelled free one (in the same order; the others
-  // would find nothing to do).
-  const auto forEachFreeNeighbour = [&](std::size_t v, auto&& visit) {
-    const Voxel c = grid.voxelOfIndex(v);
+  const auto forEachFreeNeighbour = [&](std::size_t v, int x, int y, int z, auto&& visit) {
+    const int c[3] = {x, y, z};
     for (int axis = 0; axis < 3; ++axis) {
-      for (int sign : {-1, 1}) {
-        Voxel n = c;
-        (axis == 0 ? n.x : axis == 1 ? n.y : n.z) += sign;
-        if (grid.isFree(n)) visit(grid.linearIndex(n));
+      if (c[axis] > 0 && grid.at(v - strides[axis]) == kFree) visit(v - strides[axis]);
+      if (c[axis] + 1 < dims[axis] && grid.at(v + strides[axis]) == kFree) {
+        visit(v + strides[axis]);
       }
     }
   };
-  for (std::size_t v = 0; v < grid.size(); ++v) {
-    if (label[v] < 0) continue;
-    origin[v] = label[v];
-    bool next_to_unlabelled = false;
-    forEachFreeNeighbour(v, [&](std::size_t w) { next_to_unlabelled |= label[w] < 0; });
-    if (next_to_unlabelled) queue.push_back(v);
+  const auto forEachFreeNeighbourOf = [&](std::size_t v, auto&& visit) {
+    const Voxel c = grid.voxelOfIndex(v);
+    forEachFreeNeighbour(v, c.x, c.y, c.z, visit);
+  };
+  // Pass 1 already joined every pair of face-adjacent labelled voxels, so the search starts
+  // only from labelled voxels next to an unlabelled free one (in the same order; the others
+  // would find nothing to do).
+  {
+    std::size_t v = 0;
+    for (int z = 0; z < grid.nz(); ++z)
+      for (int y = 0; y < grid.ny(); ++y)
+        for (int x = 0; x < grid.nx(); ++x, ++v) {
+          if (label[v] < 0) continue;
+          origin[v] = label[v];
+          bool next_to_unlabelled = false;
+          forEachFreeNeighbour(v, x, y, z,
+                               [&](std::size_t w) { next_to_unlabelled |= label[w] < 0; });
+          if (next_to_unlabelled) queue.push_back(v);
+        }
   }
   auto chain = [&](std::size_t v) {  // bridges from v back to its labelled origin
     while (parent[v] >= 0) {
@@ -236,10 +251,10 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
   };
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const std::size_t v = queue[head];
-    forEachFreeNeighbour(v, [&](std::size_t w) {
+    forEachFreeNeighbourOf(v, [&](std::size_t w) {
       if (origin[w] < 0) {
         origin[w] = origin[v];
-        parent[w] = static_cast<std::int64_t>(v);
+        parent[w] = static_cast<std::int32_t>(v);
         queue.push_back(w);
       } else if (sets.unite(static_cast<std::size_t>(origin[w]),
                             static_cast<std::size_t>(origin[v]))) {

@@ -358,6 +358,16 @@ TEST(VoxelRegionIndex, AppendEqualsANewIndex) {
   expectIndexMatchesBruteForce(index, first, voxels);
   index.append(regions, first.size());
   expectIndexMatchesBruteForce(index, regions, voxels);
+  // A second batch, one region holding every voxel: more entries than the room the index keeps
+  // for appending, so the storage has to grow.
+  const std::size_t second = regions.size();
+  regions.push_back(Region{});
+  for (std::uint32_t v = 0; v < voxels; ++v)
+    regions.back().voxels.push_back(v);
+  regions.push_back(Region{});
+  regions.back().voxels = {2, 500, static_cast<std::uint32_t>(voxels - 1)};
+  index.append(regions, second);
+  expectIndexMatchesBruteForce(index, regions, voxels);
 }
 
 TEST(RegionGraph, EmptyRegionSetGivesEmptyGraph) {
