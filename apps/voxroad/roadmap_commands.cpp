@@ -34,7 +34,7 @@ using nlohmann::json;
 constexpr double kVolumeLatticeM = 0.05;
 constexpr double kMaxVolumeLatticeCells = 1.5e9;
 
-double volumeCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions) {
+double volumeCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions, int threads) {
   const AlignedBox box{grid.cornerM(), grid.maxCornerM()};
   const Vec3 extent = box.hi - box.lo;
   double cell = std::min(kVolumeLatticeM, grid.resolutionM() / 2.0);
@@ -44,7 +44,7 @@ double volumeCoverage(const OccupancyGrid& grid, const std::vector<Region>& regi
   polys.reserve(regions.size());
   for (const Region& r : regions)
     polys.push_back(&r.polytope);
-  const double covered = unionVolumeOnLattice(polys, box, cell);
+  const double covered = unionVolumeOnLattice(polys, box, cell, threads);
   const double res = grid.resolutionM();
   const double free_volume = static_cast<double>(grid.countFree()) * res * res * res;
   return free_volume > 0.0 ? covered / free_volume : 1.0;
@@ -198,7 +198,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     bar.finish();
     saveRoadmap(rm, args->out);
     const OccupancyGrid grid = rm.occupancyGrid();
-    const double volume = volumeCoverage(grid, rm.regions);
+    const double volume = volumeCoverage(grid, rm.regions, options.cover.threads);
     std::cout << "map " << options.source << ": " << map.nx() << " x " << map.ny() << " x "
               << map.nz() << " voxels of " << map.resolutionM() << " m\n"
               << format("regions %d (%d from the cover, %d bridges), edges %lld\n", stats.regions,
@@ -440,7 +440,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       const Roadmap rm = buildRoadmap(map, roadmapOptions(cb->cover, 1), &one);
       buildRoadmap(map, roadmapOptions(cb->cover, threads), &many);
       const OccupancyGrid grid = rm.occupancyGrid();
-      const double volume = volumeCoverage(grid, rm.regions);
+      const double volume = volumeCoverage(grid, rm.regions, resolveThreads(threads));
       json j = statsJson(one, grid, volume);
       j["cover_ms_threads"] = many.cover_ms;
       j["graph_ms_threads"] = many.graph_ms + many.bridge_ms;

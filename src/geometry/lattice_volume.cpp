@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <thread>
 
 #include "voxroad/error.hpp"
 
@@ -31,10 +32,11 @@ void setBits(std::vector<std::uint64_t>& bits, std::uint64_t first, std::uint64_
 }  // namespace
 
 double unionVolumeOnLattice(const std::vector<const HPolytope*>& polytopes, const AlignedBox& clip,
-                            double cell_m) {
+                            double cell_m, int threads) {
   if (!(cell_m > 0.0) || !std::isfinite(cell_m)) {
     throwInputError("unionVolumeOnLattice: cell_m must be positive, got ", cell_m);
   }
+  if (threads < 1) throwInputError("unionVolumeOnLattice: threads must be >= 1, got ", threads);
   const Eigen::Vector3d extent = clip.hi - clip.lo;
   std::int64_t n[3];
   for (int a = 0; a < 3; ++a) {
@@ -46,7 +48,6 @@ double unionVolumeOnLattice(const std::vector<const HPolytope*>& polytopes, cons
     throwInputError("unionVolumeOnLattice: ", total, " lattice cells exceed the limit");
   }
   if (total == 0) return 0.0;
-  std::vector<std::uint64_t> bits((static_cast<std::size_t>(total) + 63) / 64, 0);
   auto centre = [&](int axis, std::int64_t i) { return clip.lo[axis] + (i + 0.5) * cell_m; };
   auto firstIndexAtOrAbove = [&](int axis, double v) {
     return std::clamp<std::int64_t>(
@@ -56,50 +57,92 @@ double unionVolumeOnLattice(const std::vector<const HPolytope*>& polytopes, cons
     return std::clamp<std::int64_t>(
         static_cast<std::int64_t>(std::floor((v - clip.lo[axis]) / cell_m - 0.5)), -1, n[axis] - 1);
   };
-  for (const HPolytope* poly : polytopes) {
-    const std::vector<Eigen::Vector3d> verts = poly->vertices();
+  // Lattice boxes of the polytopes (from their vertices; empty polytopes are skipped).
+  struct Extent {
+    std::int64_t y0, y1, z0, z1;
+  };
+  std::vector<Extent> extents(polytopes.size(), Extent{0, -1, 0, -1});
+  for (std::size_t p = 0; p < polytopes.size(); ++p) {
+    const std::vector<Eigen::Vector3d> verts = polytopes[p]->vertices();
     if (verts.empty()) continue;
     Eigen::Vector3d lo = verts.front(), hi = verts.front();
     for (const auto& v : verts) {
       lo = lo.cwiseMin(v);
       hi = hi.cwiseMax(v);
     }
-    const auto& A = poly->A();
-    const auto& b = poly->b();
-    const std::int64_t z0 = firstIndexAtOrAbove(2, lo.z() - kGeometryTolerance);
-    const std::int64_t z1 = lastIndexAtOrBelow(2, hi.z() + kGeometryTolerance);
-    const std::int64_t y0 = firstIndexAtOrAbove(1, lo.y() - kGeometryTolerance);
-    const std::int64_t y1 = lastIndexAtOrBelow(1, hi.y() + kGeometryTolerance);
-    for (std::int64_t k = z0; k <= z1; ++k) {
-      const double z = centre(2, k);
-      for (std::int64_t j = y0; j <= y1; ++j) {
-        const double y = centre(1, j);
-        double xlo = -std::numeric_limits<double>::infinity();
-        double xhi = std::numeric_limits<double>::infinity();
-        bool empty = false;
-        for (int r = 0; r < poly->rows() && !empty; ++r) {
-          const double rhs = b[r] + kGeometryTolerance - A(r, 1) * y - A(r, 2) * z;
-          const double ax = A(r, 0);
-          if (ax > 0.0) {
-            xhi = std::min(xhi, rhs / ax);
-          } else if (ax < 0.0) {
-            xlo = std::max(xlo, rhs / ax);
-          } else if (rhs < 0.0) {
-            empty = true;
-          }
+    extents[p] = Extent{firstIndexAtOrAbove(1, lo.y() - kGeometryTolerance),
+                        lastIndexAtOrBelow(1, hi.y() + kGeometryTolerance),
+                        firstIndexAtOrAbove(2, lo.z() - kGeometryTolerance),
+                        lastIndexAtOrBelow(2, hi.z() + kGeometryTolerance)};
+  }
+  // Slab t of the lattice holds the layers [slab_z[t], slab_z[t + 1]) with bits of its own, so
+  // that threads never share a word; the count does not depend on the number of slabs.
+  const int slabs = static_cast<int>(std::min<std::int64_t>(threads, n[2]));
+  std::vector<std::int64_t> slab_z(static_cast<std::size_t>(slabs) + 1);
+  for (int t = 0; t <= slabs; ++t)
+    slab_z[static_cast<std::size_t>(t)] = n[2] * t / slabs;
+  std::vector<std::uint64_t> counts(static_cast<std::size_t>(slabs), 0);
+  const auto countSlab = [&](int t) {
+    const std::int64_t k_begin = slab_z[static_cast<std::size_t>(t)];
+    const std::int64_t k_end = slab_z[static_cast<std::size_t>(t) + 1];
+    const std::uint64_t cells = static_cast<std::uint64_t>(n[0] * n[1] * (k_end - k_begin));
+    std::vector<std::uint64_t> bits((cells + 63) / 64, 0);
+    // Rows of one polytope by the sign of their x coefficient, b + tolerance precomputed.
+    struct Row {
+      double ax, ay, az, c;
+    };
+    std::vector<Row> upper, lower, flat;
+    for (std::size_t p = 0; p < polytopes.size(); ++p) {
+      const Extent& e = extents[p];
+      const std::int64_t z0 = std::max(e.z0, k_begin), z1 = std::min(e.z1, k_end - 1);
+      if (z0 > z1 || e.y0 > e.y1) continue;
+      const auto& A = polytopes[p]->A();
+      const auto& b = polytopes[p]->b();
+      upper.clear();
+      lower.clear();
+      flat.clear();
+      for (int r = 0; r < polytopes[p]->rows(); ++r) {
+        const Row row{A(r, 0), A(r, 1), A(r, 2), b[r] + kGeometryTolerance};
+        (row.ax > 0.0 ? upper : row.ax < 0.0 ? lower : flat).push_back(row);
+      }
+      for (std::int64_t k = z0; k <= z1; ++k) {
+        const double z = centre(2, k);
+        for (std::int64_t j = e.y0; j <= e.y1; ++j) {
+          const double y = centre(1, j);
+          bool empty = false;
+          for (const Row& r : flat)
+            empty |= r.c - r.ay * y - r.az * z < 0.0;
+          if (empty) continue;
+          double xlo = -std::numeric_limits<double>::infinity();
+          double xhi = std::numeric_limits<double>::infinity();
+          for (const Row& r : upper)
+            xhi = std::min(xhi, (r.c - r.ay * y - r.az * z) / r.ax);
+          for (const Row& r : lower)
+            xlo = std::max(xlo, (r.c - r.ay * y - r.az * z) / r.ax);
+          if (xlo > xhi) continue;
+          const std::int64_t i0 = firstIndexAtOrAbove(0, xlo);
+          const std::int64_t i1 = lastIndexAtOrBelow(0, xhi);
+          if (i0 > i1) continue;
+          const std::int64_t base = n[0] * (j + n[1] * (k - k_begin));
+          setBits(bits, static_cast<std::uint64_t>(base + i0),
+                  static_cast<std::uint64_t>(base + i1));
         }
-        if (empty || xlo > xhi) continue;
-        const std::int64_t i0 = firstIndexAtOrAbove(0, xlo);
-        const std::int64_t i1 = lastIndexAtOrBelow(0, xhi);
-        if (i0 > i1) continue;
-        const std::int64_t base = n[0] * (j + n[1] * k);
-        setBits(bits, static_cast<std::uint64_t>(base + i0), static_cast<std::uint64_t>(base + i1));
       }
     }
-  }
+    std::uint64_t count = 0;
+    for (std::uint64_t w : bits)
+      count += static_cast<std::uint64_t>(__builtin_popcountll(w));
+    counts[static_cast<std::size_t>(t)] = count;
+  };
+  std::vector<std::thread> workers;
+  for (int t = 1; t < slabs; ++t)
+    workers.emplace_back(countSlab, t);
+  countSlab(0);
+  for (std::thread& w : workers)
+    w.join();
   std::uint64_t count = 0;
-  for (std::uint64_t w : bits)
-    count += static_cast<std::uint64_t>(__builtin_popcountll(w));
+  for (std::uint64_t c : counts)
+    count += c;
   return static_cast<double>(count) * cell_m * cell_m * cell_m;
 }
 

@@ -53,6 +53,12 @@ TEST(LatticeVolume, UnionMatchesBruteForceCellCount) {
     const std::int64_t cells = bruteForceCells(polytopes, clip, cell);
     EXPECT_GT(cells, 0);
     EXPECT_NEAR(volume, static_cast<double>(cells) * cell * cell * cell, 1e-9) << trial;
+    // Slabs of layers per thread: 40 layers in 3 and 7 uneven slabs, and more threads than
+    // layers.
+    for (const int threads : {3, 7, 64}) {
+      EXPECT_EQ(unionVolumeOnLattice(pointers, clip, cell, threads), volume)
+          << trial << ", " << threads << " threads";
+    }
   }
 }
 
@@ -62,6 +68,7 @@ TEST(LatticeVolume, BoxFillingWholeWordsAndErrors) {
   const HPolytope box = HPolytope::fromBox(clip);
   EXPECT_NEAR(unionVolumeOnLattice({&box}, clip, 0.05), 6.4 * 0.2 * 0.1, 1e-9);
   EXPECT_THROW(unionVolumeOnLattice({&box}, clip, 0.0), InputError);
+  EXPECT_THROW(unionVolumeOnLattice({&box}, clip, 0.05, 0), InputError);
   EXPECT_DOUBLE_EQ(unionVolumeOnLattice({}, clip, 0.05), 0.0);
 }
 
