@@ -3,13 +3,12 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <exception>
 #include <limits>
-#include <mutex>
 #include <thread>
 
 #include "voxroad/decomp/region.hpp"
 #include "voxroad/error.hpp"
+#include "voxroad/run_on_threads.hpp"
 
 namespace voxroad {
 namespace {
@@ -51,9 +50,7 @@ CoverBound coverBound(const OccupancyGrid& grid, const DecompositionOptions& opt
   std::atomic<std::size_t> next{0}, done{0};
   std::atomic<std::int64_t> entries{0};
   std::atomic<bool> too_large{false};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto work = [&](int thread) {
+  runOnThreads(threads, [&](int thread) {
     try {
       std::vector<std::uint32_t>& count = counts[static_cast<std::size_t>(thread)];
       std::vector<std::uint8_t>& centre = centres[static_cast<std::size_t>(thread)];
@@ -79,18 +76,10 @@ CoverBound coverBound(const OccupancyGrid& grid, const DecompositionOptions& opt
         if (thread == 0 && progress) progress(0.9 * static_cast<double>(done) / chunks);
       }
     } catch (...) {
-      const std::lock_guard<std::mutex> lock(failure_mutex);
-      if (!failure) failure = std::current_exception();
-      too_large = true;
+      too_large = true;  // stops the other threads
+      throw;
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t)
-    pool.emplace_back(work, t);
-  work(0);
-  for (std::thread& t : pool)
-    t.join();
-  if (failure) std::rethrow_exception(failure);
+  });
   if (too_large) {
     throwInputError("coverBound: the grids grown from the ", seeds.size(), " free voxels of this ",
                     grid.nx(), " x ", grid.ny(), " x ", grid.nz(),

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <thread>
 
 #include "voxroad/error.hpp"
+#include "voxroad/run_on_threads.hpp"
 
 namespace voxroad {
 
@@ -134,12 +134,7 @@ double unionVolumeOnLattice(const std::vector<const HPolytope*>& polytopes, cons
       count += static_cast<std::uint64_t>(__builtin_popcountll(w));
     counts[static_cast<std::size_t>(t)] = count;
   };
-  std::vector<std::thread> workers;
-  for (int t = 1; t < slabs; ++t)
-    workers.emplace_back(countSlab, t);
-  countSlab(0);
-  for (std::thread& w : workers)
-    w.join();
+  runOnThreads(slabs, countSlab);
   std::uint64_t count = 0;
   for (std::uint64_t c : counts)
     count += c;
