@@ -5,14 +5,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <functional>
 #include <limits>
 #include <optional>
-#include <thread>
 #include <utility>
 
 #include "voxroad/error.hpp"
 #include "voxroad/graph/disjoint_sets.hpp"
+#include "voxroad/run_on_threads.hpp"
 
 namespace voxroad {
 
@@ -256,15 +255,12 @@ std::vector<RegionEdgeRecord> confirmPairs(
     return edges;
   }
   std::vector<std::vector<RegionEdgeRecord>> slices(threads);
-  std::vector<std::thread> workers;
   const std::size_t chunk = (pairs.size() + threads - 1) / threads;
-  for (std::size_t t = 0; t < threads; ++t) {
+  runOnThreads(static_cast<int>(threads), [&](int thread) {
+    const auto t = static_cast<std::size_t>(thread);
     const std::size_t begin = std::min(pairs.size(), t * chunk);
-    const std::size_t end = std::min(pairs.size(), begin + chunk);
-    workers.emplace_back(confirm, begin, end, std::ref(slices[t]));
-  }
-  for (std::thread& w : workers)
-    w.join();
+    confirm(begin, std::min(pairs.size(), begin + chunk), slices[t]);
+  });
   std::size_t total = 0;
   for (const auto& slice : slices)
     total += slice.size();
