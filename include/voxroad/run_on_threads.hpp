@@ -2,19 +2,19 @@
 /// One job per thread index on short-lived threads, the calling thread included.
 #pragma once
 
+#include <cstddef>
 #include <exception>
 #include <functional>
 #include <mutex>
-#include <system_error>
 #include <thread>
 #include <vector>
 
 namespace voxroad {
 
-/// Calls job(t) for every t in [0, threads), each on a thread of its own (t = 0 on the caller;
-/// indices whose thread the system refuses to start run on the caller too) and returns when all
-/// have returned. Rethrows the first exception a job threw; the other jobs still run to their
-/// end, so a job that should stop early must be told so by the one that failed.
+/// Calls job(t) for every t in [0, threads) (none if threads < 1), each on a thread of its own (t =
+/// 0 on the caller; indices whose thread the system refuses to start run on the caller too) and
+/// returns when all have returned. Rethrows the first exception a job threw; the other jobs still
+/// run to their end, so a job that should stop early must be told so by the one that failed.
 inline void runOnThreads(int threads, const std::function<void(int)>& job) {
   std::exception_ptr failure;
   std::mutex failure_mutex;
@@ -26,13 +26,15 @@ inline void runOnThreads(int threads, const std::function<void(int)>& job) {
       if (!failure) failure = std::current_exception();
     }
   };
+  if (threads < 1) return;
   std::vector<std::thread> workers;
   int started = 1;
   try {
+    workers.reserve(static_cast<std::size_t>(threads - 1));
     for (; started < threads; ++started)
       workers.emplace_back(guarded, started);
-  } catch (const std::system_error&) {
-    // Fewer threads than asked for: the caller runs the rest.
+  } catch (...) {
+    // Fewer threads than asked for (no thread or no memory for one): the caller runs the rest.
   }
   guarded(0);
   for (int t = started; t < threads; ++t)

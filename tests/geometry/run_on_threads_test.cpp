@@ -23,6 +23,12 @@ TEST(RunOnThreads, EveryIndexRunsOnceAndTheCallerTakesIndexZero) {
   }
 }
 
+TEST(RunOnThreads, NoThreadsRunNoJob) {
+  int runs = 0;
+  runOnThreads(0, [&](int) { ++runs; });
+  EXPECT_EQ(runs, 0);
+}
+
 TEST(RunOnThreads, RethrowsAJobsExceptionAfterAllJobsEnded) {
   std::atomic<int> finished{0};
   try {
