@@ -131,12 +131,14 @@ class WorkerPool {
       job_ = &job;
       n_ = n;
       next_.store(0);
-      busy_ = static_cast<int>(workers_.size());
+      busy_.store(static_cast<int>(workers_.size()));
       error_ = nullptr;
       ++generation_;
     }
     wake_.notify_all();
     work(0);
+    for (int spin = 0; spin < kSpins && busy_.load(std::memory_order_acquire) != 0; ++spin)
+      pauseCpu();
     std::unique_lock<std::mutex> lock(mutex_);
     done_.wait(lock, [this] { return busy_ == 0; });
     job_ = nullptr;
@@ -157,6 +159,9 @@ class WorkerPool {
   void workerLoop(int thread) {
     std::uint64_t seen = 0;
     for (;;) {
+      for (int spin = 0; spin < kSpins && generation_.load(std::memory_order_acquire) == seen;
+           ++spin)
+        pauseCpu();
       {
         std::unique_lock<std::mutex> lock(mutex_);
         wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
@@ -175,8 +180,16 @@ class WorkerPool {
   const std::function<void(int, int)>* job_ = nullptr;
   int n_ = 0;
   std::atomic<int> next_{0};
-  int busy_ = 0;
-  std::uint64_t generation_ = 0;
+  // A batch of the cover takes tens of microseconds, less than waking a blocked thread on the
+  // benchmark VM: both sides spin for a while (about half a millisecond) before they block.
+  static constexpr int kSpins = 20000;
+  static void pauseCpu() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+  }
+  std::atomic<int> busy_{0};
+  std::atomic<std::uint64_t> generation_{0};
   bool stop_ = false;
   std::exception_ptr error_;
 };
