@@ -287,30 +287,23 @@ std::vector<std::size_t> selectCover(const std::deque<Candidate>& accepted, std:
              static_cast<int>((e & 1U) && centre_flag && !(d & kCentreDone));
     };
     std::vector<std::uint32_t>& list = alive[r];
-    if (!listed[r]) {
+    const bool first = !listed[r];
+    if (first) {
       listed[r] = 1;
       const Candidate& c = accepted[r];
       list.resize(c.region.voxels.size());
-      std::size_t w = 0;
-      for (std::size_t i = 0; i < c.region.voxels.size(); ++i) {
-        const std::uint32_t e = c.region.voxels[i] << 1 | (c.centreInside(i) ? 1U : 0U);
-        const int a = adds(e);
-        list[w] = e;
-        w += a > 0 ? 1 : 0;
-        gain += a;
-      }
-      list.resize(w);
-      list.shrink_to_fit();
-    } else {
-      std::size_t w = 0;
-      for (const std::uint32_t e : list) {
-        const int a = adds(e);
-        list[w] = e;
-        w += a > 0 ? 1 : 0;
-        gain += a;
-      }
-      list.resize(w);
+      for (std::size_t i = 0; i < list.size(); ++i)
+        list[i] = c.region.voxels[i] << 1 | (c.centreInside(i) ? 1U : 0U);
     }
+    std::size_t w = 0;
+    for (const std::uint32_t e : list) {
+      const int a = adds(e);
+      list[w] = e;
+      w += a > 0 ? 1 : 0;
+      gain += a;
+    }
+    list.resize(w);
+    if (first) list.shrink_to_fit();
     return gain;
   };
   std::vector<std::pair<std::int64_t, std::int64_t>> heap;
@@ -367,6 +360,7 @@ std::vector<std::size_t> selectCover(const std::deque<Candidate>& accepted, std:
       centre_count[v] += c.centreInside(i) ? 1 : 0;
     }
   }
+  // The greedy stops marking centres once they no longer count: recount what the selection holds.
   centres_have = 0;
   for (std::size_t v = 0; v < voxels; ++v)
     centres_have += centre_count[v] > 0 ? 1 : 0;

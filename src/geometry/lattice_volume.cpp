@@ -57,24 +57,28 @@ double unionVolumeOnLattice(const std::vector<const HPolytope*>& polytopes, cons
     return std::clamp<std::int64_t>(
         static_cast<std::int64_t>(std::floor((v - clip.lo[axis]) / cell_m - 0.5)), -1, n[axis] - 1);
   };
-  // Lattice boxes of the polytopes (from their vertices; empty polytopes are skipped).
+  // Lattice boxes of the polytopes (from their vertices, polytope t, t + threads, ... on thread
+  // t; empty polytopes are skipped).
   struct Extent {
     std::int64_t y0, y1, z0, z1;
   };
   std::vector<Extent> extents(polytopes.size(), Extent{0, -1, 0, -1});
-  for (std::size_t p = 0; p < polytopes.size(); ++p) {
-    const std::vector<Eigen::Vector3d> verts = polytopes[p]->vertices();
-    if (verts.empty()) continue;
-    Eigen::Vector3d lo = verts.front(), hi = verts.front();
-    for (const auto& v : verts) {
-      lo = lo.cwiseMin(v);
-      hi = hi.cwiseMax(v);
+  runOnThreads(threads, [&](int t) {
+    for (std::size_t p = static_cast<std::size_t>(t); p < polytopes.size();
+         p += static_cast<std::size_t>(threads)) {
+      const std::vector<Eigen::Vector3d> verts = polytopes[p]->vertices();
+      if (verts.empty()) continue;
+      Eigen::Vector3d lo = verts.front(), hi = verts.front();
+      for (const auto& v : verts) {
+        lo = lo.cwiseMin(v);
+        hi = hi.cwiseMax(v);
+      }
+      extents[p] = Extent{firstIndexAtOrAbove(1, lo.y() - kGeometryTolerance),
+                          lastIndexAtOrBelow(1, hi.y() + kGeometryTolerance),
+                          firstIndexAtOrAbove(2, lo.z() - kGeometryTolerance),
+                          lastIndexAtOrBelow(2, hi.z() + kGeometryTolerance)};
     }
-    extents[p] = Extent{firstIndexAtOrAbove(1, lo.y() - kGeometryTolerance),
-                        lastIndexAtOrBelow(1, hi.y() + kGeometryTolerance),
-                        firstIndexAtOrAbove(2, lo.z() - kGeometryTolerance),
-                        lastIndexAtOrBelow(2, hi.z() + kGeometryTolerance)};
-  }
+  });
   // Slab t of the lattice holds the layers [slab_z[t], slab_z[t + 1]) with bits of its own, so
   // that threads never share a word; the count does not depend on the number of slabs.
   const int slabs = static_cast<int>(std::min<std::int64_t>(threads, n[2]));

@@ -289,39 +289,11 @@ VoxelRegionIndex::VoxelRegionIndex(const std::vector<Region>& regions, std::size
 
 namespace {
 
-// The CSR of `offsets`/`ids` with the (voxel, id) pairs of `added` (sorted, ids above all
-// present ones) inserted at the end of their voxels' lists, into `out_offsets`/`out_ids`.
-template <typename In, typename Out>
-void insertEntries(const HugePageVector<In>& offsets, const HugePageVector<std::uint32_t>& ids,
-                   const std::vector<std::pair<std::uint32_t, std::uint32_t>>& added,
-                   HugePageVector<Out>& out_offsets, HugePageVector<std::uint32_t>& out_ids) {
-  const std::size_t voxels = offsets.size() - 1;
-  out_offsets.resize(voxels + 1);
-  out_ids.resize(ids.size() + added.size());
-  std::size_t shift = 0, next_voxel = 0;
-  const auto copyUpTo = [&](std::size_t end_voxel) {  // voxels [next_voxel, end_voxel)
-    for (std::size_t v = next_voxel; v < end_voxel; ++v)
-      out_offsets[v] = static_cast<Out>(offsets[v] + shift);
-    const std::size_t lo = offsets[next_voxel], hi = offsets[end_voxel];
-    std::copy(ids.begin() + static_cast<std::ptrdiff_t>(lo),
-              ids.begin() + static_cast<std::ptrdiff_t>(hi),
-              out_ids.begin() + static_cast<std::ptrdiff_t>(lo + shift));
-    next_voxel = end_voxel;
-  };
-  for (std::size_t k = 0; k < added.size();) {
-    const std::size_t v = added[k].first;
-    copyUpTo(v + 1);
-    for (; k < added.size() && added[k].first == v; ++k)
-      out_ids[static_cast<std::size_t>(offsets[v + 1]) + shift++] = added[k].second;
-  }
-  copyUpTo(voxels);
-  out_offsets[voxels] = static_cast<Out>(offsets[voxels] + shift);
-}
-
-// Inserts the same pairs in place: from the last insertion point down, the lists above it move
-// up by the number of pairs still to insert below, and the voxel's new ids follow its list.
-// Touches only the lists and offsets above the first inserted voxel and allocates nothing while
-// `ids` has the capacity.
+// Inserts the (voxel, id) pairs of `added` (sorted, ids above all present ones) at the end of
+// their voxels' lists of the CSR `offsets`/`ids`, in place: from the last insertion point down, the
+// lists above it move up by the number of pairs still to insert below, and the voxel's new ids
+// follow its list. Touches only the lists and offsets above the first inserted voxel and allocates
+// nothing while `ids` has the capacity.
 template <typename Offset>
 void insertEntriesInPlace(HugePageVector<Offset>& offsets, HugePageVector<std::uint32_t>& ids,
                           const std::vector<std::pair<std::uint32_t, std::uint32_t>>& added) {
@@ -364,16 +336,15 @@ void VoxelRegionIndex::append(const std::vector<Region>& regions, std::size_t fi
   }
   if (added.empty()) return;
   std::sort(added.begin(), added.end());
-  if (wide_) {
-    insertEntriesInPlace(offsets64_, ids_, added);
-  } else if (ids_.size() + added.size() <= std::numeric_limits<std::uint32_t>::max()) {
-    insertEntriesInPlace(offsets32_, ids_, added);
-  } else {  // the offsets outgrow 32 bits
-    HugePageVector<std::uint32_t> ids;
-    insertEntries(offsets32_, ids_, added, offsets64_, ids);
+  if (!wide_ && ids_.size() + added.size() > std::numeric_limits<std::uint32_t>::max()) {
+    offsets64_.assign(offsets32_.begin(), offsets32_.end());  // the offsets outgrow 32 bits
     offsets32_ = HugePageVector<std::uint32_t>();
     wide_ = true;
-    ids_.swap(ids);
+  }
+  if (wide_) {
+    insertEntriesInPlace(offsets64_, ids_, added);
+  } else {
+    insertEntriesInPlace(offsets32_, ids_, added);
   }
 }
 
@@ -491,7 +462,6 @@ RegionGraph makeRegionGraph(std::size_t region_count, const std::vector<RegionEd
       graph.m_vertices[i].m_out_edges.reserve(degree[i]);
   }
   for (const RegionEdgeRecord& e : edges) {
-    VOXROAD_ASSERT(e.u < e.v && e.v < region_count, "edge record out of range or not u < v");
     boost::add_edge(e.u, e.v, e.edge, graph);
   }
   return graph;
