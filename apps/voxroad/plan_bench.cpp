@@ -466,7 +466,10 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
       ro.robot_radius_m = a->robot_radius_m;
       ro.source = file;
       RoadmapStats stats;
-      auto rm = std::make_shared<Roadmap>(buildRoadmap(map, ro, &stats));
+      const Roadmap built = buildRoadmap(map, ro, &stats);
+      // Not owning: `built` outlives everything of this map that holds the pointer, and moving
+      // it into a shared Roadmap would copy its graph.
+      const std::shared_ptr<const Roadmap> rm(std::shared_ptr<const Roadmap>(), &built);
       const OccupancyGrid grid = rm->occupancyGrid();
       const SegmentChecker checker(*rm);
       const RoadmapQuery query(*rm);

@@ -444,7 +444,15 @@ void appendEdgesOf(const std::vector<Region>& regions, const VoxelRegionIndex& i
 }
 
 RegionGraph makeRegionGraph(std::size_t region_count, const std::vector<RegionEdgeRecord>& edges) {
-  RegionGraph graph(region_count);
+  RegionGraph graph;
+  assignRegionGraph(region_count, edges, graph);
+  return graph;
+}
+
+void assignRegionGraph(std::size_t region_count, const std::vector<RegionEdgeRecord>& edges,
+                       RegionGraph& graph) {
+  graph.clear();
+  graph.m_vertices.resize(region_count);
   for (std::size_t i = 0; i < region_count; ++i)
     graph[i].region = static_cast<int>(i);
   // The edge vector of Boost's adjacency_list (EdgeList vecS) and each vertex's out-edge vector
@@ -464,7 +472,6 @@ RegionGraph makeRegionGraph(std::size_t region_count, const std::vector<RegionEd
   for (const RegionEdgeRecord& e : edges) {
     boost::add_edge(e.u, e.v, e.edge, graph);
   }
-  return graph;
 }
 
 RegionGraph buildRegionGraph(const OccupancyGrid& grid, const std::vector<Region>& regions,

@@ -325,7 +325,7 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
   s.bridge_ms = msSince(t0);
 
   t0 = std::chrono::steady_clock::now();
-  roadmap.graph = makeRegionGraph(roadmap.regions.size(), edges);
+  assignRegionGraph(roadmap.regions.size(), edges, roadmap.graph);
   s.graph_ms += msSince(t0);
 
   s.regions = static_cast<int>(roadmap.regions.size());

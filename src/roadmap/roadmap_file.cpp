@@ -591,9 +591,8 @@ Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out) {
   if (edge_count > in.remaining() / kEdgeBytes) {
     in.fail("edge count ", edge_count, " does not fit the remaining ", in.remaining(), " bytes");
   }
-  rm.graph = RegionGraph(rm.regions.size());
-  for (std::size_t i = 0; i < rm.regions.size(); ++i)
-    rm.graph[i].region = static_cast<int>(i);
+  std::vector<RegionEdgeRecord> edges;
+  edges.reserve(static_cast<std::size_t>(edge_count));
   std::pair<std::uint32_t, std::uint32_t> previous{0, 0};
   for (std::uint64_t i = 0; i < edge_count; ++i) {
     const std::uint32_t u = in.u32("edge endpoint");
@@ -613,7 +612,7 @@ Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out) {
     if (e.overlap_radius_m < 0.0 || e.length_m < 0.0) {
       in.fail("edge ", i, " has a negative radius or length");
     }
-    boost::add_edge(u, v, e, rm.graph);
+    edges.push_back({u, v, e});
   }
   if (in.remaining() != 0) {
     in.fail(in.remaining(), " unexpected bytes before the checksum");
@@ -625,6 +624,7 @@ Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out) {
   if (stored != fnv1a64(bytes.data(), bytes.size() - kChecksumBytes)) {
     throwInputError("roadmap file '", path, "': checksum mismatch (file corrupted)");
   }
+  assignRegionGraph(rm.regions.size(), edges, rm.graph);
   rm.rebuildIndex();
   if (version_out) *version_out = version;
   return rm;

@@ -311,6 +311,30 @@ TEST_P(RegionGraphTest, EdgeListFunctionsAgreeWithTheGraph) {
   }
 }
 
+TEST_P(RegionGraphTest, AssignReplacesAGraphInPlace) {
+  // assignRegionGraph over a graph that already holds other vertices and edges leaves exactly
+  // the graph makeRegionGraph builds: same vertices, same edges in the same order.
+  const VoxelRegionIndex index(regions_, grid_.size());
+  const std::vector<RegionEdgeRecord> all = confirmedEdges(grid_, regions_, index);
+  ASSERT_FALSE(all.empty());
+  const RegionGraph expected = makeRegionGraph(regions_.size(), all);
+  const auto extra = static_cast<std::uint32_t>(regions_.size() + 3);
+  RegionGraph graph = makeRegionGraph(regions_.size() + 7, {{1, extra, {}}});
+  assignRegionGraph(regions_.size(), all, graph);
+  ASSERT_EQ(boost::num_vertices(graph), regions_.size());
+  ASSERT_EQ(boost::num_edges(graph), all.size());
+  for (std::size_t i = 0; i < regions_.size(); ++i) {
+    EXPECT_EQ(graph[i].region, static_cast<int>(i));
+    EXPECT_EQ(boost::out_degree(i, graph), boost::out_degree(i, expected));
+  }
+  std::size_t k = 0;
+  for (auto [it, end] = boost::edges(graph); it != end; ++it, ++k) {
+    EXPECT_EQ(boost::source(*it, graph), all[k].u);
+    EXPECT_EQ(boost::target(*it, graph), all[k].v);
+    EXPECT_EQ(graph[*it].witness_m, all[k].edge.witness_m);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(RandomMaps, RegionGraphTest,
                          ::testing::Values(MapCase{1, 14, 12, 10, 0.06, 80},
                                            MapCase{2, 18, 10, 8, 0.12, 90},

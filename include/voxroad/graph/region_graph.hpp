@@ -136,6 +136,11 @@ void appendEdgesOf(const std::vector<Region>& regions, const VoxelRegionIndex& i
 /// The region graph with `region_count` vertices and these edges, added in their order.
 RegionGraph makeRegionGraph(std::size_t region_count, const std::vector<RegionEdgeRecord>& edges);
 
+/// Replaces the content of `graph` by makeRegionGraph(region_count, edges), in place. Boost's
+/// adjacency_list has no move assignment: `graph = makeRegionGraph(...)` copies the whole graph.
+void assignRegionGraph(std::size_t region_count, const std::vector<RegionEdgeRecord>& edges,
+                       RegionGraph& graph);
+
 /// Builds the region graph of `regions` (grown on `grid`), building its own voxel index.
 /// @throws InputError if the options are invalid.
 RegionGraph buildRegionGraph(const OccupancyGrid& grid, const std::vector<Region>& regions,

@@ -44,6 +44,9 @@ struct MapInfo {
 ///
 /// `index` and the component labels are derived from `regions` and `graph`; call
 /// rebuildIndex() after changing either (loadRoadmap does it).
+///
+/// Moving a Roadmap copies its graph (Boost's adjacency_list has a copy but no move
+/// constructor): keep one where it was built or loaded, and share it by reference or pointer.
 struct Roadmap {
   MapInfo map;
   DecompositionOptions decomposition;  ///< options the regions were grown with
