@@ -83,7 +83,9 @@ if(TARGET voxroad)
   voxroad_cli_case(build_forest 0 "components: graph [0-9]+, free space [0-9]+ \\(ok\\)"
                    build -o forest.vrm -q)
   set_tests_properties(cli_build_forest PROPERTIES FIXTURES_SETUP forest_roadmap)
-  voxroad_cli_case(reachable_yes 0 "reachable: yes" reachable forest.vrm --from 3 6 6 --to 47 6 6)
+  # The built-in map's free component of (3, 6, 6) holds 254,203 voxels of 0.3 m.
+  voxroad_cli_case(reachable_yes 0 "reachable free volume 6863.481 m3.*reachable: yes"
+                   reachable forest.vrm --from 3 6 6 --to 47 6 6)
   voxroad_cli_case(reachable_outside nonzero "--from \\(3, 6, 66\\) is outside the map"
                    reachable forest.vrm --from 3 6 66)
   voxroad_cli_case(locate_finds_region 0 "region [0-9]+: component 0" locate forest.vrm 3 6 6)

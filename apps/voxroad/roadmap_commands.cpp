@@ -148,6 +148,15 @@ Vec3 toVec(const std::vector<double>& v) {
 
 // The regions a query point belongs to: polytopes containing it, else (for a free voxel whose
 // centre region set misses the point) the regions whose convex grid holds its voxel.
+// Linear index of the voxel of p, which lies inside the map.
+std::size_t voxelOf(const Roadmap& rm, const Vec3& p) {
+  const Vec3 q = (p - rm.map.corner_m) / rm.map.resolution_m;
+  return static_cast<std::size_t>(q.x()) +
+         static_cast<std::size_t>(rm.map.dims.x()) *
+             (static_cast<std::size_t>(q.y()) +
+              static_cast<std::size_t>(rm.map.dims.y()) * static_cast<std::size_t>(q.z()));
+}
+
 std::vector<int> queryRegions(const Roadmap& rm, const Vec3& p, const std::string& what) {
   const Vec3 q = (p - rm.map.corner_m) / rm.map.resolution_m;
   for (int a = 0; a < 3; ++a) {
@@ -166,12 +175,7 @@ std::vector<int> queryRegions(const Roadmap& rm, const Vec3& p, const std::strin
   }
   std::vector<int> ids = rm.locate(p);
   if (!ids.empty()) return ids;
-  const std::size_t lin =
-      static_cast<std::size_t>(q.x()) +
-      static_cast<std::size_t>(rm.map.dims.x()) *
-          (static_cast<std::size_t>(q.y()) +
-           static_cast<std::size_t>(rm.map.dims.y()) * static_cast<std::size_t>(q.z()));
-  for (std::uint32_t r : rm.index.regionsAt(lin))
+  for (std::uint32_t r : rm.index.regionsAt(voxelOf(rm, p)))
     ids.push_back(static_cast<int>(r));
   return ids;
 }
@@ -305,13 +309,10 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     for (std::size_t r = 0; r < rm.regions.size(); ++r) {
       if (rm.componentOf(static_cast<int>(r)) == component) ++regions;
     }
-    const OccupancyGrid grid = rm.occupancyGrid();
-    const FreeComponents free = labelFreeComponents(grid);
-    const std::size_t seed = rm.regions[static_cast<std::size_t>(from.front())].voxels.front();
     const double res = rm.map.resolution_m;
-    const double volume =
-        static_cast<double>(free.voxel_count[static_cast<std::size_t>(free.label[seed])]) * res *
-        res * res;
+    const double volume = static_cast<double>(connectedFreeVoxels(rm.map.dims, rm.occupancy_bits,
+                                                                  voxelOf(rm, toVec(reach->p)))) *
+                          res * res * res;
     std::cout << format("component %d: %d regions, reachable free volume %.3f m3\n", component,
                         regions, volume);
     if (!reach->to.empty()) {

@@ -72,4 +72,75 @@ FreeComponents labelFreeComponents(const OccupancyGrid& grid) {
   return out;
 }
 
+std::vector<std::uint64_t> packOccupancy(const OccupancyGrid& grid) {
+  std::vector<std::uint64_t> bits((grid.size() + 63) / 64, 0);
+  const std::uint8_t* cells = grid.cells().data();
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    if (cells[i] != kFree) bits[i / 64] |= std::uint64_t{1} << (i % 64);
+  }
+  return bits;
+}
+
+std::int64_t connectedFreeVoxels(const Vec3i& dims, const std::vector<std::uint64_t>& occupied,
+                                 std::size_t start) {
+  if (dims.minCoeff() <= 0) {
+    throwInputError("connectedFreeVoxels: dims must be positive, got ", dims.x(), " x ", dims.y(),
+                    " x ", dims.z());
+  }
+  const auto nx = static_cast<std::size_t>(dims.x());
+  const auto ny = static_cast<std::size_t>(dims.y());
+  const auto nz = static_cast<std::size_t>(dims.z());
+  const std::size_t voxels = nx * ny * nz;
+  if (occupied.size() != (voxels + 63) / 64) {
+    throwInputError("connectedFreeVoxels: ", occupied.size(), " occupancy words for ", voxels,
+                    " voxels (need ", (voxels + 63) / 64, ")");
+  }
+  const auto bit = [](const std::vector<std::uint64_t>& bits, std::size_t i) {
+    return ((bits[i / 64] >> (i % 64)) & 1U) != 0;
+  };
+  if (start >= voxels) {
+    throwInputError("connectedFreeVoxels: start voxel ", start, " is outside the map of ", voxels,
+                    " voxels");
+  }
+  if (bit(occupied, start)) {
+    throwInputError("connectedFreeVoxels: start voxel ", start, " is occupied");
+  }
+  // Each pending entry is a free voxel not yet filled; filling it takes its whole run of free
+  // voxels along x, and each run of free, unfilled voxels beside that run in the four rows
+  // next to it (y +- 1, z +- 1) becomes one pending entry.
+  std::vector<std::uint64_t> filled(occupied.size(), 0);
+  const auto open = [&](std::size_t i) { return !bit(occupied, i) && !bit(filled, i); };
+  std::vector<std::size_t> pending{start};
+  std::int64_t count = 0;
+  while (!pending.empty()) {
+    const std::size_t seed = pending.back();
+    pending.pop_back();
+    if (!open(seed)) continue;
+    const std::size_t row = seed - seed % nx;  // first voxel of the seed's row
+    std::size_t lo = seed, hi = seed;          // the run is [lo, hi]
+    while (lo > row && open(lo - 1))
+      --lo;
+    while (hi + 1 < row + nx && open(hi + 1))
+      ++hi;
+    for (std::size_t i = lo; i <= hi; ++i)
+      filled[i / 64] |= std::uint64_t{1} << (i % 64);
+    count += static_cast<std::int64_t>(hi - lo + 1);
+    const std::size_t y = (row / nx) % ny, z = row / (nx * ny);
+    const std::size_t rows[4] = {y > 0 ? row - nx : voxels, y + 1 < ny ? row + nx : voxels,
+                                 z > 0 ? row - nx * ny : voxels,
+                                 z + 1 < nz ? row + nx * ny : voxels};
+    for (const std::size_t other : rows) {
+      if (other == voxels) continue;
+      const std::size_t shift = other - row;  // modulo 2^64: rows below wrap
+      bool in_run = false;
+      for (std::size_t i = lo; i <= hi; ++i) {
+        const bool o = open(i + shift);
+        if (o && !in_run) pending.push_back(i + shift);
+        in_run = o;
+      }
+    }
+  }
+  return count;
+}
+
 }  // namespace voxroad

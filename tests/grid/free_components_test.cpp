@@ -5,8 +5,10 @@
 
 #include <cstdint>
 #include <deque>
+#include <string>
 
 #include "test_maps.hpp"
+#include "voxroad/error.hpp"
 
 namespace voxroad {
 namespace {
@@ -93,6 +95,55 @@ TEST(FreeComponents, LateMergesAndOccupiedLabels) {
   EXPECT_EQ(c.label[g.linearIndex(Voxel{2, 2, 2})], 1);
   EXPECT_EQ(c.label[g.linearIndex(Voxel{2, 2, 0})], -1);
   expectSame(g);
+}
+
+// The fill from every free voxel counts the voxels of its component (labels as reference).
+void expectFillsMatchLabels(const OccupancyGrid& g) {
+  const FreeComponents ref = bruteForce(g);
+  const std::vector<std::uint64_t> bits = packOccupancy(g);
+  ASSERT_EQ(bits.size(), (g.size() + 63) / 64);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    ASSERT_EQ(((bits[i / 64] >> (i % 64)) & 1U) != 0, g.at(i) != kFree) << "voxel " << i;
+    if (g.at(i) != kFree) continue;
+    ASSERT_EQ(connectedFreeVoxels(g.dims(), bits, i),
+              ref.voxel_count[static_cast<std::size_t>(ref.label[i])])
+        << "start voxel " << i;
+  }
+}
+
+TEST(ConnectedFreeVoxels, MatchesComponentSizesFromEveryVoxel) {
+  const double fills[] = {0.0, 0.25, 0.4, 0.55, 0.7};
+  std::uint64_t seed = 100;
+  for (double fill : fills) {
+    for (int rep = 0; rep < 4; ++rep, ++seed) {
+      SCOPED_TRACE(testing::Message() << "fill " << fill << " seed " << seed);
+      expectFillsMatchLabels(randomMap(seed, 6 + rep, 5 + rep % 3, 4 + rep % 2, fill));
+    }
+  }
+  expectFillsMatchLabels(randomMap(121, 70, 1, 1, 0.3));  // runs across word boundaries
+  expectFillsMatchLabels(randomMap(122, 1, 20, 20, 0.4));
+}
+
+TEST(ConnectedFreeVoxels, RejectsBadInput) {
+  OccupancyGrid g(4, 3, 2, 1.0);
+  g.set(Voxel{1, 1, 1}, kOccupied);
+  const std::vector<std::uint64_t> bits = packOccupancy(g);
+  EXPECT_EQ(connectedFreeVoxels(g.dims(), bits, 0), 23);
+  const auto message = [&](const Vec3i& dims, const std::vector<std::uint64_t>& b,
+                           std::size_t start) {
+    try {
+      connectedFreeVoxels(dims, b, start);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(g.dims(), bits, g.linearIndex(Voxel{1, 1, 1})).find("is occupied"),
+            std::string::npos);
+  EXPECT_NE(message(g.dims(), bits, 24).find("outside the map of 24 voxels"), std::string::npos);
+  EXPECT_NE(message(Vec3i(4, 3, 0), bits, 0).find("dims must be positive"), std::string::npos);
+  EXPECT_NE(message(Vec3i(40, 3, 2), bits, 0).find("occupancy words for 240 voxels"),
+            std::string::npos);
 }
 
 }  // namespace

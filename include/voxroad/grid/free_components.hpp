@@ -24,4 +24,17 @@ struct FreeComponents {
 /// @throws InputError if the grid has more than 2^31 - 1 voxels.
 FreeComponents labelFreeComponents(const OccupancyGrid& grid);
 
+/// The occupancy of a grid as one bit per voxel: bit `linear % 64` of word `linear / 64`,
+/// 1 = occupied; bits past the last voxel are 0.
+std::vector<std::uint64_t> packOccupancy(const OccupancyGrid& grid);
+
+/// Number of free voxels 6-connected to voxel `start` (itself included) of a map of `dims`
+/// voxels whose occupancy bits (the layout of packOccupancy) are `occupied`. A scanline fill
+/// along x: besides the bits it needs one bit per voxel and the runs still to be scanned,
+/// where labelFreeComponents needs an int32 label per voxel.
+/// @throws InputError if the dims are not positive, the bits do not fit them, or `start` is
+/// outside the map or occupied.
+std::int64_t connectedFreeVoxels(const Vec3i& dims, const std::vector<std::uint64_t>& occupied,
+                                 std::size_t start);
+
 }  // namespace voxroad

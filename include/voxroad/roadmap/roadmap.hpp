@@ -15,6 +15,7 @@
 #include "voxroad/decomp/region.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/graph/region_graph.hpp"
+#include "voxroad/grid/free_components.hpp"
 #include "voxroad/grid/occupancy_grid.hpp"
 
 namespace voxroad {
@@ -38,9 +39,10 @@ struct MapInfo {
 /// A built roadmap.
 ///
 /// `occupancy_bits` holds the occupancy of the (inflated) map the regions were grown on, one bit
-/// per voxel (bit `linear % 64` of word `linear / 64`, 1 = occupied; bits past the last voxel
-/// are 0). Queries use it to tell "the point is in an obstacle" apart from "the point is free
-/// but covered by no region", and to count the free voxels reachable from a component.
+/// per voxel in the layout of packOccupancy (bit `linear % 64` of word `linear / 64`, 1 =
+/// occupied; bits past the last voxel are 0). Queries use it to tell "the point is in an obstacle"
+/// apart from "the point is free but covered by no region", and to count the free voxels reachable
+/// from a component.
 ///
 /// `index` and the component labels are derived from `regions` and `graph`; call
 /// rebuildIndex() after changing either (loadRoadmap does it).
@@ -60,22 +62,13 @@ struct Roadmap {
   VoxelRegionIndex index;
   ComponentLabels components;
 
-  /// Packs the occupancy of a grid into the bit layout of `occupancy_bits`.
-  static std::vector<std::uint64_t> packOccupancy(const OccupancyGrid& grid) {
-    std::vector<std::uint64_t> bits((grid.size() + 63) / 64, 0);
-    for (std::size_t i = 0; i < grid.size(); ++i) {
-      if (grid.at(i) != kFree) bits[i / 64] |= std::uint64_t{1} << (i % 64);
-    }
-    return bits;
-  }
-
   /// Sets `map` geometry and `occupancy_bits` from a grid (source, policy and inflation are
   /// left as they are).
   void setMapFrom(const OccupancyGrid& grid) {
     map.dims = grid.dims();
     map.resolution_m = grid.resolutionM();
     map.corner_m = grid.cornerM();
-    occupancy_bits = packOccupancy(grid);
+    occupancy_bits = voxroad::packOccupancy(grid);
   }
 
   /// Rebuilds the voxel index and the component labels from `regions` and `graph`.
