@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 
 #include "voxroad/error.hpp"
@@ -19,55 +20,62 @@ constexpr std::size_t kBatch = 32;
 /// 1D squared distance transform of Felzenszwalb & Huttenlocher: the lower envelope of the
 /// parabolas (q - p)^2 + f(p) over all sites p with finite f. Scratch buffers are sized once.
 ///
-/// The intersections are compared by cross-multiplication instead of being divided out: all
-/// values are integers, so this is exact (products stay below 2^53 for lines shorter than
-/// ~100k voxels) and avoids a division per sample, the dominant cost of the textbook version.
+/// All values are integers (squared voxel distances), so the envelope is built and read in
+/// 64-bit integer arithmetic, exactly: intersections are compared by cross-multiplication, and
+/// each parabola's samples are the integer range from where it overtakes its predecessor
+/// (a ceiling division) to where its successor overtakes it, written without a test per
+/// sample. Lines are shorter than 2^20 voxels and values below 2^42, so products fit.
 class LowerEnvelope {
  public:
   explicit LowerEnvelope(std::size_t max_length)
-      : f_(max_length), lifted_(max_length), sites_(max_length) {}
+      : site_(max_length), f_(max_length), lifted_(max_length), from_(max_length + 1) {}
 
   /// Replaces line[0..n) by its 1D squared distance transform.
   void transform(float* line, std::size_t n) {
     std::size_t k = 0;  // number of parabolas in the envelope
     for (std::size_t q = 0; q < n; ++q) {
-      f_[q] = line[q];
       if (line[q] == kInf) continue;
-      const double dq = static_cast<double>(q);
-      lifted_[q] = f_[q] + dq * dq;
+      const auto iq = static_cast<std::int64_t>(q);
+      const auto fq = static_cast<std::int64_t>(line[q]);
+      const std::int64_t lifted = fq + iq * iq;
       // Drop the last parabola p while q's parabola overtakes it no later than p overtook its
       // predecessor r: (F(q) - F(p)) / (q - p) <= (F(p) - F(r)) / (p - r) with F = f + x^2.
       while (k >= 2) {
-        const std::size_t p = sites_[k - 1], r = sites_[k - 2];
-        const double lhs = (lifted_[q] - lifted_[p]) * static_cast<double>(p - r);
-        const double rhs = (lifted_[p] - lifted_[r]) * static_cast<double>(q - p);
-        if (lhs > rhs) break;
+        const std::int64_t p = site_[k - 1], r = site_[k - 2];
+        if ((lifted - lifted_[k - 1]) * (p - r) > (lifted_[k - 1] - lifted_[k - 2]) * (iq - p)) {
+          break;
+        }
         --k;
       }
-      sites_[k++] = q;
+      site_[k] = iq;
+      f_[k] = fq;
+      lifted_[k] = lifted;
+      ++k;
     }
     if (k == 0) return;  // no site on this line: every value stays +infinity
-    std::size_t j = 0;
-    for (std::size_t q = 0; q < n; ++q) {
-      const double dq = static_cast<double>(q);
-      double dj = dq - static_cast<double>(sites_[j]);
-      double best = dj * dj + f_[sites_[j]];
-      // The envelope's parabolas take over one after another as q grows.
-      while (j + 1 < k) {
-        const double dn = dq - static_cast<double>(sites_[j + 1]);
-        const double next = dn * dn + f_[sites_[j + 1]];
-        if (next > best) break;
-        best = next;
-        ++j;
+    // Parabola j is the lowest (ties to the later one) on samples [from_[j], from_[j + 1]):
+    // j + 1 takes over at the first q >= 0 with 2 q (s_{j+1} - s_j) >= F_{j+1} - F_j.
+    const auto length = static_cast<std::int64_t>(n);
+    from_[0] = 0;
+    for (std::size_t j = 1; j < k; ++j) {
+      const std::int64_t num = lifted_[j] - lifted_[j - 1];
+      const std::int64_t den = 2 * (site_[j] - site_[j - 1]);
+      const std::int64_t q = num > 0 ? (num + den - 1) / den : 0;
+      from_[j] = std::clamp(q, from_[j - 1], length);
+    }
+    from_[k] = length;
+    for (std::size_t j = 0; j < k; ++j) {
+      for (std::int64_t q = from_[j]; q < from_[j + 1]; ++q) {
+        const std::int64_t d = q - site_[j];
+        line[q] = static_cast<float>(d * d + f_[j]);
       }
-      line[q] = static_cast<float>(best);
     }
   }
 
  private:
-  std::vector<double> f_;           // copy of the input line
-  std::vector<double> lifted_;      // f(q) + q^2, at sites only
-  std::vector<std::size_t> sites_;  // sites of the parabolas in the envelope, increasing
+  // The envelope's parabolas by increasing site: site, f at the site, f + site^2; and the
+  // first sample each one is the lowest on.
+  std::vector<std::int64_t> site_, f_, lifted_, from_;
 };
 
 /// Runs the 1D transform on `count` neighbouring lines of `length` samples: line b starts at
@@ -99,6 +107,11 @@ void transformLines(float* data, std::size_t first, std::size_t count, std::size
 
 std::vector<float> squaredDistanceTransformVoxels(const OccupancyGrid& grid) {
   const std::size_t nx = grid.nx(), ny = grid.ny(), nz = grid.nz();
+  constexpr std::size_t kMaxAxisVoxels = std::size_t{1} << 20;  // exact integer envelopes
+  if (std::max({nx, ny, nz}) > kMaxAxisVoxels) {
+    throwInputError("squaredDistanceTransformVoxels: the grid has ", nx, " x ", ny, " x ", nz,
+                    " voxels; at most ", kMaxAxisVoxels, " per axis are supported");
+  }
   std::vector<float> out(grid.size());
   if (out.empty()) return out;
   const std::uint8_t* cells = grid.cells().data();

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
 #include "voxroad/error.hpp"
 
@@ -71,6 +72,27 @@ TEST(DistanceTransform, MatchesBruteForceOnThinAndWideGrids) {
   expectMatchesBruteForce(randomGrid(rng, 1, 1, 40, 10));
   expectMatchesBruteForce(randomGrid(rng, 40, 1, 1, 10));
   expectMatchesBruteForce(randomGrid(rng, 1, 37, 3, 5));
+}
+
+TEST(DistanceTransform, MatchesBruteForceWithFewObstaclesOnLongLines) {
+  // Few sites per line: parabolas far apart, with large values from the earlier passes, so
+  // that some take over before the line's start or after its end.
+  std::mt19937 rng(4242);
+  for (int trial = 0; trial < 8; ++trial) {
+    expectMatchesBruteForce(randomGrid(rng, 2 + trial, 45, 35, 1));
+  }
+}
+
+TEST(DistanceTransform, RejectsAxesLongerThanSupported) {
+  const OccupancyGrid g((1 << 20) + 1, 1, 1, 1.0);
+  try {
+    squaredDistanceTransformVoxels(g);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("1048577 x 1 x 1 voxels; at most 1048576 per axis"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(DistanceTransform, SingleObstacleGivesEuclideanDistance) {

@@ -12,6 +12,7 @@ namespace voxroad {
 /// occupied voxel (the integer dx^2 + dy^2 + dz^2, exact while it is below 2^24; +infinity when
 /// the map has no occupied voxel). Same indexing as OccupancyGrid::cells(). Lets callers compare
 /// against a radius without the rounding of a float square root.
+/// @throws InputError if an axis has more than 2^20 voxels.
 std::vector<float> squaredDistanceTransformVoxels(const OccupancyGrid& grid);
 
 /// Distance (metres) from each voxel centre to the centre of the nearest occupied voxel
