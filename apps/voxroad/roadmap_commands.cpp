@@ -146,8 +146,6 @@ Vec3 toVec(const std::vector<double>& v) {
   return Vec3(v[0], v[1], v[2]);
 }
 
-// The regions a query point belongs to: polytopes containing it, else (for a free voxel whose
-// centre region set misses the point) the regions whose convex grid holds its voxel.
 // Linear index of the voxel of p, which lies inside the map.
 std::size_t voxelOf(const Roadmap& rm, const Vec3& p) {
   const Vec3 q = (p - rm.map.corner_m) / rm.map.resolution_m;
@@ -157,6 +155,8 @@ std::size_t voxelOf(const Roadmap& rm, const Vec3& p) {
               static_cast<std::size_t>(rm.map.dims.y()) * static_cast<std::size_t>(q.z()));
 }
 
+// The regions a query point belongs to: polytopes containing it, else (for a free voxel whose
+// centre region set misses the point) the regions whose convex grid holds its voxel.
 std::vector<int> queryRegions(const Roadmap& rm, const Vec3& p, const std::string& what) {
   const Vec3 q = (p - rm.map.corner_m) / rm.map.resolution_m;
   for (int a = 0; a < 3; ++a) {

@@ -195,7 +195,8 @@ class WorkerPool {
 };
 
 // Free voxels in seeding order.
-std::vector<std::uint32_t> seedingOrder(const OccupancyGrid& grid, SeedingStrategy strategy) {
+std::vector<std::uint32_t> seedingOrder(const OccupancyGrid& grid, SeedingStrategy strategy,
+                                        int threads) {
   std::vector<std::uint32_t> order;
   const std::vector<std::uint8_t>& cells = grid.cells();
   if (strategy == SeedingStrategy::kScanOrder) {
@@ -206,7 +207,7 @@ std::vector<std::uint32_t> seedingOrder(const OccupancyGrid& grid, SeedingStrate
   }
   // Squared clearances are small integers (or +inf without obstacles): a stable counting sort
   // by decreasing key keeps ties in linear-index order without a comparison sort.
-  const std::vector<float> d2 = squaredDistanceTransformVoxels(grid);
+  const std::vector<float> d2 = squaredDistanceTransformVoxels(grid, threads);
   constexpr float kMaxCountingKey = 1 << 22;
   float max_key = 0.0f;
   for (std::size_t i = 0; i < cells.size(); ++i) {
@@ -400,7 +401,7 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
   const int threads = options.threads > 0
                           ? options.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  const std::vector<std::uint32_t> order = seedingOrder(grid, options.seeding);
+  const std::vector<std::uint32_t> order = seedingOrder(grid, options.seeding, threads);
 
   // Candidates are grown without the per-region LPs; they are done for the kept regions only.
   DecompositionOptions grow_options = options.decomposition;

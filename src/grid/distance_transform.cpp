@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 
 #include "voxroad/error.hpp"
+#include "voxroad/run_on_threads.hpp"
 
 namespace voxroad {
 namespace {
@@ -105,48 +107,66 @@ void transformLines(float* data, std::size_t first, std::size_t count, std::size
 
 }  // namespace
 
-std::vector<float> squaredDistanceTransformVoxels(const OccupancyGrid& grid) {
+std::vector<float> squaredDistanceTransformVoxels(const OccupancyGrid& grid, int threads) {
   const std::size_t nx = grid.nx(), ny = grid.ny(), nz = grid.nz();
   constexpr std::size_t kMaxAxisVoxels = std::size_t{1} << 20;  // exact integer envelopes
   if (std::max({nx, ny, nz}) > kMaxAxisVoxels) {
     throwInputError("squaredDistanceTransformVoxels: the grid has ", nx, " x ", ny, " x ", nz,
                     " voxels; at most ", kMaxAxisVoxels, " per axis are supported");
   }
+  if (threads < 1) {
+    throwInputError("squaredDistanceTransformVoxels: threads must be >= 1, got ", threads);
+  }
   std::vector<float> out(grid.size());
   if (out.empty()) return out;
   const std::uint8_t* cells = grid.cells().data();
+  // Each pass transforms independent lines; every thread takes a contiguous share of them, so
+  // the result does not depend on the thread count.
+  const auto shared = [threads](std::size_t count,
+                                const std::function<void(std::size_t, std::size_t)>& part) {
+    const auto teams = static_cast<int>(std::min<std::size_t>(threads, count));
+    runOnThreads(teams, [&](int t) {
+      const auto i = static_cast<std::size_t>(t), n = static_cast<std::size_t>(teams);
+      part(count * i / n, count * (i + 1) / n);
+    });
+  };
 
   // Pass 1 (x): along a row the sites are binary, so two sweeps give the nearest occupied voxel.
-  for (std::size_t row = 0; row < ny * nz; ++row) {
-    const std::uint8_t* c = cells + row * nx;
-    float* d = out.data() + row * nx;
-    std::size_t last = nx;  // index of the last occupied voxel seen; nx = none yet
-    for (std::size_t i = 0; i < nx; ++i) {
-      if (c[i] != kFree) last = i;
-      d[i] = last == nx ? kInf : static_cast<float>(i - last);
+  shared(ny * nz, [&](std::size_t first_row, std::size_t end_row) {
+    for (std::size_t row = first_row; row < end_row; ++row) {
+      const std::uint8_t* c = cells + row * nx;
+      float* d = out.data() + row * nx;
+      std::size_t last = nx;  // index of the last occupied voxel seen; nx = none yet
+      for (std::size_t i = 0; i < nx; ++i) {
+        if (c[i] != kFree) last = i;
+        d[i] = last == nx ? kInf : static_cast<float>(i - last);
+      }
+      last = nx;
+      for (std::size_t i = nx; i-- > 0;) {
+        if (c[i] != kFree) last = i;
+        if (last != nx) d[i] = std::min(d[i], static_cast<float>(last - i));
+        d[i] *= d[i];
+      }
     }
-    last = nx;
-    for (std::size_t i = nx; i-- > 0;) {
-      if (c[i] != kFree) last = i;
-      if (last != nx) d[i] = std::min(d[i], static_cast<float>(last - i));
-      d[i] *= d[i];
-    }
-  }
+  });
 
-  const std::size_t max_length = std::max(ny, nz);
-  std::vector<float> batch(kBatch * max_length);
-  LowerEnvelope envelope(max_length);
   // Pass 2 (y): for each z slice, nx lines of ny samples with stride nx.
   if (ny > 1) {
-    for (std::size_t z = 0; z < nz; ++z) {
-      transformLines(out.data(), z * nx * ny, nx, ny, nx, batch, envelope);
-    }
+    shared(nz, [&](std::size_t first_z, std::size_t end_z) {
+      std::vector<float> batch(kBatch * ny);
+      LowerEnvelope envelope(ny);
+      for (std::size_t z = first_z; z < end_z; ++z)
+        transformLines(out.data(), z * nx * ny, nx, ny, nx, batch, envelope);
+    });
   }
   // Pass 3 (z): for each y row, nx lines of nz samples with stride nx * ny.
   if (nz > 1) {
-    for (std::size_t y = 0; y < ny; ++y) {
-      transformLines(out.data(), y * nx, nx, nz, nx * ny, batch, envelope);
-    }
+    shared(ny, [&](std::size_t first_y, std::size_t end_y) {
+      std::vector<float> batch(kBatch * nz);
+      LowerEnvelope envelope(nz);
+      for (std::size_t y = first_y; y < end_y; ++y)
+        transformLines(out.data(), y * nx, nx, nz, nx * ny, batch, envelope);
+    });
   }
   return out;
 }

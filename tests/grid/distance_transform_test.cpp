@@ -83,6 +83,18 @@ TEST(DistanceTransform, MatchesBruteForceWithFewObstaclesOnLongLines) {
   }
 }
 
+TEST(DistanceTransform, ThreadCountDoesNotChangeTheResult) {
+  std::mt19937 rng(99);
+  for (const OccupancyGrid& g : {randomGrid(rng, 23, 17, 11, 8), randomGrid(rng, 5, 2, 3, 20),
+                                 randomGrid(rng, 40, 1, 1, 10)}) {
+    const std::vector<float> one = squaredDistanceTransformVoxels(g, 1);
+    for (int threads : {2, 3, 7, 64}) {
+      EXPECT_EQ(squaredDistanceTransformVoxels(g, threads), one) << threads << " threads";
+    }
+  }
+  EXPECT_THROW(squaredDistanceTransformVoxels(randomGrid(rng, 3, 3, 3, 10), 0), InputError);
+}
+
 TEST(DistanceTransform, RejectsAxesLongerThanSupported) {
   const OccupancyGrid g((1 << 20) + 1, 1, 1, 1.0);
   try {
