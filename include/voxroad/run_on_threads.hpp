@@ -2,6 +2,7 @@
 /// One job per thread index on short-lived threads, the calling thread included.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <exception>
 #include <functional>
@@ -42,6 +43,22 @@ inline void runOnThreads(int threads, const std::function<void(int)>& job) {
   for (std::thread& w : workers)
     w.join();
   if (failure) std::rethrow_exception(failure);
+}
+
+/// Number of parts runOnRanges splits `count` items into: min(threads, count), 0 if threads < 1.
+inline int rangeParts(int threads, std::size_t count) {
+  return threads < 1 ? 0 : static_cast<int>(std::min<std::size_t>(threads, count));
+}
+
+/// Splits [0, count) into rangeParts(threads, count) contiguous parts in increasing order and
+/// calls part(t, begin, end) for part t on runOnThreads (same exception behaviour).
+inline void runOnRanges(int threads, std::size_t count,
+                        const std::function<void(int, std::size_t, std::size_t)>& part) {
+  const int parts = rangeParts(threads, count);
+  runOnThreads(parts, [&](int t) {
+    const auto i = static_cast<std::size_t>(t), n = static_cast<std::size_t>(parts);
+    part(t, count * i / n, count * (i + 1) / n);
+  });
 }
 
 }  // namespace voxroad

@@ -79,16 +79,13 @@ double unionVolumeOnLattice(const std::vector<const HPolytope*>& polytopes, cons
                           lastIndexAtOrBelow(2, hi.z() + kGeometryTolerance)};
     }
   });
-  // Slab t of the lattice holds the layers [slab_z[t], slab_z[t + 1]) with bits of its own, so
-  // that threads never share a word; the count does not depend on the number of slabs.
-  const int slabs = static_cast<int>(std::min<std::int64_t>(threads, n[2]));
-  std::vector<std::int64_t> slab_z(static_cast<std::size_t>(slabs) + 1);
-  for (int t = 0; t <= slabs; ++t)
-    slab_z[static_cast<std::size_t>(t)] = n[2] * t / slabs;
-  std::vector<std::uint64_t> counts(static_cast<std::size_t>(slabs), 0);
-  const auto countSlab = [&](int t) {
-    const std::int64_t k_begin = slab_z[static_cast<std::size_t>(t)];
-    const std::int64_t k_end = slab_z[static_cast<std::size_t>(t) + 1];
+  // Slab t of the lattice holds the layers [k_begin, k_end) with bits of its own, so that
+  // threads never share a word; the count does not depend on the number of slabs.
+  const auto layers = static_cast<std::size_t>(n[2]);
+  std::vector<std::uint64_t> counts(static_cast<std::size_t>(rangeParts(threads, layers)), 0);
+  runOnRanges(threads, layers, [&](int t, std::size_t first_layer, std::size_t end_layer) {
+    const auto k_begin = static_cast<std::int64_t>(first_layer);
+    const auto k_end = static_cast<std::int64_t>(end_layer);
     const std::uint64_t cells = static_cast<std::uint64_t>(n[0] * n[1] * (k_end - k_begin));
     std::vector<std::uint64_t> bits((cells + 63) / 64, 0);
     // Rows of one polytope by the sign of their x coefficient, b + tolerance precomputed.
@@ -137,8 +134,7 @@ double unionVolumeOnLattice(const std::vector<const HPolytope*>& polytopes, cons
     for (std::uint64_t w : bits)
       count += static_cast<std::uint64_t>(__builtin_popcountll(w));
     counts[static_cast<std::size_t>(t)] = count;
-  };
-  runOnThreads(slabs, countSlab);
+  });
   std::uint64_t count = 0;
   for (std::uint64_t c : counts)
     count += c;

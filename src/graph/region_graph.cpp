@@ -255,12 +255,10 @@ std::vector<RegionEdgeRecord> confirmPairs(
     return edges;
   }
   std::vector<std::vector<RegionEdgeRecord>> slices(threads);
-  const std::size_t chunk = (pairs.size() + threads - 1) / threads;
-  runOnThreads(static_cast<int>(threads), [&](int thread) {
-    const auto t = static_cast<std::size_t>(thread);
-    const std::size_t begin = std::min(pairs.size(), t * chunk);
-    confirm(begin, std::min(pairs.size(), begin + chunk), slices[t]);
-  });
+  runOnRanges(static_cast<int>(threads), pairs.size(),
+              [&](int t, std::size_t begin, std::size_t end) {
+                confirm(begin, end, slices[static_cast<std::size_t>(t)]);
+              });
   std::size_t total = 0;
   for (const auto& slice : slices)
     total += slice.size();

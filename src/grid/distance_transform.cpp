@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <functional>
 #include <limits>
 
 #include "voxroad/error.hpp"
@@ -122,17 +121,9 @@ std::vector<float> squaredDistanceTransformVoxels(const OccupancyGrid& grid, int
   const std::uint8_t* cells = grid.cells().data();
   // Each pass transforms independent lines; every thread takes a contiguous share of them, so
   // the result does not depend on the thread count.
-  const auto shared = [threads](std::size_t count,
-                                const std::function<void(std::size_t, std::size_t)>& part) {
-    const auto teams = static_cast<int>(std::min<std::size_t>(threads, count));
-    runOnThreads(teams, [&](int t) {
-      const auto i = static_cast<std::size_t>(t), n = static_cast<std::size_t>(teams);
-      part(count * i / n, count * (i + 1) / n);
-    });
-  };
 
   // Pass 1 (x): along a row the sites are binary, so two sweeps give the nearest occupied voxel.
-  shared(ny * nz, [&](std::size_t first_row, std::size_t end_row) {
+  runOnRanges(threads, ny * nz, [&](int, std::size_t first_row, std::size_t end_row) {
     for (std::size_t row = first_row; row < end_row; ++row) {
       const std::uint8_t* c = cells + row * nx;
       float* d = out.data() + row * nx;
@@ -152,7 +143,7 @@ std::vector<float> squaredDistanceTransformVoxels(const OccupancyGrid& grid, int
 
   // Pass 2 (y): for each z slice, nx lines of ny samples with stride nx.
   if (ny > 1) {
-    shared(nz, [&](std::size_t first_z, std::size_t end_z) {
+    runOnRanges(threads, nz, [&](int, std::size_t first_z, std::size_t end_z) {
       std::vector<float> batch(kBatch * ny);
       LowerEnvelope envelope(ny);
       for (std::size_t z = first_z; z < end_z; ++z)
@@ -161,7 +152,7 @@ std::vector<float> squaredDistanceTransformVoxels(const OccupancyGrid& grid, int
   }
   // Pass 3 (z): for each y row, nx lines of nz samples with stride nx * ny.
   if (nz > 1) {
-    shared(ny, [&](std::size_t first_y, std::size_t end_y) {
+    runOnRanges(threads, ny, [&](int, std::size_t first_y, std::size_t end_y) {
       std::vector<float> batch(kBatch * nz);
       LowerEnvelope envelope(nz);
       for (std::size_t y = first_y; y < end_y; ++y)

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <stdexcept>
 #include <vector>
@@ -41,6 +42,34 @@ TEST(RunOnThreads, RethrowsAJobsExceptionAfterAllJobsEnded) {
     EXPECT_STREQ(e.what(), "job 2 failed");
   }
   EXPECT_EQ(finished.load(), 2);
+}
+
+TEST(RunOnRanges, PartsAreContiguousInOrderAndCoverEveryItemOnce) {
+  for (const int threads : {1, 2, 3, 7}) {
+    for (const std::size_t count :
+         {std::size_t{0}, std::size_t{1}, std::size_t{5}, std::size_t{100}}) {
+      const int parts = rangeParts(threads, count);
+      EXPECT_EQ(parts, static_cast<int>(std::min<std::size_t>(threads, count)));
+      std::vector<std::size_t> begins(static_cast<std::size_t>(parts)),
+          ends(static_cast<std::size_t>(parts));
+      std::vector<std::atomic<int>> seen(count);
+      runOnRanges(threads, count, [&](int t, std::size_t begin, std::size_t end) {
+        begins[static_cast<std::size_t>(t)] = begin;
+        ends[static_cast<std::size_t>(t)] = end;
+        for (std::size_t i = begin; i < end; ++i)
+          ++seen[i];
+      });
+      for (const auto& s : seen)
+        EXPECT_EQ(s.load(), 1) << threads << " threads, " << count << " items";
+      for (int t = 0; t < parts; ++t) {
+        EXPECT_LT(begins[static_cast<std::size_t>(t)], ends[static_cast<std::size_t>(t)]);
+        if (t > 0) {
+          EXPECT_EQ(begins[static_cast<std::size_t>(t)], ends[static_cast<std::size_t>(t) - 1]);
+        }
+      }
+    }
+  }
+  EXPECT_EQ(rangeParts(0, 10), 0);
 }
 
 }  // namespace
