@@ -9,6 +9,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -146,36 +147,25 @@ Vec3 toVec(const std::vector<double>& v) {
   return Vec3(v[0], v[1], v[2]);
 }
 
-// Linear index of the voxel of p, which lies inside the map.
-std::size_t voxelOf(const Roadmap& rm, const Vec3& p) {
-  const Vec3 q = (p - rm.map.corner_m) / rm.map.resolution_m;
-  return static_cast<std::size_t>(q.x()) +
-         static_cast<std::size_t>(rm.map.dims.x()) *
-             (static_cast<std::size_t>(q.y()) +
-              static_cast<std::size_t>(rm.map.dims.y()) * static_cast<std::size_t>(q.z()));
-}
-
 // The regions a query point belongs to: polytopes containing it, else (for a free voxel whose
 // centre region set misses the point) the regions whose convex grid holds its voxel.
 std::vector<int> queryRegions(const Roadmap& rm, const Vec3& p, const std::string& what) {
-  const Vec3 q = (p - rm.map.corner_m) / rm.map.resolution_m;
-  for (int a = 0; a < 3; ++a) {
-    if (!(q[a] >= 0.0 && q[a] < rm.map.dims[a])) {
-      throwInputError(what, " (", p.x(), ", ", p.y(), ", ", p.z(), ") is outside the map [",
-                      rm.map.corner_m.x(), ", ", rm.map.corner_m.y(), ", ", rm.map.corner_m.z(),
-                      "] - [", rm.map.corner_m.x() + rm.map.dims.x() * rm.map.resolution_m, ", ",
-                      rm.map.corner_m.y() + rm.map.dims.y() * rm.map.resolution_m, ", ",
-                      rm.map.corner_m.z() + rm.map.dims.z() * rm.map.resolution_m, "]");
-    }
+  const std::optional<std::size_t> voxel = rm.voxelAt(p);
+  if (!voxel) {
+    throwInputError(what, " (", p.x(), ", ", p.y(), ", ", p.z(), ") is outside the map [",
+                    rm.map.corner_m.x(), ", ", rm.map.corner_m.y(), ", ", rm.map.corner_m.z(),
+                    "] - [", rm.map.corner_m.x() + rm.map.dims.x() * rm.map.resolution_m, ", ",
+                    rm.map.corner_m.y() + rm.map.dims.y() * rm.map.resolution_m, ", ",
+                    rm.map.corner_m.z() + rm.map.dims.z() * rm.map.resolution_m, "]");
   }
-  if (rm.isOccupiedAt(p)) {
+  if (rm.isOccupied(*voxel)) {
     throwInputError(
         what, " (", p.x(), ", ", p.y(), ", ", p.z(), ") is in an occupied voxel",
         rm.map.inflation_radius_m > 0.0 ? " (after inflation by the robot radius)" : "");
   }
   std::vector<int> ids = rm.locate(p);
   if (!ids.empty()) return ids;
-  for (std::uint32_t r : rm.index.regionsAt(voxelOf(rm, p)))
+  for (std::uint32_t r : rm.index.regionsAt(*voxel))
     ids.push_back(static_cast<int>(r));
   return ids;
 }
@@ -311,7 +301,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     }
     const double res = rm.map.resolution_m;
     const double volume = static_cast<double>(connectedFreeVoxels(rm.map.dims, rm.occupancy_bits,
-                                                                  voxelOf(rm, toVec(reach->p)))) *
+                                                                  *rm.voxelAt(toVec(reach->p)))) *
                           res * res * res;
     std::cout << format("component %d: %d regions, reachable free volume %.3f m3\n", component,
                         regions, volume);

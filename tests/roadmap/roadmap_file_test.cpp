@@ -2,6 +2,7 @@
 // version, truncation at many lengths, flipped bytes, corrupted counts and fields); each error
 // must be an InputError naming the file and the problem.
 #include <gtest/gtest.h>
+
 #include <sys/stat.h>
 
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -225,6 +227,11 @@ TEST_F(RoadmapFileTest, RoundTripIsIdentical) {
     EXPECT_FALSE(loaded.isOccupiedAt(p));
   }
   EXPECT_TRUE(loaded.isOccupiedAt(grid.cornerM() - Vec3::Constant(0.01)));
+  EXPECT_FALSE(loaded.voxelAt(grid.cornerM() - Vec3::Constant(0.01)).has_value());
+  EXPECT_FALSE(loaded.voxelAt(grid.maxCornerM()).has_value());
+  for (const Voxel& v : {Voxel{0, 0, 0}, Voxel{15, 10, 8}, Voxel{3, 7, 2}}) {
+    EXPECT_EQ(loaded.voxelAt(grid.centreOf(v)), std::optional<std::size_t>(grid.linearIndex(v)));
+  }
   // Saving the loaded roadmap again gives a file that loads to the same regions.
   const std::string again = (dir_ / "again.vrm").string();
   saveRoadmap(loaded, again);

@@ -84,18 +84,24 @@ struct Roadmap {
     return (occupancy_bits[linear / 64] >> (linear % 64)) & 1U;
   }
 
-  /// True if p_world is outside the map or in an occupied voxel.
-  bool isOccupiedAt(const Vec3& p_world) const {
+  /// Linear index of the voxel holding p_world, or nullopt if p_world is outside the map.
+  std::optional<std::size_t> voxelAt(const Vec3& p_world) const {
     const Vec3 q = (p_world - map.corner_m) / map.resolution_m;
     for (int axis = 0; axis < 3; ++axis) {
-      if (!(q[axis] >= 0.0 && q[axis] < map.dims[axis])) return true;
+      if (!(q[axis] >= 0.0 && q[axis] < map.dims[axis])) return std::nullopt;
     }
     const auto x = static_cast<std::size_t>(q.x());
     const auto y = static_cast<std::size_t>(q.y());
     const auto z = static_cast<std::size_t>(q.z());
     const auto nx = static_cast<std::size_t>(map.dims.x());
     const auto ny = static_cast<std::size_t>(map.dims.y());
-    return isOccupied(x + nx * (y + ny * z));
+    return x + nx * (y + ny * z);
+  }
+
+  /// True if p_world is outside the map or in an occupied voxel.
+  bool isOccupiedAt(const Vec3& p_world) const {
+    const std::optional<std::size_t> v = voxelAt(p_world);
+    return !v || isOccupied(*v);
   }
 
   /// The occupancy as a grid.
