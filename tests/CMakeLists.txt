@@ -80,6 +80,23 @@ if(TARGET voxroad)
   voxroad_cli_case(build_bad_repair_expansions nonzero
                    "CoverOptions.centre_repair_expansions: must be >= 0, got -1"
                    build -o repair.vrm --centre-repair-expansions -1 -q)
+  # The optional readers run in modules the tool loads when a map needs one.
+  if(TARGET voxroad_io_pcl_module)
+    voxroad_cli_case(build_point_cloud 0 "components: graph [0-9]+, free space [0-9]+ \\(ok\\)"
+                     build ${CMAKE_CURRENT_SOURCE_DIR}/apps/post_in_box.pcd --resolution 0.5
+                     -o cloud.vrm -q)
+    voxroad_cli_case(build_point_cloud_missing nonzero "point cloud 'missing.pcd': file not found"
+                     build missing.pcd --resolution 0.5 -o cloud.vrm -q)
+  endif()
+  if(TARGET voxroad_io_mesh_module)
+    voxroad_cli_case(build_mesh 0 "components: graph [0-9]+, free space [0-9]+ \\(ok\\)"
+                     build ${CMAKE_CURRENT_SOURCE_DIR}/apps/tetrahedron.obj --resolution 0.25
+                     -o mesh.vrm -q)
+  endif()
+  if(TARGET voxroad_io_octomap_module)
+    voxroad_cli_case(build_octomap_missing nonzero "OctoMap 'missing.bt': file not found"
+                     build missing.bt -o octomap.vrm -q)
+  endif()
   voxroad_cli_case(build_forest 0 "components: graph [0-9]+, free space [0-9]+ \\(ok\\)"
                    build -o forest.vrm -q)
   set_tests_properties(cli_build_forest PROPERTIES FIXTURES_SETUP forest_roadmap)

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "heap_pages.hpp"
+#include "reader_modules.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/grid/forest_generator.hpp"
 #include "voxroad/io/floorplan.hpp"
@@ -181,7 +182,8 @@ OccupancyGrid loadMap(const MapArgs& args) {
     OctomapOptions o;
     o.unknown = unknownPolicy(args.unknown);
     o.crop_m = cropBox(args);
-    return readOctomap(args.path, o);
+    return readThroughModule(VOXROAD_MODULE_FILE_IO_OCTOMAP, "voxroad_read_octomap_v1", args.path,
+                             o);
 #endif
   }
   if (format == "pointcloud") {
@@ -189,7 +191,8 @@ OccupancyGrid loadMap(const MapArgs& args) {
     PointCloudOptions o;
     o.resolution_m = args.resolution_m;
     o.crop_m = cropBox(args);
-    return readPointCloud(args.path, o);
+    return readThroughModule(VOXROAD_MODULE_FILE_IO_PCL, "voxroad_read_point_cloud_v1", args.path,
+                             o);
 #endif
   }
   if (format == "mesh") {
@@ -198,7 +201,7 @@ OccupancyGrid loadMap(const MapArgs& args) {
     o.resolution_m = args.resolution_m;
     o.crop_m = cropBox(args);
     o.fill_closed = args.fill;
-    return readMesh(args.path, o);
+    return readThroughModule(VOXROAD_MODULE_FILE_IO_MESH, "voxroad_read_mesh_v1", args.path, o);
 #endif
   }
   VOXROAD_ASSERT(false, "checkMapArgs accepts only formats loadMap reads");

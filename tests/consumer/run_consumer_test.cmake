@@ -87,4 +87,16 @@ run_step("run voxroad_consumer" "${exe}")
 if(NOT step_output MATCHES "voxroad consumer: .*: ok")
   message(FATAL_ERROR "consumer test: unexpected output of ${exe}:\n${step_output}")
 endif()
-message(STATUS "consumer test: passed\n${step_output}")
+set(consumer_output "${step_output}")
+
+# (e) the installed tool finds its installed reader modules (if this build has the PCL one).
+file(GLOB pcl_module "${CONSUMER_PREFIX}/lib*/voxroad/voxroad_io_pcl_module.so")
+if(pcl_module)
+  run_step("installed voxroad reads a point cloud through its module"
+    "${CONSUMER_PREFIX}/bin/voxroad" build "${CONSUMER_SOURCE_DIR}/../apps/post_in_box.pcd"
+    --resolution 0.5 -o "${CONSUMER_WORK_DIR}/cloud.vrm" -q)
+  if(NOT step_output MATCHES "components: graph 1, free space 1 \\(ok\\)")
+    message(FATAL_ERROR "consumer test: unexpected output of the installed tool:\n${step_output}")
+  endif()
+endif()
+message(STATUS "consumer test: passed\n${consumer_output}")
