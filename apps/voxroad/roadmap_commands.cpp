@@ -147,9 +147,8 @@ Vec3 toVec(const std::vector<double>& v) {
   return Vec3(v[0], v[1], v[2]);
 }
 
-// The regions a query point belongs to: polytopes containing it, else (for a free voxel whose
-// centre region set misses the point) the regions whose convex grid holds its voxel.
-std::vector<int> queryRegions(const Roadmap& rm, const Vec3& p, const std::string& what) {
+// The voxel of a query point. @throws InputError when it is outside the map or occupied.
+std::size_t queryVoxel(const Roadmap& rm, const Vec3& p, const std::string& what) {
   const std::optional<std::size_t> voxel = rm.voxelAt(p);
   if (!voxel) {
     throwInputError(what, " (", p.x(), ", ", p.y(), ", ", p.z(), ") is outside the map [",
@@ -163,9 +162,16 @@ std::vector<int> queryRegions(const Roadmap& rm, const Vec3& p, const std::strin
         what, " (", p.x(), ", ", p.y(), ", ", p.z(), ") is in an occupied voxel",
         rm.map.inflation_radius_m > 0.0 ? " (after inflation by the robot radius)" : "");
   }
+  return *voxel;
+}
+
+// The regions a query point belongs to: polytopes containing it, else (for a free voxel whose
+// centre region set misses the point) the regions whose convex grid holds its voxel.
+std::vector<int> queryRegions(const Roadmap& rm, const Vec3& p, const std::string& what) {
+  const std::size_t voxel = queryVoxel(rm, p, what);
   std::vector<int> ids = rm.locate(p);
   if (!ids.empty()) return ids;
-  for (std::uint32_t r : rm.index.regionsAt(*voxel))
+  for (std::uint32_t r : rm.index.regionsAt(voxel))
     ids.push_back(static_cast<int>(r));
   return ids;
 }
@@ -224,7 +230,9 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
   info->add_option("roadmap", *info_path, "Roadmap file (.vrm)")->required();
   info->callback([info_path]() {
     std::uint32_t version = 0;
-    const Roadmap rm = loadRoadmap(*info_path, &version);
+    RoadmapLoadOptions load;
+    load.keep_voxels = false;
+    const Roadmap rm = loadRoadmap(*info_path, &version, load);
     double raw = 0, irr = 0;
     for (const Region& r : rm.regions) {
       raw += r.rawConstraints();
@@ -266,9 +274,12 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
   locate->add_option("roadmap", loc->path, "Roadmap file (.vrm)")->required();
   locate->add_option("point", loc->p, "X Y Z (m)")->expected(3)->required();
   locate->callback([loc]() {
-    const Roadmap rm = loadRoadmap(loc->path);
+    // Only the polytopes: the grids and their index are most of a large roadmap.
+    RoadmapLoadOptions load;
+    load.keep_voxels = false;
+    const Roadmap rm = loadRoadmap(loc->path, nullptr, load);
     const Vec3 p = toVec(loc->p);
-    queryRegions(rm, p, "point");  // validates the point
+    queryVoxel(rm, p, "point");
     const std::vector<int> ids = rm.locate(p);
     if (ids.empty()) {
       std::cout << "no polytope contains the point (its free voxel is covered only by convex "

@@ -226,7 +226,10 @@ bool voxelInside(const Voxel& v, const Vec3i& dims) {
   return v.x >= 0 && v.y >= 0 && v.z >= 0 && v.x < dims.x() && v.y < dims.y() && v.z < dims.z();
 }
 
-Region readRegion(Reader& in, std::size_t id, const Vec3i& dims, std::size_t voxel_count) {
+// Reads region `id`; its convex grid (checked: sorted, in the map and the box, holding the seed)
+// goes to `voxels`, not to the region.
+Region readRegion(Reader& in, std::size_t id, const Vec3i& dims, std::size_t voxel_count,
+                  std::vector<std::uint32_t>& voxels) {
   Region r;
   r.seed = in.voxel("region seed");
   if (!voxelInside(r.seed, dims)) {
@@ -265,21 +268,21 @@ Region readRegion(Reader& in, std::size_t id, const Vec3i& dims, std::size_t vox
     in.fail("region ", id, " has ", count, " voxels in ", bytes, " bytes");
   }
   const std::size_t limit = in.pos() + static_cast<std::size_t>(bytes);
-  r.voxels.resize(static_cast<std::size_t>(count));
+  voxels.resize(static_cast<std::size_t>(count));
   std::uint64_t value = 0;
   // The voxel's coordinates, carried along with the deltas (a division only when a delta
   // leaves the row).
   const auto nx = static_cast<std::uint64_t>(dims.x());
   const auto ny = static_cast<std::uint64_t>(dims.y());
   std::uint64_t x = 0, y = 0, z = 0;
-  for (std::size_t i = 0; i < r.voxels.size(); ++i) {
+  for (std::size_t i = 0; i < voxels.size(); ++i) {
     const std::uint64_t delta = in.varint(limit, "region voxels");
     if (i > 0 && delta == 0) in.fail("region ", id, " voxels are not strictly increasing");
     if (delta >= voxel_count || value + delta >= voxel_count) {
       in.fail("region ", id, " has a voxel index outside the map (", voxel_count, " voxels)");
     }
     value += delta;
-    r.voxels[i] = static_cast<std::uint32_t>(value);
+    voxels[i] = static_cast<std::uint32_t>(value);
     x += delta;
     if (x >= nx) {
       y += x / nx;
@@ -298,8 +301,7 @@ Region readRegion(Reader& in, std::size_t id, const Vec3i& dims, std::size_t vox
       static_cast<std::uint64_t>(r.seed.x) +
       static_cast<std::uint64_t>(dims.x()) *
           (static_cast<std::uint64_t>(r.seed.y) + static_cast<std::uint64_t>(dims.y()) * r.seed.z);
-  if (!std::binary_search(r.voxels.begin(), r.voxels.end(),
-                          static_cast<std::uint32_t>(seed_linear))) {
+  if (!std::binary_search(voxels.begin(), voxels.end(), static_cast<std::uint32_t>(seed_linear))) {
     in.fail("region ", id, " does not contain its seed voxel");
   }
   return r;
@@ -394,7 +396,12 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
   out.reserveMore(upper);
 
   out.u64(roadmap.regions.size());
-  for (const Region& r : roadmap.regions) {
+  for (std::size_t id = 0; id < roadmap.regions.size(); ++id) {
+    const Region& r = roadmap.regions[id];
+    if (r.voxels.empty()) {
+      throwInputError("roadmap file '", path, "': region ", id,
+                      " has no grid voxels (a roadmap loaded without them cannot be saved)");
+    }
     out.voxel(r.seed);
     out.voxel(r.box.lo);
     out.voxel(r.box.hi);
@@ -444,7 +451,8 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
   if (!file) throwInputError("roadmap file '", path, "': write failed");
 }
 
-Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out) {
+Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out,
+                    const RoadmapLoadOptions& options) {
   const HugePageVector<std::uint8_t> bytes = readFile(path);
   constexpr std::size_t kPrefix = sizeof kMagic + 4;
   if (bytes.size() < kPrefix || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
@@ -578,13 +586,13 @@ Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out) {
             " bytes");
   }
   rm.regions.reserve(static_cast<std::size_t>(region_count));
+  std::vector<std::uint32_t> voxels;
   for (std::size_t id = 0; id < region_count; ++id) {
-    rm.regions.push_back(readRegion(in, id, m.dims, static_cast<std::size_t>(voxel_count)));
-  }
-  for (std::size_t id = 0; id < rm.regions.size(); ++id) {
-    for (std::uint32_t v : rm.regions[id].voxels) {
+    rm.regions.push_back(readRegion(in, id, m.dims, static_cast<std::size_t>(voxel_count), voxels));
+    for (std::uint32_t v : voxels) {
       if (rm.isOccupied(v)) in.fail("region ", id, " contains occupied voxel ", v);
     }
+    if (options.keep_voxels) rm.regions.back().voxels.swap(voxels);
   }
 
   const std::uint64_t edge_count = in.u64("edge count");
@@ -625,7 +633,11 @@ Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out) {
     throwInputError("roadmap file '", path, "': checksum mismatch (file corrupted)");
   }
   assignRegionGraph(rm.regions.size(), edges, rm.graph);
-  rm.rebuildIndex();
+  if (options.keep_voxels) {
+    rm.rebuildIndex();
+  } else {
+    rm.components = connectedComponents(rm.graph);
+  }
   if (version_out) *version_out = version;
   return rm;
 }

@@ -121,14 +121,26 @@ Layout layoutOf(const Bytes& b, std::size_t edges) {
   return l;
 }
 
+RoadmapLoadOptions withoutVoxels() {
+  RoadmapLoadOptions o;
+  o.keep_voxels = false;
+  return o;
+}
+
+// Both ways of loading reject the file with the same message.
 void expectLoadError(const std::string& path, const std::string& problem) {
-  try {
-    loadRoadmap(path);
-    FAIL() << "loaded a bad file, expected an error containing '" << problem << "'";
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(path), std::string::npos) << what;
-    EXPECT_NE(what.find(problem), std::string::npos) << what;
+  for (const bool keep : {true, false}) {
+    RoadmapLoadOptions options;
+    options.keep_voxels = keep;
+    try {
+      loadRoadmap(path, nullptr, options);
+      FAIL() << "loaded a bad file (keep_voxels " << keep << "), expected an error containing '"
+             << problem << "'";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(path), std::string::npos) << what;
+      EXPECT_NE(what.find(problem), std::string::npos) << what;
+    }
   }
 }
 
@@ -352,11 +364,13 @@ TEST_F(RoadmapFileTest, EveryTruncationThrows) {
   for (std::size_t n : lengths) {
     ASSERT_LT(n, bytes_.size());
     writeBytes(path, Bytes(bytes_.begin(), bytes_.begin() + static_cast<std::ptrdiff_t>(n)));
-    try {
-      loadRoadmap(path);
-      FAIL() << "loaded a file truncated to " << n << " bytes";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    for (const RoadmapLoadOptions& options : {RoadmapLoadOptions{}, withoutVoxels()}) {
+      try {
+        loadRoadmap(path, nullptr, options);
+        FAIL() << "loaded a file truncated to " << n << " bytes";
+      } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      }
     }
   }
 }
@@ -379,7 +393,75 @@ TEST_F(RoadmapFileTest, EveryFlippedByteThrows) {
     b[at] ^= 0x5A;
     writeBytes(path, b);
     EXPECT_THROW(loadRoadmap(path), InputError) << "byte " << at;
+    EXPECT_THROW(loadRoadmap(path, nullptr, withoutVoxels()), InputError) << "byte " << at;
   }
+}
+
+// Loaded without the grids, a roadmap has everything else, and locate() (over the boxes, with
+// no index) answers as with the index, also on voxel faces, edges and corners.
+TEST_F(RoadmapFileTest, WithoutVoxelsKeepsTheRestAndLocatesAlike) {
+  const Roadmap full = loadRoadmap(good_);
+  std::uint32_t version = 0;
+  const Roadmap lean = loadRoadmap(good_, &version, withoutVoxels());
+  EXPECT_EQ(version, kRoadmapFormatVersion);
+  EXPECT_EQ(lean.occupancy_bits, full.occupancy_bits);
+  EXPECT_EQ(lean.index.gridVoxels(), 0u);
+  EXPECT_EQ(lean.index.entries(), 0u);
+  ASSERT_EQ(lean.regions.size(), full.regions.size());
+  for (std::size_t i = 0; i < lean.regions.size(); ++i) {
+    EXPECT_TRUE(lean.regions[i].voxels.empty());
+    EXPECT_EQ(lean.regions[i].box.lo, full.regions[i].box.lo);
+    EXPECT_EQ(lean.regions[i].box.hi, full.regions[i].box.hi);
+    EXPECT_EQ(lean.regions[i].polytope.A(), full.regions[i].polytope.A());
+    EXPECT_EQ(lean.regions[i].polytope.b(), full.regions[i].polytope.b());
+    EXPECT_EQ(lean.regions[i].interior_point_m, full.regions[i].interior_point_m);
+  }
+  EXPECT_EQ(boost::num_edges(lean.graph), boost::num_edges(full.graph));
+  EXPECT_EQ(lean.components.component, full.components.component);
+  EXPECT_EQ(lean.componentCount(), full.componentCount());
+
+  const OccupancyGrid grid = test::graphTestMap(7, 16, 11, 9, 0.08);
+  std::vector<Vec3> points;
+  for (const Region& r : full.regions)
+    points.push_back(r.interior_point_m);
+  const double res = grid.resolutionM();
+  for (int x = 0; x <= grid.nx(); x += 3) {
+    for (int y = 0; y <= grid.ny(); y += 2) {
+      for (int z = 0; z <= grid.nz(); ++z) {
+        const Vec3 corner = grid.cornerM() + res * Vec3(x, y, z);
+        points.push_back(corner);                                    // a voxel corner
+        points.push_back(corner + Vec3(0.5 * res, 0.0, 0.0));        // an edge
+        points.push_back(corner + Vec3(0.5 * res, 0.5 * res, 0.0));  // a face
+        points.push_back(corner + Vec3(0.31 * res, 0.62 * res, 0.47 * res));
+        points.push_back(corner + Vec3::Constant(1e-10));
+      }
+    }
+  }
+  int found = 0;
+  for (const Vec3& p : points) {
+    const std::vector<int> ids = full.locate(p);
+    EXPECT_EQ(lean.locate(p), ids) << p.transpose();
+    found += ids.empty() ? 0 : 1;
+  }
+  EXPECT_GT(found, static_cast<int>(points.size()) / 2);
+
+  try {
+    saveRoadmap(lean, (dir_ / "lean.vrm").string());
+    FAIL() << "saved a roadmap without its grids";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("region 0 has no grid voxels"), std::string::npos)
+        << e.what();
+  }
+}
+
+// A region holding a voxel that the occupancy marks occupied is rejected by both ways of loading.
+TEST_F(RoadmapFileTest, RegionOnAnOccupiedVoxel) {
+  Roadmap bad = roadmap_;
+  const std::uint32_t v = bad.regions[0].voxels.front();
+  bad.occupancy_bits[v / 64] |= std::uint64_t{1} << (v % 64);
+  const std::string path = (dir_ / "occupied.vrm").string();
+  saveRoadmap(bad, path);
+  expectLoadError(path, "region 0 contains occupied voxel " + std::to_string(v));
 }
 
 TEST_F(RoadmapFileTest, CorruptedCounts) {

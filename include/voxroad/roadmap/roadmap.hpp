@@ -113,8 +113,10 @@ struct Roadmap {
   }
 
   /// Ids (ascending) of the regions whose polytope contains p_world to within tol metres.
-  /// Requires rebuildIndex() to be current.
+  /// Requires rebuildIndex() to be current, or no index at all (a roadmap loaded without its
+  /// grids, RoadmapLoadOptions::keep_voxels): then every region's box is tested, O(regions).
   std::vector<int> locate(const Vec3& p_world, double tol = kGeometryTolerance) const {
+    if (index.gridVoxels() == 0) return locateInBoxes(p_world, tol);
     return RegionLocator(map.dims, map.resolution_m, map.corner_m, regions, index)
         .locate(p_world, tol);
   }
@@ -128,6 +130,24 @@ struct Roadmap {
 
   /// Number of connected components of the region graph.
   int componentCount() const { return components.count; }
+
+ private:
+  // locate() without the index: a polytope lies in its grid, so in its box; tol as RegionLocator.
+  std::vector<int> locateInBoxes(const Vec3& p_world, double tol) const {
+    std::vector<int> ids;
+    for (std::size_t r = 0; r < regions.size(); ++r) {
+      const VoxelBox& box = regions[r].box;
+      const Vec3 lo = map.corner_m + map.resolution_m * Vec3(box.lo.x, box.lo.y, box.lo.z);
+      const Vec3 hi =
+          map.corner_m + map.resolution_m * Vec3(box.hi.x + 1, box.hi.y + 1, box.hi.z + 1);
+      if (((p_world.array() >= lo.array() - 2 * tol) && (p_world.array() <= hi.array() + 2 * tol))
+              .all() &&
+          regions[r].polytope.contains(p_world, tol)) {
+        ids.push_back(static_cast<int>(r));
+      }
+    }
+    return ids;
+  }
 };
 
 }  // namespace voxroad
