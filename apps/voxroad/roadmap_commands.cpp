@@ -302,7 +302,19 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
   reachable->add_option("--from", reach->p, "X Y Z (m)")->expected(3)->required();
   reachable->add_option("--to", reach->to, "X Y Z (m)")->expected(3);
   reachable->callback([reach]() {
-    const Roadmap rm = loadRoadmap(reach->path);
+    // Without the grids, unless a query point lies in no polytope: then its region comes from
+    // the grids that hold its voxel (about 0.3 % of the free voxels on the forest maps).
+    RoadmapLoadOptions load;
+    load.keep_voxels = false;
+    Roadmap rm = loadRoadmap(reach->path, nullptr, load);
+    const auto inNoPolytope = [&rm](const std::vector<double>& p, const std::string& what) {
+      queryVoxel(rm, toVec(p), what);
+      return rm.locate(toVec(p)).empty();
+    };
+    if (inNoPolytope(reach->p, "--from") ||
+        (!reach->to.empty() && inNoPolytope(reach->to, "--to"))) {
+      rm = loadRoadmap(reach->path);
+    }
     const std::vector<int> from = queryRegions(rm, toVec(reach->p), "--from");
     VOXROAD_ASSERT(!from.empty(), "a free voxel of a roadmap lies in some region's grid");
     const int component = rm.componentOf(from.front());
