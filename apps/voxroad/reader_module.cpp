@@ -2,37 +2,25 @@
 // with VOXROAD_MODULE_IO_OCTOMAP, VOXROAD_MODULE_IO_PCL or VOXROAD_MODULE_IO_MESH.
 #include "reader_modules.hpp"
 
-#define VOXROAD_MODULE_ENTRY extern "C" __attribute__((visibility("default")))
+// Defines entry point `name` (a ReaderEntry<voxroad::Options>) that calls voxroad::read.
+#define VOXROAD_READER_ENTRY(name, Options, read)                                             \
+  extern "C" __attribute__((visibility("default"))) bool name(                                \
+      const std::string& path, const voxroad::Options& options, voxroad::OccupancyGrid& grid, \
+      voxroad::cli::ModuleError& error) {                                                     \
+    return voxroad::cli::runReader(error, [&] { grid = voxroad::read(path, options); });      \
+  }
 
 #if VOXROAD_MODULE_IO_OCTOMAP
 #include "voxroad/io/octomap_reader.hpp"
-
-VOXROAD_MODULE_ENTRY bool voxroad_read_octomap_v1(const std::string& path,
-                                                  const voxroad::OctomapOptions& options,
-                                                  voxroad::OccupancyGrid& grid,
-                                                  voxroad::cli::ModuleError& error) {
-  return voxroad::cli::runReader(error, [&] { grid = voxroad::readOctomap(path, options); });
-}
+VOXROAD_READER_ENTRY(voxroad_read_octomap_v1, OctomapOptions, readOctomap)
 #endif
 
 #if VOXROAD_MODULE_IO_PCL
 #include "voxroad/io/pointcloud_reader.hpp"
-
-VOXROAD_MODULE_ENTRY bool voxroad_read_point_cloud_v1(const std::string& path,
-                                                      const voxroad::PointCloudOptions& options,
-                                                      voxroad::OccupancyGrid& grid,
-                                                      voxroad::cli::ModuleError& error) {
-  return voxroad::cli::runReader(error, [&] { grid = voxroad::readPointCloud(path, options); });
-}
+VOXROAD_READER_ENTRY(voxroad_read_point_cloud_v1, PointCloudOptions, readPointCloud)
 #endif
 
 #if VOXROAD_MODULE_IO_MESH
 #include "voxroad/io/mesh_reader.hpp"
-
-VOXROAD_MODULE_ENTRY bool voxroad_read_mesh_v1(const std::string& path,
-                                               const voxroad::MeshOptions& options,
-                                               voxroad::OccupancyGrid& grid,
-                                               voxroad::cli::ModuleError& error) {
-  return voxroad::cli::runReader(error, [&] { grid = voxroad::readMesh(path, options); });
-}
+VOXROAD_READER_ENTRY(voxroad_read_mesh_v1, MeshOptions, readMesh)
 #endif
