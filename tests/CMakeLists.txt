@@ -54,6 +54,7 @@ add_test(NAME consumer_find_package
     "-DCONSUMER_CONFIG=$<CONFIG>"
     "-DCONSUMER_GENERATOR=${CMAKE_GENERATOR}"
     "-DCONSUMER_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
+    "-DEXPECT_PCL_MODULE=$<TARGET_EXISTS:voxroad_io_pcl_module>"
     -P "${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake")
 set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 600 LABELS consumer)
 
@@ -103,11 +104,16 @@ if(TARGET voxroad)
   # The built-in map's free component of (3, 6, 6) holds 254,203 voxels of 0.3 m.
   voxroad_cli_case(reachable_yes 0 "reachable free volume 6863.481 m3.*reachable: yes"
                    reachable forest.vrm --from 3 6 6 --to 47 6 6)
-  # (27.45, 3.75, 0.15) is a free voxel centre that no polytope holds, only a grid: the command
-  # then loads the grids too.
-  voxroad_cli_case(reachable_grid_only_point 0
+  # (27.45, 3.75, 0.15) is a free voxel centre that no polytope holds, only a grid (the locate
+  # case checks it): reachable then loads the grids too, for --from or for --to.
+  voxroad_cli_case(locate_grid_only_point 0 "no polytope contains the point"
+                   locate forest.vrm 27.45 3.75 0.15)
+  voxroad_cli_case(reachable_grid_only_from 0
                    "component 0: [0-9]+ regions, reachable free volume 6863.481 m3.*reachable: yes"
                    reachable forest.vrm --from 27.45 3.75 0.15 --to 3 6 6)
+  voxroad_cli_case(reachable_grid_only_to 0
+                   "component 0: [0-9]+ regions, reachable free volume 6863.481 m3.*reachable: yes"
+                   reachable forest.vrm --from 3 6 6 --to 27.45 3.75 0.15)
   voxroad_cli_case(reachable_outside nonzero "--from \\(3, 6, 66\\) is outside the map"
                    reachable forest.vrm --from 3 6 66)
   voxroad_cli_case(locate_finds_region 0 "region [0-9]+: component 0" locate forest.vrm 3 6 6)
@@ -126,8 +132,8 @@ if(TARGET voxroad)
                    "cover_manifest_bad.manifest' line 4: unknown option or unexpected token '--hieght'"
                    bench cover --manifest ${CMAKE_CURRENT_SOURCE_DIR}/apps/cover_manifest_bad.manifest
                    -q)
-  set_tests_properties(cli_reachable_yes cli_reachable_grid_only_point cli_reachable_outside
-                       cli_locate_finds_region
+  set_tests_properties(cli_reachable_yes cli_locate_grid_only_point cli_reachable_grid_only_from
+                       cli_reachable_grid_only_to cli_reachable_outside cli_locate_finds_region
                        cli_info_describes cli_export_png
                        PROPERTIES FIXTURES_REQUIRED forest_roadmap)
   if(TARGET voxroad_ompl)

@@ -1,5 +1,7 @@
 // The entry point of one optional reader module (reader_modules.hpp), built once per reader
 // with VOXROAD_MODULE_IO_OCTOMAP, VOXROAD_MODULE_IO_PCL or VOXROAD_MODULE_IO_MESH.
+#include <type_traits>
+
 #include "reader_modules.hpp"
 
 // Defines entry point `name` (a ReaderEntry<voxroad::Options>) that calls voxroad::read.
@@ -8,19 +10,21 @@
       const std::string& path, const voxroad::Options& options, voxroad::OccupancyGrid& grid, \
       voxroad::cli::ModuleError& error) {                                                     \
     return voxroad::cli::runReader(error, [&] { grid = voxroad::read(path, options); });      \
-  }
+  }                                                                                           \
+  static_assert(std::is_same_v<decltype(&name), voxroad::cli::ReaderEntry<voxroad::Options>>, \
+                "the entry point must match the tool's ReaderEntry")
 
 #if VOXROAD_MODULE_IO_OCTOMAP
 #include "voxroad/io/octomap_reader.hpp"
-VOXROAD_READER_ENTRY(voxroad_read_octomap_v1, OctomapOptions, readOctomap)
+VOXROAD_READER_ENTRY(voxroad_read_octomap_v1, OctomapOptions, readOctomap);
 #endif
 
 #if VOXROAD_MODULE_IO_PCL
 #include "voxroad/io/pointcloud_reader.hpp"
-VOXROAD_READER_ENTRY(voxroad_read_point_cloud_v1, PointCloudOptions, readPointCloud)
+VOXROAD_READER_ENTRY(voxroad_read_point_cloud_v1, PointCloudOptions, readPointCloud);
 #endif
 
 #if VOXROAD_MODULE_IO_MESH
 #include "voxroad/io/mesh_reader.hpp"
-VOXROAD_READER_ENTRY(voxroad_read_mesh_v1, MeshOptions, readMesh)
+VOXROAD_READER_ENTRY(voxroad_read_mesh_v1, MeshOptions, readMesh);
 #endif

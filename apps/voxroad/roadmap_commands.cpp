@@ -176,6 +176,35 @@ std::vector<int> queryRegions(const Roadmap& rm, const Vec3& p, const std::strin
   return ids;
 }
 
+struct PointArgs {
+  std::string path;
+  std::vector<double> p;
+  std::vector<double> to;
+};
+
+// `voxroad reachable` on a loaded roadmap (with or without its grids; without them, the query
+// points must lie in some polytope).
+void printReachable(const Roadmap& rm, const PointArgs& args) {
+  const std::vector<int> from = queryRegions(rm, toVec(args.p), "--from");
+  VOXROAD_ASSERT(!from.empty(), "a free voxel of a roadmap lies in some region's grid");
+  const int component = rm.componentOf(from.front());
+  int regions = 0;
+  for (std::size_t r = 0; r < rm.regions.size(); ++r) {
+    if (rm.componentOf(static_cast<int>(r)) == component) ++regions;
+  }
+  const double res = rm.map.resolution_m;
+  const double volume = static_cast<double>(connectedFreeVoxels(rm.map.dims, rm.occupancy_bits,
+                                                                *rm.voxelAt(toVec(args.p)))) *
+                        res * res * res;
+  std::cout << format("component %d: %d regions, reachable free volume %.3f m3\n", component,
+                      regions, volume);
+  if (!args.to.empty()) {
+    const std::vector<int> to = queryRegions(rm, toVec(args.to), "--to");
+    VOXROAD_ASSERT(!to.empty(), "a free voxel of a roadmap lies in some region's grid");
+    std::cout << "reachable: " << (rm.componentOf(to.front()) == component ? "yes" : "no") << "\n";
+  }
+}
+
 }  // namespace
 
 void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& global) {
@@ -264,11 +293,6 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
                         rm.componentCount());
   });
 
-  struct PointArgs {
-    std::string path;
-    std::vector<double> p;
-    std::vector<double> to;
-  };
   auto loc = std::make_shared<PointArgs>();
   CLI::App* locate = app.add_subcommand("locate", "Regions whose polytope contains a point");
   locate->add_option("roadmap", loc->path, "Roadmap file (.vrm)")->required();
@@ -303,36 +327,20 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
   reachable->add_option("--to", reach->to, "X Y Z (m)")->expected(3);
   reachable->callback([reach]() {
     // Without the grids, unless a query point lies in no polytope: then its region comes from
-    // the grids that hold its voxel (about 0.3 % of the free voxels on the forest maps).
+    // the grids that hold its voxel (about 0.3 % of the free voxels on the forest maps), and the
+    // file is read a second time, with them.
     RoadmapLoadOptions load;
     load.keep_voxels = false;
-    Roadmap rm = loadRoadmap(reach->path, nullptr, load);
-    const auto inNoPolytope = [&rm](const std::vector<double>& p, const std::string& what) {
-      queryVoxel(rm, toVec(p), what);
-      return rm.locate(toVec(p)).empty();
+    const Roadmap lean = loadRoadmap(reach->path, nullptr, load);
+    const auto inNoPolytope = [&lean](const std::vector<double>& p, const std::string& what) {
+      queryVoxel(lean, toVec(p), what);
+      return lean.locate(toVec(p)).empty();
     };
     if (inNoPolytope(reach->p, "--from") ||
         (!reach->to.empty() && inNoPolytope(reach->to, "--to"))) {
-      rm = loadRoadmap(reach->path);
-    }
-    const std::vector<int> from = queryRegions(rm, toVec(reach->p), "--from");
-    VOXROAD_ASSERT(!from.empty(), "a free voxel of a roadmap lies in some region's grid");
-    const int component = rm.componentOf(from.front());
-    int regions = 0;
-    for (std::size_t r = 0; r < rm.regions.size(); ++r) {
-      if (rm.componentOf(static_cast<int>(r)) == component) ++regions;
-    }
-    const double res = rm.map.resolution_m;
-    const double volume = static_cast<double>(connectedFreeVoxels(rm.map.dims, rm.occupancy_bits,
-                                                                  *rm.voxelAt(toVec(reach->p)))) *
-                          res * res * res;
-    std::cout << format("component %d: %d regions, reachable free volume %.3f m3\n", component,
-                        regions, volume);
-    if (!reach->to.empty()) {
-      const std::vector<int> to = queryRegions(rm, toVec(reach->to), "--to");
-      VOXROAD_ASSERT(!to.empty(), "a free voxel of a roadmap lies in some region's grid");
-      std::cout << "reachable: " << (rm.componentOf(to.front()) == component ? "yes" : "no")
-                << "\n";
+      printReachable(loadRoadmap(reach->path), *reach);
+    } else {
+      printReachable(lean, *reach);
     }
   });
 

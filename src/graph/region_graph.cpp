@@ -539,27 +539,33 @@ std::vector<int> RegionLocator::locate(const Vec3& p_world, double tol) const {
   return found;
 }
 
+std::optional<VoxelRange> voxelsNear(const Vec3i& dims, double resolution_m, const Vec3& corner_m,
+                                     const Vec3& p_world, double tol) {
+  if (!p_world.allFinite()) return std::nullopt;
+  const double near = 2.0 * tol;
+  VoxelRange r;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double q = (p_world[axis] - corner_m[axis]) / resolution_m;
+    if (!(q > -1.0 && q < dims[axis] + 1.0)) return std::nullopt;
+    const double f = std::floor(q);
+    const double frac_m = (q - f) * resolution_m;
+    r.lo[axis] = std::max(static_cast<int>(f) - (frac_m <= near ? 1 : 0), 0);
+    r.hi[axis] =
+        std::min(static_cast<int>(f) + (resolution_m - frac_m <= near ? 1 : 0), dims[axis] - 1);
+    if (r.lo[axis] > r.hi[axis]) return std::nullopt;
+  }
+  return r;
+}
+
 std::vector<int> RegionLocator::candidates(const Vec3& p_world, double tol) const {
   VOXROAD_ASSERT(tol >= 0.0 && tol < resolution_m_ / 4, "locate tolerance out of range");
   std::vector<int> found;
-  if (!p_world.allFinite()) return found;
-  // Per axis, the voxel coordinates whose closed slab lies within tol of p. A polytope lies in
-  // the union of its grid's closed voxel boxes, so a point within tol of the polytope is within
-  // tol of one of those boxes on every axis. Twice tol absorbs the rounding of (p - corner).
-  const double near = 2.0 * tol;
-  int lo[3];
-  int hi[3];
-  for (int axis = 0; axis < 3; ++axis) {
-    const double q = (p_world[axis] - corner_m_[axis]) / resolution_m_;
-    if (!(q > -1.0 && q < dims_[axis] + 1.0)) return found;
-    const double f = std::floor(q);
-    const double frac_m = (q - f) * resolution_m_;
-    lo[axis] = static_cast<int>(f) - (frac_m <= near ? 1 : 0);
-    hi[axis] = static_cast<int>(f) + (resolution_m_ - frac_m <= near ? 1 : 0);
-    lo[axis] = std::max(lo[axis], 0);
-    hi[axis] = std::min(hi[axis], dims_[axis] - 1);
-    if (lo[axis] > hi[axis]) return found;
-  }
+  // A polytope lies in the union of its grid's closed voxel boxes, so a point within tol of the
+  // polytope is within tol of one of those boxes on every axis.
+  const std::optional<VoxelRange> near = voxelsNear(dims_, resolution_m_, corner_m_, p_world, tol);
+  if (!near) return found;
+  const int* lo = near->lo;
+  const int* hi = near->hi;
   for (int z = lo[2]; z <= hi[2]; ++z) {
     for (int y = lo[1]; y <= hi[1]; ++y) {
       for (int x = lo[0]; x <= hi[0]; ++x) {

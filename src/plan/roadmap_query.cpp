@@ -613,13 +613,30 @@ struct RoadmapQuery::Impl {
   std::size_t workspaces = 0;  ///< created so far (idle's capacity is at least this)
 };
 
-RoadmapQuery::RoadmapQuery(const Roadmap& roadmap)
-    : roadmap_(roadmap), checker_(roadmap), impl_(std::make_unique<Impl>(roadmap)) {
+namespace {
+
+// The roadmap, checked before any member is built from it.
+const Roadmap& queryableRoadmap(const Roadmap& roadmap) {
+  if (!roadmap.has_grids) {
+    throwInputError(
+        "roadmap query: the roadmap was loaded without its grids "
+        "(RoadmapLoadOptions::keep_voxels = false); queries need them");
+  }
   const std::size_t n = roadmap.regions.size();
   if (boost::num_vertices(roadmap.graph) != n || roadmap.components.component.size() != n ||
       roadmap.index.gridVoxels() != roadmap.map.voxelCount()) {
     throwInputError("roadmap query: the roadmap's index is not current (call rebuildIndex())");
   }
+  return roadmap;
+}
+
+}  // namespace
+
+RoadmapQuery::RoadmapQuery(const Roadmap& roadmap)
+    : roadmap_(queryableRoadmap(roadmap)),
+      checker_(roadmap),
+      impl_(std::make_unique<Impl>(roadmap)) {
+  const std::size_t n = roadmap.regions.size();
   std::vector<AlignedBox>& boxes = impl_->boxes;
   boxes.reserve(n);
   const double res = roadmap.map.resolution_m;

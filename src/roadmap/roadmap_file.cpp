@@ -336,6 +336,16 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
                  "occupancy bits do not match the map size");
   VOXROAD_ASSERT(boost::num_vertices(roadmap.graph) == roadmap.regions.size(),
                  "graph and regions disagree");
+  if (!roadmap.has_grids) {
+    throwInputError("roadmap file '", path,
+                    "': the roadmap was loaded without its grids (RoadmapLoadOptions::keep_voxels "
+                    "= false) and cannot be saved");
+  }
+  for (std::size_t id = 0; id < roadmap.regions.size(); ++id) {
+    if (roadmap.regions[id].voxels.empty()) {
+      throwInputError("roadmap file '", path, "': region ", id, " has no grid voxels");
+    }
+  }
   Writer out;
   for (char c : kMagic)
     out.u8(static_cast<std::uint8_t>(c));
@@ -396,12 +406,7 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
   out.reserveMore(upper);
 
   out.u64(roadmap.regions.size());
-  for (std::size_t id = 0; id < roadmap.regions.size(); ++id) {
-    const Region& r = roadmap.regions[id];
-    if (r.voxels.empty()) {
-      throwInputError("roadmap file '", path, "': region ", id,
-                      " has no grid voxels (a roadmap loaded without them cannot be saved)");
-    }
+  for (const Region& r : roadmap.regions) {
     out.voxel(r.seed);
     out.voxel(r.box.lo);
     out.voxel(r.box.hi);
@@ -633,7 +638,8 @@ Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out,
     throwInputError("roadmap file '", path, "': checksum mismatch (file corrupted)");
   }
   assignRegionGraph(rm.regions.size(), edges, rm.graph);
-  if (options.keep_voxels) {
+  rm.has_grids = options.keep_voxels;
+  if (rm.has_grids) {
     rm.rebuildIndex();
   } else {
     rm.components = connectedComponents(rm.graph);

@@ -4,7 +4,7 @@
 #
 # Run as: cmake -DVOXROAD_BINARY_DIR=... -DCONSUMER_SOURCE_DIR=... -DCONSUMER_WORK_DIR=...
 #               -DCONSUMER_PREFIX=... [-DCONSUMER_CONFIG=Release] [-DCONSUMER_GENERATOR=...]
-#               [-DCONSUMER_CXX_COMPILER=...] -P run_consumer_test.cmake
+#               [-DCONSUMER_CXX_COMPILER=...] [-DEXPECT_PCL_MODULE=1] -P run_consumer_test.cmake
 cmake_minimum_required(VERSION 3.16)
 
 foreach(var VOXROAD_BINARY_DIR CONSUMER_SOURCE_DIR CONSUMER_WORK_DIR CONSUMER_PREFIX)
@@ -91,6 +91,10 @@ set(consumer_output "${step_output}")
 
 # (e) the installed tool finds its installed reader modules (if this build has the PCL one).
 file(GLOB pcl_module "${CONSUMER_PREFIX}/lib*/voxroad/voxroad_io_pcl_module.so")
+if(EXPECT_PCL_MODULE AND NOT pcl_module)
+  message(FATAL_ERROR "consumer test: voxroad_io_pcl_module.so was built but not installed "
+                      "in ${CONSUMER_PREFIX}/lib*/voxroad")
+endif()
 if(pcl_module)
   run_step("installed voxroad reads a point cloud through its module"
     "${CONSUMER_PREFIX}/bin/voxroad" build "${CONSUMER_SOURCE_DIR}/../apps/post_in_box.pcd"

@@ -19,6 +19,7 @@
 #include "test_util.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/roadmap/build_roadmap.hpp"
+#include "voxroad/roadmap/roadmap_file.hpp"
 
 namespace voxroad {
 namespace {
@@ -250,6 +251,20 @@ TEST(RoadmapQuery, UnreachableAndBadEnds) {
   bad.heuristic_weight = 0.9;
   test::expectInputErrorWith([&] { bad.validate(); },
                              "heuristic_weight: expected a finite value >= 1, got 0.9");
+}
+
+// A roadmap without a current index, or loaded without its grids, is refused with a message
+// (before the engine is built from it).
+TEST(RoadmapQuery, RefusesRoadmapsWithoutTheirIndex) {
+  Roadmap rm = buildOn(roomsMap());
+  const std::string path = (test::tempDir() / "rooms.vrm").string();
+  saveRoadmap(rm, path);
+  RoadmapLoadOptions lean;
+  lean.keep_voxels = false;
+  const Roadmap loaded = loadRoadmap(path, nullptr, lean);
+  test::expectInputErrorWith([&] { RoadmapQuery query(loaded); }, "loaded without its grids");
+  rm.index = VoxelRegionIndex();
+  test::expectInputErrorWith([&] { RoadmapQuery query(rm); }, "index is not current");
 }
 
 TEST(RoadmapQuery, InflatedMapStatuses) {

@@ -420,20 +420,25 @@ TEST_F(RoadmapFileTest, WithoutVoxelsKeepsTheRestAndLocatesAlike) {
   EXPECT_EQ(lean.components.component, full.components.component);
   EXPECT_EQ(lean.componentCount(), full.componentCount());
 
-  const OccupancyGrid grid = test::graphTestMap(7, 16, 11, 9, 0.08);
+  // Interior points, and points on and near voxel corners, edges and faces (the index is asked
+  // for the voxels within twice the tolerance: offsets up to three tolerances).
   std::vector<Vec3> points;
   for (const Region& r : full.regions)
     points.push_back(r.interior_point_m);
-  const double res = grid.resolutionM();
-  for (int x = 0; x <= grid.nx(); x += 3) {
-    for (int y = 0; y <= grid.ny(); y += 2) {
-      for (int z = 0; z <= grid.nz(); ++z) {
-        const Vec3 corner = grid.cornerM() + res * Vec3(x, y, z);
-        points.push_back(corner);                                    // a voxel corner
-        points.push_back(corner + Vec3(0.5 * res, 0.0, 0.0));        // an edge
-        points.push_back(corner + Vec3(0.5 * res, 0.5 * res, 0.0));  // a face
+  const double res = full.map.resolution_m;
+  const double tol = kGeometryTolerance;
+  for (int x = 0; x <= full.map.dims.x(); x += 3) {
+    for (int y = 0; y <= full.map.dims.y(); y += 2) {
+      for (int z = 0; z <= full.map.dims.z(); ++z) {
+        const Vec3 corner = full.map.corner_m + res * Vec3(x, y, z);
+        for (const double k : {0.0, 1.0, -1.0, 1.5, -1.5, 2.0, -2.0, 2.5, -2.5, 3.0, -3.0}) {
+          const Vec3 d = Vec3::Constant(k * tol);
+          points.push_back(corner + d);                                  // a voxel corner
+          points.push_back(corner + Vec3(0.5 * res, d.y(), d.z()));      // an edge
+          points.push_back(corner + Vec3(0.5 * res, 0.5 * res, d.z()));  // a face
+          points.push_back(corner + Vec3(d.x(), 0.5 * res, -d.z()));     // another edge
+        }
         points.push_back(corner + Vec3(0.31 * res, 0.62 * res, 0.47 * res));
-        points.push_back(corner + Vec3::Constant(1e-10));
       }
     }
   }
@@ -445,13 +450,13 @@ TEST_F(RoadmapFileTest, WithoutVoxelsKeepsTheRestAndLocatesAlike) {
   }
   EXPECT_GT(found, static_cast<int>(points.size()) / 2);
 
-  try {
-    saveRoadmap(lean, (dir_ / "lean.vrm").string());
-    FAIL() << "saved a roadmap without its grids";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("region 0 has no grid voxels"), std::string::npos)
-        << e.what();
-  }
+  EXPECT_FALSE(lean.has_grids);
+  EXPECT_TRUE(full.has_grids);
+  const std::string lean_path = (dir_ / "lean.vrm").string();
+  test::expectInputErrorWith([&] { saveRoadmap(lean, lean_path); }, "loaded without its grids");
+  EXPECT_FALSE(std::filesystem::exists(lean_path));
+  Roadmap copy = loadRoadmap(good_, nullptr, withoutVoxels());
+  test::expectInputErrorWith([&] { copy.rebuildIndex(); }, "loaded without its grids");
 }
 
 // A region holding a voxel that the occupancy marks occupied is rejected by both ways of loading.

@@ -122,7 +122,8 @@ struct PlanResult {
 /// (about 60 bytes per region) between queries, one set per query running at the same time.
 class RoadmapQuery {
  public:
-  /// @throws InputError if the roadmap's index is not current (rebuildIndex()).
+  /// @throws InputError if the roadmap's index is not current (rebuildIndex()) or it was loaded
+  /// without its grids.
   explicit RoadmapQuery(const Roadmap& roadmap);
   ~RoadmapQuery();
   RoadmapQuery(const RoadmapQuery&) = delete;

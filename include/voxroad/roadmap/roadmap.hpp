@@ -45,7 +45,9 @@ struct MapInfo {
 /// from a component.
 ///
 /// `index` and the component labels are derived from `regions` and `graph`; call
-/// rebuildIndex() after changing either (loadRoadmap does it).
+/// rebuildIndex() after changing either (loadRoadmap does it). A roadmap loaded without its
+/// grids (RoadmapLoadOptions::keep_voxels = false) has `has_grids` false: no Region::voxels, no
+/// index (rebuildIndex() refuses it), and locate() tests every region's box instead.
 ///
 /// Moving a Roadmap copies its graph (Boost's adjacency_list has a copy but no move
 /// constructor): keep one where it was built or loaded, and share it by reference or pointer.
@@ -61,6 +63,7 @@ struct Roadmap {
   std::vector<std::uint64_t> occupancy_bits;
   VoxelRegionIndex index;
   ComponentLabels components;
+  bool has_grids = true;  ///< false: loaded without Region::voxels and index (see above)
 
   /// Sets `map` geometry and `occupancy_bits` from a grid (source, policy and inflation are
   /// left as they are).
@@ -72,7 +75,13 @@ struct Roadmap {
   }
 
   /// Rebuilds the voxel index and the component labels from `regions` and `graph`.
+  /// @throws InputError if the roadmap has no grids (`has_grids` false).
   void rebuildIndex() {
+    if (!has_grids) {
+      throwInputError(
+          "Roadmap::rebuildIndex: the roadmap was loaded without its grids "
+          "(RoadmapLoadOptions::keep_voxels = false); load it with them to build the index");
+    }
     VOXROAD_ASSERT(boost::num_vertices(graph) == regions.size(), "graph and regions disagree");
     index = VoxelRegionIndex(regions, map.voxelCount());
     components = connectedComponents(graph);
@@ -113,10 +122,10 @@ struct Roadmap {
   }
 
   /// Ids (ascending) of the regions whose polytope contains p_world to within tol metres.
-  /// Requires rebuildIndex() to be current, or no index at all (a roadmap loaded without its
-  /// grids, RoadmapLoadOptions::keep_voxels): then every region's box is tested, O(regions).
+  /// Requires rebuildIndex() to be current; without grids (`has_grids` false) every region's box
+  /// is tested against the voxels the index would be asked for, O(regions), same answers.
   std::vector<int> locate(const Vec3& p_world, double tol = kGeometryTolerance) const {
-    if (index.gridVoxels() == 0) return locateInBoxes(p_world, tol);
+    if (!has_grids) return locateInBoxes(p_world, tol);
     return RegionLocator(map.dims, map.resolution_m, map.corner_m, regions, index)
         .locate(p_world, tol);
   }
@@ -132,19 +141,22 @@ struct Roadmap {
   int componentCount() const { return components.count; }
 
  private:
-  // locate() without the index: a polytope lies in its grid, so in its box; tol as RegionLocator.
+  // locate() without the index: the regions whose box meets the voxels RegionLocator would look
+  // at (a polytope lies in its grid, so in its box), then the same polytope test.
   std::vector<int> locateInBoxes(const Vec3& p_world, double tol) const {
+    VOXROAD_ASSERT(tol >= 0.0 && tol < map.resolution_m / 4, "locate tolerance out of range");
     std::vector<int> ids;
+    const std::optional<VoxelRange> near =
+        voxelsNear(map.dims, map.resolution_m, map.corner_m, p_world, tol);
+    if (!near) return ids;
     for (std::size_t r = 0; r < regions.size(); ++r) {
       const VoxelBox& box = regions[r].box;
-      const Vec3 lo = map.corner_m + map.resolution_m * Vec3(box.lo.x, box.lo.y, box.lo.z);
-      const Vec3 hi =
-          map.corner_m + map.resolution_m * Vec3(box.hi.x + 1, box.hi.y + 1, box.hi.z + 1);
-      if (((p_world.array() >= lo.array() - 2 * tol) && (p_world.array() <= hi.array() + 2 * tol))
-              .all() &&
-          regions[r].polytope.contains(p_world, tol)) {
-        ids.push_back(static_cast<int>(r));
-      }
+      const int lo[3] = {box.lo.x, box.lo.y, box.lo.z};
+      const int hi[3] = {box.hi.x, box.hi.y, box.hi.z};
+      bool meets = true;
+      for (int axis = 0; axis < 3; ++axis)
+        meets = meets && lo[axis] <= near->hi[axis] && near->lo[axis] <= hi[axis];
+      if (meets && regions[r].polytope.contains(p_world, tol)) ids.push_back(static_cast<int>(r));
     }
     return ids;
   }

@@ -15,26 +15,29 @@ namespace voxroad {
 inline constexpr std::uint32_t kRoadmapFormatVersion = 2;
 
 /// Writes `roadmap` to `path` (overwriting it).
-/// @throws InputError naming the path if the file cannot be written, or a region that has no
-/// grid voxels (a roadmap loaded with RoadmapLoadOptions::keep_voxels = false).
+/// @throws InputError naming the path if the file cannot be written, if the roadmap was loaded
+/// without its grids (RoadmapLoadOptions::keep_voxels = false) or a region has no grid voxels.
 void saveRoadmap(const Roadmap& roadmap, const std::string& path);
 
 /// What loadRoadmap keeps of a file.
 struct RoadmapLoadOptions {
   /// Keep every region's convex grid (Region::voxels) and build the voxel -> region index.
-  /// false: the grids are still read and checked, but every Region::voxels is left empty and
-  /// the index is not built, so Roadmap::locate tests every region's box instead. For users of
-  /// the polytopes, the graph and the occupancy only: on large maps the grids and the index are
-  /// most of a loaded roadmap (MovingAI BC1: 174 M grid voxels, about 1.4 GB).
+  /// false: the grids are still read and checked, but every Region::voxels is left empty, the
+  /// index is not built and Roadmap::has_grids is false, so Roadmap::locate tests every region's
+  /// box instead; RoadmapQuery, rebuildIndex() and saveRoadmap refuse such a roadmap. For users
+  /// of the polytopes, the graph and the occupancy only: on large maps the grids and the index
+  /// are most of a loaded roadmap (MovingAI BC1: 174 M grid voxels, about 1.4 GB).
   bool keep_voxels = true;
 };
 
-/// Reads a roadmap written by saveRoadmap and rebuilds its index and components. Validates the
-/// whole file before returning; never returns a partial roadmap.
+/// Reads a roadmap written by saveRoadmap and rebuilds its index (unless options.keep_voxels is
+/// false) and components. Validates the whole file before returning, grids included; never
+/// returns a partial roadmap.
 /// @throws InputError naming the path and the problem (missing file, wrong magic, a newer
 /// version, truncation, out-of-range counts or indices, unsorted voxels, non-finite numbers,
 /// non-unit normals, bad edge endpoints, checksum mismatch).
 /// @param version when set, receives the file's format version.
+/// @param options what to keep (default: everything).
 Roadmap loadRoadmap(const std::string& path, std::uint32_t* version = nullptr,
                     const RoadmapLoadOptions& options = {});
 
