@@ -1,47 +1,67 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-add_executable(voxroad
-  voxroad/main.cpp
+# The tool's map input and the helpers around it, also built into the bench-plan module.
+set(voxroad_tool_helpers
   voxroad/heap_pages.cpp
-  voxroad/corridor_commands.cpp
   voxroad/progress.cpp
   voxroad/stats_table.cpp
   voxroad/map_input.cpp
+  voxroad/tool_modules.cpp
+)
+add_executable(voxroad
+  voxroad/main.cpp
+  voxroad/corridor_commands.cpp
   voxroad/roadmap_commands.cpp
   voxroad/export_commands.cpp
+  ${voxroad_tool_helpers}
 )
 target_link_libraries(voxroad PRIVATE voxroad::io voxroad::roadmap voxroad::export CLI11::CLI11 nlohmann_json::nlohmann_json
-                                      voxroad_warnings)
-# Optional readers (built when their packages are found), as modules the tool loads only for a
-# map that needs one (voxroad/reader_modules.hpp): linked in, their libraries took about 46 of
-# the 62 ms of every command's start. In the build tree a module lies next to the tool; installed,
-# in <libdir>/voxroad.
-target_sources(voxroad PRIVATE voxroad/reader_modules.cpp)
-target_link_libraries(voxroad PRIVATE ${CMAKE_DL_LIBS})
+                                      voxroad_warnings ${CMAKE_DL_LIBS})
+
+# Parts with heavy libraries are modules the tool loads only when a command needs one
+# (voxroad/tool_modules.hpp): linked in, the optional readers' libraries took about 46 of the
+# 62 ms of every command's start, OMPL about 11 ms of the rest. In the build tree a module lies
+# next to the tool; installed, in <libdir>/voxroad. `tool_definitions` are the compile
+# definitions of the tool's sources (the module list and where to find them).
 file(RELATIVE_PATH module_dir_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
      ${CMAKE_INSTALL_FULL_LIBDIR}/voxroad)
-target_compile_definitions(voxroad PRIVATE VOXROAD_MODULE_DIR_FROM_BIN="${module_dir_from_bin}")
+set(tool_definitions VOXROAD_MODULE_DIR_FROM_BIN="${module_dir_from_bin}")
+function(voxroad_add_tool_module module)
+  add_library(${module} MODULE ${ARGN})
+  # The static voxroad libraries inside stay private to the module.
+  target_link_options(${module} PRIVATE -Wl,--exclude-libs,ALL)
+  set_target_properties(${module} PROPERTIES PREFIX "" SUFFIX ".so"
+                        LIBRARY_OUTPUT_DIRECTORY $<TARGET_FILE_DIR:voxroad>)
+  add_dependencies(voxroad ${module})
+  install(TARGETS ${module} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/voxroad)
+endfunction()
+
 foreach(backend io_octomap io_pcl io_mesh)
   if(TARGET voxroad_${backend})
     string(TOUPPER ${backend} upper)
     set(module voxroad_${backend}_module)
-    add_library(${module} MODULE voxroad/reader_module.cpp)
+    voxroad_add_tool_module(${module} voxroad/reader_module.cpp)
     target_compile_definitions(${module} PRIVATE VOXROAD_MODULE_${upper}=1)
-    # The static voxroad libraries inside stay private to the module.
     target_link_libraries(${module} PRIVATE voxroad::${backend} voxroad_warnings)
-    target_link_options(${module} PRIVATE -Wl,--exclude-libs,ALL)
-    set_target_properties(${module} PROPERTIES PREFIX "" SUFFIX ".so"
-                          LIBRARY_OUTPUT_DIRECTORY $<TARGET_FILE_DIR:voxroad>)
-    add_dependencies(voxroad ${module})
-    target_compile_definitions(voxroad PRIVATE VOXROAD_HAVE_${upper}=1
-      VOXROAD_MODULE_FILE_${upper}="$<TARGET_FILE_NAME:${module}>")
-    install(TARGETS ${module} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/voxroad)
+    list(APPEND tool_definitions VOXROAD_HAVE_${upper}=1
+         VOXROAD_MODULE_FILE_${upper}="$<TARGET_FILE_NAME:${module}>")
   endif()
 endforeach()
+
 if(TARGET voxroad_ompl)
-  target_sources(voxroad PRIVATE voxroad/plan_commands.cpp voxroad/plan_bench.cpp)
+  # `voxroad plan` uses no OMPL symbol (the roadmap query is OMPL-free): with --as-needed the
+  # tool does not load libompl, which only the bench-plan module needs.
+  target_sources(voxroad PRIVATE voxroad/plan_commands.cpp)
   target_link_libraries(voxroad PRIVATE voxroad::ompl)
-  target_compile_definitions(voxroad PRIVATE VOXROAD_HAVE_OMPL=1)
+  target_link_options(voxroad PRIVATE -Wl,--as-needed)
+  voxroad_add_tool_module(voxroad_plan_bench_module voxroad/plan_bench.cpp ${voxroad_tool_helpers})
+  target_link_libraries(voxroad_plan_bench_module PRIVATE voxroad::ompl voxroad::io
+                        voxroad::roadmap CLI11::CLI11 nlohmann_json::nlohmann_json voxroad_warnings
+                        ${CMAKE_DL_LIBS})
+  list(APPEND tool_definitions VOXROAD_HAVE_OMPL=1
+       VOXROAD_MODULE_FILE_PLAN_BENCH="$<TARGET_FILE_NAME:voxroad_plan_bench_module>")
+  target_compile_definitions(voxroad_plan_bench_module PRIVATE ${tool_definitions})
 endif()
+target_compile_definitions(voxroad PRIVATE ${tool_definitions})
 install(TARGETS voxroad RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -144,6 +144,12 @@ if(TARGET voxroad)
                      plan forest.vrm --from 3 6 6 --to 47 6 6 --heuristic-weight 0.5)
     set_tests_properties(cli_plan_path cli_plan_bad_weight
                          PROPERTIES FIXTURES_REQUIRED forest_roadmap)
+    # `bench plan` runs in its module (the only part of the tool that needs OMPL).
+    voxroad_cli_case(bench_plan_module 0 "voxroad +2/2 .*RRTConnect\\+simplify 0.02s +[0-2]/2"
+                     bench plan --maps ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --queries 2
+                     --budget-s 0.02 --planners voxroad,rrt_connect -q)
+    voxroad_cli_case(bench_plan_missing_map nonzero "'missing.nrrd' is neither a file nor a folder"
+                     bench plan --maps missing.nrrd -q)
   endif()
 endif()
 

@@ -16,7 +16,7 @@
 #include <sstream>
 
 #include "heap_pages.hpp"
-#include "reader_modules.hpp"
+#include "tool_modules.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/grid/forest_generator.hpp"
 #include "voxroad/io/floorplan.hpp"

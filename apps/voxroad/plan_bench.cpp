@@ -1,5 +1,6 @@
 // `voxroad bench plan`: roadmap queries against OMPL's sampling planners and voxel A* on the
-// same queries, validity checker and motion validator (docs/benchmarks.md §3).
+// same queries, validity checker and motion validator (docs/benchmarks.md §3). Built as a module
+// that the tool loads for this command only (plan_bench.hpp): nothing else needs OMPL.
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/PathGeometric.h>
@@ -23,13 +24,15 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "commands.hpp"
 #include "map_input.hpp"
-#include "plan_commands.hpp"
+#include "plan_bench.hpp"
 #include "progress.hpp"
 #include "stats_table.hpp"
+#include "tool_modules.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/grid/voxel_astar.hpp"
 #include "voxroad/io/movingai.hpp"
@@ -39,8 +42,6 @@
 #include "voxroad/roadmap/build_roadmap.hpp"
 
 namespace voxroad::cli {
-
-void registerPlanBench(CLI::App& bench, const GlobalOptions& global);
 
 namespace {
 
@@ -340,28 +341,6 @@ TextTable makeTable() {
                     "min speedup"});
 }
 
-struct PlanBenchArgs {
-  std::vector<std::string> maps;
-  int queries = 20;
-  std::vector<double> budgets_s{0.1};
-  std::string json;
-  std::string ompl_log;
-  int ompl_log_runs = 10;
-  double robot_radius_m = 0.0;
-  std::vector<std::string> planners;  ///< empty: all
-  int alternatives = PlannerOptions{}.alternatives;
-  double heuristic_weight = PlannerOptions{}.heuristic_weight;
-  bool exact_search = false;
-  bool forward_only = false;
-  MapArgs map;
-};
-
-const std::vector<std::string>& plannerKeys() {
-  static const std::vector<std::string> keys = {"voxroad",  "rrt_connect", "rrt_star",
-                                                "prm_star", "bit_star",    "voxel_astar"};
-  return keys;
-}
-
 void writeOmplLog(const std::string& out, const std::shared_ptr<const Roadmap>& rm, const Query& q,
                   double budget_s, int runs, const std::string& map_name) {
   og::SimpleSetup ss(makePositionSpace(*rm));
@@ -389,216 +368,182 @@ void writeOmplLog(const std::string& out, const std::shared_ptr<const Roadmap>& 
 
 }  // namespace
 
-void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
-  auto a = std::make_shared<PlanBenchArgs>();
-  a->map.crop_margin_voxels = 5;
-  CLI::App* bp = bench.add_subcommand(
-      "plan", "Roadmap queries vs OMPL RRTConnect / RRT* / PRM* / BIT* and voxel A*");
-  bp->add_option("--maps", a->maps,
-                 "Map files or folders of map files (.3dmap with .3dmap.3dscen, .nrrd, ...)")
-      ->required();
-  addMapReadOptions(*bp, a->map);
-  bp->add_option("--queries", a->queries,
-                 "Queries per map (N MovingAI scenarios evenly spaced over the file)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  bp->add_option("--budget-s", a->budgets_s, "Time budgets of the OMPL planners (s)")
-      ->delimiter(',')
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  bp->add_option("--robot-radius", a->robot_radius_m, "Obstacle inflation (m)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  bp->add_option("--planners", a->planners,
-                 "Methods to run (default: all): voxroad, rrt_connect, rrt_star, prm_star, "
-                 "bit_star, voxel_astar")
-      ->delimiter(',')
-      ->check(CLI::IsMember(plannerKeys()));
-  bp->add_option("--alternatives", a->alternatives,
-                 "voxroad: re-searches with refined transition points")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  bp->add_option("--heuristic-weight", a->heuristic_weight,
-                 "voxroad: weight >= 1 on the search heuristic (1: plain A*)")
-      ->capture_default_str();
-  bp->add_flag("--exact-search", a->exact_search,
-               "voxroad: A* with one state per (edge, direction) instead of per region");
-  bp->add_flag("--forward-only", a->forward_only,
-               "voxroad: always search from the start (no choice of direction)");
-  bp->add_option("--json", a->json, "Write the results as JSON");
-  bp->add_option("--ompl-log", a->ompl_log,
-                 "Write OMPL's benchmark log (Planner Arena) for the first map's middle query");
-  bp->add_option("--ompl-log-runs", a->ompl_log_runs, "Runs per planner in the OMPL log")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  bp->callback([a, &global]() {
-    ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
-    const std::vector<std::pair<OmplKind, std::string>> kinds = {
-        {OmplKind::kRrtConnect, "rrt_connect"},
-        {OmplKind::kRrtStar, "rrt_star"},
-        {OmplKind::kPrmStar, "prm_star"},
-        {OmplKind::kBitStar, "bit_star"}};
-    const std::vector<std::string> labels = {"RRTConnect+simplify", "RRT*", "PRM*", "BIT*"};
-    const auto wanted = [a](const std::string& key) {
-      return a->planners.empty() ||
-             std::find(a->planners.begin(), a->planners.end(), key) != a->planners.end();
-    };
-    json out = {{"benchmark", "plan"},
-                {"threads", 1},
-                {"queries_per_map", a->queries},
-                {"budgets_s", a->budgets_s},
-                {"crop_margin_voxels", a->map.crop_margin_voxels},
-                {"voxroad_options",
-                 {{"alternatives", a->alternatives},
-                  {"heuristic_weight", a->heuristic_weight},
-                  {"exact_transition_search", a->exact_search},
-                  {"choose_direction", !a->forward_only}}},
-                {"maps", json::array()}};
-    std::vector<std::string> keys;
-    std::vector<Summary> pooled;
-    std::vector<MethodRun> templates;
-    for (const std::string& file : listMapFiles(a->maps, isMapFile, "map")) {
-      MapArgs ma = a->map;
-      ma.path = file;
-      const std::string name = mapName(ma);
-      const OccupancyGrid map = loadMap(ma);
-      RoadmapOptions ro;
-      ro.robot_radius_m = a->robot_radius_m;
-      ro.source = file;
-      RoadmapStats stats;
-      const Roadmap built = buildRoadmap(map, ro, &stats);
-      // Not owning: `built` outlives everything of this map that holds the pointer, and moving
-      // it into a shared Roadmap would copy its graph.
-      const std::shared_ptr<const Roadmap> rm(std::shared_ptr<const Roadmap>(), &built);
-      const OccupancyGrid grid = rm->occupancyGrid();
-      const SegmentChecker checker(*rm);
-      const RoadmapQuery query(*rm);
-      bool movingai = false;
-      std::vector<Query> queries = makeQueries(file, *rm, grid, a->queries, &movingai);
+void runPlanBench(const PlanBenchArgs& args, const GlobalOptions& global) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  const std::vector<std::pair<OmplKind, std::string>> kinds = {
+      {OmplKind::kRrtConnect, "rrt_connect"},
+      {OmplKind::kRrtStar, "rrt_star"},
+      {OmplKind::kPrmStar, "prm_star"},
+      {OmplKind::kBitStar, "bit_star"}};
+  const std::vector<std::string> labels = {"RRTConnect+simplify", "RRT*", "PRM*", "BIT*"};
+  const auto wanted = [&args](const std::string& key) {
+    return args.planners.empty() ||
+           std::find(args.planners.begin(), args.planners.end(), key) != args.planners.end();
+  };
+  json out = {{"benchmark", "plan"},
+              {"threads", 1},
+              {"queries_per_map", args.queries},
+              {"budgets_s", args.budgets_s},
+              {"crop_margin_voxels", args.map.crop_margin_voxels},
+              {"voxroad_options",
+               {{"alternatives", args.alternatives},
+                {"heuristic_weight", args.heuristic_weight},
+                {"exact_transition_search", args.exact_search},
+                {"choose_direction", !args.forward_only}}},
+              {"maps", json::array()}};
+  std::vector<std::string> keys;
+  std::vector<Summary> pooled;
+  std::vector<MethodRun> templates;
+  for (const std::string& file : listMapFiles(args.maps, isMapFile, "map")) {
+    MapArgs ma = args.map;
+    ma.path = file;
+    const std::string name = mapName(ma);
+    const OccupancyGrid map = loadMap(ma);
+    RoadmapOptions ro;
+    ro.robot_radius_m = args.robot_radius_m;
+    ro.source = file;
+    RoadmapStats stats;
+    const Roadmap built = buildRoadmap(map, ro, &stats);
+    // Not owning: `built` outlives everything of this map that holds the pointer, and moving
+    // it into a shared Roadmap would copy its graph.
+    const std::shared_ptr<const Roadmap> rm(std::shared_ptr<const Roadmap>(), &built);
+    const OccupancyGrid grid = rm->occupancyGrid();
+    const SegmentChecker checker(*rm);
+    const RoadmapQuery query(*rm);
+    bool movingai = false;
+    std::vector<Query> queries = makeQueries(file, *rm, grid, args.queries, &movingai);
 
-      // Voxel A* on the roadmap's occupancy (also the reference length of random pairs).
-      MethodRun astar{"voxel_astar", "voxel A*", false, 0.0, {}};
-      for (Query& q : queries) {
-        if (!wanted("voxel_astar") && movingai) break;
-        Outcome o;
-        const Clock::time_point t0 = Clock::now();
-        const std::optional<VoxelPath> p =
-            voxelAStar(grid, grid.voxelOf(q.start), grid.voxelOf(q.goal));
-        o.ms = msSince(t0);
-        if (p) {
-          o.solved = true;
-          o.length_m = p->length_m;
-          std::vector<Vec3> pts;
-          for (const Voxel& v : p->voxels)
-            pts.push_back(grid.cornerM() +
-                          grid.resolutionM() * Vec3(v.x + 0.5, v.y + 0.5, v.z + 0.5));
-          pts.front() = q.start;
-          pts.back() = q.goal;
-          o.recheck_ok = pathIsFree(checker, pts);
-          if (!movingai) q.optimal_m = p->length_m;
-        } else if (!movingai) {
-          q.optimal_m = -1.0;
-        }
-        astar.outcomes.push_back(o);
+    // Voxel A* on the roadmap's occupancy (also the reference length of random pairs).
+    MethodRun astar{"voxel_astar", "voxel A*", false, 0.0, {}};
+    for (Query& q : queries) {
+      if (!wanted("voxel_astar") && movingai) break;
+      Outcome o;
+      const Clock::time_point t0 = Clock::now();
+      const std::optional<VoxelPath> p =
+          voxelAStar(grid, grid.voxelOf(q.start), grid.voxelOf(q.goal));
+      o.ms = msSince(t0);
+      if (p) {
+        o.solved = true;
+        o.length_m = p->length_m;
+        std::vector<Vec3> pts;
+        for (const Voxel& v : p->voxels)
+          pts.push_back(grid.cornerM() +
+                        grid.resolutionM() * Vec3(v.x + 0.5, v.y + 0.5, v.z + 0.5));
+        pts.front() = q.start;
+        pts.back() = q.goal;
+        o.recheck_ok = pathIsFree(checker, pts);
+        if (!movingai) q.optimal_m = p->length_m;
+      } else if (!movingai) {
+        q.optimal_m = -1.0;
       }
-
-      MethodRun vox{"voxroad", "voxroad", false, 0.0, {}};
-      PlannerOptions po;
-      po.alternatives = a->alternatives;
-      po.heuristic_weight = a->heuristic_weight;
-      po.exact_transition_search = a->exact_search;
-      po.choose_direction = !a->forward_only;
-      po.validate();
-      for (const Query& q : queries) {
-        Outcome o;
-        const Clock::time_point t0 = Clock::now();
-        const PlanResult r = query.plan(q.start, q.goal, po);
-        o.ms = msSince(t0);
-        o.unreachable = r.status == PlanStatus::kUnreachable;
-        if (r.status == PlanStatus::kSolved) {
-          o.solved = true;
-          o.length_m = polylineLength(r.waypoints);
-          o.recheck_ok = pathIsFree(checker, r.waypoints);
-        }
-        vox.outcomes.push_back(o);
-      }
-
-      std::vector<MethodRun> runs;
-      if (wanted("voxroad")) runs.push_back(vox);
-      auto si = std::make_shared<ob::SpaceInformation>(makePositionSpace(*rm));
-      setVoxelCheckers(si, rm);
-      si->setup();
-      std::size_t ompl_kinds = 0;
-      for (const auto& kind : kinds)
-        ompl_kinds += wanted(kind.second) ? 1 : 0;
-      ProgressBar bar("plan " + name, a->budgets_s.size() * ompl_kinds * queries.size(),
-                      !global.quiet);
-      std::size_t done = 0;
-      for (double budget : a->budgets_s) {
-        for (std::size_t k = 0; k < kinds.size(); ++k) {
-          if (!wanted(kinds[k].second)) continue;
-          const bool thr =
-              kinds[k].first == OmplKind::kRrtStar || kinds[k].first == OmplKind::kBitStar;
-          const std::string suffix = a->budgets_s.size() > 1 ? "_" + budgetText(budget) : "";
-          MethodRun m{
-              kinds[k].second + suffix, labels[k] + " " + budgetText(budget), thr, budget, {}};
-          for (std::size_t i = 0; i < queries.size(); ++i) {
-            const double threshold =
-                thr && vox.outcomes[i].solved ? vox.outcomes[i].length_m : -1.0;
-            m.outcomes.push_back(
-                runOmpl(kinds[k].first, si, checker, queries[i], budget, threshold));
-            bar.update(++done);
-          }
-          runs.push_back(std::move(m));
-        }
-      }
-      bar.finish();
-      if (wanted("voxel_astar")) runs.push_back(astar);
-
-      if (!a->ompl_log.empty() && out["maps"].empty() && !queries.empty()) {
-        writeOmplLog(a->ompl_log, rm, queries[queries.size() / 2], a->budgets_s.front(),
-                     a->ompl_log_runs, name);
-      }
-
-      out["maps"].push_back(name);
-      TextTable table = makeTable();
-      for (std::size_t m = 0; m < runs.size(); ++m) {
-        Summary s;
-        accumulate(s, queries, runs[m], &vox);
-        addTableRow(table, s, runs[m]);
-        json j = summaryJson(s, runs[m]);
-        if (runs[m].key == "voxroad") {
-          j["build_ms"] = stats.total_ms;
-          j["regions"] = stats.regions;
-          j["edges"] = stats.edges;
-        }
-        out["methods"][runs[m].key]["per_map"][name] = j;
-        if (pooled.size() <= m) {
-          pooled.emplace_back();
-          templates.push_back(runs[m]);
-        }
-        accumulate(pooled[m], queries, runs[m], &vox);
-      }
-      std::cout << format(
-          "map %s: %d x %d x %d voxels of %g m%s, %d regions, %lld edges, build "
-          "%.1f ms; %zu %s\n\n",
-          name.c_str(), map.nx(), map.ny(), map.nz(), map.resolutionM(),
-          movingai ? format(" (cropped, margin %d)", ma.crop_margin_voxels).c_str() : "",
-          stats.regions, static_cast<long long>(stats.edges), stats.total_ms, queries.size(),
-          movingai ? "MovingAI scenarios (reference: optimal_length)"
-                   : "random free voxel-centre pairs (reference: voxel A*)");
-      table.print(std::cout);
-      std::cout << "\n";
+      astar.outcomes.push_back(o);
     }
-    for (std::size_t m = 0; m < pooled.size(); ++m)
-      out["methods"][templates[m].key]["summary"] = summaryJson(pooled[m], templates[m]);
-    if (!a->json.empty()) {
-      std::ofstream f(a->json);
-      if (!f) throwInputError("--json: cannot write '", a->json, "'");
-      f << out.dump(2) << "\n";
-      if (!f) throwInputError("--json: error while writing '", a->json, "'");
+
+    MethodRun vox{"voxroad", "voxroad", false, 0.0, {}};
+    PlannerOptions po;
+    po.alternatives = args.alternatives;
+    po.heuristic_weight = args.heuristic_weight;
+    po.exact_transition_search = args.exact_search;
+    po.choose_direction = !args.forward_only;
+    po.validate();
+    for (const Query& q : queries) {
+      Outcome o;
+      const Clock::time_point t0 = Clock::now();
+      const PlanResult r = query.plan(q.start, q.goal, po);
+      o.ms = msSince(t0);
+      o.unreachable = r.status == PlanStatus::kUnreachable;
+      if (r.status == PlanStatus::kSolved) {
+        o.solved = true;
+        o.length_m = polylineLength(r.waypoints);
+        o.recheck_ok = pathIsFree(checker, r.waypoints);
+      }
+      vox.outcomes.push_back(o);
     }
-  });
+
+    std::vector<MethodRun> runs;
+    if (wanted("voxroad")) runs.push_back(vox);
+    auto si = std::make_shared<ob::SpaceInformation>(makePositionSpace(*rm));
+    setVoxelCheckers(si, rm);
+    si->setup();
+    std::size_t ompl_kinds = 0;
+    for (const auto& kind : kinds)
+      ompl_kinds += wanted(kind.second) ? 1 : 0;
+    ProgressBar bar("plan " + name, args.budgets_s.size() * ompl_kinds * queries.size(),
+                    !global.quiet);
+    std::size_t done = 0;
+    for (double budget : args.budgets_s) {
+      for (std::size_t k = 0; k < kinds.size(); ++k) {
+        if (!wanted(kinds[k].second)) continue;
+        const bool thr =
+            kinds[k].first == OmplKind::kRrtStar || kinds[k].first == OmplKind::kBitStar;
+        const std::string suffix = args.budgets_s.size() > 1 ? "_" + budgetText(budget) : "";
+        MethodRun m{
+            kinds[k].second + suffix, labels[k] + " " + budgetText(budget), thr, budget, {}};
+        for (std::size_t i = 0; i < queries.size(); ++i) {
+          const double threshold = thr && vox.outcomes[i].solved ? vox.outcomes[i].length_m : -1.0;
+          m.outcomes.push_back(runOmpl(kinds[k].first, si, checker, queries[i], budget, threshold));
+          bar.update(++done);
+        }
+        runs.push_back(std::move(m));
+      }
+    }
+    bar.finish();
+    if (wanted("voxel_astar")) runs.push_back(astar);
+
+    if (!args.ompl_log.empty() && out["maps"].empty() && !queries.empty()) {
+      writeOmplLog(args.ompl_log, rm, queries[queries.size() / 2], args.budgets_s.front(),
+                   args.ompl_log_runs, name);
+    }
+
+    out["maps"].push_back(name);
+    TextTable table = makeTable();
+    for (std::size_t m = 0; m < runs.size(); ++m) {
+      Summary s;
+      accumulate(s, queries, runs[m], &vox);
+      addTableRow(table, s, runs[m]);
+      json j = summaryJson(s, runs[m]);
+      if (runs[m].key == "voxroad") {
+        j["build_ms"] = stats.total_ms;
+        j["regions"] = stats.regions;
+        j["edges"] = stats.edges;
+      }
+      out["methods"][runs[m].key]["per_map"][name] = j;
+      if (pooled.size() <= m) {
+        pooled.emplace_back();
+        templates.push_back(runs[m]);
+      }
+      accumulate(pooled[m], queries, runs[m], &vox);
+    }
+    std::cout << format(
+        "map %s: %d x %d x %d voxels of %g m%s, %d regions, %lld edges, build "
+        "%.1f ms; %zu %s\n\n",
+        name.c_str(), map.nx(), map.ny(), map.nz(), map.resolutionM(),
+        movingai ? format(" (cropped, margin %d)", ma.crop_margin_voxels).c_str() : "",
+        stats.regions, static_cast<long long>(stats.edges), stats.total_ms, queries.size(),
+        movingai ? "MovingAI scenarios (reference: optimal_length)"
+                 : "random free voxel-centre pairs (reference: voxel A*)");
+    table.print(std::cout);
+    std::cout << "\n";
+  }
+  for (std::size_t m = 0; m < pooled.size(); ++m)
+    out["methods"][templates[m].key]["summary"] = summaryJson(pooled[m], templates[m]);
+  if (!args.json.empty()) {
+    std::ofstream f(args.json);
+    if (!f) throwInputError("--json: cannot write '", args.json, "'");
+    f << out.dump(2) << "\n";
+    if (!f) throwInputError("--json: error while writing '", args.json, "'");
+  }
 }
 
 }  // namespace voxroad::cli
+
+// The module's entry point (tool_modules.hpp).
+extern "C" __attribute__((visibility("default"))) bool voxroad_run_plan_bench_v1(
+    const voxroad::cli::PlanBenchArgs& args, const voxroad::cli::GlobalOptions& global,
+    voxroad::cli::ModuleError& error) {
+  return voxroad::cli::runInModule(error, [&] { voxroad::cli::runPlanBench(args, global); });
+}
+static_assert(std::is_same_v<decltype(&voxroad_run_plan_bench_v1),
+                             voxroad::cli::ModuleEntry<voxroad::cli::PlanBenchArgs,
+                                                       voxroad::cli::GlobalOptions>>,
+              "the entry point must match the tool's ModuleEntry");

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "plan_bench.hpp"
+#include "tool_modules.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/plan/roadmap_query.hpp"
 #include "voxroad/roadmap/roadmap_file.hpp"
@@ -85,6 +87,53 @@ json resultJson(const PlanResult& r) {
 }
 
 }  // namespace
+
+void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
+  auto a = std::make_shared<PlanBenchArgs>();
+  a->map.crop_margin_voxels = 5;
+  CLI::App* bp = bench.add_subcommand(
+      "plan", "Roadmap queries vs OMPL RRTConnect / RRT* / PRM* / BIT* and voxel A*");
+  bp->add_option("--maps", a->maps,
+                 "Map files or folders of map files (.3dmap with .3dmap.3dscen, .nrrd, ...)")
+      ->required();
+  addMapReadOptions(*bp, a->map);
+  bp->add_option("--queries", a->queries,
+                 "Queries per map (N MovingAI scenarios evenly spaced over the file)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  bp->add_option("--budget-s", a->budgets_s, "Time budgets of the OMPL planners (s)")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  bp->add_option("--robot-radius", a->robot_radius_m, "Obstacle inflation (m)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  bp->add_option("--planners", a->planners,
+                 "Methods to run (default: all): voxroad, rrt_connect, rrt_star, prm_star, "
+                 "bit_star, voxel_astar")
+      ->delimiter(',')
+      ->check(CLI::IsMember(plannerKeys()));
+  bp->add_option("--alternatives", a->alternatives,
+                 "voxroad: re-searches with refined transition points")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  bp->add_option("--heuristic-weight", a->heuristic_weight,
+                 "voxroad: weight >= 1 on the search heuristic (1: plain A*)")
+      ->capture_default_str();
+  bp->add_flag("--exact-search", a->exact_search,
+               "voxroad: A* with one state per (edge, direction) instead of per region");
+  bp->add_flag("--forward-only", a->forward_only,
+               "voxroad: always search from the start (no choice of direction)");
+  bp->add_option("--json", a->json, "Write the results as JSON");
+  bp->add_option("--ompl-log", a->ompl_log,
+                 "Write OMPL's benchmark log (Planner Arena) for the first map's middle query");
+  bp->add_option("--ompl-log-runs", a->ompl_log_runs, "Runs per planner in the OMPL log")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  bp->callback([a, &global]() {
+    runThroughModule(VOXROAD_MODULE_FILE_PLAN_BENCH, "voxroad_run_plan_bench_v1", *a, global);
+  });
+}
 
 void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& global) {
   registerPlanBench(bench, global);

@@ -12,7 +12,8 @@ namespace voxroad::cli {
 /// [--alternatives K]`. Also registers `voxroad bench plan` on `bench`.
 void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& global);
 
-/// `voxroad bench plan`: roadmap queries against OMPL planners and voxel A* (plan_bench.cpp).
+/// `voxroad bench plan`: roadmap queries against OMPL planners and voxel A*, run in its module
+/// (plan_bench.hpp).
 void registerPlanBench(CLI::App& bench, const GlobalOptions& global);
 
 }  // namespace voxroad::cli

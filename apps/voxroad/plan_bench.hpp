@@ -1,0 +1,42 @@
+// `voxroad bench plan`: its options, parsed by the tool, and its body, which runs in the module
+// voxroad_plan_bench_module.so (plan_bench.cpp, tool_modules.hpp), the only part of the tool
+// that needs OMPL.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "map_input.hpp"
+#include "voxroad/plan/roadmap_query.hpp"
+
+namespace voxroad::cli {
+
+/// The options of `voxroad bench plan`.
+struct PlanBenchArgs {
+  std::vector<std::string> maps;
+  int queries = 20;
+  std::vector<double> budgets_s{0.1};
+  std::string json;
+  std::string ompl_log;
+  int ompl_log_runs = 10;
+  double robot_radius_m = 0.0;
+  std::vector<std::string> planners;  ///< empty: all
+  int alternatives = PlannerOptions{}.alternatives;
+  double heuristic_weight = PlannerOptions{}.heuristic_weight;
+  bool exact_search = false;
+  bool forward_only = false;
+  MapArgs map;
+};
+
+inline const std::vector<std::string>& plannerKeys() {
+  static const std::vector<std::string> keys = {"voxroad",  "rrt_connect", "rrt_star",
+                                                "prm_star", "bit_star",    "voxel_astar"};
+  return keys;
+}
+
+/// Runs `voxroad bench plan` (in the module).
+/// @throws InputError for a bad map or option.
+void runPlanBench(const PlanBenchArgs& args, const GlobalOptions& global);
+
+}  // namespace voxroad::cli
