@@ -29,9 +29,11 @@ file(RELATIVE_PATH module_dir_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
 set(tool_definitions VOXROAD_MODULE_DIR_FROM_BIN="${module_dir_from_bin}")
 function(voxroad_add_tool_module module)
   add_library(${module} MODULE ${ARGN})
-  # The static voxroad libraries inside stay private to the module.
+  # Only the entry point is exported: the module's own code is hidden, and so are the static
+  # voxroad libraries inside.
   target_link_options(${module} PRIVATE -Wl,--exclude-libs,ALL)
   set_target_properties(${module} PROPERTIES PREFIX "" SUFFIX ".so"
+                        CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
                         LIBRARY_OUTPUT_DIRECTORY $<TARGET_FILE_DIR:voxroad>)
   add_dependencies(voxroad ${module})
   install(TARGETS ${module} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/voxroad)
@@ -50,8 +52,9 @@ foreach(backend io_octomap io_pcl io_mesh)
 endforeach()
 
 if(TARGET voxroad_ompl)
-  # `voxroad plan` uses no OMPL symbol (the roadmap query is OMPL-free): with --as-needed the
-  # tool does not load libompl, which only the bench-plan module needs.
+  # `voxroad plan` uses no OMPL symbol (the roadmap query is OMPL-free), so linked as needed
+  # (Debian's compiler does so by default; explicit for other toolchains) the tool does not load
+  # libompl, which only the bench-plan module needs. The test tool_needs_no_ompl checks it.
   target_sources(voxroad PRIVATE voxroad/plan_commands.cpp)
   target_link_libraries(voxroad PRIVATE voxroad::ompl)
   target_link_options(voxroad PRIVATE -Wl,--as-needed)

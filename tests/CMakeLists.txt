@@ -55,6 +55,7 @@ add_test(NAME consumer_find_package
     "-DCONSUMER_GENERATOR=${CMAKE_GENERATOR}"
     "-DCONSUMER_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
     "-DEXPECT_PCL_MODULE=$<TARGET_EXISTS:voxroad_io_pcl_module>"
+    "-DEXPECT_PLAN_MODULE=$<TARGET_EXISTS:voxroad_plan_bench_module>"
     -P "${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake")
 set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 600 LABELS consumer)
 
@@ -148,8 +149,12 @@ if(TARGET voxroad)
     voxroad_cli_case(bench_plan_module 0 "voxroad +2/2 .*RRTConnect\\+simplify 0.02s +[0-2]/2"
                      bench plan --maps ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --queries 2
                      --budget-s 0.02 --planners voxroad,rrt_connect -q)
-    voxroad_cli_case(bench_plan_missing_map nonzero "'missing.nrrd' is neither a file nor a folder"
+    voxroad_cli_case(bench_plan_missing_map 2 "'missing.nrrd' is neither a file nor a folder"
                      bench plan --maps missing.nrrd -q)
+    # Only the bench-plan module needs OMPL: the tool itself must not load it.
+    add_test(NAME tool_needs_no_ompl
+             COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${CMAKE_OBJDUMP} -DBINARY=$<TARGET_FILE:voxroad>
+                     -DFORBIDDEN=libompl -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/check_not_needed.cmake)
   endif()
 endif()
 

@@ -543,7 +543,5 @@ extern "C" __attribute__((visibility("default"))) bool voxroad_run_plan_bench_v1
     voxroad::cli::ModuleError& error) {
   return voxroad::cli::runInModule(error, [&] { voxroad::cli::runPlanBench(args, global); });
 }
-static_assert(std::is_same_v<decltype(&voxroad_run_plan_bench_v1),
-                             voxroad::cli::ModuleEntry<voxroad::cli::PlanBenchArgs,
-                                                       voxroad::cli::GlobalOptions>>,
-              "the entry point must match the tool's ModuleEntry");
+static_assert(std::is_same_v<decltype(&voxroad_run_plan_bench_v1), voxroad::cli::PlanBenchEntry>,
+              "the entry point must match the tool's PlanBenchEntry");

@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "map_input.hpp"
+#include "tool_modules.hpp"
 #include "voxroad/plan/roadmap_query.hpp"
 
 namespace voxroad::cli {
@@ -29,6 +30,7 @@ struct PlanBenchArgs {
   MapArgs map;
 };
 
+/// The names --planners accepts.
 inline const std::vector<std::string>& plannerKeys() {
   static const std::vector<std::string> keys = {"voxroad",  "rrt_connect", "rrt_star",
                                                 "prm_star", "bit_star",    "voxel_astar"};
@@ -38,5 +40,9 @@ inline const std::vector<std::string>& plannerKeys() {
 /// Runs `voxroad bench plan` (in the module).
 /// @throws InputError for a bad map or option.
 void runPlanBench(const PlanBenchArgs& args, const GlobalOptions& global);
+
+/// The module's entry point, which runs runPlanBench.
+using PlanBenchEntry = ModuleEntry<PlanBenchArgs, GlobalOptions>;
+inline constexpr const char* kPlanBenchEntry = "voxroad_run_plan_bench_v1";
 
 }  // namespace voxroad::cli

@@ -131,7 +131,7 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   bp->callback([a, &global]() {
-    runThroughModule(VOXROAD_MODULE_FILE_PLAN_BENCH, "voxroad_run_plan_bench_v1", *a, global);
+    runThroughModule<PlanBenchEntry>(VOXROAD_MODULE_FILE_PLAN_BENCH, kPlanBenchEntry, *a, global);
   });
 }
 

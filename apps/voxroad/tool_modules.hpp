@@ -17,7 +17,7 @@
 
 namespace voxroad::cli {
 
-/// What an entry point reports when its reader throws.
+/// What an entry point reports when its work throws.
 struct ModuleError {
   bool input_error = false;  ///< an InputError (bad file or option), else another exception
   std::string message;
@@ -72,10 +72,11 @@ OccupancyGrid readThroughModule(const std::string& file, const char* symbol,
   return grid;
 }
 
-/// Runs a command through its module, or throws its exception again.
-template <class... Args>
+/// Runs a command through its module's entry point of type Entry (a ModuleEntry, named by the
+/// caller so that the arguments are checked against it), or throws its exception again.
+template <class Entry, class... Args>
 void runThroughModule(const std::string& file, const char* symbol, const Args&... args) {
-  const auto entry = reinterpret_cast<ModuleEntry<Args...>>(moduleEntry(file, symbol));
+  const auto entry = reinterpret_cast<Entry>(moduleEntry(file, symbol));
   ModuleError error;
   if (!entry(args..., error)) rethrow(error);
 }

@@ -4,7 +4,8 @@
 #
 # Run as: cmake -DVOXROAD_BINARY_DIR=... -DCONSUMER_SOURCE_DIR=... -DCONSUMER_WORK_DIR=...
 #               -DCONSUMER_PREFIX=... [-DCONSUMER_CONFIG=Release] [-DCONSUMER_GENERATOR=...]
-#               [-DCONSUMER_CXX_COMPILER=...] [-DEXPECT_PCL_MODULE=1] -P run_consumer_test.cmake
+#               [-DCONSUMER_CXX_COMPILER=...] [-DEXPECT_PCL_MODULE=1]
+#               [-DEXPECT_PLAN_MODULE=1] -P run_consumer_test.cmake
 cmake_minimum_required(VERSION 3.16)
 
 foreach(var VOXROAD_BINARY_DIR CONSUMER_SOURCE_DIR CONSUMER_WORK_DIR CONSUMER_PREFIX)
@@ -101,6 +102,20 @@ if(pcl_module)
     --resolution 0.5 -o "${CONSUMER_WORK_DIR}/cloud.vrm" -q)
   if(NOT step_output MATCHES "components: graph 1, free space 1 \\(ok\\)")
     message(FATAL_ERROR "consumer test: unexpected output of the installed tool:\n${step_output}")
+  endif()
+endif()
+# (f) the installed tool runs `bench plan` through its installed module (if this build has one).
+file(GLOB plan_module "${CONSUMER_PREFIX}/lib*/voxroad/voxroad_plan_bench_module.so")
+if(EXPECT_PLAN_MODULE AND NOT plan_module)
+  message(FATAL_ERROR "consumer test: voxroad_plan_bench_module.so was built but not installed "
+                      "in ${CONSUMER_PREFIX}/lib*/voxroad")
+endif()
+if(plan_module)
+  run_step("installed voxroad runs bench plan through its module"
+    "${CONSUMER_PREFIX}/bin/voxroad" bench plan --maps
+    "${CONSUMER_SOURCE_DIR}/../../maps/tb3_sandbox.yaml" --queries 1 --planners voxroad -q)
+  if(NOT step_output MATCHES "voxroad +1/1")
+    message(FATAL_ERROR "consumer test: unexpected bench plan output:\n${step_output}")
   endif()
 endif()
 message(STATUS "consumer test: passed\n${consumer_output}")
