@@ -90,32 +90,29 @@ if(NOT step_output MATCHES "voxroad consumer: .*: ok")
 endif()
 set(consumer_output "${step_output}")
 
-# (e) the installed tool finds its installed reader modules (if this build has the PCL one).
-file(GLOB pcl_module "${CONSUMER_PREFIX}/lib*/voxroad/voxroad_io_pcl_module.so")
-if(EXPECT_PCL_MODULE AND NOT pcl_module)
-  message(FATAL_ERROR "consumer test: voxroad_io_pcl_module.so was built but not installed "
-                      "in ${CONSUMER_PREFIX}/lib*/voxroad")
-endif()
-if(pcl_module)
-  run_step("installed voxroad reads a point cloud through its module"
-    "${CONSUMER_PREFIX}/bin/voxroad" build "${CONSUMER_SOURCE_DIR}/../apps/post_in_box.pcd"
-    --resolution 0.5 -o "${CONSUMER_WORK_DIR}/cloud.vrm" -q)
-  if(NOT step_output MATCHES "components: graph 1, free space 1 \\(ok\\)")
-    message(FATAL_ERROR "consumer test: unexpected output of the installed tool:\n${step_output}")
+# Runs the installed tool with ARGN if its module `file` was installed, and checks that the
+# output matches `regex`; fails if the module was built (`expected`) but not installed.
+function(run_installed_tool name file expected regex)
+  file(GLOB module "${CONSUMER_PREFIX}/lib*/voxroad/${file}")
+  if(expected AND NOT module)
+    message(FATAL_ERROR "consumer test: ${file} was built but not installed "
+                        "in ${CONSUMER_PREFIX}/lib*/voxroad")
   endif()
-endif()
-# (f) the installed tool runs `bench plan` through its installed module (if this build has one).
-file(GLOB plan_module "${CONSUMER_PREFIX}/lib*/voxroad/voxroad_plan_bench_module.so")
-if(EXPECT_PLAN_MODULE AND NOT plan_module)
-  message(FATAL_ERROR "consumer test: voxroad_plan_bench_module.so was built but not installed "
-                      "in ${CONSUMER_PREFIX}/lib*/voxroad")
-endif()
-if(plan_module)
-  run_step("installed voxroad runs bench plan through its module"
-    "${CONSUMER_PREFIX}/bin/voxroad" bench plan --maps
-    "${CONSUMER_SOURCE_DIR}/../../maps/tb3_sandbox.yaml" --queries 1 --planners voxroad -q)
-  if(NOT step_output MATCHES "voxroad +1/1")
-    message(FATAL_ERROR "consumer test: unexpected bench plan output:\n${step_output}")
+  if(module)
+    run_step("${name}" "${CONSUMER_PREFIX}/bin/voxroad" ${ARGN})
+    if(NOT step_output MATCHES "${regex}")
+      message(FATAL_ERROR "consumer test: unexpected output of '${name}':\n${step_output}")
+    endif()
   endif()
-endif()
+endfunction()
+
+# (e) the installed tool finds its installed modules: a point cloud, `bench plan`.
+run_installed_tool("installed voxroad reads a point cloud through its module"
+  voxroad_io_pcl_module.so "${EXPECT_PCL_MODULE}" "components: graph 1, free space 1 \\(ok\\)"
+  build "${CONSUMER_SOURCE_DIR}/../apps/post_in_box.pcd" --resolution 0.5
+  -o "${CONSUMER_WORK_DIR}/cloud.vrm" -q)
+run_installed_tool("installed voxroad runs bench plan through its module"
+  voxroad_plan_bench_module.so "${EXPECT_PLAN_MODULE}" "voxroad +1/1"
+  bench plan --maps "${CONSUMER_SOURCE_DIR}/../../maps/tb3_sandbox.yaml" --queries 1
+  --planners voxroad -q)
 message(STATUS "consumer test: passed\n${consumer_output}")
