@@ -1,23 +1,27 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-# The tool's map input and the helpers around it, also built into the bench-plan module.
-set(voxroad_tool_helpers
+# The tool's map input and the helpers around it, linked into the tool and the bench-plan
+# module (position independent, so that a module can hold them).
+add_library(voxroad_tool_helpers STATIC
   voxroad/heap_pages.cpp
   voxroad/progress.cpp
   voxroad/stats_table.cpp
   voxroad/map_input.cpp
   voxroad/tool_modules.cpp
 )
+set_target_properties(voxroad_tool_helpers PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(voxroad_tool_helpers PUBLIC voxroad::io CLI11::CLI11 ${CMAKE_DL_LIBS}
+                                           PRIVATE voxroad_warnings)
 add_executable(voxroad
   voxroad/main.cpp
   voxroad/corridor_commands.cpp
   voxroad/roadmap_commands.cpp
   voxroad/export_commands.cpp
-  ${voxroad_tool_helpers}
 )
-target_link_libraries(voxroad PRIVATE voxroad::io voxroad::roadmap voxroad::export CLI11::CLI11 nlohmann_json::nlohmann_json
-                                      voxroad_warnings ${CMAKE_DL_LIBS})
+target_link_libraries(voxroad PRIVATE voxroad_tool_helpers voxroad::io voxroad::roadmap
+                                      voxroad::export CLI11::CLI11 nlohmann_json::nlohmann_json
+                                      voxroad_warnings)
 
 # Parts with heavy libraries are modules the tool loads only when a command needs one
 # (voxroad/tool_modules.hpp): linked in, the optional readers' libraries took about 46 of the
@@ -58,13 +62,11 @@ if(TARGET voxroad_ompl)
   target_sources(voxroad PRIVATE voxroad/plan_commands.cpp)
   target_link_libraries(voxroad PRIVATE voxroad::ompl)
   target_link_options(voxroad PRIVATE -Wl,--as-needed)
-  voxroad_add_tool_module(voxroad_plan_bench_module voxroad/plan_bench.cpp ${voxroad_tool_helpers})
-  target_link_libraries(voxroad_plan_bench_module PRIVATE voxroad::ompl voxroad::io
-                        voxroad::roadmap CLI11::CLI11 nlohmann_json::nlohmann_json voxroad_warnings
-                        ${CMAKE_DL_LIBS})
+  voxroad_add_tool_module(voxroad_plan_bench_module voxroad/plan_bench.cpp)
+  target_link_libraries(voxroad_plan_bench_module PRIVATE voxroad_tool_helpers voxroad::ompl
+                        voxroad::roadmap nlohmann_json::nlohmann_json voxroad_warnings)
   list(APPEND tool_definitions VOXROAD_HAVE_OMPL=1
        VOXROAD_MODULE_FILE_PLAN_BENCH="$<TARGET_FILE_NAME:voxroad_plan_bench_module>")
-  target_compile_definitions(voxroad_plan_bench_module PRIVATE ${tool_definitions})
 endif()
-target_compile_definitions(voxroad PRIVATE ${tool_definitions})
+target_compile_definitions(voxroad_tool_helpers PUBLIC ${tool_definitions})
 install(TARGETS voxroad RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

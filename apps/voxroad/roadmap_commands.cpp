@@ -176,6 +176,14 @@ std::vector<int> queryRegions(const Roadmap& rm, const Vec3& p, const std::strin
   return ids;
 }
 
+// A roadmap for the queries that need only the polytopes, the graph and the occupancy: the
+// grids and their index are most of a large roadmap.
+Roadmap loadWithoutGrids(const std::string& path, std::uint32_t* version = nullptr) {
+  RoadmapLoadOptions options;
+  options.keep_voxels = false;
+  return loadRoadmap(path, version, options);
+}
+
 struct PointArgs {
   std::string path;
   std::vector<double> p;
@@ -259,9 +267,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
   info->add_option("roadmap", *info_path, "Roadmap file (.vrm)")->required();
   info->callback([info_path]() {
     std::uint32_t version = 0;
-    RoadmapLoadOptions load;
-    load.keep_voxels = false;
-    const Roadmap rm = loadRoadmap(*info_path, &version, load);
+    const Roadmap rm = loadWithoutGrids(*info_path, &version);
     double raw = 0, irr = 0;
     for (const Region& r : rm.regions) {
       raw += r.rawConstraints();
@@ -298,10 +304,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
   locate->add_option("roadmap", loc->path, "Roadmap file (.vrm)")->required();
   locate->add_option("point", loc->p, "X Y Z (m)")->expected(3)->required();
   locate->callback([loc]() {
-    // Only the polytopes: the grids and their index are most of a large roadmap.
-    RoadmapLoadOptions load;
-    load.keep_voxels = false;
-    const Roadmap rm = loadRoadmap(loc->path, nullptr, load);
+    const Roadmap rm = loadWithoutGrids(loc->path);
     const Vec3 p = toVec(loc->p);
     queryVoxel(rm, p, "point");
     const std::vector<int> ids = rm.locate(p);
@@ -329,9 +332,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     // Without the grids, unless a query point lies in no polytope: then its region comes from
     // the grids that hold its voxel (about 0.3 % of the free voxels on the forest maps), and the
     // file is read a second time, with them.
-    RoadmapLoadOptions load;
-    load.keep_voxels = false;
-    const Roadmap lean = loadRoadmap(reach->path, nullptr, load);
+    const Roadmap lean = loadWithoutGrids(reach->path);
     const auto inNoPolytope = [&lean](const std::vector<double>& p, const std::string& what) {
       queryVoxel(lean, toVec(p), what);
       return lean.locate(toVec(p)).empty();

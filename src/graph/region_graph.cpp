@@ -539,22 +539,22 @@ std::vector<int> RegionLocator::locate(const Vec3& p_world, double tol) const {
   return found;
 }
 
-std::optional<VoxelRange> voxelsNear(const Vec3i& dims, double resolution_m, const Vec3& corner_m,
-                                     const Vec3& p_world, double tol) {
+std::optional<VoxelBox> voxelsNear(const Vec3i& dims, double resolution_m, const Vec3& corner_m,
+                                   const Vec3& p_world, double tol) {
   if (!p_world.allFinite()) return std::nullopt;
   const double near = 2.0 * tol;
-  VoxelRange r;
+  int lo[3], hi[3];
   for (int axis = 0; axis < 3; ++axis) {
     const double q = (p_world[axis] - corner_m[axis]) / resolution_m;
     if (!(q > -1.0 && q < dims[axis] + 1.0)) return std::nullopt;
     const double f = std::floor(q);
     const double frac_m = (q - f) * resolution_m;
-    r.lo[axis] = std::max(static_cast<int>(f) - (frac_m <= near ? 1 : 0), 0);
-    r.hi[axis] =
+    lo[axis] = std::max(static_cast<int>(f) - (frac_m <= near ? 1 : 0), 0);
+    hi[axis] =
         std::min(static_cast<int>(f) + (resolution_m - frac_m <= near ? 1 : 0), dims[axis] - 1);
-    if (r.lo[axis] > r.hi[axis]) return std::nullopt;
+    if (lo[axis] > hi[axis]) return std::nullopt;
   }
-  return r;
+  return VoxelBox{Voxel{lo[0], lo[1], lo[2]}, Voxel{hi[0], hi[1], hi[2]}};
 }
 
 std::vector<int> RegionLocator::candidates(const Vec3& p_world, double tol) const {
@@ -562,13 +562,11 @@ std::vector<int> RegionLocator::candidates(const Vec3& p_world, double tol) cons
   std::vector<int> found;
   // A polytope lies in the union of its grid's closed voxel boxes, so a point within tol of the
   // polytope is within tol of one of those boxes on every axis.
-  const std::optional<VoxelRange> near = voxelsNear(dims_, resolution_m_, corner_m_, p_world, tol);
+  const std::optional<VoxelBox> near = voxelsNear(dims_, resolution_m_, corner_m_, p_world, tol);
   if (!near) return found;
-  const int* lo = near->lo;
-  const int* hi = near->hi;
-  for (int z = lo[2]; z <= hi[2]; ++z) {
-    for (int y = lo[1]; y <= hi[1]; ++y) {
-      for (int x = lo[0]; x <= hi[0]; ++x) {
+  for (int z = near->lo.z; z <= near->hi.z; ++z) {
+    for (int y = near->lo.y; y <= near->hi.y; ++y) {
+      for (int x = near->lo.x; x <= near->hi.x; ++x) {
         const std::size_t linear =
             static_cast<std::size_t>(x) +
             static_cast<std::size_t>(dims_.x()) *

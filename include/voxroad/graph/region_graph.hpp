@@ -167,21 +167,15 @@ ComponentLabels connectedComponents(const RegionGraph& graph);
 ComponentLabels connectedComponents(std::size_t region_count,
                                     const std::vector<RegionEdgeRecord>& edges);
 
+/// The voxels RegionLocator looks at for p_world: per axis, the voxel coordinates (inside the
+/// map) whose closed slab lies within tol of p_world, with twice tol to absorb the rounding of
+/// (p - corner), as one box; nullopt when no voxel of the map is that close (or p_world is not
+/// finite).
+std::optional<VoxelBox> voxelsNear(const Vec3i& dims, double resolution_m, const Vec3& corner_m,
+                                   const Vec3& p_world, double tol);
+
 /// Point location over a set of regions: which polytopes contain a world point. Holds
 /// references to the regions and the index, which must outlive it.
-/// Per axis, the inclusive range of voxel coordinates lo[axis] .. hi[axis] (inside the map)
-/// whose closed slab lies within tol of p_world, with twice tol to absorb the rounding of
-/// (p - corner): the voxels RegionLocator looks at.
-struct VoxelRange {
-  int lo[3] = {0, 0, 0};
-  int hi[3] = {0, 0, 0};
-};
-
-/// The VoxelRange of p_world, or nullopt when no voxel of the map is that close (or p_world is
-/// not finite).
-std::optional<VoxelRange> voxelsNear(const Vec3i& dims, double resolution_m, const Vec3& corner_m,
-                                     const Vec3& p_world, double tol);
-
 class RegionLocator {
  public:
   /// @param dims, resolution_m, corner_m the map the regions were grown on.

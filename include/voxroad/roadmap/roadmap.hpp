@@ -146,17 +146,13 @@ struct Roadmap {
   std::vector<int> locateInBoxes(const Vec3& p_world, double tol) const {
     VOXROAD_ASSERT(tol >= 0.0 && tol < map.resolution_m / 4, "locate tolerance out of range");
     std::vector<int> ids;
-    const std::optional<VoxelRange> near =
+    const std::optional<VoxelBox> near =
         voxelsNear(map.dims, map.resolution_m, map.corner_m, p_world, tol);
     if (!near) return ids;
     for (std::size_t r = 0; r < regions.size(); ++r) {
-      const VoxelBox& box = regions[r].box;
-      const int lo[3] = {box.lo.x, box.lo.y, box.lo.z};
-      const int hi[3] = {box.hi.x, box.hi.y, box.hi.z};
-      bool meets = true;
-      for (int axis = 0; axis < 3; ++axis)
-        meets = meets && lo[axis] <= near->hi[axis] && near->lo[axis] <= hi[axis];
-      if (meets && regions[r].polytope.contains(p_world, tol)) ids.push_back(static_cast<int>(r));
+      if (regions[r].box.overlaps(*near) && regions[r].polytope.contains(p_world, tol)) {
+        ids.push_back(static_cast<int>(r));
+      }
     }
     return ids;
   }
