@@ -27,6 +27,20 @@ voxroad_add_test_folder(decomp voxroad::io)
 voxroad_add_test_folder(cover voxroad::roadmap voxroad::io)
 voxroad_add_test_folder(graph voxroad::roadmap voxroad::io)
 voxroad_add_test_folder(roadmap voxroad::roadmap voxroad::io)
+# The exact clearance check of the robot-body contract (CGAL, exact arithmetic; test only).
+find_package(CGAL QUIET)
+if(CGAL_FOUND)
+  add_library(voxroad_clearance_check STATIC clearance/clearance_check.cpp)
+  target_include_directories(voxroad_clearance_check PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(voxroad_clearance_check PUBLIC voxroad::core CGAL::CGAL
+                                                PRIVATE voxroad_warnings)
+  voxroad_add_test_folder(clearance voxroad_clearance_check voxroad::roadmap voxroad::io)
+  add_executable(voxroad_clearance_report clearance/clearance_report.cpp)
+  target_link_libraries(voxroad_clearance_report PRIVATE voxroad_clearance_check voxroad::roadmap
+                                                 voxroad::io voxroad_warnings)
+else()
+  message(WARNING "CGAL not found (Debian: libcgal-dev): the exact clearance tests are not built")
+endif()
 if(TARGET voxroad_io_octomap)
   voxroad_add_test_folder(io_octomap voxroad::io_octomap)
 endif()
@@ -119,7 +133,7 @@ if(TARGET voxroad)
                    reachable forest.vrm --from 3 6 66)
   voxroad_cli_case(locate_finds_region 0 "region [0-9]+: component 0" locate forest.vrm 3 6 6)
   voxroad_cli_case(info_describes 0
-                   "format version 2.*cover: seeding max_clearance, selection, centre repair n = 8, centre goal 0.997.*regions: [0-9]+ .*edges: [0-9]+, graph components: [0-9]+"
+                   "format version 3.*robot: point.*cover: seeding max_clearance, selection, centre repair n = 8, centre goal 0.997.*regions: [0-9]+ .*edges: [0-9]+, graph components: [0-9]+"
                    info forest.vrm)
   voxroad_cli_case(export_png 0 "wrote forest.png \\([0-9]+ regions"
                    export forest.vrm --format png --height 6 -o forest.png)
@@ -137,6 +151,24 @@ if(TARGET voxroad)
                        cli_reachable_grid_only_to cli_reachable_outside cli_locate_finds_region
                        cli_info_describes cli_export_png
                        PROPERTIES FIXTURES_REQUIRED forest_roadmap)
+  # A robot body: recorded in the roadmap, and a start within its reach of the map's face is
+  # refused.
+  voxroad_cli_case(build_robot_sphere 0 "components: graph [0-9]+, free space [0-9]+ \\(ok\\)"
+                   build -o robot.vrm --robot-radius 0.2 -q)
+  set_tests_properties(cli_build_robot_sphere PROPERTIES FIXTURES_SETUP robot_roadmap)
+  voxroad_cli_case(info_robot 0 "robot: sphere, radius 0.2 m" info robot.vrm)
+  voxroad_cli_case(reachable_within_robot_reach nonzero
+                   "--from \\(0.001, 6, 6\\) is in an occupied voxel or within reach of the robot body \\(sphere, radius 0.2 m\\) of one"
+                   reachable robot.vrm --from 0.001 6 6)
+  set_tests_properties(cli_info_robot cli_reachable_within_robot_reach
+                       PROPERTIES FIXTURES_REQUIRED robot_roadmap)
+  voxroad_cli_case(build_robot_two_shapes nonzero "--robot-radius excludes --robot-box"
+                   build -o two.vrm --robot-radius 0.2 --robot-box 1 1 1 -q)
+  voxroad_cli_case(build_robot_negative_radius nonzero
+                   "--robot-radius: must be a finite number >= 0, got -1"
+                   build -o neg.vrm --robot-radius -1 -q)
+  voxroad_cli_case(build_robot_zero_box nonzero "--robot-box: must be a finite number > 0, got 0"
+                   build -o box.vrm --robot-box 0.2 0 0.2 -q)
   if(TARGET voxroad_ompl)
     voxroad_cli_case(plan_path 0 "length: [0-9.]+ m .*region [0-9]+"
                      plan forest.vrm --from 3 6 6 --to 47 6 6)
@@ -145,6 +177,10 @@ if(TARGET voxroad)
                      plan forest.vrm --from 3 6 6 --to 47 6 6 --heuristic-weight 0.5)
     set_tests_properties(cli_plan_path cli_plan_bad_weight
                          PROPERTIES FIXTURES_REQUIRED forest_roadmap)
+    voxroad_cli_case(plan_within_robot_reach nonzero
+                     "--to \\(47, 6, 11.9\\) is in an occupied voxel or within reach of the robot body"
+                     plan robot.vrm --from 3 6 6 --to 47 6 11.9)
+    set_tests_properties(cli_plan_within_robot_reach PROPERTIES FIXTURES_REQUIRED robot_roadmap)
     # `bench plan` runs in its module (the only part of the tool that needs OMPL).
     voxroad_cli_case(bench_plan_module 0 "voxroad +2/2 .*RRTConnect\\+simplify 0.02s +[0-2]/2"
                      bench plan --maps ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --queries 2

@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "map_input.hpp"
+#include "number_checks.hpp"
 #include "progress.hpp"
 #include "stats_table.hpp"
 #include "voxroad/decomp/region_checks.hpp"
@@ -275,10 +276,10 @@ void registerCorridorCommands(CLI::App& app, CLI::App& bench, const GlobalOption
   cmd->add_option("--mode", args->mode, "legacy | shape_aware | both")->capture_default_str();
   cmd->add_option("--max-expansions,-n", args->max_expansions, "Face attempts per polytope")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegative());
   cmd->add_option("--repetitions", args->repetitions, "Timing repetitions (median reported)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   cmd->add_option("--start", args->start, "Start x y z (m) when planning the path")
       ->expected(3)
       ->capture_default_str();
@@ -319,10 +320,10 @@ void registerCorridorCommands(CLI::App& app, CLI::App& bench, const GlobalOption
   bc->add_option("--mode", bargs->mode, "legacy | shape_aware | both")->capture_default_str();
   bc->add_option("--max-expansions,-n", bargs->max_expansions, "Face attempts per polytope")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegative());
   bc->add_option("--repetitions", bargs->repetitions, "Timing repetitions (median reported)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   bc->add_option("--json", bargs->json, "Write the results as JSON to this file");
   bc->callback([bargs, &global]() {
     std::vector<MapCase> cases;

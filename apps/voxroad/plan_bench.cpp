@@ -400,7 +400,7 @@ void runPlanBench(const PlanBenchArgs& args, const GlobalOptions& global) {
     const std::string name = mapName(ma);
     const OccupancyGrid map = loadMap(ma);
     RoadmapOptions ro;
-    ro.robot_radius_m = args.robot_radius_m;
+    ro.robot = RobotBody::sphere(args.robot_radius_m);
     ro.source = file;
     RoadmapStats stats;
     const Roadmap built = buildRoadmap(map, ro, &stats);

@@ -10,7 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "number_checks.hpp"
 #include "plan_bench.hpp"
+#include "robot_text.hpp"
 #include "tool_modules.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/plan/roadmap_query.hpp"
@@ -45,8 +47,7 @@ std::string mapBoxText(const Roadmap& rm) {
 
 /// Throws InputError for a failed end point (bad user input); other statuses return.
 void rejectBadEnds(const Roadmap& rm, const PlanResult& r, const Vec3& from, const Vec3& to) {
-  const char* inflated =
-      rm.map.inflation_radius_m > 0.0 ? " (after inflation by the robot radius)" : "";
+  const std::string inflated = robotReachNote(rm.map);
   switch (r.status) {
     case PlanStatus::kStartOutside:
       throwInputError("--from ", pointText(from), " is outside the map ", mapBoxText(rm));
@@ -100,14 +101,14 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
   bp->add_option("--queries", a->queries,
                  "Queries per map (N MovingAI scenarios evenly spaced over the file)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   bp->add_option("--budget-s", a->budgets_s, "Time budgets of the OMPL planners (s)")
       ->delimiter(',')
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  bp->add_option("--robot-radius", a->robot_radius_m, "Obstacle inflation (m)")
+      ->check(positive());
+  bp->add_option("--robot-radius", a->robot_radius_m, "Robot sphere radius (m)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegative());
   bp->add_option("--planners", a->planners,
                  "Methods to run (default: all): voxroad, rrt_connect, rrt_star, prm_star, "
                  "bit_star, voxel_astar")
@@ -116,7 +117,7 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
   bp->add_option("--alternatives", a->alternatives,
                  "voxroad: re-searches with refined transition points")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegative());
   bp->add_option("--heuristic-weight", a->heuristic_weight,
                  "voxroad: weight >= 1 on the search heuristic (1: plain A*)")
       ->capture_default_str();
@@ -129,7 +130,7 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
                  "Write OMPL's benchmark log (Planner Arena) for the first map's middle query");
   bp->add_option("--ompl-log-runs", a->ompl_log_runs, "Runs per planner in the OMPL log")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   bp->callback([a, &global]() {
     runThroughModule<PlanBenchEntry>(VOXROAD_MODULE_FILE_PLAN_BENCH, kPlanBenchEntry, *a, global);
   });

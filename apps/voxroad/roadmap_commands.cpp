@@ -15,7 +15,9 @@
 
 #include "commands.hpp"
 #include "map_input.hpp"
+#include "number_checks.hpp"
 #include "progress.hpp"
+#include "robot_text.hpp"
 #include "stats_table.hpp"
 #include "voxroad/cover/cover_bound.hpp"
 #include "voxroad/error.hpp"
@@ -51,6 +53,10 @@ double volumeCoverage(const OccupancyGrid& grid, const std::vector<Region>& regi
   return free_volume > 0.0 ? covered / free_volume : 1.0;
 }
 
+Vec3 toVec(const std::vector<double>& v) {
+  return Vec3(v[0], v[1], v[2]);
+}
+
 int resolveThreads(int threads) {
   return threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
@@ -58,6 +64,8 @@ int resolveThreads(int threads) {
 // The cover options `build` and `bench cover` share.
 struct CoverArgs {
   double robot_radius_m = 0.0;
+  std::vector<double> robot_box_m;       // half-extents x y z
+  std::vector<double> robot_cylinder_m;  // radius, height
   std::string mode = "shape_aware";
   int max_expansions = -1;
   bool no_centre_repair = false;
@@ -66,9 +74,23 @@ struct CoverArgs {
 };
 
 void addCoverOptions(CLI::App& app, CoverArgs& args) {
-  app.add_option("--robot-radius", args.robot_radius_m, "Obstacle inflation (m)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+  CLI::Option* sphere =
+      app.add_option("--robot-radius", args.robot_radius_m,
+                     "Robot sphere radius (m): every region point keeps this distance from "
+                     "every obstacle voxel box (docs/robot.md)")
+          ->capture_default_str()
+          ->check(nonNegative());
+  CLI::Option* box = app.add_option("--robot-box", args.robot_box_m,
+                                    "Robot box half-extents HX HY HZ (m), centred on the point")
+                         ->expected(3)
+                         ->check(positive())
+                         ->excludes(sphere);
+  app.add_option("--robot-cylinder", args.robot_cylinder_m,
+                 "Vertical robot cylinder R H (m) standing on the point (ground robots)")
+      ->expected(2)
+      ->check(positive())
+      ->excludes(sphere)
+      ->excludes(box);
   app.add_option("--mode", args.mode, "legacy | shape_aware")->capture_default_str();
   app.add_option("--max-expansions,-n", args.max_expansions,
                  "Face attempts per region (default: the cover's)");
@@ -86,7 +108,13 @@ void addCoverOptions(CLI::App& app, CoverArgs& args) {
 
 RoadmapOptions roadmapOptions(const CoverArgs& args, int threads) {
   RoadmapOptions o;
-  o.robot_radius_m = args.robot_radius_m;
+  if (!args.robot_box_m.empty()) {
+    o.robot = RobotBody::box(toVec(args.robot_box_m));
+  } else if (!args.robot_cylinder_m.empty()) {
+    o.robot = RobotBody::cylinder(args.robot_cylinder_m[0], args.robot_cylinder_m[1]);
+  } else {
+    o.robot = RobotBody::sphere(args.robot_radius_m);
+  }
   o.cover.decomposition.mode = parseExpansionMode(args.mode);
   if (args.max_expansions >= 0) o.cover.decomposition.max_expansions = args.max_expansions;
   o.cover.centre_repair = !args.no_centre_repair;
@@ -105,7 +133,21 @@ struct BuildArgs {
   std::string json;
 };
 
-json statsJson(const RoadmapStats& s, const OccupancyGrid& grid, double volume_coverage) {
+json robotJson(const RobotBody& robot) {
+  json j = {{"shape", toString(robot.shape)}};
+  if (robot.shape == RobotShape::kSphere || robot.shape == RobotShape::kCylinder) {
+    j["radius_m"] = robot.radius_m;
+  }
+  if (robot.shape == RobotShape::kBox) {
+    j["half_extents_m"] = {robot.half_extents_m.x(), robot.half_extents_m.y(),
+                           robot.half_extents_m.z()};
+  }
+  if (robot.shape == RobotShape::kCylinder) j["height_m"] = robot.height_m;
+  return j;
+}
+
+json statsJson(const RoadmapStats& s, const OccupancyGrid& grid, double volume_coverage,
+               const RobotBody& robot) {
   json regions_at;
   const auto& fractions = coverCurveFractions();
   for (std::size_t i = 0; i < fractions.size() && i < s.cover.regions_at_grid_coverage.size();
@@ -132,6 +174,7 @@ json statsJson(const RoadmapStats& s, const OccupancyGrid& grid, double volume_c
           {"bridge_ms", s.bridge_ms},
           {"total_ms", s.total_ms},
           {"peak_rss_mb", peakRssMb()},
+          {"robot", robotJson(robot)},
           {"dims", {grid.nx(), grid.ny(), grid.nz()}},
           {"resolution_m", grid.resolutionM()}};
 }
@@ -141,10 +184,6 @@ void writeJson(const json& j, const std::string& path) {
   if (!f) throwInputError("--json: cannot write '", path, "'");
   f << j.dump(2) << "\n";
   if (!f) throwInputError("--json: error while writing '", path, "'");
-}
-
-Vec3 toVec(const std::vector<double>& v) {
-  return Vec3(v[0], v[1], v[2]);
 }
 
 // The voxel of a query point. @throws InputError when it is outside the map or occupied.
@@ -158,9 +197,8 @@ std::size_t queryVoxel(const Roadmap& rm, const Vec3& p, const std::string& what
                     rm.map.corner_m.z() + rm.map.dims.z() * rm.map.resolution_m, "]");
   }
   if (rm.isOccupied(*voxel)) {
-    throwInputError(
-        what, " (", p.x(), ", ", p.y(), ", ", p.z(), ") is in an occupied voxel",
-        rm.map.inflation_radius_m > 0.0 ? " (after inflation by the robot radius)" : "");
+    throwInputError(what, " (", p.x(), ", ", p.y(), ", ", p.z(), ") is in an occupied voxel",
+                    robotReachNote(rm.map));
   }
   return *voxel;
 }
@@ -248,7 +286,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
               << format("time: cover %.1f ms, graph %.1f ms, bridges %.1f ms, total %.1f ms\n",
                         stats.cover_ms, stats.graph_ms, stats.bridge_ms, stats.total_ms)
               << "wrote " << args->out << std::endl;
-    if (!args->json.empty()) writeJson(statsJson(stats, grid, volume), args->json);
+    if (!args->json.empty()) writeJson(statsJson(stats, grid, volume, options.robot), args->json);
     if (stats.status == RoadmapStatus::kNoFreeSpace) {
       std::cerr << "voxroad: warning: the map has no free voxel"
                 << (args->map.unknown == "occupied" ? " (unknown cells count as occupied; "
@@ -288,8 +326,13 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
               << format("map: %d x %d x %d voxels of %g m, corner (%g, %g, %g)\n", rm.map.dims.x(),
                         rm.map.dims.y(), rm.map.dims.z(), rm.map.resolution_m, rm.map.corner_m.x(),
                         rm.map.corner_m.y(), rm.map.corner_m.z())
-              << format("inflation radius: %g m, unknown cells: %s\n", rm.map.inflation_radius_m,
-                        rm.map.unknown_policy.c_str())
+              << "robot: " << rm.map.robot.describe()
+              << (rm.map.robot_clearance_exact
+                      ? ""
+                      : " (centre-distance inflation of a version 1-2 file: not clear of the "
+                        "obstacles, rebuild it)")
+              << "\n"
+              << format("unknown cells: %s\n", rm.map.unknown_policy.c_str())
               << format("decomposition: %s, n = %d\n", toString(rm.decomposition.mode),
                         rm.decomposition.max_expansions)
               << "cover: " << cover << "\n"
@@ -464,7 +507,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       buildRoadmap(map, roadmapOptions(cb->cover, threads), &many);
       const OccupancyGrid grid = rm.occupancyGrid();
       const double volume = volumeCoverage(grid, rm.regions, resolveThreads(threads));
-      json j = statsJson(one, grid, volume);
+      json j = statsJson(one, grid, volume, rm.map.robot);
       j["cover_ms_threads"] = many.cover_ms;
       j["graph_ms_threads"] = many.graph_ms + many.bridge_ms;
       j["graph_ms"] = one.graph_ms + one.bridge_ms;

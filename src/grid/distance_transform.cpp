@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "dilation.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/run_on_threads.hpp"
 
@@ -107,6 +108,11 @@ void transformLines(float* data, std::size_t first, std::size_t count, std::size
 }  // namespace
 
 std::vector<float> squaredDistanceTransformVoxels(const OccupancyGrid& grid, int threads) {
+  return detail::squaredDistanceTransformVoxels(grid, threads, true);
+}
+
+std::vector<float> detail::squaredDistanceTransformVoxels(const OccupancyGrid& grid, int threads,
+                                                          bool along_z) {
   const std::size_t nx = grid.nx(), ny = grid.ny(), nz = grid.nz();
   constexpr std::size_t kMaxAxisVoxels = std::size_t{1} << 20;  // exact integer envelopes
   if (std::max({nx, ny, nz}) > kMaxAxisVoxels) {
@@ -151,7 +157,7 @@ std::vector<float> squaredDistanceTransformVoxels(const OccupancyGrid& grid, int
     });
   }
   // Pass 3 (z): for each y row, nx lines of nz samples with stride nx * ny.
-  if (nz > 1) {
+  if (along_z && nz > 1) {
     runOnRanges(threads, ny, [&](int, std::size_t first_y, std::size_t end_y) {
       std::vector<float> batch(kBatch * nz);
       LowerEnvelope envelope(nz);
@@ -171,37 +177,21 @@ std::vector<float> distanceTransformM(const OccupancyGrid& grid) {
   return d;
 }
 
-OccupancyGrid inflate(const OccupancyGrid& grid, double radius_m) {
-  if (!std::isfinite(radius_m) || radius_m < 0.0) {
-    throwInputError("inflate: radius_m must be finite and non-negative, got ", radius_m);
-  }
-  if (radius_m == 0.0) return grid;
-  // Compare squared voxel distances (exact integers) so that a radius of exactly k voxels
-  // includes distance k despite float rounding of the metric distance.
-  const double radius_vox = (radius_m + 1e-9) / grid.resolutionM();
-  const double limit_sq = radius_vox * radius_vox;
-  const std::vector<float> d_sq = squaredDistanceTransformVoxels(grid);
-  OccupancyGrid out = grid;
-  std::uint8_t* cells = out.cells().data();
-  for (std::size_t i = 0; i < d_sq.size(); ++i) {
-    cells[i] = static_cast<double>(d_sq[i]) <= limit_sq ? kOccupied : kFree;
-  }
-  return out;
-}
-
 namespace {
 
-/// 1D dilation by `radius` along one axis. The array is viewed as [outer][length][inner]
-/// (inner = product of the faster axes); a running count of occupied cells per inner position
-/// over the window [a - radius, a + radius] makes the pass O(size) for any radius.
+/// 1D dilation along one axis: cell a becomes occupied when any cell of [a - window.before,
+/// a + window.after] is. The array is viewed as [outer][length][inner] (inner = product of the
+/// faster axes); a running count of occupied cells per inner position over the window makes
+/// the pass O(size) for any window.
 void dilateAxis(const std::uint8_t* src, std::uint8_t* dst, std::size_t outer, std::size_t length,
-                std::size_t inner, std::size_t radius, std::vector<std::uint32_t>& counts) {
+                std::size_t inner, detail::AxisWindow window, std::vector<std::uint32_t>& counts) {
   counts.assign(inner, 0);
+  const std::size_t before = window.before, after = window.after;
   for (std::size_t o = 0; o < outer; ++o) {
     const std::uint8_t* s = src + o * length * inner;
     std::uint8_t* d = dst + o * length * inner;
     std::fill(counts.begin(), counts.end(), 0u);
-    const std::size_t initial = std::min(radius + 1, length);
+    const std::size_t initial = after < length ? after + 1 : length;
     for (std::size_t a = 0; a < initial; ++a) {
       for (std::size_t i = 0; i < inner; ++i) {
         counts[i] += s[a * inner + i] != kFree;
@@ -211,14 +201,14 @@ void dilateAxis(const std::uint8_t* src, std::uint8_t* dst, std::size_t outer, s
       for (std::size_t i = 0; i < inner; ++i) {
         d[a * inner + i] = counts[i] ? kOccupied : kFree;
       }
-      if (a + radius + 1 < length) {
-        const std::uint8_t* add = s + (a + radius + 1) * inner;
+      if (after < length && a < length - after - 1) {
+        const std::uint8_t* add = s + (a + after + 1) * inner;
         for (std::size_t i = 0; i < inner; ++i) {
           counts[i] += add[i] != kFree;
         }
       }
-      if (a >= radius) {
-        const std::uint8_t* remove = s + (a - radius) * inner;
+      if (a >= before) {
+        const std::uint8_t* remove = s + (a - before) * inner;
         for (std::size_t i = 0; i < inner; ++i) {
           counts[i] -= remove[i] != kFree;
         }
@@ -229,19 +219,26 @@ void dilateAxis(const std::uint8_t* src, std::uint8_t* dst, std::size_t outer, s
 
 }  // namespace
 
+void detail::dilate(OccupancyGrid& grid, const std::array<AxisWindow, 3>& windows) {
+  if (grid.size() == 0) return;
+  const std::size_t nx = grid.nx(), ny = grid.ny(), nz = grid.nz();
+  std::vector<std::uint8_t> tmp(grid.size());
+  std::vector<std::uint32_t> counts;
+  std::uint8_t* cells = grid.cells().data();
+  dilateAxis(cells, tmp.data(), ny * nz, nx, 1, windows[0], counts);
+  dilateAxis(tmp.data(), cells, nz, ny, nx, windows[1], counts);
+  dilateAxis(cells, tmp.data(), 1, nz, nx * ny, windows[2], counts);
+  grid.cells().swap(tmp);
+}
+
 OccupancyGrid inflateVoxels26(const OccupancyGrid& grid, int voxels) {
   if (voxels < 0) throwInputError("inflateVoxels26: voxels must be non-negative, got ", voxels);
   if (voxels == 0 || grid.size() == 0) return grid;
-  const std::size_t nx = grid.nx(), ny = grid.ny(), nz = grid.nz();
-  const std::size_t r = static_cast<std::size_t>(voxels);
   // A Chebyshev ball is a cube, so the 3D dilation is three 1D dilations.
+  const auto r = static_cast<std::size_t>(voxels);
   OccupancyGrid out = grid;
-  std::vector<std::uint8_t> tmp(grid.size());
-  std::vector<std::uint32_t> counts;
-  dilateAxis(grid.cells().data(), tmp.data(), ny * nz, nx, 1, r, counts);
-  dilateAxis(tmp.data(), out.cells().data(), nz, ny, nx, r, counts);
-  dilateAxis(out.cells().data(), tmp.data(), 1, nz, nx * ny, r, counts);
-  out.cells().swap(tmp);
+  detail::dilate(out,
+                 {detail::AxisWindow{r, r}, detail::AxisWindow{r, r}, detail::AxisWindow{r, r}});
   return out;
 }
 

@@ -5,12 +5,14 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <thread>
 #include <utility>
 
 #include "voxroad/error.hpp"
 #include "voxroad/graph/disjoint_sets.hpp"
 #include "voxroad/grid/distance_transform.hpp"
 #include "voxroad/grid/free_components.hpp"
+#include "voxroad/grid/robot_body.hpp"
 #include "voxroad/huge_page_allocator.hpp"
 
 namespace voxroad {
@@ -54,9 +56,7 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 void RoadmapOptions::validate() const {
-  if (!(robot_radius_m >= 0.0) || !std::isfinite(robot_radius_m)) {
-    throwInputError("RoadmapOptions.robot_radius_m: must be >= 0 and finite, got ", robot_radius_m);
-  }
+  robot.validate();
   cover.validate();
   graph.validate();
 }
@@ -278,13 +278,15 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
   s = RoadmapStats{};
 
   auto t0 = std::chrono::steady_clock::now();
-  const OccupancyGrid grid =
-      options.robot_radius_m > 0.0 ? inflate(map, options.robot_radius_m) : map;
+  const int threads = options.cover.threads > 0
+                          ? options.cover.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const OccupancyGrid grid = inflateForBody(map, options.robot, threads);
   s.inflate_ms = msSince(t0);
 
   Roadmap roadmap;
   roadmap.setMapFrom(grid);
-  roadmap.map.inflation_radius_m = options.robot_radius_m;
+  roadmap.map.robot = options.robot;
   roadmap.map.source = options.source;
   roadmap.map.unknown_policy = options.unknown_policy;
   roadmap.decomposition = options.cover.decomposition;

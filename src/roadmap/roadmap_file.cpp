@@ -355,9 +355,17 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
     out.i32(m.dims[k]);
   out.f64(m.resolution_m);
   out.vec3(m.corner_m);
-  out.f64(m.inflation_radius_m);
+  out.f64(m.robot.radius_m);
   out.string(m.source);
   out.string(m.unknown_policy);
+
+  // Robot body (version 3).
+  out.u8(static_cast<std::uint8_t>(m.robot.shape));
+  out.u8(0);
+  out.u8(0);
+  out.u8(0);
+  out.vec3(m.robot.half_extents_m);
+  out.f64(m.robot.height_m);
 
   const DecompositionOptions& d = roadmap.decomposition;
   out.u8(d.mode == ExpansionMode::kLegacy ? 0 : 1);
@@ -497,12 +505,32 @@ Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out,
   m.resolution_m = in.f64("resolution_m");
   if (m.resolution_m <= 0.0) in.fail("resolution_m must be positive, got ", m.resolution_m);
   m.corner_m = in.vec3("corner_m");
-  m.inflation_radius_m = in.f64("inflation_radius_m");
-  if (m.inflation_radius_m < 0.0) {
-    in.fail("inflation_radius_m must be >= 0, got ", m.inflation_radius_m);
-  }
+  const double radius_m = in.f64("robot radius_m");
+  if (radius_m < 0.0) in.fail("robot radius_m must be >= 0, got ", radius_m);
   m.source = in.string("source string");
   m.unknown_policy = in.string("unknown policy string");
+  if (version >= 3) {
+    const std::uint8_t shape = in.u8("robot shape");
+    if (shape > static_cast<std::uint8_t>(RobotShape::kCylinder)) {
+      in.fail("robot shape must be 0 to 3, got ", static_cast<int>(shape));
+    }
+    for (int k = 0; k < 3; ++k) {
+      if (in.u8("reserved robot byte") != 0) in.fail("reserved robot bytes must be 0");
+    }
+    m.robot.shape = static_cast<RobotShape>(shape);
+    m.robot.radius_m = radius_m;
+    m.robot.half_extents_m = in.vec3("robot half_extents_m");
+    m.robot.height_m = in.f64("robot height_m");
+    try {
+      m.robot.validate();
+    } catch (const InputError& e) {
+      in.fail("invalid robot body: ", e.what());
+    }
+  } else {
+    // Versions 1-2 record a sphere radius, applied by voxel centre distance.
+    m.robot = RobotBody::sphere(radius_m);
+    m.robot_clearance_exact = radius_m == 0.0;
+  }
 
   DecompositionOptions& d = rm.decomposition;
   const std::uint8_t mode = in.u8("expansion mode");

@@ -122,62 +122,6 @@ TEST(DistanceTransform, EmptyMapIsInfinite) {
   }
 }
 
-OccupancyGrid bruteInflate(const OccupancyGrid& g, double radius_m) {
-  OccupancyGrid out = g;
-  for (std::size_t a = 0; a < g.size(); ++a) {
-    const Vec3 ca = g.centreOf(g.voxelOfIndex(a));
-    for (std::size_t b = 0; b < g.size() && out.at(a) == kFree; ++b) {
-      if (g.at(b) != kFree && (g.centreOf(g.voxelOfIndex(b)) - ca).norm() <= radius_m + 1e-9) {
-        out.set(a, kOccupied);
-      }
-    }
-  }
-  return out;
-}
-
-TEST(Inflate, MatchesBruteForce) {
-  std::mt19937 rng(99);
-  // Radii that are exact voxel distances (1, sqrt 2, 2, sqrt 5 voxels) must be inclusive.
-  const double res = 0.3;
-  const double radii[] = {0.1, res, res * std::sqrt(2.0), 0.5, 2 * res, res * std::sqrt(5.0), 1.0};
-  for (int trial = 0; trial < 12; ++trial) {
-    const OccupancyGrid g =
-        randomGrid(rng, 3 + static_cast<int>(rng() % 9), 3 + static_cast<int>(rng() % 9),
-                   3 + static_cast<int>(rng() % 9), 1 + rng() % 8, res);
-    for (double r : radii) {
-      const OccupancyGrid got = inflate(g, r);
-      EXPECT_EQ(got.cells(), bruteInflate(g, r).cells()) << "trial " << trial << " radius " << r;
-      EXPECT_EQ(got.dims(), g.dims());
-      EXPECT_EQ(got.cornerM(), g.cornerM());
-    }
-  }
-}
-
-TEST(Inflate, ExactVoxelRadiusIsInclusive) {
-  OccupancyGrid g(5, 5, 5, 0.3);
-  g.set({2, 2, 2}, kOccupied);
-  const OccupancyGrid one = inflate(g, 0.3);
-  EXPECT_EQ(one.countOccupied(), 7u);  // the voxel and its 6 face neighbours
-  EXPECT_TRUE(one.isOccupied({3, 2, 2}));
-  EXPECT_TRUE(one.isFree({3, 3, 2}));
-}
-
-TEST(Inflate, ZeroRadiusIsIdentityAndBadRadiusThrows) {
-  std::mt19937 rng(5);
-  const OccupancyGrid g = randomGrid(rng, 6, 5, 4, 20);
-  EXPECT_EQ(inflate(g, 0.0).cells(), g.cells());
-  EXPECT_THROW(inflate(g, -0.1), InputError);
-  EXPECT_THROW(inflate(g, std::numeric_limits<double>::quiet_NaN()), InputError);
-  EXPECT_THROW(inflate(g, std::numeric_limits<double>::infinity()), InputError);
-  try {
-    inflate(g, -2.5);
-    FAIL() << "no exception";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("radius_m"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("-2.5"), std::string::npos) << e.what();
-  }
-}
-
 OccupancyGrid bruteInflate26(const OccupancyGrid& g, int r) {
   OccupancyGrid out = g;
   for (std::size_t a = 0; a < g.size(); ++a) {

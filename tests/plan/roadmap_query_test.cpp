@@ -26,7 +26,7 @@ namespace {
 
 Roadmap buildOn(const OccupancyGrid& g, double robot_radius_m = 0.0) {
   RoadmapOptions options;
-  options.robot_radius_m = robot_radius_m;
+  options.robot = RobotBody::sphere(robot_radius_m);
   RoadmapStats stats;
   Roadmap rm = buildRoadmap(g, options, &stats);
   EXPECT_EQ(stats.status, RoadmapStatus::kOk);

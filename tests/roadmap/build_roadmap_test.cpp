@@ -118,7 +118,7 @@ TEST(BuildRoadmap, RandomMapsKeepTheConnectivityContract) {
 TEST(BuildRoadmap, RobotRadiusInflatesFirstAndThreadsDoNotChangeTheOutput) {
   const OccupancyGrid g = test::graphTestMap(9, 22, 18, 12, 0.04);
   RoadmapOptions one;
-  one.robot_radius_m = 0.25;
+  one.robot = RobotBody::sphere(0.25);
   one.cover.threads = 1;
   RoadmapOptions two = one;
   two.cover.threads = 2;
@@ -132,7 +132,7 @@ TEST(BuildRoadmap, RobotRadiusInflatesFirstAndThreadsDoNotChangeTheOutput) {
     EXPECT_EQ(a.regions[i].polytope.b(), b.regions[i].polytope.b());
   }
   EXPECT_EQ(edgesOf(a.graph), edgesOf(b.graph));
-  EXPECT_DOUBLE_EQ(a.map.inflation_radius_m, 0.25);
+  EXPECT_EQ(a.map.robot, RobotBody::sphere(0.25));
   // Inflation made more voxels occupied than the input had.
   std::size_t occupied = 0;
   for (std::size_t i = 0; i < g.size(); ++i)
@@ -173,12 +173,13 @@ TEST(BuildRoadmap, RegionsAreTheCoversInSpatialOrder) {
 
 TEST(BuildRoadmap, InvalidOptionsNameTheField) {
   RoadmapOptions o;
-  o.robot_radius_m = -1.0;
+  o.robot.shape = RobotShape::kSphere;
+  o.robot.radius_m = -1.0;
   try {
     o.validate();
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("robot_radius_m"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("RobotBody.radius_m"), std::string::npos);
   }
 }
 

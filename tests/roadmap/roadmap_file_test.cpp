@@ -31,7 +31,7 @@ Roadmap makeRoadmap() {
   const OccupancyGrid grid = test::graphTestMap(7, 16, 11, 9, 0.08);
   Roadmap rm;
   rm.setMapFrom(grid);
-  rm.map.inflation_radius_m = 0.15;
+  rm.map.robot = RobotBody::cylinder(0.15, 0.4);
   rm.map.source = "random map seed 7";
   rm.map.unknown_policy = "occupied";
   rm.decomposition.max_expansions = 36;
@@ -99,6 +99,7 @@ void reseal(Bytes& b) {
 
 // Offsets of the file's sections, found by walking the documented layout.
 struct Layout {
+  std::size_t robot;            // robot body section (version 3)
   std::size_t occupancy_count;  // u64 occupancy voxel count
   std::size_t region_count;     // u64 region count
   std::size_t region0;          // first region record
@@ -110,8 +111,10 @@ Layout layoutOf(const Bytes& b, std::size_t edges) {
   std::size_t at = 68;
   at += 4 + getU32(b, at);  // source
   at += 4 + getU32(b, at);  // unknown policy
-  at += 8;                  // decomposition options
-  at += 20;                 // cover options
+  l.robot = at;
+  at += 36;  // robot body
+  at += 8;   // decomposition options
+  at += 20;  // cover options
   l.occupancy_count = at;
   at += 8;
   at += 8 + getU64(b, at);
@@ -185,7 +188,8 @@ TEST_F(RoadmapFileTest, RoundTripIsIdentical) {
   EXPECT_EQ(loaded.map.dims, roadmap_.map.dims);
   EXPECT_EQ(loaded.map.resolution_m, roadmap_.map.resolution_m);
   EXPECT_EQ(loaded.map.corner_m, roadmap_.map.corner_m);
-  EXPECT_EQ(loaded.map.inflation_radius_m, roadmap_.map.inflation_radius_m);
+  EXPECT_EQ(loaded.map.robot, roadmap_.map.robot);
+  EXPECT_TRUE(loaded.map.robot_clearance_exact);
   EXPECT_EQ(loaded.map.source, roadmap_.map.source);
   EXPECT_EQ(loaded.map.unknown_policy, roadmap_.map.unknown_policy);
   EXPECT_EQ(loaded.decomposition.mode, roadmap_.decomposition.mode);
@@ -297,17 +301,51 @@ TEST_F(RoadmapFileTest, WrongMagic) {
 TEST_F(RoadmapFileTest, NewerVersion) {
   Bytes b = bytes_;
   putU32(b, 8, 7);
-  expectLoadError(variant("newer.vrm", b), "newer version 7, this build reads up to 2");
+  expectLoadError(variant("newer.vrm", b), "newer version 7, this build reads up to 3");
+}
+
+// Version 1-2 files: no robot body section (their radius is a sphere's, applied by centre
+// distance, so the clearance is not exact) and, in version 1, no cover options.
+Bytes olderVersion(const Bytes& current, const Layout& layout, std::uint32_t version) {
+  Bytes b = current;
+  if (version < 2) {
+    const std::size_t cover_at = layout.occupancy_count - 20;
+    b.erase(b.begin() + static_cast<std::ptrdiff_t>(cover_at),
+            b.begin() + static_cast<std::ptrdiff_t>(cover_at + 20));
+  }
+  b.erase(b.begin() + static_cast<std::ptrdiff_t>(layout.robot),
+          b.begin() + static_cast<std::ptrdiff_t>(layout.robot + 36));
+  putU32(b, 8, version);
+  return b;
+}
+
+TEST_F(RoadmapFileTest, VersionTwoRadiusIsACentreDistanceSphere) {
+  Bytes v2 = olderVersion(bytes_, layout_, 2);
+  reseal(v2);
+  std::uint32_t version = 0;
+  const Roadmap old = loadRoadmap(variant("v2.vrm", v2), &version);
+  EXPECT_EQ(version, 2u);
+  EXPECT_EQ(old.map.robot, RobotBody::sphere(0.15));
+  EXPECT_FALSE(old.map.robot_clearance_exact);
+  EXPECT_EQ(old.regions.size(), roadmap_.regions.size());
+}
+
+TEST_F(RoadmapFileTest, CorruptedRobotBody) {
+  Bytes b = bytes_;
+  b[layout_.robot] = 4;
+  reseal(b);
+  expectLoadError(variant("shape.vrm", b), "robot shape must be 0 to 3, got 4");
+  b = bytes_;
+  putF64(b, layout_.robot + 28, -1.0);  // cylinder height (after shape, 3 reserved, half-extents)
+  reseal(b);
+  expectLoadError(variant("height.vrm", b),
+                  "invalid robot body: RobotBody.height_m: must be > 0 and finite, got -1");
 }
 
 // A version-1 file (no cover options) still loads, to the same regions and edges; a roadmap
 // without recorded cover options saves and loads as such.
 TEST_F(RoadmapFileTest, ReadsVersionOneAndUnrecordedCoverOptions) {
-  Bytes v1 = bytes_;
-  const std::size_t cover_at = layout_.occupancy_count - 20;
-  v1.erase(v1.begin() + static_cast<std::ptrdiff_t>(cover_at),
-           v1.begin() + static_cast<std::ptrdiff_t>(cover_at + 20));
-  putU32(v1, 8, 1);
+  Bytes v1 = olderVersion(bytes_, layout_, 1);
   reseal(v1);
   std::uint32_t version = 0;
   const Roadmap old = loadRoadmap(variant("v1.vrm", v1), &version);

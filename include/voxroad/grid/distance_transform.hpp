@@ -24,12 +24,6 @@ std::vector<float> squaredDistanceTransformVoxels(const OccupancyGrid& grid, int
 /// @throws InputError if an axis has more than 2^20 voxels.
 std::vector<float> distanceTransformM(const OccupancyGrid& grid);
 
-/// Returns a copy of the grid where every voxel whose centre lies within `radius_m` of an
-/// occupied voxel's centre (distance <= radius_m + 1e-9) is occupied. radius_m = 0 returns
-/// the grid unchanged. @throws InputError if radius_m is negative or not finite, or if it is
-/// positive and an axis has more than 2^20 voxels.
-OccupancyGrid inflate(const OccupancyGrid& grid, double radius_m);
-
 /// Inflation by whole voxels in the 26-neighbourhood (Chebyshev distance <= voxels), as used by
 /// the corridor path planner ("inflated by one voxel"). voxels = 0 returns the grid unchanged.
 /// @throws InputError if voxels is negative.

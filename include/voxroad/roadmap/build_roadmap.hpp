@@ -15,8 +15,10 @@ namespace voxroad {
 
 /// Options of buildRoadmap.
 struct RoadmapOptions {
-  /// Obstacles are inflated by this radius (metres) before anything else; 0 keeps the map.
-  double robot_radius_m = 0.0;
+  /// The robot's body: obstacles are inflated for it before anything else, so that the body
+  /// placed at any point of any region clears every occupied voxel and stays in the map
+  /// (grid/robot_body.hpp). Default: a point, the map is used as it is.
+  RobotBody robot;
   CoverOptions cover;  ///< seeding and decomposition
   GraphOptions graph;  ///< exact edge confirmation
   /// Text recorded in the roadmap (file name, generator).
@@ -56,7 +58,7 @@ struct RoadmapStats {
   double total_ms = 0.0;         ///< whole call
 };
 
-/// Builds a roadmap of `map` (obstacles inflated by options.robot_radius_m first). Region ids:
+/// Builds a roadmap of `map` (obstacles inflated for options.robot first). Region ids:
 /// the cover's regions in Z-order (Morton code) of their grid boxes, then the bridges. Nearby
 /// regions get nearby ids, so the per-region arrays of the graph build and of the queries are
 /// read with locality (BC1: graph 11.2 -> 6.0 s, bridges 4.5 -> 3.0 s; docs/benchmarks.md §2).

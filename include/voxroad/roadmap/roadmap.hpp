@@ -17,17 +17,22 @@
 #include "voxroad/graph/region_graph.hpp"
 #include "voxroad/grid/free_components.hpp"
 #include "voxroad/grid/occupancy_grid.hpp"
+#include "voxroad/grid/robot_body.hpp"
 
 namespace voxroad {
 
 /// Metadata of the map a roadmap was built on.
 struct MapInfo {
-  Vec3i dims = Vec3i::Zero();       ///< voxels per axis
-  double resolution_m = 1.0;        ///< voxel edge (metres)
-  Vec3 corner_m = Vec3::Zero();     ///< world position of voxel (0, 0, 0)'s minimum corner
-  double inflation_radius_m = 0.0;  ///< obstacle inflation applied before the decomposition
-  std::string source;               ///< where the map came from (file name, generator)
-  std::string unknown_policy;       ///< how unknown cells of the source were treated
+  Vec3i dims = Vec3i::Zero();    ///< voxels per axis
+  double resolution_m = 1.0;     ///< voxel edge (metres)
+  Vec3 corner_m = Vec3::Zero();  ///< world position of voxel (0, 0, 0)'s minimum corner
+  /// The body the occupancy was inflated for before the decomposition (grid/robot_body.hpp).
+  RobotBody robot;
+  /// False for a version 1-2 roadmap file built with a radius: those inflated by voxel centre
+  /// distance, which does not keep the sphere clear of the obstacles (docs/robot.md).
+  bool robot_clearance_exact = true;
+  std::string source;          ///< where the map came from (file name, generator)
+  std::string unknown_policy;  ///< how unknown cells of the source were treated
 
   /// Number of voxels of the map.
   std::size_t voxelCount() const {
