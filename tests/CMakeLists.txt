@@ -16,7 +16,8 @@ function(voxroad_add_test_folder folder)
   target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main voxroad_warnings)
   target_compile_definitions(${target} PRIVATE
     VOXROAD_SHARED_MAPS_DIR="${VOXROAD_SHARED_MAPS_DIR}"
-    VOXROAD_PROJECT_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")
+    VOXROAD_PROJECT_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps"
+    VOXROAD_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -103,12 +103,12 @@ struct Border {
 // order, because grid membership does not change during a growth. So only their number is
 // tracked while growing, and the cells are read back from the line when a rule needs them.
 struct LayerWork {
-  CellBuffer layer;        // real cells in insertion order (the new border)
-  Cell line_front[4];      // edge line j: contiguous run starting here ...
-  int line_length[4];      // ... of this many cells, running along d_{j+1}
-  int line_coord[4];       // coordinate of edge line j along d_j
-  int real_count[4];       // real cells of edge line j
-  int last_real_coord[4];  // coordinate along d_j of line j when it last had real cells
+  CellBuffer layer;    // real cells in insertion order (the new border)
+  Cell line_front[4];  // edge line j: contiguous run starting here ...
+  int line_length[4];  // ... of this many cells, running along d_{j+1}
+  int line_coord[4];   // coordinate of edge line j along d_j
+  int real_count[4];   // real cells of edge line j
+  int extent[4];       // largest coordinate along d_j of the layer's cells (Part A.2)
 };
 
 }  // namespace
@@ -212,12 +212,14 @@ class Expander {
   bool findSeed(int face, const CellBuffer& cells, const int lim[4], Cell* seed) const;
   void growLayer(int face, const Cell& seed, const int lim[4], LayerWork& w) const;
   void appendRealCells(int face, const LayerWork& w, int j, CellBuffer& out) const;
+  void measureExtents(int face, LayerWork& w) const;
+  void appendExtremeCells(int face, const LayerWork& w, const CellBuffer& layer, int j,
+                          CellBuffer& out) const;
   static std::int64_t area(const int lim[4]) {
     return static_cast<std::int64_t>(lim[0] + lim[2]) * (lim[1] + lim[3]);
   }
   static std::int64_t layerArea(const LayerWork& w) {
-    return static_cast<std::int64_t>(w.last_real_coord[0] + w.last_real_coord[2]) *
-           (w.last_real_coord[1] + w.last_real_coord[3]);
+    return static_cast<std::int64_t>(w.extent[0] + w.extent[2]) * (w.extent[1] + w.extent[3]);
   }
   DryRun dryRun(int face, const CellBuffer& cells, const int limits[4], const Corner* corners12);
   AttemptOutcome attempt(int face, int iteration);
@@ -284,7 +286,6 @@ void Expander::growLayer(int face, const Cell& seed, const int lim[4], LayerWork
     w.line_front[j] = seed;
     w.line_length[j] = 1;
     w.line_coord[j] = coord(seed, kAdjFace[face][j]);
-    w.last_real_coord[j] = w.line_coord[j];
     w.real_count[j] = 1;  // the 2D seed lies above the grid
   }
   bool active[4] = {true, true, true, true};
@@ -359,10 +360,41 @@ void Expander::growLayer(int face, const Cell& seed, const int lim[4], LayerWork
     after_front.lin = first_lin + along_step * back;
     w.real_count[before] += first_real ? 1 : 0;
     w.real_count[after] += last_real ? 1 : 0;
-    // Only edges k, k-1 and k+1 changed.
-    if (w.real_count[k] > 0) w.last_real_coord[k] = w.line_coord[k];
-    if (w.real_count[before] > 0) w.last_real_coord[before] = w.line_coord[before];
-    if (w.real_count[after] > 0) w.last_real_coord[after] = w.line_coord[after];
+  }
+  measureExtents(face, w);
+}
+
+// The layer's extent along each d_j: the coordinate of edge line j when it holds real cells.
+// When it holds none, cells that the perpendicular lines added after line j last had real cells
+// can lie beyond that coordinate, so the extent is measured over the layer's cells. (The
+// reference takes the last non-empty line's coordinate: the recorded border then ends short of
+// the layer, the next layer's shrink goes unseen and the polytope leaves its grid.)
+void Expander::measureExtents(int face, LayerWork& w) const {
+  for (int j = 0; j < 4; ++j) {
+    if (w.real_count[j] > 0) {
+      w.extent[j] = w.line_coord[j];
+      continue;
+    }
+    const int dir = kAdjFace[face][j];
+    int extent = coord(w.layer.front(), dir);
+    for (const Cell& c : w.layer)
+      extent = std::max(extent, coord(c, dir));
+    w.extent[j] = extent;
+  }
+}
+
+// Appends the layer's cells at its extent along d_j: the real cells of edge line j, in line
+// order, when it has any; else the cells of `layer` (w's layer, wherever it is held now) at that
+// coordinate, in layer order.
+void Expander::appendExtremeCells(int face, const LayerWork& w, const CellBuffer& layer, int j,
+                                  CellBuffer& out) const {
+  if (w.real_count[j] > 0) {
+    appendRealCells(face, w, j, out);
+    return;
+  }
+  const int dir = kAdjFace[face][j];
+  for (const Cell& c : layer) {
+    if (coord(c, dir) == w.extent[j]) out.pushBack(c);
   }
 }
 
@@ -406,8 +438,8 @@ Expander::DryRun Expander::dryRun(int face, const CellBuffer& cells, const int l
   growLayer(face, seed2d, lim, w);
   if (2 * layerArea(w) < area(lim)) out.valid = false;
   for (int j = 0; j < 4; ++j) {
-    if (w.real_count[j] == 0 || out.slopes[j] != 0) continue;
-    const int d = limits[j] - w.line_coord[j];
+    if (out.slopes[j] != 0) continue;
+    const int d = limits[j] - w.extent[j];
     if (d > 0) out.slopes[j] = d;
   }
   return out;
@@ -425,7 +457,7 @@ AttemptOutcome Expander::attempt(int face, int iteration) {
   growLayer(face, seed2d, lim, w);
 
   // S1: soft rejection when the new layer's rectangle is below half of the permitted one. The
-  // extents come from the last non-empty real edge (never from an empty one, Part A.2).
+  // extents are the layer's own (never an empty edge line's, Part A.2).
   const bool soft_area = shape_aware && 2 * layerArea(w) < area(lim);
 
   // Rules L1-L6 on temporary copies of the four edge corners.
@@ -436,15 +468,14 @@ AttemptOutcome Expander::attempt(int face, int iteration) {
     tmp[j] = s_.corners[kAdjEdge[face][j]];
   const double half = 0.5 * grid_.resolutionM();
   for (int j = 0; j < 4; ++j) {
-    if (w.real_count[j] == 0) continue;
     Corner& c = tmp[j];
-    const int d = border.limits[j] - w.line_coord[j];
+    const int d = border.limits[j] - w.extent[j];
     VOXROAD_ASSERT(d >= 0, "a layer can only shrink");
     const int other = kAdjFace[face][j];
     if (c.slope == 0) {
       if (d > 0) {  // L1: a new chamfer at this edge
         s_.real_cells.clear();
-        appendRealCells(face, w, j, s_.real_cells);
+        appendExtremeCells(face, w, w.layer, j, s_.real_cells);
         const Cell& extreme = s_.real_cells.front();
         Vec3 offset = Vec3::Zero();
         offset[kFaceAxis[other]] += kFaceSign[other] * half;
@@ -512,7 +543,7 @@ AttemptOutcome Expander::attempt(int face, int iteration) {
     for (int j = 0; j < 4; ++j) {
       if (!new_state[j]) continue;
       s_.real_cells.clear();
-      appendRealCells(face, w, j, s_.real_cells);
+      appendExtremeCells(face, w, w.layer, j, s_.real_cells);
       const bool first = sideIsEmpty(s_.real_cells.begin(), s_.real_cells.end(), face);
       bool second = true;
       if (new_state[j] == 1) {
@@ -535,7 +566,7 @@ AttemptOutcome Expander::attempt(int face, int iteration) {
     // with the new layer tentatively in the grid.
     int new_limits[4];
     for (int j = 0; j < 4; ++j)
-      new_limits[j] = w.last_real_coord[j];
+      new_limits[j] = w.extent[j];
     Corner corners_e1[kEdges];
     std::copy(std::begin(s_.corners), std::end(s_.corners), corners_e1);
     for (int j = 0; j < 4; ++j) {
@@ -576,11 +607,11 @@ void Expander::commit(int face, const Corner tmp[4]) {
   Border& border = s_.borders[face];
   border.cells.swap(w.layer);
   for (int j = 0; j < 4; ++j) {
-    border.limits[j] = w.last_real_coord[j];
+    border.limits[j] = w.extent[j];
     s_.corners[kAdjEdge[face][j]] = tmp[j];
-    if (tmp[j].slope == 0 && w.real_count[j] > 0 && border.limits[j] == w.line_coord[j]) {
+    if (tmp[j].slope == 0) {  // the layer kept its extent (d = 0)
       Border& side = s_.borders[kAdjFace[face][j]];
-      appendRealCells(face, w, j, side.cells);
+      appendExtremeCells(face, w, border.cells, j, side.cells);
       side.limits[kAdjLimit[face][j]] += 1;
     }
   }

@@ -8,10 +8,12 @@
 #include <random>
 
 #include "test_maps.hpp"
+#include "test_util.hpp"
 #include "voxroad/decomp/convex_grid.hpp"
 #include "voxroad/decomp/region_checks.hpp"
 #include "voxroad/decomp/safe_corridor.hpp"
 #include "voxroad/grid/forest_generator.hpp"
+#include "voxroad/io/nrrd.hpp"
 
 namespace voxroad {
 namespace {
@@ -137,6 +139,50 @@ TEST(SafeCorridor, GeneratedForestCorridorIsSafeInBothModes) {
       for (const Region& r : corridor.regions)
         inside = inside || r.polytope.contains((*path)[i]);
       EXPECT_TRUE(inside) << "waypoint " << i;
+    }
+  }
+}
+
+// extent_regression.nrrd: voxels (80..90, 12..29, 7..23) of forest_01 inflated for a 0.1 m
+// sphere (11 x 18 x 17 voxels of 0.3 m). From seed (4, 7, 5) with 60 attempts, a +z layer's
+// recorded extent along -x once came from its last non-empty edge line, one voxel short of the
+// layer's real cells; the next layer's shrink went unseen, and the polytope entered 8 occupied
+// voxels. Every free voxel of the crop is a seed here, with three attempt counts.
+TEST(ConvexGridSafety, LayerExtentsCountEveryCellOfTheLayer) {
+  const OccupancyGrid g =
+      readNrrd(std::string(VOXROAD_TESTS_DIR) + "/decomp/extent_regression.nrrd");
+  DecompositionOptions options;
+  options.max_expansions = 60;
+  const Region first = growRegion(g, Voxel{4, 7, 5}, options);
+  EXPECT_EQ(countPenetrations(g, first), 0);
+  EXPECT_TRUE(regionInsideOwnGrid(g, first));
+  ConvexGridScratch scratch;
+  int seeds = 0;
+  for (int n : {36, 60, 100}) {
+    options.max_expansions = n;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      if (g.at(i) != kFree) continue;
+      const Region r = growRegion(g, g.voxelOfIndex(i), options, scratch);
+      ++seeds;
+      ASSERT_TRUE(regionInsideOwnGrid(g, r)) << "seed " << i << ", n = " << n;
+    }
+  }
+  EXPECT_GT(seeds, 1000);
+}
+
+// The same on the shared forest benchmark maps, from every 23rd free voxel (each map had a few
+// regions outside their grid before the extents were measured over the layer).
+TEST(ConvexGridSafety, ForestMapRegionsLieInTheirGrids) {
+  if (test::sharedMapsDir().empty()) GTEST_SKIP() << "../shared/maps not found";
+  ConvexGridScratch scratch;
+  DecompositionOptions options;
+  options.max_expansions = 60;
+  for (const char* name : {"forest/forest_00.nrrd", "forest/forest_05.nrrd"}) {
+    const OccupancyGrid g = readNrrd(test::sharedMap(name));
+    for (std::size_t i = 0; i < g.size(); i += 23) {
+      if (g.at(i) != kFree) continue;
+      const Region r = growRegion(g, g.voxelOfIndex(i), options, scratch);
+      ASSERT_TRUE(regionInsideOwnGrid(g, r)) << name << " seed " << i;
     }
   }
 }
