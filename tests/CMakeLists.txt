@@ -163,6 +163,12 @@ if(TARGET voxroad)
                    reachable robot.vrm --from 0.001 6 6)
   set_tests_properties(cli_info_robot cli_reachable_within_robot_reach
                        PROPERTIES FIXTURES_REQUIRED robot_roadmap)
+  # --unknown is recorded as given (it used to be recorded as "occupied" whatever it was).
+  voxroad_cli_case(build_unknown_free 0 "wrote unknown.vrm"
+                   build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --unknown free -o unknown.vrm -q)
+  set_tests_properties(cli_build_unknown_free PROPERTIES FIXTURES_SETUP unknown_roadmap)
+  voxroad_cli_case(info_unknown_free 0 "unknown cells: free" info unknown.vrm)
+  set_tests_properties(cli_info_unknown_free PROPERTIES FIXTURES_REQUIRED unknown_roadmap)
   voxroad_cli_case(build_robot_two_shapes nonzero "--robot-radius excludes --robot-box"
                    build -o two.vrm --robot-radius 0.2 --robot-box 1 1 1 -q)
   voxroad_cli_case(build_robot_negative_radius nonzero

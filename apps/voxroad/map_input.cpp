@@ -55,11 +55,13 @@ std::string formatOf(const MapArgs& args) {
   return ext;
 }
 
+}  // namespace
+
 UnknownPolicy unknownPolicy(const std::string& name) {
-  if (name == "occupied") return UnknownPolicy::kOccupied;
-  if (name == "free") return UnknownPolicy::kFree;
-  throwInputError("--unknown: expected 'occupied' or 'free', got '", name, "'");
+  return parseUnknownPolicy(name, "--unknown");
 }
+
+namespace {
 
 std::optional<AlignedBox> cropBox(const MapArgs& args) {
   if (args.crop_m.empty()) return std::nullopt;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "voxroad/grid/occupancy_grid.hpp"
+#include "voxroad/grid/unknown_policy.hpp"
 
 namespace voxroad::cli {
 
@@ -35,6 +36,9 @@ void addMapReadOptions(CLI::App& cmd, MapArgs& args);
 /// Reads the map (by --format or extension) or generates the built-in forest.
 /// @throws InputError naming the file and what is wrong.
 OccupancyGrid loadMap(const MapArgs& args);
+
+/// The policy of --unknown. @throws InputError naming the flag for any other text.
+UnknownPolicy unknownPolicy(const std::string& name);
 
 /// A short name for tables: the file stem, or "forest_seed_N".
 std::string mapName(const MapArgs& args);

@@ -265,6 +265,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     const OccupancyGrid map = loadMap(args->map);
     RoadmapOptions options = roadmapOptions(args->cover, args->threads);
     options.source = args->map.path.empty() ? mapName(args->map) : args->map.path;
+    options.unknown_policy = unknownPolicy(args->map.unknown);
     ProgressBar bar("cover", 1000, !global.quiet);
     RoadmapStats stats;
     const Roadmap rm = buildRoadmap(map, options, &stats, [&bar](double f) {
@@ -332,7 +333,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
                       : " (centre-distance inflation of a version 1-2 file: not clear of the "
                         "obstacles, rebuild it)")
               << "\n"
-              << format("unknown cells: %s\n", rm.map.unknown_policy.c_str())
+              << format("unknown cells: %s\n", toString(rm.map.unknown_policy))
               << format("decomposition: %s, n = %d\n", toString(rm.decomposition.mode),
                         rm.decomposition.max_expansions)
               << "cover: " << cover << "\n"

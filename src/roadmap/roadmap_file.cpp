@@ -357,7 +357,7 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
   out.vec3(m.corner_m);
   out.f64(m.robot.radius_m);
   out.string(m.source);
-  out.string(m.unknown_policy);
+  out.string(toString(m.unknown_policy));
 
   // Robot body (version 3).
   out.u8(static_cast<std::uint8_t>(m.robot.shape));
@@ -508,7 +508,11 @@ Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out,
   const double radius_m = in.f64("robot radius_m");
   if (radius_m < 0.0) in.fail("robot radius_m must be >= 0, got ", radius_m);
   m.source = in.string("source string");
-  m.unknown_policy = in.string("unknown policy string");
+  const std::string unknown = in.string("unknown policy string");
+  if (unknown != "occupied" && unknown != "free") {
+    in.fail("unknown policy must be 'occupied' or 'free', got '", unknown, "'");
+  }
+  m.unknown_policy = parseUnknownPolicy(unknown);
   if (version >= 3) {
     const std::uint8_t shape = in.u8("robot shape");
     if (shape > static_cast<std::uint8_t>(RobotShape::kCylinder)) {

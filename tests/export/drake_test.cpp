@@ -138,7 +138,8 @@ TEST(DrakeExport, NumbersRoundTripExactly) {
 
 TEST(DrakeExport, EmptyRoadmapIsAnEmptyMapping) {
   const std::string path = (test::tempDir() / "empty.yaml").string();
-  writeDrake(Roadmap{}, path);
+  const Roadmap empty;
+  writeDrake(empty, path);
   const std::string text = test::readBytes(path);
   EXPECT_NE(text.find("\n{}\n"), std::string::npos) << text;
   EXPECT_TRUE(parseDrakeYaml(text).names.empty());

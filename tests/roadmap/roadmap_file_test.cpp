@@ -33,7 +33,7 @@ Roadmap makeRoadmap() {
   rm.setMapFrom(grid);
   rm.map.robot = RobotBody::cylinder(0.15, 0.4);
   rm.map.source = "random map seed 7";
-  rm.map.unknown_policy = "occupied";
+  rm.map.unknown_policy = UnknownPolicy::kFree;
   rm.decomposition.max_expansions = 36;
   // Cover options other than the defaults, so that every field's round trip shows.
   CoverOptions cover;
@@ -335,6 +335,11 @@ TEST_F(RoadmapFileTest, CorruptedRobotBody) {
   b[layout_.robot] = 4;
   reseal(b);
   expectLoadError(variant("shape.vrm", b), "robot shape must be 0 to 3, got 4");
+  b = bytes_;
+  b[layout_.robot - 1] = 'd';  // "free" -> "fred"
+  reseal(b);
+  expectLoadError(variant("unknown.vrm", b),
+                  "unknown policy must be 'occupied' or 'free', got 'fred'");
   b = bytes_;
   putF64(b, layout_.robot + 28, -1.0);  // cylinder height (after shape, 3 reserved, half-extents)
   reseal(b);

@@ -12,14 +12,9 @@
 #include <string>
 
 #include "voxroad/grid/occupancy_grid.hpp"
+#include "voxroad/grid/unknown_policy.hpp"
 
 namespace voxroad {
-
-/// What unknown (neither free nor occupied) cells of a 2D plan become in the 3D grid.
-enum class UnknownPolicy {
-  kOccupied,  ///< unknown is occupied (safe default: a planner never enters unmapped space)
-  kFree,      ///< unknown is free
-};
 
 /// Options of readFloorplan.
 struct FloorplanOptions {

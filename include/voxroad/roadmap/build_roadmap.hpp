@@ -23,8 +23,8 @@ struct RoadmapOptions {
   GraphOptions graph;  ///< exact edge confirmation
   /// Text recorded in the roadmap (file name, generator).
   std::string source;
-  /// How unknown cells of the source map were treated (recorded in the roadmap).
-  std::string unknown_policy = "occupied";
+  /// What the map reader made of unknown cells of the source map (recorded in the roadmap).
+  UnknownPolicy unknown_policy = UnknownPolicy::kOccupied;
 
   /// @throws InputError naming the first invalid field and its value.
   void validate() const;

@@ -18,6 +18,7 @@
 #include "voxroad/grid/free_components.hpp"
 #include "voxroad/grid/occupancy_grid.hpp"
 #include "voxroad/grid/robot_body.hpp"
+#include "voxroad/grid/unknown_policy.hpp"
 
 namespace voxroad {
 
@@ -31,8 +32,8 @@ struct MapInfo {
   /// False for a version 1-2 roadmap file built with a radius: those inflated by voxel centre
   /// distance, which does not keep the sphere clear of the obstacles (docs/robot.md).
   bool robot_clearance_exact = true;
-  std::string source;          ///< where the map came from (file name, generator)
-  std::string unknown_policy;  ///< how unknown cells of the source were treated
+  std::string source;  ///< where the map came from (file name, generator)
+  UnknownPolicy unknown_policy = UnknownPolicy::kOccupied;  ///< what unknown source cells became
 
   /// Number of voxels of the map.
   std::size_t voxelCount() const {
