@@ -64,6 +64,16 @@ set_target_properties(voxroad_roadmap PROPERTIES EXPORT_NAME roadmap OUTPUT_NAME
 target_link_libraries(voxroad_roadmap PUBLIC voxroad_core Boost::headers
                                       PRIVATE $<BUILD_INTERFACE:voxroad_warnings>)
 
+# ---- voxroad::plan: queries on a roadmap (end points, region search, refinement; no OMPL) ----
+add_library(voxroad_plan
+  src/plan/segment_check.cpp
+  src/plan/roadmap_query.cpp
+)
+add_library(voxroad::plan ALIAS voxroad_plan)
+set_target_properties(voxroad_plan PROPERTIES EXPORT_NAME plan OUTPUT_NAME voxroad_plan
+                                              POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(voxroad_plan PUBLIC voxroad_roadmap PRIVATE $<BUILD_INTERFACE:voxroad_warnings>)
+
 # ---- voxroad::io: map and path readers/writers ----
 add_library(voxroad_io
   src/io/nrrd.cpp
@@ -92,7 +102,7 @@ endif()
 
 # ---- install and package config: find_package(voxroad) ----
 include(CMakePackageConfigHelpers)
-install(TARGETS voxroad_core voxroad_roadmap voxroad_io EXPORT voxroadTargets
+install(TARGETS voxroad_core voxroad_roadmap voxroad_plan voxroad_io EXPORT voxroadTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

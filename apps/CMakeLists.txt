@@ -18,10 +18,11 @@ add_executable(voxroad
   voxroad/corridor_commands.cpp
   voxroad/roadmap_commands.cpp
   voxroad/export_commands.cpp
+  voxroad/plan_commands.cpp
 )
 target_link_libraries(voxroad PRIVATE voxroad_tool_helpers voxroad::io voxroad::roadmap
-                                      voxroad::export CLI11::CLI11 nlohmann_json::nlohmann_json
-                                      voxroad_warnings)
+                                      voxroad::plan voxroad::export CLI11::CLI11
+                                      nlohmann_json::nlohmann_json voxroad_warnings)
 
 # Parts with heavy libraries are modules the tool loads only when a command needs one
 # (voxroad/tool_modules.hpp): linked in, the optional readers' libraries took about 46 of the
@@ -56,12 +57,8 @@ foreach(backend io_octomap io_pcl io_mesh)
 endforeach()
 
 if(TARGET voxroad_ompl)
-  # `voxroad plan` uses no OMPL symbol (the roadmap query is OMPL-free), so linked as needed
-  # (Debian's compiler does so by default; explicit for other toolchains) the tool does not load
-  # libompl, which only the bench-plan module needs. The test tool_needs_no_ompl checks it.
-  target_sources(voxroad PRIVATE voxroad/plan_commands.cpp)
-  target_link_libraries(voxroad PRIVATE voxroad::ompl)
-  target_link_options(voxroad PRIVATE -Wl,--as-needed)
+  # `voxroad plan` runs on voxroad::plan (no OMPL): only the bench-plan module needs libompl.
+  # The test tool_needs_no_ompl checks that the tool does not load it.
   voxroad_add_tool_module(voxroad_plan_bench_module voxroad/plan_bench.cpp)
   target_link_libraries(voxroad_plan_bench_module PRIVATE voxroad_tool_helpers voxroad::ompl
                         voxroad::roadmap nlohmann_json::nlohmann_json voxroad_warnings)

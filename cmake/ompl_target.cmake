@@ -1,9 +1,8 @@
 # OMPL planner: target voxroad_ompl (alias voxroad::ompl).
 #
-# Roadmap queries (plan/roadmap_query.hpp, no OMPL types), the exact voxel segment check and the
-# OMPL classes (plan/ompl_planner.hpp: RoadmapPlanner, VoxelValidityChecker,
-# VoxelMotionValidator). Links voxroad::roadmap PUBLIC and OMPL PUBLIC (the OMPL header includes
-# OMPL). Only the headers under include/voxroad/plan/ include OMPL, and only ompl_planner.hpp.
+# The OMPL classes (plan/ompl_planner.hpp: RoadmapPlanner, VoxelValidityChecker,
+# VoxelMotionValidator) over the OMPL-free queries of voxroad::plan. Links voxroad::plan PUBLIC
+# and OMPL PUBLIC (the header includes OMPL). Only plan/ompl_planner.hpp includes OMPL.
 # Debian 12's omplConfig.cmake (OMPL 1.5.2) defines variables, not a target; newer OMPL
 # releases export ompl::ompl, which is preferred when present. When OMPL is missing (or the
 # option is OFF) the target is skipped with a status message. VOXROAD_HAVE_OMPL (ON/OFF) says
@@ -16,15 +15,11 @@ set(VOXROAD_HAVE_OMPL OFF)
 if(VOXROAD_WITH_OMPL)
   find_package(ompl QUIET)
   if(ompl_FOUND OR OMPL_FOUND)
-    add_library(voxroad_ompl
-      src/plan/segment_check.cpp
-      src/plan/roadmap_query.cpp
-      src/plan/ompl_planner.cpp
-    )
+    add_library(voxroad_ompl src/plan/ompl_planner.cpp)
     add_library(voxroad::ompl ALIAS voxroad_ompl)
     set_target_properties(voxroad_ompl PROPERTIES EXPORT_NAME ompl OUTPUT_NAME voxroad_ompl
                                                   POSITION_INDEPENDENT_CODE ON)
-    target_link_libraries(voxroad_ompl PUBLIC voxroad_roadmap
+    target_link_libraries(voxroad_ompl PUBLIC voxroad_plan
                                        PRIVATE $<BUILD_INTERFACE:voxroad_warnings>)
     if(TARGET ompl::ompl)
       target_link_libraries(voxroad_ompl PUBLIC ompl::ompl)

@@ -4,13 +4,23 @@ include(GoogleTest)
 set(VOXROAD_SHARED_MAPS_DIR "${PROJECT_SOURCE_DIR}/../shared/maps" CACHE PATH
     "Folder of the shared real and benchmark maps (tests that need it skip when absent)")
 
-# One test executable per source folder: tests/<folder>/*_test.cpp.
+# One test executable per source folder: tests/<folder>/*_test.cpp, except ompl_*_test.cpp, which
+# need OMPL and form the executable voxroad_<folder>_ompl_tests (voxroad_add_ompl_tests).
 function(voxroad_add_test_folder folder)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
+  list(FILTER sources EXCLUDE REGEX "/ompl_[^/]*_test\\.cpp$")
+  voxroad_add_tests(voxroad_${folder}_tests "${sources}" ${ARGN})
+endfunction()
+
+function(voxroad_add_ompl_tests folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/ompl_*_test.cpp)
+  voxroad_add_tests(voxroad_${folder}_ompl_tests "${sources}" ${ARGN})
+endfunction()
+
+function(voxroad_add_tests target sources)
   if(NOT sources)
     return()
   endif()
-  set(target voxroad_${folder}_tests)
   add_executable(${target} ${sources})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main voxroad_warnings)
@@ -51,8 +61,9 @@ endif()
 if(TARGET voxroad_io_mesh)
   voxroad_add_test_folder(io_mesh voxroad::io_mesh)
 endif()
+voxroad_add_test_folder(plan voxroad::plan voxroad::roadmap voxroad::io)
 if(TARGET voxroad_ompl)
-  voxroad_add_test_folder(plan voxroad::ompl voxroad::roadmap voxroad::io)
+  voxroad_add_ompl_tests(plan voxroad::ompl voxroad::roadmap voxroad::io)
 endif()
 if(TARGET voxroad_export)
   voxroad_add_test_folder(export voxroad::export voxroad::roadmap voxroad::io)
@@ -176,18 +187,18 @@ if(TARGET voxroad)
                    build -o neg.vrm --robot-radius -1 -q)
   voxroad_cli_case(build_robot_zero_box nonzero "--robot-box: must be a finite number > 0, got 0"
                    build -o box.vrm --robot-box 0.2 0 0.2 -q)
+  voxroad_cli_case(plan_path 0 "length: [0-9.]+ m .*region [0-9]+"
+                   plan forest.vrm --from 3 6 6 --to 47 6 6)
+  voxroad_cli_case(plan_bad_weight nonzero
+                   "heuristic_weight: expected a finite value >= 1, got 0.5"
+                   plan forest.vrm --from 3 6 6 --to 47 6 6 --heuristic-weight 0.5)
+  set_tests_properties(cli_plan_path cli_plan_bad_weight
+                       PROPERTIES FIXTURES_REQUIRED forest_roadmap)
+  voxroad_cli_case(plan_within_robot_reach nonzero
+                   "--to \\(47, 6, 11.9\\) is in an occupied voxel or within reach of the robot body"
+                   plan robot.vrm --from 3 6 6 --to 47 6 11.9)
+  set_tests_properties(cli_plan_within_robot_reach PROPERTIES FIXTURES_REQUIRED robot_roadmap)
   if(TARGET voxroad_ompl)
-    voxroad_cli_case(plan_path 0 "length: [0-9.]+ m .*region [0-9]+"
-                     plan forest.vrm --from 3 6 6 --to 47 6 6)
-    voxroad_cli_case(plan_bad_weight nonzero
-                     "heuristic_weight: expected a finite value >= 1, got 0.5"
-                     plan forest.vrm --from 3 6 6 --to 47 6 6 --heuristic-weight 0.5)
-    set_tests_properties(cli_plan_path cli_plan_bad_weight
-                         PROPERTIES FIXTURES_REQUIRED forest_roadmap)
-    voxroad_cli_case(plan_within_robot_reach nonzero
-                     "--to \\(47, 6, 11.9\\) is in an occupied voxel or within reach of the robot body"
-                     plan robot.vrm --from 3 6 6 --to 47 6 11.9)
-    set_tests_properties(cli_plan_within_robot_reach PROPERTIES FIXTURES_REQUIRED robot_roadmap)
     # `bench plan` runs in its module (the only part of the tool that needs OMPL).
     voxroad_cli_case(bench_plan_module 0 "voxroad +2/2 .*RRTConnect\\+simplify 0.02s +[0-2]/2"
                      bench plan --maps ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --queries 2

@@ -6,9 +6,7 @@
 #include "commands.hpp"
 #include "export_commands.hpp"
 #include "heap_pages.hpp"
-#ifdef VOXROAD_HAVE_OMPL
 #include "plan_commands.hpp"
-#endif
 #include "voxroad/error.hpp"
 
 int main(int argc, char** argv) {
@@ -24,9 +22,7 @@ int main(int argc, char** argv) {
   voxroad::cli::registerCorridorCommands(app, *bench, global);
   voxroad::cli::registerRoadmapCommands(app, *bench, global);
   voxroad::cli::registerExportCommands(app, global);
-#ifdef VOXROAD_HAVE_OMPL
   voxroad::cli::registerPlanCommands(app, *bench, global);
-#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

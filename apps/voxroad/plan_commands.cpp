@@ -89,6 +89,7 @@ json resultJson(const PlanResult& r) {
 
 }  // namespace
 
+#ifdef VOXROAD_HAVE_OMPL
 void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
   auto a = std::make_shared<PlanBenchArgs>();
   a->map.crop_margin_voxels = 5;
@@ -135,9 +136,14 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
     runThroughModule<PlanBenchEntry>(VOXROAD_MODULE_FILE_PLAN_BENCH, kPlanBenchEntry, *a, global);
   });
 }
+#endif
 
 void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& global) {
+#ifdef VOXROAD_HAVE_OMPL
   registerPlanBench(bench, global);
+#else
+  (void)bench;
+#endif
   auto args = std::make_shared<PlanArgs>();
   CLI::App* plan = app.add_subcommand("plan", "Shortest path through the roadmap's regions");
   plan->add_option("roadmap", args->path, "Roadmap file (.vrm)")->required();

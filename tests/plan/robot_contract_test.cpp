@@ -1,17 +1,12 @@
-// The robot-body contract on the planning side: every point the exact checkers accept, every
-// path of the roadmap planner and of RRTConnect with the voxel checkers keeps the sphere clear of
-// every occupied voxel box of the original map, by brute force over all of them; and end
-// points within the body's reach of an obstacle are refused.
+// The robot-body contract on the planning side: every point the exact checkers accept and every
+// path of the roadmap planner keep the sphere clear of every occupied voxel box of the original
+// map, by brute force over all of them; end points within the body's reach of an obstacle are
+// refused. (OMPL's planners with the voxel checkers: ompl_robot_contract_test.cpp.)
 #include <gtest/gtest.h>
 
-#include <ompl/base/ScopedState.h>
-#include <ompl/geometric/SimpleSetup.h>
-#include <ompl/geometric/planners/rrt/RRTConnect.h>
-
-#include <limits>
 #include <random>
 
-#include "voxroad/plan/ompl_planner.hpp"
+#include "plan/robot_contract_util.hpp"
 #include "voxroad/plan/roadmap_query.hpp"
 #include "voxroad/plan/segment_check.hpp"
 #include "voxroad/roadmap/build_roadmap.hpp"
@@ -19,49 +14,15 @@
 namespace voxroad {
 namespace {
 
-namespace ob = ompl::base;
-namespace og = ompl::geometric;
-
-constexpr double kRadiusM = 0.17;  // not a multiple of the 0.1 m voxel
-constexpr double kTolM = 1e-7;
-
-// Two rooms joined by a doorway, with a pillar, at 0.1 m.
-OccupancyGrid rooms() {
-  OccupancyGrid g(40, 20, 10, 0.1, Vec3(0.5, -1.0, 0.0));
-  for (int z = 0; z < 10; ++z)
-    for (int y = 0; y < 20; ++y) {
-      if (y < 8 || y > 12 || z > 7) g.set({20, y, z}, kOccupied);
-      if (y >= 4 && y < 7 && z < 10) g.set({8, y, z}, kOccupied);
-    }
-  return g;
-}
-
-// Distance from p to the nearest occupied voxel box of `map` or to the outside of the map.
-double clearanceOf(const OccupancyGrid& map, const Vec3& p) {
-  const Vec3 lo = map.cornerM(), hi = map.maxCornerM();
-  double d = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < 3; ++k)
-    d = std::min({d, p[k] - lo[k], hi[k] - p[k]});
-  for (std::size_t i = 0; i < map.size(); ++i) {
-    if (map.at(i) == kFree) continue;
-    const Voxel v = map.voxelOfIndex(i);
-    const Vec3 a = map.minCornerOf(v), b = a + Vec3::Constant(map.resolutionM());
-    d = std::min(d, (a - p).cwiseMax(p - b).cwiseMax(0.0).norm());
-  }
-  return d;
-}
-
-void expectSegmentClear(const OccupancyGrid& map, const Vec3& a, const Vec3& b) {
-  for (int s = 0; s <= 40; ++s) {
-    const Vec3 p = a + (b - a) * (s / 40.0);
-    ASSERT_GE(clearanceOf(map, p), kRadiusM - kTolM) << p.transpose();
-  }
-}
+using test::clearanceOf;
+using test::expectSegmentClear;
+using test::kRadiusM;
+using test::kTolM;
 
 class RobotContract : public ::testing::Test {
  protected:
   void SetUp() override {
-    map_ = rooms();
+    map_ = test::rooms();
     RoadmapOptions options;
     options.robot = RobotBody::sphere(kRadiusM);
     RoadmapStats stats;
@@ -99,22 +60,6 @@ TEST_F(RobotContract, PlannedPathsAreClear) {
   ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
   for (std::size_t i = 0; i + 1 < r.waypoints.size(); ++i)
     expectSegmentClear(map_, r.waypoints[i], r.waypoints[i + 1]);
-
-  og::SimpleSetup ss(makePositionSpace(*roadmap_));
-  setVoxelCheckers(ss.getSpaceInformation(), roadmap_);
-  ss.setPlanner(std::make_shared<og::RRTConnect>(ss.getSpaceInformation()));
-  ob::ScopedState<> a(ss.getStateSpace()), b(ss.getStateSpace());
-  for (unsigned k = 0; k < 3; ++k) {
-    a[k] = start[k];
-    b[k] = goal[k];
-  }
-  ss.setStartAndGoalStates(a, b);
-  ASSERT_EQ(ss.solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
-  const og::PathGeometric& path = ss.getSolutionPath();
-  for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i) {
-    expectSegmentClear(map_, statePosition(*ss.getStateSpace(), path.getState(i)),
-                       statePosition(*ss.getStateSpace(), path.getState(i + 1)));
-  }
 }
 
 // A start 1 mm from the wall's face and one 1 mm from the map's floor are refused, although
