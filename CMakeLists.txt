@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(voxroad VERSION 0.1.0 LANGUAGES CXX)
+project(voxroad VERSION 0.2.0 LANGUAGES CXX)
 
 option(VOXROAD_BUILD_APPS "Build the voxroad command-line tool" ON)
 option(VOXROAD_BUILD_BENCHMARKS "Build benchmark programs" ON)
@@ -45,8 +45,10 @@ add_library(voxroad::core ALIAS voxroad_core)
 set_target_properties(voxroad_core PROPERTIES EXPORT_NAME core OUTPUT_NAME voxroad_core
                                               POSITION_INDEPENDENT_CODE ON)
 target_compile_features(voxroad_core PUBLIC cxx_std_17)
+configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/voxroad/version.hpp @ONLY)
 target_include_directories(voxroad_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(voxroad_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:voxroad_warnings>)
 
@@ -107,6 +109,8 @@ install(TARGETS voxroad_core voxroad_roadmap voxroad_plan voxroad_io EXPORT voxr
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/voxroad DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/voxroad/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/voxroad)
 install(EXPORT voxroadTargets NAMESPACE voxroad:: FILE voxroadTargets.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/voxroad)
 configure_package_config_file(cmake/voxroadConfig.cmake.in

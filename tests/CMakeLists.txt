@@ -145,7 +145,7 @@ if(TARGET voxroad)
                    reachable forest.vrm --from 3 6 66)
   voxroad_cli_case(locate_finds_region 0 "region [0-9]+: component 0" locate forest.vrm 3 6 6)
   voxroad_cli_case(info_describes 0
-                   "format version 3.*robot: point.*cover: seeding max_clearance, selection, centre repair n = 8, centre goal 0.997.*regions: [0-9]+ .*edges: [0-9]+, graph components: [0-9]+"
+                   "format version 3, written by voxroad [0-9]+\\.[0-9]+\\.[0-9]+\\).*robot: point.*cover: seeding max_clearance, selection, centre repair n = 8, centre goal 0.997.*regions: [0-9]+ .*edges: [0-9]+, graph components: [0-9]+"
                    info forest.vrm)
   voxroad_cli_case(export_png 0 "wrote forest.png \\([0-9]+ regions"
                    export forest.vrm --format png --height 6 -o forest.png)
@@ -180,6 +180,7 @@ if(TARGET voxroad)
   set_tests_properties(cli_build_unknown_free PROPERTIES FIXTURES_SETUP unknown_roadmap)
   voxroad_cli_case(info_unknown_free 0 "unknown cells: free" info unknown.vrm)
   set_tests_properties(cli_info_unknown_free PROPERTIES FIXTURES_REQUIRED unknown_roadmap)
+  voxroad_cli_case(version 0 "^voxroad ${PROJECT_VERSION}" --version)
   voxroad_cli_case(build_robot_two_shapes nonzero "--robot-radius excludes --robot-box"
                    build -o two.vrm --robot-radius 0.2 --robot-box 1 1 1 -q)
   voxroad_cli_case(build_robot_negative_radius nonzero

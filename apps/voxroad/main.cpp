@@ -8,10 +8,12 @@
 #include "heap_pages.hpp"
 #include "plan_commands.hpp"
 #include "voxroad/error.hpp"
+#include "voxroad/version.hpp"
 
 int main(int argc, char** argv) {
   voxroad::cli::adviseHugePagesForHeap(voxroad::cli::kAdvisedHeapBytes);
   CLI::App app{"voxroad: convex free-space regions, roadmaps and plans from 3D occupancy maps"};
+  app.set_version_flag("--version", std::string("voxroad ") + voxroad::kVersion);
   app.require_subcommand(1);
   app.fallthrough();  // global flags such as --quiet may follow the subcommand
   voxroad::cli::GlobalOptions global;

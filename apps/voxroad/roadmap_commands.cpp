@@ -322,7 +322,8 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
                      c.prune_redundant ? "selection" : "no selection", repair.c_str(),
                      c.centre_coverage_goal, c.legacy_candidates ? ", legacy candidates" : "");
     }
-    std::cout << "roadmap " << *info_path << " (format version " << version << ")\n"
+    std::cout << "roadmap " << *info_path << " (format version " << version
+              << (rm.writer.empty() ? std::string() : ", written by " + rm.writer) << ")\n"
               << "source: " << rm.map.source << "\n"
               << format("map: %d x %d x %d voxels of %g m, corner (%g, %g, %g)\n", rm.map.dims.x(),
                         rm.map.dims.y(), rm.map.dims.z(), rm.map.resolution_m, rm.map.corner_m.x(),

@@ -10,6 +10,7 @@
 
 #include "voxroad/error.hpp"
 #include "voxroad/huge_page_allocator.hpp"
+#include "voxroad/version.hpp"
 
 namespace voxroad {
 
@@ -358,6 +359,7 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
   out.f64(m.robot.radius_m);
   out.string(m.source);
   out.string(toString(m.unknown_policy));
+  out.string(std::string("voxroad ") + kVersion);
 
   // Robot body (version 3).
   out.u8(static_cast<std::uint8_t>(m.robot.shape));
@@ -514,6 +516,7 @@ Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out,
   }
   m.unknown_policy = parseUnknownPolicy(unknown);
   if (version >= 3) {
+    rm.writer = in.string("writer string");
     const std::uint8_t shape = in.u8("robot shape");
     if (shape > static_cast<std::uint8_t>(RobotShape::kCylinder)) {
       in.fail("robot shape must be 0 to 3, got ", static_cast<int>(shape));

@@ -21,6 +21,7 @@
 #include "test_util.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/roadmap/roadmap_file.hpp"
+#include "voxroad/version.hpp"
 
 namespace voxroad {
 namespace {
@@ -99,6 +100,7 @@ void reseal(Bytes& b) {
 
 // Offsets of the file's sections, found by walking the documented layout.
 struct Layout {
+  std::size_t writer;           // writer string (version 3)
   std::size_t robot;            // robot body section (version 3)
   std::size_t occupancy_count;  // u64 occupancy voxel count
   std::size_t region_count;     // u64 region count
@@ -111,6 +113,8 @@ Layout layoutOf(const Bytes& b, std::size_t edges) {
   std::size_t at = 68;
   at += 4 + getU32(b, at);  // source
   at += 4 + getU32(b, at);  // unknown policy
+  l.writer = at;
+  at += 4 + getU32(b, at);  // writer
   l.robot = at;
   at += 36;  // robot body
   at += 8;   // decomposition options
@@ -189,6 +193,7 @@ TEST_F(RoadmapFileTest, RoundTripIsIdentical) {
   EXPECT_EQ(loaded.map.resolution_m, roadmap_.map.resolution_m);
   EXPECT_EQ(loaded.map.corner_m, roadmap_.map.corner_m);
   EXPECT_EQ(loaded.map.robot, roadmap_.map.robot);
+  EXPECT_EQ(loaded.writer, std::string("voxroad ") + kVersion);
   EXPECT_TRUE(loaded.map.robot_clearance_exact);
   EXPECT_EQ(loaded.map.source, roadmap_.map.source);
   EXPECT_EQ(loaded.map.unknown_policy, roadmap_.map.unknown_policy);
@@ -313,7 +318,7 @@ Bytes olderVersion(const Bytes& current, const Layout& layout, std::uint32_t ver
     b.erase(b.begin() + static_cast<std::ptrdiff_t>(cover_at),
             b.begin() + static_cast<std::ptrdiff_t>(cover_at + 20));
   }
-  b.erase(b.begin() + static_cast<std::ptrdiff_t>(layout.robot),
+  b.erase(b.begin() + static_cast<std::ptrdiff_t>(layout.writer),
           b.begin() + static_cast<std::ptrdiff_t>(layout.robot + 36));
   putU32(b, 8, version);
   return b;
@@ -336,7 +341,7 @@ TEST_F(RoadmapFileTest, CorruptedRobotBody) {
   reseal(b);
   expectLoadError(variant("shape.vrm", b), "robot shape must be 0 to 3, got 4");
   b = bytes_;
-  b[layout_.robot - 1] = 'd';  // "free" -> "fred"
+  b[layout_.writer - 1] = 'd';  // "free" -> "fred"
   reseal(b);
   expectLoadError(variant("unknown.vrm", b),
                   "unknown policy must be 'occupied' or 'free', got 'fred'");

@@ -70,6 +70,9 @@ struct Roadmap {
   VoxelRegionIndex index;
   ComponentLabels components;
   bool has_grids = true;  ///< false: loaded without Region::voxels and index (see above)
+  /// The program that wrote the file this roadmap was loaded from ("voxroad 0.2.0"); empty for
+  /// a roadmap built in memory or read from a version 1-2 file.
+  std::string writer;
 
   /// Sets `map` geometry and `occupancy_bits` from a grid (source, policy and inflation are
   /// left as they are).
