@@ -19,10 +19,13 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Boost 1.74 REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
-# Warnings for our own targets only (no global flags).
+# Warnings for our own targets only (no global flags); errors in CI.
+option(VOXROAD_WARNINGS_AS_ERRORS "Treat warnings of voxroad's own targets as errors" OFF)
 add_library(voxroad_warnings INTERFACE)
-target_compile_options(voxroad_warnings INTERFACE -Wall -Wextra -Wpedantic)
+target_compile_options(voxroad_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${VOXROAD_WARNINGS_AS_ERRORS}>:-Werror>)
 
 # ---- voxroad::core: grid, geometry, decomposition (Eigen only) ----
 add_library(voxroad_core
@@ -87,7 +90,7 @@ add_library(voxroad_io
 add_library(voxroad::io ALIAS voxroad_io)
 set_target_properties(voxroad_io PROPERTIES EXPORT_NAME io OUTPUT_NAME voxroad_io
                                             POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(voxroad_io PUBLIC voxroad_core PRIVATE ZLIB::ZLIB PNG::PNG
+target_link_libraries(voxroad_io PUBLIC voxroad_core PRIVATE ZLIB::ZLIB PNG::PNG yaml-cpp
                                         $<BUILD_INTERFACE:voxroad_warnings>)
 
 include(cmake/optional_backends.cmake)

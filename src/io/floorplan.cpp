@@ -2,6 +2,7 @@
 
 #include <png.h>
 
+#include <yaml-cpp/yaml.h>
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -314,6 +315,8 @@ bool hasImageExtension(const std::string& path) {
 struct YamlEntry {
   int line = 0;
   bool is_list = false;
+  bool is_map = false;  // an error only if the field is used
+  bool nested = false;  // a list item that is not a single value (an error only if used)
   std::string scalar;
   std::vector<std::string> items;
 };
@@ -329,86 +332,45 @@ template <typename... Args>
   throwInputError("Floorplan '", path, "': field '", field, "': ", details...);
 }
 
-/// Removes a '#' comment (at the start or after whitespace, outside quotes).
-std::string_view stripComment(std::string_view line) {
-  char quote = 0;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quote) {
-      if (c == quote) quote = 0;
-    } else if (c == '\'' || c == '"') {
-      quote = c;
-    } else if (c == '#' && (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) {
-      return line.substr(0, i);
-    }
-  }
-  return line;
-}
-
-std::string_view unquote(std::string_view s) {
-  if (s.size() >= 2 && (s.front() == '\'' || s.front() == '"') && s.back() == s.front()) {
-    return s.substr(1, s.size() - 2);
-  }
-  return s;
-}
-
+/// The top-level fields of a map_server yaml, read with yaml-cpp as map_server reads them: any
+/// YAML (quoted strings, block and flow lists, comments), fields it does not use are ignored.
+/// A field's value is a scalar or a list of scalars; lines are 1-based.
 std::map<std::string, YamlEntry> parseYaml(const std::string& path, std::string_view text) {
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(text));
+  } catch (const YAML::Exception& e) {
+    throwInputError("Floorplan '", path, "': line ", e.mark.line + 1, ": not valid YAML: ", e.msg);
+  }
   std::map<std::string, YamlEntry> entries;
-  int line_no = 0;
-  while (!text.empty()) {
-    ++line_no;
-    const std::size_t nl = text.find('\n');
-    const std::string_view raw = text.substr(0, nl);
-    text.remove_prefix(nl == std::string_view::npos ? text.size() : nl + 1);
-    const std::string_view content = stripComment(raw);
-    const std::string_view line = trim(content);
-    if (line.empty() || line == "---" || line == "...") continue;
-    if (content.front() == ' ' || content.front() == '\t') {
-      throwInputError("Floorplan '", path, "': line ", line_no, ": '", excerpt(line),
-                      "' is indented; voxroad reads flat 'key: value' map_server yaml (lists "
-                      "in [ ])");
+  if (root.IsNull()) return entries;
+  if (!root.IsMap()) {
+    throwInputError("Floorplan '", path, "': line ", root.Mark().line + 1,
+                    ": expected 'key: value' fields at the top level");
+  }
+  for (const auto& field : root) {
+    const int line = field.first.Mark().line + 1;
+    if (!field.first.IsScalar()) {
+      throwInputError("Floorplan '", path, "': line ", line, ": a key must be a plain value");
     }
-    const std::size_t colon = line.find(':');
-    if (colon == std::string_view::npos) {
-      throwInputError("Floorplan '", path, "': line ", line_no, ": '", excerpt(line),
-                      "' is not a 'key: value' line");
-    }
-    const std::string key(unquote(trim(line.substr(0, colon))));
-    if (key.empty()) {
-      throwInputError("Floorplan '", path, "': line ", line_no, ": empty key in '", excerpt(line),
-                      "'");
-    }
-    const std::string_view value = trim(line.substr(colon + 1));
+    const std::string key = field.first.Scalar();
+    const YAML::Node& value = field.second;
     YamlEntry entry;
-    entry.line = line_no;
-    if (!value.empty() && value.front() == '[') {
-      if (value.back() != ']') {
-        failField(path, line_no, key, "list '", excerpt(value),
-                  "' does not end with ']' on the same line");
-      }
+    entry.line = line;
+    if (value.IsSequence()) {
       entry.is_list = true;
-      std::string_view inner = trim(value.substr(1, value.size() - 2));
-      while (!inner.empty()) {
-        const std::size_t comma = inner.find(',');
-        const std::string_view item = trim(inner.substr(0, comma));
-        if (item.empty())
-          failField(path, line_no, key, "empty item in list '", excerpt(value), "'");
-        entry.items.emplace_back(unquote(item));
-        if (comma == std::string_view::npos) break;
-        inner.remove_prefix(comma + 1);
-        if (trim(inner).empty()) {
-          failField(path, line_no, key, "empty item in list '", excerpt(value), "'");
-        }
+      for (const YAML::Node& item : value) {
+        entry.items.push_back(item.IsScalar() ? item.Scalar() : std::string());
+        entry.nested = entry.nested || !item.IsScalar();
       }
-    } else if (!value.empty() && value.front() == '{') {
-      failField(path, line_no, key, "mappings are not supported in a map_server yaml");
-    } else {
-      entry.scalar = std::string(unquote(value));
+    } else if (value.IsMap()) {
+      entry.is_map = true;
+    } else if (value.IsScalar()) {
+      entry.scalar = value.Scalar();
     }
     const auto [it, inserted] = entries.emplace(key, std::move(entry));
     if (!inserted) {
-      failField(path, line_no, key, "given twice (first on line ", it->second.line, ")");
+      failField(path, line, key, "given twice (first on line ", it->second.line, ")");
     }
   }
   return entries;
@@ -419,7 +381,12 @@ const YamlEntry* findEntry(const std::map<std::string, YamlEntry>& entries, cons
   return it == entries.end() ? nullptr : &it->second;
 }
 
+void rejectMapping(const std::string& path, const char* key, const YamlEntry& e) {
+  if (e.is_map) failField(path, e.line, key, "mappings are not supported in a map_server yaml");
+}
+
 const std::string& scalarOf(const std::string& path, const char* key, const YamlEntry& e) {
+  rejectMapping(path, key, e);
   if (e.is_list) failField(path, e.line, key, "expected a single value, got a list");
   if (e.scalar.empty()) failField(path, e.line, key, "empty value");
   return e.scalar;
@@ -452,6 +419,8 @@ PlanSpec parseSpec(const std::string& path, const std::map<std::string, YamlEntr
     failField(path, res->line, "resolution", "must be positive, got ", spec.resolution_m);
   }
   if (const YamlEntry* o = findEntry(entries, "origin")) {
+    rejectMapping(path, "origin", *o);
+    if (o->nested) failField(path, o->line, "origin", "list items must be single values");
     if (!o->is_list) {
       failField(path, o->line, "origin", "expected a list [x, y, yaw], got '", excerpt(o->scalar),
                 "'");

@@ -333,6 +333,29 @@ TEST(FloorplanTest, YamlDefaultsQuotesCommentsAndCrlf) {
   EXPECT_EQ(layerRows(readFloorplan((dir / "abs.yaml").string(), threeLayers()), 1), kPlanRows);
 }
 
+// map_server reads its yaml with yaml-cpp; so does voxroad: block and flow lists, quoted keys
+// and values, comments anywhere, document markers and fields map_server ignores all work.
+TEST(FloorplanTest, YamlWrittenEveryWayMapServerReads) {
+  const fs::path dir = test::tempDir();
+  writeBytes(dir / "plan.pgm", pgmP5("3 2\n255", kPlan));
+  const std::vector<std::string> texts = {
+      "image: plan.pgm\nresolution: 0.1\norigin:\n  - 1.5\n  - -2\n  - 0.0\n",
+      "---\n'image': 'plan.pgm'\n\"resolution\": \"0.1\"\norigin: [ 1.5 , -2, 0 ]  # x y "
+      "yaw\n...\n",
+      "# map_server fields voxroad does not need\nimage: plan.pgm\nmode: trinary\n"
+      "resolution: 0.1\norigin: [1.5, -2, 0]\nnegate: false\noccupied_thresh: 0.65\n"
+      "free_thresh: 0.196\nsetting: {a: 1}\nlayers:\n  - floor\n",
+      "image: >-\n  plan.pgm\nresolution: 1.0e-1\norigin: [1.5,\n  -2, 0]\n",
+  };
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    const fs::path path = dir / ("way" + std::to_string(i) + ".yaml");
+    writeBytes(path, texts[i]);
+    const OccupancyGrid g = readFloorplan(path.string(), threeLayers());
+    EXPECT_EQ(g.cornerM(), Vec3(1.5, -2.0, 0.0)) << texts[i];
+    EXPECT_EQ(layerRows(g, 1), kPlanRows) << texts[i];
+  }
+}
+
 TEST(FloorplanTest, BareImageNeedsAResolution) {
   const fs::path dir = test::tempDir();
   writeBytes(dir / "plan.pgm", pgmP5("3 2\n255", kPlan));
@@ -412,11 +435,16 @@ TEST(FloorplanTest, BadYamlFieldsNameTheLine) {
         {"line 3", "field 'mode'", "fancy"});
   check("twice.yaml", "image: plan.pgm\nresolution: 0.1\nresolution: 0.2\n",
         {"line 3", "field 'resolution'", "twice", "line 2"});
-  check("not_kv.yaml", "image: plan.pgm\njust words\n", {"line 2", "not a 'key: value' line"});
-  check("nested.yaml", "image: plan.pgm\nresolution: 0.1\norigin:\n  - 0\n",
-        {"line 4", "indented"});
-  check("open_list.yaml", "image: plan.pgm\nresolution: 0.1\norigin: [0, 0,\n",
-        {"line 3", "field 'origin'", "']'"});
+  check("not_yaml.yaml", "image: plan.pgm\n resolution: 0.1\n",
+        {"line 2", "not valid YAML", "illegal map value"});
+  check("short_block.yaml", "image: plan.pgm\nresolution: 0.1\norigin:\n  - 0\n",
+        {"line 3", "field 'origin'", "got 1 values"});
+  check("open_list.yaml", "image: plan.pgm\nresolution: 0.1\norigin: [0, 0,\n", {"not valid YAML"});
+  check("mapping.yaml", "image: plan.pgm\nresolution: {value: 0.1}\n",
+        {"line 2", "field 'resolution'", "mappings are not supported"});
+  check("nested_list.yaml", "image: plan.pgm\nresolution: 0.1\norigin: [[0], 0, 0]\n",
+        {"line 3", "field 'origin'", "single values"});
+  check("top_list.yaml", "- image: plan.pgm\n", {"line 1", "'key: value' fields"});
 }
 
 TEST(FloorplanTest, OptionsAreValidated) {

@@ -42,8 +42,9 @@ struct FloorplanOptions {
 ///
 /// `path` is either a map_server yaml file or a bare `.pgm` / `.png` image.
 ///
-/// The yaml is the flat map_server format: one `key: value` per line, `#` comments, values
-/// optionally quoted, lists in `[ ]`. Fields used:
+/// The yaml is read with yaml-cpp, as map_server reads it: any YAML whose top level maps keys to
+/// values (quoted or not, lists in flow `[ ]` or block `- ` form, comments anywhere). Fields
+/// used:
 /// - `image` (required): the image file, relative to the yaml's folder unless absolute;
 /// - `resolution` (required): metres per pixel, positive;
 /// - `origin`: `[x, y, yaw]`, the world position of the lower-left corner of the image
@@ -59,7 +60,8 @@ struct FloorplanOptions {
 ///   percentage, as map_server does: v in 0..100 is classified with the thresholds applied to
 ///   v / 100 (with the usual thresholds 0 is free and 100 occupied), and v > 100 (map_saver
 ///   writes 255) is unknown.
-/// Other fields are ignored.
+/// Other fields are ignored, whatever their value. A field given twice, or a used field whose
+/// value is a mapping, is an error naming its line.
 ///
 /// A bare image uses options.resolution_m, origin (0, 0, 0), negate 0, thresholds 0.65 / 0.196
 /// and trinary mode.
