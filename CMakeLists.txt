@@ -21,11 +21,13 @@ find_package(PNG REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
-# Warnings for our own targets only (no global flags); errors in CI.
+# Build settings of voxroad's own targets only (no global flags): warnings (errors in CI) and
+# the internal headers under src/ (src/internal/ and each stage's own), which are not installed.
 option(VOXROAD_WARNINGS_AS_ERRORS "Treat warnings of voxroad's own targets as errors" OFF)
-add_library(voxroad_warnings INTERFACE)
-target_compile_options(voxroad_warnings INTERFACE -Wall -Wextra -Wpedantic
+add_library(voxroad_internal INTERFACE)
+target_compile_options(voxroad_internal INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${VOXROAD_WARNINGS_AS_ERRORS}>:-Werror>)
+target_include_directories(voxroad_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 # ---- voxroad::core: grid, geometry, decomposition (Eigen only) ----
 add_library(voxroad_core
@@ -53,7 +55,7 @@ target_include_directories(voxroad_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(voxroad_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:voxroad_warnings>)
+target_link_libraries(voxroad_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:voxroad_internal>)
 
 # ---- voxroad::roadmap: cover, region graph, roadmap file (adds Boost.Graph, header-only) ----
 add_library(voxroad_roadmap
@@ -67,7 +69,7 @@ add_library(voxroad::roadmap ALIAS voxroad_roadmap)
 set_target_properties(voxroad_roadmap PROPERTIES EXPORT_NAME roadmap OUTPUT_NAME voxroad_roadmap
                                                  POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(voxroad_roadmap PUBLIC voxroad_core Boost::headers
-                                      PRIVATE $<BUILD_INTERFACE:voxroad_warnings>)
+                                      PRIVATE $<BUILD_INTERFACE:voxroad_internal>)
 
 # ---- voxroad::plan: queries on a roadmap (end points, region search, refinement; no OMPL) ----
 add_library(voxroad_plan
@@ -77,7 +79,7 @@ add_library(voxroad_plan
 add_library(voxroad::plan ALIAS voxroad_plan)
 set_target_properties(voxroad_plan PROPERTIES EXPORT_NAME plan OUTPUT_NAME voxroad_plan
                                               POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(voxroad_plan PUBLIC voxroad_roadmap PRIVATE $<BUILD_INTERFACE:voxroad_warnings>)
+target_link_libraries(voxroad_plan PUBLIC voxroad_roadmap PRIVATE $<BUILD_INTERFACE:voxroad_internal>)
 
 # ---- voxroad::io: map and path readers/writers ----
 add_library(voxroad_io
@@ -91,7 +93,7 @@ add_library(voxroad::io ALIAS voxroad_io)
 set_target_properties(voxroad_io PROPERTIES EXPORT_NAME io OUTPUT_NAME voxroad_io
                                             POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(voxroad_io PUBLIC voxroad_core PRIVATE ZLIB::ZLIB PNG::PNG yaml-cpp
-                                        $<BUILD_INTERFACE:voxroad_warnings>)
+                                        $<BUILD_INTERFACE:voxroad_internal>)
 
 include(cmake/optional_backends.cmake)
 include(cmake/export_target.cmake)
@@ -111,7 +113,20 @@ install(TARGETS voxroad_core voxroad_roadmap voxroad_plan voxroad_io EXPORT voxr
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/voxroad DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# Headers of optional targets are installed only with their target.
+set(skipped_headers)
+foreach(pair "OMPL;ompl_planner.hpp" "OCTOMAP;octomap_reader.hpp"
+             "PCL;pointcloud_reader.hpp" "ASSIMP;mesh_reader.hpp")
+  list(GET pair 0 backend)
+  list(GET pair 1 header)
+  if(NOT VOXROAD_HAVE_${backend})
+    list(APPEND skipped_headers PATTERN ${header} EXCLUDE)
+  endif()
+endforeach()
+if(NOT TARGET voxroad_export)
+  list(APPEND skipped_headers PATTERN export EXCLUDE)
+endif()
+install(DIRECTORY include/voxroad DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} ${skipped_headers})
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/voxroad/version.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/voxroad)
 install(EXPORT voxroadTargets NAMESPACE voxroad:: FILE voxroadTargets.cmake

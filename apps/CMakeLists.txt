@@ -12,7 +12,7 @@ add_library(voxroad_tool_helpers STATIC
 )
 set_target_properties(voxroad_tool_helpers PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(voxroad_tool_helpers PUBLIC voxroad::io CLI11::CLI11 ${CMAKE_DL_LIBS}
-                                           PRIVATE voxroad_warnings)
+                                           PRIVATE voxroad_internal)
 add_executable(voxroad
   voxroad/main.cpp
   voxroad/corridor_commands.cpp
@@ -22,7 +22,7 @@ add_executable(voxroad
 )
 target_link_libraries(voxroad PRIVATE voxroad_tool_helpers voxroad::io voxroad::roadmap
                                       voxroad::plan voxroad::export CLI11::CLI11
-                                      nlohmann_json::nlohmann_json voxroad_warnings)
+                                      nlohmann_json::nlohmann_json voxroad_internal)
 
 # Parts with heavy libraries are modules the tool loads only when a command needs one
 # (voxroad/tool_modules.hpp): linked in, the optional readers' libraries took about 46 of the
@@ -50,7 +50,7 @@ foreach(backend io_octomap io_pcl io_mesh)
     set(module voxroad_${backend}_module)
     voxroad_add_tool_module(${module} voxroad/reader_module.cpp)
     target_compile_definitions(${module} PRIVATE VOXROAD_MODULE_${upper}=1)
-    target_link_libraries(${module} PRIVATE voxroad::${backend} voxroad_warnings)
+    target_link_libraries(${module} PRIVATE voxroad::${backend} voxroad_internal)
     list(APPEND tool_definitions VOXROAD_HAVE_${upper}=1
          VOXROAD_MODULE_FILE_${upper}="$<TARGET_FILE_NAME:${module}>")
   endif()
@@ -61,7 +61,7 @@ if(TARGET voxroad_ompl)
   # The test tool_needs_no_ompl checks that the tool does not load it.
   voxroad_add_tool_module(voxroad_plan_bench_module voxroad/plan_bench.cpp)
   target_link_libraries(voxroad_plan_bench_module PRIVATE voxroad_tool_helpers voxroad::ompl
-                        voxroad::roadmap nlohmann_json::nlohmann_json voxroad_warnings)
+                        voxroad::roadmap nlohmann_json::nlohmann_json voxroad_internal)
   list(APPEND tool_definitions VOXROAD_HAVE_OMPL=1
        VOXROAD_MODULE_FILE_PLAN_BENCH="$<TARGET_FILE_NAME:voxroad_plan_bench_module>")
 endif()

@@ -81,7 +81,7 @@ add_library(voxroad::export ALIAS voxroad_export)
 set_target_properties(voxroad_export PROPERTIES EXPORT_NAME export OUTPUT_NAME voxroad_export
                                                 POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(voxroad_export PUBLIC voxroad_roadmap Boost::graph
-                                     PRIVATE voxroad_io $<BUILD_INTERFACE:voxroad_warnings>)
+                                     PRIVATE voxroad_io $<BUILD_INTERFACE:voxroad_internal>)
 install(TARGETS voxroad_export EXPORT voxroadTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

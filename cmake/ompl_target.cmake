@@ -20,7 +20,7 @@ if(VOXROAD_WITH_OMPL)
     set_target_properties(voxroad_ompl PROPERTIES EXPORT_NAME ompl OUTPUT_NAME voxroad_ompl
                                                   POSITION_INDEPENDENT_CODE ON)
     target_link_libraries(voxroad_ompl PUBLIC voxroad_plan
-                                       PRIVATE $<BUILD_INTERFACE:voxroad_warnings>)
+                                       PRIVATE $<BUILD_INTERFACE:voxroad_internal>)
     if(TARGET ompl::ompl)
       target_link_libraries(voxroad_ompl PUBLIC ompl::ompl)
     else()

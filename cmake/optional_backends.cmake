@@ -24,7 +24,7 @@ if(VOXROAD_WITH_OCTOMAP)
     set_target_properties(voxroad_io_octomap PROPERTIES EXPORT_NAME io_octomap
       OUTPUT_NAME voxroad_io_octomap POSITION_INDEPENDENT_CODE ON)
     target_link_libraries(voxroad_io_octomap PUBLIC voxroad_io
-      PRIVATE octomap $<BUILD_INTERFACE:voxroad_warnings>)
+      PRIVATE octomap $<BUILD_INTERFACE:voxroad_internal>)
     install(TARGETS voxroad_io_octomap EXPORT voxroadTargets
       ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
       LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -63,7 +63,7 @@ if(VOXROAD_WITH_PCL)
     set_target_properties(voxroad_io_pcl PROPERTIES EXPORT_NAME io_pcl
       OUTPUT_NAME voxroad_io_pcl POSITION_INDEPENDENT_CODE ON)
     target_link_libraries(voxroad_io_pcl PUBLIC voxroad_io
-      PRIVATE pcl_common pcl_io $<BUILD_INTERFACE:voxroad_warnings>)
+      PRIVATE pcl_common pcl_io $<BUILD_INTERFACE:voxroad_internal>)
     install(TARGETS voxroad_io_pcl EXPORT voxroadTargets
       ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
       LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -88,7 +88,7 @@ if(VOXROAD_WITH_ASSIMP)
     set_target_properties(voxroad_io_mesh PROPERTIES EXPORT_NAME io_mesh
       OUTPUT_NAME voxroad_io_mesh POSITION_INDEPENDENT_CODE ON)
     target_link_libraries(voxroad_io_mesh PUBLIC voxroad_io
-      PRIVATE assimp::assimp $<BUILD_INTERFACE:voxroad_warnings>)
+      PRIVATE assimp::assimp $<BUILD_INTERFACE:voxroad_internal>)
     install(TARGETS voxroad_io_mesh EXPORT voxroadTargets
       ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
       LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

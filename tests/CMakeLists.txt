@@ -23,7 +23,7 @@ function(voxroad_add_tests target sources)
   endif()
   add_executable(${target} ${sources})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main voxroad_warnings)
+  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main voxroad_internal)
   target_compile_definitions(${target} PRIVATE
     VOXROAD_SHARED_MAPS_DIR="${VOXROAD_SHARED_MAPS_DIR}"
     VOXROAD_PROJECT_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps"
@@ -44,11 +44,11 @@ if(CGAL_FOUND)
   add_library(voxroad_clearance_check STATIC clearance/clearance_check.cpp)
   target_include_directories(voxroad_clearance_check PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(voxroad_clearance_check PUBLIC voxroad::core CGAL::CGAL
-                                                PRIVATE voxroad_warnings)
+                                                PRIVATE voxroad_internal)
   voxroad_add_test_folder(clearance voxroad_clearance_check voxroad::roadmap voxroad::io)
   add_executable(voxroad_clearance_report clearance/clearance_report.cpp)
   target_link_libraries(voxroad_clearance_report PRIVATE voxroad_clearance_check voxroad::roadmap
-                                                 voxroad::io voxroad_warnings)
+                                                 voxroad::io voxroad_internal)
 else()
   message(WARNING "CGAL not found (Debian: libcgal-dev): the exact clearance tests are not built")
 endif()
@@ -223,7 +223,7 @@ if(TARGET voxroad_export)
   add_executable(voxroad_html_browser_test export/html_browser_check.cpp)
   target_include_directories(voxroad_html_browser_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(voxroad_html_browser_test PRIVATE voxroad::export voxroad::roadmap
-                        PNG::PNG GTest::gtest_main voxroad_warnings)
+                        PNG::PNG GTest::gtest_main voxroad_internal)
   target_compile_definitions(voxroad_html_browser_test PRIVATE
     VOXROAD_SHARED_MAPS_DIR="${VOXROAD_SHARED_MAPS_DIR}"
     VOXROAD_PROJECT_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")

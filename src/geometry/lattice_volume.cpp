@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "voxroad/error.hpp"
-#include "voxroad/run_on_threads.hpp"
+#include "internal/run_on_threads.hpp"
 
 namespace voxroad {
 

@@ -15,7 +15,7 @@
 
 #include "voxroad/error.hpp"
 #include "voxroad/geometry/hpolytope.hpp"
-#include "voxroad/small_buffer.hpp"
+#include "internal/small_buffer.hpp"
 
 namespace voxroad::lp::detail {
 

@@ -10,8 +10,8 @@
 #include <utility>
 
 #include "voxroad/error.hpp"
-#include "voxroad/graph/disjoint_sets.hpp"
-#include "voxroad/run_on_threads.hpp"
+#include "internal/disjoint_sets.hpp"
+#include "internal/run_on_threads.hpp"
 
 namespace voxroad {
 

@@ -8,7 +8,7 @@
 
 #include "dilation.hpp"
 #include "voxroad/error.hpp"
-#include "voxroad/run_on_threads.hpp"
+#include "internal/run_on_threads.hpp"
 
 namespace voxroad {
 namespace {

@@ -13,7 +13,7 @@
 #include <utility>
 
 #include "voxroad/error.hpp"
-#include "voxroad/small_buffer.hpp"
+#include "internal/small_buffer.hpp"
 
 namespace voxroad {
 

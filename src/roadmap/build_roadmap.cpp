@@ -9,7 +9,7 @@
 #include <utility>
 
 #include "voxroad/error.hpp"
-#include "voxroad/graph/disjoint_sets.hpp"
+#include "internal/disjoint_sets.hpp"
 #include "voxroad/grid/distance_transform.hpp"
 #include "voxroad/grid/free_components.hpp"
 #include "voxroad/grid/robot_body.hpp"

@@ -1,4 +1,4 @@
-#include "voxroad/run_on_threads.hpp"
+#include "internal/run_on_threads.hpp"
 
 #include <gtest/gtest.h>
 
