@@ -6,9 +6,9 @@
 #include <limits>
 #include <thread>
 
+#include "internal/run_on_threads.hpp"
 #include "voxroad/decomp/region.hpp"
 #include "voxroad/error.hpp"
-#include "internal/run_on_threads.hpp"
 
 namespace voxroad {
 namespace {

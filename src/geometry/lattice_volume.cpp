@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <limits>
 
-#include "voxroad/error.hpp"
 #include "internal/run_on_threads.hpp"
+#include "voxroad/error.hpp"
 
 namespace voxroad {
 

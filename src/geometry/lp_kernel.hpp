@@ -13,9 +13,9 @@
 #include <cmath>
 #include <vector>
 
+#include "internal/small_buffer.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/geometry/hpolytope.hpp"
-#include "internal/small_buffer.hpp"
 
 namespace voxroad::lp::detail {
 

@@ -9,9 +9,9 @@
 #include <optional>
 #include <utility>
 
-#include "voxroad/error.hpp"
 #include "internal/disjoint_sets.hpp"
 #include "internal/run_on_threads.hpp"
+#include "voxroad/error.hpp"
 
 namespace voxroad {
 

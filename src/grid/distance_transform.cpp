@@ -7,8 +7,8 @@
 #include <limits>
 
 #include "dilation.hpp"
-#include "voxroad/error.hpp"
 #include "internal/run_on_threads.hpp"
+#include "voxroad/error.hpp"
 
 namespace voxroad {
 namespace {

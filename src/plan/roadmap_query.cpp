@@ -12,8 +12,8 @@
 #include <unordered_map>
 #include <utility>
 
-#include "voxroad/error.hpp"
 #include "internal/small_buffer.hpp"
+#include "voxroad/error.hpp"
 
 namespace voxroad {
 

@@ -8,8 +8,8 @@
 #include <thread>
 #include <utility>
 
-#include "voxroad/error.hpp"
 #include "internal/disjoint_sets.hpp"
+#include "voxroad/error.hpp"
 #include "voxroad/grid/distance_transform.hpp"
 #include "voxroad/grid/free_components.hpp"
 #include "voxroad/grid/robot_body.hpp"
