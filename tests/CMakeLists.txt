@@ -181,6 +181,12 @@ if(TARGET voxroad)
   voxroad_cli_case(info_unknown_free 0 "unknown cells: free" info unknown.vrm)
   set_tests_properties(cli_info_unknown_free PROPERTIES FIXTURES_REQUIRED unknown_roadmap)
   voxroad_cli_case(version 0 "^voxroad ${PROJECT_VERSION}" --version)
+  voxroad_cli_case(build_negative_threads 2 "--threads: must be a finite number >= 0, got -1"
+                   build -o t.vrm --threads -1 -q)
+  voxroad_cli_case(build_negative_expansions 2 "max-expansions: must be a finite number >= 0, got -1"
+                   build -o t.vrm -n -1 -q)
+  voxroad_cli_case(help_lists_exit_codes 0 "Exit codes: 0 done; 1 internal error; 2 bad input"
+                   --help)
   voxroad_cli_case(build_robot_two_shapes nonzero "--robot-radius excludes --robot-box"
                    build -o two.vrm --robot-radius 0.2 --robot-box 1 1 1 -q)
   voxroad_cli_case(build_robot_negative_radius nonzero
@@ -199,6 +205,10 @@ if(TARGET voxroad)
                    "--to \\(47, 6, 11.9\\) is in an occupied voxel or within reach of the robot body"
                    plan robot.vrm --from 3 6 6 --to 47 6 11.9)
   set_tests_properties(cli_plan_within_robot_reach PROPERTIES FIXTURES_REQUIRED robot_roadmap)
+  # (27.15, 3.45, 0.15) lies in a sealed pocket of the built-in map: no path, exit code 3.
+  voxroad_cli_case(plan_no_path 3 "no path: goal unreachable"
+                   plan forest.vrm --from 3 6 6 --to 27.15 3.45 0.15)
+  set_tests_properties(cli_plan_no_path PROPERTIES FIXTURES_REQUIRED forest_roadmap)
   if(TARGET voxroad_ompl)
     # `bench plan` runs in its module (the only part of the tool that needs OMPL).
     voxroad_cli_case(bench_plan_module 0 "voxroad +2/2 .*RRTConnect\\+simplify 0.02s +[0-2]/2"

@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "exit_codes.hpp"
 #include "export_commands.hpp"
 #include "heap_pages.hpp"
 #include "plan_commands.hpp"
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
   CLI::App app{"voxroad: convex free-space regions, roadmaps and plans from 3D occupancy maps"};
   app.set_version_flag("--version", std::string("voxroad ") + voxroad::kVersion);
   app.require_subcommand(1);
+  app.footer(voxroad::cli::kExitCodesHelp);
   app.fallthrough();  // global flags such as --quiet may follow the subcommand
   voxroad::cli::GlobalOptions global;
   app.add_flag("-q,--quiet", global.quiet, "No progress bars on stderr");
@@ -27,14 +29,17 @@ int main(int argc, char** argv) {
   voxroad::cli::registerPlanCommands(app, *bench, global);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a command's own outcome (plan: no path)
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every other command-line error is bad input.
+    return app.exit(e) == 0 ? voxroad::cli::kExitOk : voxroad::cli::kExitBadInput;
   } catch (const voxroad::InputError& e) {
     std::fprintf(stderr, "voxroad: error: %s\n", e.what());
-    return 2;
+    return voxroad::cli::kExitBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "voxroad: error: %s\n", e.what());
-    return 1;
+    return voxroad::cli::kExitInternalError;
   }
   return 0;
 }

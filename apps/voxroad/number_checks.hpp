@@ -12,6 +12,7 @@ namespace voxroad::cli {
 /// "must be <rule>, got <text>".
 template <typename Accept>
 CLI::Validator numberCheck(const std::string& rule, Accept accept) {
+  // The empty description keeps --help's type column short ("FLOAT", not the rule).
   return CLI::Validator(
       [rule, accept](std::string& text) -> std::string {
         try {
@@ -22,7 +23,7 @@ CLI::Validator numberCheck(const std::string& rule, Accept accept) {
         }
         return "must be " + rule + ", got " + text;
       },
-      rule);
+      "");
 }
 
 /// Finite and >= 0.

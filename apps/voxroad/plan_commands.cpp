@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "exit_codes.hpp"
 #include "number_checks.hpp"
 #include "plan_bench.hpp"
 #include "robot_text.hpp"
@@ -178,7 +179,7 @@ void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& g
     }
     if (r.status != PlanStatus::kSolved) {
       std::cout << "no path: " << toString(r.status) << " (" << r.message << ")\n";
-      throw CLI::RuntimeError(1);
+      throw CLI::RuntimeError(kExitNoPath);
     }
     char line[160];
     std::snprintf(line, sizeof line,

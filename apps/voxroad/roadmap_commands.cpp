@@ -93,7 +93,8 @@ void addCoverOptions(CLI::App& app, CoverArgs& args) {
       ->excludes(box);
   app.add_option("--mode", args.mode, "legacy | shape_aware")->capture_default_str();
   app.add_option("--max-expansions,-n", args.max_expansions,
-                 "Face attempts per region (default: the cover's)");
+                 "Face attempts per region (default: the cover's)")
+      ->check(nonNegative());
   CLI::Option* no_repair =
       app.add_flag("--no-centre-repair", args.no_centre_repair,
                    "Do not regrow the seeds whose centre their region cuts off (docs/cover.md)");
@@ -259,7 +260,9 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
   addMapOptions(*build, args->map);
   build->add_option("-o,--output", args->out, "Roadmap file to write (.vrm)")->required();
   addCoverOptions(*build, args->cover);
-  build->add_option("--threads", args->threads, "Threads (0: all cores)")->capture_default_str();
+  build->add_option("--threads", args->threads, "Threads (0: all cores)")
+      ->capture_default_str()
+      ->check(nonNegative());
   build->add_option("--json", args->json, "Write build statistics as JSON");
   build->callback([args, &global]() {
     const OccupancyGrid map = loadMap(args->map);
@@ -409,6 +412,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       ->check(CLI::ExistingFile);
   addMapReadOptions(*bc, cb->map);
   bc->add_option("--threads", cb->threads, "Threads of the second run (0: all cores)")
+      ->check(nonNegative())
       ->capture_default_str();
   addCoverOptions(*bc, cb->cover);
   bc->add_flag("--bound", cb->bound,

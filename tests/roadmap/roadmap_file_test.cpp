@@ -321,14 +321,13 @@ Bytes olderVersion(const Bytes& current, const Layout& layout, std::uint32_t ver
   b.erase(b.begin() + static_cast<std::ptrdiff_t>(layout.writer),
           b.begin() + static_cast<std::ptrdiff_t>(layout.robot + 36));
   putU32(b, 8, version);
+  reseal(b);
   return b;
 }
 
 TEST_F(RoadmapFileTest, VersionTwoRadiusIsACentreDistanceSphere) {
-  Bytes v2 = olderVersion(bytes_, layout_, 2);
-  reseal(v2);
   std::uint32_t version = 0;
-  const Roadmap old = loadRoadmap(variant("v2.vrm", v2), &version);
+  const Roadmap old = loadRoadmap(variant("v2.vrm", olderVersion(bytes_, layout_, 2)), &version);
   EXPECT_EQ(version, 2u);
   EXPECT_EQ(old.map.robot, RobotBody::sphere(0.15));
   EXPECT_FALSE(old.map.robot_clearance_exact);
@@ -355,10 +354,8 @@ TEST_F(RoadmapFileTest, CorruptedRobotBody) {
 // A version-1 file (no cover options) still loads, to the same regions and edges; a roadmap
 // without recorded cover options saves and loads as such.
 TEST_F(RoadmapFileTest, ReadsVersionOneAndUnrecordedCoverOptions) {
-  Bytes v1 = olderVersion(bytes_, layout_, 1);
-  reseal(v1);
   std::uint32_t version = 0;
-  const Roadmap old = loadRoadmap(variant("v1.vrm", v1), &version);
+  const Roadmap old = loadRoadmap(variant("v1.vrm", olderVersion(bytes_, layout_, 1)), &version);
   EXPECT_EQ(version, 1u);
   EXPECT_FALSE(old.cover.has_value());
   EXPECT_EQ(old.regions.size(), roadmap_.regions.size());
