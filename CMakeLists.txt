@@ -35,6 +35,7 @@ add_library(voxroad_core
   src/grid/distance_transform.cpp
   src/grid/robot_body.cpp
   src/grid/unknown_policy.cpp
+  src/internal/atomic_file.cpp
   src/grid/forest_generator.cpp
   src/grid/voxel_astar.cpp
   src/grid/free_components.cpp

@@ -31,6 +31,7 @@ function(voxroad_add_tests target sources)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+voxroad_add_test_folder(internal voxroad::core)
 voxroad_add_test_folder(grid voxroad::core)
 voxroad_add_test_folder(geometry voxroad::core)
 voxroad_add_test_folder(io voxroad::io)
@@ -187,6 +188,10 @@ if(TARGET voxroad)
                    build -o t.vrm -n -1 -q)
   voxroad_cli_case(help_lists_exit_codes 0 "Exit codes: 0 done; 1 internal error; 2 bad input"
                    --help)
+  # Outputs never replace their input, and write errors are reported.
+  voxroad_cli_case(build_refuses_its_input 2 "-o '.*tb3_sandbox.yaml' is the input file"
+                   build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml -o ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml -q)
+  voxroad_cli_case(info_of_a_folder 2 "roadmap file '.': is a folder, not a roadmap file" info .)
   voxroad_cli_case(build_robot_two_shapes nonzero "--robot-radius excludes --robot-box"
                    build -o two.vrm --robot-radius 0.2 --robot-box 1 1 1 -q)
   voxroad_cli_case(build_robot_negative_radius nonzero
@@ -209,6 +214,12 @@ if(TARGET voxroad)
   voxroad_cli_case(plan_no_path 3 "no path: goal unreachable"
                    plan forest.vrm --from 3 6 6 --to 27.15 3.45 0.15)
   set_tests_properties(cli_plan_no_path PROPERTIES FIXTURES_REQUIRED forest_roadmap)
+  voxroad_cli_case(plan_json_full_disk 2 "--json '/dev/full': write failed"
+                   plan forest.vrm --from 3 6 6 --to 47 6 6 --json /dev/full)
+  voxroad_cli_case(export_refuses_its_input 2 "-o 'forest.vrm' is the input file"
+                   export forest.vrm -f ply -o forest.vrm)
+  set_tests_properties(cli_plan_json_full_disk cli_export_refuses_its_input
+                       PROPERTIES FIXTURES_REQUIRED forest_roadmap)
   if(TARGET voxroad_ompl)
     # `bench plan` runs in its module (the only part of the tool that needs OMPL).
     voxroad_cli_case(bench_plan_module 0 "voxroad +2/2 .*RRTConnect\\+simplify 0.02s +[0-2]/2"

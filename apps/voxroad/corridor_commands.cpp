@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "json_output.hpp"
 #include "map_input.hpp"
 #include "number_checks.hpp"
 #include "progress.hpp"
@@ -224,10 +225,7 @@ void runCorridorBenchmark(const std::vector<MapCase>& cases,
     ratios.print(std::cout);
   }
   if (!json_path.empty()) {
-    std::ofstream f(json_path);
-    if (!f) throwInputError("--json: cannot write '", json_path, "'");
-    f << out.dump(2) << "\n";
-    if (!f) throwInputError("--json: error while writing '", json_path, "'");
+    writeJsonFile(out, json_path);
   }
 }
 

@@ -1,5 +1,6 @@
 // `voxroad export`.
 #include "export_commands.hpp"
+#include "map_input.hpp"
 
 #include <filesystem>
 #include <iostream>
@@ -89,6 +90,7 @@ void registerExportCommands(CLI::App& app, const GlobalOptions&) {
     requireFormat(opacity, format, {"html"});
     requireFormat(clip, format, {"html"});
     requireFormat(no_edges, format, {"html"});
+    refuseOverwritingInput(args->roadmap, args->out, "-o");
     const Roadmap rm = loadRoadmap(args->roadmap);
     std::string also;
     if (format == "drake") {

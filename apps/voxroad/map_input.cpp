@@ -57,6 +57,15 @@ std::string formatOf(const MapArgs& args) {
 
 }  // namespace
 
+void refuseOverwritingInput(const std::string& input, const std::string& output,
+                            const std::string& flag) {
+  std::error_code ec;
+  if (!input.empty() && std::filesystem::equivalent(input, output, ec)) {
+    throwInputError(flag, " '", output, "' is the input file '", input,
+                    "': write the output elsewhere");
+  }
+}
+
 UnknownPolicy unknownPolicy(const std::string& name) {
   return parseUnknownPolicy(name, "--unknown");
 }

@@ -37,6 +37,11 @@ void addMapReadOptions(CLI::App& cmd, MapArgs& args);
 /// @throws InputError naming the file and what is wrong.
 OccupancyGrid loadMap(const MapArgs& args);
 
+/// @throws InputError if `output` names the same file as `input` (which would be overwritten
+/// by what is made from it): `flag` is the output's option, e.g. "-o".
+void refuseOverwritingInput(const std::string& input, const std::string& output,
+                            const std::string& flag);
+
 /// The policy of --unknown. @throws InputError naming the flag for any other text.
 UnknownPolicy unknownPolicy(const std::string& name);
 

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "json_output.hpp"
 #include "map_input.hpp"
 #include "plan_bench.hpp"
 #include "progress.hpp"
@@ -528,10 +529,7 @@ void runPlanBench(const PlanBenchArgs& args, const GlobalOptions& global) {
   for (std::size_t m = 0; m < pooled.size(); ++m)
     out["methods"][templates[m].key]["summary"] = summaryJson(pooled[m], templates[m]);
   if (!args.json.empty()) {
-    std::ofstream f(args.json);
-    if (!f) throwInputError("--json: cannot write '", args.json, "'");
-    f << out.dump(2) << "\n";
-    if (!f) throwInputError("--json: error while writing '", args.json, "'");
+    writeJsonFile(out, args.json);
   }
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "exit_codes.hpp"
+#include "json_output.hpp"
 #include "number_checks.hpp"
 #include "plan_bench.hpp"
 #include "robot_text.hpp"
@@ -172,10 +173,7 @@ void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& g
     const PlanResult r = query.plan(from, to, options);
     rejectBadEnds(rm, r, from, to);
     if (!args->json.empty()) {
-      std::ofstream f(args->json);
-      if (!f) throwInputError("--json: cannot write '", args->json, "'");
-      f << resultJson(r).dump(2) << "\n";
-      if (!f) throwInputError("--json: error while writing '", args->json, "'");
+      writeJsonFile(resultJson(r), args->json);
     }
     if (r.status != PlanStatus::kSolved) {
       std::cout << "no path: " << toString(r.status) << " (" << r.message << ")\n";

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "json_output.hpp"
 #include "map_input.hpp"
 #include "number_checks.hpp"
 #include "progress.hpp"
@@ -180,13 +181,6 @@ json statsJson(const RoadmapStats& s, const OccupancyGrid& grid, double volume_c
           {"resolution_m", grid.resolutionM()}};
 }
 
-void writeJson(const json& j, const std::string& path) {
-  std::ofstream f(path);
-  if (!f) throwInputError("--json: cannot write '", path, "'");
-  f << j.dump(2) << "\n";
-  if (!f) throwInputError("--json: error while writing '", path, "'");
-}
-
 // The voxel of a query point. @throws InputError when it is outside the map or occupied.
 std::size_t queryVoxel(const Roadmap& rm, const Vec3& p, const std::string& what) {
   const std::optional<std::size_t> voxel = rm.voxelAt(p);
@@ -265,6 +259,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       ->check(nonNegative());
   build->add_option("--json", args->json, "Write build statistics as JSON");
   build->callback([args, &global]() {
+    refuseOverwritingInput(args->map.path, args->out, "-o");
     const OccupancyGrid map = loadMap(args->map);
     RoadmapOptions options = roadmapOptions(args->cover, args->threads);
     options.source = args->map.path.empty() ? mapName(args->map) : args->map.path;
@@ -290,7 +285,8 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
               << format("time: cover %.1f ms, graph %.1f ms, bridges %.1f ms, total %.1f ms\n",
                         stats.cover_ms, stats.graph_ms, stats.bridge_ms, stats.total_ms)
               << "wrote " << args->out << std::endl;
-    if (!args->json.empty()) writeJson(statsJson(stats, grid, volume, options.robot), args->json);
+    if (!args->json.empty())
+      writeJsonFile(statsJson(stats, grid, volume, options.robot), args->json);
     if (stats.status == RoadmapStatus::kNoFreeSpace) {
       std::cerr << "voxroad: warning: the map has no free voxel"
                 << (args->map.unknown == "occupied" ? " (unknown cells count as occupied; "
@@ -618,7 +614,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       out["methods"][cb->cover.mode]["summary"]["max_centre_coverage"] =
           toJson(aggregate(max_centre));
     }
-    if (!cb->json.empty()) writeJson(out, cb->json);
+    if (!cb->json.empty()) writeJsonFile(out, cb->json);
   });
 }
 

@@ -97,20 +97,6 @@ std::string formatNumber(double value) {
 
 namespace detail {
 
-OutputFile::OutputFile(const std::string& path, bool binary)
-    : path_(path),
-      out_(path, binary ? std::ios::out | std::ios::binary | std::ios::trunc
-                        : std::ios::out | std::ios::trunc) {
-  if (!out_) throwInputError("cannot open '", path, "' for writing: ", std::strerror(errno));
-}
-
-void OutputFile::close() {
-  out_.flush();
-  const bool ok = static_cast<bool>(out_);
-  out_.close();
-  if (!ok || !out_) throwInputError("error while writing '", path_, "'");
-}
-
 double niceLength(double target) {
   const double decade = std::pow(10.0, std::floor(std::log10(target)));
   for (double f : {5.0, 2.0, 1.0}) {

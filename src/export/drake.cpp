@@ -4,6 +4,7 @@
 #include <tuple>
 #include <vector>
 
+#include "output_file.hpp"
 #include "voxroad/export/common.hpp"
 
 namespace voxroad {
@@ -45,8 +46,9 @@ void writeDrake(const Roadmap& roadmap, const std::string& path, const DrakeOpti
       out << (r > 0 ? ", " : "") << formatNumber(p.b()[r]);
     out << "]\n";
   }
-  file.close();
+  // The edges file first: if it fails, the YAML is not replaced either.
   if (!options.edges_path.empty()) writeRegionEdgesJson(roadmap, options.edges_path);
+  file.close();
 }
 
 void writeRegionEdgesJson(const Roadmap& roadmap, const std::string& path) {

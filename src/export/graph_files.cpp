@@ -5,6 +5,7 @@
 #include <boost/property_map/dynamic_property_map.hpp>
 #include <boost/property_map/function_property_map.hpp>
 
+#include "output_file.hpp"
 #include "voxroad/export/common.hpp"
 
 namespace voxroad {

@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 
+#include "output_file.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/export/common.hpp"
 #include "voxroad/export/mesh.hpp"

@@ -9,6 +9,7 @@
 #include <numeric>
 #include <utility>
 
+#include "output_file.hpp"
 #include "voxroad/export/common.hpp"
 
 namespace voxroad {

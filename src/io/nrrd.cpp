@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "file_util.hpp"
+#include "internal/atomic_file.hpp"
 #include "voxroad/error.hpp"
 
 namespace voxroad {
@@ -400,8 +401,8 @@ OccupancyGrid readNrrd(const std::string& path) {
 
 void writeNrrd(const OccupancyGrid& grid, const std::string& path, NrrdEncoding encoding) {
   if (grid.size() == 0) throwInputError("NRRD '", path, "': cannot write an empty grid");
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throwInputError("NRRD '", path, "': cannot open the file for writing");
+  detail::AtomicFile file(path, "NRRD");
+  std::ostream& out = file.stream();
   out.imbue(std::locale::classic());  // no digit grouping in "sizes", whatever the global locale
   const double res = grid.resolutionM();
   const Vec3 origin = grid.cornerM() + Vec3::Constant(0.5 * res);
@@ -449,8 +450,7 @@ void writeNrrd(const OccupancyGrid& grid, const std::string& path, NrrdEncoding 
     if (last) break;
   }
   if (encoding == NrrdEncoding::kGzip) deflateEnd(&zs);
-  out.close();
-  if (!out) throwInputError("NRRD '", path, "': writing the file failed");
+  file.commit();
 }
 
 }  // namespace voxroad

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "file_util.hpp"
+#include "internal/atomic_file.hpp"
 #include "voxroad/error.hpp"
 
 namespace voxroad {
@@ -79,8 +80,6 @@ void writePathCsv(const std::vector<Vec3>& points, const std::string& path) {
       throwInputError("path CSV '", path, "': waypoint ", i, " is not finite");
     }
   }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throwInputError("path CSV '", path, "': cannot open the file for writing");
   std::string text = "x,y,z\n";
   char buf[64];
   for (const Vec3& p : points) {
@@ -92,9 +91,7 @@ void writePathCsv(const std::vector<Vec3>& points, const std::string& path) {
       text += a < 2 ? ',' : '\n';
     }
   }
-  out << text;
-  out.close();
-  if (!out) throwInputError("path CSV '", path, "': writing the file failed");
+  detail::writeFileAtomically(path, "path CSV", text.data(), text.size());
 }
 
 }  // namespace voxroad

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
 #include <utility>
 
+#include "internal/atomic_file.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/huge_page_allocator.hpp"
 #include "voxroad/version.hpp"
@@ -309,6 +311,10 @@ Region readRegion(Reader& in, std::size_t id, const Vec3i& dims, std::size_t vox
 }
 
 HugePageVector<std::uint8_t> readFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throwInputError("roadmap file '", path, "': is a folder, not a roadmap file");
+  }
   std::ifstream file(path, std::ios::binary);
   if (!file) throwInputError("roadmap file '", path, "': cannot open for reading");
   // One read of the whole file when its size is known (a regular file); byte by byte when it
@@ -458,12 +464,7 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
   out.u64(fnv1a64(out.bytes().data(), out.bytes().size()));
   const HugePageVector<std::uint8_t>& bytes = out.bytes();
 
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) throwInputError("roadmap file '", path, "': cannot open for writing");
-  file.write(reinterpret_cast<const char*>(bytes.data()),
-             static_cast<std::streamsize>(bytes.size()));
-  file.close();
-  if (!file) throwInputError("roadmap file '", path, "': write failed");
+  detail::writeFileAtomically(path, "roadmap file", bytes.data(), bytes.size());
 }
 
 Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out,

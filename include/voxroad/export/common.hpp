@@ -6,7 +6,6 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
-#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,20 +40,6 @@ std::string regionName(std::size_t region, std::size_t region_count);
 std::string formatNumber(double value);
 
 namespace detail {
-
-/// An output file whose open, write and close failures become InputError naming the path.
-class OutputFile {
- public:
-  /// Opens (truncates) `path`. @throws InputError naming the path if it cannot be opened.
-  explicit OutputFile(const std::string& path, bool binary = false);
-  std::ostream& stream() { return out_; }
-  /// Flushes and closes. @throws InputError naming the path if a write failed.
-  void close();
-
- private:
-  std::string path_;
-  std::ofstream out_;
-};
 
 /// Largest 1, 2 or 5 times a power of ten not above target (> 0).
 double niceLength(double target);
