@@ -16,7 +16,20 @@ OccupancyGrid::OccupancyGrid(int nx, int ny, int nz, double resolution_m, const 
   if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) {
     throwInputError("OccupancyGrid: resolution_m must be positive and finite, got ", resolution_m);
   }
+  if (resolution_m < kMinResolutionM || resolution_m > kMaxResolutionM) {
+    throwInputError("OccupancyGrid: resolution_m must be between ", kMinResolutionM, " and ",
+                    kMaxResolutionM, " m, got ", resolution_m);
+  }
   if (!corner_m.allFinite()) throwInputError("OccupancyGrid: corner_m must be finite");
+  const Vec3 far_m = corner_m + resolution_m * Vec3(nx, ny, nz);
+  const double reach_m = std::max(corner_m.cwiseAbs().maxCoeff(), far_m.cwiseAbs().maxCoeff());
+  if (reach_m > kMaxWorldCoordinateM) {
+    throwInputError("OccupancyGrid: the map box from (", corner_m.x(), ", ", corner_m.y(), ", ",
+                    corner_m.z(), ") to (", far_m.x(), ", ", far_m.y(), ", ", far_m.z(),
+                    ") m reaches ", reach_m,
+                    " m from the origin; world coordinates must stay within ", kMaxWorldCoordinateM,
+                    " m so that region planes keep their precision (move the map's origin)");
+  }
   const double total = static_cast<double>(nx) * ny * nz;
   if (total > static_cast<double>(std::numeric_limits<std::int32_t>::max())) {
     throwInputError("OccupancyGrid: ", nx, " x ", ny, " x ", nz,

@@ -274,6 +274,31 @@ void readRaw(std::istream& in, const std::string& path, std::vector<std::uint8_t
   }
 }
 
+/// Before the grid is allocated: the data after the header must be able to hold `voxels` bytes
+/// (raw: at least that many bytes; gzip: deflate expands at most 1032 times, plus its headers).
+/// Streams that cannot seek (pipes) are checked while reading instead.
+void checkDataLength(std::istream& in, const std::string& path, std::uint64_t voxels, bool gzip) {
+  const std::streampos start = in.tellg();
+  if (start < 0 || !in.seekg(0, std::ios::end)) {
+    in.clear();
+    return;
+  }
+  const std::streampos end = in.tellg();
+  in.seekg(start);
+  if (end < start) return;
+  const auto bytes = static_cast<std::uint64_t>(end - start);
+  constexpr std::uint64_t kMaxDeflateRatio = 1032, kGzipOverhead = 64;
+  if (!gzip && bytes < voxels) {
+    fail(path, "data", "truncated raw data: expected ", voxels, " bytes after the header, got ",
+         bytes);
+  }
+  if (gzip && bytes * kMaxDeflateRatio + kGzipOverhead < voxels) {
+    fail(path, "data", "truncated gzip data: 'sizes' declares ", voxels, " voxels, more than the ",
+         bytes, " bytes of gzip data can hold (deflate expands at most ", kMaxDeflateRatio,
+         " times)");
+  }
+}
+
 /// Ends a zlib inflate stream when it goes out of scope.
 struct InflateGuard {
   z_stream* stream;
@@ -386,8 +411,17 @@ OccupancyGrid readNrrd(const std::string& path) {
   // The origin is the centre of voxel (0,0,0); the grid stores the corner.
   const Vec3 corner = origin - Vec3::Constant(0.5 * res);
   const std::array<long long, 3>& s = *h.sizes;
-  OccupancyGrid grid(static_cast<int>(s[0]), static_cast<int>(s[1]), static_cast<int>(s[2]), res,
-                     corner);
+  checkDataLength(in, path,
+                  static_cast<std::uint64_t>(s[0]) * static_cast<std::uint64_t>(s[1]) *
+                      static_cast<std::uint64_t>(s[2]),
+                  *h.gzip);
+  OccupancyGrid grid;
+  try {
+    grid = OccupancyGrid(static_cast<int>(s[0]), static_cast<int>(s[1]), static_cast<int>(s[2]),
+                         res, corner);
+  } catch (const InputError& e) {
+    fail(path, "space directions / space origin", e.what());
+  }
   if (*h.gzip) {
     readGzip(in, path, grid.cells());
   } else {

@@ -96,7 +96,7 @@ TEST(DistanceTransform, ThreadCountDoesNotChangeTheResult) {
 }
 
 TEST(DistanceTransform, RejectsAxesLongerThanSupported) {
-  const OccupancyGrid g((1 << 20) + 1, 1, 1, 1.0);
+  const OccupancyGrid g((1 << 20) + 1, 1, 1, 0.01);
   try {
     squaredDistanceTransformVoxels(g);
     FAIL() << "no error";

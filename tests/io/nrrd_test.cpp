@@ -266,6 +266,29 @@ TEST(Nrrd, ErrorBadOrigin) {
   expectReadError(writeBytes(dir / "o.nrrd", "NRRD0004\n" + h + "\n" + kData), {"'space origin'"});
 }
 
+// Tiny files that declare huge grids are refused before the grid is allocated (the process's
+// peak memory stays small), and so is geometry that would lose precision or break the solver.
+TEST(Nrrd, HugeDeclaredGridsAreRefusedBeforeAllocation) {
+  const fs::path dir = test::tempDir();
+  const std::string huge = replaceOnce(kFields, "sizes: 4 3 2", "sizes: 1000 1000 1000");
+  expectReadError(writeBytes(dir / "raw.nrrd", "NRRD0004\n" + huge + "\n" + kData),
+                  {"'data'", "truncated", "expected 1000000000", "got 24"});
+  const std::string gz = replaceOnce(huge, "encoding: raw", "encoding: gzip");
+  expectReadError(writeBytes(dir / "gz.nrrd", "NRRD0004\n" + gz + "\n" + kData),
+                  {"'data'", "1000000000 voxels", "24 bytes of gzip data", "1032 times"});
+}
+
+TEST(Nrrd, DegenerateGeometryIsAnInputError) {
+  const fs::path dir = test::tempDir();
+  const std::string big_voxels = replaceOnce(
+      kFields, "space directions: (0.5,0,0) (0,0.5,0) (0,0,0.5)", "spacings: 1e20 1e20 1e20");
+  expectReadError(writeBytes(dir / "r.nrrd", "NRRD0004\n" + big_voxels + "\n" + kData),
+                  {"resolution_m must be between 0.001 and 1000 m", "1e+20"});
+  const std::string far = replaceOnce(kFields, "(0.25,0.25,0.25)", "(1e308,0,0)");
+  expectReadError(writeBytes(dir / "o.nrrd", "NRRD0004\n" + far + "\n" + kData),
+                  {"world coordinates must stay within 100000 m", "move the map's origin"});
+}
+
 TEST(Nrrd, ErrorTruncatedRaw) {
   const fs::path dir = test::tempDir();
   expectReadError(writeBytes(dir / "t.nrrd", "NRRD0004\n" + kFields + "\n" + kData.substr(1)),

@@ -29,6 +29,14 @@ struct Voxel {
   friend bool operator!=(const Voxel& a, const Voxel& b) { return !(a == b); }
 };
 
+/// Range of voxel sizes (metres): geometric tolerances (1e-9 m) are far below the smallest and
+/// plane offsets stay exact enough for the largest.
+inline constexpr double kMinResolutionM = 1e-3;
+inline constexpr double kMaxResolutionM = 1e3;
+/// Largest world coordinate (metres) of a map box: offsets of region planes up to this size keep
+/// a rounding error below the geometric tolerance.
+inline constexpr double kMaxWorldCoordinateM = 1e5;
+
 /// Cell values.
 enum : std::uint8_t { kFree = 0, kOccupied = 1 };
 
@@ -36,8 +44,9 @@ enum : std::uint8_t { kFree = 0, kOccupied = 1 };
 class OccupancyGrid {
  public:
   OccupancyGrid() = default;
-  /// Creates an all-free grid. @throws InputError if a dimension is not positive or the
-  /// resolution is not positive and finite.
+  /// Creates an all-free grid. @throws InputError, before any allocation, if a dimension is
+  /// not positive, the resolution is outside [kMinResolutionM, kMaxResolutionM], the corner is
+  /// not finite or the map box reaches farther than kMaxWorldCoordinateM from the origin.
   OccupancyGrid(int nx, int ny, int nz, double resolution_m, const Vec3& corner_m = Vec3::Zero());
 
   int nx() const { return nx_; }
