@@ -3,6 +3,7 @@ project(voxroad VERSION 0.2.0 LANGUAGES CXX)
 
 option(VOXROAD_BUILD_APPS "Build the voxroad command-line tool" ON)
 option(VOXROAD_BUILD_BENCHMARKS "Build benchmark programs" ON)
+option(VOXROAD_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang; scripts/fuzz.sh)" OFF)
 include(CTest)  # provides BUILD_TESTING (ON by default)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

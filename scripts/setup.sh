@@ -28,6 +28,7 @@ group core      libeigen3-dev zlib1g-dev                               # voxroad
 group tests     libgtest-dev libgmock-dev libbenchmark-dev libcgal-dev # tests/, benchmarks, exact checks
 group apps      libboost-graph-dev nlohmann-json3-dev libcli11-dev     # graph, JSON, apps/ CLI
 group dev       clang-format                                           # formatting (.clang-format)
+group fuzz      clang libclang-rt-14-dev                               # libFuzzer targets (scripts/fuzz.sh)
 group io        libpng-dev libyaml-cpp-dev                             # voxroad::io PNG floor plans, map_server yaml
 # Optional readers, the planner and the browser test:
 group ompl      libompl-dev                                            # voxroad::ompl planner

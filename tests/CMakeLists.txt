@@ -70,6 +70,33 @@ if(TARGET voxroad_export)
   voxroad_add_test_folder(export voxroad::export voxroad::roadmap voxroad::io)
 endif()
 
+# Fuzz targets (tests/fuzz/<name>_fuzz.cpp): each is replayed in every build on its seed corpus
+# and on every input that ever crashed or hung it (tests/fuzz/regressions/<name>/), as the ctest
+# fuzz_replay_<name>; with VOXROAD_BUILD_FUZZERS (clang) each is also a libFuzzer program
+# voxroad_fuzz_<name> (scripts/fuzz.sh runs them).
+foreach(entry nrrd=voxroad::io floorplan=voxroad::io movingai=voxroad::io
+              roadmap_file=voxroad::roadmap)
+  string(REPLACE "=" ";" parts ${entry})
+  list(GET parts 0 name)
+  list(GET parts 1 library)
+  set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${name})
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${name})
+    list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${name})
+  endif()
+  add_executable(voxroad_fuzz_${name}_replay fuzz/${name}_fuzz.cpp fuzz/replay_main.cpp)
+  target_include_directories(voxroad_fuzz_${name}_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(voxroad_fuzz_${name}_replay PRIVATE ${library} voxroad_internal)
+  add_test(NAME fuzz_replay_${name} COMMAND voxroad_fuzz_${name}_replay ${inputs})
+  set_tests_properties(fuzz_replay_${name} PROPERTIES LABELS fuzz)
+  if(VOXROAD_BUILD_FUZZERS)
+    add_executable(voxroad_fuzz_${name} fuzz/${name}_fuzz.cpp)
+    target_include_directories(voxroad_fuzz_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_options(voxroad_fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    target_link_options(voxroad_fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(voxroad_fuzz_${name} PRIVATE ${library} voxroad_internal)
+  endif()
+endforeach()
+
 # consumer_find_package: install voxroad into a private prefix in the build tree, then
 # configure, build and run tests/consumer against it with find_package(voxroad).
 add_test(NAME consumer_find_package

@@ -1,0 +1,7 @@
+---
+'image': "plan.pgm"
+resolution: 0.1
+origin:
+  - 0
+  - 0
+  - 0
