@@ -150,6 +150,14 @@ if(TARGET voxroad)
                      -o mesh.vrm -q)
   endif()
   if(TARGET voxroad_io_octomap_module)
+    # OctoMap's own "Reading binary octree type OcTree" does not reach the tool's output.
+    add_test(NAME cli_build_octomap_quiet
+             COMMAND ${CMAKE_COMMAND}
+                     "-DCOMMAND=$<TARGET_FILE:voxroad>;build;${CMAKE_CURRENT_SOURCE_DIR}/apps/small_room.bt;-o;room.vrm;-q"
+                     -DEXPECT_EXIT=0 "-DEXPECT_OUTPUT=components: graph 2, free space 2 \\(ok\\)"
+                     "-DFORBID_OUTPUT=Reading binary octree" -DWORK_DIR=${cli_dir}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/run_cli_case.cmake)
+    set_tests_properties(cli_build_octomap_quiet PROPERTIES LABELS cli)
     voxroad_cli_case(build_octomap_missing nonzero "OctoMap 'missing.bt': file not found"
                      build missing.bt -o octomap.vrm -q)
   endif()

@@ -1,5 +1,6 @@
 # Runs one voxroad command line and checks its exit code and output.
 #   -DCOMMAND="voxroad;arg;..."  -DEXPECT_EXIT=0|nonzero  -DEXPECT_OUTPUT=<regex>
+#   [-DFORBID_OUTPUT=<regex>] (the output must not match it)
 #   -DWORK_DIR=<dir> (the command runs there; created if missing, emptied when -DFRESH=1)
 if(NOT DEFINED COMMAND OR NOT DEFINED EXPECT_EXIT OR NOT DEFINED WORK_DIR)
   message(FATAL_ERROR "run_cli_case.cmake: COMMAND, EXPECT_EXIT and WORK_DIR are required")
@@ -20,4 +21,7 @@ elseif(NOT rc EQUAL EXPECT_EXIT)
 endif()
 if(DEFINED EXPECT_OUTPUT AND NOT all MATCHES "${EXPECT_OUTPUT}")
   message(FATAL_ERROR "output does not match '${EXPECT_OUTPUT}':\n${all}")
+endif()
+if(DEFINED FORBID_OUTPUT AND NOT FORBID_OUTPUT STREQUAL "" AND all MATCHES "${FORBID_OUTPUT}")
+  message(FATAL_ERROR "output matches '${FORBID_OUTPUT}', which it must not:\n${all}")
 endif()
