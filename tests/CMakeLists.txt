@@ -227,6 +227,10 @@ if(TARGET voxroad)
   voxroad_cli_case(build_refuses_its_input 2 "-o '.*tb3_sandbox.yaml' is the input file"
                    build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml -o ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml -q)
   voxroad_cli_case(info_of_a_folder 2 "roadmap file '.': is a folder, not a roadmap file" info .)
+  voxroad_cli_case(build_crop_margin_unused 2 "--crop-margin: only MovingAI maps use it"
+                   build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --crop-margin 3 -o c.vrm -q)
+  voxroad_cli_case(build_crop_unused 2 "--crop: only OctoMap, point-cloud and mesh maps use it"
+                   build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --crop 0 0 0 1 1 1 -o c.vrm -q)
   voxroad_cli_case(build_robot_two_shapes nonzero "--robot-radius excludes --robot-box"
                    build -o two.vrm --robot-radius 0.2 --robot-box 1 1 1 -q)
   voxroad_cli_case(build_robot_negative_radius nonzero
@@ -249,6 +253,12 @@ if(TARGET voxroad)
   voxroad_cli_case(plan_no_path 3 "no path: goal unreachable"
                    plan forest.vrm --from 3 6 6 --to 27.15 3.45 0.15)
   set_tests_properties(cli_plan_no_path PROPERTIES FIXTURES_REQUIRED forest_roadmap)
+  voxroad_cli_case(export_ply_counts_no_edges 0 "wrote forest.ply \\([0-9]+ regions\\)\n"
+                   export forest.vrm -f ply -o forest.ply)
+  voxroad_cli_case(export_svg_opacity 0 "wrote forest_faint.svg" export forest.vrm -f svg
+                   --opacity 0.1 -o forest_faint.svg)
+  set_tests_properties(cli_export_ply_counts_no_edges cli_export_svg_opacity
+                       PROPERTIES FIXTURES_REQUIRED forest_roadmap)
   voxroad_cli_case(plan_json_full_disk 2 "--json '/dev/full': write failed"
                    plan forest.vrm --from 3 6 6 --to 47 6 6 --json /dev/full)
   voxroad_cli_case(export_refuses_its_input 2 "-o 'forest.vrm' is the input file"

@@ -73,9 +73,10 @@ void registerExportCommands(CLI::App& app, const GlobalOptions&) {
       cmd->add_option("--max-boxes", args->max_boxes,
                       "html: most boxes (x runs of exposed occupied voxels) to draw (default " +
                           std::to_string(args->max_boxes) + "; 0: none)");
-  CLI::Option* opacity =
-      cmd->add_option("--opacity", args->opacity,
-                      "html: region opacity 0..1 (default " + formatNumber(args->opacity) + ")");
+  CLI::Option* opacity = cmd->add_option("--opacity", args->opacity,
+                                         "html, svg, png: region opacity 0..1 (html default " +
+                                             formatNumber(args->opacity) + ", svg and png " +
+                                             formatNumber(SvgOptions{}.fill_opacity) + ")");
   CLI::Option* clip = cmd->add_option("--clip-height", args->clip_m,
                                       "html: initial cut height z (m; default: none)");
   CLI::Option* no_edges =
@@ -87,7 +88,7 @@ void registerExportCommands(CLI::App& app, const GlobalOptions&) {
     requireFormat(edges, format, {"drake"});
     requireFormat(ascii, format, {"ply"});
     requireFormat(max_boxes, format, {"html"});
-    requireFormat(opacity, format, {"html"});
+    requireFormat(opacity, format, {"html", "svg", "png"});
     requireFormat(clip, format, {"html"});
     requireFormat(no_edges, format, {"html"});
     refuseOverwritingInput(args->roadmap, args->out, "-o");
@@ -123,18 +124,23 @@ void registerExportCommands(CLI::App& app, const GlobalOptions&) {
       writeHtml(rm, args->out, options);
     } else if (format == "png") {
       PngOptions options;
+      if (opacity->count() > 0) options.fill_opacity = args->opacity;
       if (height->count() > 0) options.z_m = args->height_m;
       if (!args->path_csv.empty()) options.path_m = readPathCsv(args->path_csv);
       writePng(rm, args->out, options);
     } else {
       SvgOptions options;
+      if (opacity->count() > 0) options.fill_opacity = args->opacity;
       if (height->count() > 0) options.z_m = args->height_m;
       if (!args->path_csv.empty()) options.path_m = readPathCsv(args->path_csv);
       writeSvg(rm, args->out, options);
     }
+    // Meshes hold the regions only; the other formats hold the edges too.
+    const bool has_edges = format != "ply" && format != "obj";
     std::cout << "wrote " << args->out << (also.empty() ? "" : " and " + also) << " ("
-              << rm.regions.size() << " regions, " << boost::num_edges(rm.graph) << " edges)"
-              << std::endl;
+              << rm.regions.size() << " regions"
+              << (has_edges ? ", " + std::to_string(boost::num_edges(rm.graph)) + " edges" : "")
+              << ")" << std::endl;
   });
 }
 

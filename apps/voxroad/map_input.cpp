@@ -109,7 +109,8 @@ void addMapReadOptions(CLI::App& cmd, MapArgs& args) {
   cmd.add_option("--unknown", args.unknown, "Unknown cells: occupied | free")
       ->capture_default_str();
   cmd.add_option("--crop-margin", args.crop_margin_voxels,
-                 "MovingAI: crop to the blocked voxels' box plus this margin (voxels)");
+                 "MovingAI: crop to the blocked voxels' box plus this margin (voxels)")
+      ->each([&args](const std::string&) { args.crop_margin_given = true; });
   cmd.add_option("--crop", args.crop_m,
                  "OctoMap, point clouds, meshes: crop box x0 y0 z0 x1 y1 z1 (m)")
       ->expected(6);
@@ -128,6 +129,19 @@ void checkMapArgs(const MapArgs& args) {
   if (args.path.empty()) return;
   const std::string format = formatOf(args);
   const bool has_resolution = args.resolution_m > 0.0;
+  // Options that a format does not use are errors, not silently ignored.
+  if (args.crop_margin_given && format != "movingai") {
+    throwInputError("--crop-margin: only MovingAI maps use it; '", args.path, "' is a ", format,
+                    " map",
+                    format == "octomap" || format == "pointcloud" || format == "mesh"
+                        ? " (--crop X0 Y0 Z0 X1 Y1 Z1 crops it)"
+                        : "");
+  }
+  if (!args.crop_m.empty() && (format == "nrrd" || format == "floorplan" || format == "movingai")) {
+    throwInputError("--crop: only OctoMap, point-cloud and mesh maps use it; '", args.path,
+                    "' is a ", format, " map",
+                    format == "movingai" ? " (--crop-margin N crops it)" : "");
+  }
   if (format == "nrrd" || format == "movingai") return;
   if (format == "floorplan") {
     const std::string ext = lower(std::filesystem::path(args.path).extension().string());

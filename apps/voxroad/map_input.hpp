@@ -23,6 +23,7 @@ struct MapArgs {
   bool no_ceiling = false;
   std::string unknown = "occupied";  ///< unknown cells: occupied | free
   int crop_margin_voxels = -1;       ///< MovingAI: crop to the blocked box plus this margin
+  bool crop_margin_given = false;    ///< --crop-margin was on the command line
   std::vector<double> crop_m;        ///< OctoMap, point clouds, meshes: x0 y0 z0 x1 y1 z1 (metres)
   bool fill = false;                 ///< meshes: also occupy the inside of closed parts
 };
