@@ -177,6 +177,12 @@ Image parsePgm(const std::string& path, std::string_view s) {
     }
     return img;
   }
+  // Each ASCII value takes a digit and a separator (but the last): check before allocating.
+  if (s.size() - std::min(i, s.size()) + 1 < 2 * count) {
+    failPgm(path, "data", "truncated pixel data: expected ", count, " values (", width, " x ",
+            height, "), the ", s.size() - std::min(i, s.size()),
+            " bytes after the header cannot hold them");
+  }
   img.samples.resize(count);
   for (std::size_t p = 0; p < count; ++p) {
     skipSpaceAndComments(s, i);
@@ -239,6 +245,20 @@ bool decodePng(PngDecoder& d) {
     std::snprintf(d.message, sizeof(d.message),
                   "%u x %u pixels: sizes must be positive and at most 2^31 - 1 pixels in total",
                   static_cast<unsigned>(width), static_cast<unsigned>(height));
+    return false;
+  }
+  // Before the image is allocated: its rows (at least one filter byte plus one bit per pixel)
+  // must fit in the file's compressed bytes, which deflate expands at most 1032 times.
+  const png_byte depth = png_get_bit_depth(d.png, d.info);
+  const std::uint64_t min_raw =
+      std::uint64_t{height} * ((std::uint64_t{width} * depth + 7) / 8 + 1);
+  constexpr std::uint64_t kMaxDeflateRatio = 1032;
+  if (min_raw > (d.bytes->size() + 1) * kMaxDeflateRatio) {
+    std::snprintf(d.message, sizeof(d.message),
+                  "%u x %u pixels cannot be held by the %zu bytes of the file (deflate expands at "
+                  "most %u times)",
+                  static_cast<unsigned>(width), static_cast<unsigned>(height), d.bytes->size(),
+                  static_cast<unsigned>(kMaxDeflateRatio));
     return false;
   }
   png_set_expand(d.png);  // palette -> RGB, grey below 8 bits -> 8 bits, tRNS -> alpha

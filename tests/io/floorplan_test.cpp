@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 #include <png.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -250,6 +251,29 @@ TEST(FloorplanTest, SixteenBitPngIsReducedToEightBits) {
             std::vector<std::string>{"#.#"});
 }
 
+// Tiny images that declare huge sizes are refused before the image is allocated.
+TEST(FloorplanTest, HugeDeclaredImagesAreRefusedBeforeAllocation) {
+  const fs::path dir = test::tempDir();
+  std::vector<std::uint8_t> grey(4 * 3, 200);
+  writePng(dir / "small.png", 4, 3, PNG_FORMAT_GRAY, grey);
+  std::string png = readBytes(dir / "small.png");
+  // IHDR: length (4) "IHDR" (4) width (4) height (4) ... CRC over type + data (17 bytes).
+  const auto put32 = [&](std::size_t at, std::uint32_t v) {
+    for (int k = 0; k < 4; ++k)
+      png[at + k] = static_cast<char>(v >> (24 - 8 * k));
+  };
+  put32(16, 40000);
+  put32(20, 40000);
+  put32(29,
+        static_cast<std::uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(png.data() + 12), 17)));
+  writeBytes(dir / "huge.png", png);
+  FloorplanOptions o = threeLayers();
+  o.resolution_m = 0.1;
+  expectError(dir / "huge.png", {"PNG", "40000 x 40000 pixels cannot be held"}, o);
+  writeBytes(dir / "huge.pgm", "P2\n40000 40000\n255\n0 0 0\n");
+  expectError(dir / "huge.pgm", {"field 'data'", "truncated", "1600000000 values"}, o);
+}
+
 TEST(FloorplanTest, TruncatedPngIsRejected) {
   const fs::path dir = test::tempDir();
   std::vector<std::uint8_t> grey(40 * 30);
@@ -388,7 +412,9 @@ TEST(FloorplanTest, BrokenPgmsAreRejected) {
   };
   check("truncated.pgm", pgmP5("3 2\n255", {0, 254, 205, 254}),
         {"PGM", "field 'data'", "truncated", "expected 6 bytes", "got 4"});
-  check("ascii_truncated.pgm", "P2\n3 2\n255\n0 1 2 3\n", {"field 'data'", "truncated", "got 4"});
+  check("ascii_truncated.pgm", "P2\n3 2\n255\n0 1 2 3\n",
+        {"field 'data'", "truncated", "expected 6 values"});
+  check("ascii_short.pgm", "P2\n3 2\n255\n0 1 2 3 4\n", {"field 'data'", "truncated", "got 5"});
   check("sixteen.pgm", "P5\n1 1\n65535\n\x01\x02", {"field 'maxval'", "16-bit"});
   check("maxval0.pgm", "P5\n1 1\n0\n\x01", {"field 'maxval'", "1..255"});
   check("zero_width.pgm", "P5\n0 2\n255\n", {"field 'width'", "positive"});
