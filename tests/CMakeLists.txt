@@ -231,6 +231,9 @@ if(TARGET voxroad)
                    build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --crop-margin 3 -o c.vrm -q)
   voxroad_cli_case(build_crop_unused 2 "--crop: only OctoMap, point-cloud and mesh maps use it"
                    build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --crop 0 0 0 1 1 1 -o c.vrm -q)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/huge.3dmap "voxel 2000 1000 1000\n5 6 7\n")
+  voxroad_cli_case(build_movingai_max_voxels 2 "more than the limit of 1000000.*--crop-margin 5"
+                   build ${CMAKE_CURRENT_BINARY_DIR}/huge.3dmap --max-voxels 1000000 -o h.vrm -q)
   voxroad_cli_case(build_robot_two_shapes nonzero "--robot-radius excludes --robot-box"
                    build -o two.vrm --robot-radius 0.2 --robot-box 1 1 1 -q)
   voxroad_cli_case(build_robot_negative_radius nonzero

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "heap_pages.hpp"
+#include "number_checks.hpp"
 #include "tool_modules.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/grid/forest_generator.hpp"
@@ -111,6 +112,11 @@ void addMapReadOptions(CLI::App& cmd, MapArgs& args) {
   cmd.add_option("--crop-margin", args.crop_margin_voxels,
                  "MovingAI: crop to the blocked voxels' box plus this margin (voxels)")
       ->each([&args](const std::string&) { args.crop_margin_given = true; });
+  cmd.add_option("--max-voxels", args.max_voxels,
+                 "MovingAI: largest grid (voxels, after cropping) to allocate; a few bytes of "
+                 "header can declare billions")
+      ->capture_default_str()
+      ->check(positive());
   cmd.add_option("--crop", args.crop_m,
                  "OctoMap, point clouds, meshes: crop box x0 y0 z0 x1 y1 z1 (m)")
       ->expected(6);
@@ -200,6 +206,7 @@ OccupancyGrid loadMap(const MapArgs& args) {
     MovingAiOptions o;
     if (args.resolution_m > 0.0) o.resolution_m = args.resolution_m;
     o.margin_voxels = args.crop_margin_voxels;
+    o.max_voxels = args.max_voxels;
     return readMovingAiMap(args.path, o);
   }
   if (format == "octomap") {

@@ -134,6 +134,7 @@ void MovingAiOptions::validate() const {
     throwInputError("MovingAiOptions: margin_voxels must be -1 (no crop) or >= 0, got ",
                     margin_voxels);
   }
+  if (max_voxels == 0) throwInputError("MovingAiOptions: max_voxels must be positive");
 }
 
 OccupancyGrid readMovingAiMap(const std::string& path, const MovingAiOptions& options) {
@@ -202,6 +203,16 @@ OccupancyGrid readMovingAiMap(const std::string& path, const MovingAiOptions& op
   if (total > kMaxVoxels) {
     throwInputError("MovingAI map '", path, "': ", size[0], " x ", size[1], " x ", size[2],
                     " voxels exceed the supported maximum of 2^31 - 1");
+  }
+  if (total > options.max_voxels) {
+    const std::string blocked_box =
+        blocked.empty() ? std::string("no voxel is blocked")
+                        : detail::concat("the blocked voxels span (", lo[0], ", ", lo[1], ", ",
+                                         lo[2], ") - (", hi[0], ", ", hi[1], ", ", hi[2], ")");
+    throwInputError("MovingAI map '", path, "': ", size[0], " x ", size[1], " x ", size[2], " = ",
+                    total, " voxels, more than the limit of ", options.max_voxels,
+                    " (MovingAiOptions::max_voxels, --max-voxels); ", blocked_box,
+                    options.margin_voxels < 0 ? ": --crop-margin 5 crops to them" : "");
   }
   const double res = options.resolution_m;
   OccupancyGrid grid(size[0], size[1], size[2], res, res * Vec3(first[0], first[1], first[2]));

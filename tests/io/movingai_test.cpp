@@ -249,5 +249,18 @@ TEST(MovingAiRealTest, LargeMapsCroppedAndScenarioStartsFree) {
   }
 }
 
+// A 25-byte file can declare a 2-billion-voxel grid: refused before allocating, with the
+// blocked voxels' box and a crop hint; cropping makes the same file readable.
+TEST(MovingAi, HugeDeclaredGridNeedsACrop) {
+  const std::filesystem::path file = test::tempDir() / "huge.3dmap";
+  test::writeBytes(file, "voxel 2000 1000 1000\n5 6 7\n");
+  test::expectInputError(file, [](const std::string& p) { readMovingAiMap(p); },
+                         {"2000000000 voxels", "more than the limit of 500000000",
+                          "(5, 6, 7) - (5, 6, 7)", "--crop-margin 5"});
+  MovingAiOptions cropped;
+  cropped.margin_voxels = 2;
+  EXPECT_EQ(readMovingAiMap(file.string(), cropped).dims(), Vec3i(5, 5, 5));
+}
+
 }  // namespace
 }  // namespace voxroad

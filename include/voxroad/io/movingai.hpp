@@ -7,6 +7,7 @@
 /// every world position, so a scenario voxel v maps to `grid.voxelOf((v + 0.5) * resolution)`.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -22,8 +23,14 @@ struct MovingAiOptions {
   /// many voxels on every side (clamped to the map). The levels have about 50 voxels of empty
   /// padding around them, which cropping removes.
   int margin_voxels = -1;
+  /// Largest grid (voxels, after cropping) to allocate. A few bytes of header can declare a
+  /// grid of billions of voxels; past this the read fails with the blocked voxels' box and a
+  /// crop hint. The default suits a 24 GiB machine (a roadmap build needs about 20 bytes per
+  /// voxel).
+  std::uint64_t max_voxels = 500'000'000;
 
-  /// @throws InputError if resolution_m is not positive and finite or margin_voxels < -1.
+  /// @throws InputError if resolution_m is not positive and finite, margin_voxels < -1 or
+  /// max_voxels is 0.
   void validate() const;
 };
 
