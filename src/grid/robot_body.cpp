@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 #include "dilation.hpp"
@@ -41,8 +43,8 @@ std::size_t windowVoxels(double reach, std::size_t limit) {
 /// becomes an ordinary obstacle, and the nearest outside box of any voxel is in that layer.
 OccupancyGrid padded(const OccupancyGrid& grid) {
   const double res = grid.resolutionM();
-  OccupancyGrid out(grid.nx() + 2, grid.ny() + 2, grid.nz() + 2, res,
-                    grid.cornerM() - Vec3::Constant(res));
+  // The corner does not matter to the inflation; the origin keeps it inside the world limits.
+  OccupancyGrid out(grid.nx() + 2, grid.ny() + 2, grid.nz() + 2, res, Vec3::Zero());
   std::fill(out.cells().begin(), out.cells().end(), kOccupied);
   const auto nx = static_cast<std::size_t>(grid.nx());
   for (int z = 0; z < grid.nz(); ++z) {
@@ -219,6 +221,21 @@ OccupancyGrid inflateForBody(const OccupancyGrid& grid, const RobotBody& body, i
   if (threads < 1) throwInputError("inflateForBody: threads must be >= 1, got ", threads);
   if (body.isPoint() || grid.size() == 0) return grid;
   const double res = grid.resolutionM();
+  const std::uint64_t padded_voxels = std::uint64_t(grid.nx() + std::uint64_t{2}) *
+                                      (grid.ny() + std::uint64_t{2}) *
+                                      (grid.nz() + std::uint64_t{2});
+  if (padded_voxels > std::uint64_t{std::numeric_limits<std::int32_t>::max()}) {
+    throwInputError("inflateForBody: the map of ", grid.nx(), " x ", grid.ny(), " x ", grid.nz(),
+                    " voxels is too large to inflate: with one layer around it, it exceeds 2^31 "
+                    "- 1 voxels");
+  }
+  constexpr int kMaxAxisVoxels = (1 << 20) - 2;  // the distance transform's limit, less the layer
+  if (body.shape != RobotShape::kBox &&
+      std::max({grid.nx(), grid.ny(), grid.nz()}) > kMaxAxisVoxels) {
+    throwInputError("inflateForBody: the map has ", grid.nx(), " x ", grid.ny(), " x ", grid.nz(),
+                    " voxels; a sphere or cylinder body supports at most ", kMaxAxisVoxels,
+                    " per axis");
+  }
   if (body.radius_m / res > kMaxRadiusVoxels) {
     throwInputError("RobotBody.radius_m: ", body.radius_m, " m is more than ", kMaxRadiusVoxels,
                     " voxels of ", res, " m");

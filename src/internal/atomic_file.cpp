@@ -17,6 +17,27 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// A temporary name beside `path` that nothing uses yet, created empty with O_EXCL (so a stale
+/// file or a planted link is never followed or truncated); "" with errno set if none can be.
+/// The name is short enough for any valid target name.
+std::string createTemp(const std::string& path) {
+  static std::atomic<unsigned> counter{0};
+  const fs::path target(path);
+  const std::string stem = target.filename().string().substr(0, 64);
+  for (int attempt = 0; attempt < 16; ++attempt) {
+    const fs::path temp =
+        target.parent_path() /
+        ("." + stem + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    if (fd >= 0) {
+      ::close(fd);
+      return temp.string();
+    }
+    if (errno != EEXIST) return {};
+  }
+  return {};
+}
+
 /// fsync of a file or folder by path; false (errno set) if it fails.
 bool syncPath(const std::string& path, int flags) {
   const int fd = ::open(path.c_str(), flags | O_CLOEXEC);
@@ -42,15 +63,25 @@ AtomicFile::AtomicFile(const std::string& path, const std::string& what, bool bi
   if (exists && S_ISDIR(st.st_mode)) {
     throwInputError(what, " '", path, "': is a folder, not a file");
   }
-  if (!exists || S_ISREG(st.st_mode)) {
-    static std::atomic<unsigned> counter{0};
-    temp_ = path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  struct stat link {};
+  const bool is_link = ::lstat(path.c_str(), &link) == 0 && S_ISLNK(link.st_mode);
+  // A regular file (or a new one) is replaced by rename. A symbolic link is written through
+  // (renaming would replace the link itself), and so are devices and pipes.
+  if (!is_link && (!exists || S_ISREG(st.st_mode))) {
+    temp_ = createTemp(path);
+    // A folder where no file can be created (read-only): the file is written in place.
+    if (temp_.empty() && errno != EACCES && errno != EROFS) {
+      throwInputError(what, " '", path, "': cannot open for writing: ", std::strerror(errno));
+    }
+    if (!temp_.empty() && exists) ::chmod(temp_.c_str(), st.st_mode & 07777);
   }
   const std::string& target = temp_.empty() ? path_ : temp_;
   out_.open(target, binary ? std::ios::out | std::ios::binary | std::ios::trunc
                            : std::ios::out | std::ios::trunc);
   if (!out_) {
-    throwInputError(what, " '", path, "': cannot open for writing: ", std::strerror(errno));
+    const int error = errno;
+    if (!temp_.empty()) std::remove(temp_.c_str());
+    throwInputError(what, " '", path, "': cannot open for writing: ", std::strerror(error));
   }
 }
 
@@ -72,7 +103,7 @@ void AtomicFile::commit() {
     committed_ = true;
     return;
   }
-  if (!syncPath(temp_, O_RDONLY)) {
+  if (!syncPath(temp_, O_WRONLY)) {
     throwInputError(what_, " '", path_, "': cannot sync to disk: ", std::strerror(errno));
   }
   if (std::rename(temp_.c_str(), path_.c_str()) != 0) {

@@ -10,9 +10,11 @@
 namespace voxroad::detail {
 
 /// One output file. Write to stream(), then commit(); destroyed without a commit, it removes
-/// its temporary file and leaves the target untouched. A target that exists and is not a
-/// regular file (a device such as /dev/null or /dev/full, a named pipe) is written in place, as
-/// no rename can replace it; its write errors are still reported.
+/// its temporary file and leaves the target untouched. The replacement keeps the previous
+/// file's permission bits. Written in place instead (write errors are still reported): a
+/// target that exists and is not a regular file (a device such as /dev/null or /dev/full, a
+/// named pipe), a symbolic link (renaming would replace the link), and a file in a folder where
+/// no new file can be created.
 class AtomicFile {
  public:
   /// @param what names the output in messages ("roadmap file", "--json", ...).

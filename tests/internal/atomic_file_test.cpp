@@ -49,6 +49,23 @@ TEST(AtomicFile, AbandonedWriteLeavesThePreviousFile) {
   EXPECT_EQ(filesIn(dir), 1U);
 }
 
+TEST(AtomicFile, KeepsPermissionsAndWritesThroughLinks) {
+  const fs::path dir = test::tempDir();
+  const fs::path target = dir / "private.json";
+  test::writeBytes(target, "old");
+  fs::permissions(target, fs::perms::owner_read | fs::perms::owner_write);
+  detail::writeFileAtomically(target.string(), "--json", "new", 3);
+  EXPECT_EQ(test::readBytes(target), "new");
+  EXPECT_EQ(fs::status(target).permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write);
+  const fs::path link = dir / "link.json";
+  fs::create_symlink(target, link);
+  detail::writeFileAtomically(link.string(), "--json", "through", 7);
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_EQ(test::readBytes(target), "through");
+  EXPECT_EQ(filesIn(dir), 2U);
+}
+
 TEST(AtomicFile, FolderDeviceAndMissingFolder) {
   const fs::path dir = test::tempDir();
   test::expectInputErrorWith([&] { detail::AtomicFile file(dir.string(), "--json"); },

@@ -71,8 +71,9 @@ struct RobotBody {
 /// or leave the map is occupied (file comment). A point body returns the grid unchanged.
 /// O(size) time for every shape and size; `threads` (>= 1) share the distance transform, the
 /// result does not depend on it.
-/// @throws InputError if the body is invalid, threads < 1, or an axis has more than 2^20 - 2
-/// voxels.
+/// @throws InputError, before any allocation, if the body is invalid, threads < 1, the grid
+/// with one layer around it exceeds 2^31 - 1 voxels, or (sphere, cylinder) an axis has more
+/// than 2^20 - 2 voxels.
 OccupancyGrid inflateForBody(const OccupancyGrid& grid, const RobotBody& body, int threads = 1);
 
 /// inflateForBody for a sphere of `radius_m` (0 returns the grid unchanged).
