@@ -2,10 +2,10 @@
 
 #include <png.h>
 
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
+#include <string>
 
+#include "internal/atomic_file.hpp"
 #include "libpng_callbacks.hpp"
 #include "voxroad/error.hpp"
 
@@ -20,35 +20,22 @@ constexpr int kMaxSide = 1000000;
 struct PngEncoder {
   png_structp png = nullptr;
   png_infop info = nullptr;
-  std::FILE* file = nullptr;
+  std::string encoded;  // the file's bytes, written atomically once complete
   char message[256] = {};
   std::vector<png_const_bytep> rows;
 
   ~PngEncoder() {
     if (png) png_destroy_write_struct(&png, info ? &info : nullptr);
-    if (file) std::fclose(file);
   }
 };
 
 void pngWrite(png_structp png, png_bytep data, png_size_t n) {
-  auto* e = static_cast<PngEncoder*>(png_get_io_ptr(png));
-  if (std::fwrite(data, 1, n, e->file) != n) {
-    std::snprintf(e->message, sizeof(e->message), "writing the file failed: %s",
-                  std::strerror(errno));
-    png_longjmp(png, 1);
-  }
+  static_cast<PngEncoder*>(png_get_io_ptr(png))->encoded.append(reinterpret_cast<char*>(data), n);
 }
 
-void pngFlush(png_structp png) {
-  auto* e = static_cast<PngEncoder*>(png_get_io_ptr(png));
-  if (std::fflush(e->file) != 0) {
-    std::snprintf(e->message, sizeof(e->message), "writing the file failed: %s",
-                  std::strerror(errno));
-    png_longjmp(png, 1);
-  }
-}
+void pngFlush(png_structp) {}
 
-/// Encodes e.rows into e.file; returns false with e.message set on a libpng or write error.
+/// Encodes e.rows into e.encoded; returns false with e.message set on a libpng or write error.
 /// Only trivially destructible locals live here, so the longjmp of an error skips no destructor.
 bool encodePng(PngEncoder& e, int width, int height) {
   if (setjmp(png_jmpbuf(e.png))) return false;
@@ -81,20 +68,12 @@ void writePngRgba(const std::string& path, int width, int height,
   e.rows.resize(static_cast<std::size_t>(height));
   for (std::size_t r = 0; r < e.rows.size(); ++r)
     e.rows[r] = rgba.data() + row_bytes * r;
-  e.file = std::fopen(path.c_str(), "wb");
-  if (!e.file) {
-    throwInputError("PNG '", path, "': cannot open the file for writing: ", std::strerror(errno));
-  }
   e.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &e, detail::pngErrorToState<PngEncoder>,
                                   detail::pngIgnoreWarning);
   if (e.png) e.info = png_create_info_struct(e.png);
   if (!e.png || !e.info) throwInputError("PNG '", path, "': cannot initialise libpng");
   if (!encodePng(e, width, height)) throwInputError("PNG '", path, "': ", e.message);
-  std::FILE* file = e.file;
-  e.file = nullptr;
-  if (std::fclose(file) != 0) {
-    throwInputError("PNG '", path, "': writing the file failed: ", std::strerror(errno));
-  }
+  detail::writeFileAtomically(path, "PNG", e.encoded.data(), e.encoded.size());
 }
 
 }  // namespace voxroad
