@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <vector>
 
 #include "voxroad/error.hpp"
@@ -96,6 +97,52 @@ void checkPcdHeader(const std::string& path) {
   }
 }
 
+/// Before PCL reads (its header reader already allocates for every declared point): the file
+/// must be able to hold the points its text header declares. Binary data takes the fields'
+/// SIZE x COUNT bytes per point after the header, ASCII at least a digit and a separator per
+/// point; compressed data is left to PCL.
+void checkPcdPointCount(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::uint64_t width = 0, height = 1, points = 0, point_bytes = 0, header_bytes = 0;
+  std::vector<std::uint64_t> sizes, counts;
+  std::string line, data;
+  for (int n = 0; n < 64 && std::getline(in, line); ++n) {
+    header_bytes += line.size() + 1;
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    std::uint64_t v = 0;
+    if (key == "WIDTH") words >> width;
+    if (key == "HEIGHT") words >> height;
+    if (key == "POINTS") words >> points;
+    if (key == "SIZE") {
+      while (words >> v)
+        sizes.push_back(v);
+    }
+    if (key == "COUNT") {
+      while (words >> v)
+        counts.push_back(v);
+    }
+    if (key == "DATA") {
+      words >> data;
+      break;
+    }
+  }
+  if (points == 0) points = width * height;
+  for (std::size_t i = 0; i < sizes.size(); ++i)
+    point_bytes += sizes[i] * (i < counts.size() ? counts[i] : 1);
+  std::error_code ec;
+  const std::uint64_t file_bytes = std::filesystem::file_size(path, ec);
+  if (ec || points == 0) return;
+  const std::uint64_t needed = data == "binary"  ? header_bytes + points * point_bytes
+                               : data == "ascii" ? 2 * points - 1
+                                                 : 0;
+  if (needed > file_bytes) {
+    fail(path, "the PCD header declares ", points, " points, more than the ", file_bytes,
+         " bytes of the file can hold");
+  }
+}
+
 double readCoordinate(const std::uint8_t* point, const CoordinateField& field) {
   if (field.is_double) {
     double v = 0.0;
@@ -141,7 +188,10 @@ OccupancyGrid readPointCloud(const std::string& path, const PointCloudOptions& o
   const CloudFormat format = formatOf(path);
   checkReadable(path);
 
-  if (format == CloudFormat::kPcd) checkPcdHeader(path);
+  if (format == CloudFormat::kPcd) {
+    checkPcdPointCount(path);
+    checkPcdHeader(path);
+  }
   pcl::PCLPointCloud2 cloud;
   const int status = format == CloudFormat::kPcd ? pcl::io::loadPCDFile(path, cloud)
                                                  : pcl::io::loadPLYFile(path, cloud);

@@ -189,7 +189,7 @@ TEST(PointCloudReader, ErrorsNameTheFileOrOption) {
   }
   const std::string truncated = (dir / "truncated.pcd").string();
   std::ofstream(truncated, std::ios::binary) << bytes.substr(0, bytes.size() - 5);
-  expectError(truncated, halfMetre(), {truncated, "PCL's PCD reader failed"});
+  expectError(truncated, halfMetre(), {truncated, "declares 5 points", "219 bytes"});
 
   const std::string bad_ply = (dir / "garbage.ply").string();
   std::ofstream(bad_ply) << "ply\nformat nonsense\n";
@@ -216,6 +216,20 @@ TEST(PointCloudReader, ErrorsNameTheFileOrOption) {
                          "TYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n"
                          "POINTS 1\nDATA ascii\n1 2 3\n";
   expectError(no_z, halfMetre(), {no_z, "no field 'z'"});
+
+  // A header that declares far more points than the file holds is refused before PCL
+  // allocates for them.
+  const std::string header =
+      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+      "COUNT 1 1 1\nWIDTH 100000000\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n"
+      "POINTS 100000000\n";
+  const std::string huge_ascii = (dir / "huge_ascii.pcd").string();
+  std::ofstream(huge_ascii) << header << "DATA ascii\n1 2 3\n";
+  expectError(huge_ascii, halfMetre(), {huge_ascii, "declares 100000000 points"});
+  const std::string huge_binary = (dir / "huge_binary.pcd").string();
+  std::ofstream(huge_binary, std::ios::binary) << header << "DATA binary\n"
+                                               << std::string(12, '\0');
+  expectError(huge_binary, halfMetre(), {huge_binary, "declares 100000000 points"});
 
   expectError(good, PointCloudOptions{}, {"PointCloudOptions.resolution_m", "required"});
   PointCloudOptions negative_padding = halfMetre();
