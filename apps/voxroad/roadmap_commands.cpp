@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "internal/run_on_threads.hpp"
 #include "json_output.hpp"
 #include "map_input.hpp"
 #include "number_checks.hpp"
@@ -56,10 +57,6 @@ double volumeCoverage(const OccupancyGrid& grid, const std::vector<Region>& regi
 
 Vec3 toVec(const std::vector<double>& v) {
   return Vec3(v[0], v[1], v[2]);
-}
-
-int resolveThreads(int threads) {
-  return threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
 // The cover options `build` and `bench cover` share.

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <thread>
 
+#include "internal/run_on_threads.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/grid/distance_transform.hpp"
 #include "voxroad/huge_page_allocator.hpp"
@@ -398,9 +399,7 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
     throwInputError("coverFreeSpace: the grid has ", grid.size(),
                     " voxels, more than the supported 2^32 - 1");
   }
-  const int threads = options.threads > 0
-                          ? options.threads
-                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = resolveThreads(options.threads);
   const std::vector<std::uint32_t> order = seedingOrder(grid, options.seeding, threads);
 
   // Candidates are grown without the per-region LPs; they are done for the kept regions only.

@@ -33,7 +33,7 @@ CoverBound coverBound(const OccupancyGrid& grid, const DecompositionOptions& opt
     throwInputError("coverBound: the grid has ", grid.size(),
                     " voxels, more than the supported 2^32 - 1");
   }
-  if (threads == 0) threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  if (threads == 0) threads = resolveThreads(0);
   DecompositionOptions grow = options;
   grow.remove_redundant = false;
   grow.compute_interior_point = false;

@@ -12,6 +12,12 @@
 
 namespace voxroad {
 
+/// The number of threads an options field asks for: `threads` when positive, else (0) every
+/// hardware thread, at least 1.
+inline int resolveThreads(int threads) {
+  return threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
 /// Calls job(t) for every t in [0, threads) (none if threads < 1), each on a thread of its own (t =
 /// 0 on the caller; indices whose thread the system refuses to start run on the caller too) and
 /// returns when all have returned. Rethrows the first exception a job threw; the other jobs still

@@ -3,10 +3,15 @@
 
 #include <cctype>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
 namespace voxroad::io_detail {
+
+/// Deflate (zlib, gzip, PNG) expands its input at most this many times: a file's compressed
+/// bytes bound what it can decompress to, which readers check before allocating.
+inline constexpr std::uint64_t kMaxDeflateRatio = 1032;
 
 /// `s` without leading and trailing spaces, tabs, carriage returns and newlines.
 inline std::string_view trim(std::string_view s) {

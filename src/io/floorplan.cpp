@@ -252,7 +252,7 @@ bool decodePng(PngDecoder& d) {
   const png_byte depth = png_get_bit_depth(d.png, d.info);
   const std::uint64_t min_raw =
       std::uint64_t{height} * ((std::uint64_t{width} * depth + 7) / 8 + 1);
-  constexpr std::uint64_t kMaxDeflateRatio = 1032;
+  using io_detail::kMaxDeflateRatio;
   if (min_raw > (d.bytes->size() + 1) * kMaxDeflateRatio) {
     std::snprintf(d.message, sizeof(d.message),
                   "%u x %u pixels cannot be held by the %zu bytes of the file (deflate expands at "

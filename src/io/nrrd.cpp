@@ -287,7 +287,8 @@ void checkDataLength(std::istream& in, const std::string& path, std::uint64_t vo
   in.seekg(start);
   if (end < start) return;
   const auto bytes = static_cast<std::uint64_t>(end - start);
-  constexpr std::uint64_t kMaxDeflateRatio = 1032, kGzipOverhead = 64;
+  using io_detail::kMaxDeflateRatio;
+  constexpr std::uint64_t kGzipOverhead = 64;
   if (!gzip && bytes < voxels) {
     fail(path, "data", "truncated raw data: expected ", voxels, " bytes after the header, got ",
          bytes);

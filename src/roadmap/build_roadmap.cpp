@@ -5,10 +5,10 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
-#include <thread>
 #include <utility>
 
 #include "internal/disjoint_sets.hpp"
+#include "internal/run_on_threads.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/grid/distance_transform.hpp"
 #include "voxroad/grid/free_components.hpp"
@@ -278,10 +278,8 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
   s = RoadmapStats{};
 
   auto t0 = std::chrono::steady_clock::now();
-  const int threads = options.cover.threads > 0
-                          ? options.cover.threads
-                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  const OccupancyGrid grid = inflateForBody(map, options.robot, threads);
+  const OccupancyGrid grid =
+      inflateForBody(map, options.robot, resolveThreads(options.cover.threads));
   s.inflate_ms = msSince(t0);
 
   Roadmap roadmap;
