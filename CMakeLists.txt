@@ -33,6 +33,7 @@ target_include_directories(voxroad_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR
 # ---- voxroad::core: grid, geometry, decomposition (Eigen only) ----
 add_library(voxroad_core
   src/grid/occupancy_grid.cpp
+  src/grid/voxel_frame.cpp
   src/grid/distance_transform.cpp
   src/grid/robot_body.cpp
   src/grid/unknown_policy.cpp
@@ -64,6 +65,8 @@ add_library(voxroad_roadmap
   src/cover/cover.cpp
   src/cover/cover_bound.cpp
   src/graph/region_graph.cpp
+  src/graph/region_locator.cpp
+  src/roadmap/roadmap.cpp
   src/roadmap/roadmap_file.cpp
   src/roadmap/build_roadmap.cpp
 )

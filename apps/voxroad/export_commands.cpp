@@ -138,8 +138,8 @@ void registerExportCommands(CLI::App& app, const GlobalOptions&) {
     // Meshes hold the regions only; the other formats hold the edges too.
     const bool has_edges = format != "ply" && format != "obj";
     std::cout << "wrote " << args->out << (also.empty() ? "" : " and " + also) << " ("
-              << rm.regions.size() << " regions"
-              << (has_edges ? ", " + std::to_string(boost::num_edges(rm.graph)) + " edges" : "")
+              << rm.regions().size() << " regions"
+              << (has_edges ? ", " + std::to_string(boost::num_edges(rm.graph())) + " edges" : "")
               << ")" << std::endl;
   });
 }

@@ -199,7 +199,7 @@ Outcome runOmpl(OmplKind kind, const ob::SpaceInformationPtr& si, const SegmentC
 std::vector<Query> makeQueries(const std::string& path, const Roadmap& rm,
                                const OccupancyGrid& grid, int count, bool* movingai) {
   std::vector<Query> queries;
-  const double res = rm.map.resolution_m;
+  const double res = rm.frame().resolutionM();
   const std::string scen = path + ".3dscen";
   *movingai = fs::path(path).extension() == ".3dmap";
   if (*movingai) {

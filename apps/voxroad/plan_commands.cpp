@@ -43,13 +43,14 @@ std::string pointText(const Vec3& p) {
 }
 
 std::string mapBoxText(const Roadmap& rm) {
-  const Vec3 hi = rm.map.corner_m + rm.map.resolution_m * rm.map.dims.cast<double>();
-  return pointText(rm.map.corner_m) + " - " + pointText(hi);
+  const Vec3 hi =
+      rm.frame().cornerM() + rm.frame().resolutionM() * rm.frame().dims().cast<double>();
+  return pointText(rm.frame().cornerM()) + " - " + pointText(hi);
 }
 
 /// Throws InputError for a failed end point (bad user input); other statuses return.
 void rejectBadEnds(const Roadmap& rm, const PlanResult& r, const Vec3& from, const Vec3& to) {
-  const std::string inflated = robotReachNote(rm.map);
+  const std::string inflated = robotReachNote(rm.map());
   switch (r.status) {
     case PlanStatus::kStartOutside:
       throwInputError("--from ", pointText(from), " is outside the map ", mapBoxText(rm));

@@ -180,17 +180,18 @@ json statsJson(const RoadmapStats& s, const OccupancyGrid& grid, double volume_c
 
 // The voxel of a query point. @throws InputError when it is outside the map or occupied.
 std::size_t queryVoxel(const Roadmap& rm, const Vec3& p, const std::string& what) {
-  const std::optional<std::size_t> voxel = rm.voxelAt(p);
+  const std::optional<std::size_t> voxel = rm.frame().linearAt(p);
   if (!voxel) {
-    throwInputError(what, " (", p.x(), ", ", p.y(), ", ", p.z(), ") is outside the map [",
-                    rm.map.corner_m.x(), ", ", rm.map.corner_m.y(), ", ", rm.map.corner_m.z(),
-                    "] - [", rm.map.corner_m.x() + rm.map.dims.x() * rm.map.resolution_m, ", ",
-                    rm.map.corner_m.y() + rm.map.dims.y() * rm.map.resolution_m, ", ",
-                    rm.map.corner_m.z() + rm.map.dims.z() * rm.map.resolution_m, "]");
+    throwInputError(
+        what, " (", p.x(), ", ", p.y(), ", ", p.z(), ") is outside the map [",
+        rm.frame().cornerM().x(), ", ", rm.frame().cornerM().y(), ", ", rm.frame().cornerM().z(),
+        "] - [", rm.frame().cornerM().x() + rm.frame().dims().x() * rm.frame().resolutionM(), ", ",
+        rm.frame().cornerM().y() + rm.frame().dims().y() * rm.frame().resolutionM(), ", ",
+        rm.frame().cornerM().z() + rm.frame().dims().z() * rm.frame().resolutionM(), "]");
   }
   if (rm.isOccupied(*voxel)) {
     throwInputError(what, " (", p.x(), ", ", p.y(), ", ", p.z(), ") is in an occupied voxel",
-                    robotReachNote(rm.map));
+                    robotReachNote(rm.map()));
   }
   return *voxel;
 }
@@ -201,7 +202,7 @@ std::vector<int> queryRegions(const Roadmap& rm, const Vec3& p, const std::strin
   const std::size_t voxel = queryVoxel(rm, p, what);
   std::vector<int> ids = rm.locate(p);
   if (!ids.empty()) return ids;
-  for (std::uint32_t r : rm.index.regionsAt(voxel))
+  for (std::uint32_t r : rm.index().regionsAt(voxel))
     ids.push_back(static_cast<int>(r));
   return ids;
 }
@@ -227,13 +228,14 @@ void printReachable(const Roadmap& rm, const PointArgs& args) {
   VOXROAD_ASSERT(!from.empty(), "a free voxel of a roadmap lies in some region's grid");
   const int component = rm.componentOf(from.front());
   int regions = 0;
-  for (std::size_t r = 0; r < rm.regions.size(); ++r) {
+  for (std::size_t r = 0; r < rm.regions().size(); ++r) {
     if (rm.componentOf(static_cast<int>(r)) == component) ++regions;
   }
-  const double res = rm.map.resolution_m;
-  const double volume = static_cast<double>(connectedFreeVoxels(rm.map.dims, rm.occupancy_bits,
-                                                                *rm.voxelAt(toVec(args.p)))) *
-                        res * res * res;
+  const double res = rm.frame().resolutionM();
+  const double volume =
+      static_cast<double>(connectedFreeVoxels(rm.frame().dims(), rm.occupancyBits(),
+                                              *rm.frame().linearAt(toVec(args.p)))) *
+      res * res * res;
   std::cout << format("component %d: %d regions, reachable free volume %.3f m3\n", component,
                       regions, volume);
   if (!args.to.empty()) {
@@ -269,7 +271,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     bar.finish();
     saveRoadmap(rm, args->out);
     const OccupancyGrid grid = rm.occupancyGrid();
-    const double volume = volumeCoverage(grid, rm.regions, options.cover.threads);
+    const double volume = volumeCoverage(grid, rm.regions(), options.cover.threads);
     std::cout << "map " << options.source << ": " << map.nx() << " x " << map.ny() << " x "
               << map.nz() << " voxels of " << map.resolutionM() << " m\n"
               << format("regions %d (%d from the cover, %d bridges), edges %lld\n", stats.regions,
@@ -304,14 +306,14 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     std::uint32_t version = 0;
     const Roadmap rm = loadWithoutGrids(*info_path, &version);
     double raw = 0, irr = 0;
-    for (const Region& r : rm.regions) {
+    for (const Region& r : rm.regions()) {
       raw += r.rawConstraints();
       irr += r.irredundantConstraints();
     }
-    const double n = std::max<double>(1.0, static_cast<double>(rm.regions.size()));
+    const double n = std::max<double>(1.0, static_cast<double>(rm.regions().size()));
     std::string cover = version == 1 ? "not recorded (format version 1)" : "not recorded";
-    if (rm.cover) {
-      const CoverOptions& c = *rm.cover;
+    if (rm.cover()) {
+      const CoverOptions& c = *rm.cover();
       const std::string repair =
           c.centre_repair ? format("n = %d", c.centre_repair_expansions) : std::string("off");
       cover = format("seeding %s, %s, centre repair %s, centre goal %g%s", toString(c.seeding),
@@ -319,24 +321,25 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
                      c.centre_coverage_goal, c.legacy_candidates ? ", legacy candidates" : "");
     }
     std::cout << "roadmap " << *info_path << " (format version " << version
-              << (rm.writer.empty() ? std::string() : ", written by " + rm.writer) << ")\n"
-              << "source: " << rm.map.source << "\n"
-              << format("map: %d x %d x %d voxels of %g m, corner (%g, %g, %g)\n", rm.map.dims.x(),
-                        rm.map.dims.y(), rm.map.dims.z(), rm.map.resolution_m, rm.map.corner_m.x(),
-                        rm.map.corner_m.y(), rm.map.corner_m.z())
-              << "robot: " << rm.map.robot.describe()
-              << (rm.map.robot_clearance_exact
+              << (rm.writer().empty() ? std::string() : ", written by " + rm.writer()) << ")\n"
+              << "source: " << rm.map().source << "\n"
+              << format("map: %d x %d x %d voxels of %g m, corner (%g, %g, %g)\n",
+                        rm.frame().dims().x(), rm.frame().dims().y(), rm.frame().dims().z(),
+                        rm.frame().resolutionM(), rm.frame().cornerM().x(),
+                        rm.frame().cornerM().y(), rm.frame().cornerM().z())
+              << "robot: " << rm.map().robot.describe()
+              << (rm.map().robot_clearance_exact
                       ? ""
                       : " (centre-distance inflation of a version 1-2 file: not clear of the "
                         "obstacles, rebuild it)")
               << "\n"
-              << format("unknown cells: %s\n", toString(rm.map.unknown_policy))
-              << format("decomposition: %s, n = %d\n", toString(rm.decomposition.mode),
-                        rm.decomposition.max_expansions)
+              << format("unknown cells: %s\n", toString(rm.map().unknown_policy))
+              << format("decomposition: %s, n = %d\n", toString(rm.decomposition().mode),
+                        rm.decomposition().max_expansions)
               << "cover: " << cover << "\n"
               << format("regions: %zu (constraints per region: %.2f raw, %.2f irredundant)\n",
-                        rm.regions.size(), raw / n, irr / n)
-              << format("edges: %zu, graph components: %d\n", boost::num_edges(rm.graph),
+                        rm.regions().size(), raw / n, irr / n)
+              << format("edges: %zu, graph components: %d\n", boost::num_edges(rm.graph()),
                         rm.componentCount());
   });
 
@@ -354,7 +357,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
                    "grids)\n";
     }
     for (int id : ids) {
-      const Region& r = rm.regions[static_cast<std::size_t>(id)];
+      const Region& r = rm.regions()[static_cast<std::size_t>(id)];
       std::cout << format(
           "region %d: component %d, interior point (%.3f, %.3f, %.3f), radius "
           "%.3f m, %d constraints\n",
@@ -505,8 +508,8 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       const Roadmap rm = buildRoadmap(map, roadmapOptions(cb->cover, 1), &one);
       buildRoadmap(map, roadmapOptions(cb->cover, threads), &many);
       const OccupancyGrid grid = rm.occupancyGrid();
-      const double volume = volumeCoverage(grid, rm.regions, resolveThreads(threads));
-      json j = statsJson(one, grid, volume, rm.map.robot);
+      const double volume = volumeCoverage(grid, rm.regions(), resolveThreads(threads));
+      json j = statsJson(one, grid, volume, rm.map().robot);
       j["cover_ms_threads"] = many.cover_ms;
       j["graph_ms_threads"] = many.graph_ms + many.bridge_ms;
       j["graph_ms"] = one.graph_ms + one.bridge_ms;

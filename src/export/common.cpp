@@ -108,12 +108,12 @@ double niceLength(double target) {
 SliceLayout sliceLayout(const Roadmap& roadmap, const std::string& format,
                         std::optional<double> z_m, double fill_opacity, double width_px,
                         const std::vector<Eigen::Vector3d>& path_m) {
-  const MapInfo& map = roadmap.map;
-  const double res = map.resolution_m;
+  const MapInfo& map = roadmap.map();
+  const double res = map.frame.resolutionM();
   SliceLayout s;
-  s.lo_m = map.corner_m;
-  s.hi_m = map.corner_m + res * map.dims.cast<double>();
-  if (map.voxelCount() == 0) throwInputError(format, ": the roadmap's map has no voxels");
+  s.lo_m = map.frame.cornerM();
+  s.hi_m = map.frame.cornerM() + res * map.frame.dims().cast<double>();
+  if (map.frame.voxelCount() == 0) throwInputError(format, ": the roadmap's map has no voxels");
   s.z_m = z_m.value_or(0.5 * (s.lo_m.z() + s.hi_m.z()));
   if (!(s.z_m >= s.lo_m.z() && s.z_m <= s.hi_m.z())) {
     throwInputError(format, " height z_m = ", s.z_m, " is outside the map's z range [", s.lo_m.z(),
@@ -127,7 +127,7 @@ SliceLayout sliceLayout(const Roadmap& roadmap, const std::string& format,
     if (!p.allFinite()) throwInputError(format, " path point (", p.transpose(), ") is not finite");
   }
   s.layer = std::clamp(static_cast<int>(std::floor((s.z_m - s.lo_m.z()) / res)), 0,
-                       std::max(map.dims.z() - 1, 0));
+                       std::max(map.frame.dims().z() - 1, 0));
   const double map_w = s.hi_m.x() - s.lo_m.x();
   const double map_h = s.hi_m.y() - s.lo_m.y();
   s.margin_m = 0.04 * std::max(map_w, map_h);
@@ -143,8 +143,8 @@ SliceLayout sliceLayout(const Roadmap& roadmap, const std::string& format,
 
 std::vector<VoxelRun> occupiedRuns(const Roadmap& roadmap, int layer) {
   std::vector<VoxelRun> runs;
-  const int nx = roadmap.map.dims.x(), ny = roadmap.map.dims.y();
-  if (roadmap.map.voxelCount() == 0) return runs;
+  const int nx = roadmap.frame().dims().x(), ny = roadmap.frame().dims().y();
+  if (roadmap.frame().voxelCount() == 0) return runs;
   for (int y = 0; y < ny; ++y) {
     const std::size_t row = static_cast<std::size_t>(nx) *
                             (static_cast<std::size_t>(y) +

@@ -26,13 +26,13 @@ struct DirectedEdge {
 void writeDrake(const Roadmap& roadmap, const std::string& path, const DrakeOptions& options) {
   detail::OutputFile file(path);
   std::ostream& out = file.stream();
-  const std::size_t n = roadmap.regions.size();
+  const std::size_t n = roadmap.regions().size();
   out << "# voxroad regions as Drake IrisRegions (name -> HPolyhedron {x : A x <= b}), world "
          "metres; "
       << n << " regions\n";
   if (n == 0) out << "{}\n";
   for (std::size_t i = 0; i < n; ++i) {
-    const HPolytope& p = roadmap.regions[i].polytope;
+    const HPolytope& p = roadmap.regions()[i].polytope;
     out << regionName(i, n) << ":\n  ambient_dimension: 3\n  A:";
     if (p.rows() == 0) out << " []";
     out << '\n';
@@ -52,7 +52,7 @@ void writeDrake(const Roadmap& roadmap, const std::string& path, const DrakeOpti
 }
 
 void writeRegionEdgesJson(const Roadmap& roadmap, const std::string& path) {
-  const RegionGraph& g = roadmap.graph;
+  const RegionGraph& g = roadmap.graph();
   std::vector<DirectedEdge> edges;
   edges.reserve(2 * boost::num_edges(g));
   for (auto [it, end] = boost::edges(g); it != end; ++it) {
@@ -67,7 +67,7 @@ void writeRegionEdgesJson(const Roadmap& roadmap, const std::string& path) {
 
   detail::OutputFile file(path);
   std::ostream& out = file.stream();
-  const std::size_t n = roadmap.regions.size();
+  const std::size_t n = roadmap.regions().size();
   out << "{\n  \"format\": \"voxroad_region_edges\",\n  \"version\": 1,\n"
       << "  \"units\": \"m\",\n  \"region_count\": " << n << ",\n  \"edges\": [";
   for (std::size_t i = 0; i < edges.size(); ++i) {

@@ -20,8 +20,8 @@ std::string pointText(const Eigen::Vector3d& p) {
 
 // The attributes shared by both formats. The maps hold references to `roadmap`.
 boost::dynamic_properties graphProperties(const Roadmap& roadmap) {
-  const RegionGraph& g = roadmap.graph;
-  const std::vector<Region>& regions = roadmap.regions;
+  const RegionGraph& g = roadmap.graph();
+  const std::vector<Region>& regions = roadmap.regions();
   const std::size_t n = regions.size();
   boost::dynamic_properties dp;
   dp.property("region", boost::make_function_property_map<Vertex>(
@@ -47,23 +47,23 @@ boost::dynamic_properties graphProperties(const Roadmap& roadmap) {
 }  // namespace
 
 void writeGraphml(const Roadmap& roadmap, const std::string& path, const GraphmlOptions&) {
-  VOXROAD_ASSERT(boost::num_vertices(roadmap.graph) == roadmap.regions.size(),
+  VOXROAD_ASSERT(boost::num_vertices(roadmap.graph()) == roadmap.regions().size(),
                  "graph and regions disagree");
   const boost::dynamic_properties dp = graphProperties(roadmap);
   detail::OutputFile file(path);
-  boost::write_graphml(file.stream(), roadmap.graph, boost::get(boost::vertex_index, roadmap.graph),
-                       dp, true);
+  boost::write_graphml(file.stream(), roadmap.graph(),
+                       boost::get(boost::vertex_index, roadmap.graph()), dp, true);
   file.close();
 }
 
 void writeDot(const Roadmap& roadmap, const std::string& path, const DotOptions& /*options*/) {
-  VOXROAD_ASSERT(boost::num_vertices(roadmap.graph) == roadmap.regions.size(),
+  VOXROAD_ASSERT(boost::num_vertices(roadmap.graph()) == roadmap.regions().size(),
                  "graph and regions disagree");
   boost::dynamic_properties dp = graphProperties(roadmap);
   dp.property("node_id", boost::make_function_property_map<Vertex>(
                              [](Vertex v) { return static_cast<int>(v); }));
   detail::OutputFile file(path);
-  boost::write_graphviz_dp(file.stream(), roadmap.graph, dp, "node_id");
+  boost::write_graphviz_dp(file.stream(), roadmap.graph(), dp, "node_id");
   file.close();
 }
 

@@ -81,8 +81,8 @@ std::string htmlText(const std::string& text) {
 // (voxels bordering only other occupied voxels or the map's outside are never seen from the
 // free space).
 std::vector<std::size_t> exposedVoxels(const Roadmap& roadmap) {
-  const MapInfo& map = roadmap.map;
-  const int nx = map.dims.x(), ny = map.dims.y(), nz = map.dims.z();
+  const MapInfo& map = roadmap.map();
+  const int nx = map.frame.dims().x(), ny = map.frame.dims().y(), nz = map.frame.dims().z();
   const std::size_t sx = 1, sy = static_cast<std::size_t>(nx),
                     sz = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
   std::vector<std::size_t> out;
@@ -129,7 +129,7 @@ void writeHtml(const Roadmap& roadmap, const std::string& path, const HtmlOption
         "tools/html_viewer/build.sh and re-run cmake)");
   }
 
-  const MapInfo& map = roadmap.map;
+  const MapInfo& map = roadmap.map();
   const std::string title =
       options.title.empty()
           ? (map.source.empty()
@@ -140,9 +140,9 @@ void writeHtml(const Roadmap& roadmap, const std::string& path, const HtmlOption
   // Occupied voxels: the exposed ones merged into runs along x (one box each), every
   // stride-th box kept so that at most max_boxes remain.
   std::vector<std::size_t> exposed;
-  if (options.show_voxels && map.voxelCount() > 0) exposed = exposedVoxels(roadmap);
-  const auto nx = static_cast<std::size_t>(map.dims.x());
-  const auto ny = static_cast<std::size_t>(map.dims.y());
+  if (options.show_voxels && map.frame.voxelCount() > 0) exposed = exposedVoxels(roadmap);
+  const auto nx = static_cast<std::size_t>(map.frame.dims().x());
+  const auto ny = static_cast<std::size_t>(map.frame.dims().y());
   std::vector<std::pair<std::size_t, std::size_t>> boxes;  // first voxel, length
   for (std::size_t e = 0; e < exposed.size(); ++e) {
     if (!boxes.empty() && exposed[e] == boxes.back().first + boxes.back().second &&
@@ -183,9 +183,10 @@ void writeHtml(const Roadmap& roadmap, const std::string& path, const HtmlOption
       << "#voxroad-toggles label { display: block; }\n"
       << "</style>\n</head>\n<body>\n"
       << "<div id=\"voxroad-view\"></div>\n<div id=\"voxroad-panel\">\n<h1>" << htmlText(title)
-      << "</h1>\n<p>" << roadmap.regions.size() << " regions, " << boost::num_edges(roadmap.graph)
-      << " edges; map " << map.dims.x() << " &times; " << map.dims.y() << " &times; "
-      << map.dims.z() << " voxels of " << compactNumber(map.resolution_m) << " m</p>\n<p>";
+      << "</h1>\n<p>" << roadmap.regions().size() << " regions, "
+      << boost::num_edges(roadmap.graph()) << " edges; map " << map.frame.dims().x() << " &times; "
+      << map.frame.dims().y() << " &times; " << map.frame.dims().z() << " voxels of "
+      << compactNumber(map.frame.resolutionM()) << " m</p>\n<p>";
   if (!options.show_voxels) {
     out << "occupied voxels not included";
   } else if (stride > 1) {
@@ -199,10 +200,11 @@ void writeHtml(const Roadmap& roadmap, const std::string& path, const HtmlOption
       << "<p>drag: orbit &middot; scroll: zoom &middot; right-drag: pan</p>\n</div>\n";
 
   out << "<script type=\"application/json\" id=\"voxroad-data\">\n{\"title\":" << jsonString(title)
-      << ",\"map\":{\"dims\":[" << map.dims.x() << ',' << map.dims.y() << ',' << map.dims.z()
-      << "],\"resolution\":" << formatNumber(map.resolution_m) << ",\"corner\":["
-      << formatNumber(map.corner_m.x()) << ',' << formatNumber(map.corner_m.y()) << ','
-      << formatNumber(map.corner_m.z()) << "],\"source\":" << jsonString(map.source) << "},\n"
+      << ",\"map\":{\"dims\":[" << map.frame.dims().x() << ',' << map.frame.dims().y() << ','
+      << map.frame.dims().z() << "],\"resolution\":" << formatNumber(map.frame.resolutionM())
+      << ",\"corner\":[" << formatNumber(map.frame.cornerM().x()) << ','
+      << formatNumber(map.frame.cornerM().y()) << ',' << formatNumber(map.frame.cornerM().z())
+      << "],\"source\":" << jsonString(map.source) << "},\n"
       << "\"voxels\":{\"exposed\":" << exposed.size() << ",\"shown\":" << shown
       << ",\"boxes\":" << boxes.size() << ",\"stride\":" << stride << ",\"runs\":[" << runs
       << "]},\n"
@@ -218,8 +220,8 @@ void writeHtml(const Roadmap& roadmap, const std::string& path, const HtmlOption
         << compactNumber(q.z());
   }
   out << "],\n\"regions\":[";
-  for (std::size_t r = 0; r < roadmap.regions.size(); ++r) {
-    const PolytopeMesh mesh = polytopeMesh(roadmap.regions[r].polytope);
+  for (std::size_t r = 0; r < roadmap.regions().size(); ++r) {
+    const PolytopeMesh mesh = polytopeMesh(roadmap.regions()[r].polytope);
     out << (r > 0 ? ",\n" : "\n") << "{\"id\":" << r << ",\"colour\":\""
         << hexColour(regionColour(static_cast<int>(r))) << "\",\"vertices\":[";
     for (std::size_t v = 0; v < mesh.vertices_m.size(); ++v) {

@@ -98,8 +98,8 @@ void putInt32(std::ostream& out, std::int32_t value) {
 
 std::vector<PolytopeMesh> regionMeshes(const Roadmap& roadmap) {
   std::vector<PolytopeMesh> meshes;
-  meshes.reserve(roadmap.regions.size());
-  for (const Region& region : roadmap.regions)
+  meshes.reserve(roadmap.regions().size());
+  for (const Region& region : roadmap.regions())
     meshes.push_back(polytopeMesh(region.polytope));
   return meshes;
 }

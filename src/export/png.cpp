@@ -188,7 +188,7 @@ void writePng(const Roadmap& roadmap, const std::string& path, const PngOptions&
   };
   const Eigen::Vector3d& lo = layout.lo_m;
   const Eigen::Vector3d& hi = layout.hi_m;
-  const double res = roadmap.map.resolution_m;
+  const double res = roadmap.frame().resolutionM();
 
   Canvas canvas(options.width_px, static_cast<int>(height_px), kWhite);
   canvas.strokeClosed(rectPx(lo.x(), lo.y(), hi.x(), hi.y()), 1.0, kBlack);
@@ -199,8 +199,8 @@ void writePng(const Roadmap& roadmap, const std::string& path, const PngOptions&
                        kGrey);
   }
 
-  for (std::size_t r = 0; r < roadmap.regions.size(); ++r) {
-    std::vector<Point2> poly = sliceAtHeight(roadmap.regions[r].polytope, layout.z_m);
+  for (std::size_t r = 0; r < roadmap.regions().size(); ++r) {
+    std::vector<Point2> poly = sliceAtHeight(roadmap.regions()[r].polytope, layout.z_m);
     if (poly.empty()) continue;
     for (Point2& p : poly)
       p = toPx(p.x(), p.y());

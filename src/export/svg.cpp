@@ -92,8 +92,8 @@ std::vector<Point2> sliceAtHeight(const HPolytope& polytope, double z_m, double 
 void writeSvg(const Roadmap& roadmap, const std::string& path, const SvgOptions& options) {
   const detail::SliceLayout layout = detail::sliceLayout(
       roadmap, "svg", options.z_m, options.fill_opacity, options.width_px, options.path_m);
-  const MapInfo& map = roadmap.map;
-  const double res = map.resolution_m;
+  const MapInfo& map = roadmap.map();
+  const double res = map.frame.resolutionM();
   const Eigen::Vector3d& lo = layout.lo_m;
   const Eigen::Vector3d& hi = layout.hi_m;
   const double z_m = layout.z_m;
@@ -111,7 +111,7 @@ void writeSvg(const Roadmap& roadmap, const std::string& path, const SvgOptions&
       << ' ' << formatNumber(-hi.y() - margin_m) << ' ' << formatNumber(view_w) << ' '
       << formatNumber(view_h) << "\" width=\"" << formatNumber(options.width_px) << "\" height=\""
       << formatNumber(options.width_px * view_h / view_w) << "\">\n"
-      << "<title>voxroad slice at z = " << formatNumber(z_m) << " m (" << roadmap.regions.size()
+      << "<title>voxroad slice at z = " << formatNumber(z_m) << " m (" << roadmap.regions().size()
       << " regions; x right, y up, metres)</title>\n"
       << "<rect id=\"background\" x=\"" << formatNumber(lo.x() - margin_m) << "\" y=\""
       << formatNumber(-hi.y() - margin_m) << "\" width=\"" << formatNumber(view_w) << "\" height=\""
@@ -131,9 +131,9 @@ void writeSvg(const Roadmap& roadmap, const std::string& path, const SvgOptions&
 
   out << "<g id=\"regions\" fill-opacity=\"" << formatNumber(options.fill_opacity)
       << "\" stroke-width=\"" << formatNumber(line_m) << "\" stroke-linejoin=\"round\">\n";
-  const std::size_t n = roadmap.regions.size();
+  const std::size_t n = roadmap.regions().size();
   for (std::size_t r = 0; r < n; ++r) {
-    const std::vector<Point2> poly = sliceAtHeight(roadmap.regions[r].polytope, z_m);
+    const std::vector<Point2> poly = sliceAtHeight(roadmap.regions()[r].polytope, z_m);
     if (poly.empty()) continue;
     const std::string colour = hexColour(regionColour(static_cast<int>(r)));
     out << "<polygon id=\"" << regionName(r, n) << "\" fill=\"" << colour << "\" stroke=\""

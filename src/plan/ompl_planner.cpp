@@ -36,10 +36,11 @@ class ComponentProof : public ob::SolutionNonExistenceProof {
 std::shared_ptr<ob::RealVectorStateSpace> makePositionSpace(const Roadmap& roadmap) {
   auto space = std::make_shared<ob::RealVectorStateSpace>(3);
   ob::RealVectorBounds bounds(3);
+  const VoxelFrame& frame = roadmap.frame();
   for (int axis = 0; axis < 3; ++axis) {
-    bounds.setLow(static_cast<unsigned>(axis), roadmap.map.corner_m[axis]);
+    bounds.setLow(static_cast<unsigned>(axis), frame.cornerM()[axis]);
     bounds.setHigh(static_cast<unsigned>(axis),
-                   roadmap.map.corner_m[axis] + roadmap.map.resolution_m * roadmap.map.dims[axis]);
+                   frame.cornerM()[axis] + frame.resolutionM() * frame.dims()[axis]);
   }
   space->setBounds(bounds);
   return space;
@@ -91,16 +92,8 @@ bool VoxelValidityChecker::isValid(const ob::State* state) const {
 
 double VoxelValidityChecker::clearance(const ob::State* state) const {
   const Vec3 p = statePosition(*si_->getStateSpace(), state);
-  const Vec3 q = (p - roadmap_->map.corner_m) / roadmap_->map.resolution_m;
-  for (int axis = 0; axis < 3; ++axis) {
-    if (!(q[axis] >= 0.0 && q[axis] < roadmap_->map.dims[axis])) return 0.0;
-  }
-  const auto nx = static_cast<std::size_t>(roadmap_->map.dims.x());
-  const auto ny = static_cast<std::size_t>(roadmap_->map.dims.y());
-  const std::size_t linear =
-      static_cast<std::size_t>(q.x()) +
-      nx * (static_cast<std::size_t>(q.y()) + ny * static_cast<std::size_t>(q.z()));
-  return distance_m_[linear];
+  const std::optional<std::size_t> linear = roadmap_->frame().linearAt(p);
+  return linear ? distance_m_[*linear] : 0.0;
 }
 
 // ---- VoxelMotionValidator ---------------------------------------------------------------------
@@ -318,19 +311,19 @@ void RoadmapPlanner::getPlannerData(ob::PlannerData& data) const {
     return s;
   };
   std::vector<unsigned> region_vertex;
-  region_vertex.reserve(rm.regions.size());
-  for (const Region& region : rm.regions)
+  region_vertex.reserve(rm.regions().size());
+  for (const Region& region : rm.regions())
     region_vertex.push_back(
         data.addVertex(ob::PlannerDataVertex(stateAt(region.interior_point_m), 0)));
-  for (auto [it, end] = boost::edges(rm.graph); it != end; ++it) {
-    const std::size_t ru = boost::source(*it, rm.graph);
-    const std::size_t rv = boost::target(*it, rm.graph);
-    const Vec3& w = rm.graph[*it].witness_m;
+  for (auto [it, end] = boost::edges(rm.graph()); it != end; ++it) {
+    const std::size_t ru = boost::source(*it, rm.graph());
+    const std::size_t rv = boost::target(*it, rm.graph());
+    const Vec3& w = rm.graph()[*it].witness_m;
     const unsigned wi = data.addVertex(ob::PlannerDataVertex(stateAt(w), 1));
     const unsigned u = region_vertex[ru];
     const unsigned v = region_vertex[rv];
-    const double du = (w - rm.regions[ru].interior_point_m).norm();
-    const double dv = (w - rm.regions[rv].interior_point_m).norm();
+    const double du = (w - rm.regions()[ru].interior_point_m).norm();
+    const double dv = (w - rm.regions()[rv].interior_point_m).norm();
     data.addEdge(u, wi, ob::PlannerDataEdge(), ob::Cost(du));
     data.addEdge(wi, u, ob::PlannerDataEdge(), ob::Cost(du));
     data.addEdge(v, wi, ob::PlannerDataEdge(), ob::Cost(dv));

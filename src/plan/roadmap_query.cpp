@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "internal/small_buffer.hpp"
+#include "plan/refine_waypoints.hpp"
 #include "voxroad/error.hpp"
 
 namespace voxroad {
@@ -508,10 +509,7 @@ struct RoadmapQuery::Impl {
   }
   std::vector<Vec3> witness;              ///< per edge
   std::vector<std::pair<int, int>> ends;  ///< per edge (u, v)
-  explicit Impl(const Roadmap& roadmap)
-      : packed(roadmap.regions),
-        locator(roadmap.map.dims, roadmap.map.resolution_m, roadmap.map.corner_m, roadmap.regions,
-                roadmap.index) {}
+  explicit Impl(const Roadmap& roadmap) : packed(roadmap.regions()), locator(roadmap.locator()) {}
   PackedRows packed;  ///< every region's polytope rows
   RegionLocator locator;
   /// World box of every region's convex grid, which contains its polytope (the six box faces
@@ -617,15 +615,10 @@ namespace {
 
 // The roadmap, checked before any member is built from it.
 const Roadmap& queryableRoadmap(const Roadmap& roadmap) {
-  if (!roadmap.has_grids) {
+  if (!roadmap.hasGrids()) {
     throwInputError(
         "roadmap query: the roadmap was loaded without its grids "
         "(RoadmapLoadOptions::keep_voxels = false); queries need them");
-  }
-  const std::size_t n = roadmap.regions.size();
-  if (boost::num_vertices(roadmap.graph) != n || roadmap.components.component.size() != n ||
-      roadmap.index.gridVoxels() != roadmap.map.voxelCount()) {
-    throwInputError("roadmap query: the roadmap's index is not current (call rebuildIndex())");
   }
   return roadmap;
 }
@@ -636,31 +629,28 @@ RoadmapQuery::RoadmapQuery(const Roadmap& roadmap)
     : roadmap_(queryableRoadmap(roadmap)),
       checker_(roadmap),
       impl_(std::make_unique<Impl>(roadmap)) {
-  const std::size_t n = roadmap.regions.size();
+  const std::size_t n = roadmap.regions().size();
   std::vector<AlignedBox>& boxes = impl_->boxes;
   boxes.reserve(n);
-  const double res = roadmap.map.resolution_m;
-  for (const Region& region : roadmap.regions) {
-    const VoxelBox& b = region.box;
-    boxes.push_back({roadmap.map.corner_m + res * Vec3(b.lo.x, b.lo.y, b.lo.z),
-                     roadmap.map.corner_m + res * Vec3(b.hi.x + 1.0, b.hi.y + 1.0, b.hi.z + 1.0)});
-  }
+  const VoxelFrame& frame = roadmap.frame();
+  for (const Region& region : roadmap.regions())
+    boxes.push_back({frame.minCornerOf(region.box.lo), frame.maxCornerOf(region.box.hi)});
   // Arcs in edge order per region (both directions of each edge), laid out by region.
   std::vector<std::size_t>& arc_begin = impl_->arc_begin;
   arc_begin.assign(n + 1, 0);
-  for (auto [it, end] = boost::edges(roadmap.graph); it != end; ++it) {
-    ++arc_begin[boost::source(*it, roadmap.graph) + 1];
-    ++arc_begin[boost::target(*it, roadmap.graph) + 1];
+  for (auto [it, end] = boost::edges(roadmap.graph()); it != end; ++it) {
+    ++arc_begin[boost::source(*it, roadmap.graph()) + 1];
+    ++arc_begin[boost::target(*it, roadmap.graph()) + 1];
   }
   for (std::size_t r = 0; r < n; ++r)
     arc_begin[r + 1] += arc_begin[r];
   impl_->arcs.resize(arc_begin[n]);
   std::vector<std::size_t> fill(arc_begin.begin(), arc_begin.end() - 1);
-  for (auto [it, end] = boost::edges(roadmap.graph); it != end; ++it) {
-    const int u = static_cast<int>(boost::source(*it, roadmap.graph));
-    const int v = static_cast<int>(boost::target(*it, roadmap.graph));
+  for (auto [it, end] = boost::edges(roadmap.graph()); it != end; ++it) {
+    const int u = static_cast<int>(boost::source(*it, roadmap.graph()));
+    const int v = static_cast<int>(boost::target(*it, roadmap.graph()));
     const int e = static_cast<int>(impl_->witness.size());
-    impl_->witness.push_back(roadmap.graph[*it].witness_m);
+    impl_->witness.push_back(roadmap.graph()[*it].witness_m);
     impl_->ends.emplace_back(u, v);
     const AlignedBox& bu = boxes[static_cast<std::size_t>(u)];
     const AlignedBox& bv = boxes[static_cast<std::size_t>(v)];
@@ -689,15 +679,12 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
   stop.should_stop = &should_stop;
   PlanResult result;
   const Roadmap& rm = roadmap_;
-  const double tol = std::min(options.locate_tolerance_m, 0.24 * rm.map.resolution_m);
+  const double tol = std::min(options.locate_tolerance_m, 0.24 * rm.frame().resolutionM());
 
   const auto locateEnd = [&](const Vec3& p, bool is_start) {
     End end;
-    const Vec3 q = (p - rm.map.corner_m) / rm.map.resolution_m;
-    bool inside = q.allFinite();
-    for (int axis = 0; axis < 3 && inside; ++axis)
-      inside = q[axis] >= 0.0 && q[axis] < rm.map.dims[axis];
-    if (!inside) {
+    const std::optional<std::size_t> voxel = rm.frame().linearAt(p);
+    if (!voxel) {
       end.status = is_start ? PlanStatus::kStartOutside : PlanStatus::kGoalOutside;
       return end;
     }
@@ -712,13 +699,8 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
     }
     // Free but in no polytope: join it to every region of its voxel's convex grids whose
     // boundary it sees by a free straight segment (towards the region's interior point).
-    const auto nx = static_cast<std::size_t>(rm.map.dims.x());
-    const auto ny = static_cast<std::size_t>(rm.map.dims.y());
-    const std::size_t linear =
-        static_cast<std::size_t>(q.x()) +
-        nx * (static_cast<std::size_t>(q.y()) + ny * static_cast<std::size_t>(q.z()));
-    for (const std::uint32_t r : rm.index.regionsAt(linear)) {
-      const Region& region = rm.regions[r];
+    for (const std::uint32_t r : impl_->locator.regionsAt(*voxel)) {
+      const Region& region = rm.regions()[r];
       for (const Vec3& c :
            {entryPoint(region.polytope, p, region.interior_point_m), region.interior_point_m}) {
         if (checker_.segmentIsFree(p, c)) {
@@ -765,8 +747,8 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
   // other regions (cleared where the previous query of this workspace set them).
   std::vector<int>& index_in_s = workspace.index_in_s;
   std::vector<int>& index_in_g = workspace.index_in_g;
-  index_in_s.resize(rm.regions.size(), 0);
-  index_in_g.resize(rm.regions.size(), 0);
+  index_in_s.resize(rm.regions().size(), 0);
+  index_in_g.resize(rm.regions().size(), 0);
   for (const int r : workspace.end_regions) {
     index_in_s[static_cast<std::size_t>(r)] = 0;
     index_in_g[static_cast<std::size_t>(r)] = 0;
@@ -951,7 +933,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
   // ---- region-level A* (the default) --------------------------------------------------------
   // One state per region, entered at the transition point of the edge it was first reached
   // through; with pull_transitions that point is moved towards the straight line to the goal.
-  const std::size_t region_count = rm.regions.size();
+  const std::size_t region_count = rm.regions().size();
   // Sized once per workspace; every search resets cost and closed where the previous one set
   // them, and writes the others before it reads them.
   workspace.cost.resize(region_count + 1, std::numeric_limits<double>::infinity());
@@ -1370,13 +1352,13 @@ PlanResult planPath(const Roadmap& roadmap, const Vec3& start, const Vec3& goal,
   return RoadmapQuery(roadmap).plan(start, goal, options);
 }
 
-int refineWaypoints(const Roadmap& roadmap, const std::vector<int>& sequence, const Vec3& start,
-                    const Vec3& goal, std::vector<Vec3>& waypoints, const PlannerOptions& options) {
+int refineWaypoints(const std::vector<Region>& regions, const std::vector<int>& sequence,
+                    const Vec3& start, const Vec3& goal, std::vector<Vec3>& waypoints,
+                    const PlannerOptions& options) {
   options.validate();
   // Only the sequence's regions are read: packing the whole roadmap would cost more than the
   // refinement on a large map.
-  return refine(PackedRows(roadmap.regions, &sequence), sequence, start, goal, waypoints, options,
-                nullptr);
+  return refine(PackedRows(regions, &sequence), sequence, start, goal, waypoints, options, nullptr);
 }
 
 }  // namespace voxroad

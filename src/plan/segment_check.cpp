@@ -10,32 +10,25 @@ namespace voxroad {
 
 SegmentChecker::SegmentChecker(const Roadmap& roadmap, double tol_m)
     : roadmap_(roadmap), tol_m_(tol_m) {
-  if (!(std::isfinite(tol_m) && tol_m >= 0.0 && tol_m < roadmap.map.resolution_m / 4.0)) {
+  if (!(std::isfinite(tol_m) && tol_m >= 0.0 && tol_m < roadmap.frame().resolutionM() / 4.0)) {
     throwInputError("contact tolerance: expected 0 <= tol < resolution / 4 = ",
-                    roadmap.map.resolution_m / 4.0, " m, got ", tol_m);
+                    roadmap.frame().resolutionM() / 4.0, " m, got ", tol_m);
   }
 }
 
-bool SegmentChecker::blocked(const Eigen::Array3d& v) const {
-  for (int axis = 0; axis < 3; ++axis) {
-    if (v[axis] < 0.0 || v[axis] >= roadmap_.map.dims[axis]) return true;
-  }
-  const auto nx = static_cast<std::size_t>(roadmap_.map.dims.x());
-  const auto ny = static_cast<std::size_t>(roadmap_.map.dims.y());
-  const std::size_t linear =
-      static_cast<std::size_t>(v.x()) +
-      nx * (static_cast<std::size_t>(v.y()) + ny * static_cast<std::size_t>(v.z()));
-  return roadmap_.isOccupied(linear);
+bool SegmentChecker::blocked(const Voxel& voxel) const {
+  const VoxelFrame& frame = roadmap_.frame();
+  return !frame.inside(voxel) || roadmap_.isOccupied(frame.linearIndex(voxel));
 }
 
 bool SegmentChecker::segmentIsFree(const Vec3& a_world, const Vec3& b_world) const {
-  const double res = roadmap_.map.resolution_m;
-  const Eigen::Array3d q0 = ((a_world - roadmap_.map.corner_m) / res).array();
+  const double res = roadmap_.frame().resolutionM();
+  const Eigen::Array3d q0 = roadmap_.frame().toVoxelUnits(a_world).array();
   const Eigen::Array3d d = ((b_world - a_world) / res).array();
   const double tol = tol_m_ / res;
   if (!q0.allFinite() || !d.allFinite()) return false;
   const Eigen::Array3d q1 = q0 + d;
-  const Eigen::Array3d dims = roadmap_.map.dims.cast<double>().array();
+  const Eigen::Array3d dims = roadmap_.frame().dims().cast<double>().array();
   if ((q0 < -tol).any() || (q1 < -tol).any() || (q0 > dims + tol).any() || (q1 > dims + tol).any())
     return false;
 
@@ -53,7 +46,7 @@ bool SegmentChecker::segmentIsFree(const Vec3& a_world, const Vec3& b_world) con
     for (int z = lo[2]; z <= hi[2]; ++z)
       for (int y = lo[1]; y <= hi[1]; ++y)
         for (int x = lo[0]; x <= hi[0]; ++x)
-          if (!blocked(Eigen::Array3d(x, y, z))) return false;
+          if (!blocked(Voxel{x, y, z})) return false;
     return true;
   };
 

@@ -9,6 +9,7 @@
 
 #include "internal/disjoint_sets.hpp"
 #include "internal/run_on_threads.hpp"
+#include "roadmap/roadmap_access.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/grid/distance_transform.hpp"
 #include "voxroad/grid/free_components.hpp"
@@ -282,26 +283,27 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
       inflateForBody(map, options.robot, resolveThreads(options.cover.threads));
   s.inflate_ms = msSince(t0);
 
-  Roadmap roadmap;
-  roadmap.setMapFrom(grid);
-  roadmap.map.robot = options.robot;
-  roadmap.map.source = options.source;
-  roadmap.map.unknown_policy = options.unknown_policy;
-  roadmap.decomposition = options.cover.decomposition;
-  roadmap.cover = options.cover;
-  roadmap.cover->threads = CoverOptions{}.threads;  // not part of the result
+  RoadmapContent content;
+  content.setMapFrom(grid);
+  content.map.robot = options.robot;
+  content.map.source = options.source;
+  content.map.unknown_policy = options.unknown_policy;
+  content.decomposition = options.cover.decomposition;
+  content.cover = options.cover;
+  content.cover->threads = CoverOptions{}.threads;  // not part of the result
+  std::vector<Region>& regions = content.regions;
 
   t0 = std::chrono::steady_clock::now();
-  roadmap.regions = coverFreeSpace(grid, options.cover, &s.cover, progress);
-  sortSpatially(roadmap.regions);
+  regions = coverFreeSpace(grid, options.cover, &s.cover, progress);
+  sortSpatially(regions);
   s.cover_ms = msSince(t0);
 
   // The edges stay a plain sorted list until the repair is done; the Boost graph is built once.
   t0 = std::chrono::steady_clock::now();
-  roadmap.index = VoxelRegionIndex(roadmap.regions, grid.size());
-  std::vector<RegionEdgeRecord> edges =
-      confirmedEdges(grid, roadmap.regions, roadmap.index, options.graph, &s.graph);
-  roadmap.components = connectedComponents(roadmap.regions.size(), edges);
+  VoxelRegionIndex index(regions, grid.size());
+  std::vector<RegionEdgeRecord>& edges = content.edges;
+  edges = confirmedEdges(grid, regions, index, options.graph, &s.graph);
+  ComponentLabels components = connectedComponents(regions.size(), edges);
   s.graph_ms = msSince(t0);
 
   const FreeComponents free = labelFreeComponents(grid);
@@ -310,35 +312,35 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
   // Connectivity repair: regions of one free component that form several graph components are
   // joined by bridge regions where those components touch.
   t0 = std::chrono::steady_clock::now();
-  if (roadmap.components.count > free.count) {
-    std::vector<Region> bridges =
-        bridgeRegions(grid, roadmap.regions, roadmap.index, roadmap.components, free.count);
+  if (components.count > free.count) {
+    std::vector<Region> bridges = bridgeRegions(grid, regions, index, components, free.count);
     s.bridge_regions = static_cast<int>(bridges.size());
     s.bridge_rounds = 1;
-    const std::size_t first_bridge = roadmap.regions.size();
+    const std::size_t first_bridge = regions.size();
     for (Region& r : bridges)
-      roadmap.regions.push_back(std::move(r));
-    roadmap.index.append(roadmap.regions, first_bridge);
-    appendEdgesOf(roadmap.regions, roadmap.index, first_bridge, options.graph, edges, &s.graph);
-    roadmap.components = connectedComponents(roadmap.regions.size(), edges);
+      regions.push_back(std::move(r));
+    index.append(regions, first_bridge);
+    appendEdgesOf(regions, index, first_bridge, options.graph, edges, &s.graph);
+    components = connectedComponents(regions.size(), edges);
   }
   s.bridge_ms = msSince(t0);
 
-  t0 = std::chrono::steady_clock::now();
-  assignRegionGraph(roadmap.regions.size(), edges, roadmap.graph);
-  s.graph_ms += msSince(t0);
-
-  s.regions = static_cast<int>(roadmap.regions.size());
-  s.edges = static_cast<std::int64_t>(boost::num_edges(roadmap.graph));
-  s.graph_components = roadmap.components.count;
-  s.grid_coverage = gridCoverage(grid, roadmap.index);
-  s.centre_coverage = centreCoverage(grid, roadmap.regions, roadmap.index);
+  s.regions = static_cast<int>(regions.size());
+  s.edges = static_cast<std::int64_t>(edges.size());
+  s.graph_components = components.count;
+  s.grid_coverage = gridCoverage(grid, index);
+  s.centre_coverage = centreCoverage(grid, regions, index);
   if (free.count == 0) {
     s.status = RoadmapStatus::kNoFreeSpace;
   } else {
     s.status =
         s.graph_components == free.count ? RoadmapStatus::kOk : RoadmapStatus::kComponentMismatch;
   }
+
+  t0 = std::chrono::steady_clock::now();
+  Roadmap roadmap =
+      detail::RoadmapAccess::assemble(std::move(content), std::move(index), std::move(components));
+  s.graph_ms += msSince(t0);
   s.total_ms = msSince(t_start);
   return roadmap;
 }

@@ -337,19 +337,19 @@ HugePageVector<std::uint8_t> readFile(const std::string& path) {
 }  // namespace
 
 void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
-  const MapInfo& m = roadmap.map;
-  const std::size_t voxel_count = m.voxelCount();
-  VOXROAD_ASSERT(roadmap.occupancy_bits.size() == (voxel_count + 63) / 64,
+  const MapInfo& m = roadmap.map();
+  const std::size_t voxel_count = m.frame.voxelCount();
+  VOXROAD_ASSERT(roadmap.occupancyBits().size() == (voxel_count + 63) / 64,
                  "occupancy bits do not match the map size");
-  VOXROAD_ASSERT(boost::num_vertices(roadmap.graph) == roadmap.regions.size(),
+  VOXROAD_ASSERT(boost::num_vertices(roadmap.graph()) == roadmap.regions().size(),
                  "graph and regions disagree");
-  if (!roadmap.has_grids) {
+  if (!roadmap.hasGrids()) {
     throwInputError("roadmap file '", path,
                     "': the roadmap was loaded without its grids (RoadmapLoadOptions::keep_voxels "
                     "= false) and cannot be saved");
   }
-  for (std::size_t id = 0; id < roadmap.regions.size(); ++id) {
-    if (roadmap.regions[id].voxels.empty()) {
+  for (std::size_t id = 0; id < roadmap.regions().size(); ++id) {
+    if (roadmap.regions()[id].voxels.empty()) {
       throwInputError("roadmap file '", path, "': region ", id, " has no grid voxels");
     }
   }
@@ -359,9 +359,9 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
   out.u32(kRoadmapFormatVersion);
   out.u32(0);
   for (int k = 0; k < 3; ++k)
-    out.i32(m.dims[k]);
-  out.f64(m.resolution_m);
-  out.vec3(m.corner_m);
+    out.i32(m.frame.dims()[k]);
+  out.f64(m.frame.resolutionM());
+  out.vec3(m.frame.cornerM());
   out.f64(m.robot.radius_m);
   out.string(m.source);
   out.string(toString(m.unknown_policy));
@@ -375,7 +375,7 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
   out.vec3(m.robot.half_extents_m);
   out.f64(m.robot.height_m);
 
-  const DecompositionOptions& d = roadmap.decomposition;
+  const DecompositionOptions& d = roadmap.decomposition();
   out.u8(d.mode == ExpansionMode::kLegacy ? 0 : 1);
   out.u8(d.remove_redundant ? 1 : 0);
   out.u8(d.compute_interior_point ? 1 : 0);
@@ -383,7 +383,7 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
   out.i32(d.max_expansions);
 
   // Cover options (version 2): all zero when not recorded.
-  const std::optional<CoverOptions>& c = roadmap.cover;
+  const std::optional<CoverOptions>& c = roadmap.cover();
   VOXROAD_ASSERT(!c || (c->decomposition.mode == d.mode &&
                         c->decomposition.max_expansions == d.max_expansions),
                  "the cover options' decomposition differs from the roadmap's");
@@ -414,15 +414,15 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
   out.endBlock(occupancy);
 
   // At most 5 bytes per voxel delta, fixed fields and rows per region, 48 bytes per edge.
-  std::size_t upper = 16 + kEdgeBytes * boost::num_edges(roadmap.graph);
-  for (const Region& r : roadmap.regions) {
+  std::size_t upper = 16 + kEdgeBytes * boost::num_edges(roadmap.graph());
+  for (const Region& r : roadmap.regions()) {
     upper += kRegionFixedBytes + 64 + 5 * r.voxels.size() +
              kRowBytes * static_cast<std::size_t>(r.polytope_raw.rows() + r.polytope.rows());
   }
   out.reserveMore(upper);
 
-  out.u64(roadmap.regions.size());
-  for (const Region& r : roadmap.regions) {
+  out.u64(roadmap.regions().size());
+  for (const Region& r : roadmap.regions()) {
     out.voxel(r.seed);
     out.voxel(r.box.lo);
     out.voxel(r.box.hi);
@@ -445,11 +445,11 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
 
   // Edges sorted by (u, v) with u < v, so the file does not depend on Boost's edge order.
   std::vector<std::pair<std::pair<std::uint32_t, std::uint32_t>, const RegionEdge*>> edges;
-  for (auto [it, end] = boost::edges(roadmap.graph); it != end; ++it) {
-    auto u = static_cast<std::uint32_t>(boost::source(*it, roadmap.graph));
-    auto v = static_cast<std::uint32_t>(boost::target(*it, roadmap.graph));
+  for (auto [it, end] = boost::edges(roadmap.graph()); it != end; ++it) {
+    auto u = static_cast<std::uint32_t>(boost::source(*it, roadmap.graph()));
+    auto v = static_cast<std::uint32_t>(boost::target(*it, roadmap.graph()));
     if (u > v) std::swap(u, v);
-    edges.push_back({{u, v}, &roadmap.graph[*it]});
+    edges.push_back({{u, v}, &roadmap.graph()[*it]});
   }
   std::sort(edges.begin(), edges.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -493,21 +493,27 @@ Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out,
   if (version == 0) throwInputError("roadmap file '", path, "': invalid version 0");
   if (in.u32("reserved flags") != 0) in.fail("reserved flags must be 0");
 
-  Roadmap rm;
+  RoadmapContent rm;
   MapInfo& m = rm.map;
+  Vec3i dims;
   for (int k = 0; k < 3; ++k) {
-    m.dims[k] = in.i32("map dims");
-    if (m.dims[k] <= 0) in.fail("map dimension ", k, " must be positive, got ", m.dims[k]);
+    dims[k] = in.i32("map dims");
+    if (dims[k] <= 0) in.fail("map dimension ", k, " must be positive, got ", dims[k]);
   }
-  const std::uint64_t voxel_count = static_cast<std::uint64_t>(m.dims.x()) *
-                                    static_cast<std::uint64_t>(m.dims.y()) *
-                                    static_cast<std::uint64_t>(m.dims.z());
+  const std::uint64_t voxel_count = static_cast<std::uint64_t>(dims.x()) *
+                                    static_cast<std::uint64_t>(dims.y()) *
+                                    static_cast<std::uint64_t>(dims.z());
   if (voxel_count > std::numeric_limits<std::uint32_t>::max()) {
     in.fail("map has ", voxel_count, " voxels, more than 32-bit voxel indices allow");
   }
-  m.resolution_m = in.f64("resolution_m");
-  if (m.resolution_m <= 0.0) in.fail("resolution_m must be positive, got ", m.resolution_m);
-  m.corner_m = in.vec3("corner_m");
+  const double resolution_m = in.f64("resolution_m");
+  if (!(resolution_m > 0.0)) in.fail("resolution_m must be positive, got ", resolution_m);
+  const Vec3 corner_m = in.vec3("corner_m");
+  try {
+    m.frame = VoxelFrame(dims, resolution_m, corner_m, "map frame");
+  } catch (const InputError& e) {
+    in.fail(e.what());
+  }
   const double radius_m = in.f64("robot radius_m");
   if (radius_m < 0.0) in.fail("robot radius_m must be >= 0, got ", radius_m);
   m.source = in.string("source string");
@@ -629,9 +635,10 @@ Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out,
   rm.regions.reserve(static_cast<std::size_t>(region_count));
   std::vector<std::uint32_t> voxels;
   for (std::size_t id = 0; id < region_count; ++id) {
-    rm.regions.push_back(readRegion(in, id, m.dims, static_cast<std::size_t>(voxel_count), voxels));
+    rm.regions.push_back(readRegion(in, id, dims, static_cast<std::size_t>(voxel_count), voxels));
     for (std::uint32_t v : voxels) {
-      if (rm.isOccupied(v)) in.fail("region ", id, " contains occupied voxel ", v);
+      if ((rm.occupancy_bits[v / 64] >> (v % 64)) & 1U)
+        in.fail("region ", id, " contains occupied voxel ", v);
     }
     if (options.keep_voxels) rm.regions.back().voxels.swap(voxels);
   }
@@ -673,15 +680,13 @@ Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out,
   if (stored != fnv1a64(bytes.data(), bytes.size() - kChecksumBytes)) {
     throwInputError("roadmap file '", path, "': checksum mismatch (file corrupted)");
   }
-  assignRegionGraph(rm.regions.size(), edges, rm.graph);
-  rm.has_grids = options.keep_voxels;
-  if (rm.has_grids) {
-    rm.rebuildIndex();
-  } else {
-    rm.components = connectedComponents(rm.graph);
-  }
+  rm.edges = std::move(edges);
   if (version_out) *version_out = version;
-  return rm;
+  try {
+    return Roadmap(std::move(rm));
+  } catch (const InputError& e) {
+    throwInputError("roadmap file '", path, "': ", e.what());
+  }
 }
 
 }  // namespace voxroad

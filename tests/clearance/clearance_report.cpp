@@ -72,13 +72,13 @@ int run(int argc, char** argv) {
       const double still_free = static_cast<double>(rm.occupancyGrid().countFree());
       const auto t0 = std::chrono::steady_clock::now();
       const voxroad::test::ClearanceReport report =
-          voxroad::test::checkClearance(rm.regions, map, options.robot);
+          voxroad::test::checkClearance(rm.regions(), map, options.robot);
       const double check_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       ok = ok && report.violations == 0;
       std::printf("| %s | %g | %g | %zu | %.1f %% | %.4f%s | %zu | %.1f |\n",
                   std::filesystem::path(path).filename().c_str(), map.resolutionM(), r,
-                  rm.regions.size(), 100.0 * (1.0 - still_free / free), report.min_clearance_m,
+                  rm.regions().size(), 100.0 * (1.0 - still_free / free), report.min_clearance_m,
                   report.worst_region < 0 ? " (cap)" : "", report.exact_calls, check_s);
       std::fflush(stdout);
     }

@@ -50,8 +50,8 @@ Roadmap buildFor(const OccupancyGrid& map, const RobotBody& body) {
 
 void expectClear(const OccupancyGrid& map, const RobotBody& body) {
   const Roadmap rm = buildFor(map, body);
-  ASSERT_FALSE(rm.regions.empty()) << body.describe();
-  const test::ClearanceReport report = test::checkClearance(rm.regions, map, body);
+  ASSERT_FALSE(rm.regions().empty()) << body.describe();
+  const test::ClearanceReport report = test::checkClearance(rm.regions(), map, body);
   EXPECT_EQ(report.violations, 0U) << body.describe() << ": worst region " << report.worst_region
                                    << ", clearance " << report.min_clearance_m;
   EXPECT_GT(report.pairs_checked, 0U);
@@ -89,7 +89,7 @@ TEST(RobotClearance, CheckFindsRoadmapsThatBreakTheContract) {
   const Roadmap point = buildFor(rooms, RobotBody::point());
   for (const RobotBody& body : {RobotBody::sphere(0.05), RobotBody::box(Vec3(0.05, 0.05, 0.05)),
                                 RobotBody::cylinder(0.05, 0.2)}) {
-    EXPECT_GT(test::checkClearance(point.regions, rooms, body).violations, 0U) << body.describe();
+    EXPECT_GT(test::checkClearance(point.regions(), rooms, body).violations, 0U) << body.describe();
   }
   // Centre-distance inflation by 0.15 m blocks only the face neighbours of each obstacle.
   OccupancyGrid centre = rooms;
@@ -104,7 +104,7 @@ TEST(RobotClearance, CheckFindsRoadmapsThatBreakTheContract) {
   }
   const Roadmap old = buildFor(centre, RobotBody::point());
   const test::ClearanceReport report =
-      test::checkClearance(old.regions, rooms, RobotBody::sphere(0.15));
+      test::checkClearance(old.regions(), rooms, RobotBody::sphere(0.15));
   EXPECT_GT(report.violations, 0U);
   EXPECT_LT(report.min_clearance_m, 0.1);
 }

@@ -33,9 +33,9 @@ int main(int argc, char** argv) {
 
   const bool ok = stats.status == voxroad::RoadmapStatus::kOk &&
                   path.status == voxroad::PlanStatus::kSolved && path.length_m >= 3.0 - 1e-9 &&
-                  roadmap.regions.size() == built.regions.size();
-  std::cout << "voxroad consumer: " << roadmap.regions.size() << " regions, path " << path.length_m
-            << " m through " << path.regions.size() << " regions: " << (ok ? "ok" : "FAILED")
-            << "\n";
+                  roadmap.regions().size() == built.regions().size();
+  std::cout << "voxroad consumer: " << roadmap.regions().size() << " regions, path "
+            << path.length_m << " m through " << path.regions.size()
+            << " regions: " << (ok ? "ok" : "FAILED") << "\n";
   return ok ? 0 : 1;
 }

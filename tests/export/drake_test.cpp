@@ -84,12 +84,12 @@ YamlRegions parseDrakeYaml(const std::string& text) {
 
 TEST(DrakeExport, YamlHoldsEveryPolytopeWithOrderedPaddedNames) {
   const Roadmap& rm = test::smallExportRoadmap();
-  ASSERT_GE(rm.regions.size(), 3U);
+  ASSERT_GE(rm.regions().size(), 3U);
   const std::string path = (test::tempDir() / "regions.yaml").string();
   writeDrake(rm, path);
   const YamlRegions yaml = parseDrakeYaml(test::readBytes(path));
 
-  ASSERT_EQ(yaml.names.size(), rm.regions.size());
+  ASSERT_EQ(yaml.names.size(), rm.regions().size());
   const std::regex padded("region_[0-9]{5}");
   for (std::size_t i = 0; i < yaml.names.size(); ++i) {
     EXPECT_TRUE(std::regex_match(yaml.names[i], padded)) << yaml.names[i];
@@ -98,8 +98,8 @@ TEST(DrakeExport, YamlHoldsEveryPolytopeWithOrderedPaddedNames) {
       EXPECT_LT(yaml.names[i - 1], yaml.names[i]);  // string order = region order
     }
   }
-  for (std::size_t i = 0; i < rm.regions.size(); ++i) {
-    const HPolytope& p = rm.regions[i].polytope;
+  for (std::size_t i = 0; i < rm.regions().size(); ++i) {
+    const HPolytope& p = rm.regions()[i].polytope;
     const YamlPolytope& y = yaml.regions.at(yaml.names[i]);
     EXPECT_EQ(y.ambient_dimension, 3);
     ASSERT_EQ(y.A.size(), y.b.size()) << yaml.names[i];
@@ -115,20 +115,19 @@ TEST(DrakeExport, YamlHoldsEveryPolytopeWithOrderedPaddedNames) {
 }
 
 TEST(DrakeExport, NumbersRoundTripExactly) {
-  Roadmap rm;
   HPolytope::Matrix A(2, 3);
   A << 0.1, 0.2, 0.3, -1.0 / 3.0, 1e-7, 2.0;
   Eigen::VectorXd b(2);
   b << 1.0 / 3.0, -123456.789012345678;
-  rm.regions.resize(1);
-  rm.regions[0].polytope = HPolytope(A, b);
-  boost::add_vertex(rm.graph);
+  std::vector<Region> regions(1);
+  regions[0].polytope = HPolytope(A, b);
+  const Roadmap rm = test::assembleRoadmap(OccupancyGrid(1, 1, 1, 1.0), std::move(regions));
   const std::string path = (test::tempDir() / "one.yaml").string();
   writeDrake(rm, path);
   const YamlRegions yaml = parseDrakeYaml(test::readBytes(path));
   ASSERT_EQ(yaml.names, std::vector<std::string>{"region_00000"});
   const YamlPolytope& y = yaml.regions.at("region_00000");
-  const HPolytope& p = rm.regions[0].polytope;
+  const HPolytope& p = rm.regions()[0].polytope;
   for (int r = 0; r < 2; ++r) {
     for (int c = 0; c < 3; ++c)
       EXPECT_EQ(y.A[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)], p.A()(r, c));
@@ -138,7 +137,7 @@ TEST(DrakeExport, NumbersRoundTripExactly) {
 
 TEST(DrakeExport, EmptyRoadmapIsAnEmptyMapping) {
   const std::string path = (test::tempDir() / "empty.yaml").string();
-  const Roadmap empty;
+  const Roadmap empty = test::assembleRoadmap(OccupancyGrid(1, 1, 1, 1.0));
   writeDrake(empty, path);
   const std::string text = test::readBytes(path);
   EXPECT_NE(text.find("\n{}\n"), std::string::npos) << text;
@@ -147,7 +146,7 @@ TEST(DrakeExport, EmptyRoadmapIsAnEmptyMapping) {
 
 TEST(DrakeExport, EdgesJsonListsBothDirections) {
   const Roadmap& rm = test::smallExportRoadmap();
-  const std::size_t edge_count = boost::num_edges(rm.graph);
+  const std::size_t edge_count = boost::num_edges(rm.graph());
   ASSERT_GT(edge_count, 0U);
   const auto dir = test::tempDir();
   DrakeOptions options;
@@ -155,7 +154,8 @@ TEST(DrakeExport, EdgesJsonListsBothDirections) {
   writeDrake(rm, (dir / "regions.yaml").string(), options);
   const std::string text = test::readBytes(options.edges_path);
   ASSERT_FALSE(text.empty());
-  EXPECT_NE(text.find("\"region_count\": " + std::to_string(rm.regions.size())), std::string::npos);
+  EXPECT_NE(text.find("\"region_count\": " + std::to_string(rm.regions().size())),
+            std::string::npos);
 
   const std::regex entry(
       "\\{\"from\": \"(region_[0-9]+)\", \"to\": \"(region_[0-9]+)\", \"from_index\": ([0-9]+), "
@@ -182,10 +182,10 @@ TEST(DrakeExport, EdgesJsonListsBothDirections) {
     ++entries;
   }
   EXPECT_EQ(entries, 2 * edge_count);
-  for (auto [it, end] = boost::edges(rm.graph); it != end; ++it) {
-    const auto u = static_cast<std::size_t>(boost::source(*it, rm.graph));
-    const auto v = static_cast<std::size_t>(boost::target(*it, rm.graph));
-    const RegionEdge& e = rm.graph[*it];
+  for (auto [it, end] = boost::edges(rm.graph()); it != end; ++it) {
+    const auto u = static_cast<std::size_t>(boost::source(*it, rm.graph()));
+    const auto v = static_cast<std::size_t>(boost::target(*it, rm.graph()));
+    const RegionEdge& e = rm.graph()[*it];
     for (const auto& key : {std::make_pair(u, v), std::make_pair(v, u)}) {
       ASSERT_EQ(parsed.count(key), 1U) << key.first << " -> " << key.second;
       const std::vector<double>& got = parsed.at(key);

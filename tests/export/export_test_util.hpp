@@ -5,8 +5,10 @@
 
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "roadmap/roadmap_test_util.hpp"
 #include "voxroad/roadmap/build_roadmap.hpp"
 
 namespace voxroad::test {
@@ -20,14 +22,10 @@ inline Roadmap handBuiltSliceRoadmap() {
   grid.set(Voxel{0, 3, 0}, kOccupied);
   grid.set(Voxel{1, 3, 0}, kOccupied);
   grid.set(Voxel{2, 2, 1}, kOccupied);
-  Roadmap rm;
-  rm.setMapFrom(grid);
-  rm.regions.resize(2);
-  rm.regions[0].polytope = HPolytope::fromBox({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(3, 3, 1)});
-  rm.regions[1].polytope = HPolytope::fromBox({Eigen::Vector3d(2, 1, 0), Eigen::Vector3d(4, 2, 2)});
-  boost::add_vertex(rm.graph);
-  boost::add_vertex(rm.graph);
-  return rm;
+  std::vector<Region> regions(2);
+  regions[0].polytope = HPolytope::fromBox({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(3, 3, 1)});
+  regions[1].polytope = HPolytope::fromBox({Eigen::Vector3d(2, 1, 0), Eigen::Vector3d(4, 2, 2)});
+  return assembleRoadmap(grid, std::move(regions));
 }
 
 /// A 12 x 10 x 6 map (0.25 m voxels, corner off the origin) with a pillar, a low block, a

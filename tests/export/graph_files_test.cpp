@@ -51,26 +51,26 @@ Eigen::Vector3d parsePoint(const std::string& text) {
 
 // Same vertex and edge sets and attribute values as the roadmap graph.
 void expectSameGraph(const Roadmap& rm, const ReadGraph& g, bool ids_from_node_id) {
-  ASSERT_EQ(boost::num_vertices(g), rm.regions.size());
-  ASSERT_EQ(boost::num_edges(g), boost::num_edges(rm.graph));
+  ASSERT_EQ(boost::num_vertices(g), rm.regions().size());
+  ASSERT_EQ(boost::num_edges(g), boost::num_edges(rm.graph()));
   std::vector<int> region_of(boost::num_vertices(g), -1);
   for (std::size_t v = 0; v < boost::num_vertices(g); ++v) {
     const ReadVertex& rv = g[v];
     const int id = ids_from_node_id ? std::stoi(rv.node_id) : static_cast<int>(v);
     ASSERT_GE(id, 0);
-    ASSERT_LT(static_cast<std::size_t>(id), rm.regions.size());
+    ASSERT_LT(static_cast<std::size_t>(id), rm.regions().size());
     region_of[v] = id;
     EXPECT_EQ(rv.region, id);
-    EXPECT_EQ(rv.name, regionName(static_cast<std::size_t>(id), rm.regions.size()));
-    const Region& r = rm.regions[static_cast<std::size_t>(id)];
+    EXPECT_EQ(rv.name, regionName(static_cast<std::size_t>(id), rm.regions().size()));
+    const Region& r = rm.regions()[static_cast<std::size_t>(id)];
     EXPECT_EQ(parsePoint(rv.interior_point_m), r.interior_point_m);
     EXPECT_EQ(std::stod(rv.inscribed_radius_m), r.inscribed_radius_m);
   }
   std::map<std::pair<int, int>, const RegionEdge*> want;
-  for (auto [it, end] = boost::edges(rm.graph); it != end; ++it) {
-    const int u = static_cast<int>(boost::source(*it, rm.graph));
-    const int v = static_cast<int>(boost::target(*it, rm.graph));
-    want[{std::min(u, v), std::max(u, v)}] = &rm.graph[*it];
+  for (auto [it, end] = boost::edges(rm.graph()); it != end; ++it) {
+    const int u = static_cast<int>(boost::source(*it, rm.graph()));
+    const int v = static_cast<int>(boost::target(*it, rm.graph()));
+    want[{std::min(u, v), std::max(u, v)}] = &rm.graph()[*it];
   }
   for (auto [it, end] = boost::edges(g); it != end; ++it) {
     const int u = region_of[boost::source(*it, g)];
@@ -87,7 +87,7 @@ void expectSameGraph(const Roadmap& rm, const ReadGraph& g, bool ids_from_node_i
 
 TEST(GraphFilesExport, GraphmlReadsBackWithBoost) {
   const Roadmap& rm = test::smallExportRoadmap();
-  ASSERT_GT(boost::num_edges(rm.graph), 0U);
+  ASSERT_GT(boost::num_edges(rm.graph()), 0U);
   const std::string path = (test::tempDir() / "graph.graphml").string();
   writeGraphml(rm, path);
   const std::string text = test::readBytes(path);

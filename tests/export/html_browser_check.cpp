@@ -119,7 +119,7 @@ class HtmlBrowser : public ::testing::Test {
 
 TEST_F(HtmlBrowser, OpaqueRegionsShowTheirPaletteColours) {
   const Roadmap& rm = test::smallExportRoadmap();
-  ASSERT_GE(rm.regions.size(), 2U);
+  ASSERT_GE(rm.regions().size(), 2U);
   const fs::path work = test::tempDir();
   HtmlOptions options;
   options.region_opacity = 1.0;  // unlit and opaque: pixels are exactly the palette colours
@@ -133,7 +133,7 @@ TEST_F(HtmlBrowser, OpaqueRegionsShowTheirPaletteColours) {
   ASSERT_EQ(image.height, 600);
 
   std::vector<Rgb> palette;
-  for (std::size_t r = 0; r < rm.regions.size(); ++r)
+  for (std::size_t r = 0; r < rm.regions().size(); ++r)
     palette.push_back(regionColour(static_cast<int>(r)));
   const std::vector<int> counts = countNear(image, palette, 3);
   int seen = 0, total = 0;

@@ -32,7 +32,7 @@ nlohmann::json pageData(const std::string& page) {
 
 // Exposed occupied voxels (an occupied voxel with a free face neighbour in the map).
 std::set<std::size_t> exposedVoxels(const Roadmap& rm) {
-  const Vec3i d = rm.map.dims;
+  const Vec3i d = rm.frame().dims();
   std::set<std::size_t> out;
   for (int z = 0; z < d.z(); ++z)
     for (int y = 0; y < d.y(); ++y)
@@ -83,10 +83,10 @@ TEST(HtmlExport, DataHoldsRegionMeshesColoursVoxelsAndPath) {
   EXPECT_TRUE(data["style"]["clip_z"].is_null());
   EXPECT_TRUE(data["style"]["region_edges"].get<bool>());
 
-  ASSERT_EQ(data["regions"].size(), rm.regions.size());
-  for (std::size_t r = 0; r < rm.regions.size(); ++r) {
+  ASSERT_EQ(data["regions"].size(), rm.regions().size());
+  for (std::size_t r = 0; r < rm.regions().size(); ++r) {
     const nlohmann::json& region = data["regions"][r];
-    const PolytopeMesh mesh = polytopeMesh(rm.regions[r].polytope);
+    const PolytopeMesh mesh = polytopeMesh(rm.regions()[r].polytope);
     EXPECT_EQ(region["id"], r);
     EXPECT_EQ(region["colour"], hexColour(regionColour(static_cast<int>(r))));
     ASSERT_EQ(region["vertices"].size(), 3 * mesh.vertices_m.size());

@@ -151,10 +151,10 @@ FileMesh readObj(const std::string& path, std::vector<std::string>* materials) {
 
 // Checks a read-back mesh against the roadmap's polytopes.
 void expectRegionMeshes(const Roadmap& rm, const FileMesh& mesh) {
-  const std::size_t n = rm.regions.size();
+  const std::size_t n = rm.regions().size();
   std::vector<std::size_t> vertices_of(n, 0), triangles_of(n, 0);
   std::size_t expected_vertices = 0;
-  for (const Region& r : rm.regions)
+  for (const Region& r : rm.regions())
     expected_vertices += r.polytope.vertices().size();
   EXPECT_EQ(mesh.vertices.size(), expected_vertices);  // every polytope vertex, once per region
   for (int region : mesh.vertex_region) {
@@ -171,7 +171,7 @@ void expectRegionMeshes(const Roadmap& rm, const FileMesh& mesh) {
     const int region = mesh.vertex_region[static_cast<std::size_t>(t[0])];
     EXPECT_EQ(mesh.vertex_region[static_cast<std::size_t>(t[1])], region);
     EXPECT_EQ(mesh.vertex_region[static_cast<std::size_t>(t[2])], region);
-    const Region& reg = rm.regions[static_cast<std::size_t>(region)];
+    const Region& reg = rm.regions()[static_cast<std::size_t>(region)];
     const HPolytope& p = reg.polytope;
     const Eigen::Vector3d& a = mesh.vertices[static_cast<std::size_t>(t[0])];
     const Eigen::Vector3d& b = mesh.vertices[static_cast<std::size_t>(t[1])];
@@ -197,7 +197,7 @@ void expectRegionMeshes(const Roadmap& rm, const FileMesh& mesh) {
     ++edges[{t[0], t[1]}], ++edges[{t[1], t[2]}], ++edges[{t[2], t[0]}];
   }
   for (std::size_t r = 0; r < n; ++r) {
-    EXPECT_EQ(vertices_of[r], rm.regions[r].polytope.vertices().size()) << "region " << r;
+    EXPECT_EQ(vertices_of[r], rm.regions()[r].polytope.vertices().size()) << "region " << r;
     // A closed triangulated sphere: F = 2 V - 4.
     EXPECT_EQ(triangles_of[r], 2 * vertices_of[r] - 4) << "region " << r;
     for (const auto& [edge, count] : directed[r]) {
@@ -229,7 +229,7 @@ TEST(MeshExport, PolytopeMeshOfABoxIsTwelveOutwardTriangles) {
 
 TEST(MeshExport, BinaryPlyIsOneClosedOutwardMeshPerRegion) {
   const Roadmap& rm = test::smallExportRoadmap();
-  ASSERT_GE(rm.regions.size(), 3U);
+  ASSERT_GE(rm.regions().size(), 3U);
   const std::string path = (test::tempDir() / "regions.ply").string();
   writePly(rm, path);
   const FileMesh mesh = readPly(path);
@@ -262,7 +262,7 @@ TEST(MeshExport, AsciiPlyMatchesBinaryPly) {
 // Regions with slanted rows, a three-plane corner cut, a four-plane apex and 4-valent vertices
 // far from the origin (the built test map's regions are mostly boxes).
 Roadmap slantedRoadmap() {
-  Roadmap rm;
+  std::vector<Region> regions;
   HPolytope cut = HPolytope::fromBox({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(2, 2, 2)});
   cut.addHalfspace(Eigen::Vector3d(1, 1, 0), 3.5);
   cut.addHalfspace(Eigen::Vector3d(1, 0, -1), 1.5);
@@ -282,16 +282,15 @@ Roadmap slantedRoadmap() {
     Region r;
     r.polytope = p.removeRedundant();
     r.interior_point_m = r.polytope.chebyshevCentre().centre;
-    rm.regions.push_back(r);
-    boost::add_vertex(rm.graph);
+    regions.push_back(r);
   }
-  return rm;
+  return test::assembleRoadmap(OccupancyGrid(1, 1, 1, 1.0), std::move(regions));
 }
 
 TEST(MeshExport, SlantedPolytopesGiveClosedOutwardMeshes) {
   const Roadmap rm = slantedRoadmap();
-  EXPECT_EQ(polytopeMesh(rm.regions[1].polytope).vertices_m.size(), 5U);
-  EXPECT_EQ(polytopeMesh(rm.regions[2].polytope).vertices_m.size(), 6U);
+  EXPECT_EQ(polytopeMesh(rm.regions()[1].polytope).vertices_m.size(), 5U);
+  EXPECT_EQ(polytopeMesh(rm.regions()[2].polytope).vertices_m.size(), 6U);
   const auto dir = test::tempDir();
   writePly(rm, (dir / "slanted.ply").string());
   expectRegionMeshes(rm, readPly((dir / "slanted.ply").string()));
@@ -308,9 +307,9 @@ TEST(MeshExport, ObjHasOneObjectAndMaterialPerRegion) {
   std::vector<std::string> used;
   const FileMesh mesh = readObj(path, &used);
   expectRegionMeshes(rm, mesh);
-  ASSERT_EQ(used.size(), rm.regions.size());
+  ASSERT_EQ(used.size(), rm.regions().size());
   for (std::size_t r = 0; r < used.size(); ++r)
-    EXPECT_EQ(used[r], regionName(r, rm.regions.size()));
+    EXPECT_EQ(used[r], regionName(r, rm.regions().size()));
 
   EXPECT_EQ(objMaterialPath(path), (dir / "regions.mtl").string());
   EXPECT_NE(test::readBytes(path).find("mtllib regions.mtl\n"), std::string::npos);
@@ -323,10 +322,10 @@ TEST(MeshExport, ObjHasOneObjectAndMaterialPerRegion) {
     if (tag == "newmtl") in >> current;
     if (tag == "Kd") in >> kd[current][0] >> kd[current][1] >> kd[current][2];
   }
-  ASSERT_EQ(kd.size(), rm.regions.size());
-  for (std::size_t r = 0; r < rm.regions.size(); ++r) {
+  ASSERT_EQ(kd.size(), rm.regions().size());
+  for (std::size_t r = 0; r < rm.regions().size(); ++r) {
     const Rgb c = regionColour(static_cast<int>(r));
-    const auto& got = kd.at(regionName(r, rm.regions.size()));
+    const auto& got = kd.at(regionName(r, rm.regions().size()));
     EXPECT_NEAR(got[0], c.r / 255.0, 1e-12);
     EXPECT_NEAR(got[1], c.g / 255.0, 1e-12);
     EXPECT_NEAR(got[2], c.b / 255.0, 1e-12);

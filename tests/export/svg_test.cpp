@@ -138,9 +138,9 @@ TEST(SvgExport, UpperLayerShowsItsOwnVoxelsAndOnlyTheRegionsItCuts) {
 
 TEST(SvgExport, SliceOfABuiltRoadmapCoversTheFreeVoxelCentresOfItsLayer) {
   const Roadmap& rm = test::smallExportRoadmap();
-  const double z_m = rm.map.corner_m.z() + 2.5 * rm.map.resolution_m;
+  const double z_m = rm.frame().cornerM().z() + 2.5 * rm.frame().resolutionM();
   std::vector<std::vector<Point2>> slices;
-  for (const Region& r : rm.regions)
+  for (const Region& r : rm.regions())
     slices.push_back(sliceAtHeight(r.polytope, z_m));
   const OccupancyGrid grid = rm.occupancyGrid();
   for (int y = 0; y < grid.ny(); ++y) {
@@ -149,8 +149,8 @@ TEST(SvgExport, SliceOfABuiltRoadmapCoversTheFreeVoxelCentresOfItsLayer) {
       if (!grid.isFree(v)) continue;
       const Vec3 c = grid.centreOf(v);
       bool covered = false;
-      for (std::size_t r = 0; r < rm.regions.size() && !covered; ++r) {
-        if (!rm.regions[r].polytope.contains(c)) continue;
+      for (std::size_t r = 0; r < rm.regions().size() && !covered; ++r) {
+        if (!rm.regions()[r].polytope.contains(c)) continue;
         // Then the slice polygon must contain the centre too (counter-clockwise half-planes).
         const auto& poly = slices[r];
         ASSERT_GE(poly.size(), 3U);

@@ -15,6 +15,7 @@
 #include "graph/graph_test_maps.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/graph/region_graph.hpp"
+#include "voxroad/graph/region_locator.hpp"
 
 namespace voxroad {
 namespace {
@@ -88,6 +89,8 @@ class RegionGraphTest : public ::testing::TestWithParam<MapCase> {
     regions_ = graphTestRegions(grid_, c.seed, c.regions);
     ASSERT_GT(regions_.size(), 10u);
   }
+  // Random points, lattice points and every region's vertices, against bruteLocate.
+  void expectLocatorMatchesBruteForce(const RegionLocator& locator) const;
   OccupancyGrid grid_;
   std::vector<Region> regions_;
 };
@@ -183,9 +186,16 @@ TEST_P(RegionGraphTest, IndexMatchesBruteForce) {
   expectIndexMatchesBruteForce(index, regions_, grid_.size());
 }
 
+// With the index, and without it (the box scan of a roadmap loaded without its grids).
 TEST_P(RegionGraphTest, LocateMatchesBruteForce) {
   const VoxelRegionIndex index(regions_, grid_.size());
-  const RegionLocator locator(grid_.dims(), grid_.resolutionM(), grid_.cornerM(), regions_, index);
+  for (const VoxelRegionIndex* with : {&index, static_cast<const VoxelRegionIndex*>(nullptr)}) {
+    SCOPED_TRACE(with ? "index" : "boxes");
+    expectLocatorMatchesBruteForce(RegionLocator(grid_.frame(), regions_, with));
+  }
+}
+
+void RegionGraphTest::expectLocatorMatchesBruteForce(const RegionLocator& locator) const {
   TestRng rng{GetParam().seed + 17};
   const Vec3 lo = grid_.cornerM() - Vec3::Constant(0.3);
   const Vec3 span = grid_.maxCornerM() - grid_.cornerM() + Vec3::Constant(0.6);

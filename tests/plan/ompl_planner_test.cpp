@@ -125,8 +125,8 @@ TEST_F(OmplPlanner, PlannerDataAndParams) {
   s.ss->setup();
   ob::PlannerData data(s.ss->getSpaceInformation());
   s.planner->getPlannerData(data);
-  EXPECT_EQ(data.numVertices(), s.roadmap->regions.size() + boost::num_edges(s.roadmap->graph));
-  EXPECT_EQ(data.numEdges(), 4 * boost::num_edges(s.roadmap->graph));
+  EXPECT_EQ(data.numVertices(), s.roadmap->regions().size() + boost::num_edges(s.roadmap->graph()));
+  EXPECT_EQ(data.numEdges(), 4 * boost::num_edges(s.roadmap->graph()));
   // Every planner-data edge is a valid motion.
   for (unsigned v = 0; v < data.numVertices(); ++v) {
     std::vector<unsigned> out;
@@ -180,8 +180,7 @@ TEST_F(OmplPlanner, RrtConnectWithTheVoxelCheckers) {
 
 TEST_F(OmplPlanner, MotionValidatorMatchesBruteForce) {
   const OccupancyGrid g = test::graphTestMap(4, 10, 8, 6, 0.2);
-  auto rm = std::make_shared<Roadmap>();
-  rm->setMapFrom(g);
+  auto rm = std::make_shared<Roadmap>(test::mapOnlyRoadmap(g));
   auto space = makePositionSpace(*rm);
   auto si = std::make_shared<ob::SpaceInformation>(space);
   setVoxelCheckers(si, rm);
@@ -196,9 +195,9 @@ TEST_F(OmplPlanner, MotionValidatorMatchesBruteForce) {
     Vec3 a;
     Vec3 b;
     for (int axis = 0; axis < 3; ++axis) {
-      const double ext = rm->map.resolution_m * rm->map.dims[axis];
-      a[axis] = rm->map.corner_m[axis] + ext * u(rng);
-      b[axis] = rm->map.corner_m[axis] + ext * u(rng);
+      const double ext = rm->frame().resolutionM() * rm->frame().dims()[axis];
+      a[axis] = rm->frame().cornerM()[axis] + ext * u(rng);
+      b[axis] = rm->frame().cornerM()[axis] + ext * u(rng);
     }
     setStatePosition(*space, a, s1);
     setStatePosition(*space, b, s2);
@@ -228,9 +227,10 @@ TEST_F(OmplPlanner, PositionPartOfSe3) {
   auto se3 = std::make_shared<ob::SE3StateSpace>();
   ob::RealVectorBounds bounds(3);
   for (unsigned axis = 0; axis < 3; ++axis) {
-    bounds.setLow(axis, roadmap->map.corner_m[axis]);
-    bounds.setHigh(axis, roadmap->map.corner_m[axis] +
-                             roadmap->map.resolution_m * roadmap->map.dims[static_cast<int>(axis)]);
+    bounds.setLow(axis, roadmap->frame().cornerM()[axis]);
+    bounds.setHigh(
+        axis, roadmap->frame().cornerM()[axis] +
+                  roadmap->frame().resolutionM() * roadmap->frame().dims()[static_cast<int>(axis)]);
   }
   se3->setBounds(bounds);
   og::SimpleSetup ss(se3);

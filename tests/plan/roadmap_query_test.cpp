@@ -16,6 +16,7 @@
 
 #include "graph/graph_test_maps.hpp"
 #include "plan/plan_test_util.hpp"
+#include "plan/refine_waypoints.hpp"
 #include "test_util.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/roadmap/build_roadmap.hpp"
@@ -60,7 +61,7 @@ void expectValidPath(const Roadmap& rm, const PlanResult& r, const Vec3& start, 
   EXPECT_EQ(r.waypoints.back(), goal);
   for (std::size_t k = 0; k + 1 < r.waypoints.size(); ++k) {
     if (r.regions[k] < 0) continue;
-    const HPolytope& p = rm.regions[static_cast<std::size_t>(r.regions[k])].polytope;
+    const HPolytope& p = rm.regions()[static_cast<std::size_t>(r.regions[k])].polytope;
     EXPECT_TRUE(p.contains(r.waypoints[k])) << k;
     EXPECT_TRUE(p.contains(r.waypoints[k + 1])) << k;
   }
@@ -253,9 +254,9 @@ TEST(RoadmapQuery, UnreachableAndBadEnds) {
                              "heuristic_weight: expected a finite value >= 1, got 0.9");
 }
 
-// A roadmap without a current index, or loaded without its grids, is refused with a message
-// (before the engine is built from it).
-TEST(RoadmapQuery, RefusesRoadmapsWithoutTheirIndex) {
+// A roadmap loaded without its grids is refused with a message (before the engine is built
+// from it).
+TEST(RoadmapQuery, RefusesRoadmapsWithoutTheirGrids) {
   Roadmap rm = buildOn(roomsMap());
   const std::string path = (test::tempDir() / "rooms.vrm").string();
   saveRoadmap(rm, path);
@@ -263,8 +264,6 @@ TEST(RoadmapQuery, RefusesRoadmapsWithoutTheirIndex) {
   lean.keep_voxels = false;
   const Roadmap loaded = loadRoadmap(path, nullptr, lean);
   test::expectInputErrorWith([&] { RoadmapQuery query(loaded); }, "loaded without its grids");
-  rm.index = VoxelRegionIndex();
-  test::expectInputErrorWith([&] { RoadmapQuery query(rm); }, "index is not current");
 }
 
 TEST(RoadmapQuery, InflatedMapStatuses) {
@@ -305,7 +304,7 @@ TEST(RoadmapQuery, UncoveredEndsJoinAtTheRegionBoundary) {
       expectValidPath(rm, r, p, goal);
       ASSERT_GE(r.regions.size(), 2U);
       EXPECT_EQ(r.regions.front(), -1);
-      const Region& region = rm.regions[static_cast<std::size_t>(r.regions[1])];
+      const Region& region = rm.regions()[static_cast<std::size_t>(r.regions[1])];
       EXPECT_TRUE(region.polytope.contains(r.waypoints[1]));
       EXPECT_LE((r.waypoints[1] - p).norm(), (region.interior_point_m - p).norm() + 1e-12);
       ++joined;
@@ -318,13 +317,13 @@ TEST(RoadmapQuery, UncoveredEndsJoinAtTheRegionBoundary) {
 // containing g, each refined: the best length (a brute-force optimum over those sequences).
 double bruteForceSequenceLength(const Roadmap& rm, const Vec3& s, const Vec3& g,
                                 std::size_t max_depth) {
-  const std::size_t n = rm.regions.size();
+  const std::size_t n = rm.regions().size();
   std::vector<std::vector<std::pair<int, Vec3>>> adjacency(n);
-  for (auto [it, end] = boost::edges(rm.graph); it != end; ++it) {
-    const auto u = static_cast<int>(boost::source(*it, rm.graph));
-    const auto v = static_cast<int>(boost::target(*it, rm.graph));
-    adjacency[static_cast<std::size_t>(u)].emplace_back(v, rm.graph[*it].witness_m);
-    adjacency[static_cast<std::size_t>(v)].emplace_back(u, rm.graph[*it].witness_m);
+  for (auto [it, end] = boost::edges(rm.graph()); it != end; ++it) {
+    const auto u = static_cast<int>(boost::source(*it, rm.graph()));
+    const auto v = static_cast<int>(boost::target(*it, rm.graph()));
+    adjacency[static_cast<std::size_t>(u)].emplace_back(v, rm.graph()[*it].witness_m);
+    adjacency[static_cast<std::size_t>(v)].emplace_back(u, rm.graph()[*it].witness_m);
   }
   const std::vector<int> goal_regions = rm.locate(g);
   PlannerOptions o;
@@ -337,7 +336,7 @@ double bruteForceSequenceLength(const Roadmap& rm, const Vec3& s, const Vec3& g,
   std::function<void(int)> visit = [&](int r) {
     if (std::find(goal_regions.begin(), goal_regions.end(), r) != goal_regions.end()) {
       std::vector<Vec3> w = witnesses;
-      refineWaypoints(rm, sequence, s, g, w, o);
+      refineWaypoints(rm.regions(), sequence, s, g, w, o);
       best = std::min(best, length(s, w, g));
     }
     if (sequence.size() >= max_depth) return;
@@ -389,7 +388,7 @@ TEST(RoadmapQuery, SequenceSearchNearBruteForceOnSmallRoadmaps) {
   for (std::uint64_t seed = 0; seed < 6; ++seed) {
     const OccupancyGrid g = test::graphTestMap(seed + 40, 10, 8, 4, 0.1);
     const Roadmap rm = buildOn(g);
-    if (rm.regions.size() > 40) continue;
+    if (rm.regions().size() > 40) continue;
     const RoadmapQuery query(rm);
     std::mt19937_64 rng(seed + 17);
     for (int i = 0; i < 12; ++i) {
@@ -431,20 +430,21 @@ TEST(RoadmapQuery, SequenceSearchNearBruteForceOnSmallRoadmaps) {
 
 // ---- refinement against known and brute-force optima on hand-made box regions ----------------
 
-Roadmap boxRegions(const std::vector<AlignedBox>& boxes) {
-  Roadmap rm;
+std::vector<Region> boxRegions(const std::vector<AlignedBox>& boxes) {
+  std::vector<Region> rm;
   for (const AlignedBox& b : boxes) {
     Region r;
     r.polytope = HPolytope::fromBox(b);
     r.polytope_raw = r.polytope;
     r.interior_point_m = 0.5 * (b.lo + b.hi);
-    rm.regions.push_back(r);
+    rm.push_back(r);
   }
   return rm;
 }
 
 TEST(Refinement, CornerOptimumOfTwoBoxes) {
-  const Roadmap rm = boxRegions({{Vec3(0, 0, 0), Vec3(1, 1, 1)}, {Vec3(0.5, 0, 0), Vec3(1, 2, 1)}});
+  const std::vector<Region> rm =
+      boxRegions({{Vec3(0, 0, 0), Vec3(1, 1, 1)}, {Vec3(0.5, 0, 0), Vec3(1, 2, 1)}});
   const Vec3 s(0.0, 0.5, 0.5);
   const Vec3 g(0.75, 1.9, 0.5);
   std::vector<Vec3> w = {Vec3(0.75, 0.5, 0.5)};
@@ -465,10 +465,10 @@ TEST(Refinement, OneWaypointMatchesBruteForce) {
   int checked = 0;
   int bent = 0;  // trials whose optimum is not the straight segment
   for (int trial = 0; trial < 120; ++trial) {
-    Roadmap rm = boxRegions({{Vec3(0, 0, 0), Vec3(2, 1 + u(rng), 1 + u(rng))},
-                             {Vec3(1 + 0.5 * u(rng), 0, 0), Vec3(3, 2, 1 + u(rng))}});
+    std::vector<Region> rm = boxRegions({{Vec3(0, 0, 0), Vec3(2, 1 + u(rng), 1 + u(rng))},
+                                         {Vec3(1 + 0.5 * u(rng), 0, 0), Vec3(3, 2, 1 + u(rng))}});
     const Vec3 keep(1.6, 0.5, 0.5);  // inside both boxes; every cut keeps it
-    for (Region& r : rm.regions) {
+    for (Region& r : rm) {
       for (int cut = 0; cut < 2; ++cut) {
         const Vec3 n = Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized();
         r.polytope.addHalfspace(n, n.dot(keep) + 0.1 + 0.4 * u(rng));
@@ -483,18 +483,18 @@ TEST(Refinement, OneWaypointMatchesBruteForce) {
     // Ends: random points of the two regions away from their intersection.
     Vec3 s(0, 0, 0);
     Vec3 g(0, 0, 0);
-    for (int tries = 0; tries < 100 && !rm.regions[0].polytope.contains(s); ++tries)
+    for (int tries = 0; tries < 100 && !rm[0].polytope.contains(s); ++tries)
       s = Vec3(0.1 + 0.8 * u(rng), u(rng), u(rng));
-    for (int tries = 0; tries < 100 && !rm.regions[1].polytope.contains(g); ++tries)
+    for (int tries = 0; tries < 100 && !rm[1].polytope.contains(g); ++tries)
       g = Vec3(2.1 + 0.8 * u(rng), 1.2 + 0.8 * u(rng), u(rng));
-    if (!rm.regions[0].polytope.contains(s) || !rm.regions[1].polytope.contains(g)) continue;
-    const auto witness = rm.regions[0].polytope.intersects(rm.regions[1].polytope);
+    if (!rm[0].polytope.contains(s) || !rm[1].polytope.contains(g)) continue;
+    const auto witness = rm[0].polytope.intersects(rm[1].polytope);
     ASSERT_TRUE(witness.has_value());
     std::vector<Vec3> w = {witness->point};
     PlannerOptions o;
     o.refine_tolerance_m = 1e-9;
     refineWaypoints(rm, {0, 1}, s, g, w, o);
-    ASSERT_TRUE(rm.regions[0].polytope.contains(w[0]) && rm.regions[1].polytope.contains(w[0]));
+    ASSERT_TRUE(rm[0].polytope.contains(w[0]) && rm[1].polytope.contains(w[0]));
     const double refined = length(s, w, g);
     const int n = 40;
     const Vec3 lo(0, 0, 0);
@@ -504,14 +504,13 @@ TEST(Refinement, OneWaypointMatchesBruteForce) {
       for (int j = 0; j <= n; ++j)
         for (int l = 0; l <= n; ++l) {
           const Vec3 x = lo + (hi - lo).cwiseProduct(Vec3(i, j, l) / n);
-          if (rm.regions[0].polytope.contains(x) && rm.regions[1].polytope.contains(x))
+          if (rm[0].polytope.contains(x) && rm[1].polytope.contains(x))
             brute = std::min(brute, length(s, {x}, g));
         }
     // The intersection's vertices too (the optimum is often one).
-    HPolytope both = rm.regions[0].polytope;
-    for (int i = 0; i < rm.regions[1].polytope.rows(); ++i)
-      both.addHalfspace(rm.regions[1].polytope.A().row(i).transpose(),
-                        rm.regions[1].polytope.b()[i]);
+    HPolytope both = rm[0].polytope;
+    for (int i = 0; i < rm[1].polytope.rows(); ++i)
+      both.addHalfspace(rm[1].polytope.A().row(i).transpose(), rm[1].polytope.b()[i]);
     for (const Vec3& v : both.vertices())
       brute = std::min(brute, length(s, {v}, g));
     ASSERT_TRUE(std::isfinite(brute));
@@ -533,7 +532,7 @@ TEST(Refinement, StraightCorridorInFewSweeps) {
   std::vector<AlignedBox> boxes;
   for (int i = 0; i < 40; ++i)
     boxes.push_back({Vec3(i, 0, 0), Vec3(i + 1.5, 1, 1)});
-  const Roadmap rm = boxRegions(boxes);
+  const std::vector<Region> rm = boxRegions(boxes);
   std::vector<int> sequence(boxes.size());
   for (std::size_t i = 0; i < sequence.size(); ++i)
     sequence[i] = static_cast<int>(i);
@@ -546,7 +545,7 @@ TEST(Refinement, StraightCorridorInFewSweeps) {
   EXPECT_NEAR(length(s, w, g), (g - s).norm(), 1e-6);
   EXPECT_LE(sweeps, 4);
   for (std::size_t k = 0; k < w.size(); ++k) {
-    EXPECT_TRUE(rm.regions[k].polytope.contains(w[k]) && rm.regions[k + 1].polytope.contains(w[k]))
+    EXPECT_TRUE(rm[k].polytope.contains(w[k]) && rm[k + 1].polytope.contains(w[k]))
         << "waypoint " << k;
   }
 }
@@ -562,26 +561,25 @@ TEST(Refinement, ThreeRegionsWithinToleranceOfBruteForce) {
                                      {Vec3(1, 2, 0), Vec3(4, 3, 1)}};
     for (AlignedBox& b : boxes)
       b.hi.z() += 0.5 * u(rng);
-    Roadmap rm = boxRegions(boxes);
-    for (Region& r : rm.regions) {
+    std::vector<Region> rm = boxRegions(boxes);
+    for (Region& r : rm) {
       const Vec3 n = Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized();
       const double keep = std::max(n.dot(Vec3(1.5, 0.5, 0.5)), n.dot(Vec3(1.5, 2.5, 0.5)));
       r.polytope.addHalfspace(n, keep + 0.2 + 0.3 * u(rng));
     }
     const Vec3 s(0.1, 0.1 + 0.8 * u(rng), 0.9 * u(rng));
     const Vec3 g(3.9, 2.1 + 0.8 * u(rng), 0.9 * u(rng));
-    if (!rm.regions[0].polytope.contains(s) || !rm.regions[2].polytope.contains(g)) continue;
+    if (!rm[0].polytope.contains(s) || !rm[2].polytope.contains(g)) continue;
     // Feasible start: Chebyshev centres of the intersections.
     std::vector<Vec3> w;
     std::vector<HPolytope> q;
     for (int k = 0; k < 2; ++k) {
-      const auto witness = rm.regions[k].polytope.intersects(rm.regions[k + 1].polytope);
+      const auto witness = rm[k].polytope.intersects(rm[k + 1].polytope);
       ASSERT_TRUE(witness.has_value());
       w.push_back(witness->point);
-      HPolytope both = rm.regions[k].polytope;
-      for (int i = 0; i < rm.regions[k + 1].polytope.rows(); ++i)
-        both.addHalfspace(rm.regions[k + 1].polytope.A().row(i).transpose(),
-                          rm.regions[k + 1].polytope.b()[i]);
+      HPolytope both = rm[k].polytope;
+      for (int i = 0; i < rm[k + 1].polytope.rows(); ++i)
+        both.addHalfspace(rm[k + 1].polytope.A().row(i).transpose(), rm[k + 1].polytope.b()[i]);
       q.push_back(both);
     }
     const double before = length(s, w, g);

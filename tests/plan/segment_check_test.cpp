@@ -17,13 +17,11 @@ namespace {
 Roadmap singleBlock() {
   OccupancyGrid g(4, 4, 4, 0.5, Vec3(1.0, 2.0, 3.0));
   g.set(Voxel{1, 1, 1}, kOccupied);
-  Roadmap rm;
-  rm.setMapFrom(g);
-  return rm;
+  return test::mapOnlyRoadmap(g);
 }
 
 Vec3 at(const Roadmap& rm, double x, double y, double z) {
-  return rm.map.corner_m + rm.map.resolution_m * Vec3(x, y, z);  // grid units -> world
+  return rm.frame().cornerM() + rm.frame().resolutionM() * Vec3(x, y, z);  // grid units -> world
 }
 
 TEST(SegmentCheck, ContactRule) {
@@ -44,8 +42,7 @@ TEST(SegmentCheck, ContactRule) {
     OccupancyGrid g(4, 4, 4, 0.5, Vec3(1.0, 2.0, 3.0));
     g.set(Voxel{1, 1, 1}, kOccupied);
     g.set(Voxel{2, 1, 1}, kOccupied);
-    Roadmap two;
-    two.setMapFrom(g);
+    const Roadmap two = test::mapOnlyRoadmap(g);
     const SegmentChecker c2(two);
     EXPECT_FALSE(c2.segmentIsFree(at(two, 2.0, 1.2, 1.5), at(two, 2.0, 1.8, 1.5)));
     EXPECT_FALSE(c2.pointIsFree(at(two, 2.0, 1.5, 1.5)));
@@ -69,13 +66,12 @@ TEST(SegmentCheck, ContactRule) {
 TEST(SegmentCheck, RandomSegmentsMatchBruteForce) {
   for (std::uint64_t seed = 0; seed < 3; ++seed) {
     const OccupancyGrid g = test::graphTestMap(seed, 12, 10, 8, 0.15);
-    Roadmap rm;
-    rm.setMapFrom(g);
+    const Roadmap rm = test::mapOnlyRoadmap(g);
     const SegmentChecker c(rm);
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(-0.05, 1.05);
     std::uniform_int_distribution<int> grid_pick(0, 12);
-    const Vec3 extent = rm.map.resolution_m * rm.map.dims.cast<double>();
+    const Vec3 extent = rm.frame().resolutionM() * rm.frame().dims().cast<double>();
     int free_count = 0;
     for (int i = 0; i < 1500; ++i) {
       Vec3 a;
@@ -83,17 +79,17 @@ TEST(SegmentCheck, RandomSegmentsMatchBruteForce) {
       if (i % 3 == 0) {
         // Endpoints on grid planes / lines: exercises ties and face-aligned segments.
         for (int axis = 0; axis < 3; ++axis) {
-          a[axis] = rm.map.corner_m[axis] +
-                    rm.map.resolution_m * std::min(grid_pick(rng), rm.map.dims[axis]);
-          b[axis] = i % 2 == 0
-                        ? a[axis]
-                        : rm.map.corner_m[axis] +
-                              rm.map.resolution_m * std::min(grid_pick(rng), rm.map.dims[axis]);
+          a[axis] = rm.frame().cornerM()[axis] +
+                    rm.frame().resolutionM() * std::min(grid_pick(rng), rm.frame().dims()[axis]);
+          b[axis] = i % 2 == 0 ? a[axis]
+                               : rm.frame().cornerM()[axis] +
+                                     rm.frame().resolutionM() *
+                                         std::min(grid_pick(rng), rm.frame().dims()[axis]);
         }
       } else {
         for (int axis = 0; axis < 3; ++axis) {
-          a[axis] = rm.map.corner_m[axis] + extent[axis] * u(rng);
-          b[axis] = i % 5 == 0 ? a[axis] : rm.map.corner_m[axis] + extent[axis] * u(rng);
+          a[axis] = rm.frame().cornerM()[axis] + extent[axis] * u(rng);
+          b[axis] = i % 5 == 0 ? a[axis] : rm.frame().cornerM()[axis] + extent[axis] * u(rng);
         }
         if (i % 7 == 0) b = a + 0.1 * (b - a);  // short segments
       }
@@ -102,7 +98,7 @@ TEST(SegmentCheck, RandomSegmentsMatchBruteForce) {
           << "seed " << seed << " a " << a.transpose() << " b " << b.transpose();
       if (exact) {
         ++free_count;
-        EXPECT_FALSE(test::sampledSegmentHits(rm, a, b, 0.01 * rm.map.resolution_m, 1e-7));
+        EXPECT_FALSE(test::sampledSegmentHits(rm, a, b, 0.01 * rm.frame().resolutionM(), 1e-7));
       }
       EXPECT_EQ(c.segmentIsFree(a, b), c.segmentIsFree(b, a));
     }

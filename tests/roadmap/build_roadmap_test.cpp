@@ -51,8 +51,8 @@ OccupancyGrid pocketMap() {
 
 void expectContract(const OccupancyGrid& g, const Roadmap& rm, const RoadmapStats& s) {
   EXPECT_EQ(s.status, RoadmapStatus::kOk);
-  ASSERT_TRUE(rm.cover.has_value()) << "the roadmap records its cover options";
-  EXPECT_EQ(rm.cover->decomposition.max_expansions, rm.decomposition.max_expansions);
+  ASSERT_TRUE(rm.cover().has_value()) << "the roadmap records its cover options";
+  EXPECT_EQ(rm.cover()->decomposition.max_expansions, rm.decomposition().max_expansions);
   EXPECT_DOUBLE_EQ(s.grid_coverage, 1.0);
   const FreeComponents free = labelFreeComponents(g);
   EXPECT_EQ(s.free_components, free.count);
@@ -60,27 +60,27 @@ void expectContract(const OccupancyGrid& g, const Roadmap& rm, const RoadmapStat
   EXPECT_EQ(rm.componentCount(), free.count);
   // Brute force: edges are exactly the pairs of polytopes that intersect with interior.
   EdgeSet brute;
-  for (std::size_t a = 0; a < rm.regions.size(); ++a) {
-    for (std::size_t b = a + 1; b < rm.regions.size(); ++b) {
-      if (rm.regions[a].polytope.intersects(rm.regions[b].polytope)) {
+  for (std::size_t a = 0; a < rm.regions().size(); ++a) {
+    for (std::size_t b = a + 1; b < rm.regions().size(); ++b) {
+      if (rm.regions()[a].polytope.intersects(rm.regions()[b].polytope)) {
         brute.insert({static_cast<int>(a), static_cast<int>(b)});
       }
     }
   }
-  EXPECT_EQ(edgesOf(rm.graph), brute);
-  for (auto [it, end] = boost::edges(rm.graph); it != end; ++it) {
-    const auto& e = rm.graph[*it];
-    EXPECT_TRUE(rm.regions[boost::source(*it, rm.graph)].polytope.contains(e.witness_m));
-    EXPECT_TRUE(rm.regions[boost::target(*it, rm.graph)].polytope.contains(e.witness_m));
+  EXPECT_EQ(edgesOf(rm.graph()), brute);
+  for (auto [it, end] = boost::edges(rm.graph()); it != end; ++it) {
+    const auto& e = rm.graph()[*it];
+    EXPECT_TRUE(rm.regions()[boost::source(*it, rm.graph())].polytope.contains(e.witness_m));
+    EXPECT_TRUE(rm.regions()[boost::target(*it, rm.graph())].polytope.contains(e.witness_m));
     EXPECT_GT(e.overlap_radius_m, 0.0);
   }
-  for (const Region& r : rm.regions)
+  for (const Region& r : rm.regions())
     EXPECT_EQ(countPenetrations(g, r), 0);
   // Free voxels of one free component are in regions of one graph component, and vice versa.
   std::vector<int> graph_of_free(static_cast<std::size_t>(free.count), -1);
   for (std::size_t v = 0; v < g.size(); ++v) {
     if (g.at(v) != kFree) continue;
-    const auto at = rm.index.regionsAt(v);
+    const auto at = rm.index().regionsAt(v);
     ASSERT_FALSE(at.empty());
     int& seen = graph_of_free[static_cast<std::size_t>(free.label[v])];
     for (std::uint32_t r : at) {
@@ -126,13 +126,13 @@ TEST(BuildRoadmap, RobotRadiusInflatesFirstAndThreadsDoNotChangeTheOutput) {
   RoadmapStats s1, s2;
   const Roadmap a = buildRoadmap(g, one, &s1);
   const Roadmap b = buildRoadmap(g, two, &s2);
-  ASSERT_EQ(a.regions.size(), b.regions.size());
-  for (std::size_t i = 0; i < a.regions.size(); ++i) {
-    EXPECT_EQ(a.regions[i].voxels, b.regions[i].voxels);
-    EXPECT_EQ(a.regions[i].polytope.b(), b.regions[i].polytope.b());
+  ASSERT_EQ(a.regions().size(), b.regions().size());
+  for (std::size_t i = 0; i < a.regions().size(); ++i) {
+    EXPECT_EQ(a.regions()[i].voxels, b.regions()[i].voxels);
+    EXPECT_EQ(a.regions()[i].polytope.b(), b.regions()[i].polytope.b());
   }
-  EXPECT_EQ(edgesOf(a.graph), edgesOf(b.graph));
-  EXPECT_EQ(a.map.robot, RobotBody::sphere(0.25));
+  EXPECT_EQ(edgesOf(a.graph()), edgesOf(b.graph()));
+  EXPECT_EQ(a.map().robot, RobotBody::sphere(0.25));
   // Inflation made more voxels occupied than the input had.
   std::size_t occupied = 0;
   for (std::size_t i = 0; i < g.size(); ++i)
@@ -154,7 +154,7 @@ TEST(BuildRoadmap, RegionsAreTheCoversInSpatialOrder) {
   std::multiset<std::vector<std::uint32_t>> from_cover, in_roadmap;
   for (std::size_t i = 0; i < cover.size(); ++i) {
     from_cover.insert(cover[i].voxels);
-    in_roadmap.insert(rm.regions[i].voxels);
+    in_roadmap.insert(rm.regions()[i].voxels);
   }
   EXPECT_EQ(in_roadmap, from_cover);
   const auto meanStep = [](const std::vector<Region>& regions, std::size_t n) {
@@ -168,7 +168,7 @@ TEST(BuildRoadmap, RegionsAreTheCoversInSpatialOrder) {
     }
     return sum / static_cast<double>(n - 1);
   };
-  EXPECT_LT(meanStep(rm.regions, cover.size()), 0.5 * meanStep(cover, cover.size()));
+  EXPECT_LT(meanStep(rm.regions(), cover.size()), 0.5 * meanStep(cover, cover.size()));
 }
 
 TEST(BuildRoadmap, InvalidOptionsNameTheField) {

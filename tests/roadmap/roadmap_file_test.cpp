@@ -30,7 +30,7 @@ using Bytes = std::vector<std::uint8_t>;
 
 Roadmap makeRoadmap() {
   const OccupancyGrid grid = test::graphTestMap(7, 16, 11, 9, 0.08);
-  Roadmap rm;
+  RoadmapContent rm;
   rm.setMapFrom(grid);
   rm.map.robot = RobotBody::cylinder(0.15, 0.4);
   rm.map.source = "random map seed 7";
@@ -46,9 +46,8 @@ Roadmap makeRoadmap() {
   cover.centre_coverage_goal = 0.99;
   rm.cover = cover;
   rm.regions = test::graphTestRegions(grid, 7, 70);
-  rm.graph = buildRegionGraph(grid, rm.regions);
-  rm.rebuildIndex();
-  return rm;
+  rm.edges = confirmedEdges(grid, rm.regions, VoxelRegionIndex(rm.regions, grid.size()));
+  return Roadmap(std::move(rm));
 }
 
 Bytes readBytes(const std::string& path) {
@@ -154,15 +153,14 @@ void expectLoadError(const std::string& path, const std::string& problem) {
 class RoadmapFileTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    roadmap_ = makeRoadmap();
-    ASSERT_GT(boost::num_edges(roadmap_.graph), 10u);
+    ASSERT_GT(boost::num_edges(roadmap_.graph()), 10u);
     dir_ = test::tempDir();
     good_ = (dir_ / "good.vrm").string();
     saveRoadmap(roadmap_, good_);
     bytes_ = readBytes(good_);
-    layout_ = layoutOf(bytes_, boost::num_edges(roadmap_.graph));
-    ASSERT_EQ(getU64(bytes_, layout_.region_count), roadmap_.regions.size());
-    ASSERT_EQ(getU64(bytes_, layout_.edge_count), boost::num_edges(roadmap_.graph));
+    layout_ = layoutOf(bytes_, boost::num_edges(roadmap_.graph()));
+    ASSERT_EQ(getU64(bytes_, layout_.region_count), roadmap_.regions().size());
+    ASSERT_EQ(getU64(bytes_, layout_.edge_count), boost::num_edges(roadmap_.graph()));
   }
   std::string variant(const std::string& name, const Bytes& bytes) const {
     const std::string path = (dir_ / name).string();
@@ -170,7 +168,7 @@ class RoadmapFileTest : public ::testing::Test {
     return path;
   }
 
-  Roadmap roadmap_;
+  const Roadmap roadmap_ = makeRoadmap();
   std::filesystem::path dir_;
   std::string good_;
   Bytes bytes_;
@@ -189,34 +187,34 @@ void expectSamePolytope(const HPolytope& a, const HPolytope& b) {
 
 TEST_F(RoadmapFileTest, RoundTripIsIdentical) {
   const Roadmap loaded = loadRoadmap(good_);
-  EXPECT_EQ(loaded.map.dims, roadmap_.map.dims);
-  EXPECT_EQ(loaded.map.resolution_m, roadmap_.map.resolution_m);
-  EXPECT_EQ(loaded.map.corner_m, roadmap_.map.corner_m);
-  EXPECT_EQ(loaded.map.robot, roadmap_.map.robot);
-  EXPECT_EQ(loaded.writer, std::string("voxroad ") + kVersion);
-  EXPECT_TRUE(loaded.map.robot_clearance_exact);
-  EXPECT_EQ(loaded.map.source, roadmap_.map.source);
-  EXPECT_EQ(loaded.map.unknown_policy, roadmap_.map.unknown_policy);
-  EXPECT_EQ(loaded.decomposition.mode, roadmap_.decomposition.mode);
-  EXPECT_EQ(loaded.decomposition.max_expansions, roadmap_.decomposition.max_expansions);
-  EXPECT_EQ(loaded.decomposition.remove_redundant, roadmap_.decomposition.remove_redundant);
-  EXPECT_EQ(loaded.decomposition.compute_interior_point,
-            roadmap_.decomposition.compute_interior_point);
-  ASSERT_TRUE(roadmap_.cover.has_value());
-  ASSERT_TRUE(loaded.cover.has_value());
-  EXPECT_EQ(loaded.cover->seeding, roadmap_.cover->seeding);
-  EXPECT_EQ(loaded.cover->prune_redundant, roadmap_.cover->prune_redundant);
-  EXPECT_EQ(loaded.cover->legacy_candidates, roadmap_.cover->legacy_candidates);
-  EXPECT_EQ(loaded.cover->legacy_max_expansions, roadmap_.cover->legacy_max_expansions);
-  EXPECT_EQ(loaded.cover->centre_repair, roadmap_.cover->centre_repair);
-  EXPECT_EQ(loaded.cover->centre_repair_expansions, roadmap_.cover->centre_repair_expansions);
-  EXPECT_EQ(loaded.cover->centre_coverage_goal, roadmap_.cover->centre_coverage_goal);
-  EXPECT_EQ(loaded.cover->decomposition.max_expansions, roadmap_.decomposition.max_expansions);
-  EXPECT_EQ(loaded.occupancy_bits, roadmap_.occupancy_bits);
-  ASSERT_EQ(loaded.regions.size(), roadmap_.regions.size());
-  for (std::size_t i = 0; i < loaded.regions.size(); ++i) {
-    const Region& a = loaded.regions[i];
-    const Region& b = roadmap_.regions[i];
+  EXPECT_EQ(loaded.frame().dims(), roadmap_.frame().dims());
+  EXPECT_EQ(loaded.frame().resolutionM(), roadmap_.frame().resolutionM());
+  EXPECT_EQ(loaded.frame().cornerM(), roadmap_.frame().cornerM());
+  EXPECT_EQ(loaded.map().robot, roadmap_.map().robot);
+  EXPECT_EQ(loaded.writer(), std::string("voxroad ") + kVersion);
+  EXPECT_TRUE(loaded.map().robot_clearance_exact);
+  EXPECT_EQ(loaded.map().source, roadmap_.map().source);
+  EXPECT_EQ(loaded.map().unknown_policy, roadmap_.map().unknown_policy);
+  EXPECT_EQ(loaded.decomposition().mode, roadmap_.decomposition().mode);
+  EXPECT_EQ(loaded.decomposition().max_expansions, roadmap_.decomposition().max_expansions);
+  EXPECT_EQ(loaded.decomposition().remove_redundant, roadmap_.decomposition().remove_redundant);
+  EXPECT_EQ(loaded.decomposition().compute_interior_point,
+            roadmap_.decomposition().compute_interior_point);
+  ASSERT_TRUE(roadmap_.cover().has_value());
+  ASSERT_TRUE(loaded.cover().has_value());
+  EXPECT_EQ(loaded.cover()->seeding, roadmap_.cover()->seeding);
+  EXPECT_EQ(loaded.cover()->prune_redundant, roadmap_.cover()->prune_redundant);
+  EXPECT_EQ(loaded.cover()->legacy_candidates, roadmap_.cover()->legacy_candidates);
+  EXPECT_EQ(loaded.cover()->legacy_max_expansions, roadmap_.cover()->legacy_max_expansions);
+  EXPECT_EQ(loaded.cover()->centre_repair, roadmap_.cover()->centre_repair);
+  EXPECT_EQ(loaded.cover()->centre_repair_expansions, roadmap_.cover()->centre_repair_expansions);
+  EXPECT_EQ(loaded.cover()->centre_coverage_goal, roadmap_.cover()->centre_coverage_goal);
+  EXPECT_EQ(loaded.cover()->decomposition.max_expansions, roadmap_.decomposition().max_expansions);
+  EXPECT_EQ(loaded.occupancyBits(), roadmap_.occupancyBits());
+  ASSERT_EQ(loaded.regions().size(), roadmap_.regions().size());
+  for (std::size_t i = 0; i < loaded.regions().size(); ++i) {
+    const Region& a = loaded.regions()[i];
+    const Region& b = roadmap_.regions()[i];
     EXPECT_EQ(a.seed, b.seed);
     EXPECT_EQ(a.box.lo, b.box.lo);
     EXPECT_EQ(a.box.hi, b.box.hi);
@@ -226,37 +224,38 @@ TEST_F(RoadmapFileTest, RoundTripIsIdentical) {
     expectSamePolytope(a.polytope_raw, b.polytope_raw);
     expectSamePolytope(a.polytope, b.polytope);
   }
-  ASSERT_EQ(boost::num_edges(loaded.graph), boost::num_edges(roadmap_.graph));
-  auto [la, lend] = boost::edges(loaded.graph);
-  auto [ra, rend] = boost::edges(roadmap_.graph);
+  ASSERT_EQ(boost::num_edges(loaded.graph()), boost::num_edges(roadmap_.graph()));
+  auto [la, lend] = boost::edges(loaded.graph());
+  auto [ra, rend] = boost::edges(roadmap_.graph());
   for (; la != lend; ++la, ++ra) {
-    EXPECT_EQ(boost::source(*la, loaded.graph), boost::source(*ra, roadmap_.graph));
-    EXPECT_EQ(boost::target(*la, loaded.graph), boost::target(*ra, roadmap_.graph));
-    EXPECT_EQ(loaded.graph[*la].witness_m, roadmap_.graph[*ra].witness_m);
-    EXPECT_EQ(loaded.graph[*la].overlap_radius_m, roadmap_.graph[*ra].overlap_radius_m);
-    EXPECT_EQ(loaded.graph[*la].length_m, roadmap_.graph[*ra].length_m);
+    EXPECT_EQ(boost::source(*la, loaded.graph()), boost::source(*ra, roadmap_.graph()));
+    EXPECT_EQ(boost::target(*la, loaded.graph()), boost::target(*ra, roadmap_.graph()));
+    EXPECT_EQ(loaded.graph()[*la].witness_m, roadmap_.graph()[*ra].witness_m);
+    EXPECT_EQ(loaded.graph()[*la].overlap_radius_m, roadmap_.graph()[*ra].overlap_radius_m);
+    EXPECT_EQ(loaded.graph()[*la].length_m, roadmap_.graph()[*ra].length_m);
   }
   EXPECT_EQ(loaded.componentCount(), roadmap_.componentCount());
-  EXPECT_EQ(loaded.components.component, roadmap_.components.component);
-  EXPECT_EQ(loaded.index.entries(), roadmap_.index.entries());
+  EXPECT_EQ(loaded.components().component, roadmap_.components().component);
+  EXPECT_EQ(loaded.index().entries(), roadmap_.index().entries());
   // The occupancy grid survives exactly, and queries give the same answers.
   const OccupancyGrid grid = test::graphTestMap(7, 16, 11, 9, 0.08);
   EXPECT_EQ(loaded.occupancyGrid().cells(), grid.cells());
-  for (std::size_t i = 0; i < roadmap_.regions.size(); ++i) {
-    const Vec3& p = roadmap_.regions[i].interior_point_m;
+  for (std::size_t i = 0; i < roadmap_.regions().size(); ++i) {
+    const Vec3& p = roadmap_.regions()[i].interior_point_m;
     EXPECT_EQ(loaded.locate(p), roadmap_.locate(p));
     EXPECT_FALSE(loaded.isOccupiedAt(p));
   }
   EXPECT_TRUE(loaded.isOccupiedAt(grid.cornerM() - Vec3::Constant(0.01)));
-  EXPECT_FALSE(loaded.voxelAt(grid.cornerM() - Vec3::Constant(0.01)).has_value());
-  EXPECT_FALSE(loaded.voxelAt(grid.maxCornerM()).has_value());
+  EXPECT_FALSE(loaded.frame().linearAt(grid.cornerM() - Vec3::Constant(0.01)).has_value());
+  EXPECT_FALSE(loaded.frame().linearAt(grid.maxCornerM()).has_value());
   for (const Voxel& v : {Voxel{0, 0, 0}, Voxel{15, 10, 8}, Voxel{3, 7, 2}}) {
-    EXPECT_EQ(loaded.voxelAt(grid.centreOf(v)), std::optional<std::size_t>(grid.linearIndex(v)));
+    EXPECT_EQ(loaded.frame().linearAt(grid.centreOf(v)),
+              std::optional<std::size_t>(grid.linearIndex(v)));
   }
   // Saving the loaded roadmap again gives a file that loads to the same regions.
   const std::string again = (dir_ / "again.vrm").string();
   saveRoadmap(loaded, again);
-  EXPECT_EQ(loadRoadmap(again).regions.size(), loaded.regions.size());
+  EXPECT_EQ(loadRoadmap(again).regions().size(), loaded.regions().size());
 }
 
 // A file whose size is unknown until read (a pipe, as with `voxroad info <(...)`) is read to
@@ -276,8 +275,8 @@ TEST_F(RoadmapFileTest, ReadsFromAPipe) {
     std::string error;
     try {
       const Roadmap loaded = loadRoadmap(fifo);
-      regions = loaded.regions.size();
-      entries = loaded.index.entries();
+      regions = loaded.regions().size();
+      entries = loaded.index().entries();
     } catch (const InputError& e) {
       error = e.what();
     }
@@ -286,8 +285,8 @@ TEST_F(RoadmapFileTest, ReadsFromAPipe) {
       EXPECT_NE(error.find("truncated"), std::string::npos) << error;
     } else {
       EXPECT_EQ(error, "");
-      EXPECT_EQ(regions, roadmap_.regions.size());
-      EXPECT_EQ(entries, roadmap_.index.entries());
+      EXPECT_EQ(regions, roadmap_.regions().size());
+      EXPECT_EQ(entries, roadmap_.index().entries());
     }
   }
 }
@@ -329,9 +328,9 @@ TEST_F(RoadmapFileTest, VersionTwoRadiusIsACentreDistanceSphere) {
   std::uint32_t version = 0;
   const Roadmap old = loadRoadmap(variant("v2.vrm", olderVersion(bytes_, layout_, 2)), &version);
   EXPECT_EQ(version, 2u);
-  EXPECT_EQ(old.map.robot, RobotBody::sphere(0.15));
-  EXPECT_FALSE(old.map.robot_clearance_exact);
-  EXPECT_EQ(old.regions.size(), roadmap_.regions.size());
+  EXPECT_EQ(old.map().robot, RobotBody::sphere(0.15));
+  EXPECT_FALSE(old.map().robot_clearance_exact);
+  EXPECT_EQ(old.regions().size(), roadmap_.regions().size());
 }
 
 TEST_F(RoadmapFileTest, CorruptedRobotBody) {
@@ -357,15 +356,15 @@ TEST_F(RoadmapFileTest, ReadsVersionOneAndUnrecordedCoverOptions) {
   std::uint32_t version = 0;
   const Roadmap old = loadRoadmap(variant("v1.vrm", olderVersion(bytes_, layout_, 1)), &version);
   EXPECT_EQ(version, 1u);
-  EXPECT_FALSE(old.cover.has_value());
-  EXPECT_EQ(old.regions.size(), roadmap_.regions.size());
-  EXPECT_EQ(boost::num_edges(old.graph), boost::num_edges(roadmap_.graph));
+  EXPECT_FALSE(old.cover().has_value());
+  EXPECT_EQ(old.regions().size(), roadmap_.regions().size());
+  EXPECT_EQ(boost::num_edges(old.graph()), boost::num_edges(roadmap_.graph()));
   const std::string again = (dir_ / "unrecorded.vrm").string();
   saveRoadmap(old, again);
   const Roadmap reloaded = loadRoadmap(again, &version);
   EXPECT_EQ(version, kRoadmapFormatVersion);
-  EXPECT_FALSE(reloaded.cover.has_value());
-  EXPECT_EQ(reloaded.regions.size(), roadmap_.regions.size());
+  EXPECT_FALSE(reloaded.cover().has_value());
+  EXPECT_EQ(reloaded.regions().size(), roadmap_.regions().size());
 }
 
 TEST_F(RoadmapFileTest, CorruptedCoverOptions) {
@@ -449,33 +448,32 @@ TEST_F(RoadmapFileTest, WithoutVoxelsKeepsTheRestAndLocatesAlike) {
   std::uint32_t version = 0;
   const Roadmap lean = loadRoadmap(good_, &version, withoutVoxels());
   EXPECT_EQ(version, kRoadmapFormatVersion);
-  EXPECT_EQ(lean.occupancy_bits, full.occupancy_bits);
-  EXPECT_EQ(lean.index.gridVoxels(), 0u);
-  EXPECT_EQ(lean.index.entries(), 0u);
-  ASSERT_EQ(lean.regions.size(), full.regions.size());
-  for (std::size_t i = 0; i < lean.regions.size(); ++i) {
-    EXPECT_TRUE(lean.regions[i].voxels.empty());
-    EXPECT_EQ(lean.regions[i].box.lo, full.regions[i].box.lo);
-    EXPECT_EQ(lean.regions[i].box.hi, full.regions[i].box.hi);
-    EXPECT_EQ(lean.regions[i].polytope.A(), full.regions[i].polytope.A());
-    EXPECT_EQ(lean.regions[i].polytope.b(), full.regions[i].polytope.b());
-    EXPECT_EQ(lean.regions[i].interior_point_m, full.regions[i].interior_point_m);
+  EXPECT_EQ(lean.occupancyBits(), full.occupancyBits());
+  EXPECT_FALSE(lean.hasGrids());
+  ASSERT_EQ(lean.regions().size(), full.regions().size());
+  for (std::size_t i = 0; i < lean.regions().size(); ++i) {
+    EXPECT_TRUE(lean.regions()[i].voxels.empty());
+    EXPECT_EQ(lean.regions()[i].box.lo, full.regions()[i].box.lo);
+    EXPECT_EQ(lean.regions()[i].box.hi, full.regions()[i].box.hi);
+    EXPECT_EQ(lean.regions()[i].polytope.A(), full.regions()[i].polytope.A());
+    EXPECT_EQ(lean.regions()[i].polytope.b(), full.regions()[i].polytope.b());
+    EXPECT_EQ(lean.regions()[i].interior_point_m, full.regions()[i].interior_point_m);
   }
-  EXPECT_EQ(boost::num_edges(lean.graph), boost::num_edges(full.graph));
-  EXPECT_EQ(lean.components.component, full.components.component);
+  EXPECT_EQ(boost::num_edges(lean.graph()), boost::num_edges(full.graph()));
+  EXPECT_EQ(lean.components().component, full.components().component);
   EXPECT_EQ(lean.componentCount(), full.componentCount());
 
   // Interior points, and points on and near voxel corners, edges and faces (the index is asked
   // for the voxels within twice the tolerance: offsets up to three tolerances).
   std::vector<Vec3> points;
-  for (const Region& r : full.regions)
+  for (const Region& r : full.regions())
     points.push_back(r.interior_point_m);
-  const double res = full.map.resolution_m;
+  const double res = full.frame().resolutionM();
   const double tol = kGeometryTolerance;
-  for (int x = 0; x <= full.map.dims.x(); x += 3) {
-    for (int y = 0; y <= full.map.dims.y(); y += 2) {
-      for (int z = 0; z <= full.map.dims.z(); ++z) {
-        const Vec3 corner = full.map.corner_m + res * Vec3(x, y, z);
+  for (int x = 0; x <= full.frame().dims().x(); x += 3) {
+    for (int y = 0; y <= full.frame().dims().y(); y += 2) {
+      for (int z = 0; z <= full.frame().dims().z(); ++z) {
+        const Vec3 corner = full.frame().cornerM() + res * Vec3(x, y, z);
         for (const double k : {0.0, 1.0, -1.0, 1.5, -1.5, 2.0, -2.0, 2.5, -2.5, 3.0, -3.0}) {
           const Vec3 d = Vec3::Constant(k * tol);
           points.push_back(corner + d);                                  // a voxel corner
@@ -495,22 +493,20 @@ TEST_F(RoadmapFileTest, WithoutVoxelsKeepsTheRestAndLocatesAlike) {
   }
   EXPECT_GT(found, static_cast<int>(points.size()) / 2);
 
-  EXPECT_FALSE(lean.has_grids);
-  EXPECT_TRUE(full.has_grids);
+  EXPECT_FALSE(lean.hasGrids());
+  EXPECT_TRUE(full.hasGrids());
   const std::string lean_path = (dir_ / "lean.vrm").string();
   test::expectInputErrorWith([&] { saveRoadmap(lean, lean_path); }, "loaded without its grids");
   EXPECT_FALSE(std::filesystem::exists(lean_path));
-  Roadmap copy = loadRoadmap(good_, nullptr, withoutVoxels());
-  test::expectInputErrorWith([&] { copy.rebuildIndex(); }, "loaded without its grids");
 }
 
 // A region holding a voxel that the occupancy marks occupied is rejected by both ways of loading.
 TEST_F(RoadmapFileTest, RegionOnAnOccupiedVoxel) {
-  Roadmap bad = roadmap_;
+  RoadmapContent bad = roadmap_.content();
   const std::uint32_t v = bad.regions[0].voxels.front();
   bad.occupancy_bits[v / 64] |= std::uint64_t{1} << (v % 64);
   const std::string path = (dir_ / "occupied.vrm").string();
-  saveRoadmap(bad, path);
+  saveRoadmap(Roadmap(std::move(bad)), path);
   expectLoadError(path, "region 0 contains occupied voxel " + std::to_string(v));
 }
 
@@ -566,7 +562,7 @@ TEST_F(RoadmapFileTest, CorruptedFields) {
   {
     Bytes b = bytes_;
     const std::size_t first_edge = layout_.edge_count + 8;
-    putU32(b, first_edge + 4, static_cast<std::uint32_t>(roadmap_.regions.size()));
+    putU32(b, first_edge + 4, static_cast<std::uint32_t>(roadmap_.regions().size()));
     reseal(b);
     expectLoadError(variant("endpoint.vrm", b), "endpoints");
   }

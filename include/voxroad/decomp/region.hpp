@@ -10,19 +10,6 @@
 
 namespace voxroad {
 
-/// Inclusive integer voxel box [lo, hi].
-struct VoxelBox {
-  Voxel lo;
-  Voxel hi;
-  bool contains(const Voxel& v) const {
-    return v.x >= lo.x && v.y >= lo.y && v.z >= lo.z && v.x <= hi.x && v.y <= hi.y && v.z <= hi.z;
-  }
-  bool overlaps(const VoxelBox& o) const {
-    return lo.x <= o.hi.x && o.lo.x <= hi.x && lo.y <= o.hi.y && o.lo.y <= hi.y && lo.z <= o.hi.z &&
-           o.lo.z <= hi.z;
-  }
-};
-
 /// The output of one convex-grid expansion (convex_grid.md, Part A.5).
 struct Region {
   Voxel seed;                         ///< seed voxel

@@ -167,38 +167,4 @@ ComponentLabels connectedComponents(const RegionGraph& graph);
 ComponentLabels connectedComponents(std::size_t region_count,
                                     const std::vector<RegionEdgeRecord>& edges);
 
-/// The voxels RegionLocator looks at for p_world: per axis, the voxel coordinates (inside the
-/// map) whose closed slab lies within tol of p_world, with twice tol to absorb the rounding of
-/// (p - corner), as one box; nullopt when no voxel of the map is that close (or p_world is not
-/// finite).
-std::optional<VoxelBox> voxelsNear(const Vec3i& dims, double resolution_m, const Vec3& corner_m,
-                                   const Vec3& p_world, double tol);
-
-/// Point location over a set of regions: which polytopes contain a world point. Holds
-/// references to the regions and the index, which must outlive it.
-class RegionLocator {
- public:
-  /// @param dims, resolution_m, corner_m the map the regions were grown on.
-  RegionLocator(const Vec3i& dims, double resolution_m, const Vec3& corner_m,
-                const std::vector<Region>& regions, const VoxelRegionIndex& index);
-
-  /// Ids (ascending) of the regions whose polytope contains p_world to within tol metres.
-  /// Looks at the voxel of p_world and, when p_world is within tol of that voxel's boundary,
-  /// at the neighbouring voxels it touches (so points on voxel faces, edges and corners find the
-  /// regions of every adjacent voxel). Points outside the map give no regions unless they are
-  /// within tol of it. Requires 0 <= tol < resolution_m / 4 (assertion).
-  std::vector<int> locate(const Vec3& p_world, double tol = kGeometryTolerance) const;
-
-  /// Ids (ascending) of the regions whose convex grid holds one of the voxels locate() looks
-  /// at: a superset of locate()'s result, for callers with their own containment test.
-  std::vector<int> candidates(const Vec3& p_world, double tol = kGeometryTolerance) const;
-
- private:
-  Vec3i dims_;
-  double resolution_m_;
-  Vec3 corner_m_;
-  const std::vector<Region>& regions_;
-  const VoxelRegionIndex& index_;
-};
-
 }  // namespace voxroad

@@ -13,29 +13,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "voxroad/grid/voxel_frame.hpp"
+
 namespace voxroad {
-
-using Vec3 = Eigen::Vector3d;
-using Vec3i = Eigen::Vector3i;
-
-/// Integer voxel coordinates.
-struct Voxel {
-  int x = 0;
-  int y = 0;
-  int z = 0;
-  friend bool operator==(const Voxel& a, const Voxel& b) {
-    return a.x == b.x && a.y == b.y && a.z == b.z;
-  }
-  friend bool operator!=(const Voxel& a, const Voxel& b) { return !(a == b); }
-};
-
-/// Range of voxel sizes (metres): geometric tolerances (1e-9 m) are far below the smallest and
-/// plane offsets stay exact enough for the largest.
-inline constexpr double kMinResolutionM = 1e-3;
-inline constexpr double kMaxResolutionM = 1e3;
-/// Largest world coordinate (metres) of a map box: offsets of region planes up to this size keep
-/// a rounding error below the geometric tolerance.
-inline constexpr double kMaxWorldCoordinateM = 1e5;
 
 /// Cell values.
 enum : std::uint8_t { kFree = 0, kOccupied = 1 };
@@ -54,9 +34,13 @@ class OccupancyGrid {
   int nz() const { return nz_; }
   Vec3i dims() const { return {nx_, ny_, nz_}; }
   std::size_t size() const { return cells_.size(); }
-  double resolutionM() const { return resolution_m_; }
-  const Vec3& cornerM() const { return corner_m_; }
-  void setCornerM(const Vec3& corner_m) { corner_m_ = corner_m; }
+  double resolutionM() const { return frame_.resolutionM(); }
+  const Vec3& cornerM() const { return frame_.cornerM(); }
+  /// Where the grid lies in the world.
+  const VoxelFrame& frame() const { return frame_; }
+  /// Moves the grid. @throws InputError if the map box would then break the constructor's
+  /// limits.
+  void setCornerM(const Vec3& corner_m);
 
   bool inside(int x, int y, int z) const {
     return x >= 0 && y >= 0 && z >= 0 && x < nx_ && y < ny_ && z < nz_;
@@ -77,13 +61,11 @@ class OccupancyGrid {
   /// Voxel containing world point p (floor((p - corner) / res)); may be outside the map.
   Voxel voxelOf(const Vec3& p_world) const;
   /// World position of a voxel's centre.
-  Vec3 centreOf(const Voxel& v) const {
-    return corner_m_ + resolution_m_ * Vec3(v.x + 0.5, v.y + 0.5, v.z + 0.5);
-  }
+  Vec3 centreOf(const Voxel& v) const { return frame_.centreOf(v); }
   /// World position of a voxel's minimum corner.
-  Vec3 minCornerOf(const Voxel& v) const { return corner_m_ + resolution_m_ * Vec3(v.x, v.y, v.z); }
+  Vec3 minCornerOf(const Voxel& v) const { return frame_.minCornerOf(v); }
   /// Upper corner of the whole map box.
-  Vec3 maxCornerM() const { return corner_m_ + resolution_m_ * Vec3(nx_, ny_, nz_); }
+  Vec3 maxCornerM() const { return frame_.maxCornerM(); }
 
   /// True if the voxel is inside the map and free. Outside the map counts as occupied.
   bool isFree(int x, int y, int z) const {
@@ -104,9 +86,8 @@ class OccupancyGrid {
   std::size_t countOccupied() const { return size() - countFree(); }
 
  private:
-  int nx_ = 0, ny_ = 0, nz_ = 0;
-  double resolution_m_ = 1.0;
-  Vec3 corner_m_ = Vec3::Zero();
+  VoxelFrame frame_;
+  int nx_ = 0, ny_ = 0, nz_ = 0;  ///< frame_.dims(), kept apart for the hot isFree path
   std::vector<std::uint8_t> cells_;
 };
 

@@ -98,7 +98,7 @@ void setVoxelCheckers(const ompl::base::SpaceInformationPtr& si,
 /// reason is lastPlanStatus() / lastResult().message.
 class RoadmapPlanner : public ompl::base::Planner {
  public:
-  /// @throws InputError if roadmap is null or its index is not current.
+  /// @throws InputError if roadmap is null or was loaded without its grids.
   RoadmapPlanner(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const Roadmap> roadmap);
   ~RoadmapPlanner() override;
 

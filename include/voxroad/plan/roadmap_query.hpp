@@ -122,8 +122,7 @@ struct PlanResult {
 /// (about 60 bytes per region) between queries, one set per query running at the same time.
 class RoadmapQuery {
  public:
-  /// @throws InputError if the roadmap's index is not current (rebuildIndex()) or it was loaded
-  /// without its grids.
+  /// @throws InputError if the roadmap was loaded without its grids.
   explicit RoadmapQuery(const Roadmap& roadmap);
   ~RoadmapQuery();
   RoadmapQuery(const RoadmapQuery&) = delete;
@@ -146,15 +145,8 @@ class RoadmapQuery {
 };
 
 /// One query without reuse (builds a RoadmapQuery).
-/// @throws InputError if the options are invalid or the roadmap's index is not current.
+/// @throws InputError if the options are invalid or the roadmap was loaded without its grids.
 PlanResult planPath(const Roadmap& roadmap, const Vec3& start, const Vec3& goal,
                     const PlannerOptions& options = {});
-
-/// Length of the shortest path through `sequence` with waypoint k in the intersection of
-/// regions k and k + 1 (the refinement's problem), written into `waypoints` (size
-/// sequence.size() - 1, in: a feasible start, out: the refined points). Exposed for tests.
-/// @returns the number of sweeps run.
-int refineWaypoints(const Roadmap& roadmap, const std::vector<int>& sequence, const Vec3& start,
-                    const Vec3& goal, std::vector<Vec3>& waypoints, const PlannerOptions& options);
 
 }  // namespace voxroad

@@ -45,7 +45,7 @@ class SegmentChecker {
 
  private:
   /// True if voxel v (grid units) is occupied or outside the map.
-  bool blocked(const Eigen::Array3d& v) const;
+  bool blocked(const Voxel& voxel) const;
   const Roadmap& roadmap_;
   double tol_m_;
 };

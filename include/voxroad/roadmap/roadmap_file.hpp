@@ -23,8 +23,8 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path);
 struct RoadmapLoadOptions {
   /// Keep every region's convex grid (Region::voxels) and build the voxel -> region index.
   /// false: the grids are still read and checked, but every Region::voxels is left empty, the
-  /// index is not built and Roadmap::has_grids is false, so Roadmap::locate tests every region's
-  /// box instead; RoadmapQuery, rebuildIndex() and saveRoadmap refuse such a roadmap. For users
+  /// index is not built and Roadmap::hasGrids() is false, so Roadmap::locate tests every
+  /// region's box instead; RoadmapQuery and saveRoadmap refuse such a roadmap. For users
   /// of the polytopes, the graph and the occupancy only: on large maps the grids and the index
   /// are most of a loaded roadmap (MovingAI BC1: 174 M grid voxels, about 1.4 GB).
   bool keep_voxels = true;

@@ -1,0 +1,129 @@
+#include "voxroad/roadmap/roadmap.hpp"
+
+#include <algorithm>
+#include <utility>
+
+namespace voxroad {
+
+void RoadmapContent::setMapFrom(const OccupancyGrid& grid) {
+  map.frame = grid.frame();
+  occupancy_bits = packOccupancy(grid);
+}
+
+Roadmap::Roadmap(RoadmapContent content) {
+  adopt(content);
+  if (has_grids_) index_ = VoxelRegionIndex(regions_, map_.frame.voxelCount());
+  components_ = connectedComponents(*graph_);
+}
+
+Roadmap::Roadmap(RoadmapContent content, VoxelRegionIndex index, ComponentLabels components,
+                 Derived) {
+  adopt(content);
+  VOXROAD_ASSERT(!has_grids_ || index.gridVoxels() == map_.frame.voxelCount(),
+                 "index of a different map");
+  VOXROAD_ASSERT(components.component.size() == regions_.size(), "labels of other regions");
+  index_ = std::move(index);
+  components_ = std::move(components);
+}
+
+void Roadmap::adopt(RoadmapContent& content) {
+  const VoxelFrame& frame = content.map.frame;
+  const std::size_t voxels = frame.voxelCount();
+  if (voxels == 0) throwInputError("Roadmap: the map has no voxels");
+  if (content.occupancy_bits.size() != (voxels + 63) / 64) {
+    throwInputError("Roadmap: ", content.occupancy_bits.size(), " occupancy words for ", voxels,
+                    " voxels; expected ", (voxels + 63) / 64);
+  }
+  const std::size_t n = content.regions.size();
+  std::size_t with_grids = 0;
+  for (std::size_t id = 0; id < n; ++id) {
+    const Region& r = content.regions[id];
+    if (!frame.inside(r.box.lo) || !frame.inside(r.box.hi)) {
+      throwInputError("Roadmap: the box of region ", id, " leaves the map");
+    }
+    if (!r.voxels.empty()) ++with_grids;
+  }
+  if (with_grids != 0 && with_grids != n) {
+    throwInputError("Roadmap: ", with_grids, " of ", n,
+                    " regions have their convex grid; all or none must");
+  }
+  for (std::size_t i = 0; i < content.edges.size(); ++i) {
+    const RegionEdgeRecord& e = content.edges[i];
+    if (!(e.u < e.v && e.v < n)) {
+      throwInputError("Roadmap: edge ", i, " has endpoints (", e.u, ", ", e.v,
+                      "); need u < v < region count ", n);
+    }
+    if (i > 0) {
+      const RegionEdgeRecord& p = content.edges[i - 1];
+      if (!(std::make_pair(p.u, p.v) < std::make_pair(e.u, e.v))) {
+        throwInputError("Roadmap: edge ", i, " is out of order or a duplicate");
+      }
+    }
+  }
+  map_ = std::move(content.map);
+  occupancy_bits_ = std::move(content.occupancy_bits);
+  decomposition_ = content.decomposition;
+  cover_ = content.cover;
+  has_grids_ = n == 0 || with_grids == n;
+  // Filled in place: Boost's adjacency_list has no move constructor.
+  graph_ = std::make_unique<RegionGraph>();
+  assignRegionGraph(n, content.edges, *graph_);
+  regions_ = std::move(content.regions);
+  writer_ = std::move(content.writer);
+}
+
+Roadmap::Roadmap(const Roadmap& other)
+    : map_(other.map_),
+      occupancy_bits_(other.occupancy_bits_),
+      decomposition_(other.decomposition_),
+      cover_(other.cover_),
+      regions_(other.regions_),
+      graph_(std::make_unique<RegionGraph>(*other.graph_)),
+      index_(other.index_),
+      components_(other.components_),
+      has_grids_(other.has_grids_),
+      writer_(other.writer_) {}
+
+Roadmap& Roadmap::operator=(const Roadmap& other) {
+  if (this != &other) *this = Roadmap(other);
+  return *this;
+}
+
+Roadmap::~Roadmap() = default;
+
+OccupancyGrid Roadmap::occupancyGrid() const {
+  const Vec3i& d = map_.frame.dims();
+  OccupancyGrid grid(d.x(), d.y(), d.z(), map_.frame.resolutionM(), map_.frame.cornerM());
+  for (std::size_t i = 0; i < grid.size(); ++i)
+    grid.set(i, isOccupied(i) ? kOccupied : kFree);
+  return grid;
+}
+
+std::vector<RegionEdgeRecord> Roadmap::edges() const {
+  std::vector<RegionEdgeRecord> out;
+  out.reserve(boost::num_edges(*graph_));
+  for (auto [it, end] = boost::edges(*graph_); it != end; ++it) {
+    auto u = static_cast<std::uint32_t>(boost::source(*it, *graph_));
+    auto v = static_cast<std::uint32_t>(boost::target(*it, *graph_));
+    if (u > v) std::swap(u, v);
+    out.push_back({u, v, (*graph_)[*it]});
+  }
+  std::sort(out.begin(), out.end(), [](const RegionEdgeRecord& a, const RegionEdgeRecord& b) {
+    return std::make_pair(a.u, a.v) < std::make_pair(b.u, b.v);
+  });
+  return out;
+}
+
+RoadmapContent Roadmap::content() const {
+  RoadmapContent c;
+  c.map = map_;
+  c.occupancy_bits = occupancy_bits_;
+  c.decomposition = decomposition_;
+  c.cover = cover_;
+  c.regions = regions_;
+  c.edges = edges();
+  c.writer = writer_;
+  return c;
+}
+
+}  // namespace voxroad

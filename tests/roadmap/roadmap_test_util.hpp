@@ -1,0 +1,28 @@
+// Roadmaps assembled by hand for tests: a map, some regions, some edges.
+#pragma once
+
+#include <utility>
+#include <vector>
+
+#include "voxroad/roadmap/roadmap.hpp"
+
+namespace voxroad::test {
+
+/// The roadmap of these regions and edges (sorted by (u, v), u < v) on `grid`.
+inline Roadmap assembleRoadmap(const OccupancyGrid& grid, std::vector<Region> regions = {},
+                               std::vector<RegionEdgeRecord> edges = {}) {
+  RoadmapContent content;
+  content.setMapFrom(grid);
+  content.regions = std::move(regions);
+  content.edges = std::move(edges);
+  return Roadmap(std::move(content));
+}
+
+/// The same roadmap with its regions replaced (edges kept).
+inline Roadmap withRegions(const Roadmap& roadmap, std::vector<Region> regions) {
+  RoadmapContent content = roadmap.content();
+  content.regions = std::move(regions);
+  return Roadmap(std::move(content));
+}
+
+}  // namespace voxroad::test
