@@ -12,10 +12,10 @@
 #include <mutex>
 #include <thread>
 
+#include "internal/huge_page_allocator.hpp"
 #include "internal/run_on_threads.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/grid/distance_transform.hpp"
-#include "voxroad/huge_page_allocator.hpp"
 
 namespace voxroad {
 

@@ -741,7 +741,7 @@ Region growRegion(const OccupancyGrid& grid, const Voxel& seed, const Decomposit
     throwInputError("growRegion: seed voxel (", seed.x, ", ", seed.y, ", ", seed.z,
                     ") is occupied");
   }
-  ConvexGridScratch::Impl& s = scratch.impl();
+  ConvexGridScratch::Impl& s = *scratch.impl_;
   s.prepare(grid);
   return Expander(grid, options, s).run(seed, stats);
 }

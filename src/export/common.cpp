@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "export/slice_layout.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/roadmap/roadmap.hpp"
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <sstream>
 
+#include "export/slice_layout.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/export/common.hpp"
 #include "voxroad/export/svg.hpp"

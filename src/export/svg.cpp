@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "export/slice_layout.hpp"
 #include "output_file.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/export/common.hpp"

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "lp_kernel.hpp"
+#include "geometry/lp_kernel.hpp"
 #include "voxroad/error.hpp"
 
 namespace voxroad {

@@ -1,7 +1,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "lp_kernel.hpp"
+#include "geometry/lp.hpp"
+#include "geometry/lp_kernel.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/geometry/hpolytope.hpp"
 

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <vector>
 
+#include "geometry/lp.hpp"
 #include "internal/small_buffer.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/geometry/hpolytope.hpp"

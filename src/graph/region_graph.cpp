@@ -9,7 +9,9 @@
 #include <optional>
 #include <utility>
 
+#include "graph/region_edges.hpp"
 #include "internal/disjoint_sets.hpp"
+#include "internal/huge_page_allocator.hpp"
 #include "internal/run_on_threads.hpp"
 #include "voxroad/error.hpp"
 
@@ -270,8 +272,41 @@ std::vector<RegionEdgeRecord> confirmPairs(
 
 }  // namespace
 
+// Hundreds of MB on large maps: huge pages make their first touch far cheaper.
+struct VoxelRegionIndex::Arrays {
+  HugePageVector<std::uint32_t> offsets32;
+  HugePageVector<std::uint64_t> offsets64;
+  HugePageVector<std::uint32_t> ids;
+};
+
+VoxelRegionIndex::VoxelRegionIndex() : arrays_(std::make_unique<Arrays>()) {}
+VoxelRegionIndex::VoxelRegionIndex(const VoxelRegionIndex& other)
+    : grid_voxels_(other.grid_voxels_),
+      wide_(other.wide_),
+      arrays_(std::make_unique<Arrays>(*other.arrays_)) {}
+VoxelRegionIndex& VoxelRegionIndex::operator=(const VoxelRegionIndex& other) {
+  if (this != &other) *this = VoxelRegionIndex(other);
+  return *this;
+}
+// A moved-from index is an empty one of no voxels.
+VoxelRegionIndex::VoxelRegionIndex(VoxelRegionIndex&& other) noexcept
+    : grid_voxels_(std::exchange(other.grid_voxels_, 0)),
+      wide_(std::exchange(other.wide_, false)),
+      arrays_(std::move(other.arrays_)) {}
+VoxelRegionIndex& VoxelRegionIndex::operator=(VoxelRegionIndex&& other) noexcept {
+  grid_voxels_ = std::exchange(other.grid_voxels_, 0);
+  wide_ = std::exchange(other.wide_, false);
+  arrays_ = std::move(other.arrays_);
+  return *this;
+}
+VoxelRegionIndex::~VoxelRegionIndex() = default;
+
+std::size_t VoxelRegionIndex::entries() const {
+  return arrays_ ? arrays_->ids.size() : 0;
+}
+
 VoxelRegionIndex::VoxelRegionIndex(const std::vector<Region>& regions, std::size_t grid_voxels)
-    : grid_voxels_(grid_voxels) {
+    : grid_voxels_(grid_voxels), arrays_(std::make_unique<Arrays>()) {
   VOXROAD_ASSERT(regions.size() < std::numeric_limits<std::uint32_t>::max(),
                  "too many regions for 32-bit region ids");
   std::size_t total = 0;
@@ -279,9 +314,9 @@ VoxelRegionIndex::VoxelRegionIndex(const std::vector<Region>& regions, std::size
     total += r.voxels.size();
   wide_ = total > std::numeric_limits<std::uint32_t>::max();
   if (wide_) {
-    fillIndex(regions, grid_voxels, offsets64_, ids_);
+    fillIndex(regions, grid_voxels, arrays_->offsets64, arrays_->ids);
   } else {
-    fillIndex(regions, grid_voxels, offsets32_, ids_);
+    fillIndex(regions, grid_voxels, arrays_->offsets32, arrays_->ids);
   }
 }
 
@@ -334,29 +369,33 @@ void VoxelRegionIndex::append(const std::vector<Region>& regions, std::size_t fi
   }
   if (added.empty()) return;
   std::sort(added.begin(), added.end());
-  if (!wide_ && ids_.size() + added.size() > std::numeric_limits<std::uint32_t>::max()) {
-    offsets64_.assign(offsets32_.begin(), offsets32_.end());  // the offsets outgrow 32 bits
-    offsets32_ = HugePageVector<std::uint32_t>();
+  if (!wide_ && arrays_->ids.size() + added.size() > std::numeric_limits<std::uint32_t>::max()) {
+    arrays_->offsets64.assign(arrays_->offsets32.begin(),
+                              arrays_->offsets32.end());  // the offsets outgrow 32 bits
+    arrays_->offsets32 = HugePageVector<std::uint32_t>();
     wide_ = true;
   }
   if (wide_) {
-    insertEntriesInPlace(offsets64_, ids_, added);
+    insertEntriesInPlace(arrays_->offsets64, arrays_->ids, added);
   } else {
-    insertEntriesInPlace(offsets32_, ids_, added);
+    insertEntriesInPlace(arrays_->offsets32, arrays_->ids, added);
   }
 }
 
 VoxelRegionIndex::Span VoxelRegionIndex::regionsAt(std::size_t linear) const {
   VOXROAD_ASSERT(linear < grid_voxels_, "voxel index outside the indexed map");
-  const std::size_t lo = wide_ ? static_cast<std::size_t>(offsets64_[linear]) : offsets32_[linear];
-  const std::size_t hi =
-      wide_ ? static_cast<std::size_t>(offsets64_[linear + 1]) : offsets32_[linear + 1];
-  return Span{ids_.data() + lo, hi - lo};
+  const std::size_t lo =
+      wide_ ? static_cast<std::size_t>(arrays_->offsets64[linear]) : arrays_->offsets32[linear];
+  const std::size_t hi = wide_ ? static_cast<std::size_t>(arrays_->offsets64[linear + 1])
+                               : arrays_->offsets32[linear + 1];
+  return Span{arrays_->ids.data() + lo, hi - lo};
 }
 
 std::size_t VoxelRegionIndex::memoryBytes() const {
-  return offsets32_.size() * sizeof(std::uint32_t) + offsets64_.size() * sizeof(std::uint64_t) +
-         ids_.size() * sizeof(std::uint32_t);
+  if (!arrays_) return 0;
+  return arrays_->offsets32.size() * sizeof(std::uint32_t) +
+         arrays_->offsets64.size() * sizeof(std::uint64_t) +
+         arrays_->ids.size() * sizeof(std::uint32_t);
 }
 
 void GraphOptions::validate() const {
@@ -367,26 +406,10 @@ void GraphOptions::validate() const {
   if (threads < 1) throwInputError("GraphOptions.threads must be >= 1, got ", threads);
 }
 
-RegionGraph buildRegionGraph(const OccupancyGrid& grid, const std::vector<Region>& regions,
-                             const GraphOptions& options, GraphStats* stats) {
-  options.validate();
-  const auto start = std::chrono::steady_clock::now();
-  const VoxelRegionIndex index(regions, grid.size());
-  const double index_ms = msSince(start);
-  RegionGraph graph = buildRegionGraph(grid, regions, index, options, stats);
-  if (stats) {
-    stats->index_ms = index_ms;
-    stats->graph_ms = msSince(start);
-  }
-  return graph;
-}
-
 std::vector<RegionEdgeRecord> confirmedEdges(const OccupancyGrid& grid,
                                              const std::vector<Region>& regions,
-                                             const VoxelRegionIndex& index,
                                              const GraphOptions& options, GraphStats* stats) {
   options.validate();
-  VOXROAD_ASSERT(index.gridVoxels() == grid.size(), "index built for a different map");
   const auto start = std::chrono::steady_clock::now();
   const auto pairs = candidatePairs(grid, regions);
   std::vector<RegionEdgeRecord> edges = confirmPairs(regions, pairs, options);
@@ -394,7 +417,6 @@ std::vector<RegionEdgeRecord> confirmedEdges(const OccupancyGrid& grid,
     stats->candidate_pairs = static_cast<std::int64_t>(pairs.size());
     stats->confirmed_edges = static_cast<std::int64_t>(edges.size());
     stats->rejected_pairs = stats->candidate_pairs - stats->confirmed_edges;
-    stats->index_ms = 0.0;
     stats->graph_ms = msSince(start);
   }
   return edges;
@@ -473,11 +495,10 @@ void assignRegionGraph(std::size_t region_count, const std::vector<RegionEdgeRec
 }
 
 RegionGraph buildRegionGraph(const OccupancyGrid& grid, const std::vector<Region>& regions,
-                             const VoxelRegionIndex& index, const GraphOptions& options,
-                             GraphStats* stats) {
+                             const GraphOptions& options, GraphStats* stats) {
   const auto start = std::chrono::steady_clock::now();
   RegionGraph graph =
-      makeRegionGraph(regions.size(), confirmedEdges(grid, regions, index, options, stats));
+      makeRegionGraph(regions.size(), confirmedEdges(grid, regions, options, stats));
   if (stats) stats->graph_ms = msSince(start);
   return graph;
 }

@@ -7,14 +7,15 @@
 #include <optional>
 #include <utility>
 
+#include "graph/region_edges.hpp"
 #include "internal/disjoint_sets.hpp"
+#include "internal/huge_page_allocator.hpp"
 #include "internal/run_on_threads.hpp"
 #include "roadmap/roadmap_access.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/grid/distance_transform.hpp"
 #include "voxroad/grid/free_components.hpp"
 #include "voxroad/grid/robot_body.hpp"
-#include "voxroad/huge_page_allocator.hpp"
 
 namespace voxroad {
 
@@ -302,7 +303,7 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
   t0 = std::chrono::steady_clock::now();
   VoxelRegionIndex index(regions, grid.size());
   std::vector<RegionEdgeRecord>& edges = content.edges;
-  edges = confirmedEdges(grid, regions, index, options.graph, &s.graph);
+  edges = confirmedEdges(grid, regions, options.graph, &s.graph);
   ComponentLabels components = connectedComponents(regions.size(), edges);
   s.graph_ms = msSince(t0);
 

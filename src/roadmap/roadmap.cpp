@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <utility>
 
+#include "graph/region_edges.hpp"
+
 namespace voxroad {
 
 void RoadmapContent::setMapFrom(const OccupancyGrid& grid) {

@@ -10,8 +10,8 @@
 #include <utility>
 
 #include "internal/atomic_file.hpp"
+#include "internal/huge_page_allocator.hpp"
 #include "voxroad/error.hpp"
-#include "voxroad/huge_page_allocator.hpp"
 #include "voxroad/version.hpp"
 
 namespace voxroad {

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "export/export_test_util.hpp"
+#include "export/slice_layout.hpp"
 #include "test_util.hpp"
 #include "voxroad/export/svg.hpp"
 

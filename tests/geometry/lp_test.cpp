@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "geometry/brute_force.hpp"
+#include "geometry/lp.hpp"
 #include "voxroad/geometry/hpolytope.hpp"
 
 namespace voxroad {

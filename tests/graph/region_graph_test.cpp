@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "graph/graph_test_maps.hpp"
+#include "graph/region_edges.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/graph/region_graph.hpp"
 #include "voxroad/graph/region_locator.hpp"
@@ -296,7 +297,7 @@ TEST_P(RegionGraphTest, EdgeListFunctionsAgreeWithTheGraph) {
   // Components from the edge list equal those of the Boost graph, and appending the edges of
   // the last regions to the edge list of the others gives the full edge list.
   const VoxelRegionIndex index(regions_, grid_.size());
-  const std::vector<RegionEdgeRecord> all = confirmedEdges(grid_, regions_, index);
+  const std::vector<RegionEdgeRecord> all = confirmedEdges(grid_, regions_);
   const ComponentLabels from_graph = connectedComponents(makeRegionGraph(regions_.size(), all));
   const ComponentLabels from_edges = connectedComponents(regions_.size(), all);
   EXPECT_EQ(from_edges.count, from_graph.count);
@@ -324,8 +325,7 @@ TEST_P(RegionGraphTest, EdgeListFunctionsAgreeWithTheGraph) {
 TEST_P(RegionGraphTest, AssignReplacesAGraphInPlace) {
   // assignRegionGraph over a graph that already holds other vertices and edges leaves exactly
   // the graph makeRegionGraph builds: same vertices, same edges in the same order.
-  const VoxelRegionIndex index(regions_, grid_.size());
-  const std::vector<RegionEdgeRecord> all = confirmedEdges(grid_, regions_, index);
+  const std::vector<RegionEdgeRecord> all = confirmedEdges(grid_, regions_);
   ASSERT_FALSE(all.empty());
   const RegionGraph expected = makeRegionGraph(regions_.size(), all);
   const auto extra = static_cast<std::uint32_t>(regions_.size() + 3);

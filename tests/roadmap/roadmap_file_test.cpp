@@ -46,7 +46,7 @@ Roadmap makeRoadmap() {
   cover.centre_coverage_goal = 0.99;
   rm.cover = cover;
   rm.regions = test::graphTestRegions(grid, 7, 70);
-  rm.edges = confirmedEdges(grid, rm.regions, VoxelRegionIndex(rm.regions, grid.size()));
+  rm.edges = confirmedEdges(grid, rm.regions);
   return Roadmap(std::move(rm));
 }
 

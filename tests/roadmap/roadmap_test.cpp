@@ -21,8 +21,7 @@ RoadmapContent randomContent() {
   RoadmapContent content;
   content.setMapFrom(grid);
   content.regions = test::graphTestRegions(grid, 3, 40);
-  content.edges =
-      confirmedEdges(grid, content.regions, VoxelRegionIndex(content.regions, grid.size()));
+  content.edges = confirmedEdges(grid, content.regions);
   return content;
 }
 

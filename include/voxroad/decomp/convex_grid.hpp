@@ -81,9 +81,11 @@ class ConvexGridScratch {
   ConvexGridScratch& operator=(ConvexGridScratch&&) noexcept;
 
   struct Impl;
-  Impl& impl() { return *impl_; }
 
  private:
+  friend Region growRegion(const OccupancyGrid& grid, const Voxel& seed,
+                           const DecompositionOptions& options, ConvexGridScratch& scratch,
+                           ExpansionStats* stats);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -1,9 +1,10 @@
 /// @file
 /// The region graph: one vertex per region, one edge per pair of regions whose polytopes
-/// intersect with interior, plus the voxel -> region index that finds the candidate pairs and
-/// answers point-location queries.
+/// intersect with interior, plus the voxel -> region index that point location
+/// (region_locator.hpp) and the connectivity bridges use.
 ///
-/// Candidate pairs are the pairs of regions whose convex grids share a voxel. This candidate set
+/// Candidate pairs are the pairs of regions whose convex grids share a voxel, found by a sweep
+/// over the regions' boxes and a bit test of their voxels (not through the index). This set
 /// is complete: every polytope lies in the union of its own convex grid's closed voxel boxes
 /// (the safety contract of growRegion), so two polytopes whose intersection contains a ball
 /// also have convex grids sharing a voxel. Voxel sharing is not sufficient (benchmarks.md §2:
@@ -15,13 +16,13 @@
 #include <boost/graph/adjacency_list.hpp>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "voxroad/decomp/region.hpp"
 #include "voxroad/geometry/hpolytope.hpp"
 #include "voxroad/grid/occupancy_grid.hpp"
-#include "voxroad/huge_page_allocator.hpp"
 
 namespace voxroad {
 
@@ -41,7 +42,7 @@ class VoxelRegionIndex {
     std::uint32_t operator[](std::size_t i) const { return data[i]; }
   };
 
-  VoxelRegionIndex() = default;
+  VoxelRegionIndex();
   /// Builds the index of `regions` on a map of `grid_voxels` voxels. Every region voxel must be
   /// below grid_voxels and the number of regions must fit 32 bits (assertions: both hold for
   /// regions produced by growRegion on that map).
@@ -58,17 +59,21 @@ class VoxelRegionIndex {
   /// Number of map voxels the index was built for.
   std::size_t gridVoxels() const { return grid_voxels_; }
   /// Total number of (region, voxel) pairs.
-  std::size_t entries() const { return ids_.size(); }
+  std::size_t entries() const;
   /// Bytes used by the index arrays.
   std::size_t memoryBytes() const;
 
+  VoxelRegionIndex(const VoxelRegionIndex& other);
+  VoxelRegionIndex& operator=(const VoxelRegionIndex& other);
+  VoxelRegionIndex(VoxelRegionIndex&&) noexcept;
+  VoxelRegionIndex& operator=(VoxelRegionIndex&&) noexcept;
+  ~VoxelRegionIndex();
+
  private:
+  struct Arrays;  // the CSR arrays, in huge pages (src/graph/region_graph.cpp)
   std::size_t grid_voxels_ = 0;
-  bool wide_ = false;  ///< offsets64_ in use instead of offsets32_
-  // Hundreds of MB on large maps: huge pages make their first touch far cheaper.
-  HugePageVector<std::uint32_t> offsets32_;
-  HugePageVector<std::uint64_t> offsets64_;
-  HugePageVector<std::uint32_t> ids_;
+  bool wide_ = false;  ///< 64-bit offsets in use instead of 32-bit ones
+  std::unique_ptr<Arrays> arrays_;
 };
 
 /// Vertex property: the id (index into the region vector) of the vertex's region.
@@ -106,7 +111,6 @@ struct GraphStats {
   std::int64_t candidate_pairs = 0;  ///< region pairs sharing at least one convex-grid voxel
   std::int64_t confirmed_edges = 0;  ///< candidates whose polytopes intersect with interior
   std::int64_t rejected_pairs = 0;   ///< candidates that do not
-  double index_ms = 0.0;             ///< time building the voxel index (0 if one was given)
   double graph_ms = 0.0;             ///< total wall time of the call, index included
 };
 
@@ -117,41 +121,18 @@ struct RegionEdgeRecord {
   RegionEdge edge;
 };
 
-/// The confirmed edges of the region graph of `regions` on `grid`, sorted by (u, v): what
-/// buildRegionGraph puts into the graph, without building it (the roadmap builder repairs
-/// connectivity on this list and builds the Boost graph once).
+/// The edges of the region graph of `regions` on `grid`, sorted by (u, v) with u < v: what
+/// buildRegionGraph puts into the graph, as the list a RoadmapContent takes.
 /// @throws InputError if the options are invalid.
 std::vector<RegionEdgeRecord> confirmedEdges(const OccupancyGrid& grid,
                                              const std::vector<Region>& regions,
-                                             const VoxelRegionIndex& index,
                                              const GraphOptions& options = {},
                                              GraphStats* stats = nullptr);
 
-/// Adds to `edges` (sorted by (u, v), the edges among regions [0, first_new)) the confirmed
-/// edges of regions first_new.. (candidates from `index`, which covers all of `regions`),
-/// keeping the list sorted; stats counts the new candidates.
-void appendEdgesOf(const std::vector<Region>& regions, const VoxelRegionIndex& index,
-                   std::size_t first_new, const GraphOptions& options,
-                   std::vector<RegionEdgeRecord>& edges, GraphStats* stats = nullptr);
-
-/// The region graph with `region_count` vertices and these edges, added in their order.
-RegionGraph makeRegionGraph(std::size_t region_count, const std::vector<RegionEdgeRecord>& edges);
-
-/// Replaces the content of `graph` by makeRegionGraph(region_count, edges), in place. Boost's
-/// adjacency_list has no move assignment: `graph = makeRegionGraph(...)` copies the whole graph.
-void assignRegionGraph(std::size_t region_count, const std::vector<RegionEdgeRecord>& edges,
-                       RegionGraph& graph);
-
-/// Builds the region graph of `regions` (grown on `grid`), building its own voxel index.
+/// Builds the region graph of `regions` (grown on `grid`).
 /// @throws InputError if the options are invalid.
 RegionGraph buildRegionGraph(const OccupancyGrid& grid, const std::vector<Region>& regions,
                              const GraphOptions& options = {}, GraphStats* stats = nullptr);
-
-/// Same, with a prebuilt index of `regions` on `grid`.
-/// @throws InputError if the options are invalid.
-RegionGraph buildRegionGraph(const OccupancyGrid& grid, const std::vector<Region>& regions,
-                             const VoxelRegionIndex& index, const GraphOptions& options = {},
-                             GraphStats* stats = nullptr);
 
 /// Connected components of a region graph.
 struct ComponentLabels {

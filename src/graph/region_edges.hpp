@@ -1,0 +1,27 @@
+// Internal: the edge list behind the region graph, for the builder (connectivity bridges) and
+// Roadmap (the graph built once, in place).
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "voxroad/graph/region_graph.hpp"
+
+namespace voxroad {
+
+/// Adds to `edges` (sorted by (u, v), the edges among regions [0, first_new)) the confirmed
+/// edges of regions first_new.. (candidates from `index`, which covers all of `regions`),
+/// keeping the list sorted; stats counts the new candidates.
+void appendEdgesOf(const std::vector<Region>& regions, const VoxelRegionIndex& index,
+                   std::size_t first_new, const GraphOptions& options,
+                   std::vector<RegionEdgeRecord>& edges, GraphStats* stats = nullptr);
+
+/// The region graph with `region_count` vertices and these edges, added in their order.
+RegionGraph makeRegionGraph(std::size_t region_count, const std::vector<RegionEdgeRecord>& edges);
+
+/// Replaces the content of `graph` by makeRegionGraph(region_count, edges), in place. Boost's
+/// adjacency_list has no move assignment: `graph = makeRegionGraph(...)` copies the whole graph.
+void assignRegionGraph(std::size_t region_count, const std::vector<RegionEdgeRecord>& edges,
+                       RegionGraph& graph);
+
+}  // namespace voxroad
