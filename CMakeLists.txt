@@ -93,6 +93,7 @@ add_library(voxroad_io
   src/io/floorplan.cpp
   src/io/movingai.cpp
   src/io/png_writer.cpp
+  src/io/read_map.cpp
 )
 add_library(voxroad::io ALIAS voxroad_io)
 set_target_properties(voxroad_io PROPERTIES EXPORT_NAME io OUTPUT_NAME voxroad_io
@@ -101,6 +102,20 @@ target_link_libraries(voxroad_io PUBLIC voxroad_core PRIVATE ZLIB::ZLIB PNG::PNG
                                         $<BUILD_INTERFACE:voxroad_internal>)
 
 include(cmake/optional_backends.cmake)
+
+# ---- voxroad::maps: readMap over every reader this build has ----
+add_library(voxroad_maps src/io/linked_readers.cpp)
+add_library(voxroad::maps ALIAS voxroad_maps)
+set_target_properties(voxroad_maps PROPERTIES EXPORT_NAME maps OUTPUT_NAME voxroad_maps
+                                              POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(voxroad_maps PUBLIC voxroad_io PRIVATE $<BUILD_INTERFACE:voxroad_internal>)
+foreach(backend io_octomap io_pcl io_mesh)
+  if(TARGET voxroad_${backend})
+    string(TOUPPER ${backend} upper)
+    target_link_libraries(voxroad_maps PUBLIC voxroad_${backend})
+    target_compile_definitions(voxroad_maps PRIVATE VOXROAD_HAVE_${upper}=1)
+  endif()
+endforeach()
 include(cmake/export_target.cmake)
 include(cmake/ompl_target.cmake)
 
@@ -114,7 +129,8 @@ endif()
 
 # ---- install and package config: find_package(voxroad) ----
 include(CMakePackageConfigHelpers)
-install(TARGETS voxroad_core voxroad_roadmap voxroad_plan voxroad_io EXPORT voxroadTargets
+install(TARGETS voxroad_core voxroad_roadmap voxroad_plan voxroad_io voxroad_maps
+  EXPORT voxroadTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

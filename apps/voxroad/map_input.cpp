@@ -20,40 +20,41 @@
 #include "tool_modules.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/grid/forest_generator.hpp"
-#include "voxroad/io/floorplan.hpp"
-#include "voxroad/io/movingai.hpp"
-#include "voxroad/io/nrrd.hpp"
-#if VOXROAD_HAVE_IO_OCTOMAP
-#include "voxroad/io/octomap_reader.hpp"
-#endif
-#if VOXROAD_HAVE_IO_PCL
-#include "voxroad/io/pointcloud_reader.hpp"
-#endif
-#if VOXROAD_HAVE_IO_MESH
-#include "voxroad/io/mesh_reader.hpp"
-#endif
+#include "voxroad/io/read_map.hpp"
 
 namespace voxroad::cli {
 
 namespace {
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
+// The format of a map file: --format, else the extension; "" when neither names one.
+std::string formatOf(const MapArgs& args) {
+  if (!args.format.empty()) {
+    const std::optional<MapFormat> f = parseMapFormat(args.format);
+    return f ? toString(*f) : args.format;
+  }
+  const std::optional<MapFormat> f = mapFormatOfPath(args.path);
+  return f ? toString(*f) : "";
 }
 
-// The format of a map file: --format, else the extension.
-std::string formatOf(const MapArgs& args) {
-  if (!args.format.empty()) return lower(args.format);
-  const std::string ext = lower(std::filesystem::path(args.path).extension().string());
-  if (ext == ".nrrd" || ext == ".nhdr") return "nrrd";
-  if (ext == ".yaml" || ext == ".yml" || ext == ".pgm" || ext == ".png") return "floorplan";
-  if (ext == ".3dmap") return "movingai";
-  if (ext == ".bt" || ext == ".ot") return "octomap";
-  if (ext == ".pcd" || ext == ".ply") return "pointcloud";
-  if (ext == ".dae" || ext == ".obj" || ext == ".stl") return "mesh";
-  return ext;
+// The optional readers, each through its module (loaded on first use).
+OptionalMapReaders moduleReaders() {
+  OptionalMapReaders readers;
+#if VOXROAD_HAVE_IO_OCTOMAP
+  readers.octomap = [](const std::string& path, const OctomapOptions& o) {
+    return readThroughModule(VOXROAD_MODULE_FILE_IO_OCTOMAP, "voxroad_read_octomap_v1", path, o);
+  };
+#endif
+#if VOXROAD_HAVE_IO_PCL
+  readers.point_cloud = [](const std::string& path, const PointCloudOptions& o) {
+    return readThroughModule(VOXROAD_MODULE_FILE_IO_PCL, "voxroad_read_point_cloud_v1", path, o);
+  };
+#endif
+#if VOXROAD_HAVE_IO_MESH
+  readers.mesh = [](const std::string& path, const MeshOptions& o) {
+    return readThroughModule(VOXROAD_MODULE_FILE_IO_MESH, "voxroad_read_mesh_v1", path, o);
+  };
+#endif
+  return readers;
 }
 
 }  // namespace
@@ -102,7 +103,7 @@ void addMapReadOptions(CLI::App& cmd, MapArgs& args) {
   cmd.add_option(
       "--resolution", args.resolution_m,
       "Voxel size (m): point clouds, meshes, bare floor-plan images, MovingAI maps (default "
-      "1); floor-plan yaml: resample the plan (any occupied pixel occupies its cell)");
+      "1); floor-plan yaml, OctoMap: resample the map (any occupied cell occupies its voxel)");
   cmd.add_option("--height", args.height_m, "Floor plans: extrusion height (m)")
       ->capture_default_str();
   cmd.add_flag("--no-floor", args.no_floor, "Floor plans: leave the bottom layer free");
@@ -123,6 +124,29 @@ void addMapReadOptions(CLI::App& cmd, MapArgs& args) {
   cmd.add_flag("--fill", args.fill, "Meshes: also occupy the inside of closed parts");
 }
 
+namespace {
+
+// The library's read options for the command line's (checked by checkMapArgs).
+MapReadOptions readOptionsOf(const MapArgs& args) {
+  MapReadOptions o;
+  if (!args.format.empty()) o.format = parseMapFormat(args.format);
+  o.resolution_m = args.resolution_m;
+  o.unknown = unknownPolicy(args.unknown);
+  o.crop_m = cropBox(args);
+  o.floorplan_height_m = args.height_m;
+  o.floorplan_floor = !args.no_floor;
+  o.floorplan_ceiling = !args.no_ceiling;
+  // A default margin (bench commands set one) applies to MovingAI maps only.
+  if (formatOf(args) == "movingai") o.movingai_margin_voxels = args.crop_margin_voxels;
+  o.movingai_max_voxels = args.max_voxels;
+  o.mesh_fill_closed = args.fill;
+  return o;
+}
+
+}  // namespace
+
+// The checks that name the command line's flags come first; checkMapRead does the rest (the
+// format, its reader) in the library's words.
 void checkMapArgs(const MapArgs& args) {
   unknownPolicy(args.unknown);
   cropBox(args);
@@ -131,6 +155,10 @@ void checkMapArgs(const MapArgs& args) {
   }
   if (!(std::isfinite(args.height_m) && args.height_m > 0.0)) {
     throwInputError("--height: expected a positive number of metres, got ", args.height_m);
+  }
+  if (!args.format.empty() && !parseMapFormat(args.format)) {
+    throwInputError("--format: unknown format '", args.format,
+                    "' (nrrd | floorplan | movingai | octomap | pointcloud | mesh)");
   }
   if (args.path.empty()) return;
   const std::string format = formatOf(args);
@@ -148,40 +176,27 @@ void checkMapArgs(const MapArgs& args) {
                     "' is a ", format, " map",
                     format == "movingai" ? " (--crop-margin N crops it)" : "");
   }
-  if (format == "nrrd" || format == "movingai") return;
+  if (args.fill && format != "mesh") {
+    throwInputError("--fill: only meshes use it; '", args.path, "' is a ", format, " map");
+  }
+  if (has_resolution && format == "nrrd") {
+    throwInputError("--resolution: an NRRD file gives its own voxel size; '", args.path,
+                    "' is one");
+  }
   if (format == "floorplan") {
-    const std::string ext = lower(std::filesystem::path(args.path).extension().string());
+    std::string ext = std::filesystem::path(args.path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (ext != ".yaml" && ext != ".yml" && !has_resolution) {
       throwInputError("map '", args.path,
                       "': a bare floor-plan image needs --resolution (m); a yaml file gives it");
     }
-    return;
   }
-  if (format == "octomap") {
-#if !VOXROAD_HAVE_IO_OCTOMAP
-    throwInputError("map '", args.path, "': this build has no OctoMap reader");
-#endif
-    return;
+  if ((format == "pointcloud" || format == "mesh") && !has_resolution) {
+    throwInputError("map '", args.path, "': a ", format == "mesh" ? "mesh" : "point cloud",
+                    " needs --resolution (m)");
   }
-  if (format == "pointcloud") {
-#if !VOXROAD_HAVE_IO_PCL
-    throwInputError("map '", args.path, "': this build has no point-cloud reader");
-#endif
-    if (!has_resolution) {
-      throwInputError("map '", args.path, "': a point cloud needs --resolution (m)");
-    }
-    return;
-  }
-  if (format == "mesh") {
-#if !VOXROAD_HAVE_IO_MESH
-    throwInputError("map '", args.path, "': this build has no mesh reader");
-#endif
-    if (!has_resolution) throwInputError("map '", args.path, "': a mesh needs --resolution (m)");
-    return;
-  }
-  throwInputError("map '", args.path, "': unsupported format '", format,
-                  "' (supported: nrrd, floorplan (.yaml, .pgm, .png), movingai (.3dmap), "
-                  "octomap (.bt, .ot), pointcloud (.pcd, .ply), mesh (.dae, .obj, .stl))");
+  checkMapRead(args.path, readOptionsOf(args), moduleReaders());
 }
 
 OccupancyGrid loadMap(const MapArgs& args) {
@@ -191,61 +206,11 @@ OccupancyGrid loadMap(const MapArgs& args) {
     return generateForest(forest);
   }
   checkMapArgs(args);
-  const std::string format = formatOf(args);
-  if (format == "nrrd") return readNrrd(args.path);
-  if (format == "floorplan") {
-    FloorplanOptions o;
-    o.height_m = args.height_m;
-    o.floor = !args.no_floor;
-    o.ceiling = !args.no_ceiling;
-    o.resolution_m = args.resolution_m;
-    o.unknown = unknownPolicy(args.unknown);
-    return readFloorplan(args.path, o);
-  }
-  if (format == "movingai") {
-    MovingAiOptions o;
-    if (args.resolution_m > 0.0) o.resolution_m = args.resolution_m;
-    o.margin_voxels = args.crop_margin_voxels;
-    o.max_voxels = args.max_voxels;
-    return readMovingAiMap(args.path, o);
-  }
-  if (format == "octomap") {
-#if VOXROAD_HAVE_IO_OCTOMAP
-    OctomapOptions o;
-    o.unknown = unknownPolicy(args.unknown);
-    o.crop_m = cropBox(args);
-    return readThroughModule(VOXROAD_MODULE_FILE_IO_OCTOMAP, "voxroad_read_octomap_v1", args.path,
-                             o);
-#endif
-  }
-  if (format == "pointcloud") {
-#if VOXROAD_HAVE_IO_PCL
-    PointCloudOptions o;
-    o.resolution_m = args.resolution_m;
-    o.crop_m = cropBox(args);
-    return readThroughModule(VOXROAD_MODULE_FILE_IO_PCL, "voxroad_read_point_cloud_v1", args.path,
-                             o);
-#endif
-  }
-  if (format == "mesh") {
-#if VOXROAD_HAVE_IO_MESH
-    MeshOptions o;
-    o.resolution_m = args.resolution_m;
-    o.crop_m = cropBox(args);
-    o.fill_closed = args.fill;
-    return readThroughModule(VOXROAD_MODULE_FILE_IO_MESH, "voxroad_read_mesh_v1", args.path, o);
-#endif
-  }
-  VOXROAD_ASSERT(false, "checkMapArgs accepts only formats loadMap reads");
-  std::abort();
+  return readMapWith(args.path, readOptionsOf(args), moduleReaders());
 }
 
 bool isMapFile(const std::string& path) {
-  MapArgs a;
-  a.path = path;
-  const std::string f = formatOf(a);
-  return f == "nrrd" || f == "floorplan" || f == "movingai" || f == "octomap" ||
-         f == "pointcloud" || f == "mesh";
+  return mapFormatOfPath(path).has_value();
 }
 
 std::string mapName(const MapArgs& args) {

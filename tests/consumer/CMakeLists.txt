@@ -7,4 +7,4 @@ find_package(voxroad REQUIRED)
 message(STATUS "voxroad_consumer: found voxroad ${voxroad_VERSION} in ${voxroad_DIR}")
 
 add_executable(voxroad_consumer main.cpp)
-target_link_libraries(voxroad_consumer PRIVATE voxroad::roadmap voxroad::plan voxroad::io voxroad::export)
+target_link_libraries(voxroad_consumer PRIVATE voxroad::roadmap voxroad::plan voxroad::maps voxroad::export)

@@ -1,11 +1,12 @@
-// The whole pipeline through the installed package (tests/consumer/CMakeLists.txt): write and
-// read a map, build a roadmap for a sphere robot, save and load it, plan, export for Drake.
-// The README's "Using the library from CMake" shows this program's linking.
+// The whole pipeline through the installed package (tests/consumer/CMakeLists.txt): write a map
+// and read it back with readMap, build a roadmap for a sphere robot, save and load it, plan, export
+// for Drake. The README's "Using the library from CMake" shows this program's linking.
 #include <iostream>
 #include <string>
 
 #include "voxroad/export/drake.hpp"
 #include "voxroad/io/nrrd.hpp"
+#include "voxroad/io/read_map.hpp"
 #include "voxroad/plan/roadmap_query.hpp"
 #include "voxroad/roadmap/build_roadmap.hpp"
 #include "voxroad/roadmap/roadmap_file.hpp"
@@ -18,7 +19,7 @@ int main(int argc, char** argv) {
     for (int y = 0; y < 10; ++y)
       if (y < 3 || y > 7 || z > 7) grid.set(voxroad::Voxel{20, y, z}, voxroad::kOccupied);
   voxroad::writeNrrd(grid, dir + "/rooms.nrrd");
-  const voxroad::OccupancyGrid map = voxroad::readNrrd(dir + "/rooms.nrrd");
+  const voxroad::OccupancyGrid map = voxroad::readMap(dir + "/rooms.nrrd");
 
   voxroad::RoadmapOptions options;
   options.robot = voxroad::RobotBody::sphere(0.1);

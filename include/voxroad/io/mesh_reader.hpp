@@ -11,23 +11,9 @@
 
 #include "voxroad/geometry/hpolytope.hpp"
 #include "voxroad/grid/occupancy_grid.hpp"
+#include "voxroad/io/reader_options.hpp"
 
 namespace voxroad {
-
-/// Options of readMesh.
-struct MeshOptions {
-  /// Voxel size in metres; required (must be positive and finite, the default 0 is rejected).
-  double resolution_m = 0.0;
-  /// Crop box (closed, world metres, after unit scale and up-axis conversion). Triangles that do
-  /// not touch it are dropped (e.g. stray geometry far from a building); the map box is clipped
-  /// to it.
-  std::optional<AlignedBox> crop_m;
-  /// Also occupy the inside of closed parts: free space is flood-filled (6-connected) from the
-  /// free voxels of the grid boundary; free voxels it does not reach become occupied.
-  bool fill_closed = false;
-  /// Free margin added on every side of the map box (metres, >= 0).
-  double padding_m = 0.0;
-};
 
 /// What readMesh found (optional out-parameter).
 struct MeshStats {

@@ -11,24 +11,9 @@
 
 #include "voxroad/geometry/hpolytope.hpp"
 #include "voxroad/grid/occupancy_grid.hpp"
-#include "voxroad/io/floorplan.hpp"  // UnknownPolicy (shared by the map readers)
+#include "voxroad/io/reader_options.hpp"
 
 namespace voxroad {
-
-/// Options of readOctomap.
-struct OctomapOptions {
-  /// Treatment of space that no leaf of the tree covers (unknown space).
-  UnknownPolicy unknown = UnknownPolicy::kOccupied;
-  /// Map box in world metres. Unset: the bounding box of the tree's leaves (every known leaf,
-  /// free or occupied, with its full extent). With the tree's resolution the box is widened
-  /// outwards to the tree's voxel boundaries; space of the box outside the tree is unknown.
-  std::optional<AlignedBox> crop_m;
-  /// Voxel size of the grid. 0: the tree's resolution (each grid voxel is one tree voxel,
-  /// exact). Other values resample conservatively: a voxel is occupied if it overlaps an
-  /// occupied tree voxel, else unknown (per `unknown`) if it overlaps an unknown one, else free;
-  /// the grid's corner is then the box's lower corner.
-  double resolution_m = 0.0;
-};
 
 /// What readOctomap found (optional out-parameter).
 struct OctomapStats {

@@ -11,18 +11,9 @@
 
 #include "voxroad/geometry/hpolytope.hpp"
 #include "voxroad/grid/occupancy_grid.hpp"
+#include "voxroad/io/reader_options.hpp"
 
 namespace voxroad {
-
-/// Options of readPointCloud.
-struct PointCloudOptions {
-  /// Voxel size in metres; required (must be positive and finite, the default 0 is rejected).
-  double resolution_m = 0.0;
-  /// Points outside this box (closed, world metres) are dropped before the map box is computed.
-  std::optional<AlignedBox> crop_m;
-  /// Free margin added on every side of the points' bounding box (metres, >= 0).
-  double padding_m = 0.0;
-};
 
 /// What readPointCloud found (optional out-parameter).
 struct PointCloudStats {
