@@ -79,6 +79,7 @@ target_link_libraries(voxroad_roadmap PUBLIC voxroad_core Boost::headers
 # ---- voxroad::plan: queries on a roadmap (end points, region search, refinement; no OMPL) ----
 add_library(voxroad_plan
   src/plan/segment_check.cpp
+  src/plan/query_ends.cpp
   src/plan/roadmap_query.cpp
 )
 add_library(voxroad::plan ALIAS voxroad_plan)

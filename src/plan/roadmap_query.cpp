@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "internal/small_buffer.hpp"
+#include "plan/query_ends.hpp"
 #include "plan/refine_waypoints.hpp"
 #include "voxroad/error.hpp"
 
@@ -410,31 +411,6 @@ int refine(const PackedRows& packed, const std::vector<int>& sequence, const Vec
   return sweeps;
 }
 
-/// A located query end: the regions containing it, or, when it lies in none, the regions it
-/// is joined to by a free straight segment.
-struct End {
-  PlanStatus status = PlanStatus::kSolved;
-  std::vector<int> regions;
-  /// Per region: where the path enters (start) or leaves (goal) it — the end itself, or the
-  /// joining segment's end on the region's boundary.
-  std::vector<Vec3> points;
-  bool joined = false;  ///< the end lies in no region; points are joined to it
-};
-
-/// First point of the segment p -> c (c inside `poly`) that lies in `poly`, nudged a
-/// millionth of the segment inside; c when the clip is degenerate.
-Vec3 entryPoint(const HPolytope& poly, const Vec3& p, const Vec3& c) {
-  const Vec3 d = c - p;
-  double lo = 0.0;
-  for (int i = 0; i < poly.rows(); ++i) {
-    const Vec3 n = poly.A().row(i).transpose();
-    const double nd = n.dot(d);
-    if (nd < 0.0) lo = std::max(lo, (poly.b()[i] - n.dot(p)) / nd);
-  }
-  const Vec3 x = p + std::min(1.0, lo + 1e-6) * d;
-  return poly.contains(x) ? x : c;
-}
-
 }  // namespace
 
 void PlannerOptions::validate() const {
@@ -681,43 +657,11 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
   const Roadmap& rm = roadmap_;
   const double tol = std::min(options.locate_tolerance_m, 0.24 * rm.frame().resolutionM());
 
-  const auto locateEnd = [&](const Vec3& p, bool is_start) {
-    End end;
-    const std::optional<std::size_t> voxel = rm.frame().linearAt(p);
-    if (!voxel) {
-      end.status = is_start ? PlanStatus::kStartOutside : PlanStatus::kGoalOutside;
-      return end;
-    }
-    if (!checker_.pointIsFree(p)) {
-      end.status = is_start ? PlanStatus::kStartOccupied : PlanStatus::kGoalOccupied;
-      return end;
-    }
-    end.regions = impl_->locate(p, tol);
-    if (!end.regions.empty()) {
-      end.points.assign(end.regions.size(), p);
-      return end;
-    }
-    // Free but in no polytope: join it to every region of its voxel's convex grids whose
-    // boundary it sees by a free straight segment (towards the region's interior point).
-    for (const std::uint32_t r : impl_->locator.regionsAt(*voxel)) {
-      const Region& region = rm.regions()[r];
-      for (const Vec3& c :
-           {entryPoint(region.polytope, p, region.interior_point_m), region.interior_point_m}) {
-        if (checker_.segmentIsFree(p, c)) {
-          end.regions.push_back(static_cast<int>(r));
-          end.points.push_back(c);
-          break;
-        }
-      }
-    }
-    end.joined = true;
-    if (end.regions.empty())
-      end.status = is_start ? PlanStatus::kStartNotCovered : PlanStatus::kGoalNotCovered;
-    return end;
-  };
-
-  const End s = locateEnd(start, true);
-  const End g = s.status == PlanStatus::kSolved ? locateEnd(goal, false) : End{};
+  const auto locateIn = [&](const Vec3& p) { return impl_->locate(p, tol); };
+  const QueryEnd s = locateQueryEnd(rm, checker_, impl_->locator, locateIn, start, true);
+  const QueryEnd g = s.status == PlanStatus::kSolved
+                         ? locateQueryEnd(rm, checker_, impl_->locator, locateIn, goal, false)
+                         : QueryEnd{};
   result.locate_ms = msSince(t0);
   const auto fail = [&](PlanStatus status, const std::string& message) {
     result.status = status;
@@ -728,15 +672,7 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
   if (s.status != PlanStatus::kSolved) return fail(s.status, toString(s.status));
   if (g.status != PlanStatus::kSolved) return fail(g.status, toString(g.status));
 
-  // Reachability is decided by the components (exact: the graph is connected exactly where
-  // the covered free space is).
-  std::vector<char> goal_component(static_cast<std::size_t>(rm.componentCount()), 0);
-  for (const int r : g.regions)
-    goal_component[static_cast<std::size_t>(rm.componentOf(r))] = 1;
-  bool reachable = false;
-  for (const int r : s.regions)
-    reachable |= goal_component[static_cast<std::size_t>(rm.componentOf(r))] != 0;
-  if (!reachable) {
+  if (!endsShareComponent(rm, s, g)) {
     return fail(PlanStatus::kUnreachable,
                 "no region containing the start shares a graph component with one containing "
                 "the goal");
@@ -958,10 +894,10 @@ PlanResult RoadmapQuery::plan(const Vec3& start, const Vec3& goal, const Planner
   // since entry points depend on the direction); the candidate is returned start to goal.
   const auto searchRegions = [&](Candidate& out, bool backward) {
     const auto ts = Clock::now();
-    const End& from = backward ? g : s;
+    const QueryEnd& from = backward ? g : s;
     const Vec3& from_point = backward ? goal : start;
     const std::vector<int>& target_index = backward ? index_in_s : index_in_g;
-    const End& to = backward ? s : g;
+    const QueryEnd& to = backward ? s : g;
     const Vec3& target = backward ? start : goal;
     // Only the regions an earlier search reached have a cost or a closed flag to clear.
     for (const int r : touched) {
