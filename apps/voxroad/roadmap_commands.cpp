@@ -506,7 +506,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
               .count();
       RoadmapStats one, many;
       const Roadmap rm = buildRoadmap(map, roadmapOptions(cb->cover, 1), &one);
-      buildRoadmap(map, roadmapOptions(cb->cover, threads), &many);
+      (void)buildRoadmap(map, roadmapOptions(cb->cover, threads), &many);  // its stats only
       const OccupancyGrid grid = rm.occupancyGrid();
       const double volume = volumeCoverage(grid, rm.regions(), resolveThreads(threads));
       json j = statsJson(one, grid, volume, rm.map().robot);

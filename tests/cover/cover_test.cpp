@@ -165,9 +165,9 @@ TEST(Cover, PruningNeverAddsRegions) {
   options.threads = 1;
   options.centre_coverage_goal = 1.0;
   CoverStats pruned, raw;
-  coverFreeSpace(g, options, &pruned);
+  (void)coverFreeSpace(g, options, &pruned);
   options.prune_redundant = false;
-  coverFreeSpace(g, options, &raw);
+  (void)coverFreeSpace(g, options, &raw);
   EXPECT_LE(pruned.regions, raw.regions);
   EXPECT_DOUBLE_EQ(pruned.centre_coverage, raw.centre_coverage);
 }
@@ -178,7 +178,7 @@ TEST(Cover, CentreCoverageGoal) {
   CoverOptions options;
   options.legacy_candidates = true;
   CoverStats all, part;
-  coverFreeSpace(g, options, &all);
+  (void)coverFreeSpace(g, options, &all);
   options.centre_coverage_goal = 0.9;
   const std::vector<Region> regions = coverFreeSpace(g, options, &part);
   EXPECT_LE(part.regions, all.regions);
@@ -197,7 +197,7 @@ TEST(Cover, CentreRepairReachesEveryCentre) {
     options.centre_coverage_goal = 1.0;
     options.centre_repair = false;
     CoverStats plain, repaired, repaired2;
-    coverFreeSpace(g, options, &plain);
+    (void)coverFreeSpace(g, options, &plain);
     options.centre_repair = true;
     const std::vector<Region> one = coverFreeSpace(g, options, &repaired);
     options.threads = 2;
@@ -266,7 +266,8 @@ TEST(Cover, SingleFreeVoxel) {
 
 TEST(Cover, ProgressEndsAtOne) {
   std::vector<double> seen;
-  coverFreeSpace(randomMap(3, 10, 10, 10, 0.2), {}, nullptr, [&](double f) { seen.push_back(f); });
+  (void)coverFreeSpace(randomMap(3, 10, 10, 10, 0.2), {}, nullptr,
+                       [&](double f) { seen.push_back(f); });
   ASSERT_FALSE(seen.empty());
   EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
   EXPECT_DOUBLE_EQ(seen.back(), 1.0);
@@ -292,7 +293,7 @@ TEST(CoverOptions, ValidateNamesTheField) {
   o = CoverOptions{};
   o.decomposition.max_expansions = -3;
   try {
-    coverFreeSpace(OccupancyGrid(2, 2, 2, 1.0), o);
+    (void)coverFreeSpace(OccupancyGrid(2, 2, 2, 1.0), o);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("max_expansions"), std::string::npos) << e.what();

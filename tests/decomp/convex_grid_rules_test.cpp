@@ -199,13 +199,13 @@ TEST(ConvexGridRules, InvalidSeedsAndOptionsAreReportedWithTheValue) {
   OccupancyGrid g = emptyGrid(5);
   g.set(Voxel{1, 1, 1}, kOccupied);
   try {
-    growRegion(g, Voxel{1, 1, 1});
+    (void)growRegion(g, Voxel{1, 1, 1});
     FAIL() << "occupied seed accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("(1, 1, 1) is occupied"), std::string::npos) << e.what();
   }
   try {
-    growRegion(g, Voxel{5, 0, 0});
+    (void)growRegion(g, Voxel{5, 0, 0});
     FAIL() << "outside seed accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("outside the map"), std::string::npos) << e.what();

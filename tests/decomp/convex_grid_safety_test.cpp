@@ -105,7 +105,7 @@ TEST(ConvexGridDeterminism, SameInputGivesIdenticalRegions) {
   std::size_t first_free = 0;
   while (!g.isFree(g.voxelOfIndex(first_free)))
     ++first_free;
-  growRegion(g, g.voxelOfIndex(first_free), options, b);
+  (void)growRegion(g, g.voxelOfIndex(first_free), options, b);
   for (const Voxel s : {Voxel{12, 12, 8}, Voxel{3, 20, 2}, Voxel{22, 2, 14}}) {
     if (!g.isFree(s)) continue;
     const Region r1 = growRegion(g, s, options, a);

@@ -10,7 +10,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (data[0] % 2 == 0) {
     options.resolution_m = 0.1;
     const std::string path = voxroad::fuzz::writeInput("plan.img", data + 1, size - 1);
-    voxroad::fuzz::expectOnlyInputErrors([&] { voxroad::readFloorplan(path, options); });
+    voxroad::fuzz::expectOnlyInputErrors([&] { (void)voxroad::readFloorplan(path, options); });
     return 0;
   }
   static const std::string image = [] {
@@ -20,6 +20,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }();
   (void)image;
   const std::string path = voxroad::fuzz::writeInput("plan.yaml", data + 1, size - 1);
-  voxroad::fuzz::expectOnlyInputErrors([&] { voxroad::readFloorplan(path, options); });
+  voxroad::fuzz::expectOnlyInputErrors([&] { (void)voxroad::readFloorplan(path, options); });
   return 0;
 }

@@ -4,6 +4,6 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = voxroad::fuzz::writeInput("input.nrrd", data, size);
-  voxroad::fuzz::expectOnlyInputErrors([&] { voxroad::readNrrd(path); });
+  voxroad::fuzz::expectOnlyInputErrors([&] { (void)voxroad::readNrrd(path); });
   return 0;
 }

@@ -7,7 +7,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (const bool keep : {true, false}) {
     voxroad::RoadmapLoadOptions options;
     options.keep_voxels = keep;
-    voxroad::fuzz::expectOnlyInputErrors([&] { voxroad::loadRoadmap(path, nullptr, options); });
+    voxroad::fuzz::expectOnlyInputErrors(
+        [&] { (void)voxroad::loadRoadmap(path, nullptr, options); });
   }
   return 0;
 }

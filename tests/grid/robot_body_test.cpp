@@ -196,9 +196,9 @@ TEST(RobotBody, InvalidBodiesNameTheField) {
   test::expectInputErrorWith([&] { mixed.validate(); },
                              "RobotBody.height_m: must be 0 for a sphere");
   const OccupancyGrid g(4, 4, 4, 0.1);
-  test::expectInputErrorWith([&] { inflateForBody(g, RobotBody::sphere(500.0)); },
+  test::expectInputErrorWith([&] { (void)inflateForBody(g, RobotBody::sphere(500.0)); },
                              "more than 4096 voxels");
-  test::expectInputErrorWith([&] { inflateForBody(g, RobotBody::sphere(0.1), 0); },
+  test::expectInputErrorWith([&] { (void)inflateForBody(g, RobotBody::sphere(0.1), 0); },
                              "threads must be >= 1, got 0");
   EXPECT_EQ(inflateForBody(g, RobotBody::point()).cells(), g.cells());
   EXPECT_EQ(RobotBody::sphere(0.0), RobotBody::point());

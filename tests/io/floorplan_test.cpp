@@ -72,7 +72,7 @@ std::vector<std::string> layerRows(const OccupancyGrid& g, int k) {
 void expectError(const fs::path& file, std::initializer_list<std::string> fragments,
                  const FloorplanOptions& options = threeLayers()) {
   test::expectInputError(
-      file, [&](const std::string& p) { readFloorplan(p, options); }, fragments);
+      file, [&](const std::string& p) { (void)readFloorplan(p, options); }, fragments);
 }
 
 // A 3 x 2 plan; top row: occupied, free, unknown; bottom row: free, free, occupied.

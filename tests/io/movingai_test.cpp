@@ -22,7 +22,7 @@ using test::writeBytes;
 
 void expectMapError(const fs::path& file, std::initializer_list<std::string> fragments) {
   test::expectInputError(
-      file, [](const std::string& p) { readMovingAiMap(p); }, fragments);
+      file, [](const std::string& p) { (void)readMovingAiMap(p); }, fragments);
 }
 
 void expectScenError(const fs::path& file, std::initializer_list<std::string> fragments) {
@@ -254,7 +254,7 @@ TEST(MovingAiRealTest, LargeMapsCroppedAndScenarioStartsFree) {
 TEST(MovingAi, HugeDeclaredGridNeedsACrop) {
   const std::filesystem::path file = test::tempDir() / "huge.3dmap";
   test::writeBytes(file, "voxel 2000 1000 1000\n5 6 7\n");
-  test::expectInputError(file, [](const std::string& p) { readMovingAiMap(p); },
+  test::expectInputError(file, [](const std::string& p) { (void)readMovingAiMap(p); },
                          {"2000000000 voxels", "more than the limit of 500000000",
                           "(5, 6, 7) - (5, 6, 7)", "--crop-margin 5"});
   MovingAiOptions cropped;

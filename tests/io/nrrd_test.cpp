@@ -55,7 +55,7 @@ std::pair<std::string, std::string> splitNrrd(const std::string& bytes) {
 /// Expects readNrrd to throw an InputError naming the file and every given fragment.
 void expectReadError(const fs::path& file, std::initializer_list<std::string> fragments) {
   test::expectInputError(
-      file, [](const std::string& p) { readNrrd(p); }, fragments);
+      file, [](const std::string& p) { (void)readNrrd(p); }, fragments);
 }
 
 void expectSameGrid(const OccupancyGrid& a, const OccupancyGrid& b) {

@@ -123,46 +123,49 @@ TEST(ReadMap, OptionalReadersGetTheirOptions) {
 
 TEST(ReadMap, RefusesWithAMessage) {
   const OptionalMapReaders none;
-  test::expectInputErrorWith([&] { readMapWith("m.xyz", {}, none); }, "unsupported format '.xyz'");
-  test::expectInputErrorWith([&] { readMapWith("t.bt", {}, none); }, "no OctoMap reader");
+  test::expectInputErrorWith([&] { (void)readMapWith("m.xyz", {}, none); },
+                             "unsupported format '.xyz'");
+  test::expectInputErrorWith([&] { (void)readMapWith("t.bt", {}, none); }, "no OctoMap reader");
   MapReadOptions res;
   res.resolution_m = 0.1;
-  test::expectInputErrorWith([&] { readMapWith("s.pcd", res, none); }, "no point-cloud reader");
-  test::expectInputErrorWith([&] { readMapWith("s.obj", res, none); }, "no mesh reader");
-  test::expectInputErrorWith([&] { readMapWith("g.nrrd", res, none); },
+  test::expectInputErrorWith([&] { (void)readMapWith("s.pcd", res, none); },
+                             "no point-cloud reader");
+  test::expectInputErrorWith([&] { (void)readMapWith("s.obj", res, none); }, "no mesh reader");
+  test::expectInputErrorWith([&] { (void)readMapWith("g.nrrd", res, none); },
                              "an NRRD file gives its own voxel size");
-  test::expectInputErrorWith([&] { readMapWith("plan.pgm", {}, none); },
+  test::expectInputErrorWith([&] { (void)readMapWith("plan.pgm", {}, none); },
                              "a bare floor-plan image needs a resolution");
   OptionalMapReaders fake;
   fake.point_cloud = [](const std::string&, const PointCloudOptions&) {
     return OccupancyGrid(1, 1, 1, 1.0);
   };
-  test::expectInputErrorWith([&] { readMapWith("s.pcd", {}, fake); },
+  test::expectInputErrorWith([&] { (void)readMapWith("s.pcd", {}, fake); },
                              "a point cloud needs a resolution");
   MapReadOptions crop;
   crop.crop_m = AlignedBox{Vec3(0, 0, 0), Vec3(1, 1, 1)};
-  test::expectInputErrorWith([&] { readMapWith(kSandbox, crop, none); },
+  test::expectInputErrorWith([&] { (void)readMapWith(kSandbox, crop, none); },
                              "crop_m is for OctoMap, point-cloud and mesh maps; this is a "
                              "floorplan map");
   MapReadOptions margin;
   margin.movingai_margin_voxels = 2;
-  test::expectInputErrorWith([&] { readMapWith(kSandbox, margin, none); },
+  test::expectInputErrorWith([&] { (void)readMapWith(kSandbox, margin, none); },
                              "movingai_margin_voxels is for MovingAI maps");
   MapReadOptions fill;
   fill.mesh_fill_closed = true;
-  test::expectInputErrorWith([&] { readMapWith(kSandbox, fill, none); },
+  test::expectInputErrorWith([&] { (void)readMapWith(kSandbox, fill, none); },
                              "mesh_fill_closed is for meshes");
   MapReadOptions bad;
   bad.resolution_m = -1.0;
-  test::expectInputErrorWith([&] { readMapWith(kSandbox, bad, none); },
+  test::expectInputErrorWith([&] { (void)readMapWith(kSandbox, bad, none); },
                              "MapReadOptions.resolution_m must be finite and >= 0, got -1");
   bad = {};
   bad.crop_m = AlignedBox{Vec3(0, 0, 0), Vec3(1, 0, 1)};
-  test::expectInputErrorWith([&] { readMapWith("t.bt", bad, none); }, "low corner must be below");
+  test::expectInputErrorWith([&] { (void)readMapWith("t.bt", bad, none); },
+                             "low corner must be below");
   bad = {};
   bad.floorplan_height_m = 0.0;
-  test::expectInputErrorWith([&] { readMapWith(kSandbox, bad, none); }, "floorplan_height_m");
-  test::expectInputErrorWith([&] { readMapWith("missing.nrrd", {}, none); }, "missing.nrrd");
+  test::expectInputErrorWith([&] { (void)readMapWith(kSandbox, bad, none); }, "floorplan_height_m");
+  test::expectInputErrorWith([&] { (void)readMapWith("missing.nrrd", {}, none); }, "missing.nrrd");
 }
 
 }  // namespace

@@ -232,7 +232,7 @@ TEST(MeshReader, CropDropsFarTrianglesAndClipsTheBox) {
   EXPECT_TRUE(grid.cornerM().isZero());
 
   o.crop_m = AlignedBox{Vec3(100, 100, 100), Vec3(101, 101, 101)};
-  test::expectInputError(path, [&](const std::string& p) { readMesh(p, o); },
+  test::expectInputError(path, [&](const std::string& p) { (void)readMesh(p, o); },
                          {"no triangle touches", "crop"});
 }
 
@@ -264,7 +264,7 @@ TEST(MeshReader, ColladaUnitAndUpAxis) {
 TEST(MeshReader, Errors) {
   const auto dir = test::tempDir();
   const auto read = [](const MeshOptions& o) {
-    return [o](const std::string& p) { readMesh(p, o); };
+    return [o](const std::string& p) { (void)readMesh(p, o); };
   };
   const MeshOptions ok = withResolution(0.1);
   test::expectInputError(dir / "missing.obj", read(ok), {"cannot read the mesh"});
@@ -277,7 +277,7 @@ TEST(MeshReader, Errors) {
   const auto cube =
       test::writeBytes(dir / "cube.obj", objOf(boxTriangles(Vec3::Zero(), Vec3::Ones())));
   try {
-    readMesh(cube.string(), MeshOptions{});
+    (void)readMesh(cube.string(), MeshOptions{});
     ADD_FAILURE() << "no InputError without a resolution";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("MeshOptions.resolution_m"), std::string::npos);

@@ -46,7 +46,7 @@ std::string writeBt(octomap::OcTree& tree, const std::filesystem::path& dir = te
 void expectError(const std::string& path, const std::vector<std::string>& fragments,
                  const OctomapOptions& options = {}) {
   try {
-    readOctomap(path, options);
+    (void)readOctomap(path, options);
     ADD_FAILURE() << "no InputError for " << path;
   } catch (const InputError& e) {
     for (const std::string& f : fragments) {

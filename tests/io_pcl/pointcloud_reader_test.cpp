@@ -53,7 +53,7 @@ void expectSmallCloudGrid(const OccupancyGrid& grid) {
 void expectError(const std::string& path, const PointCloudOptions& options,
                  const std::vector<std::string>& fragments) {
   try {
-    readPointCloud(path, options);
+    (void)readPointCloud(path, options);
     ADD_FAILURE() << "no InputError for " << path;
   } catch (const InputError& e) {
     for (const std::string& f : fragments) {

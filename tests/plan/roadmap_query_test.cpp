@@ -136,8 +136,8 @@ TEST(RoadmapQuery, ReusedAndConcurrentQueriesMatchFreshOnes) {
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     // Before each one, a query told to stop at its first poll leaves its state behind.
     int polls = 0;
-    shared.plan(pairs[(i + 7) % pairs.size()].first, pairs[(i + 7) % pairs.size()].second,
-                PlannerOptions{}, [&] { return ++polls > 0; });
+    (void)shared.plan(pairs[(i + 7) % pairs.size()].first, pairs[(i + 7) % pairs.size()].second,
+                      PlannerOptions{}, [&] { return ++polls > 0; });
     reused[i] = shared.plan(pairs[i].first, pairs[i].second, PlannerOptions{});
   }
   {

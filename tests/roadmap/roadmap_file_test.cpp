@@ -139,7 +139,7 @@ void expectLoadError(const std::string& path, const std::string& problem) {
     RoadmapLoadOptions options;
     options.keep_voxels = keep;
     try {
-      loadRoadmap(path, nullptr, options);
+      (void)loadRoadmap(path, nullptr, options);
       FAIL() << "loaded a bad file (keep_voxels " << keep << "), expected an error containing '"
              << problem << "'";
     } catch (const InputError& e) {
@@ -410,7 +410,7 @@ TEST_F(RoadmapFileTest, EveryTruncationThrows) {
     writeBytes(path, Bytes(bytes_.begin(), bytes_.begin() + static_cast<std::ptrdiff_t>(n)));
     for (const RoadmapLoadOptions& options : {RoadmapLoadOptions{}, withoutVoxels()}) {
       try {
-        loadRoadmap(path, nullptr, options);
+        (void)loadRoadmap(path, nullptr, options);
         FAIL() << "loaded a file truncated to " << n << " bytes";
       } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();

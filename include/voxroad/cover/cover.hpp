@@ -33,10 +33,10 @@ const char* toString(SeedingStrategy strategy);
 
 /// Options of coverFreeSpace.
 struct CoverOptions {
-  /// Options of each region's expansion. Shape-aware rules, n = 60 (measured on the forest
-  /// maps, docs/cover.md: 5,255 regions vs 5,661 for n = 36, at 1.4 times the time; n = 90 gives
-  /// 5,105 at 2.5 times). remove_redundant and compute_interior_point are honoured for the
-  /// returned regions (computed for the selected regions only).
+  /// Options of each region's expansion. Default: shape-aware rules, n = 60, the best trade of
+  /// region count against time on the forest maps (docs/cover.md). remove_redundant and
+  /// compute_interior_point are honoured for the returned regions (computed for the selected
+  /// regions only).
   DecompositionOptions decomposition = defaultDecomposition();
   SeedingStrategy seeding = SeedingStrategy::kMaxClearance;  ///< seed order
   /// Select a small subset of the grown regions (greedy set cover, then reverse deletion; see
@@ -45,32 +45,29 @@ struct CoverOptions {
   bool prune_redundant = true;
   /// Also grow a legacy-rule region (n = legacy_max_expansions) from every accepted seed and
   /// let the selection choose among both kinds. Legacy polytopes contain many of the centres
-  /// that shape-aware chamfers cut off (forest maps: centre coverage 99.3 -> 99.8 %).
+  /// that shape-aware chamfers cut off (docs/cover.md).
   bool legacy_candidates = false;
   int legacy_max_expansions = 36;  ///< n of the legacy candidates
   /// Fraction of the free voxel centres the selection must keep inside the returned polytopes
   /// (capped at what the grown candidates reach); 1 keeps every centre any candidate contains.
   /// Below 1 the selection may drop regions that only add centres. Grid coverage stays 100 %
-  /// regardless. Only used when prune_redundant is set. Forest maps with the centre repair
-  /// (docs/cover.md): 1 gives 100 % of the centres with 7.5 % more regions than 0.997, which
-  /// keeps 99.7 % of the centres and 99.2 % of the free volume. Maps whose n = 60 regions hold
-  /// fewer centres (floor plans: diagonal walls) pay more regions for the same goal
-  /// (docs/benchmarks.md §4: willow-full +23 % regions at 0.997, +7 % at 0.995).
+  /// regardless. Only used when prune_redundant is set. The default trades a few centres for
+  /// noticeably fewer regions; maps with diagonal walls pay more regions for the same goal
+  /// (docs/cover.md, docs/benchmarks.md §4).
   double centre_coverage_goal = 0.997;
   /// Centre repair: when the seeding walk ends, the free voxels whose centre no grown polytope
   /// contains are seeds whose own region's edge chamfers (from later attempts) cut it off. Each
   /// seeds one more candidate with only `centre_repair_expansions` attempts, which is chamfered
   /// less and contains it (else the attempts are halved, down to the voxel's own box). Every centre
   /// is then inside some candidate; the selection keeps what `centre_coverage_goal` asks for.
-  /// Forest maps, with the default goal: centre coverage 99.34 -> 99.70 %, volume 98.89 ->
-  /// 99.21 %, 0.2 % fewer regions, 26 % fewer edges, the same cover time (docs/cover.md).
+  /// More centres and volume, fewer edges, at the same cover time (docs/cover.md).
   bool centre_repair = true;
   /// Attempts of a repair candidate (at most decomposition.max_expansions - 1 are used).
   int centre_repair_expansions = 8;
   /// Worker threads for growing candidate regions; 0 = all hardware threads. The result is
   /// identical for every value: the next open seeds are grown speculatively in batches and
-  /// accepted in the sequential order. Default 1: on the 2-core benchmark machine two threads
-  /// were slower (about 24 % of the speculative growths are wasted, docs/cover.md).
+  /// accepted in the sequential order. Default 1: the speculative growths that are wasted make
+  /// two threads slower on a 2-core machine (docs/cover.md).
   int threads = 1;
 
   /// @throws InputError naming the first invalid field and its value.
@@ -120,8 +117,9 @@ inline const std::vector<double>& coverCurveFractions() {
 /// the result depends only on the map and the options (not on `threads`). `progress`, when
 /// set, is called from the calling thread with a fraction in [0, 1] (ending with 1).
 /// @throws InputError if the options are invalid or the grid has 2^32 voxels or more.
-std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions& options = {},
-                                   CoverStats* stats = nullptr,
-                                   const std::function<void(double)>& progress = {});
+[[nodiscard]] std::vector<Region> coverFreeSpace(const OccupancyGrid& grid,
+                                                 const CoverOptions& options = {},
+                                                 CoverStats* stats = nullptr,
+                                                 const std::function<void(double)>& progress = {});
 
 }  // namespace voxroad

@@ -91,11 +91,12 @@ class ConvexGridScratch {
 
 /// Grows a region from `seed` on `grid` (which is not modified).
 /// @throws InputError if the seed is outside the map or occupied, or the options are invalid.
-Region growRegion(const OccupancyGrid& grid, const Voxel& seed, const DecompositionOptions& options,
-                  ConvexGridScratch& scratch, ExpansionStats* stats = nullptr);
+[[nodiscard]] Region growRegion(const OccupancyGrid& grid, const Voxel& seed,
+                                const DecompositionOptions& options, ConvexGridScratch& scratch,
+                                ExpansionStats* stats = nullptr);
 
 /// Convenience overload with its own scratch (slower when called repeatedly).
-Region growRegion(const OccupancyGrid& grid, const Voxel& seed,
-                  const DecompositionOptions& options = {});
+[[nodiscard]] Region growRegion(const OccupancyGrid& grid, const Voxel& seed,
+                                const DecompositionOptions& options = {});
 
 }  // namespace voxroad

@@ -124,15 +124,17 @@ struct RegionEdgeRecord {
 /// The edges of the region graph of `regions` on `grid`, sorted by (u, v) with u < v: what
 /// buildRegionGraph puts into the graph, as the list a RoadmapContent takes.
 /// @throws InputError if the options are invalid.
-std::vector<RegionEdgeRecord> confirmedEdges(const OccupancyGrid& grid,
-                                             const std::vector<Region>& regions,
-                                             const GraphOptions& options = {},
-                                             GraphStats* stats = nullptr);
+[[nodiscard]] std::vector<RegionEdgeRecord> confirmedEdges(const OccupancyGrid& grid,
+                                                           const std::vector<Region>& regions,
+                                                           const GraphOptions& options = {},
+                                                           GraphStats* stats = nullptr);
 
 /// Builds the region graph of `regions` (grown on `grid`).
 /// @throws InputError if the options are invalid.
-RegionGraph buildRegionGraph(const OccupancyGrid& grid, const std::vector<Region>& regions,
-                             const GraphOptions& options = {}, GraphStats* stats = nullptr);
+[[nodiscard]] RegionGraph buildRegionGraph(const OccupancyGrid& grid,
+                                           const std::vector<Region>& regions,
+                                           const GraphOptions& options = {},
+                                           GraphStats* stats = nullptr);
 
 /// Connected components of a region graph.
 struct ComponentLabels {
@@ -142,10 +144,10 @@ struct ComponentLabels {
 
 /// Connected components (boost::connected_components); component ids are numbered in the
 /// order of their smallest region id.
-ComponentLabels connectedComponents(const RegionGraph& graph);
+[[nodiscard]] ComponentLabels connectedComponents(const RegionGraph& graph);
 
 /// The same labels for the graph of `region_count` regions and these edges (union-find).
-ComponentLabels connectedComponents(std::size_t region_count,
-                                    const std::vector<RegionEdgeRecord>& edges);
+[[nodiscard]] ComponentLabels connectedComponents(std::size_t region_count,
+                                                  const std::vector<RegionEdgeRecord>& edges);
 
 }  // namespace voxroad

@@ -27,12 +27,13 @@ class RegionLocator {
   /// at the neighbouring voxels it touches (VoxelFrame::voxelsNear), so points on voxel faces,
   /// edges and corners find the regions of every adjacent voxel. Points outside the map give no
   /// regions unless they are within tol of it. Requires 0 <= tol < resolution / 4 (assertion).
-  std::vector<int> locate(const Vec3& p_world, double tol = kGeometryTolerance) const;
+  [[nodiscard]] std::vector<int> locate(const Vec3& p_world, double tol = kGeometryTolerance) const;
 
   /// Ids (ascending) of the regions whose convex grid holds one of the voxels locate() looks at
   /// (without an index: whose box meets them): a superset of locate()'s result, for callers
   /// with their own containment test.
-  std::vector<int> candidates(const Vec3& p_world, double tol = kGeometryTolerance) const;
+  [[nodiscard]] std::vector<int> candidates(const Vec3& p_world,
+                                            double tol = kGeometryTolerance) const;
 
   /// Ids (ascending) of the regions whose convex grid holds voxel `linear` (< voxel count).
   /// Requires an index (assertion).

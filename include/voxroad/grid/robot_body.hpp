@@ -74,7 +74,8 @@ struct RobotBody {
 /// @throws InputError, before any allocation, if the body is invalid, threads < 1, the grid
 /// with one layer around it exceeds 2^31 - 1 voxels, or (sphere, cylinder) an axis has more
 /// than 2^20 - 2 voxels.
-OccupancyGrid inflateForBody(const OccupancyGrid& grid, const RobotBody& body, int threads = 1);
+[[nodiscard]] OccupancyGrid inflateForBody(const OccupancyGrid& grid, const RobotBody& body,
+                                           int threads = 1);
 
 /// inflateForBody for a sphere of `radius_m` (0 returns the grid unchanged).
 /// @throws InputError if radius_m is negative or not finite.

@@ -84,6 +84,7 @@ struct FloorplanOptions {
 /// pixel above maxval or truncated pixel data, a bare image comes without
 /// options.resolution_m, the height leaves no layer between floor and ceiling, or the grid
 /// would exceed 2^31 - 1 voxels. Never returns a partial map.
-OccupancyGrid readFloorplan(const std::string& path, const FloorplanOptions& options = {});
+[[nodiscard]] OccupancyGrid readFloorplan(const std::string& path,
+                                          const FloorplanOptions& options = {});
 
 }  // namespace voxroad

@@ -49,7 +49,7 @@ struct MeshStats {
 /// no triangle touches `crop_m`, or the grid would exceed 2^31 voxels; naming the option when
 /// `resolution_m` is not positive and finite, `padding_m` is negative or not finite, or
 /// `crop_m` is not a box with lo < hi and finite corners.
-OccupancyGrid readMesh(const std::string& path, const MeshOptions& options,
-                       MeshStats* stats = nullptr);
+[[nodiscard]] OccupancyGrid readMesh(const std::string& path, const MeshOptions& options,
+                                     MeshStats* stats = nullptr);
 
 }  // namespace voxroad

@@ -42,7 +42,8 @@ struct MovingAiOptions {
 /// @throws InputError naming the file and the line number for a missing or malformed header,
 /// a line that is not three integers, or a voxel outside the declared sizes; also if the file
 /// cannot be read or the grid would exceed 2^31 - 1 voxels.
-OccupancyGrid readMovingAiMap(const std::string& path, const MovingAiOptions& options = {});
+[[nodiscard]] OccupancyGrid readMovingAiMap(const std::string& path,
+                                            const MovingAiOptions& options = {});
 
 /// One benchmark problem of a `.3dscen` file (voxel coordinates of the uncropped map).
 struct MovingAiProblem {

@@ -22,7 +22,7 @@ namespace voxroad {
 /// @throws InputError naming the file and the field ("magic", "header", a field name, or
 /// "data" with expected and actual byte counts) that is missing, malformed, unsupported,
 /// truncated or followed by extra bytes; never returns a partial map.
-OccupancyGrid readNrrd(const std::string& path);
+[[nodiscard]] OccupancyGrid readNrrd(const std::string& path);
 
 /// Encoding written by writeNrrd.
 enum class NrrdEncoding { kRaw, kGzip };

@@ -46,7 +46,7 @@ struct OctomapStats {
 /// is not a listed policy, or `options.crop_m` is not a box with lo < hi and finite corners; or
 /// naming the file when the grid (or, when resampling, the tree-resolution grid of the box)
 /// would exceed 2^31 voxels.
-OccupancyGrid readOctomap(const std::string& path, const OctomapOptions& options = {},
-                          OctomapStats* stats = nullptr);
+[[nodiscard]] OccupancyGrid readOctomap(const std::string& path, const OctomapOptions& options = {},
+                                        OctomapStats* stats = nullptr);
 
 }  // namespace voxroad

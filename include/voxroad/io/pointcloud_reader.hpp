@@ -41,7 +41,8 @@ struct PointCloudStats {
 /// `resolution_m` is not positive and finite, `padding_m` is negative or not finite, or
 /// `crop_m` is not a box with lo < hi and finite corners; or when the grid would exceed 2^31
 /// voxels.
-OccupancyGrid readPointCloud(const std::string& path, const PointCloudOptions& options,
-                             PointCloudStats* stats = nullptr);
+[[nodiscard]] OccupancyGrid readPointCloud(const std::string& path,
+                                           const PointCloudOptions& options,
+                                           PointCloudStats* stats = nullptr);
 
 }  // namespace voxroad

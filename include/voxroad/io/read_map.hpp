@@ -83,14 +83,14 @@ MapFormat checkMapRead(const std::string& path, const MapReadOptions& options,
 
 /// Reads the map at `path` (checkMapRead first), with `readers` for the optional formats.
 /// @throws InputError naming the file and what is wrong.
-OccupancyGrid readMapWith(const std::string& path, const MapReadOptions& options,
-                          const OptionalMapReaders& readers);
+[[nodiscard]] OccupancyGrid readMapWith(const std::string& path, const MapReadOptions& options,
+                                        const OptionalMapReaders& readers);
 
 /// The readers of the optional targets this build has (target `voxroad::maps`).
 OptionalMapReaders linkedMapReaders();
 
 /// Reads any map this build reads (target `voxroad::maps`): readMapWith with linkedMapReaders().
 /// @throws InputError naming the file and what is wrong.
-OccupancyGrid readMap(const std::string& path, const MapReadOptions& options = {});
+[[nodiscard]] OccupancyGrid readMap(const std::string& path, const MapReadOptions& options = {});
 
 }  // namespace voxroad

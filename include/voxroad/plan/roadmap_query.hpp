@@ -32,17 +32,14 @@ struct PlannerOptions {
   double time_limit_s = 1.0;
   /// Further region sequences after the first (>= 0): the first is the search's in the other
   /// direction (region-level search only), the others re-search with every
-  /// refined transition point so far as the edges' costs. Each costs about one more search
-  /// (about twice the query time for 1). Default 0: on the 500 MovingAI scenarios the paths
-  /// are no longer than the 26-connected optimum equally often (499) with or without one
-  /// alternative and 0.4 % longer on average on Complex; against the best sequence on small
-  /// roadmaps one alternative helps the worst case (1.1 % instead of 2.7 % above with plain
-  /// A*; docs/planning.md). `voxroad plan` uses 3.
+  /// refined transition point so far as the edges' costs. Each costs about one more search.
+  /// Default 0: alternatives rarely shorten the paths of the benchmark scenarios
+  /// (docs/planning.md); `voxroad plan` uses 3.
   int alternatives = 0;
   /// Weight w >= 1 on the A* heuristic (weighted A*): the search then settles for a region
   /// sequence whose search cost is within w of the best one's and expands far fewer regions
-  /// on long queries. 1 = plain A*. Refinement removes most of the difference: default 1.05,
-  /// measured on the MovingAI and forest maps in docs/planning.md.
+  /// on long queries. 1 = plain A*. Refinement removes most of the difference (default 1.05,
+  /// chosen in docs/planning.md).
   double heuristic_weight = 1.05;
   /// Refinement stops when a full sweep over the waypoints shortens the path by less than this
   /// (metres, > 0). Each waypoint subproblem is solved exactly (closed-form candidates).
@@ -53,7 +50,7 @@ struct PlannerOptions {
   /// edge it was first reached through — fast (about the region count of states) but the
   /// witness path it finds is not always the shortest one. true: one state per (edge,
   /// direction), the exact shortest path through the transition points (about 2 x edges
-  /// states; roughly 10-100 times slower on the forest roadmap).
+  /// states, so much slower; docs/planning.md).
   bool exact_transition_search = false;
   /// Region-level search only. true (default): the transition point of an edge is the edge's
   /// witness moved towards the straight line from the region's entry point to the goal, as
@@ -65,8 +62,7 @@ struct PlannerOptions {
   /// when the straight segment between them, walked through the regions from the goal, leaves
   /// them sooner than walked from the start. A search floods the free space in front of
   /// obstacles near its target (low heuristic, long way round), so starting at the more
-  /// obstructed end expands fewer regions: about a third fewer on the large MovingAI maps
-  /// (docs/planning.md). false: always from the start.
+  /// obstructed end expands fewer regions (docs/planning.md). false: always from the start.
   bool choose_direction = true;
   /// Tolerance (metres) for "a point lies in a region's polytope" when locating the start and
   /// the goal (>= 0, below a quarter voxel).
@@ -131,8 +127,8 @@ class RoadmapQuery {
   /// Plans from start to goal (world metres).
   /// @param should_stop optional extra stop request, polled like the time limit.
   /// @throws InputError if the options are invalid.
-  PlanResult plan(const Vec3& start, const Vec3& goal, const PlannerOptions& options,
-                  const std::function<bool()>& should_stop = {}) const;
+  [[nodiscard]] PlanResult plan(const Vec3& start, const Vec3& goal, const PlannerOptions& options,
+                                const std::function<bool()>& should_stop = {}) const;
 
   const Roadmap& roadmap() const { return roadmap_; }
   const SegmentChecker& checker() const { return checker_; }
@@ -146,7 +142,7 @@ class RoadmapQuery {
 
 /// One query without reuse (builds a RoadmapQuery).
 /// @throws InputError if the options are invalid or the roadmap was loaded without its grids.
-PlanResult planPath(const Roadmap& roadmap, const Vec3& start, const Vec3& goal,
-                    const PlannerOptions& options = {});
+[[nodiscard]] PlanResult planPath(const Roadmap& roadmap, const Vec3& start, const Vec3& goal,
+                                  const PlannerOptions& options = {});
 
 }  // namespace voxroad

@@ -64,9 +64,9 @@ struct RoadmapStats {
 /// read with locality (BC1: graph 11.2 -> 6.0 s, bridges 4.5 -> 3.0 s; docs/benchmarks.md §2).
 /// @param progress optional callback with the fraction done (0..1) of the cover.
 /// @throws InputError if the options are invalid.
-Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options,
-                     RoadmapStats* stats = nullptr,
-                     const std::function<void(double)>& progress = {});
+[[nodiscard]] Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options,
+                                   RoadmapStats* stats = nullptr,
+                                   const std::function<void(double)>& progress = {});
 
 /// Fraction of free voxel centres of `grid` that lie in at least one region's polytope.
 double centreCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions,

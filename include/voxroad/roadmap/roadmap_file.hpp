@@ -38,7 +38,7 @@ struct RoadmapLoadOptions {
 /// non-unit normals, bad edge endpoints, checksum mismatch).
 /// @param version when set, receives the file's format version.
 /// @param options what to keep (default: everything).
-Roadmap loadRoadmap(const std::string& path, std::uint32_t* version = nullptr,
-                    const RoadmapLoadOptions& options = {});
+[[nodiscard]] Roadmap loadRoadmap(const std::string& path, std::uint32_t* version = nullptr,
+                                  const RoadmapLoadOptions& options = {});
 
 }  // namespace voxroad
