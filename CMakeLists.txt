@@ -80,7 +80,11 @@ target_link_libraries(voxroad_roadmap PUBLIC voxroad_core Boost::headers
 add_library(voxroad_plan
   src/plan/segment_check.cpp
   src/plan/query_ends.cpp
+  src/plan/query_run.cpp
+  src/plan/refinement.cpp
+  src/plan/region_search.cpp
   src/plan/roadmap_query.cpp
+  src/plan/straight_paths.cpp
 )
 add_library(voxroad::plan ALIAS voxroad_plan)
 set_target_properties(voxroad_plan PROPERTIES EXPORT_NAME plan OUTPUT_NAME voxroad_plan

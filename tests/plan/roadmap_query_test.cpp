@@ -16,7 +16,7 @@
 
 #include "graph/graph_test_maps.hpp"
 #include "plan/plan_test_util.hpp"
-#include "plan/refine_waypoints.hpp"
+#include "plan/refinement.hpp"
 #include "test_util.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/roadmap/build_roadmap.hpp"
