@@ -232,6 +232,11 @@ if(TARGET voxroad)
   voxroad_cli_case(build_crop_unused 2 "--crop: only OctoMap, point-cloud and mesh maps use it"
                    build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --crop 0 0 0 1 1 1 -o c.vrm -q)
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/huge.3dmap "voxel 2000 1000 1000\n5 6 7\n")
+  if(TARGET voxroad_io_pcl)
+    voxroad_cli_case(build_pointcloud_max_voxels 2 "more than the limit of 10 .*--max-voxels"
+                     build ${CMAKE_CURRENT_SOURCE_DIR}/apps/post_in_box.pcd --resolution 0.5
+                     --max-voxels 10 -o c.vrm -q)
+  endif()
   voxroad_cli_case(build_movingai_max_voxels 2 "more than the limit of 1000000.*--crop-margin 5"
                    build ${CMAKE_CURRENT_BINARY_DIR}/huge.3dmap --max-voxels 1000000 -o h.vrm -q)
   voxroad_cli_case(build_robot_two_shapes nonzero "--robot-radius excludes --robot-box"

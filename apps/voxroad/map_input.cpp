@@ -114,8 +114,8 @@ void addMapReadOptions(CLI::App& cmd, MapArgs& args) {
                  "MovingAI: crop to the blocked voxels' box plus this margin (voxels)")
       ->each([&args](const std::string&) { args.crop_margin_given = true; });
   cmd.add_option("--max-voxels", args.max_voxels,
-                 "MovingAI: largest grid (voxels, after cropping) to allocate; a few bytes of "
-                 "header can declare billions")
+                 "MovingAI, OctoMap, point clouds, meshes: largest grid (voxels) to allocate; a "
+                 "few header bytes or one stray point can ask for billions")
       ->capture_default_str()
       ->check(positive());
   cmd.add_option("--crop", args.crop_m,
@@ -138,7 +138,7 @@ MapReadOptions readOptionsOf(const MapArgs& args) {
   o.floorplan_ceiling = !args.no_ceiling;
   // A default margin (bench commands set one) applies to MovingAI maps only.
   if (formatOf(args) == "movingai") o.movingai_margin_voxels = args.crop_margin_voxels;
-  o.movingai_max_voxels = args.max_voxels;
+  o.max_voxels = args.max_voxels;
   o.mesh_fill_closed = args.fill;
   return o;
 }

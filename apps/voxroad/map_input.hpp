@@ -10,7 +10,7 @@
 
 #include "voxroad/grid/occupancy_grid.hpp"
 #include "voxroad/grid/unknown_policy.hpp"
-#include "voxroad/io/movingai.hpp"
+#include "voxroad/io/read_map.hpp"
 
 namespace voxroad::cli {
 
@@ -25,7 +25,7 @@ struct MapArgs {
   std::string unknown = "occupied";  ///< unknown cells: occupied | free
   int crop_margin_voxels = -1;       ///< MovingAI: crop to the blocked box plus this margin
   bool crop_margin_given = false;    ///< --crop-margin was on the command line
-  std::uint64_t max_voxels = MovingAiOptions{}.max_voxels;  ///< MovingAI: largest grid to allocate
+  std::uint64_t max_voxels = MapReadOptions{}.max_voxels;  ///< largest grid to allocate
   std::vector<double> crop_m;  ///< OctoMap, point clouds, meshes: x0 y0 z0 x1 y1 z1 (metres)
   bool fill = false;           ///< meshes: also occupy the inside of closed parts
 };

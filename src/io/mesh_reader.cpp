@@ -355,6 +355,13 @@ OccupancyGrid readMesh(const std::string& path, const MeshOptions& options, Mesh
          " m (limit 2^31); use a coarser resolution_m or a crop_m (mesh box lo (", lo.transpose(),
          ") hi (", hi.transpose(), "))");
   }
+  if (n[0] * n[1] * n[2] > static_cast<double>(options.max_voxels)) {
+    fail(path, "the grid would have ", n[0], " x ", n[1], " x ", n[2], " voxels at ", res,
+         " m, more than the limit of ", options.max_voxels,
+         " (MeshOptions::max_voxels, --max-voxels); use a coarser resolution_m or a crop_m (mesh "
+         "box lo (",
+         lo.transpose(), ") hi (", hi.transpose(), "))");
+  }
   OccupancyGrid grid(static_cast<int>(n[0]), static_cast<int>(n[1]), static_cast<int>(n[2]), res,
                      corner_m);
   for (const Triangle& t : kept)

@@ -115,11 +115,17 @@ struct NativeCells {
 };
 
 void checkVoxelCount(const std::string& path, std::int64_t nx, std::int64_t ny, std::int64_t nz,
-                     double resolution_m) {
+                     double resolution_m, std::uint64_t max_voxels) {
   const double count = static_cast<double>(nx) * static_cast<double>(ny) * static_cast<double>(nz);
   if (count > static_cast<double>(kMaxVoxels)) {
     fail(path, "the grid would have ", nx, " x ", ny, " x ", nz, " voxels at ", resolution_m,
          " m (limit 2^31); give a smaller OctomapOptions.crop_m or a coarser resolution_m");
+  }
+  if (count > static_cast<double>(max_voxels)) {
+    fail(path, "the grid would have ", nx, " x ", ny, " x ", nz, " voxels at ", resolution_m,
+         " m, more than the limit of ", max_voxels,
+         " (OctomapOptions::max_voxels, --max-voxels); give a smaller crop_m or a coarser "
+         "resolution_m");
   }
 }
 
@@ -230,7 +236,8 @@ OccupancyGrid readOctomap(const std::string& path, const OctomapOptions& options
       box_m.hi[a] = static_cast<double>(known.hi[a]) * tree_res;
     }
   }
-  checkVoxelCount(path, native.box.extent(0), native.box.extent(1), native.box.extent(2), tree_res);
+  checkVoxelCount(path, native.box.extent(0), native.box.extent(1), native.box.extent(2), tree_res,
+                  options.max_voxels);
   native.cells.assign(
       static_cast<std::size_t>(native.box.extent(0) * native.box.extent(1) * native.box.extent(2)),
       kUnknownCell);
@@ -263,7 +270,7 @@ OccupancyGrid readOctomap(const std::string& path, const OctomapOptions& options
         1, static_cast<std::int64_t>(
                std::ceil((box_m.hi[a] - box_m.lo[a]) / res - kSnapToleranceVoxels)));
   }
-  checkVoxelCount(path, n[0], n[1], n[2], res);
+  checkVoxelCount(path, n[0], n[1], n[2], res, options.max_voxels);
   OccupancyGrid grid(static_cast<int>(n[0]), static_cast<int>(n[1]), static_cast<int>(n[2]), res,
                      box_m.lo);
   std::array<std::vector<std::array<std::int64_t, 2>>, 3> ranges;

@@ -253,6 +253,12 @@ OccupancyGrid readPointCloud(const std::string& path, const PointCloudOptions& o
     fail(path, "the grid would have ", n[0], " x ", n[1], " x ", n[2], " voxels at ", res,
          " m (limit 2^31); use a coarser resolution_m or a crop_m");
   }
+  if (n[0] * n[1] * n[2] > static_cast<double>(options.max_voxels)) {
+    fail(path, "the grid would have ", n[0], " x ", n[1], " x ", n[2], " voxels at ", res,
+         " m, more than the limit of ", options.max_voxels,
+         " (PointCloudOptions::max_voxels, --max-voxels); use a coarser resolution_m or a "
+         "crop_m");
+  }
   OccupancyGrid grid(static_cast<int>(n[0]), static_cast<int>(n[1]), static_cast<int>(n[2]), res,
                      corner_m);
   for (const Vec3& p : points) {

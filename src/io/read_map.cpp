@@ -89,7 +89,7 @@ void MapReadOptions::validate() const {
     throwInputError("MapReadOptions.movingai_margin_voxels must be >= -1, got ",
                     movingai_margin_voxels);
   }
-  if (movingai_max_voxels == 0) throwInputError("MapReadOptions.movingai_max_voxels must be > 0");
+  if (max_voxels == 0) throwInputError("MapReadOptions.max_voxels must be > 0");
 }
 
 MapFormat checkMapRead(const std::string& path, const MapReadOptions& options,
@@ -181,7 +181,7 @@ OccupancyGrid readMapWith(const std::string& path, const MapReadOptions& options
       MovingAiOptions o;
       if (options.resolution_m > 0.0) o.resolution_m = options.resolution_m;
       o.margin_voxels = options.movingai_margin_voxels;
-      o.max_voxels = options.movingai_max_voxels;
+      o.max_voxels = options.max_voxels;
       return readMovingAiMap(path, o);
     }
     case MapFormat::kOctomap: {
@@ -189,12 +189,14 @@ OccupancyGrid readMapWith(const std::string& path, const MapReadOptions& options
       o.unknown = options.unknown;
       o.crop_m = options.crop_m;
       o.resolution_m = options.resolution_m;
+      o.max_voxels = options.max_voxels;
       return readers.octomap(path, o);
     }
     case MapFormat::kPointCloud: {
       PointCloudOptions o;
       o.resolution_m = options.resolution_m;
       o.crop_m = options.crop_m;
+      o.max_voxels = options.max_voxels;
       return readers.point_cloud(path, o);
     }
     case MapFormat::kMesh: {
@@ -202,6 +204,7 @@ OccupancyGrid readMapWith(const std::string& path, const MapReadOptions& options
       o.resolution_m = options.resolution_m;
       o.crop_m = options.crop_m;
       o.fill_closed = options.mesh_fill_closed;
+      o.max_voxels = options.max_voxels;
       return readers.mesh(path, o);
     }
   }

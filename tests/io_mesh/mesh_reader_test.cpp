@@ -334,5 +334,19 @@ TEST(MeshReader, SharedOsrfOfficeLoads) {
   EXPECT_GT(grid.countOccupied(), 0u);
 }
 
+// A grid above max_voxels is refused before it is allocated, with the limit in the message.
+TEST(MeshReader, MaxVoxelsRefusedBeforeAllocation) {
+  const std::string path = std::string(VOXROAD_TESTS_DIR) + "/apps/tetrahedron.obj";
+  MeshOptions o;
+  o.resolution_m = 0.25;
+  const OccupancyGrid fits = readMesh(path, o);
+  o.max_voxels = fits.size() - 1;
+  test::expectInputErrorWith([&] { (void)readMesh(path, o); },
+                             "more than the limit of " + std::to_string(fits.size() - 1) +
+                                 " (MeshOptions::max_voxels, --max-voxels)");
+  o.max_voxels = fits.size();
+  EXPECT_EQ(readMesh(path, o).size(), fits.size());
+}
+
 }  // namespace
 }  // namespace voxroad

@@ -325,5 +325,17 @@ TEST(OctomapShared, LaberynthHasNoFreeLeaves) {
   EXPECT_GT(optimistic.countFree(), optimistic.size() / 10);
 }
 
+// A grid above max_voxels is refused before it is allocated, with the limit in the message.
+TEST(OctomapReader, MaxVoxelsRefusedBeforeAllocation) {
+  const std::string path = std::string(VOXROAD_TESTS_DIR) + "/apps/small_room.bt";
+  OctomapOptions o;
+  const OccupancyGrid fits = readOctomap(path, o);
+  o.max_voxels = fits.size() - 1;
+  test::expectInputErrorWith([&] { (void)readOctomap(path, o); },
+                             "(OctomapOptions::max_voxels, --max-voxels)");
+  o.max_voxels = fits.size();
+  EXPECT_EQ(readOctomap(path, o).size(), fits.size());
+}
+
 }  // namespace
 }  // namespace voxroad

@@ -272,5 +272,19 @@ TEST(PointCloudShared, Office1OrganisedWithNaNs) {
   EXPECT_GT(grid.countOccupied(), 1000u);
 }
 
+// A grid above max_voxels is refused before it is allocated, with the limit in the message.
+TEST(PointCloudReader, MaxVoxelsRefusedBeforeAllocation) {
+  const std::string path = std::string(VOXROAD_TESTS_DIR) + "/apps/post_in_box.pcd";
+  PointCloudOptions o;
+  o.resolution_m = 0.5;
+  const OccupancyGrid fits = readPointCloud(path, o);
+  o.max_voxels = fits.size() - 1;
+  test::expectInputErrorWith([&] { (void)readPointCloud(path, o); },
+                             "more than the limit of " + std::to_string(fits.size() - 1) +
+                                 " (PointCloudOptions::max_voxels, --max-voxels)");
+  o.max_voxels = fits.size();
+  EXPECT_EQ(readPointCloud(path, o).size(), fits.size());
+}
+
 }  // namespace
 }  // namespace voxroad

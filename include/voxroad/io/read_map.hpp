@@ -58,9 +58,10 @@ struct MapReadOptions {
   bool floorplan_ceiling = true;
   /// MovingAI: crop to the blocked voxels' box plus this margin (voxels); -1: no crop.
   int movingai_margin_voxels = -1;
-  /// MovingAI: largest grid (voxels, after cropping) to allocate: a few header bytes can
-  /// declare billions.
-  std::uint64_t movingai_max_voxels = 500'000'000;
+  /// MovingAI, OctoMap, point clouds, meshes: largest grid (voxels) to allocate, checked
+  /// before the allocation (a few header bytes, a stray point or a tiny resolution can ask for
+  /// billions).
+  std::uint64_t max_voxels = 500'000'000;
   /// Meshes: also occupy the inside of closed parts.
   bool mesh_fill_closed = false;
 

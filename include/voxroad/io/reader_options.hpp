@@ -4,6 +4,7 @@
 /// every build.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 
 #include "voxroad/geometry/hpolytope.hpp"
@@ -24,6 +25,9 @@ struct OctomapOptions {
   /// occupied tree voxel, else unknown (per `unknown`) if it overlaps an unknown one, else free;
   /// the grid's corner is then the box's lower corner.
   double resolution_m = 0.0;
+  /// Largest grid (voxels) to allocate, checked before the allocation: a far stray point or
+  /// a tiny resolution can ask for billions (> 0).
+  std::uint64_t max_voxels = 500'000'000;
 };
 
 /// Options of readPointCloud.
@@ -34,6 +38,9 @@ struct PointCloudOptions {
   std::optional<AlignedBox> crop_m;
   /// Free margin added on every side of the points' bounding box (metres, >= 0).
   double padding_m = 0.0;
+  /// Largest grid (voxels) to allocate, checked before the allocation: a far stray point or
+  /// a tiny resolution can ask for billions (> 0).
+  std::uint64_t max_voxels = 500'000'000;
 };
 
 /// Options of readMesh.
@@ -49,6 +56,9 @@ struct MeshOptions {
   bool fill_closed = false;
   /// Free margin added on every side of the map box (metres, >= 0).
   double padding_m = 0.0;
+  /// Largest grid (voxels) to allocate, checked before the allocation: a far stray point or
+  /// a tiny resolution can ask for billions (> 0).
+  std::uint64_t max_voxels = 500'000'000;
 };
 
 }  // namespace voxroad
