@@ -8,6 +8,7 @@ add_library(voxroad_tool_helpers STATIC
   voxroad/progress.cpp
   voxroad/stats_table.cpp
   voxroad/map_input.cpp
+  voxroad/guarded_read.cpp
   voxroad/tool_modules.cpp
 )
 set_target_properties(voxroad_tool_helpers PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -232,6 +232,17 @@ if(TARGET voxroad)
   voxroad_cli_case(build_crop_unused 2 "--crop: only OctoMap, point-cloud and mesh maps use it"
                    build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --crop 0 0 0 1 1 1 -o c.vrm -q)
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/huge.3dmap "voxel 2000 1000 1000\n5 6 7\n")
+  if(TARGET voxroad_io_mesh)
+    # assimp loops without end on this file; the reader refuses it first.
+    voxroad_cli_case(build_mesh_bad_index 2 "line 13: <p> holds 'x', not an index"
+                     build ${CMAKE_CURRENT_SOURCE_DIR}/apps/index_token.dae --resolution 0.1
+                     -o c.vrm -q)
+    voxroad_cli_case(build_mesh_time_limit 2 "did not finish within 0.001 s .--mesh-time-limit."
+                     build ${CMAKE_CURRENT_SOURCE_DIR}/apps/tetrahedron.obj --resolution 0.01
+                     --mesh-time-limit 0.001 -o c.vrm -q)
+    voxroad_cli_case(build_mesh_limits_unused 2 "--mesh-time-limit and --mesh-memory-limit: only meshes"
+                     build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --mesh-time-limit 5 -o c.vrm -q)
+  endif()
   if(TARGET voxroad_io_pcl)
     voxroad_cli_case(build_pointcloud_max_voxels 2 "more than the limit of 10 .*--max-voxels"
                      build ${CMAKE_CURRENT_SOURCE_DIR}/apps/post_in_box.pcd --resolution 0.5

@@ -15,6 +15,7 @@
 #include <optional>
 #include <sstream>
 
+#include "guarded_read.hpp"
 #include "heap_pages.hpp"
 #include "number_checks.hpp"
 #include "tool_modules.hpp"
@@ -37,7 +38,7 @@ std::string formatOf(const MapArgs& args) {
 }
 
 // The optional readers, each through its module (loaded on first use).
-OptionalMapReaders moduleReaders() {
+OptionalMapReaders moduleReaders(const MapArgs& args) {
   OptionalMapReaders readers;
 #if VOXROAD_HAVE_IO_OCTOMAP
   readers.octomap = [](const std::string& path, const OctomapOptions& o) {
@@ -50,8 +51,20 @@ OptionalMapReaders moduleReaders() {
   };
 #endif
 #if VOXROAD_HAVE_IO_MESH
-  readers.mesh = [](const std::string& path, const MeshOptions& o) {
-    return readThroughModule(VOXROAD_MODULE_FILE_IO_MESH, "voxroad_read_mesh_v1", path, o);
+  // assimp can loop and grow without bound on a malformed file: the import runs in a child
+  // process under a time and a memory limit.
+  ReadLimits limits;
+  limits.time_limit_s = args.mesh_time_limit_s;
+  limits.memory_bytes = static_cast<std::uint64_t>(args.mesh_memory_gb * (1 << 30));
+  readers.mesh = [limits](const std::string& path, const MeshOptions& o) {
+    // Loaded here, so that the child finds it loaded (the memory limit is not for libraries).
+    moduleEntry(VOXROAD_MODULE_FILE_IO_MESH, "voxroad_read_mesh_v1");
+    return readInChild(
+        "mesh '" + path + "'",
+        [&] {
+          return readThroughModule(VOXROAD_MODULE_FILE_IO_MESH, "voxroad_read_mesh_v1", path, o);
+        },
+        limits, "--mesh-time-limit", "--mesh-memory-limit");
   };
 #endif
   return readers;
@@ -122,6 +135,15 @@ void addMapReadOptions(CLI::App& cmd, MapArgs& args) {
                  "OctoMap, point clouds, meshes: crop box x0 y0 z0 x1 y1 z1 (m)")
       ->expected(6);
   cmd.add_flag("--fill", args.fill, "Meshes: also occupy the inside of closed parts");
+  cmd.add_option("--mesh-time-limit", args.mesh_time_limit_s,
+                 "Meshes: seconds the import may take (it runs in a child process)")
+      ->capture_default_str()
+      ->check(positive())
+      ->each([&args](const std::string&) { args.mesh_limits_given = true; });
+  cmd.add_option("--mesh-memory-limit", args.mesh_memory_gb,
+                 "Meshes: GiB of memory the import may use (default: 3/4 of the RAM)")
+      ->check(positive())
+      ->each([&args](const std::string&) { args.mesh_limits_given = true; });
 }
 
 namespace {
@@ -176,6 +198,10 @@ void checkMapArgs(const MapArgs& args) {
                     "' is a ", format, " map",
                     format == "movingai" ? " (--crop-margin N crops it)" : "");
   }
+  if (args.mesh_limits_given && format != "mesh") {
+    throwInputError("--mesh-time-limit and --mesh-memory-limit: only meshes use them; '", args.path,
+                    "' is a ", format, " map");
+  }
   if (args.fill && format != "mesh") {
     throwInputError("--fill: only meshes use it; '", args.path, "' is a ", format, " map");
   }
@@ -196,7 +222,7 @@ void checkMapArgs(const MapArgs& args) {
     throwInputError("map '", args.path, "': a ", format == "mesh" ? "mesh" : "point cloud",
                     " needs --resolution (m)");
   }
-  checkMapRead(args.path, readOptionsOf(args), moduleReaders());
+  checkMapRead(args.path, readOptionsOf(args), moduleReaders(args));
 }
 
 OccupancyGrid loadMap(const MapArgs& args) {
@@ -206,7 +232,7 @@ OccupancyGrid loadMap(const MapArgs& args) {
     return generateForest(forest);
   }
   checkMapArgs(args);
-  return readMapWith(args.path, readOptionsOf(args), moduleReaders());
+  return readMapWith(args.path, readOptionsOf(args), moduleReaders(args));
 }
 
 bool isMapFile(const std::string& path) {

@@ -16,7 +16,10 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "voxroad/error.hpp"
@@ -110,6 +113,50 @@ ColladaAsset readColladaAsset(const std::string& path) {
     if (value == "X_UP" || value == "Y_UP" || value == "Z_UP") asset.up_axis = value;
   }
   return asset;
+}
+
+/// The first token of a COLLADA index list (`<p>`, `<v>`, `<vcount>`, `<h>`) that is not an
+/// unsigned integer, with its line: assimp's COLLADA parser loops without end, its memory
+/// growing, on such a token, so the file is checked before assimp reads it.
+std::optional<std::pair<std::string, std::size_t>> badColladaIndex(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::size_t at = 0;
+  while ((at = text.find('<', at)) != std::string::npos) {
+    std::size_t name_end = at + 1;
+    while (name_end < text.size() && std::isalpha(static_cast<unsigned char>(text[name_end])))
+      ++name_end;
+    const std::string name = text.substr(at + 1, name_end - at - 1);
+    const std::size_t close = text.find('>', at);
+    if (close == std::string::npos) break;
+    at = close + 1;
+    if (!(name == "p" || name == "v" || name == "vcount" || name == "h") || text[close - 1] == '/')
+      continue;
+    const std::size_t end = std::min(text.find('<', at), text.size());
+    for (std::size_t i = at; i < end;) {
+      if (std::isspace(static_cast<unsigned char>(text[i]))) {
+        ++i;
+        continue;
+      }
+      std::size_t j = i;
+      while (j < end && !std::isspace(static_cast<unsigned char>(text[j])))
+        ++j;
+      const bool digits = std::all_of(text.begin() + static_cast<std::ptrdiff_t>(i),
+                                      text.begin() + static_cast<std::ptrdiff_t>(j),
+                                      [](unsigned char c) { return std::isdigit(c) != 0; });
+      if (!digits) {
+        const std::size_t line =
+            1 + static_cast<std::size_t>(
+                    std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(i), '\n'));
+        return std::make_pair(
+            "<" + name + "> holds '" + text.substr(i, std::min<std::size_t>(j - i, 40)) + "'",
+            line);
+      }
+      i = j;
+    }
+    at = end;
+  }
+  return std::nullopt;
 }
 
 using Triangle = std::array<Vec3, 3>;
@@ -289,6 +336,12 @@ OccupancyGrid readMesh(const std::string& path, const MeshOptions& options, Mesh
     fail(path, "unsupported extension '", ext, "' (expected .dae, .obj or .stl)");
   }
 
+  if (ext == ".dae") {
+    if (const auto bad = badColladaIndex(path)) {
+      fail(path, "line ", bad->second, ": ", bad->first,
+           ", not an index (COLLADA index lists hold unsigned integers)");
+    }
+  }
   Assimp::Importer importer;
   // The up axis is converted here (to z up), not by assimp (to y up); assimp still applies the
   // COLLADA unit to the root node.

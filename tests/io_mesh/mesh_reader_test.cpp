@@ -348,5 +348,15 @@ TEST(MeshReader, MaxVoxelsRefusedBeforeAllocation) {
   EXPECT_EQ(readMesh(path, o).size(), fits.size());
 }
 
+// assimp loops without end on a COLLADA index list with a non-integer token: the reader
+// refuses the file before assimp sees it, naming the line and the token.
+TEST(MeshReader, ColladaIndexListWithATokenIsRefused) {
+  MeshOptions o;
+  o.resolution_m = 0.1;
+  test::expectInputErrorWith(
+      [&] { (void)readMesh(std::string(VOXROAD_TESTS_DIR) + "/apps/index_token.dae", o); },
+      "line 13: <p> holds 'x', not an index");
+}
+
 }  // namespace
 }  // namespace voxroad
