@@ -8,7 +8,8 @@
 #
 # A crash, a hang (10 s per input), a leak or an allocation past 1 GiB (2 GiB of RSS) fails the
 # run; libFuzzer leaves the input in build-fuzz/artifacts/ (keep it in
-# tests/fuzz/regressions/<target>/ once fixed). Environment: VOXROAD_BUILD_DIR (suffix -fuzz).
+# tests/fuzz/regressions/<target>/ once fixed). Environment: VOXROAD_BUILD_DIR (suffix -fuzz),
+# VOXROAD_FUZZ_TARGETS (a subset of the targets).
 set -euo pipefail
 
 SECONDS_PER_TARGET="${1:-60}"
@@ -16,7 +17,8 @@ RUNS="${2:--1}"
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${VOXROAD_BUILD_DIR:-${ROOT}/build}-fuzz"
 JOBS="$(nproc 2>/dev/null || echo 2)"
-TARGETS=(nrrd floorplan movingai roadmap_file)
+# VOXROAD_FUZZ_TARGETS: a space-separated subset (default: all).
+read -r -a TARGETS <<< "${VOXROAD_FUZZ_TARGETS:-nrrd floorplan movingai roadmap_file octomap pointcloud mesh}"
 
 FLAGS="-O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined"
 CONFIGURE=(-S "${ROOT}" -B "${BUILD}" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_COMPILER=clang++

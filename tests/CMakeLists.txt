@@ -74,11 +74,16 @@ endif()
 # and on every input that ever crashed or hung it (tests/fuzz/regressions/<name>/), as the ctest
 # fuzz_replay_<name>; with VOXROAD_BUILD_FUZZERS (clang) each is also a libFuzzer program
 # voxroad_fuzz_<name> (scripts/fuzz.sh runs them).
+# The optional readers' targets exist only when their libraries were found.
 foreach(entry nrrd=voxroad::io floorplan=voxroad::io movingai=voxroad::io
-              roadmap_file=voxroad::roadmap)
+              roadmap_file=voxroad::roadmap octomap=voxroad::io_octomap
+              pointcloud=voxroad::io_pcl mesh=voxroad::io_mesh)
   string(REPLACE "=" ";" parts ${entry})
   list(GET parts 0 name)
   list(GET parts 1 library)
+  if(NOT TARGET ${library})
+    continue()
+  endif()
   set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${name})
   if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${name})
     list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${name})
