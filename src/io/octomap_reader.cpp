@@ -1,7 +1,9 @@
 #include "voxroad/io/octomap_reader.hpp"
 
 #include <octomap/AbstractOcTree.h>
+#include <octomap/ColorOcTree.h>
 #include <octomap/OcTree.h>
+#include <octomap/OcTreeStamped.h>
 
 #include <algorithm>
 #include <array>
@@ -59,7 +61,7 @@ TreeFormat sniffFormat(const std::string& path) {
        kBinaryHeader, "' (.bt) or '", kFullHeader, "' (.ot)");
 }
 
-std::unique_ptr<octomap::OcTree> loadTree(const std::string& path, TreeFormat format) {
+std::unique_ptr<octomap::AbstractOcTree> loadTree(const std::string& path, TreeFormat format) {
   if (format == TreeFormat::kBinary) {
     auto tree = std::make_unique<octomap::OcTree>(0.1);
     std::ifstream in(path, std::ios::binary);
@@ -74,13 +76,7 @@ std::unique_ptr<octomap::OcTree> loadTree(const std::string& path, TreeFormat fo
          "cannot parse the tree (bad header, corrupt or truncated data, or a tree type unknown "
          "to this OctoMap build)");
   }
-  auto* tree = dynamic_cast<octomap::OcTree*>(abstract.get());
-  if (tree == nullptr) {
-    fail(path, "tree type '", abstract->getTreeType(),
-         "' is not supported (only OcTree occupancy trees can be read)");
-  }
-  abstract.release();
-  return std::unique_ptr<octomap::OcTree>(tree);
+  return abstract;
 }
 
 void checkBox(const AlignedBox& box, const char* option) {
@@ -130,7 +126,8 @@ void checkVoxelCount(const std::string& path, std::int64_t nx, std::int64_t ny, 
 }
 
 /// Fills the cells of `native` covered by the tree's leaves.
-void rasteriseLeaves(const octomap::OcTree& tree, NativeCells& native) {
+template <class Tree>
+void rasteriseLeaves(const Tree& tree, NativeCells& native) {
   const unsigned depth = tree.getTreeDepth();
   const std::int64_t key_offset = std::int64_t{1} << (depth - 1);
   const IndexBox& box = native.box;
@@ -175,21 +172,13 @@ std::vector<std::array<std::int64_t, 2>> overlapRanges(int count, double corner_
 
 }  // namespace
 
-OccupancyGrid readOctomap(const std::string& path, const OctomapOptions& options,
-                          OctomapStats* stats) {
-  if (!std::isfinite(options.resolution_m) || options.resolution_m < 0.0) {
-    throwInputError(
-        "OctomapOptions.resolution_m: must be 0 (the tree's resolution) or positive, "
-        "got ",
-        options.resolution_m);
-  }
-  if (options.unknown != UnknownPolicy::kOccupied && options.unknown != UnknownPolicy::kFree) {
-    throwInputError("OctomapOptions.unknown: must be UnknownPolicy::kOccupied or kFree, got ",
-                    static_cast<int>(options.unknown));
-  }
-  if (options.crop_m) checkBox(*options.crop_m, "OctomapOptions.crop_m");
+namespace {
 
-  const std::unique_ptr<octomap::OcTree> tree = loadTree(path, sniffFormat(path));
+// The grid of an occupancy tree of any node type (OcTree, ColorOcTree, OcTreeStamped: their
+// occupancy is the same log-odds test).
+template <class Tree>
+OccupancyGrid gridOfTree(const std::string& path, const Tree* tree, const OctomapOptions& options,
+                         OctomapStats* stats) {
   const double tree_res = tree->getResolution();
   if (!std::isfinite(tree_res) || !(tree_res > 0.0)) {
     fail(path, "invalid tree resolution ", tree_res);
@@ -302,6 +291,36 @@ OccupancyGrid readOctomap(const std::string& path, const OctomapOptions& options
   }
   if (stats) *stats = found;
   return grid;
+}
+
+}  // namespace
+
+OccupancyGrid readOctomap(const std::string& path, const OctomapOptions& options,
+                          OctomapStats* stats) {
+  if (!std::isfinite(options.resolution_m) || options.resolution_m < 0.0) {
+    throwInputError(
+        "OctomapOptions.resolution_m: must be 0 (the tree's resolution) or positive, "
+        "got ",
+        options.resolution_m);
+  }
+  if (options.unknown != UnknownPolicy::kOccupied && options.unknown != UnknownPolicy::kFree) {
+    throwInputError("OctomapOptions.unknown: must be UnknownPolicy::kOccupied or kFree, got ",
+                    static_cast<int>(options.unknown));
+  }
+  if (options.crop_m) checkBox(*options.crop_m, "OctomapOptions.crop_m");
+
+  const std::unique_ptr<octomap::AbstractOcTree> tree = loadTree(path, sniffFormat(path));
+  if (const auto* t = dynamic_cast<const octomap::OcTree*>(tree.get())) {
+    return gridOfTree(path, t, options, stats);
+  }
+  if (const auto* t = dynamic_cast<const octomap::ColorOcTree*>(tree.get())) {
+    return gridOfTree(path, t, options, stats);
+  }
+  if (const auto* t = dynamic_cast<const octomap::OcTreeStamped*>(tree.get())) {
+    return gridOfTree(path, t, options, stats);
+  }
+  fail(path, "tree type '", tree->getTreeType(),
+       "' is not supported (OcTree, ColorOcTree and OcTreeStamped occupancy trees can be read)");
 }
 
 }  // namespace voxroad

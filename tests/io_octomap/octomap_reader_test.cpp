@@ -2,11 +2,13 @@
 
 #include <octomap/ColorOcTree.h>
 #include <octomap/OcTree.h>
+#include <octomap/OcTreeStamped.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "test_util.hpp"
@@ -201,6 +203,32 @@ TEST(OctomapReader, OddResolutionSyntheticTree) {
   EXPECT_EQ(grid.countFree(), 1u);
 }
 
+// Colour and time-stamped trees (octomap_server writes ColorOcTree .ot files) give the grid of
+// the same occupancy as an OcTree.
+TEST(OctomapReader, ColorAndStampedTreesGiveTheOcTreeGrid) {
+  const std::filesystem::path dir = test::tempDir();
+  octomap::OcTree plain = smallTree();
+  const OccupancyGrid expected = readOctomap(writeBt(plain, dir));
+  octomap::ColorOcTree color(kRes);
+  octomap::OcTreeStamped stamped(kRes);
+  for (const auto& [i, j, k, occupied] :
+       {std::tuple{0, 0, 0, true}, {3, 2, 1, true}, {1, 0, 0, false}, {-2, 0, 0, false}}) {
+    color.updateNode(centreOfIndex(i, j, k), occupied);
+    stamped.updateNode(centreOfIndex(i, j, k), occupied);
+  }
+  color.setNodeColor(color.coordToKey(centreOfIndex(0, 0, 0)), 255, 0, 0);
+  const std::string color_path = (dir / "color.ot").string();
+  const std::string stamped_path = (dir / "stamped.ot").string();
+  ASSERT_TRUE(color.write(color_path));
+  ASSERT_TRUE(stamped.write(stamped_path));
+  for (const std::string& path : {color_path, stamped_path}) {
+    const OccupancyGrid g = readOctomap(path);
+    EXPECT_EQ(g.dims(), expected.dims()) << path;
+    EXPECT_EQ(g.cornerM(), expected.cornerM()) << path;
+    EXPECT_EQ(g.cells(), expected.cells()) << path;
+  }
+}
+
 TEST(OctomapReader, ErrorsNameTheFile) {
   const std::filesystem::path dir = test::tempDir();
   expectError((dir / "missing.bt").string(), {"missing.bt", "not found"});
@@ -214,12 +242,6 @@ TEST(OctomapReader, ErrorsNameTheFile) {
   const std::string empty_path = (dir / "empty.bt").string();
   ASSERT_TRUE(empty.writeBinary(empty_path));
   expectError(empty_path, {empty_path, "no leaves"});
-
-  octomap::ColorOcTree color(kRes);
-  color.updateNode(centreOfIndex(0, 0, 0), true);
-  const std::string color_path = (dir / "color.ot").string();
-  ASSERT_TRUE(color.write(color_path));
-  expectError(color_path, {color_path, "ColorOcTree", "not supported"});
 
   octomap::OcTree tree = smallTree();
   const std::string good = writeBt(tree, dir, "good.bt");

@@ -41,11 +41,12 @@ struct OctomapStats {
 ///
 /// @param stats if not null, filled with the counts above.
 /// @throws InputError naming the file when it is missing or unreadable, is not an OctoMap file,
-/// holds a tree type other than OcTree (e.g. ColorOcTree), cannot be parsed, or has no leaves;
+/// holds a tree type other than OcTree, ColorOcTree or OcTreeStamped (their occupancy is read;
+/// colours and stamps are ignored), cannot be parsed, or has no leaves;
 /// naming the option when `options.resolution_m` is negative or not finite, `options.unknown`
 /// is not a listed policy, or `options.crop_m` is not a box with lo < hi and finite corners; or
 /// naming the file when the grid (or, when resampling, the tree-resolution grid of the box)
-/// would exceed 2^31 voxels.
+/// would exceed 2^31 voxels or `options.max_voxels`.
 [[nodiscard]] OccupancyGrid readOctomap(const std::string& path, const OctomapOptions& options = {},
                                         OctomapStats* stats = nullptr);
 
