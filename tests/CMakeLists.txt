@@ -236,6 +236,15 @@ if(TARGET voxroad)
                    build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --crop-margin 3 -o c.vrm -q)
   voxroad_cli_case(build_crop_unused 2 "--crop: only OctoMap, point-cloud and mesh maps use it"
                    build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --crop 0 0 0 1 1 1 -o c.vrm -q)
+  # A yaml saved elsewhere: its absolute image path does not exist here, the image beside it does.
+  configure_file(${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.pgm
+                 ${CMAKE_CURRENT_BINARY_DIR}/moved_plan/tb3_sandbox.pgm COPYONLY)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/moved_plan/plan.yaml
+       "image: /home/someone/maps/tb3_sandbox.pgm\nresolution: 0.05\norigin: [-2.0, -2.0, 0.0]\n"
+       "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
+  voxroad_cli_case(build_plan_image_beside_the_yaml 0
+                   "warning: .*'/home/someone/maps/tb3_sandbox.pgm' does not exist; read .*tb3_sandbox.pgm"
+                   build ${CMAKE_CURRENT_BINARY_DIR}/moved_plan/plan.yaml -o moved.vrm -q)
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/huge.3dmap "voxel 2000 1000 1000\n5 6 7\n")
   if(TARGET voxroad_io_mesh)
     # assimp loops without end on this file; the reader refuses it first.

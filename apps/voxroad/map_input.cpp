@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <optional>
 #include <sstream>
 
@@ -162,6 +163,9 @@ MapReadOptions readOptionsOf(const MapArgs& args) {
   if (formatOf(args) == "movingai") o.movingai_margin_voxels = args.crop_margin_voxels;
   o.max_voxels = args.max_voxels;
   o.mesh_fill_closed = args.fill;
+  o.on_warning = [](const std::string& warning) {
+    std::cerr << "voxroad: warning: " << warning << "\n";
+  };
   return o;
 }
 

@@ -666,9 +666,20 @@ OccupancyGrid readFloorplan(const std::string& path, const FloorplanOptions& opt
   if (!image_entry) failField(path, 0, "image", "missing required field");
   const fs::path image_name(scalarOf(path, "image", *image_entry));
   const PlanSpec spec = parseSpec(path, entries);
-  const std::string image_path =
+  std::string image_path =
       (image_name.is_absolute() ? image_name : fs::path(path).parent_path() / image_name).string();
   std::error_code ec;
+  if (image_name.is_absolute() && !fs::exists(image_path, ec)) {
+    // A map saved on another machine: its image is often next to the yaml.
+    const std::string beside = (fs::path(path).parent_path() / image_name.filename()).string();
+    if (fs::exists(beside, ec)) {
+      if (options.on_warning) {
+        options.on_warning("map '" + path + "': image '" + image_path + "' does not exist; read '" +
+                           beside + "' next to the yaml instead");
+      }
+      image_path = beside;
+    }
+  }
   if (!fs::exists(image_path, ec)) {
     failField(path, image_entry->line, "image", "image file '", image_path,
               "' not found (a relative path is resolved against the yaml's folder)");

@@ -175,6 +175,7 @@ OccupancyGrid readMapWith(const std::string& path, const MapReadOptions& options
       o.ceiling = options.floorplan_ceiling;
       o.resolution_m = options.resolution_m;
       o.unknown = options.unknown;
+      o.on_warning = options.on_warning;
       return readFloorplan(path, o);
     }
     case MapFormat::kMovingAi: {

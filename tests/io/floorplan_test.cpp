@@ -98,6 +98,26 @@ TEST(FloorplanTest, PgmWithCommentsEverywhereInTheHeader) {
   EXPECT_TRUE(g.isFree({0, 0, 1}));
 }
 
+// A yaml saved on another machine names an absolute image path that does not exist here: the
+// image of the same name next to the yaml is read, with a warning; without it, the error names
+// the path.
+TEST(FloorplanTest, AbsoluteImagePathFallsBackToTheYamlFolder) {
+  const fs::path dir = test::tempDir();
+  writeBytes(dir / "plan.pgm", "P5\n3 2\n255\n" + std::string(kPlan.begin(), kPlan.end()));
+  writeBytes(dir / "plan.yaml", yaml("/home/elsewhere/maps/plan.pgm"));
+  FloorplanOptions o = threeLayers();
+  std::vector<std::string> warnings;
+  o.on_warning = [&](const std::string& w) { warnings.push_back(w); };
+  const OccupancyGrid g = readFloorplan((dir / "plan.yaml").string(), o);
+  EXPECT_EQ(layerRows(g, 1), kPlanRows);
+  ASSERT_EQ(warnings.size(), 1U);
+  EXPECT_NE(warnings[0].find("'/home/elsewhere/maps/plan.pgm' does not exist"), std::string::npos)
+      << warnings[0];
+  writeBytes(dir / "other.yaml", yaml("/home/elsewhere/maps/missing.pgm"));
+  test::expectInputErrorWith([&] { (void)readFloorplan((dir / "other.yaml").string(), o); },
+                             "image file '/home/elsewhere/maps/missing.pgm' not found");
+}
+
 TEST(FloorplanTest, AsciiPgmMatchesBinary) {
   const fs::path dir = test::tempDir();
   writeBytes(dir / "plan.pgm",

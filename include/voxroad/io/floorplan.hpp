@@ -9,6 +9,7 @@
 /// becomes voxel column (c, height - 1 - r).
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "voxroad/grid/occupancy_grid.hpp"
@@ -32,6 +33,10 @@ struct FloorplanOptions {
   double resolution_m = 0.0;
   /// What unknown cells become.
   UnknownPolicy unknown = UnknownPolicy::kOccupied;
+  /// Called with a warning when the reader works around a problem: a yaml whose absolute
+  /// `image` path does not exist (a map saved on another machine) is read from the file of the
+  /// same name next to the yaml, if there is one. Empty: no warnings.
+  std::function<void(const std::string&)> on_warning;
 
   /// @throws InputError if height_m is not positive and finite, resolution_m is negative or not
   /// finite, or unknown is not a listed policy.
