@@ -189,7 +189,7 @@ if(TARGET voxroad)
                    "format version 3, written by voxroad [0-9]+\\.[0-9]+\\.[0-9]+\\).*robot: point.*cover: seeding max_clearance, selection, centre repair n = 8, centre goal 0.997.*regions: [0-9]+ .*edges: [0-9]+, graph components: [0-9]+"
                    info forest.vrm)
   voxroad_cli_case(export_png 0 "wrote forest.png \\([0-9]+ regions"
-                   export forest.vrm --format png --height 6 -o forest.png)
+                   export forest.vrm --format png --slice-z 6 -o forest.png)
   voxroad_cli_case(bench_cover_manifest 0 "tb3_low +384 x 384 x 6 +0.05 +[0-9]+ "
                    bench cover --manifest ${CMAKE_CURRENT_SOURCE_DIR}/apps/cover_manifest_good.manifest
                    --threads 1 -q)
@@ -251,11 +251,11 @@ if(TARGET voxroad)
     voxroad_cli_case(build_mesh_bad_index 2 "line 13: <p> holds 'x', not an index"
                      build ${CMAKE_CURRENT_SOURCE_DIR}/apps/index_token.dae --resolution 0.1
                      -o c.vrm -q)
-    voxroad_cli_case(build_mesh_time_limit 2 "did not finish within 0.001 s .--mesh-time-limit."
+    voxroad_cli_case(build_mesh_time_limit 2 "did not finish within 0.001 s .--reader-time-limit."
                      build ${CMAKE_CURRENT_SOURCE_DIR}/apps/tetrahedron.obj --resolution 0.01
-                     --mesh-time-limit 0.001 -o c.vrm -q)
-    voxroad_cli_case(build_mesh_limits_unused 2 "--mesh-time-limit and --mesh-memory-limit: only meshes"
-                     build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --mesh-time-limit 5 -o c.vrm -q)
+                     --reader-time-limit 0.001 -o c.vrm -q)
+    voxroad_cli_case(build_reader_limits_unused 2 "--reader-time-limit and --reader-memory-limit: only meshes and point"
+                     build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --reader-time-limit 5 -o c.vrm -q)
   endif()
   if(TARGET voxroad_io_pcl)
     voxroad_cli_case(build_pointcloud_max_voxels 2 "more than the limit of 10 .*--max-voxels"
@@ -264,6 +264,17 @@ if(TARGET voxroad)
   endif()
   voxroad_cli_case(build_movingai_max_voxels 2 "more than the limit of 1000000.*--crop-margin 5"
                    build ${CMAKE_CURRENT_BINARY_DIR}/huge.3dmap --max-voxels 1000000 -o h.vrm -q)
+  # Renamed options keep their old spelling, with a note.
+  voxroad_cli_case(export_old_height_spelling 0 "note: export --height is now spelled --slice-z"
+                   export forest.vrm --format svg --height 6 -o old_height.svg)
+  set_tests_properties(cli_export_old_height_spelling PROPERTIES FIXTURES_REQUIRED forest_roadmap)
+  voxroad_cli_case(export_slice_outside 2 "--slice-z 99 is outside the map's z range"
+                   export forest.vrm --format svg --slice-z 99 -o outside.svg)
+  set_tests_properties(cli_export_slice_outside PROPERTIES FIXTURES_REQUIRED forest_roadmap)
+  voxroad_cli_case(corridor_old_start_spelling 0 "note: corridor --start is now spelled --from"
+                   corridor --start 3 6 6 --to 47 6 6 -q)
+  voxroad_cli_case(build_old_height_spelling 0 "note: build --height is now spelled --extrusion-height"
+                   build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --height 1.0 -o old.vrm -q)
   voxroad_cli_case(build_robot_two_shapes nonzero "--robot-radius excludes --robot-box"
                    build -o two.vrm --robot-radius 0.2 --robot-box 1 1 1 -q)
   voxroad_cli_case(build_robot_negative_radius nonzero

@@ -13,6 +13,7 @@
 #include "json_output.hpp"
 #include "map_input.hpp"
 #include "number_checks.hpp"
+#include "option_alias.hpp"
 #include "progress.hpp"
 #include "stats_table.hpp"
 #include "voxroad/decomp/region_checks.hpp"
@@ -278,12 +279,14 @@ void registerCorridorCommands(CLI::App& app, CLI::App& bench, const GlobalOption
   cmd->add_option("--repetitions", args->repetitions, "Timing repetitions (median reported)")
       ->capture_default_str()
       ->check(positive());
-  cmd->add_option("--start", args->start, "Start x y z (m) when planning the path")
-      ->expected(3)
-      ->capture_default_str();
-  cmd->add_option("--goal", args->goal, "Goal x y z (m) when planning the path")
-      ->expected(3)
-      ->capture_default_str();
+  CLI::Option* from = cmd->add_option("--from", args->start, "Start X Y Z (m) of the path")
+                          ->expected(3)
+                          ->capture_default_str();
+  CLI::Option* to = cmd->add_option("--to", args->goal, "Goal X Y Z (m) of the path")
+                        ->expected(3)
+                        ->capture_default_str();
+  addOldSpelling(*cmd, "--start", args->start, from);
+  addOldSpelling(*cmd, "--goal", args->goal, to);
   cmd->add_option("--forest-seed", args->forest_seed, "Seed of the generated forest map")
       ->capture_default_str();
   cmd->add_option("--json", args->json, "Write the metrics as JSON to this file");

@@ -1,6 +1,7 @@
 // `voxroad export`.
 #include "export_commands.hpp"
 #include "map_input.hpp"
+#include "option_alias.hpp"
 
 #include <filesystem>
 #include <iostream>
@@ -62,8 +63,9 @@ void registerExportCommands(CLI::App& app, const GlobalOptions&) {
       ->required()
       ->check(CLI::IsMember({"drake", "ply", "obj", "graphml", "dot", "svg", "png", "html"}));
   cmd->add_option("-o,--output", args->out, "File to write")->required();
-  CLI::Option* height =
-      cmd->add_option("--height", args->height_m, "svg, png: slice height z (m; default: mid-map)");
+  CLI::Option* height = cmd->add_option("--slice-z", args->height_m,
+                                        "svg, png: height z of the slice (m; default: mid-map)");
+  CLI::Option* old_height = addOldSpelling(*cmd, "--height", args->height_m, height);
   CLI::Option* edges = cmd->add_option(
       "--edges", args->edges, "drake: edges JSON to write (default: OUTPUT with .edges.json)");
   CLI::Option* path =
@@ -81,9 +83,12 @@ void registerExportCommands(CLI::App& app, const GlobalOptions&) {
                                       "html: initial cut height z (m; default: none)");
   CLI::Option* no_edges =
       cmd->add_flag("--no-edges", args->no_edges, "html: do not outline the regions");
-  cmd->callback([args, height, edges, path, ascii, max_boxes, opacity, clip, no_edges]() {
+  cmd->callback([args, height, old_height, edges, path, ascii, max_boxes, opacity, clip,
+                 no_edges]() {
     const std::string& format = args->format;
     requireFormat(height, format, {"svg", "png"});
+    requireFormat(old_height, format, {"svg", "png"});
+    const bool slice_given = height->count() + old_height->count() > 0;
     requireFormat(path, format, {"svg", "png", "html"});
     requireFormat(edges, format, {"drake"});
     requireFormat(ascii, format, {"ply"});
@@ -93,6 +98,12 @@ void registerExportCommands(CLI::App& app, const GlobalOptions&) {
     requireFormat(no_edges, format, {"html"});
     refuseOverwritingInput(args->roadmap, args->out, "-o");
     const Roadmap rm = loadRoadmap(args->roadmap);
+    const double z_lo = rm.frame().cornerM().z();
+    const double z_hi = rm.frame().maxCornerM().z();
+    if (slice_given && !(args->height_m >= z_lo && args->height_m <= z_hi)) {
+      throwInputError("--slice-z ", args->height_m, " is outside the map's z range [", z_lo, ", ",
+                      z_hi, "] m");
+    }
     std::string also;
     if (format == "drake") {
       DrakeOptions options;
@@ -125,13 +136,13 @@ void registerExportCommands(CLI::App& app, const GlobalOptions&) {
     } else if (format == "png") {
       PngOptions options;
       if (opacity->count() > 0) options.fill_opacity = args->opacity;
-      if (height->count() > 0) options.z_m = args->height_m;
+      if (slice_given) options.z_m = args->height_m;
       if (!args->path_csv.empty()) options.path_m = readPathCsv(args->path_csv);
       writePng(rm, args->out, options);
     } else {
       SvgOptions options;
       if (opacity->count() > 0) options.fill_opacity = args->opacity;
-      if (height->count() > 0) options.z_m = args->height_m;
+      if (slice_given) options.z_m = args->height_m;
       if (!args->path_csv.empty()) options.path_m = readPathCsv(args->path_csv);
       writeSvg(rm, args->out, options);
     }

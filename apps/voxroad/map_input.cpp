@@ -19,6 +19,7 @@
 #include "guarded_read.hpp"
 #include "heap_pages.hpp"
 #include "number_checks.hpp"
+#include "option_alias.hpp"
 #include "tool_modules.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/grid/forest_generator.hpp"
@@ -41,22 +42,32 @@ std::string formatOf(const MapArgs& args) {
 // The optional readers, each through its module (loaded on first use).
 OptionalMapReaders moduleReaders(const MapArgs& args) {
   OptionalMapReaders readers;
+  // Meshes and point clouds are read in a child process under these limits.
+  [[maybe_unused]] ReadLimits limits;
+  limits.time_limit_s = args.reader_time_limit_s;
+  limits.memory_bytes = static_cast<std::uint64_t>(args.reader_memory_gb * (1 << 30));
 #if VOXROAD_HAVE_IO_OCTOMAP
   readers.octomap = [](const std::string& path, const OctomapOptions& o) {
     return readThroughModule(VOXROAD_MODULE_FILE_IO_OCTOMAP, "voxroad_read_octomap_v1", path, o);
   };
 #endif
 #if VOXROAD_HAVE_IO_PCL
-  readers.point_cloud = [](const std::string& path, const PointCloudOptions& o) {
-    return readThroughModule(VOXROAD_MODULE_FILE_IO_PCL, "voxroad_read_point_cloud_v1", path, o);
+  // PCL's PLY parser can corrupt its heap on a malformed file (found by fuzzing): point clouds
+  // are read in a child process too.
+  readers.point_cloud = [limits](const std::string& path, const PointCloudOptions& o) {
+    moduleEntry(VOXROAD_MODULE_FILE_IO_PCL, "voxroad_read_point_cloud_v1");
+    return readInChild(
+        "point cloud '" + path + "'",
+        [&] {
+          return readThroughModule(VOXROAD_MODULE_FILE_IO_PCL, "voxroad_read_point_cloud_v1", path,
+                                   o);
+        },
+        limits, "--reader-time-limit", "--reader-memory-limit");
   };
 #endif
 #if VOXROAD_HAVE_IO_MESH
   // assimp can loop and grow without bound on a malformed file: the import runs in a child
   // process under a time and a memory limit.
-  ReadLimits limits;
-  limits.time_limit_s = args.mesh_time_limit_s;
-  limits.memory_bytes = static_cast<std::uint64_t>(args.mesh_memory_gb * (1 << 30));
   readers.mesh = [limits](const std::string& path, const MeshOptions& o) {
     // Loaded here, so that the child finds it loaded (the memory limit is not for libraries).
     moduleEntry(VOXROAD_MODULE_FILE_IO_MESH, "voxroad_read_mesh_v1");
@@ -65,7 +76,7 @@ OptionalMapReaders moduleReaders(const MapArgs& args) {
         [&] {
           return readThroughModule(VOXROAD_MODULE_FILE_IO_MESH, "voxroad_read_mesh_v1", path, o);
         },
-        limits, "--mesh-time-limit", "--mesh-memory-limit");
+        limits, "--reader-time-limit", "--reader-memory-limit");
   };
 #endif
   return readers;
@@ -118,8 +129,10 @@ void addMapReadOptions(CLI::App& cmd, MapArgs& args) {
       "--resolution", args.resolution_m,
       "Voxel size (m): point clouds, meshes, bare floor-plan images, MovingAI maps (default "
       "1); floor-plan yaml, OctoMap: resample the map (any occupied cell occupies its voxel)");
-  cmd.add_option("--height", args.height_m, "Floor plans: extrusion height (m)")
-      ->capture_default_str();
+  CLI::Option* height =
+      cmd.add_option("--extrusion-height", args.height_m, "Floor plans: extrusion height (m)")
+          ->capture_default_str();
+  addOldSpelling(cmd, "--height", args.height_m, height);
   cmd.add_flag("--no-floor", args.no_floor, "Floor plans: leave the bottom layer free");
   cmd.add_flag("--no-ceiling", args.no_ceiling, "Floor plans: leave the top layer free");
   cmd.add_option("--unknown", args.unknown, "Unknown cells: occupied | free")
@@ -136,15 +149,15 @@ void addMapReadOptions(CLI::App& cmd, MapArgs& args) {
                  "OctoMap, point clouds, meshes: crop box x0 y0 z0 x1 y1 z1 (m)")
       ->expected(6);
   cmd.add_flag("--fill", args.fill, "Meshes: also occupy the inside of closed parts");
-  cmd.add_option("--mesh-time-limit", args.mesh_time_limit_s,
-                 "Meshes: seconds the import may take (it runs in a child process)")
+  cmd.add_option("--reader-time-limit", args.reader_time_limit_s,
+                 "Meshes, point clouds: seconds the read may take (it runs in a child process)")
       ->capture_default_str()
       ->check(positive())
-      ->each([&args](const std::string&) { args.mesh_limits_given = true; });
-  cmd.add_option("--mesh-memory-limit", args.mesh_memory_gb,
-                 "Meshes: GiB of memory the import may use (default: 3/4 of the RAM)")
+      ->each([&args](const std::string&) { args.reader_limits_given = true; });
+  cmd.add_option("--reader-memory-limit", args.reader_memory_gb,
+                 "Meshes, point clouds: GiB of memory the read may use (default: 3/4 of the RAM)")
       ->check(positive())
-      ->each([&args](const std::string&) { args.mesh_limits_given = true; });
+      ->each([&args](const std::string&) { args.reader_limits_given = true; });
 }
 
 namespace {
@@ -180,7 +193,8 @@ void checkMapArgs(const MapArgs& args) {
     throwInputError("--resolution: expected a positive number of metres, got ", args.resolution_m);
   }
   if (!(std::isfinite(args.height_m) && args.height_m > 0.0)) {
-    throwInputError("--height: expected a positive number of metres, got ", args.height_m);
+    throwInputError("--extrusion-height: expected a positive number of metres, got ",
+                    args.height_m);
   }
   if (!args.format.empty() && !parseMapFormat(args.format)) {
     throwInputError("--format: unknown format '", args.format,
@@ -202,9 +216,11 @@ void checkMapArgs(const MapArgs& args) {
                     "' is a ", format, " map",
                     format == "movingai" ? " (--crop-margin N crops it)" : "");
   }
-  if (args.mesh_limits_given && format != "mesh") {
-    throwInputError("--mesh-time-limit and --mesh-memory-limit: only meshes use them; '", args.path,
-                    "' is a ", format, " map");
+  if (args.reader_limits_given && format != "mesh" && format != "pointcloud") {
+    throwInputError(
+        "--reader-time-limit and --reader-memory-limit: only meshes and point "
+        "clouds use them; '",
+        args.path, "' is a ", format, " map");
   }
   if (args.fill && format != "mesh") {
     throwInputError("--fill: only meshes use it; '", args.path, "' is a ", format, " map");

@@ -11,9 +11,11 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <new>
 #include <sstream>
 #include <vector>
 
@@ -82,7 +84,14 @@ void checkPcdHeader(const std::string& path) {
   int version = 0;
   int data_type = 0;
   unsigned int data_index = 0;
-  if (reader.readHeader(path, header, origin, orientation, version, data_type, data_index) < 0) {
+  int status = -1;
+  try {
+    status = reader.readHeader(path, header, origin, orientation, version, data_type, data_index);
+  } catch (const std::exception& e) {
+    // PCL 1.13 lets std::out_of_range out of a header with a SIZE of 0 (fuzzing).
+    fail(path, "PCL's PCD reader failed on the header (", e.what(), ")");
+  }
+  if (status < 0) {
     fail(path, "PCL's PCD reader failed on the header (malformed or not a PCD file)");
   }
   if (header.fields.empty()) fail(path, "the PCD header has no FIELDS (not a PCD file?)");
@@ -193,8 +202,16 @@ OccupancyGrid readPointCloud(const std::string& path, const PointCloudOptions& o
     checkPcdHeader(path);
   }
   pcl::PCLPointCloud2 cloud;
-  const int status = format == CloudFormat::kPcd ? pcl::io::loadPCDFile(path, cloud)
-                                                 : pcl::io::loadPLYFile(path, cloud);
+  int status = -1;
+  try {
+    status = format == CloudFormat::kPcd ? pcl::io::loadPCDFile(path, cloud)
+                                         : pcl::io::loadPLYFile(path, cloud);
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    fail(path, "PCL's ", format == CloudFormat::kPcd ? "PCD" : "PLY", " reader failed (", e.what(),
+         ")");
+  }
   if (status < 0) {
     fail(path, "PCL's ", format == CloudFormat::kPcd ? "PCD" : "PLY",
          " reader failed (malformed header, unsupported encoding, or truncated data)");
