@@ -40,7 +40,7 @@ for t in "${TARGETS[@]}"; do
   echo "== fuzz ${t}: ${SECONDS_PER_TARGET} s"
   (cd "${BUILD}" && "./tests/voxroad_fuzz_${t}" -max_total_time="${SECONDS_PER_TARGET}" \
     -runs="${RUNS}" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 -print_final_stats=1 \
-    -artifact_prefix="${BUILD}/artifacts/${t}-" "${work}" 2>&1 | grep -aE "^(#[0-9]+ *(DONE|INITED)|Done|stat::number_of_executed_units|==[0-9]+==|SUMMARY)" || true)
+    -artifact_prefix="${BUILD}/artifacts/${t}-" "${work}" 2>&1 | grep -aE "^(#[0-9]+ *(DONE|INITED)|Done [0-9]+ runs|stat::number_of_executed_units|==[0-9]+==|SUMMARY)" || true)
   if ls "${BUILD}/artifacts/${t}-"* >/dev/null 2>&1; then
     echo "fuzz.sh: ${t} found inputs that fail: $(ls "${BUILD}/artifacts/${t}-"*)" >&2
     exit 1
