@@ -438,6 +438,10 @@ PlanSpec parseSpec(const std::string& path, const std::map<std::string, YamlEntr
   if (spec.resolution_m <= 0.0) {
     failField(path, res->line, "resolution", "must be positive, got ", spec.resolution_m);
   }
+  if (spec.resolution_m < kMinResolutionM || spec.resolution_m > kMaxResolutionM) {
+    failField(path, res->line, "resolution", "must be between ", kMinResolutionM, " and ",
+              kMaxResolutionM, " m, got ", spec.resolution_m);
+  }
   if (const YamlEntry* o = findEntry(entries, "origin")) {
     rejectMapping(path, "origin", *o);
     if (o->nested) failField(path, o->line, "origin", "list items must be single values");
@@ -534,7 +538,13 @@ Cell classify(const std::uint8_t* px, int channels, int maxval, const PlanSpec& 
 
 /// Cells of res along an axis of n plan cells of plan_res (the last one may reach beyond).
 int resampledCells(int n, double plan_res, double res) {
-  return std::max(1, static_cast<int>(std::ceil(n * plan_res / res * (1.0 - 1e-12))));
+  const double cells = std::ceil(n * plan_res / res * (1.0 - 1e-12));
+  // Clamped before the cast (a cast out of int's range is undefined); the grid size check that
+  // follows refuses such a plan.
+  if (!(cells < static_cast<double>(std::numeric_limits<int>::max()))) {
+    return std::numeric_limits<int>::max();
+  }
+  return std::max(1, static_cast<int>(cells));
 }
 
 /// The plan's layer (nx x ny cells of plan_res, x fastest, y up) resampled to mx x my cells of

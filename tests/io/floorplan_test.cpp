@@ -118,6 +118,18 @@ TEST(FloorplanTest, AbsoluteImagePathFallsBackToTheYamlFolder) {
                              "image file '/home/elsewhere/maps/missing.pgm' not found");
 }
 
+// A yaml resolution outside the voxel-size range is refused before anything is sized from it
+// (fuzzing: 5.3e49 m, resampled to 0.1 m, overflowed the cell count).
+TEST(FloorplanTest, ResolutionOutOfRangeIsRefused) {
+  const fs::path dir = test::tempDir();
+  writeBytes(dir / "plan.pgm", "P5\n3 2\n255\n" + std::string(kPlan.begin(), kPlan.end()));
+  writeBytes(dir / "plan.yaml", "image: plan.pgm\nresolution: 5.3e49\n");
+  FloorplanOptions o = threeLayers();
+  o.resolution_m = 0.1;
+  test::expectInputErrorWith([&] { (void)readFloorplan((dir / "plan.yaml").string(), o); },
+                             "'resolution': must be between 0.001 and 1000 m, got 5.3e+49");
+}
+
 TEST(FloorplanTest, AsciiPgmMatchesBinary) {
   const fs::path dir = test::tempDir();
   writeBytes(dir / "plan.pgm",
