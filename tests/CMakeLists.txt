@@ -275,6 +275,8 @@ if(TARGET voxroad)
                    corridor --start 3 6 6 --to 47 6 6 -q)
   voxroad_cli_case(build_old_height_spelling 0 "note: build --height is now spelled --extrusion-height"
                    build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --height 1.0 -o old.vrm -q)
+  voxroad_cli_case(build_min_free_volume_negative 2 "--min-free-volume: must be a finite number >= 0"
+                   build -o specks.vrm --min-free-volume -1 -q)
   voxroad_cli_case(build_robot_two_shapes nonzero "--robot-radius excludes --robot-box"
                    build -o two.vrm --robot-radius 0.2 --robot-box 1 1 1 -q)
   voxroad_cli_case(build_robot_negative_radius nonzero

@@ -130,6 +130,7 @@ struct BuildArgs {
   CoverArgs cover;
   int threads = 0;
   std::string json;
+  double min_free_volume_m3 = 0.0;
 };
 
 json robotJson(const RobotBody& robot) {
@@ -167,6 +168,8 @@ json statsJson(const RoadmapStats& s, const OccupancyGrid& grid, double volume_c
           {"constraints_per_poly_irredundant", s.cover.mean_irredundant_constraints},
           {"graph_components", s.graph_components},
           {"free_components", s.free_components},
+          {"dropped_free_components", s.dropped_free_components},
+          {"dropped_free_voxels", s.dropped_free_voxels},
           {"inflate_ms", s.inflate_ms},
           {"cover_ms", s.cover_ms},
           {"graph_ms", s.graph_ms},
@@ -257,12 +260,18 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       ->capture_default_str()
       ->check(nonNegative());
   build->add_option("--json", args->json, "Write build statistics as JSON");
+  build
+      ->add_option("--min-free-volume", args->min_free_volume_m3,
+                   "Make free components smaller than this (m^3) occupied: the specks of SLAM "
+                   "maps (default 0: keep all)")
+      ->check(nonNegative());
   build->callback([args, &global]() {
     refuseOverwritingInput(args->map.path, args->out, "-o");
     const OccupancyGrid map = loadMap(args->map);
     RoadmapOptions options = roadmapOptions(args->cover, args->threads);
     options.source = args->map.path.empty() ? mapName(args->map) : args->map.path;
     options.unknown_policy = unknownPolicy(args->map.unknown);
+    options.min_free_component_m3 = args->min_free_volume_m3;
     ProgressBar bar("cover", 1000, !global.quiet);
     RoadmapStats stats;
     const Roadmap rm = buildRoadmap(map, options, &stats, [&bar](double f) {
@@ -281,6 +290,12 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
                         100 * stats.grid_coverage, 100 * stats.centre_coverage, 100 * volume)
               << format("components: graph %d, free space %d (%s)\n", stats.graph_components,
                         stats.free_components, toString(stats.status))
+              << (stats.dropped_free_components > 0
+                      ? format("dropped %d free components below %g m^3 (%lld voxels made "
+                               "occupied)\n",
+                               stats.dropped_free_components, args->min_free_volume_m3,
+                               static_cast<long long>(stats.dropped_free_voxels))
+                      : std::string())
               << format("time: cover %.1f ms, graph %.1f ms, bridges %.1f ms, total %.1f ms\n",
                         stats.cover_ms, stats.graph_ms, stats.bridge_ms, stats.total_ms)
               << "wrote " << args->out << std::endl;

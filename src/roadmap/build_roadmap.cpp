@@ -61,6 +61,10 @@ void RoadmapOptions::validate() const {
   robot.validate();
   cover.validate();
   graph.validate();
+  if (!(std::isfinite(min_free_component_m3) && min_free_component_m3 >= 0.0)) {
+    throwInputError("RoadmapOptions.min_free_component_m3 must be finite and >= 0, got ",
+                    min_free_component_m3);
+  }
 }
 
 const char* toString(RoadmapStatus status) {
@@ -269,6 +273,25 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
   return bridges;
 }
 
+// Makes the free components of `grid` with less volume than min_m3 occupied; counts them.
+void dropSmallFreeComponents(OccupancyGrid& grid, double min_m3, RoadmapStats& s) {
+  const FreeComponents free = labelFreeComponents(grid);
+  const double voxel_m3 = std::pow(grid.resolutionM(), 3);
+  std::vector<char> drop(static_cast<std::size_t>(free.count), 0);
+  for (int c = 0; c < free.count; ++c) {
+    if (static_cast<double>(free.voxel_count[static_cast<std::size_t>(c)]) * voxel_m3 < min_m3) {
+      drop[static_cast<std::size_t>(c)] = 1;
+      ++s.dropped_free_components;
+      s.dropped_free_voxels += free.voxel_count[static_cast<std::size_t>(c)];
+    }
+  }
+  if (s.dropped_free_components == 0) return;
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    const std::int32_t c = free.label[i];
+    if (c >= 0 && drop[static_cast<std::size_t>(c)]) grid.set(i, kOccupied);
+  }
+}
+
 }  // namespace
 
 Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, RoadmapStats* stats,
@@ -280,8 +303,10 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
   s = RoadmapStats{};
 
   auto t0 = std::chrono::steady_clock::now();
-  const OccupancyGrid grid =
-      inflateForBody(map, options.robot, resolveThreads(options.cover.threads));
+  OccupancyGrid grid = inflateForBody(map, options.robot, resolveThreads(options.cover.threads));
+  if (options.min_free_component_m3 > 0.0) {
+    dropSmallFreeComponents(grid, options.min_free_component_m3, s);
+  }
   s.inflate_ms = msSince(t0);
 
   RoadmapContent content;

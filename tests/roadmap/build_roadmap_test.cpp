@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "graph/graph_test_maps.hpp"
+#include "test_util.hpp"
 #include "voxroad/cover/cover.hpp"
 #include "voxroad/decomp/region_checks.hpp"
 #include "voxroad/grid/free_components.hpp"
@@ -181,6 +182,48 @@ TEST(BuildRoadmap, InvalidOptionsNameTheField) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("RobotBody.radius_m"), std::string::npos);
   }
+}
+
+// Free components below min_free_component_m3 become occupied before the cover; the rest of
+// the roadmap is what the map without them gives.
+TEST(BuildRoadmap, SmallFreeComponentsCanBeDropped) {
+  // A 10 x 8 x 6 room of 0.1 m voxels with a closed wall at x = 6; behind it a 1-voxel pocket
+  // (x = 8, sealed) and a 2 x 2 x 2 pocket: three free components.
+  OccupancyGrid g(10, 8, 6, 0.1);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const Voxel v = g.voxelOfIndex(i);
+    if (v.x >= 6) g.set(i, kOccupied);
+  }
+  g.set(Voxel{8, 1, 1}, kFree);
+  for (const Voxel& v : {Voxel{7, 4, 2}, Voxel{8, 4, 2}, Voxel{7, 5, 2}, Voxel{8, 5, 2},
+                         Voxel{7, 4, 3}, Voxel{8, 4, 3}, Voxel{7, 5, 3}, Voxel{8, 5, 3}})
+    g.set(v, kFree);
+  RoadmapStats kept;
+  const Roadmap all = buildRoadmap(g, RoadmapOptions{}, &kept);
+  EXPECT_EQ(kept.free_components, 3);
+  EXPECT_EQ(kept.dropped_free_components, 0);
+
+  RoadmapOptions o;
+  o.min_free_component_m3 = 0.005;  // 8 voxels of 0.001 m^3 stay, 1 goes
+  RoadmapStats dropped;
+  const Roadmap rm = buildRoadmap(g, o, &dropped);
+  EXPECT_EQ(dropped.status, RoadmapStatus::kOk);
+  EXPECT_EQ(dropped.free_components, 2);
+  EXPECT_EQ(dropped.dropped_free_components, 1);
+  EXPECT_EQ(dropped.dropped_free_voxels, 1);
+  EXPECT_TRUE(rm.isOccupied(g.linearIndex(Voxel{8, 1, 1})));
+  EXPECT_TRUE(rm.locate(g.centreOf(Voxel{8, 1, 1})).empty());
+  EXPECT_FALSE(rm.locate(g.centreOf(Voxel{7, 4, 2})).empty());
+  // The same roadmap as for the map with the pocket filled in.
+  OccupancyGrid filled = g;
+  filled.set(Voxel{8, 1, 1}, kOccupied);
+  const Roadmap expected = buildRoadmap(filled, RoadmapOptions{});
+  ASSERT_EQ(rm.regionCount(), expected.regionCount());
+  for (std::size_t r = 0; r < rm.regionCount(); ++r)
+    EXPECT_EQ(rm.regions()[r].voxels, expected.regions()[r].voxels);
+
+  o.min_free_component_m3 = -1.0;
+  test::expectInputErrorWith([&] { o.validate(); }, "RoadmapOptions.min_free_component_m3");
 }
 
 }  // namespace

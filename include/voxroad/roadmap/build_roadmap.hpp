@@ -25,6 +25,11 @@ struct RoadmapOptions {
   std::string source;
   /// What the map reader made of unknown cells of the source map (recorded in the roadmap).
   UnknownPolicy unknown_policy = UnknownPolicy::kOccupied;
+  /// Free components (6-connected, after the inflation) with less volume than this (m^3)
+  /// become occupied before the cover: the specks a SLAM map leaves inside walls and clutter,
+  /// which no robot reaches and which each cost regions and a graph component. The roadmap
+  /// records them as occupied. 0 (default): every component is kept.
+  double min_free_component_m3 = 0.0;
 
   /// @throws InputError naming the first invalid field and its value.
   void validate() const;
@@ -41,21 +46,23 @@ const char* toString(RoadmapStatus status);
 /// Summary of a build (like Ceres' Summary).
 struct RoadmapStats {
   RoadmapStatus status = RoadmapStatus::kNoFreeSpace;
-  CoverStats cover;              ///< of the cover (before bridges)
-  GraphStats graph;              ///< of the final graph
-  int regions = 0;               ///< final regions, bridges included
-  int bridge_regions = 0;        ///< regions added to join split components
-  int bridge_rounds = 0;         ///< repair passes run (0 when nothing was split)
-  std::int64_t edges = 0;        ///< final edges
-  int graph_components = 0;      ///< components of the final region graph
-  int free_components = 0;       ///< 6-connected components of free voxels
-  double grid_coverage = 0.0;    ///< final, bridges included
-  double centre_coverage = 0.0;  ///< final, bridges included
-  double inflate_ms = 0.0;       ///< obstacle inflation
-  double cover_ms = 0.0;         ///< coverFreeSpace
-  double graph_ms = 0.0;         ///< exact edges of the cover's regions and the final Boost graph
-  double bridge_ms = 0.0;        ///< bridges, their edges and the components after them
-  double total_ms = 0.0;         ///< whole call
+  CoverStats cover;                      ///< of the cover (before bridges)
+  GraphStats graph;                      ///< of the final graph
+  int regions = 0;                       ///< final regions, bridges included
+  int bridge_regions = 0;                ///< regions added to join split components
+  int bridge_rounds = 0;                 ///< repair passes run (0 when nothing was split)
+  std::int64_t edges = 0;                ///< final edges
+  int graph_components = 0;              ///< components of the final region graph
+  int free_components = 0;               ///< 6-connected components of free voxels (after dropping)
+  int dropped_free_components = 0;       ///< below RoadmapOptions::min_free_component_m3
+  std::int64_t dropped_free_voxels = 0;  ///< their voxels, made occupied
+  double grid_coverage = 0.0;            ///< final, bridges included
+  double centre_coverage = 0.0;          ///< final, bridges included
+  double inflate_ms = 0.0;  ///< obstacle inflation (and dropping small free components)
+  double cover_ms = 0.0;    ///< coverFreeSpace
+  double graph_ms = 0.0;    ///< exact edges of the cover's regions and the final Boost graph
+  double bridge_ms = 0.0;   ///< bridges, their edges and the components after them
+  double total_ms = 0.0;    ///< whole call
 };
 
 /// Builds a roadmap of `map` (obstacles inflated for options.robot first). Region ids:
