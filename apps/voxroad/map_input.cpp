@@ -39,6 +39,21 @@ std::string formatOf(const MapArgs& args) {
   return f ? toString(*f) : "";
 }
 
+// A reader that reads through its module in a child process under `limits`. The module is
+// loaded here, in the parent, so that the child finds it loaded: the limits are for the read,
+// not for loading the library.
+template <class Options>
+std::function<OccupancyGrid(const std::string&, const Options&)> guardedModuleReader(
+    const char* file, const char* symbol, const char* kind, const ReadLimits& limits) {
+  return [=](const std::string& path, const Options& options) {
+    moduleEntry(file, symbol);
+    return readInChild(
+        std::string(kind) + " '" + path + "'",
+        [&] { return readThroughModule(file, symbol, path, options); }, limits,
+        "--reader-time-limit", "--reader-memory-limit");
+  };
+}
+
 // The optional readers, each through its module (loaded on first use).
 OptionalMapReaders moduleReaders(const MapArgs& args) {
   OptionalMapReaders readers;
@@ -51,33 +66,15 @@ OptionalMapReaders moduleReaders(const MapArgs& args) {
     return readThroughModule(VOXROAD_MODULE_FILE_IO_OCTOMAP, "voxroad_read_octomap_v1", path, o);
   };
 #endif
+  // PCL's parsers can corrupt their heap and assimp can loop without end on a malformed file
+  // (both found by fuzzing): point clouds and meshes are read in a child process.
 #if VOXROAD_HAVE_IO_PCL
-  // PCL's PLY parser can corrupt its heap on a malformed file (found by fuzzing): point clouds
-  // are read in a child process too.
-  readers.point_cloud = [limits](const std::string& path, const PointCloudOptions& o) {
-    moduleEntry(VOXROAD_MODULE_FILE_IO_PCL, "voxroad_read_point_cloud_v1");
-    return readInChild(
-        "point cloud '" + path + "'",
-        [&] {
-          return readThroughModule(VOXROAD_MODULE_FILE_IO_PCL, "voxroad_read_point_cloud_v1", path,
-                                   o);
-        },
-        limits, "--reader-time-limit", "--reader-memory-limit");
-  };
+  readers.point_cloud = guardedModuleReader<PointCloudOptions>(
+      VOXROAD_MODULE_FILE_IO_PCL, "voxroad_read_point_cloud_v1", "point cloud", limits);
 #endif
 #if VOXROAD_HAVE_IO_MESH
-  // assimp can loop and grow without bound on a malformed file: the import runs in a child
-  // process under a time and a memory limit.
-  readers.mesh = [limits](const std::string& path, const MeshOptions& o) {
-    // Loaded here, so that the child finds it loaded (the memory limit is not for libraries).
-    moduleEntry(VOXROAD_MODULE_FILE_IO_MESH, "voxroad_read_mesh_v1");
-    return readInChild(
-        "mesh '" + path + "'",
-        [&] {
-          return readThroughModule(VOXROAD_MODULE_FILE_IO_MESH, "voxroad_read_mesh_v1", path, o);
-        },
-        limits, "--reader-time-limit", "--reader-memory-limit");
-  };
+  readers.mesh = guardedModuleReader<MeshOptions>(VOXROAD_MODULE_FILE_IO_MESH,
+                                                  "voxroad_read_mesh_v1", "mesh", limits);
 #endif
   return readers;
 }

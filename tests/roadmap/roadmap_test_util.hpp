@@ -18,11 +18,4 @@ inline Roadmap assembleRoadmap(const OccupancyGrid& grid, std::vector<Region> re
   return Roadmap(std::move(content));
 }
 
-/// The same roadmap with its regions replaced (edges kept).
-inline Roadmap withRegions(const Roadmap& roadmap, std::vector<Region> regions) {
-  RoadmapContent content = roadmap.content();
-  content.regions = std::move(regions);
-  return Roadmap(std::move(content));
-}
-
 }  // namespace voxroad::test
