@@ -215,6 +215,33 @@ if(TARGET voxroad)
                    reachable robot.vrm --from 0.001 6 6)
   set_tests_properties(cli_info_robot cli_reachable_within_robot_reach
                        PROPERTIES FIXTURES_REQUIRED robot_roadmap)
+  # A 2D roadmap of a floor plan: cells, X Y points, 2D waypoints.
+  voxroad_cli_case(build_2d 0
+                   "384 x 384 cells of 0.05 m \\(2D\\).*components: graph 1, free space 1 \\(ok\\)"
+                   build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --2d --robot-radius 0.1
+                   -o plan2d.vrm -q)
+  set_tests_properties(cli_build_2d PROPERTIES FIXTURES_SETUP plan2d_roadmap)
+  voxroad_cli_case(info_2d 0
+                   "map: 384 x 384 cells of 0.05 m \\(2D\\), box \\(-10, -10\\) - \\(9.2, 9.2\\), layer z 0 - 0.05.*robot: sphere, radius 0.1 m \\(2D map: its footprint\\)"
+                   info plan2d.vrm)
+  voxroad_cli_case(plan_2d 0 "length: [0-9.]+ m.*\n  -1.500000 -0.500000  region [0-9]+\n.*\n  1.500000 0.500000\n"
+                   plan plan2d.vrm --from -1.5 -0.5 --to 1.5 0.5)
+  voxroad_cli_case(locate_2d 0 "region [0-9]+: component 0, interior point \\([-0-9.]+, [-0-9.]+\\), radius"
+                   locate plan2d.vrm -1.5 -0.5)
+  voxroad_cli_case(reachable_2d 0 "reachable free area [0-9.]+ m2.*reachable: yes"
+                   reachable plan2d.vrm --from -1.5 -0.5 --to 1.5 0.5)
+  voxroad_cli_case(reachable_2d_outside 2 "--from \\(-1.5, 30\\) is outside the map \\(-10, -10\\) - \\(9.2, 9.2\\)"
+                   reachable plan2d.vrm --from -1.5 30)
+  set_tests_properties(cli_info_2d cli_plan_2d cli_locate_2d cli_reachable_2d
+                       cli_reachable_2d_outside PROPERTIES FIXTURES_REQUIRED plan2d_roadmap)
+  voxroad_cli_case(plan_xy_on_3d 2 "--from: the roadmap is 3D \\(40 layers\\): give X Y Z, not X Y"
+                   plan forest.vrm --from 3 6 --to 3 6 6)
+  set_tests_properties(cli_plan_xy_on_3d PROPERTIES FIXTURES_REQUIRED forest_roadmap)
+  voxroad_cli_case(build_2d_with_height nonzero "--extrusion-height excludes --2d"
+                   build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --2d --extrusion-height 1
+                   -o c.vrm -q)
+  voxroad_cli_case(build_2d_not_a_plan 2 "--2d: only floor plans are read as 2D maps; '.*' is a nrrd map"
+                   build ${CMAKE_CURRENT_SOURCE_DIR}/decomp/extent_regression.nrrd --2d -o c.vrm -q)
   # --unknown is recorded as given (it used to be recorded as "occupied" whatever it was).
   voxroad_cli_case(build_unknown_free 0 "wrote unknown.vrm"
                    build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --unknown free -o unknown.vrm -q)

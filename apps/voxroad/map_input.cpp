@@ -129,9 +129,18 @@ void addMapReadOptions(CLI::App& cmd, MapArgs& args) {
   CLI::Option* height =
       cmd.add_option("--extrusion-height", args.height_m, "Floor plans: extrusion height (m)")
           ->capture_default_str();
-  addOldSpelling(cmd, "--height", args.height_m, height);
-  cmd.add_flag("--no-floor", args.no_floor, "Floor plans: leave the bottom layer free");
-  cmd.add_flag("--no-ceiling", args.no_ceiling, "Floor plans: leave the top layer free");
+  CLI::Option* old_height = addOldSpelling(cmd, "--height", args.height_m, height);
+  CLI::Option* no_floor =
+      cmd.add_flag("--no-floor", args.no_floor, "Floor plans: leave the bottom layer free");
+  CLI::Option* no_ceiling =
+      cmd.add_flag("--no-ceiling", args.no_ceiling, "Floor plans: leave the top layer free");
+  cmd.add_flag("--2d", args.planar,
+               "Floor plans: a 2D map of one layer, for ground robots (2D regions, points X Y; "
+               "docs/2d.md)")
+      ->excludes(height)
+      ->excludes(old_height)
+      ->excludes(no_floor)
+      ->excludes(no_ceiling);
   cmd.add_option("--unknown", args.unknown, "Unknown cells: occupied | free")
       ->capture_default_str();
   cmd.add_option("--crop-margin", args.crop_margin_voxels,
@@ -166,6 +175,7 @@ MapReadOptions readOptionsOf(const MapArgs& args) {
   o.resolution_m = args.resolution_m;
   o.unknown = unknownPolicy(args.unknown);
   o.crop_m = cropBox(args);
+  o.floorplan_planar = args.planar;
   o.floorplan_height_m = args.height_m;
   o.floorplan_floor = !args.no_floor;
   o.floorplan_ceiling = !args.no_ceiling;
@@ -218,6 +228,10 @@ void checkMapArgs(const MapArgs& args) {
         "--reader-time-limit and --reader-memory-limit: only meshes and point "
         "clouds use them; '",
         args.path, "' is a ", format, " map");
+  }
+  if (args.planar && format != "floorplan") {
+    throwInputError("--2d: only floor plans are read as 2D maps; '", args.path, "' is a ", format,
+                    " map");
   }
   if (args.fill && format != "mesh") {
     throwInputError("--fill: only meshes use it; '", args.path, "' is a ", format, " map");

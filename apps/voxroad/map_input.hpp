@@ -22,6 +22,7 @@ struct MapArgs {
   double height_m = 2.5;      ///< floor plans: extrusion height
   bool no_floor = false;
   bool no_ceiling = false;
+  bool planar = false;               // --2d
   std::string unknown = "occupied";  ///< unknown cells: occupied | free
   int crop_margin_voxels = -1;       ///< MovingAI: crop to the blocked box plus this margin
   bool crop_margin_given = false;    ///< --crop-margin was on the command line

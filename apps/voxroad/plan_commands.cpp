@@ -14,6 +14,7 @@
 #include "json_output.hpp"
 #include "number_checks.hpp"
 #include "plan_bench.hpp"
+#include "roadmap_points.hpp"
 #include "robot_text.hpp"
 #include "tool_modules.hpp"
 #include "voxroad/error.hpp"
@@ -36,45 +37,38 @@ struct PlanArgs {
   double heuristic_weight = PlannerOptions{}.heuristic_weight;
 };
 
-std::string pointText(const Vec3& p) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "(%g, %g, %g)", p.x(), p.y(), p.z());
-  return buf;
-}
-
-std::string mapBoxText(const Roadmap& rm) {
-  const Vec3 hi =
-      rm.frame().cornerM() + rm.frame().resolutionM() * rm.frame().dims().cast<double>();
-  return pointText(rm.frame().cornerM()) + " - " + pointText(hi);
-}
-
 /// Throws InputError for a failed end point (bad user input); other statuses return.
 void rejectBadEnds(const Roadmap& rm, const PlanResult& r, const Vec3& from, const Vec3& to) {
   const std::string inflated = robotReachNote(rm.map());
   switch (r.status) {
     case PlanStatus::kStartOutside:
-      throwInputError("--from ", pointText(from), " is outside the map ", mapBoxText(rm));
+      throwInputError("--from ", pointText(rm, from), " is outside the map ", mapBoxText(rm));
     case PlanStatus::kGoalOutside:
-      throwInputError("--to ", pointText(to), " is outside the map ", mapBoxText(rm));
+      throwInputError("--to ", pointText(rm, to), " is outside the map ", mapBoxText(rm));
     case PlanStatus::kStartOccupied:
-      throwInputError("--from ", pointText(from), " is in an occupied voxel", inflated);
+      throwInputError("--from ", pointText(rm, from), " is in an occupied voxel", inflated);
     case PlanStatus::kGoalOccupied:
-      throwInputError("--to ", pointText(to), " is in an occupied voxel", inflated);
+      throwInputError("--to ", pointText(rm, to), " is in an occupied voxel", inflated);
     case PlanStatus::kStartNotCovered:
-      throwInputError("--from ", pointText(from),
+      throwInputError("--from ", pointText(rm, from),
                       " is free but in no region and cannot be joined to one");
     case PlanStatus::kGoalNotCovered:
-      throwInputError("--to ", pointText(to),
+      throwInputError("--to ", pointText(rm, to),
                       " is free but in no region and cannot be joined to one");
     default:
       return;
   }
 }
 
-json resultJson(const PlanResult& r) {
+json resultJson(const Roadmap& rm, const PlanResult& r) {
   json waypoints = json::array();
-  for (const Vec3& p : r.waypoints)
-    waypoints.push_back({p.x(), p.y(), p.z()});
+  for (const Vec3& p : r.waypoints) {
+    if (rm.isPlanar()) {
+      waypoints.push_back({p.x(), p.y()});
+    } else {
+      waypoints.push_back({p.x(), p.y(), p.z()});
+    }
+  }
   return {{"status", toString(r.status)},
           {"waypoints", waypoints},
           {"regions", r.regions},
@@ -150,8 +144,10 @@ void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& g
   auto args = std::make_shared<PlanArgs>();
   CLI::App* plan = app.add_subcommand("plan", "Shortest path through the roadmap's regions");
   plan->add_option("roadmap", args->path, "Roadmap file (.vrm)")->required();
-  plan->add_option("--from", args->from, "Start X Y Z (m)")->expected(3)->required();
-  plan->add_option("--to", args->to, "Goal X Y Z (m)")->expected(3)->required();
+  plan->add_option("--from", args->from, std::string("Start ") + kPointHelp)
+      ->expected(2, 3)
+      ->required();
+  plan->add_option("--to", args->to, std::string("Goal ") + kPointHelp)->expected(2, 3)->required();
   plan->add_option("--json", args->json, "Write the result as JSON");
   plan->add_option("--time-limit", args->time_limit_s, "Time budget of the query (s)")
       ->capture_default_str();
@@ -168,13 +164,13 @@ void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& g
     options.alternatives = args->alternatives;
     options.heuristic_weight = args->heuristic_weight;
     options.validate();
-    const Vec3 from(args->from[0], args->from[1], args->from[2]);
-    const Vec3 to(args->to[0], args->to[1], args->to[2]);
+    const Vec3 from = pointOf(rm, args->from, "--from");
+    const Vec3 to = pointOf(rm, args->to, "--to");
     const RoadmapQuery query(rm);
     const PlanResult r = query.plan(from, to, options);
     rejectBadEnds(rm, r, from, to);
     if (!args->json.empty()) {
-      writeJsonFile(resultJson(r), args->json);
+      writeJsonFile(resultJson(rm, r), args->json);
     }
     if (r.status != PlanStatus::kSolved) {
       std::cout << "no path: " << toString(r.status) << " (" << r.message << ")\n";
@@ -192,14 +188,9 @@ void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& g
                   r.sequences_tried);
     std::cout << line;
     for (std::size_t k = 0; k < r.waypoints.size(); ++k) {
-      const Vec3& p = r.waypoints[k];
-      if (k < r.regions.size()) {
-        std::snprintf(line, sizeof line, "  %.6f %.6f %.6f  region %d\n", p.x(), p.y(), p.z(),
-                      r.regions[k]);
-      } else {
-        std::snprintf(line, sizeof line, "  %.6f %.6f %.6f\n", p.x(), p.y(), p.z());
-      }
-      std::cout << line;
+      std::cout << "  " << coordinatesText(rm, r.waypoints[k]);
+      if (k < r.regions.size()) std::cout << "  region " << r.regions[k];
+      std::cout << '\n';
     }
   });
 }

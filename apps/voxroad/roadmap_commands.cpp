@@ -19,6 +19,7 @@
 #include "map_input.hpp"
 #include "number_checks.hpp"
 #include "progress.hpp"
+#include "roadmap_points.hpp"
 #include "robot_text.hpp"
 #include "stats_table.hpp"
 #include "voxroad/cover/cover_bound.hpp"
@@ -53,6 +54,15 @@ double volumeCoverage(const OccupancyGrid& grid, const std::vector<Region>& regi
   const double res = grid.resolutionM();
   const double free_volume = static_cast<double>(grid.countFree()) * res * res * res;
   return free_volume > 0.0 ? covered / free_volume : 1.0;
+}
+
+// "nx x ny x nz voxels of R m", or for a 2D map "nx x ny cells of R m (2D)".
+std::string mapSizeText(const VoxelFrame& frame) {
+  const Vec3i& d = frame.dims();
+  if (frame.isPlanar()) {
+    return format("%d x %d cells of %g m (2D)", d.x(), d.y(), frame.resolutionM());
+  }
+  return format("%d x %d x %d voxels of %g m", d.x(), d.y(), d.z(), frame.resolutionM());
 }
 
 Vec3 toVec(const std::vector<double>& v) {
@@ -185,15 +195,10 @@ json statsJson(const RoadmapStats& s, const OccupancyGrid& grid, double volume_c
 std::size_t queryVoxel(const Roadmap& rm, const Vec3& p, const std::string& what) {
   const std::optional<std::size_t> voxel = rm.frame().linearAt(p);
   if (!voxel) {
-    throwInputError(
-        what, " (", p.x(), ", ", p.y(), ", ", p.z(), ") is outside the map [",
-        rm.frame().cornerM().x(), ", ", rm.frame().cornerM().y(), ", ", rm.frame().cornerM().z(),
-        "] - [", rm.frame().cornerM().x() + rm.frame().dims().x() * rm.frame().resolutionM(), ", ",
-        rm.frame().cornerM().y() + rm.frame().dims().y() * rm.frame().resolutionM(), ", ",
-        rm.frame().cornerM().z() + rm.frame().dims().z() * rm.frame().resolutionM(), "]");
+    throwInputError(what, " ", pointText(rm, p), " is outside the map ", mapBoxText(rm));
   }
   if (rm.isOccupied(*voxel)) {
-    throwInputError(what, " (", p.x(), ", ", p.y(), ", ", p.z(), ") is in an occupied voxel",
+    throwInputError(what, " ", pointText(rm, p), " is in an occupied voxel",
                     robotReachNote(rm.map()));
   }
   return *voxel;
@@ -227,7 +232,8 @@ struct PointArgs {
 // `voxroad reachable` on a loaded roadmap (with or without its grids; without them, the query
 // points must lie in some polytope).
 void printReachable(const Roadmap& rm, const PointArgs& args) {
-  const std::vector<int> from = queryRegions(rm, toVec(args.p), "--from");
+  const Vec3 p = pointOf(rm, args.p, "--from");
+  const std::vector<int> from = queryRegions(rm, p, "--from");
   VOXROAD_ASSERT(!from.empty(), "a free voxel of a roadmap lies in some region's grid");
   const int component = rm.componentOf(from.front());
   int regions = 0;
@@ -235,14 +241,17 @@ void printReachable(const Roadmap& rm, const PointArgs& args) {
     if (rm.componentOf(static_cast<int>(r)) == component) ++regions;
   }
   const double res = rm.frame().resolutionM();
-  const double volume =
-      static_cast<double>(connectedFreeVoxels(rm.frame().dims(), rm.occupancyBits(),
-                                              *rm.frame().linearAt(toVec(args.p)))) *
-      res * res * res;
-  std::cout << format("component %d: %d regions, reachable free volume %.3f m3\n", component,
-                      regions, volume);
+  const double cells = static_cast<double>(
+      connectedFreeVoxels(rm.frame().dims(), rm.occupancyBits(), *rm.frame().linearAt(p)));
+  if (rm.isPlanar()) {
+    std::cout << format("component %d: %d regions, reachable free area %.3f m2\n", component,
+                        regions, cells * res * res);
+  } else {
+    std::cout << format("component %d: %d regions, reachable free volume %.3f m3\n", component,
+                        regions, cells * res * res * res);
+  }
   if (!args.to.empty()) {
-    const std::vector<int> to = queryRegions(rm, toVec(args.to), "--to");
+    const std::vector<int> to = queryRegions(rm, pointOf(rm, args.to, "--to"), "--to");
     VOXROAD_ASSERT(!to.empty(), "a free voxel of a roadmap lies in some region's grid");
     std::cout << "reachable: " << (rm.componentOf(to.front()) == component ? "yes" : "no") << "\n";
   }
@@ -281,8 +290,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     saveRoadmap(rm, args->out);
     const OccupancyGrid grid = rm.occupancyGrid();
     const double volume = volumeCoverage(grid, rm.regions(), options.cover.threads);
-    std::cout << "map " << options.source << ": " << map.nx() << " x " << map.ny() << " x "
-              << map.nz() << " voxels of " << map.resolutionM() << " m\n"
+    std::cout << "map " << options.source << ": " << mapSizeText(map.frame()) << "\n"
               << format("regions %d (%d from the cover, %d bridges), edges %lld\n", stats.regions,
                         stats.cover.regions, stats.bridge_regions,
                         static_cast<long long>(stats.edges))
@@ -338,11 +346,9 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     std::cout << "roadmap " << *info_path << " (format version " << version
               << (rm.writer().empty() ? std::string() : ", written by " + rm.writer()) << ")\n"
               << "source: " << rm.map().source << "\n"
-              << format("map: %d x %d x %d voxels of %g m, corner (%g, %g, %g)\n",
-                        rm.frame().dims().x(), rm.frame().dims().y(), rm.frame().dims().z(),
-                        rm.frame().resolutionM(), rm.frame().cornerM().x(),
-                        rm.frame().cornerM().y(), rm.frame().cornerM().z())
+              << "map: " << mapSizeText(rm.frame()) << ", box " << mapBoxText(rm) << "\n"
               << "robot: " << rm.map().robot.describe()
+              << (rm.isPlanar() && !rm.map().robot.isPoint() ? " (2D map: its footprint)" : "")
               << (rm.map().robot_clearance_exact
                       ? ""
                       : " (centre-distance inflation of a version 1-2 file: not clear of the "
@@ -361,10 +367,10 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
   auto loc = std::make_shared<PointArgs>();
   CLI::App* locate = app.add_subcommand("locate", "Regions whose polytope contains a point");
   locate->add_option("roadmap", loc->path, "Roadmap file (.vrm)")->required();
-  locate->add_option("point", loc->p, "X Y Z (m)")->expected(3)->required();
+  locate->add_option("point", loc->p, kPointHelp)->expected(2, 3)->required();
   locate->callback([loc]() {
     const Roadmap rm = loadWithoutGrids(loc->path);
-    const Vec3 p = toVec(loc->p);
+    const Vec3 p = pointOf(rm, loc->p, "point");
     queryVoxel(rm, p, "point");
     const std::vector<int> ids = rm.locate(p);
     if (ids.empty()) {
@@ -374,10 +380,10 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     for (int id : ids) {
       const Region& r = rm.regions()[static_cast<std::size_t>(id)];
       std::cout << format(
-          "region %d: component %d, interior point (%.3f, %.3f, %.3f), radius "
-          "%.3f m, %d constraints\n",
-          id, rm.componentOf(id), r.interior_point_m.x(), r.interior_point_m.y(),
-          r.interior_point_m.z(), r.inscribed_radius_m, r.irredundantConstraints());
+          "region %d: component %d, interior point %s, radius %.3f m, %d "
+          "constraints\n",
+          id, rm.componentOf(id), pointText(rm, r.interior_point_m).c_str(), r.inscribed_radius_m,
+          r.irredundantConstraints());
     }
   });
 
@@ -385,16 +391,17 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
   CLI::App* reachable =
       app.add_subcommand("reachable", "What can be reached from a point (and is --to reachable)");
   reachable->add_option("roadmap", reach->path, "Roadmap file (.vrm)")->required();
-  reachable->add_option("--from", reach->p, "X Y Z (m)")->expected(3)->required();
-  reachable->add_option("--to", reach->to, "X Y Z (m)")->expected(3);
+  reachable->add_option("--from", reach->p, kPointHelp)->expected(2, 3)->required();
+  reachable->add_option("--to", reach->to, kPointHelp)->expected(2, 3);
   reachable->callback([reach]() {
     // Without the grids, unless a query point lies in no polytope: then its region comes from
     // the grids that hold its voxel (about 0.3 % of the free voxels on the forest maps), and the
     // file is read a second time, with them.
     const Roadmap lean = loadWithoutGrids(reach->path);
-    const auto inNoPolytope = [&lean](const std::vector<double>& p, const std::string& what) {
-      queryVoxel(lean, toVec(p), what);
-      return lean.locate(toVec(p)).empty();
+    const auto inNoPolytope = [&lean](const std::vector<double>& v, const std::string& what) {
+      const Vec3 p = pointOf(lean, v, what);
+      queryVoxel(lean, p, what);
+      return lean.locate(p).empty();
     };
     if (inNoPolytope(reach->p, "--from") ||
         (!reach->to.empty() && inNoPolytope(reach->to, "--to"))) {

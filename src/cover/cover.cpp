@@ -533,7 +533,7 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
     r.polytope =
         options.decomposition.remove_redundant ? r.polytope_raw.removeRedundant() : r.polytope_raw;
     if (options.decomposition.compute_interior_point) {
-      const ChebyshevBall ball = r.polytope.chebyshevCentre();
+      const ChebyshevBall ball = interiorBall(r.polytope, grid.frame());
       r.interior_point_m = ball.centre;
       r.inscribed_radius_m = ball.radius_m;
     }

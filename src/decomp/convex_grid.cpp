@@ -671,7 +671,7 @@ Region Expander::buildRegion(const Voxel& seed) const {
   region.polytope =
       options_.remove_redundant ? region.polytope_raw.removeRedundant() : region.polytope_raw;
   if (options_.compute_interior_point) {
-    const ChebyshevBall ball = region.polytope.chebyshevCentre();
+    const ChebyshevBall ball = interiorBall(region.polytope, grid_.frame());
     region.interior_point_m = ball.centre;
     region.inscribed_radius_m = ball.radius_m;
   } else {

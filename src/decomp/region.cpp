@@ -6,6 +6,24 @@
 
 namespace voxroad {
 
+ChebyshevBall interiorBall(const HPolytope& polytope, const VoxelFrame& frame) {
+  if (!frame.isPlanar()) return polytope.chebyshevCentre();
+  // The vertical rows, between a floor and a ceiling far enough apart that no disc inside the
+  // map reaches them.
+  const Vec3 extent = frame.maxCornerM() - frame.cornerM();
+  const double half_height = extent.x() + extent.y();
+  HPolytope prism;
+  for (int r = 0; r < polytope.rows(); ++r) {
+    if (polytope.A()(r, 2) == 0.0)
+      prism.addHalfspace(polytope.A().row(r).transpose(), polytope.b()[r]);
+  }
+  prism.addHalfspace(Vec3::UnitZ(), frame.planeZM() + half_height);
+  prism.addHalfspace(-Vec3::UnitZ(), half_height - frame.planeZM());
+  ChebyshevBall ball = prism.chebyshevCentre();
+  ball.centre.z() = frame.planeZM();
+  return ball;
+}
+
 AlignedBox worldBox(const OccupancyGrid& grid, const VoxelBox& box) {
   AlignedBox out;
   out.lo = grid.minCornerOf(box.lo);

@@ -10,9 +10,21 @@
 namespace voxroad {
 namespace {
 
-void writeVector(std::ostream& out, const Eigen::Vector3d& v) {
-  out << '[' << formatNumber(v.x()) << ", " << formatNumber(v.y()) << ", " << formatNumber(v.z())
-      << ']';
+/// [x, y, z], or [x, y] for a 2D roadmap (dimension 2).
+void writeVector(std::ostream& out, const Eigen::Vector3d& v, int dimension) {
+  out << '[' << formatNumber(v.x()) << ", " << formatNumber(v.y());
+  if (dimension == 3) out << ", " << formatNumber(v.z());
+  out << ']';
+}
+
+/// The rows a region is written with: all of them, or for a 2D roadmap the vertical ones (its
+/// regions are prisms over the layer, so the others are its bottom and top faces).
+std::vector<int> rowsToWrite(const HPolytope& p, int dimension) {
+  std::vector<int> rows;
+  for (int r = 0; r < p.rows(); ++r) {
+    if (dimension == 3 || p.A()(r, 2) == 0.0) rows.push_back(r);
+  }
+  return rows;
 }
 
 struct DirectedEdge {
@@ -31,19 +43,21 @@ void writeDrake(const Roadmap& roadmap, const std::string& path, const DrakeOpti
          "metres; "
       << n << " regions\n";
   if (n == 0) out << "{}\n";
+  const int dimension = roadmap.isPlanar() ? 2 : 3;
   for (std::size_t i = 0; i < n; ++i) {
     const HPolytope& p = roadmap.regions()[i].polytope;
-    out << regionName(i, n) << ":\n  ambient_dimension: 3\n  A:";
-    if (p.rows() == 0) out << " []";
+    const std::vector<int> rows = rowsToWrite(p, dimension);
+    out << regionName(i, n) << ":\n  ambient_dimension: " << dimension << "\n  A:";
+    if (rows.empty()) out << " []";
     out << '\n';
-    for (int r = 0; r < p.rows(); ++r) {
+    for (const int r : rows) {
       out << "    - ";
-      writeVector(out, p.A().row(r).transpose());
+      writeVector(out, p.A().row(r).transpose(), dimension);
       out << '\n';
     }
     out << "  b: [";
-    for (int r = 0; r < p.rows(); ++r)
-      out << (r > 0 ? ", " : "") << formatNumber(p.b()[r]);
+    for (std::size_t k = 0; k < rows.size(); ++k)
+      out << (k > 0 ? ", " : "") << formatNumber(p.b()[rows[k]]);
     out << "]\n";
   }
   // The edges file first: if it fails, the YAML is not replaced either.
@@ -68,14 +82,16 @@ void writeRegionEdgesJson(const Roadmap& roadmap, const std::string& path) {
   detail::OutputFile file(path);
   std::ostream& out = file.stream();
   const std::size_t n = roadmap.regions().size();
+  const int dimension = roadmap.isPlanar() ? 2 : 3;
   out << "{\n  \"format\": \"voxroad_region_edges\",\n  \"version\": 1,\n"
-      << "  \"units\": \"m\",\n  \"region_count\": " << n << ",\n  \"edges\": [";
+      << "  \"units\": \"m\",\n  \"ambient_dimension\": " << dimension
+      << ",\n  \"region_count\": " << n << ",\n  \"edges\": [";
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const DirectedEdge& e = edges[i];
     out << (i > 0 ? "," : "") << "\n    {\"from\": \"" << regionName(e.from, n) << "\", \"to\": \""
         << regionName(e.to, n) << "\", \"from_index\": " << e.from << ", \"to_index\": " << e.to
         << ", \"witness_m\": ";
-    writeVector(out, e.edge->witness_m);
+    writeVector(out, e.edge->witness_m, dimension);
     out << ", \"overlap_radius_m\": " << formatNumber(e.edge->overlap_radius_m)
         << ", \"length_m\": " << formatNumber(e.edge->length_m) << '}';
   }

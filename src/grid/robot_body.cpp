@@ -95,11 +95,13 @@ OccupancyGrid inflateSphere(const OccupancyGrid& grid, double radius_m, int thre
   return out;
 }
 
+/// The box, or on a 2D map its footprint (no window along z).
 OccupancyGrid inflateBox(const OccupancyGrid& grid, const Vec3& half_extents_m) {
   OccupancyGrid pad = padded(grid);
   const Vec3i dims = pad.dims();
   std::array<detail::AxisWindow, 3> windows;
-  for (int axis = 0; axis < 3; ++axis) {
+  const int axes = grid.frame().isPlanar() ? 2 : 3;
+  for (int axis = 0; axis < axes; ++axis) {
     const std::size_t k = windowVoxels(reachVoxels(half_extents_m[axis], grid.resolutionM()),
                                        static_cast<std::size_t>(dims[axis]));
     windows[static_cast<std::size_t>(axis)] = {k, k};
@@ -240,13 +242,16 @@ OccupancyGrid inflateForBody(const OccupancyGrid& grid, const RobotBody& body, i
     throwInputError("RobotBody.radius_m: ", body.radius_m, " m is more than ", kMaxRadiusVoxels,
                     " voxels of ", res, " m");
   }
+  const bool planar = grid.frame().isPlanar();
   switch (body.shape) {
     case RobotShape::kSphere:
+      // On a 2D map the footprint of a sphere is the disc of a cylinder of no height.
+      if (planar) return inflateCylinder(grid, body.radius_m, 0.0, threads);
       return inflateSphere(grid, body.radius_m, threads);
     case RobotShape::kBox:
       return inflateBox(grid, body.half_extents_m);
     case RobotShape::kCylinder:
-      return inflateCylinder(grid, body.radius_m, body.height_m, threads);
+      return inflateCylinder(grid, body.radius_m, planar ? 0.0 : body.height_m, threads);
     case RobotShape::kPoint:
       break;
   }

@@ -590,8 +590,10 @@ OccupancyGrid extrude(const std::string& path, const Image& img, const PlanSpec&
   const double res = resample ? options.resolution_m : spec.resolution_m;
   const double layers = options.height_m / res;
   // A small tolerance so that e.g. 2.5 m / 0.05 m gives 50 layers, not 51.
-  const double nz_real = std::ceil(layers * (1.0 - 1e-12));
-  const int walls = (options.floor ? 1 : 0) + (options.ceiling ? 1 : 0);
+  const double nz_real = options.planar ? 1.0 : std::ceil(layers * (1.0 - 1e-12));
+  const bool floor = options.floor && !options.planar;
+  const bool ceiling = options.ceiling && !options.planar;
+  const int walls = (floor ? 1 : 0) + (ceiling ? 1 : 0);
   int width = img.width;
   int height = img.height;
   if (resample) {
@@ -633,7 +635,7 @@ OccupancyGrid extrude(const std::string& path, const Image& img, const PlanSpec&
   std::vector<std::uint8_t>& cells = grid.cells();
   for (int k = 0; k < nz; ++k) {
     auto begin = cells.begin() + static_cast<std::ptrdiff_t>(plane * k);
-    if ((k == 0 && options.floor) || (k == nz - 1 && options.ceiling)) {
+    if ((k == 0 && floor) || (k == nz - 1 && ceiling)) {
       std::fill(begin, begin + static_cast<std::ptrdiff_t>(plane), kOccupied);
     } else {
       std::copy(layer.begin(), layer.end(), begin);

@@ -115,6 +115,11 @@ MapFormat checkMapRead(const std::string& path, const MapReadOptions& options,
                     "maps; this is a ",
                     name, " map");
   }
+  if (options.floorplan_planar && format != MapFormat::kFloorplan) {
+    throwInputError("map '", path,
+                    "': MapReadOptions.floorplan_planar (a 2D map) is for floor plans; this is a ",
+                    name, " map");
+  }
   if (options.mesh_fill_closed && format != MapFormat::kMesh) {
     throwInputError("map '", path, "': MapReadOptions.mesh_fill_closed is for meshes; this is a ",
                     name, " map");
@@ -170,6 +175,7 @@ OccupancyGrid readMapWith(const std::string& path, const MapReadOptions& options
       return readNrrd(path);
     case MapFormat::kFloorplan: {
       FloorplanOptions o;
+      o.planar = options.floorplan_planar;
       o.height_m = options.floorplan_height_m;
       o.floor = options.floorplan_floor;
       o.ceiling = options.floorplan_ceiling;

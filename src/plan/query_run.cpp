@@ -5,6 +5,17 @@
 #include <utility>
 
 namespace voxroad {
+namespace {
+
+/// A point of a 2D roadmap inside the layer, at the layer's height (other points unchanged).
+Vec3 onLayer(const Roadmap& roadmap, const Vec3& p) {
+  const VoxelFrame& frame = roadmap.frame();
+  if (!frame.isPlanar()) return p;
+  const double z = frame.toVoxelUnits(p).z();
+  return z >= 0.0 && z < 1.0 ? frame.pointOnPlane(p.x(), p.y()) : p;
+}
+
+}  // namespace
 
 QueryRun::QueryRun(QueryEngine& engine, const Roadmap& roadmap, const SegmentChecker& checker,
                    const Vec3& start, const Vec3& goal, const PlannerOptions& options,
@@ -12,8 +23,8 @@ QueryRun::QueryRun(QueryEngine& engine, const Roadmap& roadmap, const SegmentChe
     : engine_(engine),
       roadmap_(roadmap),
       checker_(checker),
-      start_(start),
-      goal_(goal),
+      start_(onLayer(roadmap, start)),
+      goal_(onLayer(roadmap, goal)),
       options_(options),
       t0_(Clock::now()),
       tol_(std::min(options.locate_tolerance_m, 0.24 * roadmap.frame().resolutionM())),
@@ -197,6 +208,10 @@ bool QueryRun::assemble(const Candidate& c) {
     result_.waypoints.push_back(goal_);
     result_.regions.push_back(-1);
   }
+  // The regions of a 2D roadmap are prisms over the layer: a point keeps its region at any
+  // height of the layer.
+  for (Vec3& p : result_.waypoints)
+    p = onLayer(roadmap_, p);
   for (std::size_t k = 0; k + 1 < result_.waypoints.size(); ++k) {
     const int r = result_.regions[k];
     if (r >= 0) {

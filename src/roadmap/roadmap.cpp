@@ -1,11 +1,26 @@
 #include "voxroad/roadmap/roadmap.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "graph/region_edges.hpp"
 
 namespace voxroad {
+namespace {
+
+/// A region of a 2D map is a prism over the layer: each row is vertical (no z) or a bottom or
+/// top face (only z), so its cut at any height of the layer is the same polygon.
+bool isPrism(const HPolytope& p) {
+  constexpr double kTol = 1e-12;
+  for (int i = 0; i < p.rows(); ++i) {
+    const double az = std::abs(p.A()(i, 2));
+    if (az > kTol && az < 1.0 - kTol) return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 void RoadmapContent::setMapFrom(const OccupancyGrid& grid) {
   map.frame = grid.frame();
@@ -42,6 +57,10 @@ void Roadmap::adopt(RoadmapContent& content) {
     const Region& r = content.regions[id];
     if (!frame.inside(r.box.lo) || !frame.inside(r.box.hi)) {
       throwInputError("Roadmap: the box of region ", id, " leaves the map");
+    }
+    if (frame.isPlanar() && !isPrism(r.polytope)) {
+      throwInputError("Roadmap: region ", id,
+                      " of a 2D map is not a prism over its layer (a row mixes z with x or y)");
     }
     if (!r.voxels.empty()) ++with_grids;
   }

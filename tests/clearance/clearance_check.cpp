@@ -95,7 +95,7 @@ void forOccupiedIn(const OccupancyGrid& map, const AlignedBox& box, Visit visit)
 class Checker {
  public:
   Checker(const OccupancyGrid& map, const RobotBody& body, double cap_m)
-      : map_(map), body_(body), cap_m_(cap_m) {
+      : map_(map), body_(body), cap_m_(cap_m), axes_(map.frame().isPlanar() ? 2 : 3) {
     report_.min_clearance_m = cap_m;
   }
 
@@ -111,7 +111,8 @@ class Checker {
       case RobotShape::kBox:
         return checkBox(id, p);
       case RobotShape::kCylinder:
-        return checkCylinder(id, p);
+        // On a 2D map a cylinder is its footprint, the disc of a sphere.
+        return axes_ == 2 ? checkSphere(id, p) : checkCylinder(id, p);
     }
   }
 
@@ -146,9 +147,11 @@ class Checker {
     return d;
   }
 
+  // On a 2D map the polytope and the obstacles span the same layer, so their distance is the
+  // distance in x-y, and only x and y have an outside.
   void checkSphere(int id, const CheckedPolytope& p) {
     const double needed = body_.radius_m - kClearanceCheckTolM;
-    record(id, outsideDistanceXY(p.vertices, 3), needed);
+    record(id, outsideDistanceXY(p.vertices, axes_), needed);
     const AlignedBox reach = grown(p.bounds, Vec3::Constant(std::max(cap_m_, needed)));
     forOccupiedIn(map_, reach, [&](const AlignedBox& obstacle) {
       record(id, distanceBelow(p, obstacle, limit(needed), report_.exact_calls), needed);
@@ -159,11 +162,12 @@ class Checker {
   // grown by the half-extents: the polytope must keep a positive distance from the obstacle
   // grown by (half-extents - tolerance).
   void checkBox(int id, const CheckedPolytope& p) {
-    const Vec3 h = body_.half_extents_m - Vec3::Constant(kClearanceCheckTolM);
+    Vec3 h = body_.half_extents_m - Vec3::Constant(kClearanceCheckTolM);
+    if (axes_ == 2) h.z() = 0.0;  // the footprint
     const Vec3 lo = map_.cornerM(), hi = map_.maxCornerM();
     double outside = kInf;
     for (const Vec3& v : p.vertices)
-      for (int k = 0; k < 3; ++k)
+      for (int k = 0; k < axes_; ++k)
         outside = std::min({outside, v[k] - lo[k] - h[k], hi[k] - v[k] - h[k]});
     record(id, outside, 0.0);
     const AlignedBox reach = grown(p.bounds, h + Vec3::Constant(cap_m_));
@@ -203,6 +207,7 @@ class Checker {
   const OccupancyGrid& map_;
   const RobotBody& body_;
   double cap_m_;
+  int axes_;  // 2 on a 2D map
   ClearanceReport report_;
 };
 

@@ -2,6 +2,9 @@
 // and every occupied voxel box of the original (not inflated) map near it, the body placed at
 // any point of the polytope stays clear of the box and inside the map.
 //
+// On a 2D map (one layer) the body is its footprint: a disc for a sphere or a cylinder, the x-y
+// rectangle of a box; x and y alone have an outside.
+//
 // It shares no code with the inflation: the polytope's vertices come from its rows by brute
 // force (every triple of planes), and distances between a polytope and a box are exact
 // (CGAL's Polytope_distance_d with exact arithmetic), after cheap bounds that settle most pairs:

@@ -82,6 +82,40 @@ TEST(RobotClearance, BoxesAndCylinders) {
   }
 }
 
+// A 2D map (a floor plan of one layer): every body is its footprint, and the outside of the map
+// above and below the layer does not count (it would block every cell).
+OccupancyGrid floor2d() {
+  OccupancyGrid g(34, 26, 1, 0.1, Vec3(-1.0, 2.0, 0.0));
+  for (int y = 0; y < 26; ++y) {
+    if (y < 10 || y > 14) g.set({16, y, 0}, kOccupied);  // wall with a doorway
+  }
+  for (int y = 4; y < 7; ++y)
+    for (int x = 5; x < 8; ++x)
+      g.set({x, y, 0}, kOccupied);  // pillar
+  for (int k = 0; k < 8; ++k)
+    g.set({22 + k, 17 + k / 2, 0}, kOccupied);  // a diagonal wall
+  return g;
+}
+
+TEST(RobotClearance, FootprintsOnA2DMap) {
+  const OccupancyGrid plan = floor2d();
+  ASSERT_TRUE(plan.frame().isPlanar());
+  for (double r : {0.05, 0.1, 0.15, 0.23, 0.3})
+    expectClear(plan, RobotBody::sphere(r));
+  for (const Vec3& h : {Vec3(0.2, 0.1, 0.05), Vec3(0.35, 0.25, 3.0)})
+    expectClear(plan, RobotBody::box(h));
+  for (const auto& [r, height] : {std::pair{0.1, 0.4}, std::pair{0.25, 5.0}})
+    expectClear(plan, RobotBody::cylinder(r, height));
+  // The footprint of a sphere is the disc of a cylinder of any height: the same map.
+  EXPECT_EQ(inflateForBody(plan, RobotBody::sphere(0.15)).cells(),
+            inflateForBody(plan, RobotBody::cylinder(0.15, 2.0)).cells());
+  // And a roadmap built for a point breaks the disc's contract.
+  EXPECT_GT(test::checkClearance(buildFor(plan, RobotBody::point()).regions(), plan,
+                                 RobotBody::sphere(0.1))
+                .violations,
+            0U);
+}
+
 // The check can fail: a roadmap built for a point, then checked for a body, breaks it; so does
 // one whose occupancy was inflated by voxel centre distance (the former rule).
 TEST(RobotClearance, CheckFindsRoadmapsThatBreakTheContract) {

@@ -114,6 +114,48 @@ TEST(DrakeExport, YamlHoldsEveryPolytopeWithOrderedPaddedNames) {
   }
 }
 
+// A 2D roadmap (one layer) is written as 2D polygons: its prisms' vertical rows in x and y, the
+// same set as the prism at the layer's height; the edges file says so and has 2D witnesses.
+TEST(DrakeExport, A2DRoadmapGivesPolygons) {
+  OccupancyGrid plan(14, 11, 1, 0.2, Vec3(-1.0, 3.0, 0.0));
+  for (int y = 3; y < 8; ++y)
+    plan.set({6, y, 0}, kOccupied);
+  for (int k = 0; k < 5; ++k)
+    plan.set({9 + k, 2 + k, 0}, kOccupied);
+  const Roadmap rm = buildRoadmap(plan, RoadmapOptions{});
+  ASSERT_TRUE(rm.isPlanar());
+  ASSERT_GE(rm.regions().size(), 3U);
+  const std::string path = (test::tempDir() / "plan2d.yaml").string();
+  const std::string edges = (test::tempDir() / "plan2d.edges.json").string();
+  writeDrake(rm, path, DrakeOptions{edges});
+  const YamlRegions yaml = parseDrakeYaml(test::readBytes(path));
+  ASSERT_EQ(yaml.names.size(), rm.regions().size());
+  const double z = rm.frame().planeZM();
+  for (std::size_t i = 0; i < rm.regions().size(); ++i) {
+    const YamlPolytope& y = yaml.regions.at(yaml.names[i]);
+    EXPECT_EQ(y.ambient_dimension, 2);
+    ASSERT_EQ(y.A.size(), y.b.size());
+    ASSERT_GE(y.A.size(), 3U) << "a bounded polygon";
+    for (const std::vector<double>& row : y.A)
+      ASSERT_EQ(row.size(), 2U);
+    // Same set: a lattice finer than the cells, in and around the map, classified alike.
+    const HPolytope& p = rm.regions()[i].polytope;
+    for (double px = -1.1; px < 1.9; px += 0.0371) {
+      for (double py = 2.9; py < 5.3; py += 0.0413) {
+        bool inside = true;
+        for (std::size_t r = 0; r < y.A.size(); ++r)
+          inside = inside && y.A[r][0] * px + y.A[r][1] * py <= y.b[r] + kGeometryTolerance;
+        EXPECT_EQ(inside, p.contains(Vec3(px, py, z)))
+            << yaml.names[i] << " at " << px << ", " << py;
+      }
+    }
+  }
+  const std::string json = test::readBytes(edges);
+  EXPECT_NE(json.find("\"ambient_dimension\": 2,"), std::string::npos);
+  EXPECT_TRUE(std::regex_search(json, std::regex("\"witness_m\": \\[[^,\\]]+, [^,\\]]+\\],")));
+  EXPECT_FALSE(std::regex_search(json, std::regex("\"witness_m\": \\[[^\\]]*,[^\\]]*,")));
+}
+
 TEST(DrakeExport, NumbersRoundTripExactly) {
   HPolytope::Matrix A(2, 3);
   A << 0.1, 0.2, 0.3, -1.0 / 3.0, 1e-7, 2.0;
@@ -121,7 +163,7 @@ TEST(DrakeExport, NumbersRoundTripExactly) {
   b << 1.0 / 3.0, -123456.789012345678;
   std::vector<Region> regions(1);
   regions[0].polytope = HPolytope(A, b);
-  const Roadmap rm = test::assembleRoadmap(OccupancyGrid(1, 1, 1, 1.0), std::move(regions));
+  const Roadmap rm = test::assembleRoadmap(OccupancyGrid(1, 1, 2, 1.0), std::move(regions));
   const std::string path = (test::tempDir() / "one.yaml").string();
   writeDrake(rm, path);
   const YamlRegions yaml = parseDrakeYaml(test::readBytes(path));

@@ -284,7 +284,7 @@ Roadmap slantedRoadmap() {
     r.interior_point_m = r.polytope.chebyshevCentre().centre;
     regions.push_back(r);
   }
-  return test::assembleRoadmap(OccupancyGrid(1, 1, 1, 1.0), std::move(regions));
+  return test::assembleRoadmap(OccupancyGrid(1, 1, 2, 1.0), std::move(regions));
 }
 
 TEST(MeshExport, SlantedPolytopesGiveClosedOutwardMeshes) {

@@ -78,27 +78,51 @@ bool bodyLeaves(const RobotBody& body, const AlignedBox& a, const AlignedBox& ma
   return false;
 }
 
+// On a 2D map (one layer) the body is its footprint: would it, placed somewhere in cell `a`,
+// overlap the interior of cell `o`'s square or leave the plan's rectangle?
+bool footprintMeets(const RobotBody& body, const AlignedBox& a, const AlignedBox& o) {
+  const double gx = gap(a.lo.x(), a.hi.x(), o.lo.x(), o.hi.x());
+  const double gy = gap(a.lo.y(), a.hi.y(), o.lo.y(), o.hi.y());
+  if (body.shape == RobotShape::kBox) {
+    return gx < body.half_extents_m.x() - kTol && gy < body.half_extents_m.y() - kTol;
+  }
+  return std::hypot(gx, gy) < body.radius_m - kTol;  // the disc of a sphere or a cylinder
+}
+
+bool footprintLeaves(const RobotBody& body, const AlignedBox& a, const AlignedBox& map) {
+  for (int k = 0; k < 2; ++k) {
+    const double reach = body.shape == RobotShape::kBox ? body.half_extents_m[k] : body.radius_m;
+    if (a.lo[k] - map.lo[k] < reach - kTol || map.hi[k] - a.hi[k] < reach - kTol) return true;
+  }
+  return false;
+}
+
 OccupancyGrid bruteInflate(const OccupancyGrid& g, const RobotBody& body) {
   OccupancyGrid out = g;
   const AlignedBox map{g.cornerM(), g.maxCornerM()};
+  const bool planar = g.nz() == 1;
   for (std::size_t i = 0; i < g.size(); ++i) {
     if (g.at(i) != kFree) continue;
     const AlignedBox a = voxelWorldBox(g, g.voxelOfIndex(i));
-    bool blocked = bodyLeaves(body, a, map);
+    bool blocked = planar ? footprintLeaves(body, a, map) : bodyLeaves(body, a, map);
     for (std::size_t j = 0; j < g.size() && !blocked; ++j) {
-      blocked = g.at(j) != kFree && bodyMeets(body, a, voxelWorldBox(g, g.voxelOfIndex(j)));
+      const AlignedBox o = voxelWorldBox(g, g.voxelOfIndex(j));
+      blocked = g.at(j) != kFree && (planar ? footprintMeets(body, a, o) : bodyMeets(body, a, o));
     }
     out.set(i, blocked ? kOccupied : kFree);
   }
   return out;
 }
 
-void expectMatchesBruteForce(const RobotBody& body, std::uint32_t seed, int trials, double res) {
+// planar: 2D maps of one layer (and larger, as they are cheaper), else 3D ones.
+void expectMatchesBruteForce(const RobotBody& body, std::uint32_t seed, int trials, double res,
+                             bool planar = false) {
   std::mt19937 rng(seed);
   for (int t = 0; t < trials; ++t) {
+    const int side = planar ? 20 : 8;
     const OccupancyGrid g =
-        randomGrid(rng, 3 + static_cast<int>(rng() % 8), 3 + static_cast<int>(rng() % 8),
-                   3 + static_cast<int>(rng() % 8), 1 + rng() % 6, res);
+        randomGrid(rng, 3 + static_cast<int>(rng() % side), 3 + static_cast<int>(rng() % side),
+                   planar ? 1 : 3 + static_cast<int>(rng() % 8), 1 + rng() % 6, res);
     const OccupancyGrid got = inflateForBody(g, body);
     ASSERT_EQ(got.dims(), g.dims());
     EXPECT_EQ(got.cornerM(), g.cornerM());
@@ -134,6 +158,25 @@ TEST(RobotBody, CylinderMatchesBruteForce) {
       expectMatchesBruteForce(RobotBody::cylinder(r, h), 13, 4, res);
     }
   }
+}
+
+// A 2D map: every body is its footprint on the floor, and the outside above and below the one
+// layer does not count.
+TEST(RobotBody, FootprintsOnA2DMapMatchBruteForce) {
+  for (double res : {0.05, 0.3}) {
+    for (double r : {0.02, 0.05, 0.15, 0.2, 0.45}) {
+      expectMatchesBruteForce(RobotBody::sphere(r), 14, 4, res, true);
+      expectMatchesBruteForce(RobotBody::cylinder(r, 1.5), 15, 4, res, true);
+    }
+    for (const Vec3& h : {Vec3(0.05, 0.05, 0.05), Vec3(0.3, 0.12, 2.0), Vec3(0.1, 0.45, 0.01)}) {
+      expectMatchesBruteForce(RobotBody::box(h), 16, 4, res, true);
+    }
+  }
+  OccupancyGrid plan(9, 9, 1, 0.1);
+  const OccupancyGrid out = inflateForBody(plan, RobotBody::sphere(0.25));
+  EXPECT_FALSE(out.isOccupied({4, 4, 0}));  // the layer's own floor and ceiling do not count
+  EXPECT_TRUE(out.isOccupied({1, 4, 0}));   // 0.1 m from the plan's edge
+  EXPECT_FALSE(out.isOccupied({3, 4, 0}));  // 0.3 m
 }
 
 // The bug this replaces: inflating by voxel centre distance left a 0.2 m sphere on a 0.3 m map

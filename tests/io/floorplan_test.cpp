@@ -358,6 +358,23 @@ TEST(FloorplanTest, ExtrusionLayersFloorCeilingAndCorner) {
   expectError(dir / "plan.yaml", {"height_m", "none left between floor and ceiling"}, o);
 }
 
+// A 2D map: one layer holding the plan, whatever the extrusion fields say.
+TEST(FloorplanTest, PlanarReadsOneLayer) {
+  const fs::path dir = test::tempDir();
+  writeBytes(dir / "plan.pgm", pgmP5("3 2\n255", kPlan));
+  writeBytes(dir / "plan.yaml", "image: plan.pgm\nresolution: 0.05\norigin: [-10.0, 2.5, 0.0]\n");
+  FloorplanOptions o;
+  o.planar = true;
+  const OccupancyGrid g = readFloorplan((dir / "plan.yaml").string(), o);
+  EXPECT_EQ(g.dims(), Vec3i(3, 2, 1));
+  EXPECT_TRUE(g.frame().isPlanar());
+  EXPECT_EQ(layerRows(g, 0), kPlanRows);
+  EXPECT_DOUBLE_EQ(g.frame().planeZM(), 0.025);
+  o.resolution_m = 0.1;  // resampled, still one layer
+  const OccupancyGrid coarse = readFloorplan((dir / "plan.yaml").string(), o);
+  EXPECT_EQ(coarse.dims(), Vec3i(2, 1, 1));
+}
+
 TEST(FloorplanTest, FourNumberOriginUsesTheFirstThree) {
   const fs::path dir = test::tempDir();
   writeBytes(dir / "plan.pgm", pgmP5("3 2\n255", kPlan));

@@ -150,6 +150,10 @@ TEST(ReadMap, RefusesWithAMessage) {
   margin.movingai_margin_voxels = 2;
   test::expectInputErrorWith([&] { (void)readMapWith(kSandbox, margin, none); },
                              "movingai_margin_voxels is for MovingAI maps");
+  MapReadOptions planar;
+  planar.floorplan_planar = true;
+  test::expectInputErrorWith([&] { (void)readMapWith("g.nrrd", planar, none); },
+                             "floorplan_planar (a 2D map) is for floor plans; this is a nrrd map");
   MapReadOptions fill;
   fill.mesh_fill_closed = true;
   test::expectInputErrorWith([&] { (void)readMapWith(kSandbox, fill, none); },

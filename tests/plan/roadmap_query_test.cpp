@@ -120,6 +120,33 @@ TEST(RoadmapQuery, RandomQueriesOnRandomMaps) {
   }
 }
 
+// On a 2D roadmap every waypoint lies at the layer's height, and a start or goal elsewhere in
+// the layer is taken there.
+TEST(RoadmapQuery, PathsOfA2DRoadmapStayOnItsLayer) {
+  const OccupancyGrid plan = test::graphTestMap(2, 40, 30, 1, 0.12);
+  const Roadmap rm = buildOn(plan);
+  ASSERT_TRUE(rm.isPlanar());
+  const RoadmapQuery query(rm);
+  std::mt19937_64 rng(17);
+  const double z = rm.frame().planeZM();
+  int solved = 0;
+  for (int i = 0; i < 40; ++i) {
+    const Vec3 a = test::randomFreeCentre(rm, rng);
+    const Vec3 b = test::randomFreeCentre(rm, rng);
+    const PlanResult r = query.plan(a, b, PlannerOptions{});
+    if (r.status == PlanStatus::kUnreachable) continue;
+    expectValidPath(rm, r, a, b);
+    for (const Vec3& w : r.waypoints)
+      EXPECT_EQ(w.z(), z);
+    const double quarter = 0.25 * rm.frame().resolutionM();
+    const PlanResult off = query.plan(a + Vec3(0, 0, quarter), b - Vec3(0, 0, quarter), {});
+    ASSERT_EQ(off.status, PlanStatus::kSolved);
+    EXPECT_EQ(off.waypoints, r.waypoints);
+    ++solved;
+  }
+  EXPECT_GT(solved, 20);
+}
+
 // The engine keeps its search arrays between queries: a query must not depend on the ones
 // before it, nor on queries running at the same time on other threads.
 TEST(RoadmapQuery, ReusedAndConcurrentQueriesMatchFreshOnes) {

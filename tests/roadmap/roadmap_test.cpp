@@ -109,6 +109,21 @@ TEST(Roadmap, RefusesInconsistentContent) {
   test::expectInputErrorWith([] { Roadmap{RoadmapContent{}}; }, "the map has no voxels");
 }
 
+// A 2D map's regions are prisms over its layer; a row that tilts into z is refused.
+TEST(Roadmap, RegionsOfA2DMapArePrisms) {
+  const OccupancyGrid plan = test::graphTestMap(5, 20, 16, 1, 0.15);
+  const Roadmap built = buildRoadmap(plan, RoadmapOptions{});
+  ASSERT_TRUE(built.isPlanar());
+  ASSERT_GE(built.regions().size(), 2U);
+  for (const Region& r : built.regions())
+    EXPECT_DOUBLE_EQ(r.interior_point_m.z(), plan.frame().planeZM());
+  RoadmapContent c = built.content();
+  const Vec3 p = c.regions[1].interior_point_m;
+  c.regions[1].polytope.addHalfspace(Vec3(1.0, 0.0, 1.0), Vec3(1.0, 0.0, 1.0).dot(p) + 1.0);
+  test::expectInputErrorWith([&] { Roadmap{std::move(c)}; },
+                             "region 1 of a 2D map is not a prism over its layer");
+}
+
 // Without grids (as loaded with keep_voxels = false) there is no index, and locate() scans the
 // boxes to the same answers.
 TEST(Roadmap, WithoutGridsLocatesAlike) {

@@ -26,6 +26,12 @@ struct Region {
   int irredundantConstraints() const { return polytope.rows(); }
 };
 
+/// The region's interior point and inscribed radius (Region::interior_point_m,
+/// inscribed_radius_m) for `polytope` on a map of `frame`: the Chebyshev ball. On a 2D map
+/// (VoxelFrame::isPlanar) the polytope is a prism over the layer and the ball is the polygon's
+/// largest disc, not limited by the layer's thickness; its centre is at VoxelFrame::planeZM.
+ChebyshevBall interiorBall(const HPolytope& polytope, const VoxelFrame& frame);
+
 /// World-metre axis box of a voxel box (closed).
 AlignedBox worldBox(const OccupancyGrid& grid, const VoxelBox& box);
 

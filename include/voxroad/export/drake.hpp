@@ -19,7 +19,9 @@ struct DrakeOptions {
 /// Writes the regions' irredundant polytopes as a Drake IrisRegions YAML file: a mapping from
 /// regionName(i, n) to `{ambient_dimension: 3, A: [[ax, ay, az], ...], b: [...]}` in world
 /// metres, keys in region order (zero-padded names, so name order is region order). Numbers are
-/// written with round-trip precision. An empty roadmap gives an empty mapping `{}`.
+/// written with round-trip precision. An empty roadmap gives an empty mapping `{}`. A 2D roadmap
+/// (Roadmap::isPlanar) gives `ambient_dimension: 2` polygons `[[ax, ay], ...]`: its prisms'
+/// vertical rows.
 /// @throws InputError naming the path (of the YAML or of the edges file) if it cannot be
 /// written.
 void writeDrake(const Roadmap& roadmap, const std::string& path, const DrakeOptions& options = {});
@@ -27,7 +29,8 @@ void writeDrake(const Roadmap& roadmap, const std::string& path, const DrakeOpti
 /// Writes the region graph's edges as JSON, each undirected edge in both directions (so
 /// 2 * edges entries, sorted by (from, to)), each with the region names and ids, the witness
 /// point (a point inside both polytopes), the overlap radius and the length (distance between
-/// the interior points), in metres.
+/// the interior points), in metres; for a 2D roadmap the witnesses are [x, y] and the file
+/// says `"ambient_dimension": 2`.
 /// @throws InputError naming the path if it cannot be written.
 void writeRegionEdgesJson(const Roadmap& roadmap, const std::string& path);
 

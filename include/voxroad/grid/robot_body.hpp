@@ -10,6 +10,12 @@
 /// distances, not centre distances), so every region grown on the inflated map satisfies the
 /// contract, and so does every point that the planner's checkers accept.
 ///
+/// On a 2D map (VoxelFrame::isPlanar: one layer, a floor plan for a ground robot) the body is
+/// its footprint on the floor: a disc of `radius_m` for a sphere or a cylinder (whose height
+/// the plan cannot check), the rectangle of the x and y half-extents for a box. Every point of
+/// every region then keeps the footprint clear of every occupied cell's square and inside the
+/// plan; z does not count, and neither does the outside of the map above or below the layer.
+///
 /// Distances are compared to within kBodyToleranceM: a clearance that falls short of the body
 /// by less than that (rounding in `size / resolution`) counts as clear.
 #pragma once
@@ -68,7 +74,8 @@ struct RobotBody {
 
 /// The map as the body's reference point sees it: a copy of `grid` in which every voxel whose
 /// closed box holds a reference point from which the body would overlap an occupied voxel box
-/// or leave the map is occupied (file comment). A point body returns the grid unchanged.
+/// or leave the map is occupied (file comment; on a 2D map, the footprint). A point body
+/// returns the grid unchanged.
 /// O(size) time for every shape and size; `threads` (>= 1) share the distance transform, the
 /// result does not depend on it.
 /// @throws InputError, before any allocation, if the body is invalid, threads < 1, the grid

@@ -48,6 +48,11 @@ inline constexpr double kMaxWorldCoordinateM = 1e5;
 
 /// The geometry of a voxel map, without its cells (value type). A default-constructed frame
 /// has no voxels.
+///
+/// A frame of one layer (nz = 1) is a **2D map** (isPlanar): a floor plan read for a ground
+/// robot. z is then not a degree of freedom: a robot body is its footprint on the floor
+/// (grid/robot_body.hpp), regions are prisms over the layer, and a point is given by x and y
+/// (planeZM is its z). docs/2d.md.
 class VoxelFrame {
  public:
   VoxelFrame() = default;
@@ -63,6 +68,12 @@ class VoxelFrame {
   const Vec3& cornerM() const { return corner_m_; }
   /// Upper corner of the map box.
   Vec3 maxCornerM() const { return corner_m_ + resolution_m_ * dims_.cast<double>(); }
+  /// True for a 2D map: one layer of voxels (see the class comment).
+  bool isPlanar() const { return dims_.z() == 1; }
+  /// The height of the middle of the bottom layer, where a 2D map's points lie.
+  double planeZM() const { return corner_m_.z() + 0.5 * resolution_m_; }
+  /// The point (x, y) of a 2D map: (x, y, planeZM()).
+  Vec3 pointOnPlane(double x_m, double y_m) const { return Vec3(x_m, y_m, planeZM()); }
   /// Number of voxels.
   std::size_t voxelCount() const {
     return static_cast<std::size_t>(dims_.x()) * static_cast<std::size_t>(dims_.y()) *

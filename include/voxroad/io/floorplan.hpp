@@ -19,6 +19,9 @@ namespace voxroad {
 
 /// Options of readFloorplan.
 struct FloorplanOptions {
+  /// Read the plan as a 2D map (VoxelFrame::isPlanar): one layer of cells, one cell thick,
+  /// holding the plan, for ground robots. height_m, floor and ceiling are then not used.
+  bool planar = false;
   /// Height of the extruded storey in metres; the grid has ceil(height_m / resolution) layers.
   double height_m = 2.5;
   /// Make the bottom layer (z voxel 0) occupied everywhere.
@@ -80,7 +83,8 @@ struct FloorplanOptions {
 /// The grid: nx = image width, ny = image height, nz = ceil(height_m / resolution) layers of
 /// the plan's resolution, corner (origin_x, origin_y, 0). Layer 0 is occupied if options.floor,
 /// layer nz - 1 if options.ceiling; every other layer holds the plan (occupied cells occupied,
-/// free cells free, unknown cells per options.unknown).
+/// free cells free, unknown cells per options.unknown). With options.planar, nz = 1 and the one
+/// layer holds the plan.
 ///
 /// @throws InputError naming the file (and for the yaml the line and field) when a file is
 /// missing or unreadable, the yaml is malformed or lacks a required field, a number is

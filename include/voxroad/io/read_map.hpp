@@ -51,6 +51,9 @@ struct MapReadOptions {
   UnknownPolicy unknown = UnknownPolicy::kOccupied;
   /// OctoMap, point clouds, meshes: the part of the map to read (world metres).
   std::optional<AlignedBox> crop_m;
+  /// Floor plans: read as a 2D map of one layer (FloorplanOptions::planar); the height, floor
+  /// and ceiling fields below are then not used.
+  bool floorplan_planar = false;
   /// Floor plans: extrusion height (metres, > 0).
   double floorplan_height_m = 2.5;
   /// Floor plans: occupy the bottom (floor) and top (ceiling) voxel layers.

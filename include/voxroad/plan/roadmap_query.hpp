@@ -124,7 +124,9 @@ class RoadmapQuery {
   RoadmapQuery(const RoadmapQuery&) = delete;
   RoadmapQuery& operator=(const RoadmapQuery&) = delete;
 
-  /// Plans from start to goal (world metres).
+  /// Plans from start to goal (world metres). On a 2D roadmap (Roadmap::isPlanar) a start or
+  /// goal whose z lies in the layer is taken at the layer's height (VoxelFrame::pointOnPlane),
+  /// and so is every waypoint.
   /// @param should_stop optional extra stop request, polled like the time limit.
   /// @throws InputError if the options are invalid.
   [[nodiscard]] PlanResult plan(const Vec3& start, const Vec3& goal, const PlannerOptions& options,

@@ -72,7 +72,9 @@ struct RoadmapAccess;
 ///
 /// Invariants, established by the constructor and kept because nothing changes afterwards: the
 /// graph has one vertex per region and the content's edges; the index (when the regions have
-/// their grids) and the component labels match the regions and the graph. To change a roadmap,
+/// their grids) and the component labels match the regions and the graph. On a 2D map
+/// (frame().isPlanar()) every region is a prism over the layer: its rows are vertical or the
+/// bottom and top faces. To change a roadmap,
 /// take its content(), change that and construct a new one.
 ///
 /// Copying copies everything; moving is free (the Boost graph, which has no move constructor,
@@ -82,8 +84,8 @@ class Roadmap {
   /// Checks the content, builds the graph, the index (when the regions have their grids) and the
   /// component labels.
   /// @throws InputError naming the first inconsistency: an empty map, occupancy bits of the wrong
-  /// size, a region box outside the map, some regions with grids and some without, edges out of
-  /// range or out of order.
+  /// size, a region box outside the map, a region of a 2D map that is not a prism, some regions
+  /// with grids and some without, edges out of range or out of order.
   explicit Roadmap(RoadmapContent content);
   Roadmap(const Roadmap& other);
   Roadmap& operator=(const Roadmap& other);
@@ -93,6 +95,8 @@ class Roadmap {
 
   const MapInfo& map() const { return map_; }
   const VoxelFrame& frame() const { return map_.frame; }
+  /// A roadmap of a 2D map (VoxelFrame::isPlanar).
+  bool isPlanar() const { return map_.frame.isPlanar(); }
   const DecompositionOptions& decomposition() const { return decomposition_; }
   const std::optional<CoverOptions>& cover() const { return cover_; }
   const std::vector<Region>& regions() const { return regions_; }
