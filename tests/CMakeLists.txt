@@ -281,6 +281,11 @@ if(TARGET voxroad)
     voxroad_cli_case(build_mesh_time_limit 2 "did not finish within 0.001 s .--reader-time-limit."
                      build ${CMAKE_CURRENT_SOURCE_DIR}/apps/tetrahedron.obj --resolution 0.01
                      --reader-time-limit 0.001 -o c.vrm -q)
+    # Lines and points are counted and reported, also through the reader's child process.
+    voxroad_cli_case(build_mesh_skipped_primitives 0
+                     "warning: mesh '.*lines_and_points.obj': 4 triangles read; skipped 1 lines, 1 points and 0 triangles with a non-finite corner"
+                     build ${CMAKE_CURRENT_SOURCE_DIR}/apps/lines_and_points.obj --resolution 0.1
+                     -o lines.vrm --json lines.json -q)
     voxroad_cli_case(build_reader_limits_unused 2 "--reader-time-limit and --reader-memory-limit: only meshes and point"
                      build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --reader-time-limit 5 -o c.vrm -q)
   endif()

@@ -24,7 +24,7 @@ namespace voxroad::cli {
 
 namespace {
 
-// What the child sends: a status byte, then the grid or the message.
+// What the child sends: a status byte, then the grid and the notes, or the message.
 enum : std::uint8_t { kGrid = 1, kInputError = 2, kOtherError = 3, kOutOfMemory = 4 };
 
 struct GridHeader {
@@ -52,7 +52,7 @@ void sendMessage(int fd, std::uint8_t status, const std::string& message) {
 
 // The child's side: read, send, exit without running the parent's atexit handlers.
 [[noreturn]] void runChild(int fd, const std::function<OccupancyGrid()>& read,
-                           std::uint64_t address_limit) {
+                           std::uint64_t address_limit, const std::vector<std::string>* notes) {
   const rlimit limit{address_limit, address_limit};
   ::setrlimit(RLIMIT_AS, &limit);
   try {
@@ -66,6 +66,14 @@ void sendMessage(int fd, std::uint8_t status, const std::string& message) {
     writeAll(fd, &status, 1);
     writeAll(fd, &h, sizeof h);
     writeAll(fd, grid.cells().data(), grid.cells().size());
+    const std::uint32_t count = notes ? static_cast<std::uint32_t>(notes->size()) : 0;
+    writeAll(fd, &count, sizeof count);
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const std::string& note = (*notes)[i];
+      const auto size = static_cast<std::uint32_t>(note.size());
+      writeAll(fd, &size, sizeof size);
+      writeAll(fd, note.data(), size);
+    }
   } catch (const InputError& e) {
     sendMessage(fd, kInputError, e.what());
   } catch (const std::bad_alloc&) {
@@ -94,11 +102,29 @@ std::uint64_t defaultMemoryBytes() {
   return static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page) / 4 * 3;
 }
 
+// Receives the notes after a grid into `notes` (if not null); false if the answer ends early.
+template <typename Receive>
+bool receiveNotes(Receive& receive, std::vector<std::string>* notes) {
+  // A note longer than this is not something a reader says; the answer is then corrupt.
+  constexpr std::uint32_t kMaxNoteBytes = 1 << 20;
+  std::uint32_t count = 0;
+  if (receive(reinterpret_cast<char*>(&count), sizeof count) != sizeof count) return false;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    std::uint32_t size = 0;
+    if (receive(reinterpret_cast<char*>(&size), sizeof size) != sizeof size) return false;
+    if (size > kMaxNoteBytes) return false;
+    std::string note(size, '\0');
+    if (receive(note.data(), size) != size) return false;
+    if (notes) notes->push_back(std::move(note));
+  }
+  return true;
+}
+
 }  // namespace
 
 OccupancyGrid readInChild(const std::string& what, const std::function<OccupancyGrid()>& read,
                           const ReadLimits& limits, const std::string& time_flag,
-                          const std::string& memory_flag) {
+                          const std::string& memory_flag, std::vector<std::string>* notes) {
   const std::uint64_t budget = limits.memory_bytes > 0 ? limits.memory_bytes : defaultMemoryBytes();
   // The child starts with the parent's mappings (all of them count against the limit).
   const std::uint64_t address_limit = currentAddressSpace() + budget;
@@ -113,7 +139,7 @@ OccupancyGrid readInChild(const std::string& what, const std::function<Occupancy
   }
   if (pid == 0) {
     ::close(fds[0]);
-    runChild(fds[1], read, address_limit);
+    runChild(fds[1], read, address_limit, notes);
   }
   ::close(fds[1]);
   const auto deadline = std::chrono::steady_clock::now() +
@@ -152,7 +178,8 @@ OccupancyGrid readInChild(const std::string& what, const std::function<Occupancy
         grid.emplace(h.nx, h.ny, h.nz, h.resolution_m,
                      Vec3(h.corner_m[0], h.corner_m[1], h.corner_m[2]));
         std::vector<std::uint8_t>& cells = grid->cells();
-        complete = receive(reinterpret_cast<char*>(cells.data()), cells.size()) == cells.size();
+        complete = receive(reinterpret_cast<char*>(cells.data()), cells.size()) == cells.size() &&
+                   receiveNotes(receive, notes);
       }
     } else {
       char chunk[4096];

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "voxroad/grid/occupancy_grid.hpp"
 
@@ -20,11 +21,14 @@ struct ReadLimits {
 };
 
 /// Runs `read` in a child process and returns its grid. `what` names the file in messages
-/// ("mesh 'x.dae'"); `time_flag` / `memory_flag` name the options that set the limits.
+/// ("mesh 'x.dae'"); `time_flag` / `memory_flag` name the options that set the limits. The lines
+/// that `read` appends to `*notes` in the child (the reader's warnings) are appended to `*notes`
+/// here too (null: none).
 /// @throws InputError with read's own message when it throws one, or naming the limit that
 /// stopped the child; std::runtime_error when the child cannot be started.
 OccupancyGrid readInChild(const std::string& what, const std::function<OccupancyGrid()>& read,
                           const ReadLimits& limits, const std::string& time_flag,
-                          const std::string& memory_flag);
+                          const std::string& memory_flag,
+                          std::vector<std::string>* notes = nullptr);
 
 }  // namespace voxroad::cli

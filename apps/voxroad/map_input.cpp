@@ -47,10 +47,19 @@ std::function<OccupancyGrid(const std::string&, const Options&)> guardedModuleRe
     const char* file, const char* symbol, const char* kind, const ReadLimits& limits) {
   return [=](const std::string& path, const Options& options) {
     moduleEntry(file, symbol);
-    return readInChild(
+    // The reader's warnings are collected in the child and sent back with the grid.
+    std::vector<std::string> warnings;
+    Options in_child = options;
+    in_child.on_warning = [&warnings](const std::string& w) { warnings.push_back(w); };
+    OccupancyGrid grid = readInChild(
         std::string(kind) + " '" + path + "'",
-        [&] { return readThroughModule(file, symbol, path, options); }, limits,
-        "--reader-time-limit", "--reader-memory-limit");
+        [&] { return readThroughModule(file, symbol, path, in_child); }, limits,
+        "--reader-time-limit", "--reader-memory-limit", &warnings);
+    if (options.on_warning) {
+      for (const std::string& w : warnings)
+        options.on_warning(w);
+    }
+    return grid;
   };
 }
 
@@ -168,8 +177,9 @@ void addMapReadOptions(CLI::App& cmd, MapArgs& args) {
 
 namespace {
 
-// The library's read options for the command line's (checked by checkMapArgs).
-MapReadOptions readOptionsOf(const MapArgs& args) {
+// The library's read options for the command line's (checked by checkMapArgs); warnings are
+// printed and appended to `*warnings` (if not null).
+MapReadOptions readOptionsOf(const MapArgs& args, std::vector<std::string>* warnings) {
   MapReadOptions o;
   if (!args.format.empty()) o.format = parseMapFormat(args.format);
   o.resolution_m = args.resolution_m;
@@ -183,8 +193,9 @@ MapReadOptions readOptionsOf(const MapArgs& args) {
   if (formatOf(args) == "movingai") o.movingai_margin_voxels = args.crop_margin_voxels;
   o.max_voxels = args.max_voxels;
   o.mesh_fill_closed = args.fill;
-  o.on_warning = [](const std::string& warning) {
+  o.on_warning = [warnings](const std::string& warning) {
     std::cerr << "voxroad: warning: " << warning << "\n";
+    if (warnings) warnings->push_back(warning);
   };
   return o;
 }
@@ -253,17 +264,17 @@ void checkMapArgs(const MapArgs& args) {
     throwInputError("map '", args.path, "': a ", format == "mesh" ? "mesh" : "point cloud",
                     " needs --resolution (m)");
   }
-  checkMapRead(args.path, readOptionsOf(args), moduleReaders(args));
+  checkMapRead(args.path, readOptionsOf(args, nullptr), moduleReaders(args));
 }
 
-OccupancyGrid loadMap(const MapArgs& args) {
+OccupancyGrid loadMap(const MapArgs& args, std::vector<std::string>* warnings) {
   if (args.path.empty()) {
     ForestOptions forest;
     forest.seed = args.forest_seed;
     return generateForest(forest);
   }
   checkMapArgs(args);
-  return readMapWith(args.path, readOptionsOf(args), moduleReaders(args));
+  return readMapWith(args.path, readOptionsOf(args, warnings), moduleReaders(args));
 }
 
 bool isMapFile(const std::string& path) {

@@ -40,9 +40,10 @@ void addMapOptions(CLI::App& cmd, MapArgs& args);
 /// Adds the map options without the positional argument (for commands taking several maps).
 void addMapReadOptions(CLI::App& cmd, MapArgs& args);
 
-/// Reads the map (by --format or extension) or generates the built-in forest.
+/// Reads the map (by --format or extension) or generates the built-in forest. The readers'
+/// warnings are printed to stderr ("voxroad: warning: ...") and appended to `*warnings`.
 /// @throws InputError naming the file and what is wrong.
-OccupancyGrid loadMap(const MapArgs& args);
+OccupancyGrid loadMap(const MapArgs& args, std::vector<std::string>* warnings = nullptr);
 
 /// @throws InputError if `output` names the same file as `input` (which would be overwritten
 /// by what is made from it): `flag` is the output's option, e.g. "-o".

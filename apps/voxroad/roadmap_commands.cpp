@@ -157,7 +157,7 @@ json robotJson(const RobotBody& robot) {
 }
 
 json statsJson(const RoadmapStats& s, const OccupancyGrid& grid, double volume_coverage,
-               const RobotBody& robot) {
+               const RobotBody& robot, const std::vector<std::string>& map_warnings) {
   json regions_at;
   const auto& fractions = coverCurveFractions();
   for (std::size_t i = 0; i < fractions.size() && i < s.cover.regions_at_grid_coverage.size();
@@ -188,6 +188,7 @@ json statsJson(const RoadmapStats& s, const OccupancyGrid& grid, double volume_c
           {"peak_rss_mb", peakRssMb()},
           {"robot", robotJson(robot)},
           {"dims", {grid.nx(), grid.ny(), grid.nz()}},
+          {"map_warnings", map_warnings},
           {"resolution_m", grid.resolutionM()}};
 }
 
@@ -276,7 +277,8 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       ->check(nonNegative());
   build->callback([args, &global]() {
     refuseOverwritingInput(args->map.path, args->out, "-o");
-    const OccupancyGrid map = loadMap(args->map);
+    std::vector<std::string> map_warnings;
+    const OccupancyGrid map = loadMap(args->map, &map_warnings);
     RoadmapOptions options = roadmapOptions(args->cover, args->threads);
     options.source = args->map.path.empty() ? mapName(args->map) : args->map.path;
     options.unknown_policy = unknownPolicy(args->map.unknown);
@@ -308,7 +310,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
                         stats.cover_ms, stats.graph_ms, stats.bridge_ms, stats.total_ms)
               << "wrote " << args->out << std::endl;
     if (!args->json.empty())
-      writeJsonFile(statsJson(stats, grid, volume, options.robot), args->json);
+      writeJsonFile(statsJson(stats, grid, volume, options.robot, map_warnings), args->json);
     if (stats.status == RoadmapStatus::kNoFreeSpace) {
       std::cerr << "voxroad: warning: the map has no free voxel"
                 << (args->map.unknown == "occupied" ? " (unknown cells count as occupied; "
@@ -522,7 +524,8 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       const CoverMap& m = maps[i];
       resetPeakRss();
       const auto map_start = std::chrono::steady_clock::now();
-      const OccupancyGrid map = loadMap(m.map);
+      std::vector<std::string> map_warnings;
+      const OccupancyGrid map = loadMap(m.map, &map_warnings);
       const double load_ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - map_start)
               .count();
@@ -531,7 +534,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       (void)buildRoadmap(map, roadmapOptions(cb->cover, threads), &many);  // its stats only
       const OccupancyGrid grid = rm.occupancyGrid();
       const double volume = volumeCoverage(grid, rm.regions(), resolveThreads(threads));
-      json j = statsJson(one, grid, volume, rm.map().robot);
+      json j = statsJson(one, grid, volume, rm.map().robot, map_warnings);
       j["cover_ms_threads"] = many.cover_ms;
       j["graph_ms_threads"] = many.graph_ms + many.bridge_ms;
       j["graph_ms"] = one.graph_ms + one.bridge_ms;

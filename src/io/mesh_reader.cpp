@@ -19,6 +19,7 @@
 #include <iterator>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <utility>
 #include <vector>
 
@@ -191,9 +192,10 @@ bool triangleOverlapsBox(const Triangle& t, const Vec3& centre, const Vec3& half
   return true;
 }
 
-/// Collects the triangles of a node and its children in world coordinates.
+/// Collects the triangles of a node and its children in world coordinates, counting in `stats`
+/// the faces it skips (points, lines, triangles with a non-finite corner).
 void collectTriangles(const aiScene& scene, const aiNode& node, const Eigen::Matrix4d& parent,
-                      std::vector<Triangle>& out) {
+                      std::vector<Triangle>& out, MeshStats& stats) {
   Eigen::Matrix4d local;
   for (int r = 0; r < 4; ++r) {
     for (int c = 0; c < 4; ++c)
@@ -204,6 +206,8 @@ void collectTriangles(const aiScene& scene, const aiNode& node, const Eigen::Mat
     const aiMesh& mesh = *scene.mMeshes[node.mMeshes[m]];
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
       const aiFace& face = mesh.mFaces[f];
+      if (face.mNumIndices == 1) ++stats.points_skipped;
+      if (face.mNumIndices == 2) ++stats.lines_skipped;
       if (face.mNumIndices != 3) continue;
       Triangle t;
       bool finite = true;
@@ -213,11 +217,15 @@ void collectTriangles(const aiScene& scene, const aiNode& node, const Eigen::Mat
         t[static_cast<std::size_t>(k)] = q.head<3>() / q.w();
         finite = finite && t[static_cast<std::size_t>(k)].allFinite();
       }
-      if (finite) out.push_back(t);
+      if (finite) {
+        out.push_back(t);
+      } else {
+        ++stats.triangles_non_finite;
+      }
     }
   }
   for (unsigned c = 0; c < node.mNumChildren; ++c) {
-    collectTriangles(scene, *node.mChildren[c], world, out);
+    collectTriangles(scene, *node.mChildren[c], world, out, stats);
   }
 }
 
@@ -364,9 +372,22 @@ OccupancyGrid readMesh(const std::string& path, const MeshOptions& options, Mesh
     }
   }
   std::vector<Triangle> triangles;
-  collectTriangles(*scene, *scene->mRootNode, to_world, triangles);
+  collectTriangles(*scene, *scene->mRootNode, to_world, triangles, found);
   found.triangles = triangles.size();
-  if (triangles.empty()) fail(path, "the mesh has no triangles");
+  if (triangles.empty()) {
+    fail(path, "the mesh has no triangles (", found.lines_skipped, " lines, ", found.points_skipped,
+         " points and ", found.triangles_non_finite,
+         " triangles with a non-finite corner skipped)");
+  }
+  if (options.on_warning &&
+      found.lines_skipped + found.points_skipped + found.triangles_non_finite > 0) {
+    std::ostringstream note;
+    note << "mesh '" << path << "': " << found.triangles << " triangles read; skipped "
+         << found.lines_skipped << " lines, " << found.points_skipped << " points and "
+         << found.triangles_non_finite
+         << " triangles with a non-finite corner (only triangles occupy voxels)";
+    options.on_warning(note.str());
+  }
 
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
   Vec3 hi = -lo;

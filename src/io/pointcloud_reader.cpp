@@ -258,6 +258,13 @@ OccupancyGrid readPointCloud(const std::string& path, const PointCloudOptions& o
          found.points_cropped, " outside crop_m)");
   }
 
+  if (options.on_warning && found.points_non_finite > 0) {
+    std::ostringstream note;
+    note << "point cloud '" << path << "': " << count << " points read; dropped "
+         << found.points_non_finite << " with a NaN or infinite coordinate";
+    options.on_warning(note.str());
+  }
+
   const double res = options.resolution_m;
   const Vec3 corner_m = lo - Vec3::Constant(options.padding_m);
   std::array<double, 3> n{};

@@ -204,6 +204,7 @@ OccupancyGrid readMapWith(const std::string& path, const MapReadOptions& options
       o.resolution_m = options.resolution_m;
       o.crop_m = options.crop_m;
       o.max_voxels = options.max_voxels;
+      o.on_warning = options.on_warning;
       return readers.point_cloud(path, o);
     }
     case MapFormat::kMesh: {
@@ -212,6 +213,7 @@ OccupancyGrid readMapWith(const std::string& path, const MapReadOptions& options
       o.crop_m = options.crop_m;
       o.fill_closed = options.mesh_fill_closed;
       o.max_voxels = options.max_voxels;
+      o.on_warning = options.on_warning;
       return readers.mesh(path, o);
     }
   }

@@ -166,6 +166,41 @@ TEST(MeshReader, UnitCubeObjSurfaceVoxels) {
   EXPECT_TRUE(grid.isOccupied(Voxel{4, 4, 4}));
 }
 
+// Points, lines and triangles with a non-finite corner are counted and reported, not dropped
+// silently; the triangles alone occupy voxels.
+TEST(MeshReader, SkippedPrimitivesAreCountedAndReported) {
+  const auto tris = boxTriangles(Vec3::Zero(), Vec3::Ones());
+  const std::string text = objOf(tris) +
+                           "v 5 5 5\nv 6 6 6\nv nan 0 0\n"
+                           "l 37 38\nl 1 37\nl 2 38\np 37\nf 39 1 2\n";
+  const auto path = test::writeBytes(test::tempDir() / "cube_lines.obj", text);
+  std::vector<std::string> warnings;
+  MeshOptions o = withResolution(0.25);
+  o.on_warning = [&warnings](const std::string& w) { warnings.push_back(w); };
+  MeshStats stats;
+  const OccupancyGrid grid = readMesh(path.string(), o, &stats);
+  EXPECT_EQ(stats.triangles, 12u);
+  EXPECT_EQ(stats.lines_skipped, 3u);
+  EXPECT_EQ(stats.points_skipped, 1u);
+  EXPECT_EQ(stats.triangles_non_finite, 1u);
+  ASSERT_EQ(grid.dims(), Vec3i(5, 5, 5));  // the far line does not widen the map
+  EXPECT_EQ(grid.cells(), bruteCells(grid, tris));
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("12 triangles read; skipped 3 lines, 1 points and 1 triangles with "
+                             "a non-finite corner"),
+            std::string::npos)
+      << warnings[0];
+  // Nothing skipped: no warning.
+  warnings.clear();
+  const auto clean = test::writeBytes(test::tempDir() / "cube.obj", objOf(tris));
+  (void)readMesh(clean.string(), o);
+  EXPECT_TRUE(warnings.empty());
+  // Lines only: the error says what was skipped.
+  const auto lines = test::writeBytes(test::tempDir() / "lines.obj", "v 0 0 0\nv 1 1 1\nl 1 2\n");
+  test::expectInputErrorWith([&] { (void)readMesh(lines.string(), o); },
+                             "the mesh has no triangles (1 lines, 0 points");
+}
+
 TEST(MeshReader, FillClosedFillsTheCubeInterior) {
   const auto tris = boxTriangles(Vec3(0.1, 0.1, 0.1), Vec3(0.9, 0.9, 0.9));
   const auto path = test::writeBytes(test::tempDir() / "cube.obj", objOf(tris));

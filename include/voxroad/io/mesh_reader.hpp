@@ -17,8 +17,11 @@ namespace voxroad {
 
 /// What readMesh found (optional out-parameter).
 struct MeshStats {
-  std::size_t triangles = 0;          ///< triangles of the scene (after triangulating polygons)
-  std::size_t triangles_cropped = 0;  ///< dropped: not touching options.crop_m
+  std::size_t triangles = 0;             ///< triangles of the scene (after triangulating polygons)
+  std::size_t triangles_cropped = 0;     ///< dropped: not touching options.crop_m
+  std::size_t lines_skipped = 0;         ///< line primitives (two-index faces), not voxelised
+  std::size_t points_skipped = 0;        ///< point primitives (one-index faces), not voxelised
+  std::size_t triangles_non_finite = 0;  ///< skipped: a corner with a NaN or infinite coordinate
   /// Metres per file unit: COLLADA `<unit meter>` (1 when absent), 1 for OBJ and STL.
   double unit_scale = 1.0;
   /// COLLADA `<up_axis>` ("X_UP", "Y_UP" or "Z_UP"; "Y_UP" when absent, the COLLADA default);
@@ -29,7 +32,8 @@ struct MeshStats {
 /// Reads a triangle mesh with assimp and voxelises its surface into a grid whose z axis is up.
 ///
 /// The format is chosen by the extension (`.dae`, `.obj`, `.stl`, any case). Polygons are
-/// triangulated; points and lines are ignored. Every node transform of the scene is applied.
+/// triangulated; points and lines are skipped (counted in MeshStats and, when there are any,
+/// reported through MeshOptions::on_warning). Every node transform of the scene is applied.
 /// COLLADA files are converted to metres by their `<unit meter>` and rotated from their
 /// `<up_axis>` to z up (Y_UP: (x, y, z) -> (x, -z, y); X_UP: (x, y, z) -> (-y, -z, x)); OBJ and
 /// STL coordinates are used as they are (metres, z up).

@@ -5,7 +5,9 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
+#include <string>
 
 #include "voxroad/geometry/hpolytope.hpp"
 #include "voxroad/grid/unknown_policy.hpp"
@@ -41,6 +43,9 @@ struct PointCloudOptions {
   /// Largest grid (voxels) to allocate, checked before the allocation: a far stray point or
   /// a tiny resolution can ask for billions (> 0).
   std::uint64_t max_voxels = 500'000'000;
+  /// Called with one line when points were dropped for a NaN or infinite coordinate, with the
+  /// counts. Empty: no warnings.
+  std::function<void(const std::string&)> on_warning;
 };
 
 /// Options of readMesh.
@@ -59,6 +64,9 @@ struct MeshOptions {
   /// Largest grid (voxels) to allocate, checked before the allocation: a far stray point or
   /// a tiny resolution can ask for billions (> 0).
   std::uint64_t max_voxels = 500'000'000;
+  /// Called with one line when the mesh has faces that are not voxelised (points, lines,
+  /// triangles with a non-finite corner), with the counts. Empty: no warnings.
+  std::function<void(const std::string&)> on_warning;
 };
 
 }  // namespace voxroad
