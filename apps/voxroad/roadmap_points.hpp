@@ -52,8 +52,8 @@ inline std::string mapBoxText(const Roadmap& rm) {
   const Vec3 lo = rm.frame().cornerM(), hi = rm.frame().maxCornerM();
   char buf[192];
   if (rm.isPlanar()) {
-    std::snprintf(buf, sizeof buf, "(%g, %g) - (%g, %g), layer z %g - %g", lo.x(), lo.y(),
-                  hi.x(), hi.y(), lo.z(), hi.z());
+    std::snprintf(buf, sizeof buf, "(%g, %g) - (%g, %g), layer z %g - %g", lo.x(), lo.y(), hi.x(),
+                  hi.y(), lo.z(), hi.z());
   } else {
     std::snprintf(buf, sizeof buf, "(%g, %g, %g) - (%g, %g, %g)", lo.x(), lo.y(), lo.z(), hi.x(),
                   hi.y(), hi.z());
