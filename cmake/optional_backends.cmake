@@ -58,12 +58,14 @@ endfunction()
 if(VOXROAD_WITH_PCL)
   voxroad_find_pcl()
   if(VOXROAD_PCL_FOUND)
-    add_library(voxroad_io_pcl src/io/pointcloud_reader.cpp)
+    add_library(voxroad_io_pcl src/io/pointcloud_reader.cpp src/io/point_cloud_files.cpp)
     add_library(voxroad::io_pcl ALIAS voxroad_io_pcl)
     set_target_properties(voxroad_io_pcl PROPERTIES EXPORT_NAME io_pcl
       OUTPUT_NAME voxroad_io_pcl POSITION_INDEPENDENT_CODE ON)
+    # The target reads PCD and PLY with its own parsers (src/io/point_cloud_files.hpp: PCL
+    # 1.13's corrupt their heap on malformed files); PCL is what its tests compare them with.
     target_link_libraries(voxroad_io_pcl PUBLIC voxroad_io
-      PRIVATE pcl_common pcl_io $<BUILD_INTERFACE:voxroad_internal>)
+      PRIVATE $<BUILD_INTERFACE:voxroad_internal>)
     install(TARGETS voxroad_io_pcl EXPORT voxroadTargets
       ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
       LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -57,7 +57,7 @@ if(TARGET voxroad_io_octomap)
   voxroad_add_test_folder(io_octomap voxroad::io_octomap)
 endif()
 if(TARGET voxroad_io_pcl)
-  voxroad_add_test_folder(io_pcl voxroad::io_pcl)
+  voxroad_add_test_folder(io_pcl voxroad::io_pcl pcl_common pcl_io)
 endif()
 if(TARGET voxroad_io_mesh)
   voxroad_add_test_folder(io_mesh voxroad::io_mesh)
@@ -286,7 +286,7 @@ if(TARGET voxroad)
                      "warning: mesh '.*lines_and_points.obj': 4 triangles read; skipped 1 lines, 1 points and 0 triangles with a non-finite corner"
                      build ${CMAKE_CURRENT_SOURCE_DIR}/apps/lines_and_points.obj --resolution 0.1
                      -o lines.vrm --json lines.json -q)
-    voxroad_cli_case(build_reader_limits_unused 2 "--reader-time-limit and --reader-memory-limit: only meshes and point"
+    voxroad_cli_case(build_reader_limits_unused 2 "--reader-time-limit and --reader-memory-limit: only meshes use them"
                      build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --reader-time-limit 5 -o c.vrm -q)
   endif()
   if(TARGET voxroad_io_pcl)

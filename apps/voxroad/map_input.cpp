@@ -66,7 +66,7 @@ std::function<OccupancyGrid(const std::string&, const Options&)> guardedModuleRe
 // The optional readers, each through its module (loaded on first use).
 OptionalMapReaders moduleReaders(const MapArgs& args) {
   OptionalMapReaders readers;
-  // Meshes and point clouds are read in a child process under these limits.
+  // Meshes are read in a child process under these limits.
   [[maybe_unused]] ReadLimits limits;
   limits.time_limit_s = args.reader_time_limit_s;
   limits.memory_bytes = static_cast<std::uint64_t>(args.reader_memory_gb * (1 << 30));
@@ -75,12 +75,13 @@ OptionalMapReaders moduleReaders(const MapArgs& args) {
     return readThroughModule(VOXROAD_MODULE_FILE_IO_OCTOMAP, "voxroad_read_octomap_v1", path, o);
   };
 #endif
-  // PCL's parsers can corrupt their heap and assimp can loop without end on a malformed file
-  // (both found by fuzzing): point clouds and meshes are read in a child process.
 #if VOXROAD_HAVE_IO_PCL
-  readers.point_cloud = guardedModuleReader<PointCloudOptions>(
-      VOXROAD_MODULE_FILE_IO_PCL, "voxroad_read_point_cloud_v1", "point cloud", limits);
+  readers.point_cloud = [](const std::string& path, const PointCloudOptions& o) {
+    return readThroughModule(VOXROAD_MODULE_FILE_IO_PCL, "voxroad_read_point_cloud_v1", path, o);
+  };
 #endif
+  // assimp can loop and grow without end on a malformed file (found by fuzzing): meshes are
+  // read in a child process.
 #if VOXROAD_HAVE_IO_MESH
   readers.mesh = guardedModuleReader<MeshOptions>(VOXROAD_MODULE_FILE_IO_MESH,
                                                   "voxroad_read_mesh_v1", "mesh", limits);
@@ -165,12 +166,12 @@ void addMapReadOptions(CLI::App& cmd, MapArgs& args) {
       ->expected(6);
   cmd.add_flag("--fill", args.fill, "Meshes: also occupy the inside of closed parts");
   cmd.add_option("--reader-time-limit", args.reader_time_limit_s,
-                 "Meshes, point clouds: seconds the read may take (it runs in a child process)")
+                 "Meshes: seconds the read may take (it runs in a child process)")
       ->capture_default_str()
       ->check(positive())
       ->each([&args](const std::string&) { args.reader_limits_given = true; });
   cmd.add_option("--reader-memory-limit", args.reader_memory_gb,
-                 "Meshes, point clouds: GiB of memory the read may use (default: 3/4 of the RAM)")
+                 "Meshes: GiB of memory the read may use (default: 3/4 of the RAM)")
       ->check(positive())
       ->each([&args](const std::string&) { args.reader_limits_given = true; });
 }
@@ -234,11 +235,9 @@ void checkMapArgs(const MapArgs& args) {
                     "' is a ", format, " map",
                     format == "movingai" ? " (--crop-margin N crops it)" : "");
   }
-  if (args.reader_limits_given && format != "mesh" && format != "pointcloud") {
-    throwInputError(
-        "--reader-time-limit and --reader-memory-limit: only meshes and point "
-        "clouds use them; '",
-        args.path, "' is a ", format, " map");
+  if (args.reader_limits_given && format != "mesh") {
+    throwInputError("--reader-time-limit and --reader-memory-limit: only meshes use them; '",
+                    args.path, "' is a ", format, " map");
   }
   if (args.planar && format != "floorplan") {
     throwInputError("--2d: only floor plans are read as 2D maps; '", args.path, "' is a ", format,

@@ -29,9 +29,9 @@ struct MapArgs {
   std::uint64_t max_voxels = MapReadOptions{}.max_voxels;  ///< largest grid to allocate
   std::vector<double> crop_m;  ///< OctoMap, point clouds, meshes: x0 y0 z0 x1 y1 z1 (metres)
   bool fill = false;           ///< meshes: also occupy the inside of closed parts
-  double reader_time_limit_s = 600.0;  ///< meshes, point clouds: the read's time limit
-  double reader_memory_gb = 0.0;     ///< meshes, point clouds: its memory limit; 0: 3/4 of the RAM
-  bool reader_limits_given = false;  ///< --reader-time-limit or --reader-memory-limit given
+  double reader_time_limit_s = 600.0;  ///< meshes: the read's time limit
+  double reader_memory_gb = 0.0;       ///< meshes: its memory limit; 0: 3/4 of the RAM
+  bool reader_limits_given = false;    ///< --reader-time-limit or --reader-memory-limit given
 };
 
 /// Adds the positional MAP argument and the map options.

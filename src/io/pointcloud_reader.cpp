@@ -1,9 +1,4 @@
-// The only translation unit of voxroad that includes PCL headers (they are slow to compile).
 #include "voxroad/io/pointcloud_reader.hpp"
-
-#include <pcl/PCLPointCloud2.h>
-#include <pcl/io/pcd_io.h>
-#include <pcl/io/ply_io.h>
 
 #include <algorithm>
 #include <array>
@@ -19,6 +14,7 @@
 #include <sstream>
 #include <vector>
 
+#include "point_cloud_files.hpp"
 #include "voxroad/error.hpp"
 
 namespace voxroad {
@@ -50,117 +46,6 @@ void checkReadable(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open the file for reading");
   if (in.peek() == std::ifstream::traits_type::eof()) fail(path, "the file is empty");
-}
-
-/// Byte offset and type of one coordinate field.
-struct CoordinateField {
-  std::uint32_t offset = 0;
-  bool is_double = false;
-};
-
-CoordinateField findField(const std::string& path, const pcl::PCLPointCloud2& cloud,
-                          const char* name) {
-  for (const pcl::PCLPointField& f : cloud.fields) {
-    if (f.name != name) continue;
-    if (f.datatype == pcl::PCLPointField::FLOAT32 && f.offset + 4 <= cloud.point_step) {
-      return {f.offset, false};
-    }
-    if (f.datatype == pcl::PCLPointField::FLOAT64 && f.offset + 8 <= cloud.point_step) {
-      return {f.offset, true};
-    }
-    fail(path, "field '", name, "' has PCL datatype ", static_cast<int>(f.datatype),
-         " (only float32 and float64 coordinates are supported)");
-  }
-  fail(path, "no field '", name, "' (the cloud needs x, y and z fields)");
-}
-
-/// Reads a PCD header alone and rejects what PCL 1.13's full reader would crash on (a header
-/// without fields, e.g. a text file named .pcd) or cannot use (no x / y / z, no points).
-void checkPcdHeader(const std::string& path) {
-  pcl::PCDReader reader;
-  pcl::PCLPointCloud2 header;
-  Eigen::Vector4f origin = Eigen::Vector4f::Zero();
-  Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
-  int version = 0;
-  int data_type = 0;
-  unsigned int data_index = 0;
-  int status = -1;
-  try {
-    status = reader.readHeader(path, header, origin, orientation, version, data_type, data_index);
-  } catch (const std::exception& e) {
-    // PCL 1.13 lets std::out_of_range out of a header with a SIZE of 0 (fuzzing).
-    fail(path, "PCL's PCD reader failed on the header (", e.what(), ")");
-  }
-  if (status < 0) {
-    fail(path, "PCL's PCD reader failed on the header (malformed or not a PCD file)");
-  }
-  if (header.fields.empty()) fail(path, "the PCD header has no FIELDS (not a PCD file?)");
-  for (const char* name : {"x", "y", "z"}) {
-    const bool present =
-        std::any_of(header.fields.begin(), header.fields.end(),
-                    [name](const pcl::PCLPointField& f) { return f.name == name; });
-    if (!present) fail(path, "no field '", name, "' (the cloud needs x, y and z fields)");
-  }
-  if (static_cast<std::size_t>(header.width) * header.height == 0) {
-    fail(path, "no point left (the PCD header declares 0 points)");
-  }
-}
-
-/// Before PCL reads (its header reader already allocates for every declared point): the file
-/// must be able to hold the points its text header declares. Binary data takes the fields'
-/// SIZE x COUNT bytes per point after the header, ASCII at least a digit and a separator per
-/// point; compressed data is left to PCL.
-void checkPcdPointCount(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::uint64_t width = 0, height = 1, points = 0, point_bytes = 0, header_bytes = 0;
-  std::vector<std::uint64_t> sizes, counts;
-  std::string line, data;
-  for (int n = 0; n < 64 && std::getline(in, line); ++n) {
-    header_bytes += line.size() + 1;
-    std::istringstream words(line);
-    std::string key;
-    words >> key;
-    std::uint64_t v = 0;
-    if (key == "WIDTH") words >> width;
-    if (key == "HEIGHT") words >> height;
-    if (key == "POINTS") words >> points;
-    if (key == "SIZE") {
-      while (words >> v)
-        sizes.push_back(v);
-    }
-    if (key == "COUNT") {
-      while (words >> v)
-        counts.push_back(v);
-    }
-    if (key == "DATA") {
-      words >> data;
-      break;
-    }
-  }
-  if (points == 0) points = width * height;
-  for (std::size_t i = 0; i < sizes.size(); ++i)
-    point_bytes += sizes[i] * (i < counts.size() ? counts[i] : 1);
-  std::error_code ec;
-  const std::uint64_t file_bytes = std::filesystem::file_size(path, ec);
-  if (ec || points == 0) return;
-  const std::uint64_t needed = data == "binary"  ? header_bytes + points * point_bytes
-                               : data == "ascii" ? 2 * points - 1
-                                                 : 0;
-  if (needed > file_bytes) {
-    fail(path, "the PCD header declares ", points, " points, more than the ", file_bytes,
-         " bytes of the file can hold");
-  }
-}
-
-double readCoordinate(const std::uint8_t* point, const CoordinateField& field) {
-  if (field.is_double) {
-    double v = 0.0;
-    std::memcpy(&v, point + field.offset, sizeof v);
-    return v;
-  }
-  float v = 0.0f;
-  std::memcpy(&v, point + field.offset, sizeof v);
-  return v;
 }
 
 bool insideBox(const Vec3& p, const AlignedBox& box) {
@@ -197,61 +82,29 @@ OccupancyGrid readPointCloud(const std::string& path, const PointCloudOptions& o
   const CloudFormat format = formatOf(path);
   checkReadable(path);
 
-  if (format == CloudFormat::kPcd) {
-    checkPcdPointCount(path);
-    checkPcdHeader(path);
-  }
-  pcl::PCLPointCloud2 cloud;
-  int status = -1;
-  try {
-    status = format == CloudFormat::kPcd ? pcl::io::loadPCDFile(path, cloud)
-                                         : pcl::io::loadPLYFile(path, cloud);
-  } catch (const std::bad_alloc&) {
-    throw;
-  } catch (const std::exception& e) {
-    fail(path, "PCL's ", format == CloudFormat::kPcd ? "PCD" : "PLY", " reader failed (", e.what(),
-         ")");
-  }
-  if (status < 0) {
-    fail(path, "PCL's ", format == CloudFormat::kPcd ? "PCD" : "PLY",
-         " reader failed (malformed header, unsupported encoding, or truncated data)");
-  }
-  const std::size_t count = static_cast<std::size_t>(cloud.width) * cloud.height;
-  if (cloud.point_step == 0 ||
-      cloud.row_step < static_cast<std::uint64_t>(cloud.width) * cloud.point_step ||
-      cloud.data.size() < static_cast<std::size_t>(cloud.row_step) * cloud.height) {
-    fail(path, "inconsistent cloud layout from PCL (", cloud.width, " x ", cloud.height,
-         " points, point step ", cloud.point_step, ", row step ", cloud.row_step, ", ",
-         cloud.data.size(), " data bytes)");
-  }
-  const std::array<CoordinateField, 3> fields = {
-      findField(path, cloud, "x"), findField(path, cloud, "y"), findField(path, cloud, "z")};
-
+  // The points in file order; the ones kept are compacted to the front.
+  std::vector<Vec3> points =
+      format == CloudFormat::kPcd ? io_detail::readPcdPoints(path) : io_detail::readPlyPoints(path);
+  const std::size_t count = points.size();
   PointCloudStats found;
   found.points_read = count;
-  std::vector<Vec3> points;
-  points.reserve(count);
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
   Vec3 hi = -lo;
-  for (std::uint32_t r = 0; r < cloud.height; ++r) {
-    const std::uint8_t* row = cloud.data.data() + static_cast<std::size_t>(r) * cloud.row_step;
-    for (std::uint32_t c = 0; c < cloud.width; ++c) {
-      const std::uint8_t* point = row + static_cast<std::size_t>(c) * cloud.point_step;
-      const Vec3 p(readCoordinate(point, fields[0]), readCoordinate(point, fields[1]),
-                   readCoordinate(point, fields[2]));
-      if (!p.allFinite()) {
-        ++found.points_non_finite;
-        continue;
-      }
-      if (options.crop_m && !insideBox(p, *options.crop_m)) {
-        ++found.points_cropped;
-        continue;
-      }
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-      points.push_back(p);
+  std::size_t kept = 0;
+  for (const Vec3& p : points) {
+    if (!p.allFinite()) {
+      ++found.points_non_finite;
+      continue;
     }
+    if (options.crop_m && !insideBox(p, *options.crop_m)) {
+      ++found.points_cropped;
+      continue;
+    }
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+    points[kept++] = p;
   }
+  points.resize(kept);
   found.points_used = points.size();
   if (points.empty()) {
     fail(path, "no point left (", count, " read, ", found.points_non_finite, " non-finite, ",

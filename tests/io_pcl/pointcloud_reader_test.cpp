@@ -178,7 +178,7 @@ TEST(PointCloudReader, ErrorsNameTheFileOrOption) {
 
   const std::string text = (dir / "garbage.pcd").string();
   std::ofstream(text) << "hello, not a point cloud\n";
-  expectError(text, halfMetre(), {text, "no FIELDS"});  // PCL 1.13's reader would crash here
+  expectError(text, halfMetre(), {text, "line 1: unknown PCD header entry 'hello,'"});
 
   const std::string good = (dir / "good.pcd").string();
   ASSERT_EQ(pcl::io::savePCDFileBinary(good, smallCloud()), 0);
@@ -193,7 +193,7 @@ TEST(PointCloudReader, ErrorsNameTheFileOrOption) {
 
   const std::string bad_ply = (dir / "garbage.ply").string();
   std::ofstream(bad_ply) << "ply\nformat nonsense\n";
-  expectError(bad_ply, halfMetre(), {bad_ply, "PLY reader failed"});
+  expectError(bad_ply, halfMetre(), {bad_ply, "line 2: the format must be ascii"});
 
   const std::string empty = (dir / "empty.pcd").string();
   std::ofstream{empty};

@@ -1,8 +1,10 @@
 /// @file
 /// Point clouds (`.pcd`, `.ply`) as dense occupancy grids.
 ///
-/// Part of the optional target `voxroad::io_pcl` (built when PCL is found); this header does
-/// not include any PCL header.
+/// Part of the optional target `voxroad::io_pcl` (built when PCL is found). The files are read
+/// by voxroad's own parsers, not PCL's: PCL 1.13's PCD and PLY parsers corrupt their heap on
+/// malformed files (found by fuzzing, docs/testing.md). The tests check that both read the
+/// same points from every encoding and from the shared clouds.
 #pragma once
 
 #include <cstddef>
@@ -36,7 +38,9 @@ struct PointCloudStats {
 ///
 /// @param stats if not null, filled with the counts above.
 /// @throws InputError naming the file when it is missing or unreadable, has an unsupported
-/// extension, cannot be parsed by PCL, lacks an `x`, `y` or `z` field of type float32/float64,
+/// extension, is malformed (naming the header line or field), declares more points than its
+/// bytes can hold (checked before allocating), lacks an `x`, `y` or `z` field of type
+/// float32/float64,
 /// or has no point left after dropping non-finite and cropped points; naming the option when
 /// `resolution_m` is not positive and finite, `padding_m` is negative or not finite, or
 /// `crop_m` is not a box with lo < hi and finite corners; or when the grid would exceed 2^31
