@@ -215,6 +215,10 @@ if(TARGET voxroad)
                    reachable robot.vrm --from 0.001 6 6)
   set_tests_properties(cli_info_robot cli_reachable_within_robot_reach
                        PROPERTIES FIXTURES_REQUIRED robot_roadmap)
+  # Without a terminal, a build prints a line per stage.
+  voxroad_cli_case(build_stage_lines 0
+                   "voxroad build: load done in [0-9.]+ s\nvoxroad build: inflate done in [0-9.]+ s\nvoxroad build: cover done in [0-9.]+ s\nvoxroad build: graph done in [0-9.]+ s\nvoxroad build: bridges done in [0-9.]+ s\nvoxroad build: write done in [0-9.]+ s"
+                   build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --2d -o stages.vrm)
   # A 2D roadmap of a floor plan: cells, X Y points, 2D waypoints.
   voxroad_cli_case(build_2d 0
                    "384 x 384 cells of 0.05 m \\(2D\\).*components: graph 1, free space 1 \\(ok\\)"

@@ -277,21 +277,25 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       ->check(nonNegative());
   build->callback([args, &global]() {
     refuseOverwritingInput(args->map.path, args->out, "-o");
+    StageProgress progress("build", !global.quiet);
+    progress.report("load", 0.0);
     std::vector<std::string> map_warnings;
     const OccupancyGrid map = loadMap(args->map, &map_warnings);
     RoadmapOptions options = roadmapOptions(args->cover, args->threads);
     options.source = args->map.path.empty() ? mapName(args->map) : args->map.path;
     options.unknown_policy = unknownPolicy(args->map.unknown);
     options.min_free_component_m3 = args->min_free_volume_m3;
-    ProgressBar bar("cover", 1000, !global.quiet);
     RoadmapStats stats;
-    const Roadmap rm = buildRoadmap(map, options, &stats, [&bar](double f) {
-      bar.update(static_cast<std::size_t>(f * 1000.0));
-    });
-    bar.finish();
+    const Roadmap rm =
+        buildRoadmap(map, options, &stats, [&progress](BuildStage stage, double fraction) {
+          progress.report(toString(stage), fraction);
+        });
+    progress.report("write", 0.0);
     saveRoadmap(rm, args->out);
+    progress.report("coverage", 0.0);
     const OccupancyGrid grid = rm.occupancyGrid();
     const double volume = volumeCoverage(grid, rm.regions(), options.cover.threads);
+    progress.end();
     std::cout << "map " << options.source << ": " << mapSizeText(map.frame()) << "\n"
               << format("regions %d (%d from the cover, %d bridges), edges %lld\n", stats.regions,
                         stats.cover.regions, stats.bridge_regions,

@@ -294,20 +294,39 @@ void dropSmallFreeComponents(OccupancyGrid& grid, double min_m3, RoadmapStats& s
 
 }  // namespace
 
+const char* toString(BuildStage stage) {
+  switch (stage) {
+    case BuildStage::kInflate:
+      return "inflate";
+    case BuildStage::kCover:
+      return "cover";
+    case BuildStage::kGraph:
+      return "graph";
+    case BuildStage::kBridges:
+      return "bridges";
+  }
+  return "unknown";
+}
+
 Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, RoadmapStats* stats,
-                     const std::function<void(double)>& progress) {
+                     const BuildProgress& progress) {
   options.validate();
+  const auto report = [&progress](BuildStage stage, double fraction) {
+    if (progress) progress(stage, fraction);
+  };
   const auto t_start = std::chrono::steady_clock::now();
   RoadmapStats local;
   RoadmapStats& s = stats ? *stats : local;
   s = RoadmapStats{};
 
   auto t0 = std::chrono::steady_clock::now();
+  report(BuildStage::kInflate, 0.0);
   OccupancyGrid grid = inflateForBody(map, options.robot, resolveThreads(options.cover.threads));
   if (options.min_free_component_m3 > 0.0) {
     dropSmallFreeComponents(grid, options.min_free_component_m3, s);
   }
   s.inflate_ms = msSince(t0);
+  report(BuildStage::kInflate, 1.0);
 
   RoadmapContent content;
   content.setMapFrom(grid);
@@ -320,17 +339,22 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
   std::vector<Region>& regions = content.regions;
 
   t0 = std::chrono::steady_clock::now();
-  regions = coverFreeSpace(grid, options.cover, &s.cover, progress);
+  report(BuildStage::kCover, 0.0);
+  regions = coverFreeSpace(grid, options.cover, &s.cover,
+                           [&report](double f) { report(BuildStage::kCover, std::min(f, 1.0)); });
   sortSpatially(regions);
   s.cover_ms = msSince(t0);
+  report(BuildStage::kCover, 1.0);
 
   // The edges stay a plain sorted list until the repair is done; the Boost graph is built once.
   t0 = std::chrono::steady_clock::now();
+  report(BuildStage::kGraph, 0.0);
   VoxelRegionIndex index(regions, grid.size());
   std::vector<RegionEdgeRecord>& edges = content.edges;
   edges = confirmedEdges(grid, regions, options.graph, &s.graph);
   ComponentLabels components = connectedComponents(regions.size(), edges);
   s.graph_ms = msSince(t0);
+  report(BuildStage::kGraph, 1.0);
 
   const FreeComponents free = labelFreeComponents(grid);
   s.free_components = free.count;
@@ -338,6 +362,7 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
   // Connectivity repair: regions of one free component that form several graph components are
   // joined by bridge regions where those components touch.
   t0 = std::chrono::steady_clock::now();
+  report(BuildStage::kBridges, 0.0);
   if (components.count > free.count) {
     std::vector<Region> bridges = bridgeRegions(grid, regions, index, components, free.count);
     s.bridge_regions = static_cast<int>(bridges.size());
@@ -350,6 +375,7 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
     components = connectedComponents(regions.size(), edges);
   }
   s.bridge_ms = msSince(t0);
+  report(BuildStage::kBridges, 1.0);
 
   s.regions = static_cast<int>(regions.size());
   s.edges = static_cast<std::int64_t>(edges.size());

@@ -65,15 +65,30 @@ struct RoadmapStats {
   double total_ms = 0.0;    ///< whole call
 };
 
+/// The stages of buildRoadmap, in the order they run.
+enum class BuildStage {
+  kInflate,  ///< obstacle inflation for the body (and dropping small free components)
+  kCover,    ///< coverFreeSpace
+  kGraph,    ///< exact edges of the cover's regions
+  kBridges,  ///< bridges where free space is connected but the graph is not, and their edges
+};
+
+/// "inflate", "cover", "graph", "bridges".
+const char* toString(BuildStage stage);
+
+/// Progress of buildRoadmap: called with fraction 0 when a stage starts and 1 when it ends, and
+/// in between with the fraction of the cover done. Called on the calling thread.
+using BuildProgress = std::function<void(BuildStage stage, double fraction)>;
+
 /// Builds a roadmap of `map` (obstacles inflated for options.robot first). Region ids:
 /// the cover's regions in Z-order (Morton code) of their grid boxes, then the bridges. Nearby
 /// regions get nearby ids, so the per-region arrays of the graph build and of the queries are
 /// read with locality (BC1: graph 11.2 -> 6.0 s, bridges 4.5 -> 3.0 s; docs/benchmarks.md §2).
-/// @param progress optional callback with the fraction done (0..1) of the cover.
+/// @param progress optional callback: the stage running and the fraction of it done.
 /// @throws InputError if the options are invalid.
 [[nodiscard]] Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options,
                                    RoadmapStats* stats = nullptr,
-                                   const std::function<void(double)>& progress = {});
+                                   const BuildProgress& progress = {});
 
 /// Fraction of free voxel centres of `grid` that lie in at least one region's polytope.
 double centreCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions,
