@@ -16,8 +16,15 @@ OccupancyGrid::OccupancyGrid(int nx, int ny, int nz, double resolution_m, const 
   cells_.assign(frame_.voxelCount(), kFree);
 }
 
+OccupancyGrid::OccupancyGrid(const VoxelFrame& frame)
+    : frame_(frame), nx_(frame.dims().x()), ny_(frame.dims().y()), nz_(frame.dims().z()) {
+  cells_.assign(frame_.voxelCount(), kFree);
+}
+
 void OccupancyGrid::setCornerM(const Vec3& corner_m) {
+  const bool planar = frame_.isPlanar();
   frame_ = VoxelFrame(frame_.dims(), frame_.resolutionM(), corner_m, "OccupancyGrid::setCornerM");
+  if (planar) frame_ = frame_.asPlanar();
 }
 
 Voxel OccupancyGrid::voxelOf(const Vec3& p_world) const {

@@ -9,6 +9,15 @@
 
 namespace voxroad {
 
+VoxelFrame VoxelFrame::asPlanar() const {
+  if (dims_.z() != 1) {
+    throwInputError("VoxelFrame: a 2D map has one layer, this one has ", dims_.z());
+  }
+  VoxelFrame out = *this;
+  out.planar_ = true;
+  return out;
+}
+
 VoxelFrame::VoxelFrame(const Vec3i& dims, double resolution_m, const Vec3& corner_m,
                        const char* context)
     : dims_(dims), resolution_m_(resolution_m), corner_m_(corner_m) {

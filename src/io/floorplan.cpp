@@ -632,6 +632,7 @@ OccupancyGrid extrude(const std::string& path, const Image& img, const PlanSpec&
     layer = resampleLayer(layer, img.width, img.height, width, height, spec.resolution_m, res);
   }
   OccupancyGrid grid(width, height, nz, res, Vec3(spec.origin_x_m, spec.origin_y_m, 0.0));
+  if (options.planar) grid.markPlanar();
   std::vector<std::uint8_t>& cells = grid.cells();
   for (int k = 0; k < nz; ++k) {
     auto begin = cells.begin() + static_cast<std::ptrdiff_t>(plane * k);

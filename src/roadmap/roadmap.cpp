@@ -113,8 +113,7 @@ Roadmap& Roadmap::operator=(const Roadmap& other) {
 Roadmap::~Roadmap() = default;
 
 OccupancyGrid Roadmap::occupancyGrid() const {
-  const Vec3i& d = map_.frame.dims();
-  OccupancyGrid grid(d.x(), d.y(), d.z(), map_.frame.resolutionM(), map_.frame.cornerM());
+  OccupancyGrid grid(map_.frame);
   for (std::size_t i = 0; i < grid.size(); ++i)
     grid.set(i, isOccupied(i) ? kOccupied : kFree);
   return grid;

@@ -25,6 +25,8 @@ constexpr std::size_t kRegionFixedBytes = 9 * 4 + 4 * 8 + 2 * 4 + 2 * 8;
 constexpr std::size_t kRowBytes = 4 * 8;
 constexpr std::size_t kEdgeBytes = 2 * 4 + 5 * 8;
 constexpr std::size_t kChecksumBytes = 8;
+// Header flags (version 4): bit 0, the map is a 2D map (VoxelFrame::isPlanar).
+constexpr std::uint32_t kFlag2dMap = 1;
 /// A stored normal counts as unit when its length is within this of 1 (the writer stores
 /// normals normalised to rounding, ~1e-16).
 constexpr double kUnitNormalTolerance = 1e-9;
@@ -357,7 +359,7 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
   for (char c : kMagic)
     out.u8(static_cast<std::uint8_t>(c));
   out.u32(kRoadmapFormatVersion);
-  out.u32(0);
+  out.u32(m.frame.isPlanar() ? kFlag2dMap : 0);
   for (int k = 0; k < 3; ++k)
     out.i32(m.frame.dims()[k]);
   out.f64(m.frame.resolutionM());
@@ -491,7 +493,9 @@ Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out,
                     ", this build reads up to ", kRoadmapFormatVersion);
   }
   if (version == 0) throwInputError("roadmap file '", path, "': invalid version 0");
-  if (in.u32("reserved flags") != 0) in.fail("reserved flags must be 0");
+  const std::uint32_t flags = in.u32("flags");
+  if (version < 4 && flags != 0) in.fail("reserved flags must be 0");
+  if ((flags & ~kFlag2dMap) != 0) in.fail("unknown flags ", flags, " (bit 0, a 2D map, is known)");
 
   RoadmapContent rm;
   MapInfo& m = rm.map;
@@ -511,6 +515,7 @@ Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out,
   const Vec3 corner_m = in.vec3("corner_m");
   try {
     m.frame = VoxelFrame(dims, resolution_m, corner_m, "map frame");
+    if ((flags & kFlag2dMap) != 0) m.frame = m.frame.asPlanar();
   } catch (const InputError& e) {
     in.fail(e.what());
   }

@@ -86,6 +86,7 @@ TEST(RobotClearance, BoxesAndCylinders) {
 // above and below the layer does not count (it would block every cell).
 OccupancyGrid floor2d() {
   OccupancyGrid g(34, 26, 1, 0.1, Vec3(-1.0, 2.0, 0.0));
+  g.markPlanar();
   for (int y = 0; y < 26; ++y) {
     if (y < 10 || y > 14) g.set({16, y, 0}, kOccupied);  // wall with a doorway
   }

@@ -118,6 +118,7 @@ TEST(DrakeExport, YamlHoldsEveryPolytopeWithOrderedPaddedNames) {
 // same set as the prism at the layer's height; the edges file says so and has 2D witnesses.
 TEST(DrakeExport, A2DRoadmapGivesPolygons) {
   OccupancyGrid plan(14, 11, 1, 0.2, Vec3(-1.0, 3.0, 0.0));
+  plan.markPlanar();
   for (int y = 3; y < 8; ++y)
     plan.set({6, y, 0}, kOccupied);
   for (int k = 0; k < 5; ++k)

@@ -100,7 +100,7 @@ bool footprintLeaves(const RobotBody& body, const AlignedBox& a, const AlignedBo
 OccupancyGrid bruteInflate(const OccupancyGrid& g, const RobotBody& body) {
   OccupancyGrid out = g;
   const AlignedBox map{g.cornerM(), g.maxCornerM()};
-  const bool planar = g.nz() == 1;
+  const bool planar = g.frame().isPlanar();
   for (std::size_t i = 0; i < g.size(); ++i) {
     if (g.at(i) != kFree) continue;
     const AlignedBox a = voxelWorldBox(g, g.voxelOfIndex(i));
@@ -120,9 +120,10 @@ void expectMatchesBruteForce(const RobotBody& body, std::uint32_t seed, int tria
   std::mt19937 rng(seed);
   for (int t = 0; t < trials; ++t) {
     const int side = planar ? 20 : 8;
-    const OccupancyGrid g =
+    OccupancyGrid g =
         randomGrid(rng, 3 + static_cast<int>(rng() % side), 3 + static_cast<int>(rng() % side),
                    planar ? 1 : 3 + static_cast<int>(rng() % 8), 1 + rng() % 6, res);
+    if (planar) g.markPlanar();
     const OccupancyGrid got = inflateForBody(g, body);
     ASSERT_EQ(got.dims(), g.dims());
     EXPECT_EQ(got.cornerM(), g.cornerM());
@@ -173,10 +174,17 @@ TEST(RobotBody, FootprintsOnA2DMapMatchBruteForce) {
     }
   }
   OccupancyGrid plan(9, 9, 1, 0.1);
+  // One layer alone is a 3D map: its floor and ceiling are the map's faces, and block it all.
+  EXPECT_EQ(inflateForBody(plan, RobotBody::sphere(0.25)).countFree(), 0u);
+  plan.markPlanar();
   const OccupancyGrid out = inflateForBody(plan, RobotBody::sphere(0.25));
+  EXPECT_TRUE(out.frame().isPlanar());
   EXPECT_FALSE(out.isOccupied({4, 4, 0}));  // the layer's own floor and ceiling do not count
   EXPECT_TRUE(out.isOccupied({1, 4, 0}));   // 0.1 m from the plan's edge
   EXPECT_FALSE(out.isOccupied({3, 4, 0}));  // 0.3 m
+  OccupancyGrid volume(3, 3, 2, 0.1);
+  test::expectInputErrorWith([&] { volume.markPlanar(); },
+                             "a 2D map has one layer, this one has 2");
 }
 
 // The bug this replaces: inflating by voxel centre distance left a 0.2 m sphere on a 0.3 m map

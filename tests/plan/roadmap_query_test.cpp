@@ -123,7 +123,8 @@ TEST(RoadmapQuery, RandomQueriesOnRandomMaps) {
 // On a 2D roadmap every waypoint lies at the layer's height, and a start or goal elsewhere in
 // the layer is taken there.
 TEST(RoadmapQuery, PathsOfA2DRoadmapStayOnItsLayer) {
-  const OccupancyGrid plan = test::graphTestMap(2, 40, 30, 1, 0.12);
+  OccupancyGrid plan = test::graphTestMap(2, 40, 30, 1, 0.12);
+  plan.markPlanar();
   const Roadmap rm = buildOn(plan);
   ASSERT_TRUE(rm.isPlanar());
   const RoadmapQuery query(rm);

@@ -20,6 +20,7 @@
 #include "graph/graph_test_maps.hpp"
 #include "test_util.hpp"
 #include "voxroad/error.hpp"
+#include "voxroad/roadmap/build_roadmap.hpp"
 #include "voxroad/roadmap/roadmap_file.hpp"
 #include "voxroad/version.hpp"
 
@@ -305,7 +306,34 @@ TEST_F(RoadmapFileTest, WrongMagic) {
 TEST_F(RoadmapFileTest, NewerVersion) {
   Bytes b = bytes_;
   putU32(b, 8, 7);
-  expectLoadError(variant("newer.vrm", b), "newer version 7, this build reads up to 3");
+  expectLoadError(variant("newer.vrm", b), "newer version 7, this build reads up to 4");
+}
+
+// A 2D map is a header flag: it survives a round trip, is refused before version 4 and on a
+// map of several layers, and no other flag is known.
+TEST_F(RoadmapFileTest, The2DMapFlag) {
+  EXPECT_FALSE(loadRoadmap(good_).isPlanar());
+  OccupancyGrid plan(12, 9, 1, 0.1, Vec3(1.0, 2.0, 0.5));
+  plan.set({5, 4, 0}, kOccupied);
+  plan.markPlanar();
+  const Roadmap flat = buildRoadmap(plan, RoadmapOptions{});
+  const std::string path = (dir_ / "plan.vrm").string();
+  saveRoadmap(flat, path);
+  const Roadmap loaded = loadRoadmap(path);
+  EXPECT_TRUE(loaded.isPlanar());
+  EXPECT_EQ(loaded.frame(), flat.frame());
+  Bytes b = readBytes(path);
+  putU32(b, 8, 3);
+  reseal(b);
+  expectLoadError(variant("v3_flag.vrm", b), "reserved flags must be 0");
+  b = bytes_;
+  putU32(b, 12, 1);
+  reseal(b);
+  expectLoadError(variant("layers.vrm", b), "a 2D map has one layer");
+  b = bytes_;
+  putU32(b, 12, 2);
+  reseal(b);
+  expectLoadError(variant("flag2.vrm", b), "unknown flags 2");
 }
 
 // Version 1-2 files: no robot body section (their radius is a sphere's, applied by centre
@@ -568,9 +596,9 @@ TEST_F(RoadmapFileTest, CorruptedFields) {
   }
   {
     Bytes b = bytes_;
-    putU32(b, 12, 3);  // reserved flags
+    putU32(b, 12, 3);  // the 2D-map flag and an unknown one
     reseal(b);
-    expectLoadError(variant("flags.vrm", b), "reserved flags");
+    expectLoadError(variant("flags.vrm", b), "unknown flags 3");
   }
   {
     Bytes b = bytes_;

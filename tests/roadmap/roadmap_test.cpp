@@ -111,7 +111,8 @@ TEST(Roadmap, RefusesInconsistentContent) {
 
 // A 2D map's regions are prisms over its layer; a row that tilts into z is refused.
 TEST(Roadmap, RegionsOfA2DMapArePrisms) {
-  const OccupancyGrid plan = test::graphTestMap(5, 20, 16, 1, 0.15);
+  OccupancyGrid plan = test::graphTestMap(5, 20, 16, 1, 0.15);
+  plan.markPlanar();
   const Roadmap built = buildRoadmap(plan, RoadmapOptions{});
   ASSERT_TRUE(built.isPlanar());
   ASSERT_GE(built.regions().size(), 2U);

@@ -28,6 +28,10 @@ class OccupancyGrid {
   /// not positive, the resolution is outside [kMinResolutionM, kMaxResolutionM], the corner is
   /// not finite or the map box reaches farther than kMaxWorldCoordinateM from the origin.
   OccupancyGrid(int nx, int ny, int nz, double resolution_m, const Vec3& corner_m = Vec3::Zero());
+  /// An all-free grid of `frame` (a 2D map's too).
+  explicit OccupancyGrid(const VoxelFrame& frame);
+  /// Makes the grid a 2D map (VoxelFrame::isPlanar). @throws InputError unless it has one layer.
+  void markPlanar() { frame_ = frame_.asPlanar(); }
 
   int nx() const { return nx_; }
   int ny() const { return ny_; }

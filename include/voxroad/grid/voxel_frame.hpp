@@ -49,10 +49,10 @@ inline constexpr double kMaxWorldCoordinateM = 1e5;
 /// The geometry of a voxel map, without its cells (value type). A default-constructed frame
 /// has no voxels.
 ///
-/// A frame of one layer (nz = 1) is a **2D map** (isPlanar): a floor plan read for a ground
-/// robot. z is then not a degree of freedom: a robot body is its footprint on the floor
-/// (grid/robot_body.hpp), regions are prisms over the layer, and a point is given by x and y
-/// (planeZM is its z). docs/2d.md.
+/// A frame may be a **2D map** (isPlanar; made with asPlanar, of one layer): a floor plan read
+/// for a ground robot (`--2d`). z is then not a degree of freedom: a robot body is its footprint
+/// on the floor (grid/robot_body.hpp), regions are prisms over the layer, and a point is given
+/// by x and y (planeZM is its z). A map that merely has one layer is not one. docs/2d.md.
 class VoxelFrame {
  public:
   VoxelFrame() = default;
@@ -68,8 +68,10 @@ class VoxelFrame {
   const Vec3& cornerM() const { return corner_m_; }
   /// Upper corner of the map box.
   Vec3 maxCornerM() const { return corner_m_ + resolution_m_ * dims_.cast<double>(); }
-  /// True for a 2D map: one layer of voxels (see the class comment).
-  bool isPlanar() const { return dims_.z() == 1; }
+  /// True for a 2D map (see the class comment).
+  bool isPlanar() const { return planar_; }
+  /// This frame as a 2D map. @throws InputError unless it has one layer.
+  VoxelFrame asPlanar() const;
   /// The height of the middle of the bottom layer, where a 2D map's points lie.
   double planeZM() const { return corner_m_.z() + 0.5 * resolution_m_; }
   /// The point (x, y) of a 2D map: (x, y, planeZM()).
@@ -129,7 +131,8 @@ class VoxelFrame {
   std::optional<VoxelBox> voxelsNear(const Vec3& p_world, double tol_m) const;
 
   friend bool operator==(const VoxelFrame& a, const VoxelFrame& b) {
-    return a.dims_ == b.dims_ && a.resolution_m_ == b.resolution_m_ && a.corner_m_ == b.corner_m_;
+    return a.dims_ == b.dims_ && a.resolution_m_ == b.resolution_m_ && a.corner_m_ == b.corner_m_ &&
+           a.planar_ == b.planar_;
   }
   friend bool operator!=(const VoxelFrame& a, const VoxelFrame& b) { return !(a == b); }
 
@@ -137,6 +140,7 @@ class VoxelFrame {
   Vec3i dims_ = Vec3i::Zero();
   double resolution_m_ = 1.0;
   Vec3 corner_m_ = Vec3::Zero();
+  bool planar_ = false;
 };
 
 }  // namespace voxroad
