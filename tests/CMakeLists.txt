@@ -294,6 +294,11 @@ if(TARGET voxroad)
                      build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --reader-time-limit 5 -o c.vrm -q)
   endif()
   if(TARGET voxroad_io_pcl)
+    # Points dropped for a NaN are reported (the module silences output while it reads).
+    voxroad_cli_case(build_point_cloud_nan_warning 0
+                     "warning: point cloud '.*nan_point.pcd': 4 points read; dropped 1 with a NaN or infinite coordinate"
+                     build ${CMAKE_CURRENT_SOURCE_DIR}/apps/nan_point.pcd --resolution 0.25
+                     -o nan.vrm -q)
     voxroad_cli_case(build_pointcloud_max_voxels 2 "more than the limit of 10 .*--max-voxels"
                      build ${CMAKE_CURRENT_SOURCE_DIR}/apps/post_in_box.pcd --resolution 0.5
                      --max-voxels 10 -o c.vrm -q)

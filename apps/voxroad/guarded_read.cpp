@@ -53,6 +53,7 @@ void sendMessage(int fd, std::uint8_t status, const std::string& message) {
 // The child's side: read, send, exit without running the parent's atexit handlers.
 [[noreturn]] void runChild(int fd, const std::function<OccupancyGrid()>& read,
                            std::uint64_t address_limit, const std::vector<std::string>* notes) {
+  const std::size_t notes_before = notes ? notes->size() : 0;  // sent: the ones `read` adds
   const rlimit limit{address_limit, address_limit};
   ::setrlimit(RLIMIT_AS, &limit);
   try {
@@ -66,10 +67,11 @@ void sendMessage(int fd, std::uint8_t status, const std::string& message) {
     writeAll(fd, &status, 1);
     writeAll(fd, &h, sizeof h);
     writeAll(fd, grid.cells().data(), grid.cells().size());
-    const std::uint32_t count = notes ? static_cast<std::uint32_t>(notes->size()) : 0;
+    const std::size_t first = notes ? notes_before : 0;
+    const auto count = static_cast<std::uint32_t>(notes ? notes->size() - first : 0);
     writeAll(fd, &count, sizeof count);
     for (std::uint32_t i = 0; i < count; ++i) {
-      const std::string& note = (*notes)[i];
+      const std::string& note = (*notes)[first + i];
       const auto size = static_cast<std::uint32_t>(note.size());
       writeAll(fd, &size, sizeof size);
       writeAll(fd, note.data(), size);

@@ -39,6 +39,33 @@ std::string formatOf(const MapArgs& args) {
   return f ? toString(*f) : "";
 }
 
+// Calls read(collecting_options, warnings) with options whose warnings are collected, then
+// hands them to options.on_warning: a module silences stdout and stderr while it reads, and a
+// child process sends them back after the grid.
+template <class Options, class Read>
+OccupancyGrid relayWarnings(const Options& options, Read read) {
+  std::vector<std::string> warnings;
+  Options collecting = options;
+  collecting.on_warning = [&warnings](const std::string& w) { warnings.push_back(w); };
+  OccupancyGrid grid = read(collecting, warnings);
+  if (options.on_warning) {
+    for (const std::string& w : warnings)
+      options.on_warning(w);
+  }
+  return grid;
+}
+
+// A reader that reads through its module, in this process.
+template <class Options>
+std::function<OccupancyGrid(const std::string&, const Options&)> moduleReader(const char* file,
+                                                                              const char* symbol) {
+  return [=](const std::string& path, const Options& options) {
+    return relayWarnings(options, [&](const Options& o, std::vector<std::string>&) {
+      return readThroughModule(file, symbol, path, o);
+    });
+  };
+}
+
 // A reader that reads through its module in a child process under `limits`. The module is
 // loaded here, in the parent, so that the child finds it loaded: the limits are for the read,
 // not for loading the library.
@@ -47,19 +74,12 @@ std::function<OccupancyGrid(const std::string&, const Options&)> guardedModuleRe
     const char* file, const char* symbol, const char* kind, const ReadLimits& limits) {
   return [=](const std::string& path, const Options& options) {
     moduleEntry(file, symbol);
-    // The reader's warnings are collected in the child and sent back with the grid.
-    std::vector<std::string> warnings;
-    Options in_child = options;
-    in_child.on_warning = [&warnings](const std::string& w) { warnings.push_back(w); };
-    OccupancyGrid grid = readInChild(
-        std::string(kind) + " '" + path + "'",
-        [&] { return readThroughModule(file, symbol, path, in_child); }, limits,
-        "--reader-time-limit", "--reader-memory-limit", &warnings);
-    if (options.on_warning) {
-      for (const std::string& w : warnings)
-        options.on_warning(w);
-    }
-    return grid;
+    return relayWarnings(options, [&](const Options& o, std::vector<std::string>& warnings) {
+      return readInChild(
+          std::string(kind) + " '" + path + "'",
+          [&] { return readThroughModule(file, symbol, path, o); }, limits, "--reader-time-limit",
+          "--reader-memory-limit", &warnings);
+    });
   };
 }
 
@@ -76,9 +96,8 @@ OptionalMapReaders moduleReaders(const MapArgs& args) {
   };
 #endif
 #if VOXROAD_HAVE_IO_PCL
-  readers.point_cloud = [](const std::string& path, const PointCloudOptions& o) {
-    return readThroughModule(VOXROAD_MODULE_FILE_IO_PCL, "voxroad_read_point_cloud_v1", path, o);
-  };
+  readers.point_cloud =
+      moduleReader<PointCloudOptions>(VOXROAD_MODULE_FILE_IO_PCL, "voxroad_read_point_cloud_v1");
 #endif
   // assimp can loop and grow without end on a malformed file (found by fuzzing): meshes are
   // read in a child process.
