@@ -2,8 +2,10 @@
 #pragma once
 
 #include <cctype>
+#include <charconv>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -32,6 +34,23 @@ inline std::string lower(std::string_view s) {
     c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   }
   return out;
+}
+
+/// The number `s` holds, all of it (no spaces): std::from_chars, so correctly rounded and
+/// independent of the C locale's decimal separator. A leading '+' is accepted (not "+-" or
+/// "++"); for floating-point types "nan", "inf" and "infinity" are too (callers that need finite
+/// values check). nullopt for anything else.
+template <typename T>
+std::optional<T> parseNumber(std::string_view s) {
+  if (!s.empty() && s.front() == '+') {
+    s.remove_prefix(1);
+    if (!s.empty() && (s.front() == '+' || s.front() == '-')) return std::nullopt;
+  }
+  if (s.empty()) return std::nullopt;
+  T value{};
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+  if (ec != std::errc() || end != s.data() + s.size()) return std::nullopt;
+  return value;
 }
 
 /// A printable excerpt of untrusted text for error messages.

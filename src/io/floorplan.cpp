@@ -59,12 +59,8 @@ struct PlanSpec {
 };
 
 std::optional<double> parseDouble(std::string_view s) {
-  s = trim(s);
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  if (s.empty()) return std::nullopt;
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
+  const std::optional<double> v = io_detail::parseNumber<double>(trim(s));
+  if (!v || !std::isfinite(*v)) return std::nullopt;
   return v;
 }
 

@@ -105,10 +105,9 @@ class LineReader {
 
 template <typename T>
 bool parseNumber(std::string_view s, T& value) {
-  if (s.empty()) return false;
-  if (s.front() == '+') s.remove_prefix(1);
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-  return ec == std::errc() && end == s.data() + s.size();
+  const std::optional<T> v = io_detail::parseNumber<T>(s);
+  if (v) value = *v;
+  return v.has_value();
 }
 
 /// Throws InputError "MovingAI map '<path>': line <n>: <details>".

@@ -35,12 +35,7 @@ template <typename... Args>
 }
 
 std::optional<double> parseDouble(std::string_view s) {
-  s = trim(s);
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || end != s.data() + s.size() || s.empty()) return std::nullopt;
-  return v;
+  return io_detail::parseNumber<double>(trim(s));
 }
 
 /// Whitespace-separated tokens.

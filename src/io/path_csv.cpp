@@ -14,13 +14,12 @@ namespace {
 
 using io_detail::trim;
 
-/// Parses one finite double, the whole field. std::from_chars is exact (correctly rounded) and,
-/// unlike strtod, independent of the C locale's decimal separator.
+/// Parses one finite double, the whole field.
 bool parseFinite(std::string_view s, double& value) {
-  if (!s.empty() && s.front() == '+' && (s.size() == 1 || s[1] != '-')) s.remove_prefix(1);
-  if (s.empty()) return false;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-  return ec == std::errc() && end == s.data() + s.size() && std::isfinite(value);
+  const std::optional<double> v = io_detail::parseNumber<double>(s);
+  if (!v || !std::isfinite(*v)) return false;
+  value = *v;
+  return true;
 }
 
 }  // namespace

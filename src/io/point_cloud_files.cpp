@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -26,10 +25,9 @@ constexpr std::uint64_t kMaxLzfRatio = 88;
 constexpr std::size_t kMaxFields = 4096;
 constexpr std::uint64_t kMaxFieldCount = 1 << 16;
 
-/// Throws InputError "point cloud '<path>': <details>".
 template <typename... Args>
 [[noreturn]] void fail(const std::string& path, const Args&... details) {
-  throwInputError("point cloud '", path, "': ", details...);
+  failPointCloud(path, details...);
 }
 
 std::string readFile(const std::string& path) {
@@ -44,7 +42,7 @@ std::string readFile(const std::string& path) {
 struct LineReader {
   std::string_view text;
   std::size_t pos = 0;
-  int line = 0;
+  std::size_t line = 0;
 
   bool next(std::string_view& out) {
     if (pos >= text.size()) return false;
@@ -87,15 +85,15 @@ std::optional<std::uint64_t> parseUnsigned(std::string_view w) {
   return v;
 }
 
-/// A number as strtod reads it (nan and inf included), the whole word; rounded once to a float
-/// for a 4-byte field, as a file's float values are.
-std::optional<double> parseNumber(std::string_view w, std::size_t size = 8) {
-  if (w.empty() || w.size() > 64) return std::nullopt;
-  const std::string text(w);
-  char* end = nullptr;
-  const double v = size == 4 ? std::strtof(text.c_str(), &end) : std::strtod(text.c_str(), &end);
-  if (end != text.c_str() + text.size()) return std::nullopt;
-  return v;
+/// A value of a text body, the whole word (nan and inf included); rounded once to a float for a
+/// 4-byte field, as a file's float values are.
+std::optional<double> parseValue(std::string_view w, std::size_t size) {
+  if (size == 4) {
+    const std::optional<float> f = parseNumber<float>(w);
+    if (!f) return std::nullopt;
+    return *f;
+  }
+  return parseNumber<double>(w);
 }
 
 /// `size` bytes at `p` as an unsigned little- or big-endian integer.
@@ -121,19 +119,21 @@ double loadFloat(const char* p, std::size_t size, bool big_endian) {
   return d;
 }
 
-/// LZF decompression of `in` into exactly `out_size` bytes; nullopt for corrupt data.
+/// LZF decompression of `in` into exactly `out_size` bytes; nullopt for corrupt data. The output
+/// grows as it is produced, so corrupt data is found before much memory is committed.
 std::optional<std::vector<char>> lzfDecompress(std::string_view in, std::size_t out_size) {
-  std::vector<char> out(out_size);
-  std::size_t ip = 0, op = 0;
+  std::vector<char> out;
+  out.reserve(std::min<std::size_t>(out_size, std::size_t{1} << 24));
+  std::size_t ip = 0;
   const auto byte = [&in](std::size_t i) { return static_cast<unsigned char>(in[i]); };
   while (ip < in.size()) {
+    const std::size_t op = out.size();
     const unsigned ctrl = byte(ip++);
     if (ctrl < 32) {  // a literal run of ctrl + 1 bytes
       const std::size_t len = ctrl + 1;
       if (in.size() - ip < len || out_size - op < len) return std::nullopt;
-      std::memcpy(out.data() + op, in.data() + ip, len);
+      out.insert(out.end(), in.data() + ip, in.data() + ip + len);
       ip += len;
-      op += len;
       continue;
     }
     std::size_t len = ctrl >> 5;  // a back reference
@@ -146,10 +146,12 @@ std::optional<std::vector<char>> lzfDecompress(std::string_view in, std::size_t 
     back += byte(ip++) + 1;
     len += 2;
     if (back > op || out_size - op < len) return std::nullopt;
-    for (std::size_t k = 0; k < len; ++k, ++op)
-      out[op] = out[op - back];
+    for (std::size_t k = 0; k < len; ++k) {
+      const char c = out[out.size() - back];
+      out.push_back(c);
+    }
   }
-  if (op != out_size) return std::nullopt;
+  if (out.size() != out_size) return std::nullopt;
   return out;
 }
 
@@ -165,13 +167,13 @@ struct PcdField {
 struct PcdHeader {
   std::vector<PcdField> fields;
   std::uint64_t points = 0;
-  std::string data;          // ascii | binary | binary_compressed
-  std::size_t data_pos = 0;  // first byte after the DATA line
-  int data_line = 0;         // its line number
+  std::string data;           // ascii | binary | binary_compressed
+  std::size_t data_pos = 0;   // first byte after the DATA line
+  std::size_t data_line = 0;  // its line number
 };
 
 template <typename Parse>
-void parseList(const std::string& path, int line, const std::vector<std::string_view>& w,
+void parseList(const std::string& path, std::size_t line, const std::vector<std::string_view>& w,
                Parse parse) {
   for (std::size_t i = 1; i < w.size(); ++i) {
     if (!parse(i - 1, w[i])) {
@@ -192,7 +194,7 @@ PcdHeader readPcdHeader(const std::string& path, std::string_view bytes) {
     const std::vector<std::string_view> w = wordsOf(line);
     if (w.empty() || w[0].front() == '#') continue;
     const std::string key(w[0]);
-    const int at = lines.line;
+    const std::size_t at = lines.line;
     if (key == "VERSION" || key == "VIEWPOINT") continue;
     if (key == "FIELDS" || key == "COLUMNS") {
       if (w.size() - 1 > kMaxFields) fail(path, "line ", at, ": more than ", kMaxFields, " fields");
@@ -213,7 +215,7 @@ PcdHeader readPcdHeader(const std::string& path, std::string_view bytes) {
     } else if (key == "COUNT") {
       parseList(path, at, w, [&](std::size_t, std::string_view s) {
         const auto v = parseUnsigned(s);
-        if (!v || *v == 0 || *v > kMaxFieldCount) return false;
+        if (!v || *v > kMaxFieldCount) return false;
         counts.push_back(*v);
         return true;
       });
@@ -245,7 +247,9 @@ PcdHeader readPcdHeader(const std::string& path, std::string_view bytes) {
     fail(path, "the PCD header has ", names.size(), " FIELDS but ", counts.size(),
          " COUNT entries");
   }
-  if (!width) fail(path, "the PCD header has no WIDTH");
+  // Versions 0.5 and 0.6 have POINTS without WIDTH and HEIGHT.
+  if (!width && !points) fail(path, "the PCD header has no WIDTH");
+  if (!width) width = points;
   h.points = *width * height.value_or(1);
   if (points && *points != h.points) {
     fail(path, "the PCD header's POINTS ", *points, " is not WIDTH x HEIGHT = ", h.points);
@@ -305,7 +309,7 @@ std::vector<Vec3> pcdAscii(const std::string& path, std::string_view bytes, cons
     }
     Vec3 p;
     for (int a = 0; a < 3; ++a) {
-      const auto v = parseNumber(w[token_of[a]], h.fields[xyz[a]].size);
+      const auto v = parseValue(w[token_of[a]], h.fields[xyz[a]].size);
       if (!v) fail(path, "line ", lines.line, ": '", excerpt(w[token_of[a]]), "' is not a number");
       p[a] = *v;
     }
@@ -323,7 +327,9 @@ std::vector<Vec3> readPcd(const std::string& path, std::string_view bytes) {
   if (h.data == "ascii") return pcdAscii(path, bytes, h, xyz);
 
   // Binary layouts: a point's fields one after the other (binary), or each field's values for
-  // all points one after the other (binary_compressed, after decompression).
+  // all points one after the other (binary_compressed, after decompression). Padding fields "_"
+  // take their bytes in both, as PCL 1.13 reads them.
+  const bool by_field = h.data == "binary_compressed";
   std::uint64_t point_bytes = 0;
   std::vector<std::uint64_t> offset(h.fields.size());
   for (std::size_t f = 0; f < h.fields.size(); ++f) {
@@ -332,7 +338,6 @@ std::vector<Vec3> readPcd(const std::string& path, std::string_view bytes) {
   }
   std::string_view data = bytes.substr(h.data_pos);
   std::vector<char> unpacked;
-  const bool by_field = h.data == "binary_compressed";
   if (by_field) {
     if (data.size() < 8) fail(path, "the compressed data has no size header");
     const std::uint64_t packed = loadUnsigned(data.data(), 4, false);
@@ -376,6 +381,7 @@ struct PlyProperty {
   bool is_signed = false;
   bool list = false;
   std::size_t count_size = 0;  // bytes of a list's count
+  bool count_signed = false;   // whether that count's type is signed
 };
 
 struct PlyElement {
@@ -421,8 +427,8 @@ class PlyBody {
   double value(std::size_t size, bool is_float, bool is_signed) {
     if (ascii_) {
       const std::string_view w = token();
-      const auto v = parseNumber(w, is_float ? size : 8);
-      if (!v) fail(path_, "'", excerpt(w), "' is not a number (vertex data)");
+      const auto v = parseValue(w, is_float ? size : 8);
+      if (!v) fail(path_, "'", excerpt(w), "' is not a number");
       return *v;
     }
     if (left() < size) fail(path_, "the data ends early");
@@ -436,13 +442,13 @@ class PlyBody {
                                static_cast<std::int64_t>(sign));
   }
 
-  /// Skips one instance of `e` (the vertex element's other properties, other elements).
+  /// Skips one value of property `p` (a list: its count and its items).
   void skip(const PlyProperty& p) {
     if (!p.list) {
       (void)value(p.size, p.is_float, p.is_signed);
       return;
     }
-    const double n = value(p.count_size, false, false);
+    const double n = value(p.count_size, false, p.count_signed);
     if (!(n >= 0.0 && n <= static_cast<double>(left()) && n == std::floor(n))) {
       fail(path_, "a list of ", n, " items does not fit in the file");
     }
@@ -478,7 +484,7 @@ std::vector<Vec3> readPly(const std::string& path, std::string_view bytes) {
   bool ended = false;
   while (!ended && lines.next(line)) {
     const std::vector<std::string_view> w = wordsOf(line);
-    const int at = lines.line;
+    const std::size_t at = lines.line;
     if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
     if (w[0] == "format") {
       format = w.size() >= 2 ? std::string(w[1]) : "";
@@ -498,8 +504,8 @@ std::vector<Vec3> readPly(const std::string& path, std::string_view bytes) {
         ok = plyType(w[1], p.size, p.is_float, p.is_signed);
         p.name = std::string(w[2]);
       } else if (w.size() == 5 && w[1] == "list") {
-        bool count_float = false, count_signed = false;
-        ok = plyType(w[2], p.count_size, count_float, count_signed) && !count_float &&
+        bool count_float = false;
+        ok = plyType(w[2], p.count_size, count_float, p.count_signed) && !count_float &&
              plyType(w[3], p.size, p.is_float, p.is_signed);
         p.list = true;
         p.name = std::string(w[4]);

@@ -8,9 +8,16 @@
 #include <string>
 #include <vector>
 
+#include "voxroad/error.hpp"
 #include "voxroad/grid/occupancy_grid.hpp"
 
 namespace voxroad::io_detail {
+
+/// Throws InputError "point cloud '<path>': <details>".
+template <typename... Args>
+[[noreturn]] void failPointCloud(const std::string& path, const Args&... details) {
+  throwInputError("point cloud '", path, "': ", details...);
+}
 
 /// The x, y, z coordinates of every point of a PCD file (DATA ascii, binary or
 /// binary_compressed), in file order, non-finite values included. The x, y and z fields must be

@@ -2,18 +2,15 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
-#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <new>
 #include <sstream>
 #include <vector>
 
+#include "file_util.hpp"
 #include "point_cloud_files.hpp"
 #include "voxroad/error.hpp"
 
@@ -22,18 +19,15 @@ namespace {
 
 constexpr double kMaxVoxels = 2147483648.0;  // 2^31
 
-/// Throws InputError "point cloud '<path>': <details>".
 template <typename... Args>
 [[noreturn]] void fail(const std::string& path, const Args&... details) {
-  throwInputError("point cloud '", path, "': ", details...);
+  io_detail::failPointCloud(path, details...);
 }
 
 enum class CloudFormat { kPcd, kPly };
 
 CloudFormat formatOf(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string ext = io_detail::lower(std::filesystem::path(path).extension().string());
   if (ext == ".pcd") return CloudFormat::kPcd;
   if (ext == ".ply") return CloudFormat::kPly;
   fail(path, "unsupported extension '", ext, "' (expected .pcd or .ply)");

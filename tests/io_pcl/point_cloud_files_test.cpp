@@ -109,6 +109,79 @@ TEST(PointCloudFiles, SamePointsAsPclInEveryEncoding) {
   }
 }
 
+std::string le32(std::uint32_t v);
+
+/// `bytes` as LZF literal runs (valid LZF that does not compress).
+std::string lzfLiterals(const std::string& bytes) {
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 32) {
+    const std::string run = bytes.substr(i, 32);
+    out += static_cast<char>(run.size() - 1);
+    out += run;
+  }
+  return out;
+}
+
+// Padding fields "_" keep their bytes in the compressed layout, as the unpacked size counts
+// them (pypcd writes them so). PCL never writes "_" compressed, and 1.13 reads such a file
+// inconsistently: it checks the size with the padding, then unpacks without it.
+TEST(PointCloudFiles, CompressedPaddingFieldsKeepTheirBytes) {
+  const float values[2][3] = {{1.5f, -2.0f, 3.25f}, {4.0f, 5.5f, -6.0f}};
+  std::string columns;
+  for (int a = 0; a < 3; ++a) {
+    for (const auto& point : values)
+      columns += std::string(reinterpret_cast<const char*>(&point[a]), 4);
+    if (a == 0) columns += std::string(2 * 4, '\x7f');  // the "_" column after x
+  }
+  const std::string packed = lzfLiterals(columns);
+  const std::string path = (test::tempDir() / "padded.pcd").string();
+  std::ofstream(path, std::ios::binary)
+      << "VERSION 0.7\nFIELDS x _ y z\nSIZE 4 1 4 4\nTYPE F U F F\nCOUNT 1 4 1 1\nWIDTH 2\n"
+         "HEIGHT 1\nPOINTS 2\nDATA binary_compressed\n"
+      << le32(static_cast<std::uint32_t>(packed.size()))
+      << le32(static_cast<std::uint32_t>(columns.size())) << packed;
+  const std::vector<Vec3> points = readPcdPoints(path);
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[0], Vec3(1.5, -2.0, 3.25));
+  EXPECT_EQ(points[1], Vec3(4.0, 5.5, -6.0));
+}
+
+// PointXYZRGBNormal, whose in-memory layout has padding, in every PCD encoding.
+TEST(PointCloudFiles, SamePointsAsPclForAPaddedPointType) {
+  const std::filesystem::path dir = test::tempDir();
+  pcl::PointCloud<pcl::PointXYZRGBNormal> cloud;
+  for (const pcl::PointXYZRGB& p : colourCloud()) {
+    pcl::PointXYZRGBNormal q;
+    q.x = p.x;
+    q.y = p.y;
+    q.z = p.z;
+    q.rgb = p.rgb;
+    q.normal_x = 1.0f;
+    q.curvature = 0.5f;
+    cloud.push_back(q);
+  }
+  cloud.is_dense = false;
+  const std::string pcd[3] = {(dir / "a.pcd").string(), (dir / "b.pcd").string(),
+                              (dir / "c.pcd").string()};
+  ASSERT_EQ(pcl::io::savePCDFileASCII(pcd[0], cloud), 0);
+  ASSERT_EQ(pcl::io::savePCDFileBinary(pcd[1], cloud), 0);
+  ASSERT_EQ(pcl::io::savePCDFileBinaryCompressed(pcd[2], cloud), 0);
+  for (const std::string& path : pcd) {
+    SCOPED_TRACE(path);
+    expectSamePoints(readPcdPoints(path), pclPoints(path, false));
+  }
+}
+
+// Older headers: POINTS without WIDTH (PCD 0.5 / 0.6).
+TEST(PointCloudFiles, PointsWithoutWidth) {
+  const std::string path = (test::tempDir() / "v6.pcd").string();
+  std::ofstream(path) << "VERSION .6\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\n"
+                         "DATA ascii\n1 2 3\n4 5 6\n";
+  const std::vector<Vec3> points = readPcdPoints(path);
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[1], Vec3(4.0, 5.0, 6.0));
+}
+
 TEST(PointCloudFiles, SamePointsAsPclOnTheSharedClouds) {
   for (const char* name : {"pointclouds/room_scan1.pcd", "pointclouds/office1.pcd"}) {
     VOXROAD_REQUIRE_SHARED(path, name);
@@ -228,6 +301,13 @@ TEST(PointCloudFiles, MalformedFilesAreRefusedWithAMessage) {
                 "property float y\nproperty float z\nend_header\n" +
                     le32(1000000) + std::string(12, '\0'),
                 "a list of 1e+06 items does not fit", true);
+  // A signed list count below zero.
+  expectRefused("negative_list.ply",
+                "ply\nformat binary_little_endian 1.0\nelement face 1\n"
+                "property list char int idx\nelement vertex 1\nproperty float x\n"
+                "property float y\nproperty float z\nend_header\n\xff" +
+                    std::string(12, '\0'),
+                "a list of -1 items", true);
   expectRefused("short.ply",
                 "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
                 "property float z\nend_header\n1 2 3 4 5      \n",
