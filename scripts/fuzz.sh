@@ -30,6 +30,9 @@ fi
 cmake "${CONFIGURE[@]}"
 cmake --build "${BUILD}" --parallel "${JOBS}" --target "${TARGETS[@]/#/voxroad_fuzz_}"
 
+# Leaks inside third-party libraries (assimp's OBJ importer leaks on some malformed files) are
+# theirs; the tool reads meshes in a child process, which returns the memory when it ends.
+export LSAN_OPTIONS="suppressions=${ROOT}/scripts/lsan.supp:print_suppressions=0"
 mkdir -p "${BUILD}/artifacts"
 for t in "${TARGETS[@]}"; do
   rm -f "${BUILD}/artifacts/${t}-"*

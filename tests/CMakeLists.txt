@@ -241,6 +241,12 @@ if(TARGET voxroad)
   voxroad_cli_case(plan_xy_on_3d 2 "--from: the roadmap is 3D \\(40 layers\\): give X Y Z, not X Y"
                    plan forest.vrm --from 3 6 --to 3 6 6)
   set_tests_properties(cli_plan_xy_on_3d PROPERTIES FIXTURES_REQUIRED forest_roadmap)
+  voxroad_cli_case(build_2d_min_free_area 0 "dropped [0-9]+ free components below 0.05 m\\^2 \\([0-9]+ cells made occupied\\)"
+                   build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --2d --min-free-area 0.05
+                   -o area.vrm -q)
+  voxroad_cli_case(build_2d_min_free_volume 2 "--min-free-volume: a 2D map's free components are measured by area; use --min-free-area M2"
+                   build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --2d --min-free-volume 0.05
+                   -o area.vrm -q)
   voxroad_cli_case(build_2d_with_height nonzero "--extrusion-height excludes --2d"
                    build ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --2d --extrusion-height 1
                    -o c.vrm -q)

@@ -141,6 +141,7 @@ struct BuildArgs {
   int threads = 0;
   std::string json;
   double min_free_volume_m3 = 0.0;
+  double min_free_area_m2 = 0.0;
 };
 
 json robotJson(const RobotBody& robot) {
@@ -275,6 +276,10 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
                    "Make free components smaller than this (m^3) occupied: the specks of SLAM "
                    "maps (default 0: keep all)")
       ->check(nonNegative());
+  build
+      ->add_option("--min-free-area", args->min_free_area_m2,
+                   "2D maps (--2d): the same by area (m^2; default 0: keep all)")
+      ->check(nonNegative());
   build->callback([args, &global]() {
     refuseOverwritingInput(args->map.path, args->out, "-o");
     StageProgress progress("build", !global.quiet);
@@ -284,7 +289,16 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
     RoadmapOptions options = roadmapOptions(args->cover, args->threads);
     options.source = args->map.path.empty() ? mapName(args->map) : args->map.path;
     options.unknown_policy = unknownPolicy(args->map.unknown);
+    if (map.frame().isPlanar() && args->min_free_volume_m3 > 0.0) {
+      throwInputError(
+          "--min-free-volume: a 2D map's free components are measured by area; use "
+          "--min-free-area M2");
+    }
+    if (!map.frame().isPlanar() && args->min_free_area_m2 > 0.0) {
+      throwInputError("--min-free-area: only 2D maps (--2d) use it; use --min-free-volume M3");
+    }
     options.min_free_component_m3 = args->min_free_volume_m3;
+    options.min_free_component_m2 = args->min_free_area_m2;
     RoadmapStats stats;
     const Roadmap rm =
         buildRoadmap(map, options, &stats, [&progress](BuildStage stage, double fraction) {
@@ -305,10 +319,14 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
               << format("components: graph %d, free space %d (%s)\n", stats.graph_components,
                         stats.free_components, toString(stats.status))
               << (stats.dropped_free_components > 0
-                      ? format("dropped %d free components below %g m^3 (%lld voxels made "
+                      ? format("dropped %d free components below %g %s (%lld %s made "
                                "occupied)\n",
-                               stats.dropped_free_components, args->min_free_volume_m3,
-                               static_cast<long long>(stats.dropped_free_voxels))
+                               stats.dropped_free_components,
+                               map.frame().isPlanar() ? args->min_free_area_m2
+                                                      : args->min_free_volume_m3,
+                               map.frame().isPlanar() ? "m^2" : "m^3",
+                               static_cast<long long>(stats.dropped_free_voxels),
+                               map.frame().isPlanar() ? "cells" : "voxels")
                       : std::string())
               << format("time: cover %.1f ms, graph %.1f ms, bridges %.1f ms, total %.1f ms\n",
                         stats.cover_ms, stats.graph_ms, stats.bridge_ms, stats.total_ms)

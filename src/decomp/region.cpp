@@ -6,6 +6,14 @@
 
 namespace voxroad {
 
+bool isPrism(const HPolytope& polytope) {
+  for (int r = 0; r < polytope.rows(); ++r) {
+    const bool horizontal = polytope.A()(r, 0) == 0.0 && polytope.A()(r, 1) == 0.0;
+    if (!isVerticalRow(polytope, r) && !horizontal) return false;
+  }
+  return true;
+}
+
 ChebyshevBall interiorBall(const HPolytope& polytope, const VoxelFrame& frame) {
   if (!frame.isPlanar()) return polytope.chebyshevCentre();
   // The vertical rows, between a floor and a ceiling far enough apart that no disc inside the
@@ -14,7 +22,7 @@ ChebyshevBall interiorBall(const HPolytope& polytope, const VoxelFrame& frame) {
   const double half_height = extent.x() + extent.y();
   HPolytope prism;
   for (int r = 0; r < polytope.rows(); ++r) {
-    if (polytope.A()(r, 2) == 0.0)
+    if (isVerticalRow(polytope, r))
       prism.addHalfspace(polytope.A().row(r).transpose(), polytope.b()[r]);
   }
   prism.addHalfspace(Vec3::UnitZ(), frame.planeZM() + half_height);

@@ -22,7 +22,7 @@ void writeVector(std::ostream& out, const Eigen::Vector3d& v, int dimension) {
 std::vector<int> rowsToWrite(const HPolytope& p, int dimension) {
   std::vector<int> rows;
   for (int r = 0; r < p.rows(); ++r) {
-    if (dimension == 3 || p.A()(r, 2) == 0.0) rows.push_back(r);
+    if (dimension == 3 || isVerticalRow(p, r)) rows.push_back(r);
   }
   return rows;
 }

@@ -7,7 +7,8 @@
 namespace voxroad {
 namespace {
 
-/// A point of a 2D roadmap inside the layer, at the layer's height (other points unchanged).
+/// A query end of a 2D roadmap inside the layer, at the layer's height. Other points stay as
+/// they are (above or below the layer, they are outside the map), as do those of a 3D roadmap.
 Vec3 onLayer(const Roadmap& roadmap, const Vec3& p) {
   const VoxelFrame& frame = roadmap.frame();
   if (!frame.isPlanar()) return p;
@@ -210,8 +211,10 @@ bool QueryRun::assemble(const Candidate& c) {
   }
   // The regions of a 2D roadmap are prisms over the layer: a point keeps its region at any
   // height of the layer.
-  for (Vec3& p : result_.waypoints)
-    p = onLayer(roadmap_, p);
+  if (roadmap_.isPlanar()) {
+    for (Vec3& p : result_.waypoints)
+      p = roadmap_.frame().pointOnPlane(p.x(), p.y());
+  }
   for (std::size_t k = 0; k + 1 < result_.waypoints.size(); ++k) {
     const int r = result_.regions[k];
     if (r >= 0) {

@@ -65,6 +65,10 @@ void RoadmapOptions::validate() const {
     throwInputError("RoadmapOptions.min_free_component_m3 must be finite and >= 0, got ",
                     min_free_component_m3);
   }
+  if (!(std::isfinite(min_free_component_m2) && min_free_component_m2 >= 0.0)) {
+    throwInputError("RoadmapOptions.min_free_component_m2 must be finite and >= 0, got ",
+                    min_free_component_m2);
+  }
 }
 
 const char* toString(RoadmapStatus status) {
@@ -274,12 +278,12 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
 }
 
 // Makes the free components of `grid` with less volume than min_m3 occupied; counts them.
-void dropSmallFreeComponents(OccupancyGrid& grid, double min_m3, RoadmapStats& s) {
+/// Makes the free components of fewer than `min_voxels` voxels occupied.
+void dropSmallFreeComponents(OccupancyGrid& grid, double min_voxels, RoadmapStats& s) {
   const FreeComponents free = labelFreeComponents(grid);
-  const double voxel_m3 = std::pow(grid.resolutionM(), 3);
   std::vector<char> drop(static_cast<std::size_t>(free.count), 0);
   for (int c = 0; c < free.count; ++c) {
-    if (static_cast<double>(free.voxel_count[static_cast<std::size_t>(c)]) * voxel_m3 < min_m3) {
+    if (static_cast<double>(free.voxel_count[static_cast<std::size_t>(c)]) < min_voxels) {
       drop[static_cast<std::size_t>(c)] = 1;
       ++s.dropped_free_components;
       s.dropped_free_voxels += free.voxel_count[static_cast<std::size_t>(c)];
@@ -311,6 +315,14 @@ const char* toString(BuildStage stage) {
 Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, RoadmapStats* stats,
                      const BuildProgress& progress) {
   options.validate();
+  if (map.frame().isPlanar() ? options.min_free_component_m3 > 0.0
+                             : options.min_free_component_m2 > 0.0) {
+    throwInputError(map.frame().isPlanar()
+                        ? "RoadmapOptions.min_free_component_m3 is for 3D maps; a 2D map's free "
+                          "components are measured by area (min_free_component_m2)"
+                        : "RoadmapOptions.min_free_component_m2 is for 2D maps; a 3D map's free "
+                          "components are measured by volume (min_free_component_m3)");
+  }
   const auto report = [&progress](BuildStage stage, double fraction) {
     if (progress) progress(stage, fraction);
   };
@@ -322,9 +334,11 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
   auto t0 = std::chrono::steady_clock::now();
   report(BuildStage::kInflate, 0.0);
   OccupancyGrid grid = inflateForBody(map, options.robot, resolveThreads(options.cover.threads));
-  if (options.min_free_component_m3 > 0.0) {
-    dropSmallFreeComponents(grid, options.min_free_component_m3, s);
-  }
+  const double res = grid.resolutionM();
+  const double min_voxels = grid.frame().isPlanar()
+                                ? options.min_free_component_m2 / (res * res)
+                                : options.min_free_component_m3 / (res * res * res);
+  if (min_voxels > 0.0) dropSmallFreeComponents(grid, min_voxels, s);
   s.inflate_ms = msSince(t0);
   report(BuildStage::kInflate, 1.0);
 

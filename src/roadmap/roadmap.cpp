@@ -1,26 +1,11 @@
 #include "voxroad/roadmap/roadmap.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <utility>
 
 #include "graph/region_edges.hpp"
 
 namespace voxroad {
-namespace {
-
-/// A region of a 2D map is a prism over the layer: each row is vertical (no z) or a bottom or
-/// top face (only z), so its cut at any height of the layer is the same polygon.
-bool isPrism(const HPolytope& p) {
-  constexpr double kTol = 1e-12;
-  for (int i = 0; i < p.rows(); ++i) {
-    const double az = std::abs(p.A()(i, 2));
-    if (az > kTol && az < 1.0 - kTol) return false;
-  }
-  return true;
-}
-
-}  // namespace
 
 void RoadmapContent::setMapFrom(const OccupancyGrid& grid) {
   map.frame = grid.frame();

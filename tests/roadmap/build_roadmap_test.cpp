@@ -224,6 +224,34 @@ TEST(BuildRoadmap, SmallFreeComponentsCanBeDropped) {
 
   o.min_free_component_m3 = -1.0;
   test::expectInputErrorWith([&] { o.validate(); }, "RoadmapOptions.min_free_component_m3");
+  RoadmapOptions area;
+  area.min_free_component_m2 = 0.01;
+  test::expectInputErrorWith([&] { (void)buildRoadmap(g, area); },
+                             "min_free_component_m2 is for 2D maps");
+}
+
+// On a 2D map the size of a free component is its area.
+TEST(BuildRoadmap, SmallFreeComponentsOfA2DMapAreMeasuredByArea) {
+  OccupancyGrid plan(10, 8, 1, 0.1);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 6; x < 10; ++x)
+      plan.set(Voxel{x, y, 0}, kOccupied);
+  plan.set(Voxel{8, 1, 0}, kFree);  // one cell, 0.01 m^2
+  for (const Voxel& v : {Voxel{7, 4, 0}, Voxel{8, 4, 0}, Voxel{7, 5, 0}, Voxel{8, 5, 0}})
+    plan.set(v, kFree);  // four cells, 0.04 m^2
+  plan.markPlanar();
+  RoadmapOptions o;
+  o.min_free_component_m2 = 0.02;
+  RoadmapStats stats;
+  const Roadmap rm = buildRoadmap(plan, o, &stats);
+  EXPECT_EQ(stats.dropped_free_components, 1);
+  EXPECT_EQ(stats.dropped_free_voxels, 1);
+  EXPECT_EQ(stats.free_components, 2);
+  EXPECT_TRUE(rm.isOccupied(plan.linearIndex(Voxel{8, 1, 0})));
+  RoadmapOptions volume;
+  volume.min_free_component_m3 = 0.001;
+  test::expectInputErrorWith([&] { (void)buildRoadmap(plan, volume); },
+                             "min_free_component_m3 is for 3D maps");
 }
 
 }  // namespace

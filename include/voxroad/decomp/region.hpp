@@ -18,13 +18,24 @@ struct Region {
   /// Polytope rows as produced by the expansion, in metres with unit normals: one row per
   /// chamfered bounding-box edge (in edge order 0..11), then the six box faces in face order.
   HPolytope polytope_raw;
-  HPolytope polytope;               ///< polytope_raw without redundant rows (same set)
-  Vec3 interior_point_m;            ///< Chebyshev centre of the polytope (strictly inside)
-  double inscribed_radius_m = 0.0;  ///< radius of the largest ball inside the polytope
+  HPolytope polytope;  ///< polytope_raw without redundant rows (same set)
+  /// Chebyshev centre of the polytope (strictly inside; interiorBall)
+  Vec3 interior_point_m;
+  /// Radius of the largest ball inside the polytope (on a 2D map, disc; interiorBall)
+  double inscribed_radius_m = 0.0;
 
   int rawConstraints() const { return polytope_raw.rows(); }
   int irredundantConstraints() const { return polytope.rows(); }
 };
+
+/// True if row `row` of `polytope` is vertical (a_z = 0): a wall of a 2D region's prism.
+inline bool isVerticalRow(const HPolytope& polytope, int row) {
+  return polytope.A()(row, 2) == 0.0;
+}
+
+/// True if every row is vertical or horizontal (a = (0, 0, +-1)): a prism, as every region of a
+/// 2D map is (the expansion makes such rows exactly, and a file stores them exactly).
+bool isPrism(const HPolytope& polytope);
 
 /// The region's interior point and inscribed radius (Region::interior_point_m,
 /// inscribed_radius_m) for `polytope` on a map of `frame`: the Chebyshev ball. On a 2D map

@@ -67,7 +67,8 @@ struct MapReadOptions {
   std::uint64_t max_voxels = 500'000'000;
   /// Meshes: also occupy the inside of closed parts.
   bool mesh_fill_closed = false;
-  /// Called with the readers' warnings (FloorplanOptions::on_warning). Empty: none.
+  /// Called with the readers' warnings (FloorplanOptions, PointCloudOptions and MeshOptions
+  /// `on_warning`). Empty: none.
   std::function<void(const std::string&)> on_warning;
 
   /// @throws InputError naming the first invalid field and its value.

@@ -28,8 +28,11 @@ struct RoadmapOptions {
   /// Free components (6-connected, after the inflation) with less volume than this (m^3)
   /// become occupied before the cover: the specks a SLAM map leaves inside walls and clutter,
   /// which no robot reaches and which each cost regions and a graph component. The roadmap
-  /// records them as occupied. 0 (default): every component is kept.
+  /// records them as occupied. 0 (default): every component is kept. For 3D maps; a 2D map
+  /// (VoxelFrame::isPlanar) takes min_free_component_m2 instead.
   double min_free_component_m3 = 0.0;
+  /// The same for a 2D map, by area (m^2): its one layer's thickness does not count.
+  double min_free_component_m2 = 0.0;
 
   /// @throws InputError naming the first invalid field and its value.
   void validate() const;
@@ -54,7 +57,7 @@ struct RoadmapStats {
   std::int64_t edges = 0;                ///< final edges
   int graph_components = 0;              ///< components of the final region graph
   int free_components = 0;               ///< 6-connected components of free voxels (after dropping)
-  int dropped_free_components = 0;       ///< below RoadmapOptions::min_free_component_m3
+  int dropped_free_components = 0;       ///< below RoadmapOptions::min_free_component_m3 (m2)
   std::int64_t dropped_free_voxels = 0;  ///< their voxels, made occupied
   double grid_coverage = 0.0;            ///< final, bridges included
   double centre_coverage = 0.0;          ///< final, bridges included
@@ -85,7 +88,8 @@ using BuildProgress = std::function<void(BuildStage stage, double fraction)>;
 /// regions get nearby ids, so the per-region arrays of the graph build and of the queries are
 /// read with locality (BC1: graph 11.2 -> 6.0 s, bridges 4.5 -> 3.0 s; docs/benchmarks.md §2).
 /// @param progress optional callback: the stage running and the fraction of it done.
-/// @throws InputError if the options are invalid.
+/// @throws InputError if the options are invalid, or the minimum free component size is given
+/// for the other kind of map (min_free_component_m3 for a 2D map, m2 for a 3D one).
 [[nodiscard]] Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options,
                                    RoadmapStats* stats = nullptr,
                                    const BuildProgress& progress = {});
