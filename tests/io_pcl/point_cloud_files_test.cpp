@@ -88,9 +88,10 @@ pcl::PointCloud<pcl::PointXYZRGB> colourCloud() {
   return cloud;
 }
 
-TEST(PointCloudFiles, SamePointsAsPclInEveryEncoding) {
-  const std::filesystem::path dir = test::tempDir();
-  const pcl::PointCloud<pcl::PointXYZRGB> cloud = colourCloud();
+/// Writes `cloud` in the three PCD encodings with PCL and expects the same points from both.
+template <typename Point>
+void expectSameAsPclInEveryPcdEncoding(const std::filesystem::path& dir,
+                                       const pcl::PointCloud<Point>& cloud) {
   const std::string pcd[3] = {(dir / "a.pcd").string(), (dir / "b.pcd").string(),
                               (dir / "c.pcd").string()};
   ASSERT_EQ(pcl::io::savePCDFileASCII(pcd[0], cloud), 0);
@@ -100,6 +101,12 @@ TEST(PointCloudFiles, SamePointsAsPclInEveryEncoding) {
     SCOPED_TRACE(path);
     expectSamePoints(readPcdPoints(path), pclPoints(path, false));
   }
+}
+
+TEST(PointCloudFiles, SamePointsAsPclInEveryEncoding) {
+  const std::filesystem::path dir = test::tempDir();
+  const pcl::PointCloud<pcl::PointXYZRGB> cloud = colourCloud();
+  expectSameAsPclInEveryPcdEncoding(dir, cloud);
   const std::string ply[2] = {(dir / "a.ply").string(), (dir / "b.ply").string()};
   ASSERT_EQ(pcl::io::savePLYFileASCII(ply[0], cloud), 0);
   ASSERT_EQ(pcl::io::savePLYFileBinary(ply[1], cloud), 0);
@@ -161,15 +168,7 @@ TEST(PointCloudFiles, SamePointsAsPclForAPaddedPointType) {
     cloud.push_back(q);
   }
   cloud.is_dense = false;
-  const std::string pcd[3] = {(dir / "a.pcd").string(), (dir / "b.pcd").string(),
-                              (dir / "c.pcd").string()};
-  ASSERT_EQ(pcl::io::savePCDFileASCII(pcd[0], cloud), 0);
-  ASSERT_EQ(pcl::io::savePCDFileBinary(pcd[1], cloud), 0);
-  ASSERT_EQ(pcl::io::savePCDFileBinaryCompressed(pcd[2], cloud), 0);
-  for (const std::string& path : pcd) {
-    SCOPED_TRACE(path);
-    expectSamePoints(readPcdPoints(path), pclPoints(path, false));
-  }
+  expectSameAsPclInEveryPcdEncoding(dir, cloud);
 }
 
 // Older headers: POINTS without WIDTH (PCD 0.5 / 0.6).
