@@ -5,9 +5,14 @@
 #include <charconv>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+
+#include "voxroad/error.hpp"
 
 namespace voxroad::io_detail {
 
@@ -51,6 +56,27 @@ std::optional<T> parseNumber(std::string_view s) {
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
   if (ec != std::errc() || end != s.data() + s.size()) return std::nullopt;
   return value;
+}
+
+/// The whole content of a regular file, in one read.
+/// @throws InputError "<kind> '<path>': ..." if it is missing, not a regular file or unreadable.
+inline std::string readWholeFile(const std::string& path, std::string_view kind) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throwInputError(kind, " '", path, "': ",
+                    std::filesystem::exists(path, ec) ? "not a regular file" : "file not found");
+  }
+  const auto close = [](std::FILE* f) { std::fclose(f); };
+  const std::unique_ptr<std::FILE, decltype(close)> file(std::fopen(path.c_str(), "rb"), close);
+  if (!file) throwInputError(kind, " '", path, "': cannot open the file for reading");
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throwInputError(kind, " '", path, "': cannot determine the file size");
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  const std::size_t got = std::fread(bytes.data(), 1, bytes.size(), file.get());
+  if (got != bytes.size() || std::ferror(file.get())) {
+    throwInputError(kind, " '", path, "': reading the file failed");
+  }
+  return bytes;
 }
 
 /// A printable excerpt of untrusted text for error messages.

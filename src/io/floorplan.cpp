@@ -28,6 +28,7 @@ namespace {
 
 using io_detail::excerpt;
 using io_detail::lower;
+using io_detail::readWholeFile;
 using io_detail::trim;
 
 namespace fs = std::filesystem;
@@ -62,23 +63,6 @@ std::optional<double> parseDouble(std::string_view s) {
   const std::optional<double> v = io_detail::parseNumber<double>(trim(s));
   if (!v || !std::isfinite(*v)) return std::nullopt;
   return v;
-}
-
-/// The whole content of a file. @throws InputError "<kind> '<path>': ..." if it cannot be read.
-std::string readWholeFile(const std::string& path, std::string_view kind) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    throwInputError(kind, " '", path,
-                    "': ", fs::exists(path, ec) ? "not a regular file" : "file not found");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throwInputError(kind, " '", path, "': cannot open the file for reading");
-  std::string bytes;
-  const std::uintmax_t size = fs::file_size(path, ec);
-  if (!ec) bytes.reserve(static_cast<std::size_t>(size));
-  bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  if (in.bad()) throwInputError(kind, " '", path, "': reading the file failed");
-  return bytes;
 }
 
 // ---- PGM ------------------------------------------------------------------------------------

@@ -6,10 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <filesystem>
 #include <limits>
-#include <memory>
 #include <string_view>
 
 #include "file_util.hpp"
@@ -19,32 +16,9 @@ namespace voxroad {
 namespace {
 
 using io_detail::excerpt;
+using io_detail::readWholeFile;
 
 constexpr std::uint64_t kMaxVoxels = std::numeric_limits<std::int32_t>::max();
-
-/// Closes a C file when it goes out of scope.
-struct FileCloser {
-  void operator()(std::FILE* f) const { std::fclose(f); }
-};
-
-/// The whole file in one buffer (one read, no per-line stream overhead).
-std::string readWholeFile(const std::string& path, std::string_view kind) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throwInputError(kind, " '", path, "': ",
-                    std::filesystem::exists(path, ec) ? "not a regular file" : "file not found");
-  }
-  const std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "rb"));
-  if (!file) throwInputError(kind, " '", path, "': cannot open the file for reading");
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (ec) throwInputError(kind, " '", path, "': cannot determine the file size");
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  const std::size_t got = std::fread(bytes.data(), 1, bytes.size(), file.get());
-  if (got != bytes.size() || std::ferror(file.get())) {
-    throwInputError(kind, " '", path, "': reading the file failed");
-  }
-  return bytes;
-}
 
 bool isBlank(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';

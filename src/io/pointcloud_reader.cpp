@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <vector>
@@ -31,15 +30,6 @@ CloudFormat formatOf(const std::string& path) {
   if (ext == ".pcd") return CloudFormat::kPcd;
   if (ext == ".ply") return CloudFormat::kPly;
   fail(path, "unsupported extension '", ext, "' (expected .pcd or .ply)");
-}
-
-void checkReadable(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) fail(path, "file not found");
-  if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, "cannot open the file for reading");
-  if (in.peek() == std::ifstream::traits_type::eof()) fail(path, "the file is empty");
 }
 
 bool insideBox(const Vec3& p, const AlignedBox& box) {
@@ -74,7 +64,6 @@ OccupancyGrid readPointCloud(const std::string& path, const PointCloudOptions& o
                              PointCloudStats* stats) {
   checkOptions(options);
   const CloudFormat format = formatOf(path);
-  checkReadable(path);
 
   // The points in file order; the ones kept are compacted to the front.
   std::vector<Vec3> points =
