@@ -60,21 +60,23 @@ target_include_directories(voxroad_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(voxroad_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:voxroad_internal>)
 
-# ---- voxroad::roadmap: cover, region graph, roadmap file (adds Boost.Graph, header-only) ----
+# ---- voxroad::roadmap: cover, region graph, roadmap file (adds Boost.Graph, header-only; zlib) ----
 add_library(voxroad_roadmap
   src/cover/cover.cpp
   src/cover/cover_bound.cpp
   src/graph/region_graph.cpp
   src/graph/region_locator.cpp
   src/roadmap/roadmap.cpp
+  src/roadmap/file_codec.cpp
   src/roadmap/roadmap_file.cpp
+  src/roadmap/roadmap_file_v4.cpp
   src/roadmap/build_roadmap.cpp
 )
 add_library(voxroad::roadmap ALIAS voxroad_roadmap)
 set_target_properties(voxroad_roadmap PROPERTIES EXPORT_NAME roadmap OUTPUT_NAME voxroad_roadmap
                                                  POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(voxroad_roadmap PUBLIC voxroad_core Boost::headers
-                                      PRIVATE $<BUILD_INTERFACE:voxroad_internal>)
+                                      PRIVATE ZLIB::ZLIB $<BUILD_INTERFACE:voxroad_internal>)
 
 # ---- voxroad::plan: queries on a roadmap (end points, region search, refinement; no OMPL) ----
 add_library(voxroad_plan

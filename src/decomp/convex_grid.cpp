@@ -49,7 +49,8 @@ struct Corner {
   int direction = -1;  // -1: undetermined, else a face index
   bool fixed = false;
   int steps = 0;
-  Vec3 position = Vec3::Zero();  // world point on the chamfer plane
+  int creator = -1;  // the face whose layer made the chamfer
+  Voxel anchor;      // that layer's extreme cell: the chamfer plane passes by its corner
 };
 
 // A growable array of cells written in place (no value-initialisation, no per-call allocation
@@ -466,7 +467,6 @@ AttemptOutcome Expander::attempt(int face, int iteration) {
   bool soft_first_cycle = false;
   for (int j = 0; j < 4; ++j)
     tmp[j] = s_.corners[kAdjEdge[face][j]];
-  const double half = 0.5 * grid_.resolutionM();
   for (int j = 0; j < 4; ++j) {
     Corner& c = tmp[j];
     const int d = border.limits[j] - w.extent[j];
@@ -477,10 +477,8 @@ AttemptOutcome Expander::attempt(int face, int iteration) {
         s_.real_cells.clear();
         appendExtremeCells(face, w, w.layer, j, s_.real_cells);
         const Cell& extreme = s_.real_cells.front();
-        Vec3 offset = Vec3::Zero();
-        offset[kFaceAxis[other]] += kFaceSign[other] * half;
-        offset[kFaceAxis[face]] -= kFaceSign[face] * half;
-        c.position = grid_.centreOf(Voxel{extreme.c[0], extreme.c[1], extreme.c[2]}) + offset;
+        c.creator = face;
+        c.anchor = Voxel{extreme.c[0], extreme.c[1], extreme.c[2]};
         c.slope = c.steps = d;
         if (d > 1) c.direction = face;
         new_state[j] = d > 1 ? 2 : 1;
@@ -624,7 +622,6 @@ void Expander::commit(int face, const Corner tmp[4]) {
 Region Expander::buildRegion(const Voxel& seed) const {
   Region region;
   region.seed = seed;
-  const double res = grid_.resolutionM();
   // Box from the face voxels: each face plane bounds the outermost layer.
   Voxel lo{s_.face_voxel[3].c[0], s_.face_voxel[0].c[1], s_.face_voxel[5].c[2]};
   Voxel hi{s_.face_voxel[1].c[0], s_.face_voxel[2].c[1], s_.face_voxel[4].c[2]};
@@ -641,33 +638,20 @@ Region Expander::buildRegion(const Voxel& seed) const {
       }
     }
   }
-  // At most one row per edge and per face: fixed-capacity storage, no allocation.
-  Eigen::Matrix<double, kEdges + kFaces, 3, Eigen::RowMajor> A;
-  Eigen::Matrix<double, kEdges + kFaces, 1> b;
-  int rows = 0;
+  RegionShape shape;
   for (int e = 0; e < kEdges; ++e) {
     const Corner& c = s_.corners[e];
     if (c.slope <= 0) continue;
     const int fa = kEdgeFaces[e][0], fb = kEdgeFaces[e][1];
-    const int steep = c.direction == fa ? fa : fb;
-    const int flat = steep == fa ? fb : fa;
-    Vec3 n = Vec3::Zero();
-    n[kFaceAxis[steep]] += c.slope * kFaceSign[steep];
-    n[kFaceAxis[flat]] += kFaceSign[flat];
-    A.row(rows) = n.transpose();
-    b[rows] = n.dot(c.position);
-    ++rows;
+    RegionShape::Chamfer& chamfer = shape.chamfers[static_cast<std::size_t>(e)];
+    chamfer.slope = c.slope;
+    chamfer.steep = c.direction == fa ? 0 : 1;
+    chamfer.creator = c.creator == fa ? 0 : 1;
+    const int anchor[3] = {c.anchor.x, c.anchor.y, c.anchor.z};
+    chamfer.anchor = {anchor[kFaceAxis[fa]], anchor[kFaceAxis[fb]]};
   }
-  for (int f = 0; f < kFaces; ++f) {
-    const Cell& v = s_.face_voxel[f];
-    Vec3 n = Vec3::Zero();
-    n[kFaceAxis[f]] = kFaceSign[f];
-    const Vec3 p = grid_.centreOf(Voxel{v.c[0], v.c[1], v.c[2]}) + 0.5 * res * n;
-    A.row(rows) = n.transpose();
-    b[rows] = n.dot(p);
-    ++rows;
-  }
-  region.polytope_raw = HPolytope(A.topRows(rows), b.head(rows));
+  region.polytope_raw = rawPolytopeOf(grid_.frame(), region.box, shape);
+  region.shape = shape;
   region.polytope =
       options_.remove_redundant ? region.polytope_raw.removeRedundant() : region.polytope_raw;
   if (options_.compute_interior_point) {
@@ -728,6 +712,85 @@ Region Expander::run(const Voxel& seed, ExpansionStats* stats) {
 }
 
 }  // namespace
+
+HPolytope rawPolytopeOf(const VoxelFrame& frame, const VoxelBox& box, const RegionShape& shape) {
+  const double half = 0.5 * frame.resolutionM();
+  const int lo[3] = {box.lo.x, box.lo.y, box.lo.z};
+  const int hi[3] = {box.hi.x, box.hi.y, box.hi.z};
+  // At most one row per edge and per face: fixed-capacity storage, no allocation.
+  Eigen::Matrix<double, kEdges + kFaces, 3, Eigen::RowMajor> A;
+  Eigen::Matrix<double, kEdges + kFaces, 1> b;
+  int rows = 0;
+  for (int e = 0; e < kEdges; ++e) {
+    const RegionShape::Chamfer& c = shape.chamfers[static_cast<std::size_t>(e)];
+    if (c.slope <= 0) continue;
+    const int faces[2] = {kEdgeFaces[e][0], kEdgeFaces[e][1]};
+    const int steep = faces[c.steep], flat = faces[1 - c.steep];
+    const int creator = faces[c.creator], other = faces[1 - c.creator];
+    // The anchor cell's corner where the creating layer meets the other face: the cell's outer
+    // side towards `other`, its inner side towards `creator`. The edge's own axis does not
+    // enter the plane.
+    int anchor[3] = {lo[0], lo[1], lo[2]};
+    anchor[kFaceAxis[faces[0]]] = c.anchor[0];
+    anchor[kFaceAxis[faces[1]]] = c.anchor[1];
+    Vec3 offset = Vec3::Zero();
+    offset[kFaceAxis[other]] += kFaceSign[other] * half;
+    offset[kFaceAxis[creator]] -= kFaceSign[creator] * half;
+    const Vec3 position = frame.centreOf(Voxel{anchor[0], anchor[1], anchor[2]}) + offset;
+    Vec3 n = Vec3::Zero();
+    n[kFaceAxis[steep]] += c.slope * kFaceSign[steep];
+    n[kFaceAxis[flat]] += kFaceSign[flat];
+    A.row(rows) = n.transpose();
+    b[rows] = n.dot(position);
+    ++rows;
+  }
+  for (int f = 0; f < kFaces; ++f) {
+    int face_voxel[3] = {lo[0], lo[1], lo[2]};
+    face_voxel[kFaceAxis[f]] = kFaceSign[f] > 0 ? hi[kFaceAxis[f]] : lo[kFaceAxis[f]];
+    Vec3 n = Vec3::Zero();
+    n[kFaceAxis[f]] = kFaceSign[f];
+    const Vec3 p = frame.centreOf(Voxel{face_voxel[0], face_voxel[1], face_voxel[2]}) + half * n;
+    A.row(rows) = n.transpose();
+    b[rows] = n.dot(p);
+    ++rows;
+  }
+  return HPolytope(A.topRows(rows), b.head(rows));
+}
+
+int chamferAxis(int edge, int k) {
+  VOXROAD_ASSERT(edge >= 0 && edge < kEdges && (k == 0 || k == 1), "chamferAxis: no such edge");
+  return kFaceAxis[kEdgeFaces[edge][k]];
+}
+
+std::string shapeProblem(const RegionShape& shape, const VoxelBox& box) {
+  constexpr std::int32_t kMaxSlope = 1 << 20;
+  const int lo[3] = {box.lo.x, box.lo.y, box.lo.z};
+  const int hi[3] = {box.hi.x, box.hi.y, box.hi.z};
+  for (int e = 0; e < kEdges; ++e) {
+    const RegionShape::Chamfer& c = shape.chamfers[static_cast<std::size_t>(e)];
+    if (c.slope < 0 || c.slope > kMaxSlope) {
+      return detail::concat("chamfer ", e, " has slope ", c.slope, ", outside [0, ", kMaxSlope,
+                            "]");
+    }
+    if (c.steep > 1 || c.creator > 1) {
+      return detail::concat("chamfer ", e, " names a face other than 0 or 1");
+    }
+    if (c.slope == 0) {
+      if (!(c == RegionShape::Chamfer{})) {
+        return detail::concat("chamfer ", e, " has slope 0 but other fields set");
+      }
+      continue;
+    }
+    for (int k = 0; k < 2; ++k) {
+      const int axis = kFaceAxis[kEdgeFaces[e][k]];
+      if (c.anchor[static_cast<std::size_t>(k)] < lo[axis] ||
+          c.anchor[static_cast<std::size_t>(k)] > hi[axis]) {
+        return detail::concat("chamfer ", e, " has its anchor outside the region's box");
+      }
+    }
+  }
+  return {};
+}
 
 Region growRegion(const OccupancyGrid& grid, const Voxel& seed, const DecompositionOptions& options,
                   ConvexGridScratch& scratch, ExpansionStats* stats) {

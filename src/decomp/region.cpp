@@ -6,6 +6,13 @@
 
 namespace voxroad {
 
+int RegionShape::rows() const {
+  int n = 6;
+  for (const Chamfer& c : chamfers)
+    n += c.slope > 0 ? 1 : 0;
+  return n;
+}
+
 bool isPrism(const HPolytope& polytope) {
   for (int r = 0; r < polytope.rows(); ++r) {
     const bool horizontal = polytope.A()(r, 0) == 0.0 && polytope.A()(r, 1) == 0.0;

@@ -733,6 +733,18 @@ HPolytope::HPolytope(const Matrix& A, const Eigen::VectorXd& b) : A_(A), b_(b) {
   }
 }
 
+HPolytope HPolytope::fromUnitRows(const Matrix& A, const Eigen::VectorXd& b) {
+  VOXROAD_ASSERT(A.rows() == b.size(), "HPolytope::fromUnitRows: one offset per row");
+  for (int i = 0; i < A.rows(); ++i) {
+    VOXROAD_ASSERT(std::abs(A.row(i).norm() - 1.0) <= 1e-9,
+                   detail::concat("HPolytope::fromUnitRows: row ", i, " is not unit"));
+  }
+  HPolytope p;
+  p.A_ = A;
+  p.b_ = b;
+  return p;
+}
+
 HPolytope HPolytope::fromBox(const AlignedBox& box) {
   HPolytope p;
   p.A_.resize(6, 3);
@@ -777,12 +789,22 @@ ChebyshevBall HPolytope::chebyshevCentre() const {
 HPolytope HPolytope::removeRedundant(double tol) const {
   RedundancyPass pass(A_, b_, tol);
   pass.run();
+  std::vector<bool> keep(static_cast<std::size_t>(rows()));
+  for (int i = 0; i < rows(); ++i)
+    keep[static_cast<std::size_t>(i)] = pass.alive(i);
+  return selectRows(keep);
+}
+
+HPolytope HPolytope::selectRows(const std::vector<bool>& keep) const {
+  VOXROAD_ASSERT(keep.size() == static_cast<std::size_t>(rows()),
+                 "HPolytope::selectRows: one entry per row");
+  const auto kept = static_cast<int>(std::count(keep.begin(), keep.end(), true));
   HPolytope out;
-  out.A_.resize(pass.kept(), 3);
-  out.b_.resize(pass.kept());
+  out.A_.resize(kept, 3);
+  out.b_.resize(kept);
   int row = 0;
   for (int i = 0; i < rows(); ++i) {
-    if (!pass.alive(i)) continue;
+    if (!keep[static_cast<std::size_t>(i)]) continue;
     out.A_.row(row) = A_.row(i);
     out.b_[row] = b_[i];
     ++row;

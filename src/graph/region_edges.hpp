@@ -11,10 +11,11 @@ namespace voxroad {
 
 /// Adds to `edges` (sorted by (u, v), the edges among regions [0, first_new)) the confirmed
 /// edges of regions first_new.. (candidates from `index`, which covers all of `regions`),
-/// keeping the list sorted; stats counts the new candidates.
-void appendEdgesOf(const std::vector<Region>& regions, const VoxelRegionIndex& index,
-                   std::size_t first_new, const GraphOptions& options,
-                   std::vector<RegionEdgeRecord>& edges, GraphStats* stats = nullptr);
+/// keeping the list sorted; stats counts the new candidates. `frame` is the map's.
+void appendEdgesOf(const VoxelFrame& frame, const std::vector<Region>& regions,
+                   const VoxelRegionIndex& index, std::size_t first_new,
+                   const GraphOptions& options, std::vector<RegionEdgeRecord>& edges,
+                   GraphStats* stats = nullptr);
 
 /// The region graph with `region_count` vertices and these edges, added in their order.
 RegionGraph makeRegionGraph(std::size_t region_count, const std::vector<RegionEdgeRecord>& edges);

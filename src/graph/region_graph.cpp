@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "graph/region_edges.hpp"
+#include "graph/witness_lattice.hpp"
 #include "internal/disjoint_sets.hpp"
 #include "internal/huge_page_allocator.hpp"
 #include "internal/run_on_threads.hpp"
@@ -217,8 +218,12 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
 }
 
 /// The edge record of regions u < v with the witness ball of their intersection.
-RegionEdgeRecord edgeRecord(const std::vector<Region>& regions, std::uint32_t u, std::uint32_t v,
-                            const Witness& w) {
+/// The witness is moved onto the map's witness lattice when the overlap leaves room for it
+/// (src/graph/witness_lattice.hpp).
+RegionEdgeRecord edgeRecord(const VoxelFrame& frame, const std::vector<Region>& regions,
+                            std::uint32_t u, std::uint32_t v, const Witness& exact,
+                            double min_radius_m) {
+  const Witness w = latticeBall(frame, exact, min_radius_m).value_or(exact);
   RegionEdgeRecord e;
   e.u = u;
   e.v = v;
@@ -232,7 +237,7 @@ RegionEdgeRecord edgeRecord(const std::vector<Region>& regions, std::uint32_t u,
 // its own contiguous slice of the pairs; the slices' records are joined in slice order, so the
 // result does not depend on the thread count).
 std::vector<RegionEdgeRecord> confirmPairs(
-    const std::vector<Region>& regions,
+    const VoxelFrame& frame, const std::vector<Region>& regions,
     const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs,
     const GraphOptions& options) {
   auto confirm = [&](std::size_t begin, std::size_t end, std::vector<RegionEdgeRecord>& out) {
@@ -246,7 +251,7 @@ std::vector<RegionEdgeRecord> confirmPairs(
       VOXROAD_ASSERT(a.box.overlaps(b.box), "regions share a voxel but not their boxes");
       if (const std::optional<Witness> w =
               a.polytope.intersects(b.polytope, options.min_overlap_radius_m))
-        out.push_back(edgeRecord(regions, u, v, *w));
+        out.push_back(edgeRecord(frame, regions, u, v, *w, options.min_overlap_radius_m));
     }
   };
   const std::size_t threads =
@@ -412,7 +417,7 @@ std::vector<RegionEdgeRecord> confirmedEdges(const OccupancyGrid& grid,
   options.validate();
   const auto start = std::chrono::steady_clock::now();
   const auto pairs = candidatePairs(grid, regions);
-  std::vector<RegionEdgeRecord> edges = confirmPairs(regions, pairs, options);
+  std::vector<RegionEdgeRecord> edges = confirmPairs(grid.frame(), regions, pairs, options);
   if (stats) {
     stats->candidate_pairs = static_cast<std::int64_t>(pairs.size());
     stats->confirmed_edges = static_cast<std::int64_t>(edges.size());
@@ -422,9 +427,10 @@ std::vector<RegionEdgeRecord> confirmedEdges(const OccupancyGrid& grid,
   return edges;
 }
 
-void appendEdgesOf(const std::vector<Region>& regions, const VoxelRegionIndex& index,
-                   std::size_t first_new, const GraphOptions& options,
-                   std::vector<RegionEdgeRecord>& edges, GraphStats* stats) {
+void appendEdgesOf(const VoxelFrame& frame, const std::vector<Region>& regions,
+                   const VoxelRegionIndex& index, std::size_t first_new,
+                   const GraphOptions& options, std::vector<RegionEdgeRecord>& edges,
+                   GraphStats* stats) {
   options.validate();
   // Pairs (r, b), r < b, with b new, in increasing b and then in voxel order of b.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
@@ -439,7 +445,7 @@ void appendEdgesOf(const std::vector<Region>& regions, const VoxelRegionIndex& i
       }
     }
   }
-  std::vector<RegionEdgeRecord> added = confirmPairs(regions, pairs, options);
+  std::vector<RegionEdgeRecord> added = confirmPairs(frame, regions, pairs, options);
   if (stats) {
     stats->candidate_pairs += static_cast<std::int64_t>(pairs.size());
     stats->confirmed_edges += static_cast<std::int64_t>(added.size());

@@ -123,7 +123,8 @@ Region boxRegion(const OccupancyGrid& grid, std::size_t a, std::size_t b) {
               static_cast<std::uint32_t>(std::max(a, b))};
   r.box = VoxelBox{Voxel{std::min(va.x, vb.x), std::min(va.y, vb.y), std::min(va.z, vb.z)},
                    Voxel{std::max(va.x, vb.x), std::max(va.y, vb.y), std::max(va.z, vb.z)}};
-  r.polytope_raw = HPolytope::fromBox(worldBox(grid, r.box));
+  r.shape = RegionShape{};
+  r.polytope_raw = rawPolytopeOf(grid.frame(), r.box, *r.shape);
   r.polytope = r.polytope_raw;
   const AlignedBox wb = worldBox(grid, r.box);
   r.interior_point_m = 0.5 * (wb.lo + wb.hi);
@@ -385,7 +386,7 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
     for (Region& r : bridges)
       regions.push_back(std::move(r));
     index.append(regions, first_bridge);
-    appendEdgesOf(regions, index, first_bridge, options.graph, edges, &s.graph);
+    appendEdgesOf(grid.frame(), regions, index, first_bridge, options.graph, edges, &s.graph);
     components = connectedComponents(regions.size(), edges);
   }
   s.bridge_ms = msSince(t0);

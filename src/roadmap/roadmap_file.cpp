@@ -1,350 +1,783 @@
+// The roadmap file, version 5 (docs/roadmap-format.md): a checksummed header with a table of
+// sections, then the sections (occupancy, regions, edges, grid blocks), each checksummed and
+// deflated when that is smaller. Regions are stored as the integers they were made of.
 #include "voxroad/roadmap/roadmap_file.hpp"
 
+#include <zlib.h>
+
 #include <algorithm>
-#include <cmath>
-#include <cstring>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <limits>
+#include <optional>
 #include <utility>
+#include <vector>
 
+#include "graph/witness_lattice.hpp"
 #include "internal/atomic_file.hpp"
-#include "internal/huge_page_allocator.hpp"
-#include "voxroad/error.hpp"
-#include "voxroad/version.hpp"
+#include "roadmap/file_codec.hpp"
+#include "roadmap/roadmap_file_v4.hpp"
+#include "voxroad/decomp/convex_grid.hpp"
 
 namespace voxroad {
 
 namespace {
 
-constexpr char kMagic[8] = {'V', 'X', 'R', 'D', 'M', 'A', 'P', '\0'};
-/// Bytes of the fixed part of a region record (seed, box, interior point, radius, row counts,
-/// voxel count and voxel byte length), rows and voxel bytes excluded.
-constexpr std::size_t kRegionFixedBytes = 9 * 4 + 4 * 8 + 2 * 4 + 2 * 8;
-constexpr std::size_t kRowBytes = 4 * 8;
-constexpr std::size_t kEdgeBytes = 2 * 4 + 5 * 8;
+using file_codec::Bytes;
+using file_codec::Reader;
+using file_codec::Writer;
+
+enum class SectionKind : std::uint8_t { kOccupancy = 1, kRegions = 2, kEdges = 3, kGrids = 4 };
+enum class Encoding : std::uint8_t { kStored = 0, kDeflate = 1 };
+
+constexpr std::size_t kSectionEntryBytes = 40;
 constexpr std::size_t kChecksumBytes = 8;
-// Header flags (version 4): bit 0, the map is a 2D map (VoxelFrame::isPlanar).
-constexpr std::uint32_t kFlag2dMap = 1;
-/// A stored normal counts as unit when its length is within this of 1 (the writer stores
-/// normals normalised to rounding, ~1e-16).
-constexpr double kUnitNormalTolerance = 1e-9;
-/// Rows of a bounded polytope in 3D: at least 4.
-constexpr std::uint32_t kMinRows = 4;
+/// Deflate expands at most 1032 times (zlib's technical details); a decoded length above this
+/// bound is refused before anything is allocated for it.
+constexpr std::uint64_t kMaxInflateRatio = 1032;
+/// A grid block closes after this many regions or decoded bytes: a reader of one region's
+/// grid needs its block only.
+constexpr std::size_t kGridBlockRegions = 4096;
+constexpr std::size_t kGridBlockBytes = 256 * 1024;
+/// Fewest bytes of a region record, an edge record and a grid.
+constexpr std::size_t kMinRegionBytes = 13;
+constexpr std::size_t kMinEdgeBytes = 7;
+constexpr std::size_t kMinGridBytes = 2;
+/// Rows of a bounded polytope in 3D: at least 4; rows stored as numbers: at most this many.
+constexpr std::uint64_t kMinRows = 4;
+constexpr std::uint64_t kMaxRows = 4096;
+constexpr std::size_t kRowBytes = 32;
+// Grid kinds.
+constexpr std::uint8_t kGridRows = 0;
+constexpr std::uint8_t kGridList = 1;
+// Polytope kinds.
+constexpr std::uint8_t kFromShape = 0;
+constexpr std::uint8_t kAsRows = 1;
 
-std::uint64_t fnv1a64(const std::uint8_t* data, std::size_t size) {
-  std::uint64_t h = 14695981039346656037ULL;
-  for (std::size_t i = 0; i < size; ++i) {
-    h ^= data[i];
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
-
-/// Little-endian serialisation into a byte buffer.
-class Writer {
- public:
-  void u8(std::uint8_t v) { bytes_.push_back(v); }
-  void u32(std::uint32_t v) {
-    for (int i = 0; i < 4; ++i)
-      bytes_.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-  }
-  void i32(std::int32_t v) { u32(static_cast<std::uint32_t>(v)); }
-  void u64(std::uint64_t v) {
-    for (int i = 0; i < 8; ++i)
-      bytes_.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-  }
-  void f64(double v) {
-    std::uint64_t bits = 0;
-    std::memcpy(&bits, &v, sizeof bits);
-    u64(bits);
-  }
-  void vec3(const Vec3& v) {
-    for (int k = 0; k < 3; ++k)
-      f64(v[k]);
-  }
-  void voxel(const Voxel& v) {
-    i32(v.x);
-    i32(v.y);
-    i32(v.z);
-  }
-  void string(const std::string& s) {
-    VOXROAD_ASSERT(s.size() <= std::numeric_limits<std::uint32_t>::max(), "string too long");
-    u32(static_cast<std::uint32_t>(s.size()));
-    bytes_.insert(bytes_.end(), s.begin(), s.end());
-  }
-  void rows(const HPolytope& p) {
-    for (int i = 0; i < p.rows(); ++i) {
-      for (int k = 0; k < 3; ++k)
-        f64(p.A()(i, k));
-      f64(p.b()[i]);
-    }
-  }
-  /// Appends an unsigned LEB128 varint.
-  void varint(std::uint64_t v) {
-    while (v >= 0x80) {
-      bytes_.push_back(static_cast<std::uint8_t>(v | 0x80));
-      v >>= 7;
-    }
-    bytes_.push_back(static_cast<std::uint8_t>(v));
-  }
-  /// Starts a length-prefixed (u64) block: returns where its length goes (endBlock fills it).
-  std::size_t beginBlock() {
-    u64(0);
-    return bytes_.size();
-  }
-  void endBlock(std::size_t start) {
-    const std::uint64_t length = bytes_.size() - start;
-    for (int i = 0; i < 8; ++i)
-      bytes_[start - 8 + static_cast<std::size_t>(i)] =
-          static_cast<std::uint8_t>(length >> (8 * i));
-  }
-  /// Capacity for what is still to come (pages are only touched when written).
-  void reserveMore(std::size_t bytes) { bytes_.reserve(bytes_.size() + bytes); }
-  const HugePageVector<std::uint8_t>& bytes() const { return bytes_; }
-
- private:
-  HugePageVector<std::uint8_t> bytes_;
+struct Section {
+  SectionKind kind = SectionKind::kOccupancy;
+  Encoding encoding = Encoding::kStored;
+  std::uint32_t items = 0;
+  std::uint64_t offset = 0;
+  std::uint64_t stored = 0;
+  std::uint64_t decoded = 0;
+  std::uint64_t checksum = 0;
 };
 
-/// Bounds-checked little-endian reader; every failure throws InputError naming the file, the
-/// problem and the byte offset.
-class Reader {
- public:
-  Reader(const std::string& path, const HugePageVector<std::uint8_t>& bytes, std::size_t end)
-      : path_(path), bytes_(bytes), end_(end) {}
-
-  template <typename... Args>
-  [[noreturn]] void fail(const Args&... args) const {
-    throwInputError("roadmap file '", path_, "': ", args..., " (at byte offset ", pos_, ")");
+const char* sectionName(SectionKind kind) {
+  switch (kind) {
+    case SectionKind::kOccupancy:
+      return "occupancy";
+    case SectionKind::kRegions:
+      return "regions";
+    case SectionKind::kEdges:
+      return "edges";
+    case SectionKind::kGrids:
+      return "grids";
   }
-
-  std::size_t pos() const { return pos_; }
-  std::size_t remaining() const { return end_ - pos_; }
-
-  void need(std::size_t n, const char* what) const {
-    if (n > remaining()) {
-      fail("truncated: ", what, " needs ", n, " bytes but only ", remaining(),
-           " remain before the checksum");
-    }
-  }
-  std::uint8_t u8(const char* what) {
-    need(1, what);
-    return bytes_[pos_++];
-  }
-  std::uint32_t u32(const char* what) {
-    need(4, what);
-    std::uint32_t v = 0;
-    for (int i = 0; i < 4; ++i)
-      v |= static_cast<std::uint32_t>(bytes_[pos_++]) << (8 * i);
-    return v;
-  }
-  std::int32_t i32(const char* what) { return static_cast<std::int32_t>(u32(what)); }
-  std::uint64_t u64(const char* what) {
-    need(8, what);
-    std::uint64_t v = 0;
-    for (int i = 0; i < 8; ++i)
-      v |= static_cast<std::uint64_t>(bytes_[pos_++]) << (8 * i);
-    return v;
-  }
-  /// A finite double.
-  double f64(const char* what) {
-    const std::size_t at = pos_;
-    const std::uint64_t bits = u64(what);
-    double v = 0.0;
-    std::memcpy(&v, &bits, sizeof v);
-    if (!std::isfinite(v)) {
-      pos_ = at;
-      fail(what, " is not finite");
-    }
-    return v;
-  }
-  Vec3 vec3(const char* what) {
-    Vec3 v;
-    for (int k = 0; k < 3; ++k)
-      v[k] = f64(what);
-    return v;
-  }
-  Voxel voxel(const char* what) {
-    Voxel v;
-    v.x = i32(what);
-    v.y = i32(what);
-    v.z = i32(what);
-    return v;
-  }
-  std::string string(const char* what) {
-    const std::uint32_t n = u32(what);
-    need(n, what);
-    std::string s(reinterpret_cast<const char*>(bytes_.data() + pos_), n);
-    pos_ += n;
-    return s;
-  }
-  bool flag(const char* what) {
-    const std::uint8_t v = u8(what);
-    if (v > 1) {
-      --pos_;
-      fail(what, " must be 0 or 1, got ", static_cast<int>(v));
-    }
-    return v == 1;
-  }
-  /// An unsigned LEB128 varint that must end before `limit` and fit 64 bits.
-  std::uint64_t varint(std::size_t limit, const char* what) {
-    std::uint64_t v = 0;
-    for (int shift = 0; shift < 64; shift += 7) {
-      if (pos_ >= limit) fail("truncated varint in ", what);
-      const std::uint8_t byte = bytes_[pos_++];
-      const std::uint64_t part = byte & 0x7F;
-      if (shift == 63 && part > 1) fail("varint overflows 64 bits in ", what);
-      v |= part << shift;
-      if ((byte & 0x80) == 0) return v;
-    }
-    fail("varint longer than 10 bytes in ", what);
-  }
-  void skip(std::size_t n) { pos_ += n; }
-
- private:
-  const std::string& path_;
-  const HugePageVector<std::uint8_t>& bytes_;
-  std::size_t end_;
-  std::size_t pos_ = 0;
-};
-
-HPolytope readRows(Reader& in, std::uint32_t rows, const char* what) {
-  HPolytope::Matrix A(rows, 3);
-  Eigen::VectorXd b(rows);
-  for (std::uint32_t i = 0; i < rows; ++i) {
-    const std::size_t at = in.pos();
-    for (int k = 0; k < 3; ++k)
-      A(i, k) = in.f64(what);
-    b[i] = in.f64(what);
-    const double norm = A.row(i).norm();
-    if (std::abs(norm - 1.0) > kUnitNormalTolerance) {
-      in.fail(what, " row ", i, " (starting at byte ", at, ") has a normal of length ", norm,
-              ", expected a unit normal");
-    }
-  }
-  return HPolytope(A, b);
+  return "unknown";
 }
 
-bool voxelInside(const Voxel& v, const Vec3i& dims) {
-  return v.x >= 0 && v.y >= 0 && v.z >= 0 && v.x < dims.x() && v.y < dims.y() && v.z < dims.z();
+// ---------------------------------------------------------------------------------------------
+// Numbers on the map's lattices: a tag bit per value says whether it is stored as a lattice
+// step (a varint) or as an f64.
+
+/// The witness-lattice step of coordinate k of p when p's coordinate is exactly on it.
+std::optional<std::int64_t> latticeStepOf(const VoxelFrame& frame, int k, double p) {
+  const double steps = (p - frame.cornerM()[k]) / frame.resolutionM() * kWitnessStepsPerVoxel;
+  if (!(std::abs(steps) < 0x1p52)) return std::nullopt;
+  const std::int64_t q = latticeStep(frame, k, p);
+  if (latticeCoordinate(frame, k, q) != p || (p == 0.0 && std::signbit(p))) return std::nullopt;
+  return q;
 }
 
-// Reads region `id`; its convex grid (checked: sorted, in the map and the box, holding the seed)
-// goes to `voxels`, not to the region.
-Region readRegion(Reader& in, std::size_t id, const Vec3i& dims, std::size_t voxel_count,
-                  std::vector<std::uint32_t>& voxels) {
-  Region r;
-  r.seed = in.voxel("region seed");
-  if (!voxelInside(r.seed, dims)) {
-    in.fail("region ", id, " has its seed (", r.seed.x, ", ", r.seed.y, ", ", r.seed.z,
-            ") outside the map");
-  }
-  r.box.lo = in.voxel("region box");
-  r.box.hi = in.voxel("region box");
-  if (!voxelInside(r.box.lo, dims) || !voxelInside(r.box.hi, dims) || r.box.lo.x > r.box.hi.x ||
-      r.box.lo.y > r.box.hi.y || r.box.lo.z > r.box.hi.z) {
-    in.fail("region ", id, " has an empty box or a box outside the map");
-  }
-  r.interior_point_m = in.vec3("region interior point");
-  r.inscribed_radius_m = in.f64("region inscribed radius");
-  if (r.inscribed_radius_m < 0.0) {
-    in.fail("region ", id, " has a negative inscribed radius ", r.inscribed_radius_m);
-  }
-  const std::uint32_t raw_rows = in.u32("region raw row count");
-  const std::uint32_t rows = in.u32("region row count");
-  if (raw_rows < kMinRows || rows < kMinRows || rows > raw_rows) {
-    in.fail("region ", id, " has ", raw_rows, " raw and ", rows,
-            " irredundant rows; need 4 <= irredundant <= raw");
-  }
-  in.need((static_cast<std::size_t>(raw_rows) + rows) * kRowBytes, "region rows");
-  r.polytope_raw = readRows(in, raw_rows, "region raw polytope");
-  r.polytope = readRows(in, rows, "region polytope");
+std::optional<std::int64_t> radiusStepOf(const VoxelFrame& frame, double r) {
+  const double steps = r / frame.resolutionM() * kRadiusStepsPerVoxel;
+  if (!(steps >= 0.0 && steps < 0x1p52)) return std::nullopt;
+  const std::int64_t q = radiusStep(frame, r);
+  if (latticeRadius(frame, q) != r || (r == 0.0 && std::signbit(r))) return std::nullopt;
+  return q;
+}
 
-  const std::uint64_t count = in.u64("region voxel count");
-  const std::uint64_t bytes = in.u64("region voxel byte length");
-  if (bytes > in.remaining()) {
-    in.fail("truncated: region ", id, " voxels need ", bytes, " bytes but only ", in.remaining(),
-            " remain");
+/// A point and a radius: a tag byte (bit k: coordinate k is a lattice step from 256 lo_k; bit 3:
+/// the radius is a radius step), then the three coordinates and the radius.
+void writeBall(Writer& out, const VoxelFrame& frame, const Voxel& lo, const Vec3& p, double r) {
+  const int lo_k[3] = {lo.x, lo.y, lo.z};
+  std::optional<std::int64_t> q[3];
+  std::uint8_t tags = 0;
+  for (int k = 0; k < 3; ++k) {
+    q[k] = latticeStepOf(frame, k, p[k]);
+    if (q[k]) tags |= static_cast<std::uint8_t>(1 << k);
   }
-  // Every varint takes at least one byte, so the count is bounded before allocating.
-  if (count == 0 || count > bytes) {
-    in.fail("region ", id, " has ", count, " voxels in ", bytes, " bytes");
-  }
-  const std::size_t limit = in.pos() + static_cast<std::size_t>(bytes);
-  voxels.resize(static_cast<std::size_t>(count));
-  std::uint64_t value = 0;
-  // The voxel's coordinates, carried along with the deltas (a division only when a delta
-  // leaves the row).
-  const auto nx = static_cast<std::uint64_t>(dims.x());
-  const auto ny = static_cast<std::uint64_t>(dims.y());
-  std::uint64_t x = 0, y = 0, z = 0;
-  for (std::size_t i = 0; i < voxels.size(); ++i) {
-    const std::uint64_t delta = in.varint(limit, "region voxels");
-    if (i > 0 && delta == 0) in.fail("region ", id, " voxels are not strictly increasing");
-    if (delta >= voxel_count || value + delta >= voxel_count) {
-      in.fail("region ", id, " has a voxel index outside the map (", voxel_count, " voxels)");
+  const std::optional<std::int64_t> qr = radiusStepOf(frame, r);
+  if (qr) tags |= 8;
+  out.u8(tags);
+  for (int k = 0; k < 3; ++k) {
+    if (q[k]) {
+      out.svarint(*q[k] - static_cast<std::int64_t>(kWitnessStepsPerVoxel) * lo_k[k]);
+    } else {
+      out.f64(p[k]);
     }
-    value += delta;
-    voxels[i] = static_cast<std::uint32_t>(value);
-    x += delta;
-    if (x >= nx) {
-      y += x / nx;
-      x %= nx;
-      if (y >= ny) {
-        z += y / ny;
-        y %= ny;
+  }
+  if (qr) {
+    out.varint(static_cast<std::uint64_t>(*qr));
+  } else {
+    out.f64(r);
+  }
+}
+
+void readBall(Reader& in, const VoxelFrame& frame, const Voxel& lo, Vec3& p, double& r,
+              const char* what) {
+  const std::uint8_t tags = in.u8(what);
+  if (tags > 15) in.fail(what, " has tag bits ", static_cast<int>(tags), " (only bits 0-3 exist)");
+  const int lo_k[3] = {lo.x, lo.y, lo.z};
+  for (int k = 0; k < 3; ++k) {
+    if (tags & (1 << k)) {
+      const std::int64_t d = in.svarint(what);
+      if (std::abs(d) > (std::int64_t{1} << 50)) in.fail(what, " lattice step out of range");
+      p[k] = latticeCoordinate(frame, k,
+                               d + static_cast<std::int64_t>(kWitnessStepsPerVoxel) * lo_k[k]);
+    } else {
+      p[k] = in.f64(what);
+    }
+  }
+  if (tags & 8) {
+    r = latticeRadius(frame,
+                      static_cast<std::int64_t>(in.varintAtMost(std::uint64_t{1} << 50, what)));
+  } else {
+    r = in.f64(what);
+  }
+  if (r < 0.0) in.fail(what, " has a negative radius ", r);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Regions
+
+/// True if the polytopes have the same rows (values).
+bool sameRows(const HPolytope& a, const HPolytope& b) {
+  return a.rows() == b.rows() && a.A() == b.A() && a.b() == b.b();
+}
+
+/// Which rows of `raw` make `p`, in order; nullopt when p is not such a subset.
+std::optional<std::vector<bool>> subsetMask(const HPolytope& raw, const HPolytope& p) {
+  std::vector<bool> keep(static_cast<std::size_t>(raw.rows()), false);
+  int next = 0;
+  for (int i = 0; i < raw.rows() && next < p.rows(); ++i) {
+    if (raw.A().row(i) == p.A().row(next) && raw.b()[i] == p.b()[next]) {
+      keep[static_cast<std::size_t>(i)] = true;
+      ++next;
+    }
+  }
+  if (next != p.rows()) return std::nullopt;
+  return keep;
+}
+
+void writeRegion(Writer& out, const Region& r, const VoxelFrame& frame) {
+  const Voxel& lo = r.box.lo;
+  const Voxel& hi = r.box.hi;
+  out.varint(static_cast<std::uint64_t>(lo.x));
+  out.varint(static_cast<std::uint64_t>(lo.y));
+  out.varint(static_cast<std::uint64_t>(lo.z));
+  out.varint(static_cast<std::uint64_t>(hi.x - lo.x));
+  out.varint(static_cast<std::uint64_t>(hi.y - lo.y));
+  out.varint(static_cast<std::uint64_t>(hi.z - lo.z));
+  out.varint(static_cast<std::uint64_t>(r.seed.x - lo.x));
+  out.varint(static_cast<std::uint64_t>(r.seed.y - lo.y));
+  out.varint(static_cast<std::uint64_t>(r.seed.z - lo.z));
+  const bool from_shape = r.shape && shapeProblem(*r.shape, r.box).empty() &&
+                          sameRows(rawPolytopeOf(frame, r.box, *r.shape), r.polytope_raw);
+  if (from_shape) {
+    out.u8(kFromShape);
+    std::uint64_t mask = 0;
+    for (std::size_t e = 0; e < r.shape->chamfers.size(); ++e) {
+      if (r.shape->chamfers[e].slope > 0) mask |= std::uint64_t{1} << e;
+    }
+    out.varint(mask);
+    const int lo_k[3] = {lo.x, lo.y, lo.z};
+    for (std::size_t e = 0; e < r.shape->chamfers.size(); ++e) {
+      const RegionShape::Chamfer& c = r.shape->chamfers[e];
+      if (c.slope == 0) continue;
+      out.varint(static_cast<std::uint64_t>(c.slope));
+      out.u8(static_cast<std::uint8_t>(c.steep | (c.creator << 1)));
+      for (int k = 0; k < 2; ++k) {
+        const int axis = chamferAxis(static_cast<int>(e), k);
+        out.varint(static_cast<std::uint64_t>(c.anchor[static_cast<std::size_t>(k)] - lo_k[axis]));
       }
     }
-    if (!r.box.contains(Voxel{static_cast<int>(x), static_cast<int>(y), static_cast<int>(z)})) {
-      in.fail("region ", id, " has a voxel outside its box");
+  } else {
+    out.u8(kAsRows);
+    out.varint(static_cast<std::uint64_t>(r.polytope_raw.rows()));
+    out.rows(r.polytope_raw);
+  }
+  const std::optional<std::vector<bool>> mask = subsetMask(r.polytope_raw, r.polytope);
+  if (mask) {
+    out.u8(kFromShape);
+    for (std::size_t byte = 0; byte < (mask->size() + 7) / 8; ++byte) {
+      std::uint8_t bits = 0;
+      for (std::size_t i = 0; i < 8 && 8 * byte + i < mask->size(); ++i)
+        bits |= static_cast<std::uint8_t>((*mask)[8 * byte + i] ? 1 << i : 0);
+      out.u8(bits);
     }
+  } else {
+    out.u8(kAsRows);
+    out.varint(static_cast<std::uint64_t>(r.polytope.rows()));
+    out.rows(r.polytope);
   }
-  if (in.pos() != limit) in.fail("region ", id, " voxel bytes do not match their length");
-  const std::uint64_t seed_linear =
-      static_cast<std::uint64_t>(r.seed.x) +
-      static_cast<std::uint64_t>(dims.x()) *
-          (static_cast<std::uint64_t>(r.seed.y) + static_cast<std::uint64_t>(dims.y()) * r.seed.z);
-  if (!std::binary_search(voxels.begin(), voxels.end(), static_cast<std::uint32_t>(seed_linear))) {
-    in.fail("region ", id, " does not contain its seed voxel");
+  writeBall(out, frame, lo, r.interior_point_m, r.inscribed_radius_m);
+}
+
+Region readRegion(Reader& in, std::size_t id, const VoxelFrame& frame) {
+  Region r;
+  const Vec3i& dims = frame.dims();
+  std::int64_t lo[3], extent[3], seed[3];
+  for (int k = 0; k < 3; ++k)
+    lo[k] = static_cast<std::int64_t>(in.varintAtMost(dims[k] - 1, "region box"));
+  for (int k = 0; k < 3; ++k) {
+    extent[k] = static_cast<std::int64_t>(in.varintAtMost(dims[k] - 1 - lo[k], "region box"));
   }
+  for (int k = 0; k < 3; ++k)
+    seed[k] = static_cast<std::int64_t>(in.varintAtMost(extent[k], "region seed"));
+  r.box.lo = Voxel{static_cast<int>(lo[0]), static_cast<int>(lo[1]), static_cast<int>(lo[2])};
+  r.box.hi = Voxel{static_cast<int>(lo[0] + extent[0]), static_cast<int>(lo[1] + extent[1]),
+                   static_cast<int>(lo[2] + extent[2])};
+  r.seed = Voxel{static_cast<int>(lo[0] + seed[0]), static_cast<int>(lo[1] + seed[1]),
+                 static_cast<int>(lo[2] + seed[2])};
+  const std::uint8_t raw_kind = in.u8("region polytope kind");
+  if (raw_kind == kFromShape) {
+    RegionShape shape;
+    const std::uint64_t mask = in.varintAtMost((1 << shape.chamfers.size()) - 1, "chamfer mask");
+    for (std::size_t e = 0; e < shape.chamfers.size(); ++e) {
+      if (((mask >> e) & 1) == 0) continue;
+      RegionShape::Chamfer& c = shape.chamfers[e];
+      c.slope = static_cast<std::int32_t>(in.varintAtMost(1 << 20, "chamfer slope"));
+      if (c.slope == 0) in.fail("region ", id, " chamfer ", e, " has slope 0");
+      const std::uint8_t faces = in.u8("chamfer faces");
+      if (faces > 3) in.fail("region ", id, " chamfer ", e, " has face bits ", int{faces});
+      c.steep = faces & 1;
+      c.creator = faces >> 1;
+      for (int k = 0; k < 2; ++k) {
+        const int axis = chamferAxis(static_cast<int>(e), k);
+        c.anchor[static_cast<std::size_t>(k)] = static_cast<std::int32_t>(
+            lo[axis] + static_cast<std::int64_t>(in.varintAtMost(extent[axis], "chamfer anchor")));
+      }
+    }
+    const std::string problem = shapeProblem(shape, r.box);
+    if (!problem.empty()) in.fail("region ", id, ": ", problem);
+    r.polytope_raw = rawPolytopeOf(frame, r.box, shape);
+    r.shape = shape;
+  } else if (raw_kind == kAsRows) {
+    const std::uint64_t rows = in.varint("region raw row count");
+    if (rows < kMinRows || rows > kMaxRows) {
+      in.fail("region ", id, " has ", rows, " raw rows; need ", kMinRows, " to ", kMaxRows);
+    }
+    in.need(rows * kRowBytes, "region raw rows");
+    r.polytope_raw =
+        file_codec::readRows(in, static_cast<std::uint32_t>(rows), "region raw polytope");
+  } else {
+    in.fail("region ", id, " has polytope kind ", int{raw_kind}, " (0 or 1)");
+  }
+  const std::uint8_t kind = in.u8("region polytope kind");
+  if (kind == kFromShape) {
+    const auto raw_rows = static_cast<std::size_t>(r.polytope_raw.rows());
+    std::vector<bool> keep(raw_rows, false);
+    for (std::size_t byte = 0; byte < (raw_rows + 7) / 8; ++byte) {
+      const std::uint8_t bits = in.u8("region row mask");
+      for (std::size_t i = 0; i < 8; ++i) {
+        if (((bits >> i) & 1) == 0) continue;
+        if (8 * byte + i >= raw_rows) in.fail("region ", id, " row mask names a row past the last");
+        keep[8 * byte + i] = true;
+      }
+    }
+    if (static_cast<std::uint64_t>(std::count(keep.begin(), keep.end(), true)) < kMinRows) {
+      in.fail("region ", id, " keeps fewer than ", kMinRows, " rows");
+    }
+    r.polytope = r.polytope_raw.selectRows(keep);
+  } else if (kind == kAsRows) {
+    const std::uint64_t rows = in.varint("region row count");
+    if (rows < kMinRows || rows > kMaxRows) {
+      in.fail("region ", id, " has ", rows, " rows; need ", kMinRows, " to ", kMaxRows);
+    }
+    in.need(rows * kRowBytes, "region rows");
+    r.polytope = file_codec::readRows(in, static_cast<std::uint32_t>(rows), "region polytope");
+  } else {
+    in.fail("region ", id, " has row kind ", int{kind}, " (0 or 1)");
+  }
+  readBall(in, frame, r.box.lo, r.interior_point_m, r.inscribed_radius_m, "region interior ball");
   return r;
 }
 
-HugePageVector<std::uint8_t> readFile(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throwInputError("roadmap file '", path, "': is a folder, not a roadmap file");
+// ---------------------------------------------------------------------------------------------
+// Grids: per region, the x interval of every (y, z) row of its box, or the voxel list.
+
+void writeGrid(Writer& out, const Region& r, const VoxelFrame& frame) {
+  const VoxelBox& box = r.box;
+  const std::int64_t nx = box.hi.x - box.lo.x + 1;
+  const std::int64_t ny = box.hi.y - box.lo.y + 1;
+  const std::int64_t nz = box.hi.z - box.lo.z + 1;
+  const auto rows = static_cast<std::size_t>(ny * nz);
+  // Per row: first and last x (relative), and the voxel count.
+  std::vector<std::int64_t> first(rows, nx), last(rows, -1), count(rows, 0);
+  const auto dims_x = static_cast<std::uint64_t>(frame.dims().x());
+  const auto dims_y = static_cast<std::uint64_t>(frame.dims().y());
+  for (const std::uint32_t v : r.voxels) {
+    const auto x = static_cast<std::int64_t>(v % dims_x) - box.lo.x;
+    const auto y = static_cast<std::int64_t>((v / dims_x) % dims_y) - box.lo.y;
+    const auto z = static_cast<std::int64_t>(v / (dims_x * dims_y)) - box.lo.z;
+    const auto row = static_cast<std::size_t>(y + ny * z);
+    first[row] = std::min(first[row], x);
+    last[row] = std::max(last[row], x);
+    ++count[row];
   }
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throwInputError("roadmap file '", path, "': cannot open for reading");
-  // One read of the whole file when its size is known (a regular file); byte by byte when it
-  // cannot seek (a pipe).
-  HugePageVector<std::uint8_t> bytes;
-  std::streamoff size = -1;
-  if (file.seekg(0, std::ios::end)) size = file.tellg();
-  if (size >= 0 && file.seekg(0, std::ios::beg)) {
-    bytes.resize(static_cast<std::size_t>(size));
-    file.read(reinterpret_cast<char*>(bytes.data()), size);
-    if (file.gcount() != size) throwInputError("roadmap file '", path, "': read error");
+  bool intervals = true;
+  for (std::size_t row = 0; row < rows && intervals; ++row)
+    intervals = count[row] == 0 || count[row] == last[row] - first[row] + 1;
+  if (!intervals) {
+    out.u8(kGridList);
+    out.varint(r.voxels.size());
+    std::uint32_t previous = 0;
+    for (const std::uint32_t v : r.voxels) {
+      out.varint(v - previous);
+      previous = v;
+    }
+    return;
+  }
+  out.u8(kGridRows);
+  // Row (a, b): a voxels missing at the low end, b at the high end; an empty row is (nx, 0).
+  // Each is stored as its difference to the row one z below, else one y below.
+  std::vector<std::int64_t> a(rows), b(rows);
+  for (std::size_t row = 0; row < rows; ++row) {
+    a[row] = count[row] == 0 ? nx : first[row];
+    b[row] = count[row] == 0 ? 0 : nx - 1 - last[row];
+    const auto rowSigned = static_cast<std::int64_t>(row);
+    const std::size_t below = rowSigned >= ny ? row - static_cast<std::size_t>(ny) : row - 1;
+    const bool has_below = rowSigned >= ny || rowSigned % ny != 0;
+    out.svarint(a[row] - (has_below ? a[below] : 0));
+    out.svarint(b[row] - (has_below ? b[below] : 0));
+  }
+}
+
+/// Reads region `id`'s grid into `voxels` (sorted), checking that it lies in the box, is free
+/// and holds the seed.
+void readGrid(Reader& in, std::size_t id, const Region& r, const VoxelFrame& frame,
+              const std::vector<std::uint64_t>& occupancy, std::vector<std::uint32_t>& voxels) {
+  voxels.clear();
+  const VoxelBox& box = r.box;
+  const std::size_t voxel_count = frame.voxelCount();
+  const std::uint8_t kind = in.u8("grid kind");
+  if (kind == kGridList) {
+    const std::uint64_t count = in.varint("grid voxel count");
+    if (count == 0 || count > in.remaining()) {
+      in.fail("region ", id, " has ", count, " grid voxels in ", in.remaining(), " bytes");
+    }
+    voxels.resize(static_cast<std::size_t>(count));
+    std::uint64_t value = 0;
+    for (std::size_t i = 0; i < voxels.size(); ++i) {
+      const std::uint64_t delta = in.varint("grid voxels");
+      if (i > 0 && delta == 0) in.fail("region ", id, " grid voxels are not strictly increasing");
+      if (delta >= voxel_count || value + delta >= voxel_count) {
+        in.fail("region ", id, " has a grid voxel outside the map");
+      }
+      value += delta;
+      voxels[i] = static_cast<std::uint32_t>(value);
+      const Voxel v{static_cast<int>(value % frame.dims().x()),
+                    static_cast<int>((value / frame.dims().x()) % frame.dims().y()),
+                    static_cast<int>(
+                        value / (static_cast<std::uint64_t>(frame.dims().x()) * frame.dims().y()))};
+      if (!box.contains(v)) in.fail("region ", id, " has a grid voxel outside its box");
+    }
+  } else if (kind == kGridRows) {
+    const std::int64_t nx = box.hi.x - box.lo.x + 1;
+    const std::int64_t ny = box.hi.y - box.lo.y + 1;
+    const std::int64_t nz = box.hi.z - box.lo.z + 1;
+    const auto rows = static_cast<std::size_t>(ny * nz);
+    in.need(2 * rows, "grid rows");
+    std::vector<std::int64_t> a(rows), b(rows);
+    for (std::size_t row = 0; row < rows; ++row) {
+      const auto rowSigned = static_cast<std::int64_t>(row);
+      const std::size_t below = rowSigned >= ny ? row - static_cast<std::size_t>(ny) : row - 1;
+      const bool has_below = rowSigned >= ny || rowSigned % ny != 0;
+      const std::int64_t da = in.svarint("grid row");
+      const std::int64_t db = in.svarint("grid row");
+      if (std::abs(da) > nx || std::abs(db) > nx)
+        in.fail("region ", id, " has a grid row outside its box");
+      a[row] = da + (has_below ? a[below] : 0);
+      b[row] = db + (has_below ? b[below] : 0);
+      const bool empty = a[row] == nx && b[row] == 0;
+      if (!empty && (a[row] < 0 || b[row] < 0 || a[row] + b[row] >= nx)) {
+        in.fail("region ", id, " has a grid row outside its box");
+      }
+      if (empty) continue;
+      const Voxel start{box.lo.x + static_cast<int>(a[row]),
+                        box.lo.y + static_cast<int>(rowSigned % ny),
+                        box.lo.z + static_cast<int>(rowSigned / ny)};
+      const std::size_t begin = frame.linearIndex(start);
+      const std::size_t end = begin + static_cast<std::size_t>(nx - a[row] - b[row]);
+      for (std::size_t v = begin; v < end; ++v)
+        voxels.push_back(static_cast<std::uint32_t>(v));
+    }
+    if (voxels.empty()) in.fail("region ", id, " has an empty grid");
+    // Rows are in (z, y) order, so the voxels come out sorted.
   } else {
-    file.clear();
-    bytes.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+    in.fail("region ", id, " has grid kind ", int{kind}, " (0 or 1)");
   }
-  if (file.bad()) throwInputError("roadmap file '", path, "': read error");
-  return bytes;
+  for (const std::uint32_t v : voxels) {
+    if ((occupancy[v / 64] >> (v % 64)) & 1U)
+      in.fail("region ", id, " contains occupied voxel ", v);
+  }
+  if (!std::binary_search(voxels.begin(), voxels.end(),
+                          static_cast<std::uint32_t>(frame.linearIndex(r.seed)))) {
+    in.fail("region ", id, " does not contain its seed voxel");
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Edges: endpoints as differences, witness balls on the lattice.
+
+void writeEdges(Writer& out, const std::vector<RegionEdgeRecord>& edges,
+                const std::vector<Region>& regions, const VoxelFrame& frame) {
+  std::uint32_t prev_u = 0, prev_v = 0;
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const RegionEdgeRecord& e = edges[i];
+    out.varint(e.u - prev_u);
+    out.varint(i > 0 && e.u == prev_u ? e.v - prev_v : e.v - e.u);
+    writeBall(out, frame, regions[e.u].box.lo, e.edge.witness_m, e.edge.overlap_radius_m);
+    prev_u = e.u;
+    prev_v = e.v;
+  }
+}
+
+std::vector<RegionEdgeRecord> readEdges(Reader& in, std::size_t count,
+                                        const std::vector<Region>& regions,
+                                        const VoxelFrame& frame) {
+  std::vector<RegionEdgeRecord> edges(count);
+  const std::uint64_t n = regions.size();
+  std::uint64_t u = 0, v = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint64_t du = in.varintAtMost(n, "edge endpoint");
+    const std::uint64_t dv = in.varintAtMost(n, "edge endpoint");
+    if (du == 0 && i > 0) {
+      v += dv;
+    } else {
+      u += du;
+      v = u + dv;
+    }
+    if (dv == 0 || u >= n || v >= n) {
+      in.fail("edge ", i, " has endpoints (", u, ", ", v, "); need u < v < region count ", n);
+    }
+    RegionEdgeRecord& e = edges[i];
+    e.u = static_cast<std::uint32_t>(u);
+    e.v = static_cast<std::uint32_t>(v);
+    readBall(in, frame, regions[e.u].box.lo, e.edge.witness_m, e.edge.overlap_radius_m,
+             "edge witness");
+    e.edge.length_m = (regions[e.u].interior_point_m - regions[e.v].interior_point_m).norm();
+  }
+  return edges;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sections
+
+Bytes deflateBytes(const Bytes& raw) {
+  uLongf size = compressBound(static_cast<uLong>(raw.size()));
+  Bytes out(static_cast<std::size_t>(size));
+  const int status = compress2(out.data(), &size, raw.data(), static_cast<uLong>(raw.size()), 6);
+  VOXROAD_ASSERT(status == Z_OK, "deflate failed");
+  out.resize(static_cast<std::size_t>(size));
+  return out;
+}
+
+class SectionWriter {
+ public:
+  void add(SectionKind kind, std::size_t items, const Bytes& raw) {
+    Section s;
+    s.kind = kind;
+    VOXROAD_ASSERT(items <= UINT32_MAX, "too many items in a section");
+    s.items = static_cast<std::uint32_t>(items);
+    s.decoded = raw.size();
+    Bytes packed = deflateBytes(raw);
+    if (packed.size() < raw.size()) {
+      s.encoding = Encoding::kDeflate;
+      bodies_.push_back(std::move(packed));
+    } else {
+      bodies_.push_back(raw);
+    }
+    s.stored = bodies_.back().size();
+    s.checksum = file_codec::fnv1a64(bodies_.back().data(), bodies_.back().size());
+    sections_.push_back(s);
+  }
+
+  /// The header, the table and the sections.
+  Bytes finish(const Roadmap& roadmap) {
+    Writer out;
+    file_codec::writeHeader(out, roadmap, kRoadmapFormatVersion);
+    out.u32(static_cast<std::uint32_t>(sections_.size()));
+    std::uint64_t offset = out.size() + kSectionEntryBytes * sections_.size() + kChecksumBytes;
+    std::uint64_t total = offset;
+    for (Section& s : sections_) {
+      s.offset = offset;
+      offset += s.stored;
+      total += s.stored;
+      out.u8(static_cast<std::uint8_t>(s.kind));
+      out.u8(static_cast<std::uint8_t>(s.encoding));
+      out.u16(0);
+      out.u32(s.items);
+      out.u64(s.offset);
+      out.u64(s.stored);
+      out.u64(s.decoded);
+      out.u64(s.checksum);
+    }
+    out.u64(file_codec::fnv1a64(out.bytes().data(), out.size()));
+    out.reserveMore(static_cast<std::size_t>(total - out.size()));
+    for (const Bytes& body : bodies_)
+      out.append(body.data(), body.size());
+    return std::move(out.bytes());
+  }
+
+ private:
+  std::vector<Section> sections_;
+  std::vector<Bytes> bodies_;
+};
+
+/// A roadmap file opened for reading ranges of it; a stream that cannot seek (a pipe) is read
+/// whole at once.
+class FileSource {
+ public:
+  explicit FileSource(const std::string& path) : path_(path), file_(path, std::ios::binary) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) {
+      throwInputError("roadmap file '", path, "': is a folder, not a roadmap file");
+    }
+    if (!file_) throwInputError("roadmap file '", path, "': cannot open for reading");
+    std::streamoff size = -1;
+    if (file_.seekg(0, std::ios::end)) size = file_.tellg();
+    if (size >= 0 && file_.seekg(0, std::ios::beg)) {
+      size_ = static_cast<std::uint64_t>(size);
+    } else {
+      file_.clear();
+      Bytes all;
+      all.assign(std::istreambuf_iterator<char>(file_), std::istreambuf_iterator<char>());
+      if (file_.bad()) throwInputError("roadmap file '", path, "': read error");
+      size_ = all.size();
+      all_ = std::move(all);
+    }
+  }
+
+  std::uint64_t size() const { return size_; }
+
+  /// Bytes [offset, offset + n), which the caller checked lie in the file.
+  Bytes read(std::uint64_t offset, std::uint64_t n) {
+    VOXROAD_ASSERT(offset <= size_ && n <= size_ - offset, "read past the end of the file");
+    if (all_) {
+      return Bytes(all_->begin() + static_cast<std::ptrdiff_t>(offset),
+                   all_->begin() + static_cast<std::ptrdiff_t>(offset + n));
+    }
+    Bytes out(static_cast<std::size_t>(n));
+    file_.seekg(static_cast<std::streamoff>(offset));
+    file_.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(n));
+    if (!file_ || static_cast<std::uint64_t>(file_.gcount()) != n) {
+      throwInputError("roadmap file '", path_, "': read error");
+    }
+    return out;
+  }
+
+  /// The whole file.
+  Bytes readAll() { return all_ ? std::move(*all_) : read(0, size_); }
+
+  /// The file's first `n` bytes, or an error saying it is too short for the header.
+  Bytes readPrefix(std::uint64_t n) {
+    if (size_ < n) {
+      throwInputError("roadmap file '", path_, "': truncated: ", size_,
+                      " bytes, too short for the header");
+    }
+    return read(0, n);
+  }
+
+ private:
+  const std::string& path_;
+  std::ifstream file_;
+  std::uint64_t size_ = 0;
+  std::optional<Bytes> all_;
+};
+
+/// The bytes of a version-5 header, up to and including its checksum.
+Bytes readHeaderBytes(FileSource& src) {
+  std::uint64_t at = file_codec::kHeaderFixedBytes;
+  Bytes head = src.readPrefix(at);
+  const auto u32At = [&](std::uint64_t offset) {
+    const Bytes b = src.readPrefix(offset + 4);
+    std::uint32_t v = 0;
+    for (int i = 0; i < 4; ++i)
+      v |= static_cast<std::uint32_t>(b[static_cast<std::size_t>(offset) + i]) << (8 * i);
+    return v;
+  };
+  for (int s = 0; s < 3; ++s)
+    at += 4 + static_cast<std::uint64_t>(u32At(at));
+  at += file_codec::kHeaderTailBytes;
+  const std::uint64_t sections = u32At(at);
+  at += 4 + kSectionEntryBytes * sections + kChecksumBytes;
+  return src.readPrefix(at);
+}
+
+std::vector<Section> readSectionTable(Reader& in, std::uint64_t file_size,
+                                      std::uint64_t header_size) {
+  const std::uint32_t count = in.u32("section count");
+  std::vector<Section> sections(count);
+  std::uint64_t offset = header_size;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    Section& s = sections[i];
+    const std::uint8_t kind = in.u8("section kind");
+    const SectionKind expected = i < 3 ? static_cast<SectionKind>(i + 1) : SectionKind::kGrids;
+    if (kind != static_cast<std::uint8_t>(expected)) {
+      in.fail("section ", i, " has kind ", int{kind}, ", expected ", static_cast<int>(expected),
+              " (", sectionName(expected), ")");
+    }
+    s.kind = expected;
+    const std::uint8_t encoding = in.u8("section encoding");
+    if (encoding > 1) in.fail("section ", i, " has encoding ", int{encoding}, " (0 or 1)");
+    s.encoding = static_cast<Encoding>(encoding);
+    if (in.u16("reserved section bytes") != 0) in.fail("reserved section bytes must be 0");
+    s.items = in.u32("section item count");
+    s.offset = in.u64("section offset");
+    s.stored = in.u64("section length");
+    s.decoded = in.u64("section decoded length");
+    s.checksum = in.u64("section checksum");
+    if (s.offset != offset) {
+      in.fail("section ", i, " (", sectionName(s.kind), ") starts at ", s.offset, ", expected ",
+              offset, " (sections follow each other)");
+    }
+    if (s.stored > file_size - offset) {
+      in.fail("truncated: section ", i, " (", sectionName(s.kind), ") needs ", s.stored,
+              " bytes but the file has ", file_size - offset, " after its start");
+    }
+    if (s.encoding == Encoding::kStored ? s.decoded != s.stored
+                                        : s.decoded > kMaxInflateRatio * s.stored + 64) {
+      in.fail("section ", i, " (", sectionName(s.kind), ") claims ", s.decoded,
+              " decoded bytes from ", s.stored);
+    }
+    offset += s.stored;
+  }
+  if (count < 3) in.fail("the file has ", count, " sections, at least 3 are needed");
+  if (offset != file_size) {
+    in.fail(file_size - offset, " unexpected bytes after the last section");
+  }
+  return sections;
+}
+
+/// A section's bytes as stored, checksummed.
+Bytes storedBytes(FileSource& src, const std::string& path, const Section& s) {
+  Bytes stored = src.read(s.offset, s.stored);
+  if (file_codec::fnv1a64(stored.data(), stored.size()) != s.checksum) {
+    throwInputError("roadmap file '", path, "': checksum mismatch in the ", sectionName(s.kind),
+                    " section at byte offset ", s.offset, " (file corrupted)");
+  }
+  return stored;
+}
+
+/// A section's bytes, checksummed and decoded.
+Bytes sectionBytes(FileSource& src, const std::string& path, const Section& s) {
+  Bytes stored = storedBytes(src, path, s);
+  if (s.encoding == Encoding::kStored) return stored;
+  Bytes decoded(static_cast<std::size_t>(s.decoded));
+  uLongf size = static_cast<uLongf>(s.decoded);
+  const int status =
+      uncompress(decoded.data(), &size, stored.data(), static_cast<uLong>(stored.size()));
+  if (status != Z_OK || size != s.decoded) {
+    throwInputError("roadmap file '", path, "': the ", sectionName(s.kind),
+                    " section at byte offset ", s.offset, " does not inflate to its ", s.decoded,
+                    " bytes (zlib status ", status, ")");
+  }
+  return decoded;
+}
+
+Roadmap loadVersion5(const std::string& path, FileSource& src, const RoadmapLoadOptions& options) {
+  const Bytes header = readHeaderBytes(src);
+  Reader in(path, header.data(), header.size() - kChecksumBytes);
+  in.skip(file_codec::kPrefixBytes);
+  RoadmapContent rm;
+  file_codec::readHeader(in, kRoadmapFormatVersion, rm);
+  const std::vector<Section> sections = readSectionTable(in, src.size(), header.size());
+  if (in.remaining() != 0) in.fail(in.remaining(), " unexpected bytes before the header checksum");
+  std::uint64_t stored = 0;
+  for (int i = 0; i < 8; ++i)
+    stored |= static_cast<std::uint64_t>(header[header.size() - kChecksumBytes + i]) << (8 * i);
+  if (stored != file_codec::fnv1a64(header.data(), header.size() - kChecksumBytes)) {
+    throwInputError("roadmap file '", path, "': checksum mismatch in the header (file corrupted)");
+  }
+  const VoxelFrame& frame = rm.map.frame;
+
+  {
+    const Section& s = sections[0];
+    const Bytes bytes = sectionBytes(src, path, s);
+    Reader occupancy(path, bytes.data(), bytes.size(), 0, "occupancy");
+    if (s.items != 0) occupancy.fail("the occupancy section has item count ", s.items, ", not 0");
+    file_codec::readOccupancyRuns(occupancy, bytes.size(), rm);
+  }
+  {
+    const Section& s = sections[1];
+    const Bytes bytes = sectionBytes(src, path, s);
+    Reader regions(path, bytes.data(), bytes.size(), 0, "regions");
+    if (s.items > bytes.size() / kMinRegionBytes) {
+      regions.fail("region count ", s.items, " does not fit the section's ", bytes.size(),
+                   " bytes");
+    }
+    rm.regions.reserve(s.items);
+    for (std::size_t id = 0; id < s.items; ++id)
+      rm.regions.push_back(readRegion(regions, id, frame));
+    if (regions.remaining() != 0) regions.fail(regions.remaining(), " bytes after the last region");
+  }
+  {
+    const Section& s = sections[2];
+    const Bytes bytes = sectionBytes(src, path, s);
+    Reader edges(path, bytes.data(), bytes.size(), 0, "edges");
+    if (s.items > bytes.size() / kMinEdgeBytes) {
+      edges.fail("edge count ", s.items, " does not fit the section's ", bytes.size(), " bytes");
+    }
+    rm.edges = readEdges(edges, s.items, rm.regions, frame);
+    if (edges.remaining() != 0) edges.fail(edges.remaining(), " bytes after the last edge");
+  }
+  std::size_t next = 0;
+  std::vector<std::uint32_t> voxels;
+  for (std::size_t i = 3; i < sections.size(); ++i) {
+    const Section& s = sections[i];
+    if (s.items == 0 || s.items > rm.regions.size() - next) {
+      throwInputError("roadmap file '", path, "': grid block ", i - 3, " holds ", s.items,
+                      " grids; ", rm.regions.size() - next, " regions are left");
+    }
+    if (!options.keep_voxels) {
+      // Not decoded, but checked: a corrupt file is an error in both ways of loading.
+      (void)storedBytes(src, path, s);
+      next += s.items;
+      continue;
+    }
+    const Bytes bytes = sectionBytes(src, path, s);
+    Reader grids(path, bytes.data(), bytes.size(), 0, "grids");
+    if (s.items > bytes.size() / kMinGridBytes) {
+      grids.fail("grid count ", s.items, " does not fit the section's ", bytes.size(), " bytes");
+    }
+    for (std::size_t k = 0; k < s.items; ++k, ++next) {
+      readGrid(grids, next, rm.regions[next], frame, rm.occupancy_bits, voxels);
+      rm.regions[next].voxels = voxels;
+    }
+    if (grids.remaining() != 0) grids.fail(grids.remaining(), " bytes after the last grid");
+  }
+  if (next != rm.regions.size()) {
+    throwInputError("roadmap file '", path, "': the grid blocks hold ", next, " grids for ",
+                    rm.regions.size(), " regions");
+  }
+  try {
+    return Roadmap(std::move(rm));
+  } catch (const InputError& e) {
+    throwInputError("roadmap file '", path, "': ", e.what());
+  }
 }
 
 }  // namespace
 
 void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
-  const MapInfo& m = roadmap.map();
-  const std::size_t voxel_count = m.frame.voxelCount();
-  VOXROAD_ASSERT(roadmap.occupancyBits().size() == (voxel_count + 63) / 64,
+  const VoxelFrame& frame = roadmap.frame();
+  VOXROAD_ASSERT(roadmap.occupancyBits().size() == (frame.voxelCount() + 63) / 64,
                  "occupancy bits do not match the map size");
-  VOXROAD_ASSERT(boost::num_vertices(roadmap.graph()) == roadmap.regions().size(),
-                 "graph and regions disagree");
   if (!roadmap.hasGrids()) {
     throwInputError("roadmap file '", path,
                     "': the roadmap was loaded without its grids (RoadmapLoadOptions::keep_voxels "
@@ -355,343 +788,62 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
       throwInputError("roadmap file '", path, "': region ", id, " has no grid voxels");
     }
   }
-  Writer out;
-  for (char c : kMagic)
-    out.u8(static_cast<std::uint8_t>(c));
-  out.u32(kRoadmapFormatVersion);
-  out.u32(m.frame.isPlanar() ? kFlag2dMap : 0);
-  for (int k = 0; k < 3; ++k)
-    out.i32(m.frame.dims()[k]);
-  out.f64(m.frame.resolutionM());
-  out.vec3(m.frame.cornerM());
-  out.f64(m.robot.radius_m);
-  out.string(m.source);
-  out.string(toString(m.unknown_policy));
-  out.string(std::string("voxroad ") + kVersion);
-
-  // Robot body (version 3).
-  out.u8(static_cast<std::uint8_t>(m.robot.shape));
-  out.u8(0);
-  out.u8(0);
-  out.u8(0);
-  out.vec3(m.robot.half_extents_m);
-  out.f64(m.robot.height_m);
-
-  const DecompositionOptions& d = roadmap.decomposition();
-  out.u8(d.mode == ExpansionMode::kLegacy ? 0 : 1);
-  out.u8(d.remove_redundant ? 1 : 0);
-  out.u8(d.compute_interior_point ? 1 : 0);
-  out.u8(0);
-  out.i32(d.max_expansions);
-
-  // Cover options (version 2): all zero when not recorded.
-  const std::optional<CoverOptions>& c = roadmap.cover();
-  VOXROAD_ASSERT(!c || (c->decomposition.mode == d.mode &&
-                        c->decomposition.max_expansions == d.max_expansions),
-                 "the cover options' decomposition differs from the roadmap's");
-  out.u8(c ? 1 : 0);
-  out.u8(c && c->seeding == SeedingStrategy::kScanOrder ? 1 : 0);
-  out.u8(c ? static_cast<std::uint8_t>((c->prune_redundant ? 1 : 0) |
-                                       (c->legacy_candidates ? 2 : 0) | (c->centre_repair ? 4 : 0))
-           : 0);
-  out.u8(0);
-  out.i32(c ? c->legacy_max_expansions : 0);
-  out.i32(c ? c->centre_repair_expansions : 0);
-  out.f64(c ? c->centre_coverage_goal : 0.0);
-
-  // Occupancy: run lengths alternating free / occupied, starting with free.
-  out.u64(voxel_count);
-  const std::size_t occupancy = out.beginBlock();
-  bool occupied = false;
-  std::uint64_t run = 0;
-  for (std::size_t i = 0; i < voxel_count; ++i) {
-    if (roadmap.isOccupied(i) != occupied) {
-      out.varint(run);
-      occupied = !occupied;
-      run = 0;
-    }
-    ++run;
+  SectionWriter sections;
+  {
+    Writer out;
+    file_codec::writeOccupancyRuns(out, roadmap);
+    sections.add(SectionKind::kOccupancy, 0, out.bytes());
   }
-  out.varint(run);
-  out.endBlock(occupancy);
-
-  // At most 5 bytes per voxel delta, fixed fields and rows per region, 48 bytes per edge.
-  std::size_t upper = 16 + kEdgeBytes * boost::num_edges(roadmap.graph());
+  {
+    Writer out;
+    for (const Region& r : roadmap.regions())
+      writeRegion(out, r, frame);
+    sections.add(SectionKind::kRegions, roadmap.regionCount(), out.bytes());
+  }
+  {
+    Writer out;
+    const std::vector<RegionEdgeRecord> edges = roadmap.edges();
+    writeEdges(out, edges, roadmap.regions(), frame);
+    sections.add(SectionKind::kEdges, edges.size(), out.bytes());
+  }
+  Writer block;
+  std::size_t in_block = 0;
   for (const Region& r : roadmap.regions()) {
-    upper += kRegionFixedBytes + 64 + 5 * r.voxels.size() +
-             kRowBytes * static_cast<std::size_t>(r.polytope_raw.rows() + r.polytope.rows());
-  }
-  out.reserveMore(upper);
-
-  out.u64(roadmap.regions().size());
-  for (const Region& r : roadmap.regions()) {
-    out.voxel(r.seed);
-    out.voxel(r.box.lo);
-    out.voxel(r.box.hi);
-    out.vec3(r.interior_point_m);
-    out.f64(r.inscribed_radius_m);
-    out.u32(static_cast<std::uint32_t>(r.polytope_raw.rows()));
-    out.u32(static_cast<std::uint32_t>(r.polytope.rows()));
-    out.rows(r.polytope_raw);
-    out.rows(r.polytope);
-    out.u64(r.voxels.size());
-    const std::size_t voxels = out.beginBlock();
-    std::uint32_t previous = 0;
-    for (std::size_t i = 0; i < r.voxels.size(); ++i) {
-      VOXROAD_ASSERT(i == 0 || r.voxels[i] > previous, "region voxels not strictly sorted");
-      out.varint(r.voxels[i] - previous);
-      previous = r.voxels[i];
+    writeGrid(block, r, frame);
+    if (++in_block == kGridBlockRegions || block.size() >= kGridBlockBytes) {
+      sections.add(SectionKind::kGrids, in_block, block.bytes());
+      block = Writer();
+      in_block = 0;
     }
-    out.endBlock(voxels);
   }
-
-  // Edges sorted by (u, v) with u < v, so the file does not depend on Boost's edge order.
-  std::vector<std::pair<std::pair<std::uint32_t, std::uint32_t>, const RegionEdge*>> edges;
-  for (auto [it, end] = boost::edges(roadmap.graph()); it != end; ++it) {
-    auto u = static_cast<std::uint32_t>(boost::source(*it, roadmap.graph()));
-    auto v = static_cast<std::uint32_t>(boost::target(*it, roadmap.graph()));
-    if (u > v) std::swap(u, v);
-    edges.push_back({{u, v}, &roadmap.graph()[*it]});
-  }
-  std::sort(edges.begin(), edges.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
-  out.u64(edges.size());
-  for (const auto& [uv, e] : edges) {
-    out.u32(uv.first);
-    out.u32(uv.second);
-    out.vec3(e->witness_m);
-    out.f64(e->overlap_radius_m);
-    out.f64(e->length_m);
-  }
-  out.u64(fnv1a64(out.bytes().data(), out.bytes().size()));
-  const HugePageVector<std::uint8_t>& bytes = out.bytes();
-
+  if (in_block > 0) sections.add(SectionKind::kGrids, in_block, block.bytes());
+  const Bytes bytes = sections.finish(roadmap);
   detail::writeFileAtomically(path, "roadmap file", bytes.data(), bytes.size());
 }
 
 Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out,
                     const RoadmapLoadOptions& options) {
-  const HugePageVector<std::uint8_t> bytes = readFile(path);
-  constexpr std::size_t kPrefix = sizeof kMagic + 4;
-  if (bytes.size() < kPrefix || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
-    if (bytes.size() >= sizeof kMagic && std::memcmp(bytes.data(), kMagic, sizeof kMagic) == 0) {
-      throwInputError("roadmap file '", path, "': truncated: ", bytes.size(),
-                      " bytes, too short for the header");
-    }
+  FileSource src(path);
+  const std::uint64_t size = src.size();
+  if (size < sizeof file_codec::kMagic ||
+      std::memcmp(src.read(0, sizeof file_codec::kMagic).data(), file_codec::kMagic,
+                  sizeof file_codec::kMagic) != 0) {
     throwInputError("roadmap file '", path,
                     "': wrong magic, not a voxroad roadmap (expected \"VXRDMAP\\0\")");
   }
-  if (bytes.size() < kPrefix + kChecksumBytes) {
-    throwInputError("roadmap file '", path, "': truncated: ", bytes.size(),
-                    " bytes, too short for the header");
-  }
-  Reader in(path, bytes, bytes.size() - kChecksumBytes);
-  in.skip(sizeof kMagic);
-  const std::uint32_t version = in.u32("version");
+  const Bytes prefix = src.readPrefix(file_codec::kPrefixBytes);
+  std::uint32_t version = 0;
+  for (int i = 0; i < 4; ++i)
+    version |= static_cast<std::uint32_t>(prefix[sizeof file_codec::kMagic + i]) << (8 * i);
   if (version > kRoadmapFormatVersion) {
     throwInputError("roadmap file '", path, "': newer version ", version,
                     ", this build reads up to ", kRoadmapFormatVersion);
   }
   if (version == 0) throwInputError("roadmap file '", path, "': invalid version 0");
-  const std::uint32_t flags = in.u32("flags");
-  if (version < 4 && flags != 0) in.fail("reserved flags must be 0");
-  if ((flags & ~kFlag2dMap) != 0) in.fail("unknown flags ", flags, " (bit 0, a 2D map, is known)");
-
-  RoadmapContent rm;
-  MapInfo& m = rm.map;
-  Vec3i dims;
-  for (int k = 0; k < 3; ++k) {
-    dims[k] = in.i32("map dims");
-    if (dims[k] <= 0) in.fail("map dimension ", k, " must be positive, got ", dims[k]);
-  }
-  const std::uint64_t voxel_count = static_cast<std::uint64_t>(dims.x()) *
-                                    static_cast<std::uint64_t>(dims.y()) *
-                                    static_cast<std::uint64_t>(dims.z());
-  if (voxel_count > std::numeric_limits<std::uint32_t>::max()) {
-    in.fail("map has ", voxel_count, " voxels, more than 32-bit voxel indices allow");
-  }
-  const double resolution_m = in.f64("resolution_m");
-  if (!(resolution_m > 0.0)) in.fail("resolution_m must be positive, got ", resolution_m);
-  const Vec3 corner_m = in.vec3("corner_m");
-  try {
-    m.frame = VoxelFrame(dims, resolution_m, corner_m, "map frame");
-    if ((flags & kFlag2dMap) != 0) m.frame = m.frame.asPlanar();
-  } catch (const InputError& e) {
-    in.fail(e.what());
-  }
-  const double radius_m = in.f64("robot radius_m");
-  if (radius_m < 0.0) in.fail("robot radius_m must be >= 0, got ", radius_m);
-  m.source = in.string("source string");
-  const std::string unknown = in.string("unknown policy string");
-  if (unknown != "occupied" && unknown != "free") {
-    in.fail("unknown policy must be 'occupied' or 'free', got '", unknown, "'");
-  }
-  m.unknown_policy = parseUnknownPolicy(unknown);
-  if (version >= 3) {
-    rm.writer = in.string("writer string");
-    const std::uint8_t shape = in.u8("robot shape");
-    if (shape > static_cast<std::uint8_t>(RobotShape::kCylinder)) {
-      in.fail("robot shape must be 0 to 3, got ", static_cast<int>(shape));
-    }
-    for (int k = 0; k < 3; ++k) {
-      if (in.u8("reserved robot byte") != 0) in.fail("reserved robot bytes must be 0");
-    }
-    m.robot.shape = static_cast<RobotShape>(shape);
-    m.robot.radius_m = radius_m;
-    m.robot.half_extents_m = in.vec3("robot half_extents_m");
-    m.robot.height_m = in.f64("robot height_m");
-    try {
-      m.robot.validate();
-    } catch (const InputError& e) {
-      in.fail("invalid robot body: ", e.what());
-    }
-  } else {
-    // Versions 1-2 record a sphere radius, applied by voxel centre distance.
-    m.robot = RobotBody::sphere(radius_m);
-    m.robot_clearance_exact = radius_m == 0.0;
-  }
-
-  DecompositionOptions& d = rm.decomposition;
-  const std::uint8_t mode = in.u8("expansion mode");
-  if (mode > 1) in.fail("expansion mode must be 0 or 1, got ", static_cast<int>(mode));
-  d.mode = mode == 0 ? ExpansionMode::kLegacy : ExpansionMode::kShapeAware;
-  d.remove_redundant = in.flag("remove_redundant");
-  d.compute_interior_point = in.flag("compute_interior_point");
-  if (in.u8("reserved options byte") != 0) in.fail("reserved options byte must be 0");
-  d.max_expansions = in.i32("max_expansions");
-  try {
-    d.validate();
-  } catch (const InputError& e) {
-    in.fail("invalid decomposition options: ", e.what());
-  }
-
-  if (version >= 2) {
-    const bool recorded = in.flag("cover options flag");
-    CoverOptions c;
-    c.decomposition = d;
-    const std::uint8_t seeding = in.u8("seeding");
-    if (seeding > 1 || (!recorded && seeding != 0)) {
-      in.fail("seeding must be ", recorded ? "0 or 1" : "0 (options not recorded)", ", got ",
-              static_cast<int>(seeding));
-    }
-    const std::uint8_t flags = in.u8("cover flags");
-    if (flags > 7 || (!recorded && flags != 0)) {
-      in.fail("cover flags must be ", recorded ? "below 8" : "0 (options not recorded)", ", got ",
-              static_cast<int>(flags));
-    }
-    if (in.u8("reserved cover byte") != 0) in.fail("reserved cover byte must be 0");
-    c.legacy_max_expansions = in.i32("legacy_max_expansions");
-    c.centre_repair_expansions = in.i32("centre_repair_expansions");
-    c.centre_coverage_goal = in.f64("centre_coverage_goal");
-    if (!recorded) {
-      if (c.legacy_max_expansions != 0 || c.centre_repair_expansions != 0 ||
-          c.centre_coverage_goal != 0.0) {
-        in.fail(
-            "cover options not recorded but legacy_max_expansions, "
-            "centre_repair_expansions or centre_coverage_goal is not 0");
-      }
-    } else {
-      c.seeding = seeding == 0 ? SeedingStrategy::kMaxClearance : SeedingStrategy::kScanOrder;
-      c.prune_redundant = (flags & 1) != 0;
-      c.legacy_candidates = (flags & 2) != 0;
-      c.centre_repair = (flags & 4) != 0;
-      try {
-        c.validate();
-      } catch (const InputError& e) {
-        in.fail("invalid cover options: ", e.what());
-      }
-      rm.cover = c;
-    }
-  }
-
-  if (in.u64("occupancy voxel count") != voxel_count) {
-    in.fail("occupancy voxel count does not match the map dims (", voxel_count, " voxels)");
-  }
-  const std::uint64_t rle_bytes = in.u64("occupancy byte length");
-  if (rle_bytes > in.remaining()) {
-    in.fail("truncated: occupancy needs ", rle_bytes, " bytes but only ", in.remaining(),
-            " remain");
-  }
-  const std::size_t rle_end = in.pos() + static_cast<std::size_t>(rle_bytes);
-  rm.occupancy_bits.assign(static_cast<std::size_t>((voxel_count + 63) / 64), 0);
-  std::uint64_t filled = 0;
-  bool occupied = false;
-  bool first = true;
-  while (filled < voxel_count) {
-    const std::uint64_t run = in.varint(rle_end, "occupancy runs");
-    if (run > voxel_count - filled) in.fail("occupancy runs exceed the map size");
-    if (run == 0 && !first) in.fail("occupancy has an empty run after the first");
-    if (occupied) {
-      for (std::uint64_t i = filled; i < filled + run; ++i) {
-        rm.occupancy_bits[static_cast<std::size_t>(i / 64)] |= std::uint64_t{1} << (i % 64);
-      }
-    }
-    filled += run;
-    occupied = !occupied;
-    first = false;
-  }
-  if (in.pos() != rle_end) in.fail("occupancy runs do not fill their byte length exactly");
-
-  const std::uint64_t region_count = in.u64("region count");
-  if (region_count > in.remaining() / kRegionFixedBytes) {
-    in.fail("region count ", region_count, " does not fit the remaining ", in.remaining(),
-            " bytes");
-  }
-  rm.regions.reserve(static_cast<std::size_t>(region_count));
-  std::vector<std::uint32_t> voxels;
-  for (std::size_t id = 0; id < region_count; ++id) {
-    rm.regions.push_back(readRegion(in, id, dims, static_cast<std::size_t>(voxel_count), voxels));
-    for (std::uint32_t v : voxels) {
-      if ((rm.occupancy_bits[v / 64] >> (v % 64)) & 1U)
-        in.fail("region ", id, " contains occupied voxel ", v);
-    }
-    if (options.keep_voxels) rm.regions.back().voxels.swap(voxels);
-  }
-
-  const std::uint64_t edge_count = in.u64("edge count");
-  if (edge_count > in.remaining() / kEdgeBytes) {
-    in.fail("edge count ", edge_count, " does not fit the remaining ", in.remaining(), " bytes");
-  }
-  std::vector<RegionEdgeRecord> edges;
-  edges.reserve(static_cast<std::size_t>(edge_count));
-  std::pair<std::uint32_t, std::uint32_t> previous{0, 0};
-  for (std::uint64_t i = 0; i < edge_count; ++i) {
-    const std::uint32_t u = in.u32("edge endpoint");
-    const std::uint32_t v = in.u32("edge endpoint");
-    if (u >= v || v >= region_count) {
-      in.fail("edge ", i, " has endpoints (", u, ", ", v, "); need u < v < region count ",
-              region_count);
-    }
-    if (i > 0 && !(previous < std::make_pair(u, v))) {
-      in.fail("edge ", i, " is out of order or a duplicate");
-    }
-    previous = {u, v};
-    RegionEdge e;
-    e.witness_m = in.vec3("edge witness");
-    e.overlap_radius_m = in.f64("edge overlap radius");
-    e.length_m = in.f64("edge length");
-    if (e.overlap_radius_m < 0.0 || e.length_m < 0.0) {
-      in.fail("edge ", i, " has a negative radius or length");
-    }
-    edges.push_back({u, v, e});
-  }
-  if (in.remaining() != 0) {
-    in.fail(in.remaining(), " unexpected bytes before the checksum");
-  }
-  std::uint64_t stored = 0;
-  for (int i = 0; i < 8; ++i) {
-    stored |= static_cast<std::uint64_t>(bytes[bytes.size() - kChecksumBytes + i]) << (8 * i);
-  }
-  if (stored != fnv1a64(bytes.data(), bytes.size() - kChecksumBytes)) {
-    throwInputError("roadmap file '", path, "': checksum mismatch (file corrupted)");
-  }
-  rm.edges = std::move(edges);
+  Roadmap roadmap = version < 5 ? file_v4::decode(path, src.readAll(), version, options)
+                                : loadVersion5(path, src, options);
   if (version_out) *version_out = version;
-  try {
-    return Roadmap(std::move(rm));
-  } catch (const InputError& e) {
-    throwInputError("roadmap file '", path, "': ", e.what());
-  }
+  return roadmap;
 }
 
 }  // namespace voxroad

@@ -309,7 +309,7 @@ TEST_P(RegionGraphTest, EdgeListFunctionsAgreeWithTheGraph) {
     if (e.v < first_new) edges.push_back(e);
   }
   GraphStats stats;
-  appendEdgesOf(regions_, index, first_new, GraphOptions{}, edges, &stats);
+  appendEdgesOf(grid_.frame(), regions_, index, first_new, GraphOptions{}, edges, &stats);
   ASSERT_EQ(edges.size(), all.size());
   const auto new_edges = std::count_if(all.begin(), all.end(),
                                        [&](const RegionEdgeRecord& e) { return e.v >= first_new; });

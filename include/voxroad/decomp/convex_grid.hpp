@@ -29,6 +29,22 @@ enum class ExpansionMode {
 ExpansionMode parseExpansionMode(const std::string& name);
 const char* toString(ExpansionMode mode);
 
+/// The raw polytope of a region with box `box` and shape `shape` on a map of `frame`: one row
+/// per chamfer in edge order, then the six faces of the box in face order, in metres with unit
+/// normals. This is how the expansion makes Region::polytope_raw, so the result is the same bit
+/// for bit.
+HPolytope rawPolytopeOf(const VoxelFrame& frame, const VoxelBox& box, const RegionShape& shape);
+
+/// The axis (0 = x, 1 = y, 2 = z) of face `k` (0 or 1) of box edge `edge` (0 to 11), in the
+/// order RegionShape::Chamfer::anchor lists them.
+int chamferAxis(int edge, int k);
+
+/// Checks a shape read from a file against the region's box: slopes in [0, 2^20], the face
+/// indices 0 or 1, each chamfer's anchor inside the box along both of its axes (the anchor is a
+/// voxel of the convex grid).
+/// @return the first problem, or an empty string.
+std::string shapeProblem(const RegionShape& shape, const VoxelBox& box);
+
 /// Options of one expansion. Defaults are the seed paper's settings.
 struct DecompositionOptions {
   ExpansionMode mode = ExpansionMode::kShapeAware;  ///< rule set

@@ -55,6 +55,9 @@ class HPolytope {
   /// The polytope of an axis-aligned box (6 rows: +x, -x, +y, -y, +z, -z). An inverted box
   /// (lo > hi on some axis) gives an empty polytope.
   static HPolytope fromBox(const AlignedBox& box);
+  /// Rows that are unit already (as stored by a roadmap file), kept bit for bit: no
+  /// normalisation. Asserts that every normal's length is within 1e-9 of 1.
+  static HPolytope fromUnitRows(const Matrix& A, const Eigen::VectorXd& b);
 
   const Matrix& A() const { return A_; }
   const Eigen::VectorXd& b() const { return b_; }
@@ -86,6 +89,9 @@ class HPolytope {
   /// verdict (a dominating parallel row, the box of the axis-aligned rows, a witness point found
   /// by a line search); only the rest need the LP itself.
   HPolytope removeRedundant(double tol = kGeometryTolerance) const;
+
+  /// The rows whose `keep` entry is true (one entry per row), in order, copied bit for bit.
+  HPolytope selectRows(const std::vector<bool>& keep) const;
 
   /// Vertices of the (bounded) polytope, deduplicated to tol (no two returned vertices are
   /// closer than tol), sorted lexicographically by (x, y, z). Empty for an empty polytope.

@@ -12,8 +12,9 @@ namespace voxroad {
 
 /// Version written by saveRoadmap and the newest one loadRoadmap reads (it reads every older
 /// one too; version 1 has no cover options, versions 1-2 record only a sphere radius, versions
-/// 1-3 have no 2D maps).
-inline constexpr std::uint32_t kRoadmapFormatVersion = 4;
+/// 1-3 have no 2D maps, versions 1-4 store every row as numbers and every grid as a voxel list
+/// in one checksummed block).
+inline constexpr std::uint32_t kRoadmapFormatVersion = 5;
 
 /// Writes `roadmap` to `path` (overwriting it).
 /// @throws InputError naming the path if the file cannot be written, if the roadmap was loaded
