@@ -212,9 +212,7 @@ std::vector<int> queryRegions(const Roadmap& rm, const Vec3& p, const std::strin
   const std::size_t voxel = queryVoxel(rm, p, what);
   std::vector<int> ids = rm.locate(p);
   if (!ids.empty()) return ids;
-  for (std::uint32_t r : rm.index().regionsAt(voxel))
-    ids.push_back(static_cast<int>(r));
-  return ids;
+  return rm.regionsHolding(voxel);
 }
 
 // A roadmap for the queries that need only the polytopes, the graph and the occupancy: the
@@ -417,23 +415,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
   reachable->add_option("roadmap", reach->path, "Roadmap file (.vrm)")->required();
   reachable->add_option("--from", reach->p, kPointHelp)->expected(2, 3)->required();
   reachable->add_option("--to", reach->to, kPointHelp)->expected(2, 3);
-  reachable->callback([reach]() {
-    // Without the grids, unless a query point lies in no polytope: then its region comes from
-    // the grids that hold its voxel (about 0.3 % of the free voxels on the forest maps), and the
-    // file is read a second time, with them.
-    const Roadmap lean = loadWithoutGrids(reach->path);
-    const auto inNoPolytope = [&lean](const std::vector<double>& v, const std::string& what) {
-      const Vec3 p = pointOf(lean, v, what);
-      queryVoxel(lean, p, what);
-      return lean.locate(p).empty();
-    };
-    if (inNoPolytope(reach->p, "--from") ||
-        (!reach->to.empty() && inNoPolytope(reach->to, "--to"))) {
-      printReachable(loadRoadmap(reach->path), *reach);
-    } else {
-      printReachable(lean, *reach);
-    }
-  });
+  reachable->callback([reach]() { printReachable(loadForQueries(reach->path), *reach); });
 
   struct CoverBenchArgs {
     std::vector<std::string> maps;

@@ -1,4 +1,5 @@
-// Query points of the commands that read a roadmap: X Y Z, or X Y on a 2D roadmap.
+// Query points of the commands that read a roadmap (X Y Z, or X Y on a 2D roadmap), and how
+// those commands load it.
 #pragma once
 
 #include <cstdio>
@@ -7,8 +8,21 @@
 
 #include "voxroad/error.hpp"
 #include "voxroad/roadmap/roadmap.hpp"
+#include "voxroad/roadmap/roadmap_file.hpp"
 
 namespace voxroad::cli {
+
+/// A roadmap for queries (`plan`, `reachable`): without its grids, which a query decodes from
+/// the file's grid blocks when it needs one (Roadmap::regionsHolding); a file of version 4 or
+/// older has no such blocks and is loaded with its grids.
+inline Roadmap loadForQueries(const std::string& path) {
+  RoadmapLoadOptions lean;
+  lean.keep_voxels = false;
+  std::uint32_t version = 0;
+  Roadmap rm = loadRoadmap(path, &version, lean);
+  if (rm.canFindGrids()) return rm;
+  return loadRoadmap(path);
+}
 
 /// What the point options say in --help.
 inline constexpr const char* kPointHelp = "X Y Z (m); X Y on a 2D roadmap";

@@ -7,9 +7,59 @@
 
 namespace voxroad {
 
+RegionBoxIndex::RegionBoxIndex(const VoxelFrame& frame, const std::vector<Region>& regions) {
+  for (int k = 0; k < 3; ++k)
+    cells_[k] = ((frame.dims()[k] - 1) >> kCellShift) + 1;
+  const auto cellOf = [&](int x, int y, int z) {
+    return static_cast<std::size_t>(x) +
+           static_cast<std::size_t>(cells_.x()) *
+               (static_cast<std::size_t>(y) + static_cast<std::size_t>(cells_.y()) * z);
+  };
+  const auto forCells = [&](const Region& r, const auto& visit) {
+    VOXROAD_ASSERT(frame.inside(r.box.lo) && frame.inside(r.box.hi), "region box outside the map");
+    for (int z = r.box.lo.z >> kCellShift; z <= r.box.hi.z >> kCellShift; ++z) {
+      for (int y = r.box.lo.y >> kCellShift; y <= r.box.hi.y >> kCellShift; ++y) {
+        for (int x = r.box.lo.x >> kCellShift; x <= r.box.hi.x >> kCellShift; ++x)
+          visit(cellOf(x, y, z));
+      }
+    }
+  };
+  const std::size_t cell_count = cellOf(0, 0, cells_.z());
+  offsets_.assign(cell_count + 1, 0);
+  for (const Region& r : regions)
+    forCells(r, [&](std::size_t c) { ++offsets_[c + 1]; });
+  for (std::size_t c = 0; c < cell_count; ++c)
+    offsets_[c + 1] += offsets_[c];
+  ids_.resize(offsets_.back());
+  std::vector<std::uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
+  for (std::size_t id = 0; id < regions.size(); ++id)
+    forCells(regions[id], [&](std::size_t c) { ids_[fill[c]++] = static_cast<std::uint32_t>(id); });
+}
+
+std::vector<int> RegionBoxIndex::overlapping(const VoxelBox& box,
+                                             const std::vector<Region>& regions) const {
+  std::vector<int> found;
+  for (int z = box.lo.z >> kCellShift; z <= box.hi.z >> kCellShift; ++z) {
+    for (int y = box.lo.y >> kCellShift; y <= box.hi.y >> kCellShift; ++y) {
+      for (int x = box.lo.x >> kCellShift; x <= box.hi.x >> kCellShift; ++x) {
+        const std::size_t c =
+            static_cast<std::size_t>(x) +
+            static_cast<std::size_t>(cells_.x()) *
+                (static_cast<std::size_t>(y) + static_cast<std::size_t>(cells_.y()) * z);
+        for (std::uint32_t i = offsets_[c]; i < offsets_[c + 1]; ++i) {
+          if (regions[ids_[i]].box.overlaps(box)) found.push_back(static_cast<int>(ids_[i]));
+        }
+      }
+    }
+  }
+  std::sort(found.begin(), found.end());
+  found.erase(std::unique(found.begin(), found.end()), found.end());
+  return found;
+}
+
 RegionLocator::RegionLocator(const VoxelFrame& frame, const std::vector<Region>& regions,
-                             const VoxelRegionIndex* index)
-    : frame_(frame), regions_(regions), index_(index) {
+                             const VoxelRegionIndex* index, const RegionBoxIndex* boxes)
+    : frame_(frame), regions_(regions), index_(index), boxes_(boxes) {
   VOXROAD_ASSERT(frame.voxelCount() > 0, "locator on an empty map");
   VOXROAD_ASSERT(index == nullptr || index->gridVoxels() == frame.voxelCount(),
                  "index built for a different map");
@@ -35,6 +85,7 @@ std::vector<int> RegionLocator::candidates(const Vec3& p_world, double tol) cons
   if (!near) return found;
   if (index_ == nullptr) {
     // A region's grid lies in its box: the regions whose box meets `near`, in id order.
+    if (boxes_ != nullptr) return boxes_->overlapping(*near, regions_);
     for (std::size_t r = 0; r < regions_.size(); ++r) {
       if (regions_[r].box.overlaps(*near)) found.push_back(static_cast<int>(r));
     }

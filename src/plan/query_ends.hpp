@@ -29,9 +29,8 @@ Vec3 entryPoint(const HPolytope& poly, const Vec3& p, const Vec3& c);
 /// to every region of its voxel's convex grids whose boundary (or interior point) it sees by a
 /// free straight segment; kStartNotCovered / kGoalNotCovered when there is none.
 template <class Locate>
-QueryEnd locateQueryEnd(const Roadmap& roadmap, const SegmentChecker& checker,
-                        const RegionLocator& locator, const Locate& locate, const Vec3& p,
-                        bool is_start) {
+QueryEnd locateQueryEnd(const Roadmap& roadmap, const SegmentChecker& checker, const Locate& locate,
+                        const Vec3& p, bool is_start) {
   QueryEnd end;
   const std::optional<std::size_t> voxel = roadmap.frame().linearAt(p);
   if (!voxel) {
@@ -47,12 +46,12 @@ QueryEnd locateQueryEnd(const Roadmap& roadmap, const SegmentChecker& checker,
     end.points.assign(end.regions.size(), p);
     return end;
   }
-  for (const std::uint32_t r : locator.regionsAt(*voxel)) {
-    const Region& region = roadmap.regions()[r];
+  for (const int r : roadmap.regionsHolding(*voxel)) {
+    const Region& region = roadmap.regions()[static_cast<std::size_t>(r)];
     for (const Vec3& c :
          {entryPoint(region.polytope, p, region.interior_point_m), region.interior_point_m}) {
       if (checker.segmentIsFree(p, c)) {
-        end.regions.push_back(static_cast<int>(r));
+        end.regions.push_back(r);
         end.points.push_back(c);
         break;
       }

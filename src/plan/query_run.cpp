@@ -37,9 +37,9 @@ QueryRun::QueryRun(QueryEngine& engine, const Roadmap& roadmap, const SegmentChe
 
 PlanResult QueryRun::run() {
   const auto locateIn = [&](const Vec3& p) { return engine_.locate(p, tol_); };
-  s_ = locateQueryEnd(roadmap_, checker_, engine_.locator, locateIn, start_, true);
+  s_ = locateQueryEnd(roadmap_, checker_, locateIn, start_, true);
   if (s_.status == PlanStatus::kSolved)
-    g_ = locateQueryEnd(roadmap_, checker_, engine_.locator, locateIn, goal_, false);
+    g_ = locateQueryEnd(roadmap_, checker_, locateIn, goal_, false);
   result_.locate_ms = msSince(t0_);
   if (s_.status != PlanStatus::kSolved) return fail(s_.status, toString(s_.status));
   if (g_.status != PlanStatus::kSolved) return fail(g_.status, toString(g_.status));

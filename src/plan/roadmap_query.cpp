@@ -62,10 +62,11 @@ namespace {
 
 // The roadmap, checked before any member is built from it.
 const Roadmap& queryableRoadmap(const Roadmap& roadmap) {
-  if (!roadmap.hasGrids()) {
+  if (!roadmap.canFindGrids()) {
     throwInputError(
-        "roadmap query: the roadmap was loaded without its grids "
-        "(RoadmapLoadOptions::keep_voxels = false); queries need them");
+        "roadmap query: the roadmap has no grids and keeps no grid blocks of a file (it was made "
+        "without them, or loaded without them from a file of version 4 or older); queries need "
+        "them");
   }
   return roadmap;
 }

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "graph/region_edges.hpp"
+#include "roadmap/lazy_grids.hpp"
 
 namespace voxroad {
 
@@ -71,6 +72,7 @@ void Roadmap::adopt(RoadmapContent& content) {
   decomposition_ = content.decomposition;
   cover_ = content.cover;
   has_grids_ = n == 0 || with_grids == n;
+  if (!has_grids_) box_index_ = RegionBoxIndex(map_.frame, content.regions);
   // Filled in place: Boost's adjacency_list has no move constructor.
   graph_ = std::make_unique<RegionGraph>();
   assignRegionGraph(n, content.edges, *graph_);
@@ -86,6 +88,8 @@ Roadmap::Roadmap(const Roadmap& other)
       regions_(other.regions_),
       graph_(std::make_unique<RegionGraph>(*other.graph_)),
       index_(other.index_),
+      box_index_(other.box_index_),
+      lazy_grids_(other.lazy_grids_),
       components_(other.components_),
       has_grids_(other.has_grids_),
       writer_(other.writer_) {}
@@ -96,6 +100,26 @@ Roadmap& Roadmap::operator=(const Roadmap& other) {
 }
 
 Roadmap::~Roadmap() = default;
+
+std::vector<int> Roadmap::regionsHolding(std::size_t linear) const {
+  VOXROAD_ASSERT(linear < map_.frame.voxelCount(), "voxel index outside the map");
+  std::vector<int> ids;
+  if (has_grids_) {
+    for (const std::uint32_t r : index_.regionsAt(linear))
+      ids.push_back(static_cast<int>(r));
+    return ids;
+  }
+  if (!lazy_grids_) {
+    throwInputError("Roadmap: its regions have no grids, so no region holds a voxel's grid");
+  }
+  const Voxel v = map_.frame.voxelOfIndex(linear);
+  for (const int r : box_index_.overlapping(VoxelBox{v, v}, regions_)) {
+    const std::vector<std::uint32_t> grid = lazy_grids_->grid(*this, static_cast<std::size_t>(r));
+    if (std::binary_search(grid.begin(), grid.end(), static_cast<std::uint32_t>(linear)))
+      ids.push_back(r);
+  }
+  return ids;
+}
 
 OccupancyGrid Roadmap::occupancyGrid() const {
   OccupancyGrid grid(map_.frame);

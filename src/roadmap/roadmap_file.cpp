@@ -17,6 +17,8 @@
 #include "graph/witness_lattice.hpp"
 #include "internal/atomic_file.hpp"
 #include "roadmap/file_codec.hpp"
+#include "roadmap/lazy_grids.hpp"
+#include "roadmap/roadmap_access.hpp"
 #include "roadmap/roadmap_file_v4.hpp"
 #include "voxroad/decomp/convex_grid.hpp"
 
@@ -431,6 +433,23 @@ void readGrid(Reader& in, std::size_t id, const Region& r, const VoxelFrame& fra
   }
 }
 
+/// Steps over region `id`'s grid without decoding it (readGrid checks it when it is read).
+void skipGrid(Reader& in, std::size_t id, const Region& r) {
+  const std::uint8_t kind = in.u8("grid kind");
+  std::uint64_t values = 0;
+  if (kind == kGridList) {
+    values = in.varint("grid voxel count");
+  } else if (kind == kGridRows) {
+    values = 2 * static_cast<std::uint64_t>(r.box.hi.y - r.box.lo.y + 1) *
+             static_cast<std::uint64_t>(r.box.hi.z - r.box.lo.z + 1);
+  } else {
+    in.fail("region ", id, " has grid kind ", int{kind}, " (0 or 1)");
+  }
+  if (values > in.remaining()) in.fail("truncated: region ", id, " grid");
+  for (std::uint64_t i = 0; i < values; ++i)
+    (void)in.varint("grid");
+}
+
 // ---------------------------------------------------------------------------------------------
 // Edges: endpoints as differences, witness balls on the lattice.
 
@@ -674,20 +693,25 @@ Bytes storedBytes(FileSource& src, const std::string& path, const Section& s) {
   return stored;
 }
 
+/// Inflates the stored bytes of section `kind` at `offset` to exactly `decoded` bytes.
+Bytes inflateBytes(const std::string& path, SectionKind kind, std::uint64_t offset,
+                   const std::uint8_t* stored, std::size_t stored_size, std::uint64_t decoded) {
+  Bytes out(static_cast<std::size_t>(decoded));
+  uLongf size = static_cast<uLongf>(decoded);
+  const int status = uncompress(out.data(), &size, stored, static_cast<uLong>(stored_size));
+  if (status != Z_OK || size != decoded) {
+    throwInputError("roadmap file '", path, "': the ", sectionName(kind),
+                    " section at byte offset ", offset, " does not inflate to its ", decoded,
+                    " bytes (zlib status ", status, ")");
+  }
+  return out;
+}
+
 /// A section's bytes, checksummed and decoded.
 Bytes sectionBytes(FileSource& src, const std::string& path, const Section& s) {
   Bytes stored = storedBytes(src, path, s);
   if (s.encoding == Encoding::kStored) return stored;
-  Bytes decoded(static_cast<std::size_t>(s.decoded));
-  uLongf size = static_cast<uLongf>(s.decoded);
-  const int status =
-      uncompress(decoded.data(), &size, stored.data(), static_cast<uLong>(stored.size()));
-  if (status != Z_OK || size != s.decoded) {
-    throwInputError("roadmap file '", path, "': the ", sectionName(s.kind),
-                    " section at byte offset ", s.offset, " does not inflate to its ", s.decoded,
-                    " bytes (zlib status ", status, ")");
-  }
-  return decoded;
+  return inflateBytes(path, s.kind, s.offset, stored.data(), stored.size(), s.decoded);
 }
 
 Roadmap loadVersion5(const std::string& path, FileSource& src, const RoadmapLoadOptions& options) {
@@ -738,6 +762,7 @@ Roadmap loadVersion5(const std::string& path, FileSource& src, const RoadmapLoad
   }
   std::size_t next = 0;
   std::vector<std::uint32_t> voxels;
+  std::vector<detail::LazyGrids::Block> kept;
   for (std::size_t i = 3; i < sections.size(); ++i) {
     const Section& s = sections[i];
     if (s.items == 0 || s.items > rm.regions.size() - next) {
@@ -745,8 +770,16 @@ Roadmap loadVersion5(const std::string& path, FileSource& src, const RoadmapLoad
                       " grids; ", rm.regions.size() - next, " regions are left");
     }
     if (!options.keep_voxels) {
-      // Not decoded, but checked: a corrupt file is an error in both ways of loading.
-      (void)storedBytes(src, path, s);
+      // Checked but kept as stored, to be decoded region by region when a query asks.
+      const Bytes stored = storedBytes(src, path, s);
+      detail::LazyGrids::Block block;
+      block.first_region = next;
+      block.regions = s.items;
+      block.deflated = s.encoding == Encoding::kDeflate;
+      block.decoded_bytes = s.decoded;
+      block.file_offset = s.offset;
+      block.stored.assign(stored.begin(), stored.end());
+      kept.push_back(std::move(block));
       next += s.items;
       continue;
     }
@@ -765,14 +798,55 @@ Roadmap loadVersion5(const std::string& path, FileSource& src, const RoadmapLoad
     throwInputError("roadmap file '", path, "': the grid blocks hold ", next, " grids for ",
                     rm.regions.size(), " regions");
   }
+  std::optional<Roadmap> roadmap;
   try {
-    return Roadmap(std::move(rm));
+    roadmap.emplace(std::move(rm));
   } catch (const InputError& e) {
     throwInputError("roadmap file '", path, "': ", e.what());
   }
+  if (!options.keep_voxels) {
+    detail::RoadmapAccess::keepGridBlocks(
+        *roadmap, std::make_shared<const detail::LazyGrids>(path, std::move(kept)));
+  }
+  return std::move(*roadmap);
 }
 
 }  // namespace
+
+namespace detail {
+
+std::vector<std::uint32_t> LazyGrids::grid(const Roadmap& roadmap, std::size_t id) const {
+  const auto it =
+      std::upper_bound(blocks_.begin(), blocks_.end(), id,
+                       [](std::size_t r, const Block& b) { return r < b.first_region; });
+  VOXROAD_ASSERT(it != blocks_.begin(), "no grid block holds the region");
+  const Block& block = *(it - 1);
+  VOXROAD_ASSERT(id < block.first_region + block.regions, "no grid block holds the region");
+  Bytes inflated;
+  const std::uint8_t* data = block.stored.data();
+  std::size_t size = block.stored.size();
+  if (block.deflated) {
+    inflated = inflateBytes(path_, SectionKind::kGrids, block.file_offset, data, size,
+                            block.decoded_bytes);
+    data = inflated.data();
+    size = inflated.size();
+  }
+  Reader in(path_, data, size, 0, "grids");
+  std::vector<std::uint32_t> voxels;
+  for (std::size_t r = block.first_region; r < id; ++r)
+    skipGrid(in, r, roadmap.regions()[r]);
+  readGrid(in, id, roadmap.regions()[id], roadmap.frame(), roadmap.occupancyBits(), voxels);
+  return voxels;
+}
+
+std::size_t LazyGrids::bytes() const {
+  std::size_t n = 0;
+  for (const Block& b : blocks_)
+    n += b.stored.size();
+  return n;
+}
+
+}  // namespace detail
 
 void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
   const VoxelFrame& frame = roadmap.frame();

@@ -1,14 +1,100 @@
-// Fuzz target: the roadmap file loader, both ways of loading.
+// Fuzz target: the roadmap file loader, both ways of loading; a version-5 input is also loaded
+// with its deflated sections inflated and its checksums recomputed, so that mutations reach
+// the section decoders behind the checksums.
+#include <zlib.h>
+
+#include <optional>
+#include <vector>
+
 #include "fuzz/fuzz_input.hpp"
 #include "voxroad/roadmap/roadmap_file.hpp"
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string path = voxroad::fuzz::writeInput("input.vrm", data, size);
+namespace {
+
+using Bytes = std::vector<std::uint8_t>;
+
+std::uint64_t getLe(const std::uint8_t* p, int bytes) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < bytes; ++i)
+    v |= static_cast<std::uint64_t>(p[i]) << (8 * i);
+  return v;
+}
+void putLe(std::uint8_t* p, std::uint64_t v, int bytes) {
+  for (int i = 0; i < bytes; ++i)
+    p[i] = static_cast<std::uint8_t>(v >> (8 * i));
+}
+std::uint64_t fnv(const std::uint8_t* data, std::size_t n) {
+  std::uint64_t h = 14695981039346656037ULL;
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= data[i];
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+// The input as a version-5 file with every section stored and every checksum right; nullopt
+// when its header or section table does not have the version-5 layout.
+std::optional<Bytes> resealed(const std::uint8_t* data, std::size_t size) {
+  constexpr std::size_t kMaxSections = 64;
+  constexpr std::uint64_t kMaxDecoded = 1 << 20;
+  if (size < 72 || getLe(data + 8, 4) != 5) return std::nullopt;
+  std::size_t at = 68;
+  for (int s = 0; s < 3; ++s) {
+    if (at + 4 > size) return std::nullopt;
+    at += 4 + getLe(data + at, 4);
+  }
+  at += 64;
+  if (at + 4 > size) return std::nullopt;
+  const std::uint64_t count = getLe(data + at, 4);
+  if (count > kMaxSections || at + 4 + 40 * count + 8 > size) return std::nullopt;
+  Bytes out(data, data + at + 4 + 40 * count + 8);
+  std::vector<Bytes> bodies;
+  for (std::uint64_t i = 0; i < count; ++i) {
+    const std::uint8_t* e = data + at + 4 + 40 * i;
+    const std::uint64_t offset = getLe(e + 8, 8), stored = getLe(e + 16, 8);
+    const std::uint64_t decoded = getLe(e + 24, 8);
+    if (offset > size || stored > size - offset) return std::nullopt;
+    Bytes body(data + offset, data + offset + stored);
+    if (e[1] == 1 && decoded <= kMaxDecoded) {
+      Bytes inflated(static_cast<std::size_t>(decoded));
+      uLongf n = static_cast<uLongf>(decoded);
+      if (uncompress(inflated.data(), &n, body.data(), static_cast<uLong>(body.size())) == Z_OK &&
+          n == decoded) {
+        body = std::move(inflated);
+        out[at + 4 + 40 * i + 1] = 0;
+      }
+    }
+    bodies.push_back(std::move(body));
+  }
+  std::uint64_t next = out.size();
+  for (std::uint64_t i = 0; i < count; ++i) {
+    std::uint8_t* e = out.data() + at + 4 + 40 * i;
+    putLe(e + 8, next, 8);
+    putLe(e + 16, bodies[i].size(), 8);
+    if (e[1] == 0) putLe(e + 24, bodies[i].size(), 8);
+    putLe(e + 32, fnv(bodies[i].data(), bodies[i].size()), 8);
+    next += bodies[i].size();
+  }
+  putLe(out.data() + out.size() - 8, fnv(out.data(), out.size() - 8), 8);
+  for (const Bytes& body : bodies)
+    out.insert(out.end(), body.begin(), body.end());
+  return out;
+}
+
+void loadBothWays(const std::string& path) {
   for (const bool keep : {true, false}) {
     voxroad::RoadmapLoadOptions options;
     options.keep_voxels = keep;
     voxroad::fuzz::expectOnlyInputErrors(
         [&] { (void)voxroad::loadRoadmap(path, nullptr, options); });
   }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  loadBothWays(voxroad::fuzz::writeInput("input.vrm", data, size));
+  if (const std::optional<Bytes> sealed = resealed(data, size))
+    loadBothWays(voxroad::fuzz::writeInput("resealed.vrm", sealed->data(), sealed->size()));
   return 0;
 }

@@ -284,14 +284,58 @@ TEST(RoadmapQuery, UnreachableAndBadEnds) {
 
 // A roadmap loaded without its grids is refused with a message (before the engine is built
 // from it).
-TEST(RoadmapQuery, RefusesRoadmapsWithoutTheirGrids) {
-  Roadmap rm = buildOn(roomsMap());
-  const std::string path = (test::tempDir() / "rooms.vrm").string();
+// A roadmap loaded without its grids plans exactly as the whole one: the grid blocks it keeps
+// answer the ends that lie in no polytope, and the box index the candidates. A roadmap made
+// without any grids is refused.
+TEST(RoadmapQuery, PlansAlikeWithoutTheGrids) {
+  const OccupancyGrid map = test::graphTestMap(3, 22, 18, 9, 0.12);
+  const Roadmap rm = buildOn(map);
+  const std::string path = (test::tempDir() / "random.vrm").string();
   saveRoadmap(rm, path);
-  RoadmapLoadOptions lean;
-  lean.keep_voxels = false;
-  const Roadmap loaded = loadRoadmap(path, nullptr, lean);
-  test::expectInputErrorWith([&] { RoadmapQuery query(loaded); }, "loaded without its grids");
+  const Roadmap full = loadRoadmap(path);
+  RoadmapLoadOptions lean_options;
+  lean_options.keep_voxels = false;
+  const Roadmap lean = loadRoadmap(path, nullptr, lean_options);
+  ASSERT_FALSE(lean.hasGrids());
+  ASSERT_TRUE(lean.canFindGrids());
+  // Every voxel's grid holders, and the free voxel centres no polytope contains.
+  std::vector<Vec3> ends;
+  std::vector<Vec3> uncovered;
+  for (std::size_t v = 0; v < map.size(); ++v) {
+    if (map.at(v) != kFree) continue;
+    ASSERT_EQ(lean.regionsHolding(v), full.regionsHolding(v)) << v;
+    const Vec3 c = map.centreOf(map.voxelOfIndex(v));
+    ends.push_back(c);
+    if (full.locate(c).empty()) uncovered.push_back(c);
+  }
+  ASSERT_FALSE(uncovered.empty());
+  const RoadmapQuery eager(full);
+  const RoadmapQuery lazy(lean);
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<std::size_t> pick(0, ends.size() - 1);
+  std::vector<std::pair<Vec3, Vec3>> pairs;
+  for (const Vec3& u : uncovered)
+    pairs.emplace_back(u, ends[pick(rng)]);
+  for (int i = 0; i < 200; ++i)
+    pairs.emplace_back(ends[pick(rng)], ends[pick(rng)]);
+  int solved = 0;
+  for (const auto& [s, g] : pairs) {
+    const PlanResult a = eager.plan(s, g, {});
+    const PlanResult b = lazy.plan(s, g, {});
+    EXPECT_EQ(a.status, b.status);
+    EXPECT_EQ(a.waypoints, b.waypoints);
+    EXPECT_EQ(a.regions, b.regions);
+    EXPECT_EQ(a.length_m, b.length_m);
+    solved += a.status == PlanStatus::kSolved ? 1 : 0;
+  }
+  EXPECT_GT(solved, static_cast<int>(pairs.size()) / 2);
+
+  RoadmapContent bare = rm.content();
+  for (Region& r : bare.regions)
+    r.voxels.clear();
+  const Roadmap without(std::move(bare));
+  EXPECT_FALSE(without.canFindGrids());
+  test::expectInputErrorWith([&] { RoadmapQuery query(without); }, "keeps no grid blocks");
 }
 
 TEST(RoadmapQuery, InflatedMapStatuses) {

@@ -11,16 +11,35 @@
 
 namespace voxroad {
 
+/// The regions whose boxes meet each cell of 8 x 8 x 8 voxels of the map (CSR): the candidates of
+/// point location when the regions' grids, and so the voxel index, are not at hand. Memory: one
+/// offset per cell and one id per (region, cell) pair.
+class RegionBoxIndex {
+ public:
+  RegionBoxIndex() = default;
+  /// @param frame the map the regions were grown on; every box must lie in it (assertion).
+  RegionBoxIndex(const VoxelFrame& frame, const std::vector<Region>& regions);
+
+  /// Ids (ascending) of the regions whose box overlaps `box` (voxels of the map).
+  std::vector<int> overlapping(const VoxelBox& box, const std::vector<Region>& regions) const;
+
+ private:
+  static constexpr int kCellShift = 3;
+  Vec3i cells_ = Vec3i::Zero();
+  std::vector<std::uint32_t> offsets_;
+  std::vector<std::uint32_t> ids_;
+};
+
 /// Point location over a set of regions grown on one map. Holds references to the regions and
 /// the index, which must outlive it; cheap to make (a few words), so make one where needed.
 class RegionLocator {
  public:
   /// @param frame the map the regions were grown on (non-empty).
   /// @param index the voxel index of `regions` on that map, or nullptr: then every region's box
-  ///   is tested instead (O(regions) per query, same answers), for roadmaps loaded without
-  ///   their convex grids.
+  ///   is tested instead (same answers), for roadmaps loaded without their convex grids:
+  ///   through `boxes` when given (the box index of `regions`), else one by one (O(regions)).
   RegionLocator(const VoxelFrame& frame, const std::vector<Region>& regions,
-                const VoxelRegionIndex* index);
+                const VoxelRegionIndex* index, const RegionBoxIndex* boxes = nullptr);
 
   /// Ids (ascending) of the regions whose polytope contains p_world to within tol metres.
   /// Looks at the voxel of p_world and, when p_world is within tol of that voxel's boundary,
@@ -45,6 +64,7 @@ class RegionLocator {
   VoxelFrame frame_;
   const std::vector<Region>& regions_;
   const VoxelRegionIndex* index_;
+  const RegionBoxIndex* boxes_;
 };
 
 }  // namespace voxroad

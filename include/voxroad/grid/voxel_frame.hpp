@@ -93,6 +93,13 @@ class VoxelFrame {
                (static_cast<std::size_t>(v.y) +
                 static_cast<std::size_t>(dims_.y()) * static_cast<std::size_t>(v.z));
   }
+  /// The voxel of linear index `linear` (< voxelCount()).
+  Voxel voxelOfIndex(std::size_t linear) const {
+    const auto nx = static_cast<std::size_t>(dims_.x());
+    const auto ny = static_cast<std::size_t>(dims_.y());
+    return {static_cast<int>(linear % nx), static_cast<int>((linear / nx) % ny),
+            static_cast<int>(linear / (nx * ny))};
+  }
 
   /// p_world in voxel units: (p_world - corner) / resolution. Voxel (i, j, k) is [i, i + 1) x
   /// [j, j + 1) x [k, k + 1) there.

@@ -65,6 +65,7 @@ struct RoadmapContent {
 
 namespace detail {
 struct RoadmapAccess;
+class LazyGrids;
 }  // namespace detail
 
 /// A built roadmap: the map's metadata and occupancy, the regions, the region graph, and what is
@@ -113,8 +114,16 @@ class Roadmap {
   const std::string& writer() const { return writer_; }
 
   /// False for a roadmap loaded without its grids (RoadmapLoadOptions::keep_voxels = false): no
-  /// Region::voxels and no index; locate() then tests every region's box.
+  /// Region::voxels and no index; locate() then tests the regions whose box holds the point
+  /// (through a box index).
   bool hasGrids() const { return has_grids_; }
+  /// True if regionsHolding() can answer: the roadmap has its grids, or it was loaded without
+  /// them and keeps the file's (compact) grid blocks to decode a grid when asked.
+  bool canFindGrids() const { return has_grids_ || lazy_grids_ != nullptr; }
+  /// Ids (ascending) of the regions whose convex grid holds voxel `linear` (< voxel count):
+  /// through the index, or by decoding the grids of the regions whose box holds the voxel.
+  /// @throws InputError if !canFindGrids(), or a kept grid block of the file does not decode.
+  std::vector<int> regionsHolding(std::size_t linear) const;
   /// The voxel -> region index. Requires hasGrids() (assertion).
   const VoxelRegionIndex& index() const {
     VOXROAD_ASSERT(has_grids_, "the roadmap was loaded without its grids: it has no index");
@@ -137,7 +146,7 @@ class Roadmap {
 
   /// Point location over this roadmap's regions (valid while the roadmap lives).
   RegionLocator locator() const {
-    return RegionLocator(map_.frame, regions_, has_grids_ ? &index_ : nullptr);
+    return RegionLocator(map_.frame, regions_, has_grids_ ? &index_ : nullptr, &box_index_);
   }
   /// Ids (ascending) of the regions whose polytope contains p_world to within tol metres
   /// (RegionLocator::locate).
@@ -173,6 +182,8 @@ class Roadmap {
   std::vector<Region> regions_;
   std::unique_ptr<RegionGraph> graph_;
   VoxelRegionIndex index_;
+  RegionBoxIndex box_index_;  ///< built only without grids
+  std::shared_ptr<const detail::LazyGrids> lazy_grids_;
   ComponentLabels components_;
   bool has_grids_ = true;
   std::string writer_;
