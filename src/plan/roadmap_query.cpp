@@ -93,6 +93,8 @@ RoadmapQuery::RoadmapQuery(const Roadmap& roadmap)
   for (std::size_t r = 0; r < n; ++r)
     arc_begin[r + 1] += arc_begin[r];
   impl_->arcs.resize(arc_begin[n]);
+  impl_->witness.reserve(roadmap.edgeCount());
+  impl_->ends.reserve(roadmap.edgeCount());
   std::vector<std::size_t> fill(arc_begin.begin(), arc_begin.end() - 1);
   for (auto [it, end] = boost::edges(roadmap.graph()); it != end; ++it) {
     const int u = static_cast<int>(boost::source(*it, roadmap.graph()));

@@ -469,7 +469,8 @@ void writeEdges(Writer& out, const std::vector<RegionEdgeRecord>& edges,
 std::vector<RegionEdgeRecord> readEdges(Reader& in, std::size_t count,
                                         const std::vector<Region>& regions,
                                         const VoxelFrame& frame) {
-  std::vector<RegionEdgeRecord> edges(count);
+  std::vector<RegionEdgeRecord> edges;
+  edges.reserve(count);
   const std::uint64_t n = regions.size();
   std::uint64_t u = 0, v = 0;
   for (std::size_t i = 0; i < count; ++i) {
@@ -484,7 +485,7 @@ std::vector<RegionEdgeRecord> readEdges(Reader& in, std::size_t count,
     if (dv == 0 || u >= n || v >= n) {
       in.fail("edge ", i, " has endpoints (", u, ", ", v, "); need u < v < region count ", n);
     }
-    RegionEdgeRecord& e = edges[i];
+    RegionEdgeRecord& e = edges.emplace_back();
     e.u = static_cast<std::uint32_t>(u);
     e.v = static_cast<std::uint32_t>(v);
     readBall(in, frame, regions[e.u].box.lo, e.edge.witness_m, e.edge.overlap_radius_m,
