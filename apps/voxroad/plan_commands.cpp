@@ -158,7 +158,7 @@ void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& g
                    "Weight >= 1 on the search heuristic (1: plain A*)")
       ->capture_default_str();
   plan->callback([args]() {
-    const Roadmap rm = loadForQueries(args->path);
+    const Roadmap rm = loadForQueries(args->path, {{"--from", args->from}, {"--to", args->to}});
     PlannerOptions options;
     options.time_limit_s = args->time_limit_s;
     options.alternatives = args->alternatives;

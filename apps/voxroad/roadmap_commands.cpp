@@ -193,19 +193,6 @@ json statsJson(const RoadmapStats& s, const OccupancyGrid& grid, double volume_c
           {"resolution_m", grid.resolutionM()}};
 }
 
-// The voxel of a query point. @throws InputError when it is outside the map or occupied.
-std::size_t queryVoxel(const Roadmap& rm, const Vec3& p, const std::string& what) {
-  const std::optional<std::size_t> voxel = rm.frame().linearAt(p);
-  if (!voxel) {
-    throwInputError(what, " ", pointText(rm, p), " is outside the map ", mapBoxText(rm));
-  }
-  if (rm.isOccupied(*voxel)) {
-    throwInputError(what, " ", pointText(rm, p), " is in an occupied voxel",
-                    robotReachNote(rm.map()));
-  }
-  return *voxel;
-}
-
 // The regions a query point belongs to: polytopes containing it, else (for a free voxel whose
 // centre region set misses the point) the regions whose convex grid holds its voxel.
 std::vector<int> queryRegions(const Roadmap& rm, const Vec3& p, const std::string& what) {
@@ -391,9 +378,9 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
   locate->add_option("roadmap", loc->path, "Roadmap file (.vrm)")->required();
   locate->add_option("point", loc->p, kPointHelp)->expected(2, 3)->required();
   locate->callback([loc]() {
-    const Roadmap rm = loadWithoutGrids(loc->path);
+    const QueryPoints points{{"point", loc->p}};
+    const Roadmap rm = loadRoadmap(loc->path, nullptr, leanLoad(points));
     const Vec3 p = pointOf(rm, loc->p, "point");
-    queryVoxel(rm, p, "point");
     const std::vector<int> ids = rm.locate(p);
     if (ids.empty()) {
       std::cout << "no polytope contains the point (its free voxel is covered only by convex "
@@ -415,7 +402,10 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
   reachable->add_option("roadmap", reach->path, "Roadmap file (.vrm)")->required();
   reachable->add_option("--from", reach->p, kPointHelp)->expected(2, 3)->required();
   reachable->add_option("--to", reach->to, kPointHelp)->expected(2, 3);
-  reachable->callback([reach]() { printReachable(loadForQueries(reach->path), *reach); });
+  reachable->callback([reach]() {
+    printReachable(loadForQueries(reach->path, {{"--from", reach->p}, {"--to", reach->to}}),
+                   *reach);
+  });
 
   struct CoverBenchArgs {
     std::vector<std::string> maps;

@@ -3,51 +3,48 @@
 #pragma once
 
 #include <cstdio>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "robot_text.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/roadmap/roadmap.hpp"
 #include "voxroad/roadmap/roadmap_file.hpp"
 
 namespace voxroad::cli {
 
-/// A roadmap for queries (`plan`, `reachable`): without its grids, which a query decodes from
-/// the file's grid blocks when it needs one (Roadmap::regionsHolding); a file of version 4 or
-/// older has no such blocks and is loaded with its grids.
-inline Roadmap loadForQueries(const std::string& path) {
-  RoadmapLoadOptions lean;
-  lean.keep_voxels = false;
-  std::uint32_t version = 0;
-  Roadmap rm = loadRoadmap(path, &version, lean);
-  if (rm.canFindGrids()) return rm;
-  return loadRoadmap(path);
-}
-
 /// What the point options say in --help.
 inline constexpr const char* kPointHelp = "X Y Z (m); X Y on a 2D roadmap";
 
 /// The point given to `what` (2 or 3 numbers, as CLI11 checked): X Y on a 2D roadmap lies at
 /// its layer's height. @throws InputError naming `what` for X Y on a 3D roadmap.
-inline Vec3 pointOf(const Roadmap& rm, const std::vector<double>& v, const std::string& what) {
+inline Vec3 pointOf(const MapInfo& map, const std::vector<double>& v, const std::string& what) {
   if (v.size() == 3) return Vec3(v[0], v[1], v[2]);
   VOXROAD_ASSERT(v.size() == 2, "a point option takes 2 or 3 numbers");
-  if (!rm.isPlanar()) {
-    throwInputError(what, ": the roadmap is 3D (", rm.frame().dims().z(),
+  if (!map.frame.isPlanar()) {
+    throwInputError(what, ": the roadmap is 3D (", map.frame.dims().z(),
                     " layers): give X Y Z, not X Y");
   }
-  return rm.frame().pointOnPlane(v[0], v[1]);
+  return map.frame.pointOnPlane(v[0], v[1]);
+}
+inline Vec3 pointOf(const Roadmap& rm, const std::vector<double>& v, const std::string& what) {
+  return pointOf(rm.map(), v, what);
 }
 
 /// "(x, y, z)", or "(x, y)" for a point at the height of a 2D roadmap's layer.
-inline std::string pointText(const Roadmap& rm, const Vec3& p) {
+inline std::string pointText(const MapInfo& map, const Vec3& p) {
   char buf[96];
-  if (rm.isPlanar() && p.z() == rm.frame().planeZM()) {
+  if (map.frame.isPlanar() && p.z() == map.frame.planeZM()) {
     std::snprintf(buf, sizeof buf, "(%g, %g)", p.x(), p.y());
   } else {
     std::snprintf(buf, sizeof buf, "(%g, %g, %g)", p.x(), p.y(), p.z());
   }
   return buf;
+}
+inline std::string pointText(const Roadmap& rm, const Vec3& p) {
+  return pointText(rm.map(), p);
 }
 
 /// "x y z" with 6 decimals, or "x y" on a 2D roadmap: a waypoint line.
@@ -62,10 +59,10 @@ inline std::string coordinatesText(const Roadmap& rm, const Vec3& p) {
 }
 
 /// The map's box for messages: "(x0, y0, z0) - (x1, y1, z1)", in 2D "(x0, y0) - (x1, y1)".
-inline std::string mapBoxText(const Roadmap& rm) {
-  const Vec3 lo = rm.frame().cornerM(), hi = rm.frame().maxCornerM();
+inline std::string mapBoxText(const MapInfo& map) {
+  const Vec3 lo = map.frame.cornerM(), hi = map.frame.maxCornerM();
   char buf[192];
-  if (rm.isPlanar()) {
+  if (map.frame.isPlanar()) {
     std::snprintf(buf, sizeof buf, "(%g, %g) - (%g, %g), layer z %g - %g", lo.x(), lo.y(), hi.x(),
                   hi.y(), lo.z(), hi.z());
   } else {
@@ -73,6 +70,53 @@ inline std::string mapBoxText(const Roadmap& rm) {
                   hi.y(), hi.z());
   }
   return buf;
+}
+inline std::string mapBoxText(const Roadmap& rm) {
+  return mapBoxText(rm.map());
+}
+
+/// The voxel of query point `p` given to `what`. @throws InputError when it is outside the map
+/// or occupied (by `occupancy_bits`, RoadmapContent's layout).
+inline std::size_t queryVoxel(const MapInfo& map, const std::vector<std::uint64_t>& occupancy_bits,
+                              const Vec3& p, const std::string& what) {
+  const std::optional<std::size_t> voxel = map.frame.linearAt(p);
+  if (!voxel) {
+    throwInputError(what, " ", pointText(map, p), " is outside the map ", mapBoxText(map));
+  }
+  if ((occupancy_bits[*voxel / 64] >> (*voxel % 64)) & 1U) {
+    throwInputError(what, " ", pointText(map, p), " is in an occupied voxel", robotReachNote(map));
+  }
+  return *voxel;
+}
+inline std::size_t queryVoxel(const Roadmap& rm, const Vec3& p, const std::string& what) {
+  return queryVoxel(rm.map(), rm.occupancyBits(), p, what);
+}
+
+/// The points given to options (name, numbers) of a query command.
+using QueryPoints = std::vector<std::pair<std::string, std::vector<double>>>;
+
+/// Options that load a roadmap without its grids and check each of `points` (unless empty: an
+/// option not given) as soon as the occupancy is read, before the rest of the file: outside the
+/// map or occupied is an InputError. `points` must outlive the load.
+inline RoadmapLoadOptions leanLoad(const QueryPoints& points) {
+  RoadmapLoadOptions lean;
+  lean.keep_voxels = false;
+  lean.after_occupancy = [&points](const MapInfo& map, const std::vector<std::uint64_t>& bits) {
+    for (const auto& [what, numbers] : points) {
+      if (!numbers.empty()) queryVoxel(map, bits, pointOf(map, numbers, what), what);
+    }
+  };
+  return lean;
+}
+
+/// A roadmap for the queries that may need a grid (`plan`, `reachable`): leanLoad(points); the
+/// query decodes a grid from the file's grid blocks when it needs one
+/// (Roadmap::regionsHolding). A file of version 4 or older has no such blocks and is then loaded
+/// with its grids.
+inline Roadmap loadForQueries(const std::string& path, const QueryPoints& points) {
+  Roadmap rm = loadRoadmap(path, nullptr, leanLoad(points));
+  if (rm.canFindGrids()) return rm;
+  return loadRoadmap(path);
 }
 
 }  // namespace voxroad::cli

@@ -738,6 +738,7 @@ Roadmap loadVersion5(const std::string& path, FileSource& src, const RoadmapLoad
     if (s.items != 0) occupancy.fail("the occupancy section has item count ", s.items, ", not 0");
     file_codec::readOccupancyRuns(occupancy, bytes.size(), rm);
   }
+  if (options.after_occupancy) options.after_occupancy(rm.map, rm.occupancy_bits);
   {
     const Section& s = sections[1];
     const Bytes bytes = sectionBytes(src, path, s);

@@ -172,6 +172,7 @@ Roadmap decode(const std::string& path, const Bytes& bytes, std::uint32_t versio
   }
   const std::size_t rle_end = in.pos() + static_cast<std::size_t>(rle_bytes);
   file_codec::readOccupancyRuns(in, rle_end, rm);
+  if (options.after_occupancy) options.after_occupancy(rm.map, rm.occupancy_bits);
 
   const std::uint64_t region_count = in.u64("region count");
   if (region_count > in.remaining() / kRegionFixedBytes) {

@@ -400,6 +400,28 @@ TEST_F(RoadmapFileTest, CorruptSectionContents) {
   }
 }
 
+// RoadmapLoadOptions::after_occupancy sees the map and the occupancy before anything else is
+// read: a file whose regions are corrupt still reaches it, and what it throws ends the load.
+TEST_F(RoadmapFileTest, AfterOccupancyComesBeforeTheRegions) {
+  SectionedFile f{bytes_};
+  f.sections[1].decoded[0] = 0x7F;
+  const std::string path = variant("late_error.vrm", f.assemble());
+  RoadmapLoadOptions options;
+  int calls = 0;
+  options.after_occupancy = [&](const MapInfo& map, const std::vector<std::uint64_t>& bits) {
+    ++calls;
+    EXPECT_EQ(map.frame, roadmap_.frame());
+    EXPECT_EQ(bits, roadmap_.occupancyBits());
+    throwInputError("the start is occupied");
+  };
+  test::expectInputErrorWith([&] { (void)loadRoadmap(path, nullptr, options); },
+                             "the start is occupied");
+  EXPECT_EQ(calls, 1);
+  options.after_occupancy = [&](const MapInfo&, const std::vector<std::uint64_t>&) { ++calls; };
+  test::expectInputErrorWith([&] { (void)loadRoadmap(path, nullptr, options); }, "region box");
+  EXPECT_EQ(calls, 2);
+}
+
 // A region holding a voxel that the occupancy marks occupied: refused when the grids are read.
 TEST_F(RoadmapFileTest, RegionOnAnOccupiedVoxel) {
   RoadmapContent bad = roadmap_.content();

@@ -4,7 +4,9 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "voxroad/roadmap/roadmap.hpp"
 
@@ -30,6 +32,12 @@ struct RoadmapLoadOptions {
   /// of the polytopes, the graph and the occupancy only: on large maps the grids and the index
   /// are most of a loaded roadmap (MovingAI BC1: 174 M grid voxels, about 1.4 GB).
   bool keep_voxels = true;
+  /// When set, called with the map and its occupancy bits (RoadmapContent::occupancy_bits) as
+  /// soon as they are read: for a file of version 5 before its regions, edges and grids are
+  /// read. An exception it throws ends the load (a query tool rejects a point outside the map
+  /// or in an occupied voxel before it reads the rest of a large file).
+  std::function<void(const MapInfo& map, const std::vector<std::uint64_t>& occupancy_bits)>
+      after_occupancy;
 };
 
 /// Reads a roadmap written by saveRoadmap and rebuilds its index (unless options.keep_voxels is
