@@ -79,6 +79,7 @@ struct CoverArgs {
   bool no_centre_repair = false;
   int centre_repair_expansions = CoverOptions{}.centre_repair_expansions;
   double centre_goal = CoverOptions{}.centre_coverage_goal;
+  int tile_voxels = 0;
 };
 
 void addCoverOptions(CLI::App& app, CoverArgs& args) {
@@ -113,6 +114,11 @@ void addCoverOptions(CLI::App& app, CoverArgs& args) {
   app.add_option("--centre-goal", args.centre_goal,
                  "Fraction of the free voxel centres the selected regions must contain")
       ->capture_default_str();
+  app.add_option("--tile-voxels", args.tile_voxels,
+                 "Side of a tile's core in voxels (0: automatic, 128 on maps above 2^24 voxels, "
+                 "else one tile; docs/cover.md)")
+      ->capture_default_str()
+      ->check(nonNegative());
 }
 
 RoadmapOptions roadmapOptions(const CoverArgs& args, int threads) {
@@ -129,6 +135,7 @@ RoadmapOptions roadmapOptions(const CoverArgs& args, int threads) {
   o.cover.centre_repair = !args.no_centre_repair;
   o.cover.centre_repair_expansions = args.centre_repair_expansions;
   o.cover.centre_coverage_goal = args.centre_goal;
+  o.cover.tile_voxels = args.tile_voxels;
   o.cover.threads = resolveThreads(threads);
   o.graph.threads = o.cover.threads;
   return o;
@@ -348,9 +355,16 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       const CoverOptions& c = *rm.cover();
       const std::string repair =
           c.centre_repair ? format("n = %d", c.centre_repair_expansions) : std::string("off");
-      cover = format("seeding %s, %s, centre repair %s, centre goal %g%s", toString(c.seeding),
+      std::string tiles;
+      if (c.tile_voxels >= rm.frame().dims().maxCoeff()) {
+        tiles = ", one tile";
+      } else if (c.tile_voxels > 0) {
+        tiles = format(", tiles of %d voxels", c.tile_voxels);
+      }
+      cover = format("seeding %s, %s, centre repair %s, centre goal %g%s%s", toString(c.seeding),
                      c.prune_redundant ? "selection" : "no selection", repair.c_str(),
-                     c.centre_coverage_goal, c.legacy_candidates ? ", legacy candidates" : "");
+                     c.centre_coverage_goal, c.legacy_candidates ? ", legacy candidates" : "",
+                     tiles.c_str());
     }
     std::cout << "roadmap " << *info_path << " (format version " << version
               << (rm.writer().empty() ? std::string() : ", written by " + rm.writer()) << ")\n"

@@ -10,6 +10,7 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "internal/huge_page_allocator.hpp"
@@ -70,6 +71,24 @@ void CoverOptions::validate() const {
   if (threads < 0 || threads > 4096) {
     throwInputError("CoverOptions.threads: must be in [0, 4096], got ", threads);
   }
+  if (tile_voxels < 0 || tile_voxels > (1 << 20)) {
+    throwInputError("CoverOptions.tile_voxels: must be in [0, 2^20] (0: automatic), got ",
+                    tile_voxels);
+  }
+}
+
+int resolveTileVoxels(const CoverOptions& options, const Vec3i& dims) {
+  const int largest = dims.maxCoeff();
+  if (options.tile_voxels > 0) return std::min(options.tile_voxels, largest);
+  const std::int64_t voxels = static_cast<std::int64_t>(dims.x()) * dims.y() * dims.z();
+  return voxels > kUntiledMaxVoxels ? std::min(kAutoTileVoxels, largest) : largest;
+}
+
+int tileHaloVoxels(const CoverOptions& options) {
+  int n = std::max(options.decomposition.max_expansions, options.centre_repair_expansions);
+  if (options.legacy_candidates) n = std::max(n, options.legacy_max_expansions);
+  // Each face gets at most ceil(n / 6) layers; the rules read one layer beyond a face.
+  return (n + 5) / 6 + 2;
 }
 
 namespace {
@@ -262,10 +281,14 @@ void growCandidate(const OccupancyGrid& grid, std::uint32_t seed,
 // either. Returns the selected indices in selection order.
 std::vector<std::size_t> selectCover(const std::deque<Candidate>& accepted, std::size_t voxels,
                                      std::int64_t free_voxels, std::int64_t coverable,
-                                     std::int64_t required_centres) {
+                                     std::int64_t required_centres,
+                                     const std::vector<std::uint8_t>& outside) {
   required_centres = std::min(required_centres, coverable);
   constexpr std::uint8_t kGridDone = 1, kCentreDone = 2;
+  // Voxels outside the core being covered count as done from the start.
   std::vector<std::uint8_t> done(voxels, 0);
+  for (std::size_t v = 0; v < outside.size(); ++v)
+    done[v] = outside[v] ? kGridDone | kCentreDone : 0;
   std::int64_t grid_left = free_voxels, centres_have = 0;
   bool centres_count = centres_have < required_centres;
   // Lazy greedy: the heap holds an upper bound of each region's gain (gains only fall), and
@@ -363,18 +386,19 @@ std::vector<std::size_t> selectCover(const std::deque<Candidate>& accepted, std:
     }
   }
   // The greedy stops marking centres once they no longer count: recount what the selection holds.
+  const auto counts = [&outside](std::uint32_t v) { return outside.empty() || !outside[v]; };
   centres_have = 0;
   for (std::size_t v = 0; v < voxels; ++v)
-    centres_have += centre_count[v] > 0 ? 1 : 0;
+    centres_have += centre_count[v] > 0 && counts(static_cast<std::uint32_t>(v)) ? 1 : 0;
   std::vector<char> keep(selected.size(), 1);
   for (std::size_t i = selected.size(); i-- > 0;) {
     const Candidate& c = accepted[selected[i]];
     if (!std::all_of(c.region.voxels.begin(), c.region.voxels.end(),
-                     [&](std::uint32_t v) { return grid_count[v] >= 2; })) {
+                     [&](std::uint32_t v) { return grid_count[v] >= 2 || !counts(v); })) {
       continue;
     }
     std::int64_t lost = 0;
-    c.forEachCentre([&](std::uint32_t v) { lost += centre_count[v] == 1 ? 1 : 0; });
+    c.forEachCentre([&](std::uint32_t v) { lost += centre_count[v] == 1 && counts(v) ? 1 : 0; });
     if (centres_have - lost < required_centres) continue;
     keep[i] = 0;
     centres_have -= lost;
@@ -391,16 +415,31 @@ std::vector<std::size_t> selectCover(const std::deque<Candidate>& accepted, std:
 
 }  // namespace
 
-std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions& options,
-                                   CoverStats* stats, const std::function<void(double)>& progress) {
+namespace {
+
+// The cover of `grid`'s free voxels in `core` (all of them when empty): seeds only there, and
+// only their grid and centre coverage counts. With `finish`, the kept regions get their
+// irredundant rows and interior balls; else their polytope is left empty.
+std::vector<Region> coverGrid(const OccupancyGrid& grid, const CoverOptions& options,
+                              const std::optional<VoxelBox>& core, bool finish, CoverStats* stats,
+                              const std::function<void(double)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
-  options.validate();
-  if (grid.size() > std::numeric_limits<std::uint32_t>::max()) {
-    throwInputError("coverFreeSpace: the grid has ", grid.size(),
-                    " voxels, more than the supported 2^32 - 1");
-  }
   const int threads = resolveThreads(options.threads);
-  const std::vector<std::uint32_t> order = seedingOrder(grid, options.seeding, threads);
+  std::vector<std::uint32_t> order = seedingOrder(grid, options.seeding, threads);
+  std::vector<std::uint8_t> outside;
+  if (core) {
+    outside.assign(grid.size(), 1);
+    for (int z = core->lo.z; z <= core->hi.z; ++z) {
+      for (int y = core->lo.y; y <= core->hi.y; ++y) {
+        const std::size_t row = grid.linearIndex(core->lo.x, y, z);
+        std::fill_n(outside.begin() + static_cast<std::ptrdiff_t>(row), core->hi.x - core->lo.x + 1,
+                    std::uint8_t{0});
+      }
+    }
+    order.erase(std::remove_if(order.begin(), order.end(),
+                               [&](std::uint32_t v) { return outside[v] != 0; }),
+                order.end());
+  }
 
   // Candidates are grown without the per-region LPs; they are done for the kept regions only.
   DecompositionOptions grow_options = options.decomposition;
@@ -513,7 +552,7 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
     std::int64_t coverable = 0;  // centres inside some accepted polytope
     for (const std::uint32_t v : order)
       coverable += (state[v] & kCentreCovered) ? 1 : 0;
-    chosen = selectCover(accepted, grid.size(), free_voxels, coverable, required);
+    chosen = selectCover(accepted, grid.size(), free_voxels, coverable, required, outside);
   } else {
     for (std::size_t i = 0; i < accepted.size(); ++i)
       chosen.push_back(i);
@@ -528,7 +567,7 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
   if (progress) progress(0.95);
 
   // The LPs that growRegion skipped for the candidates, with the caller's options.
-  pool.run(static_cast<int>(regions.size()), [&](int i, int) {
+  pool.run(finish ? static_cast<int>(regions.size()) : 0, [&](int i, int) {
     Region& r = regions[static_cast<std::size_t>(i)];
     r.polytope =
         options.decomposition.remove_redundant ? r.polytope_raw.removeRedundant() : r.polytope_raw;
@@ -553,7 +592,7 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
     double raw_rows = 0.0, rows = 0.0;
     for (std::size_t r = 0; r < regions.size(); ++r) {
       for (std::uint32_t v : regions[r].voxels) {
-        if (!grid_covered[v]) {
+        if (!grid_covered[v] && (outside.empty() || !outside[v])) {
           grid_covered[v] = 1;
           ++covered;
         }
@@ -566,10 +605,166 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
       rows += regions[r].irredundantConstraints();
     }
     std::int64_t centres = 0;
-    for (std::uint8_t c : centre_covered)
-      centres += c;
+    for (std::size_t v = 0; v < centre_covered.size(); ++v)
+      centres += centre_covered[v] && (outside.empty() || !outside[v]) ? 1 : 0;
     if (s.free_voxels > 0) {
       s.grid_coverage = static_cast<double>(covered) / static_cast<double>(s.free_voxels);
+      s.centre_coverage = static_cast<double>(centres) / static_cast<double>(s.free_voxels);
+    }
+    if (!regions.empty()) {
+      s.mean_raw_constraints = raw_rows / static_cast<double>(regions.size());
+      s.mean_irredundant_constraints = rows / static_cast<double>(regions.size());
+    }
+    s.cover_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    *stats = std::move(s);
+  }
+  if (progress) progress(1.0);
+  return regions;
+}
+
+// The grid of `box` of `grid` (a 2D map stays one).
+OccupancyGrid cropGrid(const OccupancyGrid& grid, const VoxelBox& box) {
+  const Vec3i dims(box.hi.x - box.lo.x + 1, box.hi.y - box.lo.y + 1, box.hi.z - box.lo.z + 1);
+  OccupancyGrid out(dims.x(), dims.y(), dims.z(), grid.resolutionM(),
+                    grid.frame().minCornerOf(box.lo));
+  for (int z = 0; z < dims.z(); ++z) {
+    for (int y = 0; y < dims.y(); ++y) {
+      const std::size_t from = grid.linearIndex(box.lo.x, box.lo.y + y, box.lo.z + z);
+      const std::size_t to = out.linearIndex(0, y, z);
+      for (int x = 0; x < dims.x(); ++x)
+        out.set(to + static_cast<std::size_t>(x), grid.at(from + static_cast<std::size_t>(x)));
+    }
+  }
+  if (grid.frame().isPlanar()) out.markPlanar();
+  return out;
+}
+
+// A region grown on the crop of `grid` at `offset` as grown on `grid`: the same voxels and
+// shape, moved; its raw rows rebuilt from the shape in the map's frame, so they are the rows
+// the expansion makes there.
+Region moveRegion(Region r, const OccupancyGrid& crop, const OccupancyGrid& grid,
+                  const Voxel& offset) {
+  const auto move = [&](const Voxel& v) {
+    return Voxel{v.x + offset.x, v.y + offset.y, v.z + offset.z};
+  };
+  r.seed = move(r.seed);
+  r.box = VoxelBox{move(r.box.lo), move(r.box.hi)};
+  for (std::uint32_t& v : r.voxels)
+    v = static_cast<std::uint32_t>(grid.linearIndex(move(crop.voxelOfIndex(v))));
+  VOXROAD_ASSERT(r.shape.has_value(), "a grown region has a shape");
+  for (std::size_t e = 0; e < r.shape->chamfers.size(); ++e) {
+    RegionShape::Chamfer& c = r.shape->chamfers[e];
+    if (c.slope == 0) continue;
+    const int off[3] = {offset.x, offset.y, offset.z};
+    for (int k = 0; k < 2; ++k)
+      c.anchor[static_cast<std::size_t>(k)] += off[chamferAxis(static_cast<int>(e), k)];
+  }
+  r.polytope_raw = rawPolytopeOf(grid.frame(), r.box, *r.shape);
+  return r;
+}
+
+}  // namespace
+
+std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions& options,
+                                   CoverStats* stats, const std::function<void(double)>& progress) {
+  options.validate();
+  if (grid.size() > std::numeric_limits<std::uint32_t>::max()) {
+    throwInputError("coverFreeSpace: the grid has ", grid.size(),
+                    " voxels, more than the supported 2^32 - 1");
+  }
+  const Vec3i dims = grid.frame().dims();
+  const int tile = resolveTileVoxels(options, dims);
+  const Vec3i tiles = (dims.array() + tile - 1) / tile;
+  if (tiles.prod() == 1) {
+    std::vector<Region> regions = coverGrid(grid, options, std::nullopt, true, stats, progress);
+    if (stats) stats->tile_voxels = tile;
+    return regions;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const int halo = tileHaloVoxels(options);
+  const int tile_count = tiles.prod();
+  // Each tile on one thread, the tiles on all of them; joined in tile order.
+  CoverOptions tile_options = options;
+  tile_options.threads = 1;
+  std::vector<std::vector<Region>> per_tile(static_cast<std::size_t>(tile_count));
+  std::vector<CoverStats> tile_stats(static_cast<std::size_t>(tile_count));
+  WorkerPool pool(resolveThreads(options.threads));
+  pool.run(tile_count, [&](int t, int) {
+    const Vec3i at(t % tiles.x(), (t / tiles.x()) % tiles.y(), t / (tiles.x() * tiles.y()));
+    Voxel lo, hi, core_lo, core_hi;
+    int* const bounds[4][3] = {{&lo.x, &lo.y, &lo.z},
+                               {&hi.x, &hi.y, &hi.z},
+                               {&core_lo.x, &core_lo.y, &core_lo.z},
+                               {&core_hi.x, &core_hi.y, &core_hi.z}};
+    for (int k = 0; k < 3; ++k) {
+      const int c0 = at[k] * tile, c1 = std::min(dims[k], (at[k] + 1) * tile) - 1;
+      *bounds[0][k] = std::max(0, c0 - halo);
+      *bounds[1][k] = std::min(dims[k] - 1, c1 + halo);
+      *bounds[2][k] = c0 - *bounds[0][k];
+      *bounds[3][k] = c1 - *bounds[0][k];
+    }
+    const OccupancyGrid crop = cropGrid(grid, VoxelBox{lo, hi});
+    std::vector<Region> regions = coverGrid(crop, tile_options, VoxelBox{core_lo, core_hi}, false,
+                                            &tile_stats[static_cast<std::size_t>(t)], {});
+    for (Region& r : regions)
+      r = moveRegion(std::move(r), crop, grid, lo);
+    per_tile[static_cast<std::size_t>(t)] = std::move(regions);
+  });
+  std::vector<Region> regions;
+  for (std::vector<Region>& part : per_tile) {
+    for (Region& r : part)
+      regions.push_back(std::move(r));
+  }
+  if (progress) progress(0.95);
+  pool.run(static_cast<int>(regions.size()), [&](int i, int) {
+    Region& r = regions[static_cast<std::size_t>(i)];
+    r.polytope =
+        options.decomposition.remove_redundant ? r.polytope_raw.removeRedundant() : r.polytope_raw;
+    if (options.decomposition.compute_interior_point) {
+      const ChebyshevBall ball = interiorBall(r.polytope, grid.frame());
+      r.interior_point_m = ball.centre;
+      r.inscribed_radius_m = ball.radius_m;
+    } else {
+      r.interior_point_m = grid.centreOf(r.seed);
+      r.inscribed_radius_m = 0.0;
+    }
+  });
+  if (stats) {
+    CoverStats s;
+    s.tiles = tile_count;
+    s.tile_voxels = tile;
+    for (const CoverStats& t : tile_stats) {
+      s.free_voxels += t.free_voxels;
+      s.candidates_grown += t.candidates_grown;
+      s.regions_pruned += t.regions_pruned;
+    }
+    s.regions = static_cast<int>(regions.size());
+    s.status = s.free_voxels == 0 ? CoverStatus::kNoFreeSpace : CoverStatus::kComplete;
+    std::vector<std::uint8_t> covered(grid.size(), 0);
+    std::int64_t grid_covered = 0;
+    double raw_rows = 0.0, rows = 0.0;
+    const std::vector<double>& fractions = coverCurveFractions();
+    s.regions_at_grid_coverage.assign(fractions.size(), -1);
+    std::size_t next = 0;
+    for (std::size_t r = 0; r < regions.size(); ++r) {
+      for (const std::uint32_t v : regions[r].voxels) {
+        grid_covered += covered[v] ? 0 : 1;
+        covered[v] = 1;
+      }
+      while (next < fractions.size() && static_cast<double>(grid_covered) >=
+                                            fractions[next] * static_cast<double>(s.free_voxels)) {
+        s.regions_at_grid_coverage[next++] = static_cast<int>(r) + 1;
+      }
+      raw_rows += regions[r].rawConstraints();
+      rows += regions[r].irredundantConstraints();
+    }
+    // A tile counts the centres of its core that its regions' polytopes contain.
+    std::int64_t centres = 0;
+    for (const CoverStats& t : tile_stats)
+      centres += std::llround(t.centre_coverage * static_cast<double>(t.free_voxels));
+    if (s.free_voxels > 0) {
+      s.grid_coverage = static_cast<double>(grid_covered) / static_cast<double>(s.free_voxels);
       s.centre_coverage = static_cast<double>(centres) / static_cast<double>(s.free_voxels);
     }
     if (!regions.empty()) {

@@ -358,6 +358,8 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
   regions = coverFreeSpace(grid, options.cover, &s.cover,
                            [&report](double f) { report(BuildStage::kCover, std::min(f, 1.0)); });
   sortSpatially(regions);
+  // The tiles used are part of the result (an automatic choice is recorded as what it chose).
+  content.cover->tile_voxels = s.cover.tile_voxels;
   s.cover_ms = msSince(t0);
   report(BuildStage::kCover, 1.0);
 

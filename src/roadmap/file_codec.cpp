@@ -56,6 +56,8 @@ void writeHeader(Writer& out, const Roadmap& roadmap, std::uint32_t version) {
   out.i32(c ? c->legacy_max_expansions : 0);
   out.i32(c ? c->centre_repair_expansions : 0);
   out.f64(c ? c->centre_coverage_goal : 0.0);
+  // Tiles of the cover (version 5).
+  if (version >= 5) out.u32(c ? static_cast<std::uint32_t>(c->tile_voxels) : 0);
 }
 
 void readHeader(Reader& in, std::uint32_t version, RoadmapContent& rm) {
@@ -148,12 +150,13 @@ void readHeader(Reader& in, std::uint32_t version, RoadmapContent& rm) {
   c.legacy_max_expansions = in.i32("legacy_max_expansions");
   c.centre_repair_expansions = in.i32("centre_repair_expansions");
   c.centre_coverage_goal = in.f64("centre_coverage_goal");
+  const std::uint32_t tile_voxels = version >= 5 ? in.u32("cover tile_voxels") : 0;
   if (!recorded) {
     if (c.legacy_max_expansions != 0 || c.centre_repair_expansions != 0 ||
-        c.centre_coverage_goal != 0.0) {
+        c.centre_coverage_goal != 0.0 || tile_voxels != 0) {
       in.fail(
           "cover options not recorded but legacy_max_expansions, "
-          "centre_repair_expansions or centre_coverage_goal is not 0");
+          "centre_repair_expansions, centre_coverage_goal or tile_voxels is not 0");
     }
     return;
   }
@@ -161,6 +164,8 @@ void readHeader(Reader& in, std::uint32_t version, RoadmapContent& rm) {
   c.prune_redundant = (cover_flags & 1) != 0;
   c.legacy_candidates = (cover_flags & 2) != 0;
   c.centre_repair = (cover_flags & 4) != 0;
+  if (tile_voxels > (1U << 20)) in.fail("cover tile_voxels ", tile_voxels, " is above 2^20");
+  c.tile_voxels = static_cast<int>(tile_voxels);
   try {
     c.validate();
   } catch (const InputError& e) {

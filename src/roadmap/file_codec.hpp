@@ -22,8 +22,10 @@ inline constexpr std::size_t kPrefixBytes = sizeof kMagic + 4;
 inline constexpr std::uint32_t kFlag2dMap = 1;
 /// Bytes of the header before its three strings (magic to the robot radius).
 inline constexpr std::size_t kHeaderFixedBytes = 68;
-/// Bytes of the header after the writer string: robot body, decomposition and cover options.
+/// Bytes of the header after the writer string: robot body, decomposition and cover options
+/// (version 5: and the cover's tile size).
 inline constexpr std::size_t kHeaderTailBytes = 36 + 8 + 20;
+inline constexpr std::size_t kHeaderTailBytesV5 = kHeaderTailBytes + 4;
 
 /// FNV-1a 64 of `size` bytes, continuing from `h`.
 inline std::uint64_t fnv1a64(const std::uint8_t* data, std::size_t size,

@@ -633,7 +633,7 @@ Bytes readHeaderBytes(FileSource& src) {
   };
   for (int s = 0; s < 3; ++s)
     at += 4 + static_cast<std::uint64_t>(u32At(at));
-  at += file_codec::kHeaderTailBytes;
+  at += file_codec::kHeaderTailBytesV5;
   const std::uint64_t sections = u32At(at);
   at += 4 + kSectionEntryBytes * sections + kChecksumBytes;
   return src.readPrefix(at);

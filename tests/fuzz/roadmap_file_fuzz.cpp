@@ -43,7 +43,7 @@ std::optional<Bytes> resealed(const std::uint8_t* data, std::size_t size) {
     if (at + 4 > size) return std::nullopt;
     at += 4 + getLe(data + at, 4);
   }
-  at += 64;
+  at += 68;
   if (at + 4 > size) return std::nullopt;
   const std::uint64_t count = getLe(data + at, 4);
   if (count > kMaxSections || at + 4 + 40 * count + 8 > size) return std::nullopt;

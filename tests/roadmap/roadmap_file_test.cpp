@@ -94,7 +94,7 @@ struct SectionedFile {
     std::size_t at = 68;
     for (int s = 0; s < 3; ++s)
       at += 4 + getLe(b, at, 4);
-    at += 64;
+    at += 68;
     head.assign(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(at));
     const std::size_t count = getLe(b, at, 4);
     at += 4;

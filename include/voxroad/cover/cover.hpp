@@ -69,6 +69,13 @@ struct CoverOptions {
   /// accepted in the sequential order. Default 1: the speculative growths that are wasted make
   /// two threads slower on a 2-core machine (docs/cover.md).
   int threads = 1;
+  /// Tiles: the map is cut into cubes of this many voxels per side (the cores), and each core
+  /// is covered on its own, on the occupancy of the core and a halo around it, so that its
+  /// regions depend on nothing else (docs/cover.md, "Tiles"). 0 (default): automatic,
+  /// kAutoTileVoxels on maps of more than kUntiledMaxVoxels voxels, one tile for smaller maps;
+  /// a value at least the map's largest side is one tile, the untiled cover. Tiles are covered on
+  /// `threads` threads; the result does not depend on the number.
+  int tile_voxels = 0;
 
   /// @throws InputError naming the first invalid field and its value.
   void validate() const;
@@ -80,6 +87,20 @@ struct CoverOptions {
     return d;
   }
 };
+
+/// The automatic tiles (CoverOptions::tile_voxels = 0): maps of more voxels than this are tiled
+/// with cores of kAutoTileVoxels per side.
+inline constexpr std::int64_t kUntiledMaxVoxels = std::int64_t{1} << 24;
+inline constexpr int kAutoTileVoxels = 128;
+
+/// The core side the cover of a map of `dims` uses with `options`: tile_voxels, or the automatic
+/// choice; the map's largest side when it is one tile.
+int resolveTileVoxels(const CoverOptions& options, const Vec3i& dims);
+
+/// Voxels around a core that its cover reads: a region grown from a seed in the core, with at
+/// most `max_expansions` face attempts, lies within this many voxels of the seed, with the cells
+/// its rules look at beyond its faces.
+int tileHaloVoxels(const CoverOptions& options);
 
 /// Outcome of a cover.
 enum class CoverStatus {
@@ -104,6 +125,8 @@ struct CoverStats {
   double mean_raw_constraints = 0.0;          ///< mean polytope_raw rows
   double mean_irredundant_constraints = 0.0;  ///< mean polytope rows
   double cover_ms = 0.0;                      ///< wall time of coverFreeSpace
+  int tiles = 1;                              ///< tiles covered (1: untiled)
+  int tile_voxels = 0;                        ///< core side used (resolveTileVoxels)
 };
 
 /// The grid-coverage fractions of CoverStats::regions_at_grid_coverage.

@@ -1,0 +1,208 @@
+// The tiled cover: every region is the expansion of its seed on the whole map (the halo is wide
+// enough), the roadmap contract holds across seams (full grid coverage, safe regions, edges
+// equal to the brute-force overlaps, graph components = free components) on random maps and on
+// free space that winds along tile boundaries and through tile corners, and the output does not
+// depend on the number of threads.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "graph/graph_test_maps.hpp"
+#include "test_util.hpp"
+#include "voxroad/cover/cover.hpp"
+#include "voxroad/decomp/region_checks.hpp"
+#include "voxroad/grid/free_components.hpp"
+#include "voxroad/roadmap/build_roadmap.hpp"
+#include "voxroad/roadmap/roadmap_file.hpp"
+
+namespace voxroad {
+namespace {
+
+using EdgeSet = std::set<std::pair<int, int>>;
+
+// n = 12: a halo of 4 voxels (tileHaloVoxels), so that a tile's crop is much smaller than
+// these maps.
+CoverOptions tiled(int tile_voxels, int threads = 1) {
+  CoverOptions o;
+  o.decomposition.max_expansions = 12;
+  o.tile_voxels = tile_voxels;
+  o.threads = threads;
+  return o;
+}
+
+// A 1-voxel corridor along the tile boundaries of cores of 8 voxels: x = 7 and x = 8 (the last
+// and first columns of two cores), then y = 16, then x = 23, on one layer of a solid block.
+OccupancyGrid seamCorridorMap() {
+  OccupancyGrid g(26, 26, 5, 0.1, Vec3(0.0, 0.0, 0.0));
+  for (std::size_t i = 0; i < g.size(); ++i)
+    g.set(i, kOccupied);
+  for (int y = 1; y <= 20; ++y)
+    g.set({7, y, 2}, kFree);
+  for (int y = 1; y <= 20; y += 4)
+    g.set({8, y, 2}, kFree);
+  for (int x = 7; x <= 23; ++x)
+    g.set({x, 16, 2}, kFree);
+  for (int y = 3; y <= 16; ++y)
+    g.set({23, y, 2}, kFree);
+  for (int z = 1; z <= 3; ++z)
+    g.set({23, 3, z}, kFree);
+  return g;
+}
+
+// A square spiral of 1-voxel corridors around the tile corner (8, 8), crossing it on every turn,
+// in two layers joined by one shaft, plus a sealed pocket at another corner.
+OccupancyGrid cornerSpiralMap() {
+  OccupancyGrid g(18, 18, 4, 0.1, Vec3(-1.0, 2.0, 0.5));
+  for (std::size_t i = 0; i < g.size(); ++i)
+    g.set(i, kOccupied);
+  for (int z : {1, 2}) {
+    for (int r = 1; r <= 7; r += 2) {
+      for (int t = -r; t <= r; ++t) {
+        g.set({8 + t, 8 - r, z}, kFree);
+        g.set({8 + t, 8 + r, z}, kFree);
+        g.set({8 - r, 8 + t, z}, kFree);
+        g.set({8 + r, 8 + t, z}, kFree);
+      }
+      // The ring's gap and the bridge to the next ring: a spiral, not nested rings.
+      if (r + 2 <= 7) {
+        g.set({8 + r, 8, z}, kOccupied);
+        g.set({8 + r + 1, 8 + 1, z}, kFree);
+      }
+    }
+  }
+  g.set({8, 1, 1}, kFree);
+  g.set({8, 1, 2}, kFree);
+  g.set({16, 16, 3}, kFree);
+  return g;
+}
+
+void expectContract(const OccupancyGrid& g, const Roadmap& rm, const RoadmapStats& s) {
+  EXPECT_EQ(s.status, RoadmapStatus::kOk);
+  EXPECT_DOUBLE_EQ(s.grid_coverage, 1.0);
+  const FreeComponents free = labelFreeComponents(g);
+  EXPECT_EQ(s.graph_components, free.count);
+  EXPECT_EQ(rm.componentCount(), free.count);
+  EdgeSet brute, graph;
+  for (std::size_t a = 0; a < rm.regionCount(); ++a) {
+    EXPECT_EQ(countPenetrations(g, rm.regions()[a]), 0) << a;
+    for (std::size_t b = a + 1; b < rm.regionCount(); ++b) {
+      if (rm.regions()[a].polytope.intersects(rm.regions()[b].polytope))
+        brute.insert({static_cast<int>(a), static_cast<int>(b)});
+    }
+  }
+  for (const RegionEdgeRecord& e : rm.edges())
+    graph.insert({static_cast<int>(e.u), static_cast<int>(e.v)});
+  EXPECT_EQ(graph, brute);
+  for (std::size_t v = 0; v < g.size(); ++v) {
+    if (g.at(v) != kFree) continue;
+    const std::vector<int> at = rm.regionsHolding(v);
+    ASSERT_FALSE(at.empty()) << "free voxel " << v << " in no grid";
+    for (const int r : at)
+      EXPECT_EQ(rm.componentOf(r), rm.componentOf(at.front()));
+  }
+}
+
+Roadmap buildTiled(const OccupancyGrid& g, int tile_voxels, RoadmapStats* s, int threads = 1) {
+  RoadmapOptions options;
+  options.cover = tiled(tile_voxels, threads);
+  options.graph.threads = threads;
+  return buildRoadmap(g, options, s);
+}
+
+TEST(TiledCover, RegionsAreTheExpansionsOfTheirSeedsOnTheWholeMap) {
+  const OccupancyGrid g = test::graphTestMap(4, 30, 22, 12, 0.1);
+  CoverOptions options = tiled(7);
+  options.centre_repair = false;  // repairs grow with fewer attempts: not this comparison
+  ASSERT_EQ(tileHaloVoxels(options), 4);
+  CoverStats stats;
+  const std::vector<Region> regions = coverFreeSpace(g, options, &stats);
+  EXPECT_EQ(stats.tile_voxels, 7);
+  EXPECT_EQ(stats.tiles, 5 * 4 * 2);
+  ASSERT_FALSE(regions.empty());
+  for (const Region& r : regions) {
+    const Region whole = growRegion(g, r.seed, options.decomposition);
+    EXPECT_EQ(r.voxels, whole.voxels);
+    EXPECT_EQ(r.shape, whole.shape);
+    EXPECT_EQ(r.polytope_raw.A(), whole.polytope_raw.A());
+    EXPECT_EQ(r.polytope_raw.b(), whole.polytope_raw.b());
+    EXPECT_EQ(r.polytope.b(), whole.polytope.b());
+    EXPECT_EQ(r.interior_point_m, whole.interior_point_m);
+  }
+}
+
+TEST(TiledCover, RandomMapsKeepTheContractAcrossSeams) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    SCOPED_TRACE(seed);
+    const OccupancyGrid g = test::graphTestMap(seed, 20, 16, 12, 0.1 + 0.05 * seed);
+    for (const int tile : {5, 8}) {
+      SCOPED_TRACE(tile);
+      RoadmapStats s;
+      const Roadmap rm = buildTiled(g, tile, &s);
+      EXPECT_GT(s.cover.tiles, 1);
+      expectContract(g, rm, s);
+    }
+  }
+}
+
+TEST(TiledCover, CorridorsAlongSeamsAndSpiralsThroughCornersStayConnected) {
+  for (const OccupancyGrid& g : {seamCorridorMap(), cornerSpiralMap()}) {
+    for (const int tile : {4, 8}) {
+      SCOPED_TRACE(tile);
+      RoadmapStats s;
+      const Roadmap rm = buildTiled(g, tile, &s);
+      expectContract(g, rm, s);
+    }
+  }
+}
+
+// The roadmap file of a tiled build is the same for 1, 2 and 3 threads and for a re-run.
+TEST(TiledCover, OutputIsTheSameForAnyThreadCount) {
+  const OccupancyGrid g = test::graphTestMap(8, 26, 20, 10, 0.12);
+  const std::filesystem::path dir = test::tempDir();
+  std::vector<std::string> bytes;
+  for (const int threads : {1, 2, 3, 2}) {
+    RoadmapStats s;
+    const Roadmap rm = buildTiled(g, 6, &s, threads);
+    const std::string path = (dir / ("t" + std::to_string(threads) + ".vrm")).string();
+    saveRoadmap(rm, path);
+    std::ifstream in(path, std::ios::binary);
+    bytes.emplace_back((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+  for (std::size_t i = 1; i < bytes.size(); ++i)
+    EXPECT_EQ(bytes[i], bytes[0]) << i;
+  // The tiles are recorded: loaded, the roadmap says how it was covered.
+  EXPECT_EQ(loadRoadmap((dir / "t1.vrm").string()).cover()->tile_voxels, 6);
+}
+
+// One tile is the untiled cover; tiles cost few regions more on a map with room.
+TEST(TiledCover, OneTileIsTheUntiledCover) {
+  const OccupancyGrid g = test::graphTestMap(2, 24, 24, 10, 0.05);
+  CoverStats one, untiled, tiles;
+  const std::vector<Region> a = coverFreeSpace(g, tiled(24), &one);
+  CoverOptions plain;
+  plain.decomposition.max_expansions = 12;
+  const std::vector<Region> b = coverFreeSpace(g, plain, &untiled);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    EXPECT_EQ(a[i].voxels, b[i].voxels);
+  EXPECT_EQ(one.tiles, 1);
+  EXPECT_EQ(untiled.tile_voxels, 24);
+  const std::vector<Region> c = coverFreeSpace(g, tiled(12), &tiles);
+  EXPECT_EQ(tiles.tiles, 2 * 2 * 1);
+  EXPECT_LT(c.size(), 2 * a.size());
+}
+
+TEST(TiledCover, InvalidTileSizeNamesTheField) {
+  CoverOptions o;
+  o.tile_voxels = -3;
+  test::expectInputErrorWith([&] { o.validate(); }, "CoverOptions.tile_voxels");
+}
+
+}  // namespace
+}  // namespace voxroad
