@@ -115,7 +115,7 @@ void addCoverOptions(CLI::App& app, CoverArgs& args) {
                  "Fraction of the free voxel centres the selected regions must contain")
       ->capture_default_str();
   app.add_option("--tile-voxels", args.tile_voxels,
-                 "Side of a tile's core in voxels (0: automatic, 128 on maps above 2^24 voxels, "
+                 "Side of a tile's core in voxels (0: automatic, 256 on maps above 2^24 voxels, "
                  "else one tile; docs/cover.md)")
       ->capture_default_str()
       ->check(nonNegative());

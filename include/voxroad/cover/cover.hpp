@@ -91,7 +91,7 @@ struct CoverOptions {
 /// The automatic tiles (CoverOptions::tile_voxels = 0): maps of more voxels than this are tiled
 /// with cores of kAutoTileVoxels per side.
 inline constexpr std::int64_t kUntiledMaxVoxels = std::int64_t{1} << 24;
-inline constexpr int kAutoTileVoxels = 128;
+inline constexpr int kAutoTileVoxels = 256;
 
 /// The core side the cover of a map of `dims` uses with `options`: tile_voxels, or the automatic
 /// choice; the map's largest side when it is one tile.
