@@ -228,7 +228,10 @@ struct PointArgs {
 void printReachable(const Roadmap& rm, const PointArgs& args) {
   const Vec3 p = pointOf(rm, args.p, "--from");
   const std::vector<int> from = queryRegions(rm, p, "--from");
-  VOXROAD_ASSERT(!from.empty(), "a free voxel of a roadmap lies in some region's grid");
+  if (from.empty()) {
+    throwInputError("--from ", pointText(rm, p),
+                    ": the roadmap's grids do not hold its free voxel");
+  }
   const int component = rm.componentOf(from.front());
   int regions = 0;
   for (std::size_t r = 0; r < rm.regions().size(); ++r) {
@@ -245,8 +248,12 @@ void printReachable(const Roadmap& rm, const PointArgs& args) {
                         regions, cells * res * res * res);
   }
   if (!args.to.empty()) {
-    const std::vector<int> to = queryRegions(rm, pointOf(rm, args.to, "--to"), "--to");
-    VOXROAD_ASSERT(!to.empty(), "a free voxel of a roadmap lies in some region's grid");
+    const Vec3 q = pointOf(rm, args.to, "--to");
+    const std::vector<int> to = queryRegions(rm, q, "--to");
+    if (to.empty()) {
+      throwInputError("--to ", pointText(rm, q),
+                      ": the roadmap's grids do not hold its free voxel");
+    }
     std::cout << "reachable: " << (rm.componentOf(to.front()) == component ? "yes" : "no") << "\n";
   }
 }

@@ -114,9 +114,9 @@ inline RoadmapLoadOptions leanLoad(const QueryPoints& points) {
 /// (Roadmap::regionsHolding). A file of version 4 or older has no such blocks and is then loaded
 /// with its grids.
 inline Roadmap loadForQueries(const std::string& path, const QueryPoints& points) {
-  Roadmap rm = loadRoadmap(path, nullptr, leanLoad(points));
-  if (rm.canFindGrids()) return rm;
-  return loadRoadmap(path);
+  RoadmapLoadOptions options = leanLoad(points);
+  options.keep_voxels = roadmapFileVersion(path) < 5;
+  return loadRoadmap(path, nullptr, options);
 }
 
 }  // namespace voxroad::cli

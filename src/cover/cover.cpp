@@ -71,9 +71,8 @@ void CoverOptions::validate() const {
   if (threads < 0 || threads > 4096) {
     throwInputError("CoverOptions.threads: must be in [0, 4096], got ", threads);
   }
-  if (tile_voxels < 0 || tile_voxels > (1 << 20)) {
-    throwInputError("CoverOptions.tile_voxels: must be in [0, 2^20] (0: automatic), got ",
-                    tile_voxels);
+  if (tile_voxels < 0) {
+    throwInputError("CoverOptions.tile_voxels: must be >= 0 (0: automatic), got ", tile_voxels);
   }
 }
 
@@ -85,10 +84,10 @@ int resolveTileVoxels(const CoverOptions& options, const Vec3i& dims) {
 }
 
 int tileHaloVoxels(const CoverOptions& options) {
-  int n = std::max(options.decomposition.max_expansions, options.centre_repair_expansions);
-  if (options.legacy_candidates) n = std::max(n, options.legacy_max_expansions);
+  std::int64_t n = std::max(options.decomposition.max_expansions, options.centre_repair_expansions);
+  if (options.legacy_candidates) n = std::max<std::int64_t>(n, options.legacy_max_expansions);
   // Each face gets at most ceil(n / 6) layers; the rules read one layer beyond a face.
-  return (n + 5) / 6 + 2;
+  return static_cast<int>(std::min<std::int64_t>((n + 5) / 6 + 2, 1 << 30));
 }
 
 namespace {
@@ -675,15 +674,24 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
   }
   const Vec3i dims = grid.frame().dims();
   const int tile = resolveTileVoxels(options, dims);
-  const Vec3i tiles = (dims.array() + tile - 1) / tile;
-  if (tiles.prod() == 1) {
+  Vec3i tiles;
+  for (int k = 0; k < 3; ++k)
+    tiles[k] = static_cast<int>((static_cast<std::int64_t>(dims[k]) + tile - 1) / tile);
+  const std::int64_t tile_total = static_cast<std::int64_t>(tiles.x()) * tiles.y() * tiles.z();
+  // Tiles smaller than a region's reach only repeat their halos' work.
+  constexpr std::int64_t kMaxTiles = std::int64_t{1} << 22;
+  if (tile_total > kMaxTiles) {
+    throwInputError("CoverOptions.tile_voxels: ", tile, " makes ", tile_total,
+                    " tiles of this map, more than 2^22");
+  }
+  if (tile_total == 1) {
     std::vector<Region> regions = coverGrid(grid, options, std::nullopt, true, stats, progress);
     if (stats) stats->tile_voxels = tile;
     return regions;
   }
   const auto t0 = std::chrono::steady_clock::now();
   const int halo = tileHaloVoxels(options);
-  const int tile_count = tiles.prod();
+  const auto tile_count = static_cast<int>(tile_total);
   // Each tile on one thread, the tiles on all of them; joined in tile order.
   CoverOptions tile_options = options;
   tile_options.threads = 1;

@@ -1,6 +1,7 @@
 #include "voxroad/graph/region_locator.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <optional>
 
 #include "voxroad/error.hpp"
@@ -24,16 +25,39 @@ RegionBoxIndex::RegionBoxIndex(const VoxelFrame& frame, const std::vector<Region
       }
     }
   };
+  const auto cellsOf = [](const Region& r) {
+    std::int64_t n = 1;
+    n *= (r.box.hi.x >> kCellShift) - (r.box.lo.x >> kCellShift) + 1;
+    n *= (r.box.hi.y >> kCellShift) - (r.box.lo.y >> kCellShift) + 1;
+    n *= (r.box.hi.z >> kCellShift) - (r.box.lo.z >> kCellShift) + 1;
+    return n;
+  };
   const std::size_t cell_count = cellOf(0, 0, cells_.z());
   offsets_.assign(cell_count + 1, 0);
-  for (const Region& r : regions)
-    forCells(r, [&](std::size_t c) { ++offsets_[c + 1]; });
+  std::vector<char> listed(regions.size(), 0);
+  std::uint64_t total = 0;
+  for (std::size_t id = 0; id < regions.size(); ++id) {
+    const std::int64_t cells = cellsOf(regions[id]);
+    if (cells > kMaxCellsPerRegion) {
+      large_.push_back(static_cast<std::uint32_t>(id));
+      continue;
+    }
+    total += static_cast<std::uint64_t>(cells);
+    if (total > std::numeric_limits<std::uint32_t>::max()) {
+      throwInputError("RegionBoxIndex: more than 2^32 (region, cell) pairs (", regions.size(),
+                      " regions)");
+    }
+    listed[id] = 1;
+    forCells(regions[id], [&](std::size_t c) { ++offsets_[c + 1]; });
+  }
   for (std::size_t c = 0; c < cell_count; ++c)
     offsets_[c + 1] += offsets_[c];
   ids_.resize(offsets_.back());
   std::vector<std::uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
-  for (std::size_t id = 0; id < regions.size(); ++id)
+  for (std::size_t id = 0; id < regions.size(); ++id) {
+    if (!listed[id]) continue;
     forCells(regions[id], [&](std::size_t c) { ids_[fill[c]++] = static_cast<std::uint32_t>(id); });
+  }
 }
 
 std::vector<int> RegionBoxIndex::overlapping(const VoxelBox& box,
@@ -51,6 +75,9 @@ std::vector<int> RegionBoxIndex::overlapping(const VoxelBox& box,
         }
       }
     }
+  }
+  for (const std::uint32_t id : large_) {
+    if (regions[id].box.overlaps(box)) found.push_back(static_cast<int>(id));
   }
   std::sort(found.begin(), found.end());
   found.erase(std::unique(found.begin(), found.end()), found.end());

@@ -164,7 +164,9 @@ void readHeader(Reader& in, std::uint32_t version, RoadmapContent& rm) {
   c.prune_redundant = (cover_flags & 1) != 0;
   c.legacy_candidates = (cover_flags & 2) != 0;
   c.centre_repair = (cover_flags & 4) != 0;
-  if (tile_voxels > (1U << 20)) in.fail("cover tile_voxels ", tile_voxels, " is above 2^20");
+  if (tile_voxels > static_cast<std::uint32_t>(std::numeric_limits<std::int32_t>::max())) {
+    in.fail("cover tile_voxels ", tile_voxels, " is above 2^31 - 1");
+  }
   c.tile_voxels = static_cast<int>(tile_voxels);
   try {
     c.validate();

@@ -29,13 +29,12 @@ class LazyGrids {
   LazyGrids(std::string path, std::vector<Block> blocks)
       : path_(std::move(path)), blocks_(std::move(blocks)) {}
 
-  /// The convex grid of region `id` of `roadmap` (sorted linear indices), checked as an eager
-  /// load checks it. Decodes the region's block up to it; thread-safe (no state changes).
-  /// @throws InputError naming the file if the block does not decode.
-  std::vector<std::uint32_t> grid(const Roadmap& roadmap, std::size_t id) const;
-
-  /// Bytes held.
-  std::size_t bytes() const;
+  /// Of `candidates` (region ids of `roadmap`, ascending), those whose grid holds voxel
+  /// `linear`, each grid checked as an eager load checks it; each block is decoded once, up to
+  /// its last candidate. Thread-safe (no state changes). @throws InputError naming the file if a
+  /// block does not decode.
+  std::vector<int> holding(const Roadmap& roadmap, const std::vector<int>& candidates,
+                           std::size_t linear) const;
 
  private:
   std::string path_;

@@ -113,12 +113,7 @@ std::vector<int> Roadmap::regionsHolding(std::size_t linear) const {
     throwInputError("Roadmap: its regions have no grids, so no region holds a voxel's grid");
   }
   const Voxel v = map_.frame.voxelOfIndex(linear);
-  for (const int r : box_index_.overlapping(VoxelBox{v, v}, regions_)) {
-    const std::vector<std::uint32_t> grid = lazy_grids_->grid(*this, static_cast<std::size_t>(r));
-    if (std::binary_search(grid.begin(), grid.end(), static_cast<std::uint32_t>(linear)))
-      ids.push_back(r);
-  }
-  return ids;
+  return lazy_grids_->holding(*this, box_index_.overlapping(VoxelBox{v, v}, regions_), linear);
 }
 
 OccupancyGrid Roadmap::occupancyGrid() const {

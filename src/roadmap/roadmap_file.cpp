@@ -50,6 +50,8 @@ constexpr std::size_t kMinGridBytes = 2;
 constexpr std::uint64_t kMinRows = 4;
 constexpr std::uint64_t kMaxRows = 4096;
 constexpr std::size_t kRowBytes = 32;
+/// Largest lattice step (as a difference to 256 box.lo) and radius step a reader takes.
+constexpr std::int64_t kMaxLatticeSteps = std::int64_t{1} << 50;
 // Grid kinds.
 constexpr std::uint8_t kGridRows = 0;
 constexpr std::uint8_t kGridList = 1;
@@ -88,7 +90,8 @@ const char* sectionName(SectionKind kind) {
 /// The witness-lattice step of coordinate k of p when p's coordinate is exactly on it.
 std::optional<std::int64_t> latticeStepOf(const VoxelFrame& frame, int k, double p) {
   const double steps = (p - frame.cornerM()[k]) / frame.resolutionM() * kWitnessStepsPerVoxel;
-  if (!(std::abs(steps) < 0x1p52)) return std::nullopt;
+  // Far inside what the reader takes, also as a difference to 256 box.lo.
+  if (!(std::abs(steps) < 0x1p48)) return std::nullopt;
   const std::int64_t q = latticeStep(frame, k, p);
   if (latticeCoordinate(frame, k, q) != p || (p == 0.0 && std::signbit(p))) return std::nullopt;
   return q;
@@ -96,7 +99,7 @@ std::optional<std::int64_t> latticeStepOf(const VoxelFrame& frame, int k, double
 
 std::optional<std::int64_t> radiusStepOf(const VoxelFrame& frame, double r) {
   const double steps = r / frame.resolutionM() * kRadiusStepsPerVoxel;
-  if (!(steps >= 0.0 && steps < 0x1p52)) return std::nullopt;
+  if (!(steps >= 0.0 && steps < 0x1p48)) return std::nullopt;
   const std::int64_t q = radiusStep(frame, r);
   if (latticeRadius(frame, q) != r || (r == 0.0 && std::signbit(r))) return std::nullopt;
   return q;
@@ -137,7 +140,9 @@ void readBall(Reader& in, const VoxelFrame& frame, const Voxel& lo, Vec3& p, dou
   for (int k = 0; k < 3; ++k) {
     if (tags & (1 << k)) {
       const std::int64_t d = in.svarint(what);
-      if (std::abs(d) > (std::int64_t{1} << 50)) in.fail(what, " lattice step out of range");
+      if (d > kMaxLatticeSteps || d < -kMaxLatticeSteps) {
+        in.fail(what, " lattice step out of range");
+      }
       p[k] = latticeCoordinate(frame, k,
                                d + static_cast<std::int64_t>(kWitnessStepsPerVoxel) * lo_k[k]);
     } else {
@@ -145,8 +150,7 @@ void readBall(Reader& in, const VoxelFrame& frame, const Voxel& lo, Vec3& p, dou
     }
   }
   if (tags & 8) {
-    r = latticeRadius(frame,
-                      static_cast<std::int64_t>(in.varintAtMost(std::uint64_t{1} << 50, what)));
+    r = latticeRadius(frame, static_cast<std::int64_t>(in.varintAtMost(kMaxLatticeSteps, what)));
   } else {
     r = in.f64(what);
   }
@@ -175,7 +179,7 @@ std::optional<std::vector<bool>> subsetMask(const HPolytope& raw, const HPolytop
   return keep;
 }
 
-void writeRegion(Writer& out, const Region& r, const VoxelFrame& frame) {
+void writeRegion(Writer& out, std::size_t id, const Region& r, const VoxelFrame& frame) {
   const Voxel& lo = r.box.lo;
   const Voxel& hi = r.box.hi;
   out.varint(static_cast<std::uint64_t>(lo.x));
@@ -211,6 +215,11 @@ void writeRegion(Writer& out, const Region& r, const VoxelFrame& frame) {
     out.u8(kAsRows);
     out.varint(static_cast<std::uint64_t>(r.polytope_raw.rows()));
     out.rows(r.polytope_raw);
+  }
+  const auto rows_ok = [](int rows) { return rows >= 4 && rows <= static_cast<int>(kMaxRows); };
+  if (!rows_ok(r.polytope_raw.rows()) || !rows_ok(r.polytope.rows())) {
+    throwInputError("region ", id, " has ", r.polytope_raw.rows(), " raw and ", r.polytope.rows(),
+                    " rows; a file holds 4 to ", kMaxRows);
   }
   const std::optional<std::vector<bool>> mask = subsetMask(r.polytope_raw, r.polytope);
   if (mask) {
@@ -312,7 +321,7 @@ Region readRegion(Reader& in, std::size_t id, const VoxelFrame& frame) {
 // ---------------------------------------------------------------------------------------------
 // Grids: per region, the x interval of every (y, z) row of its box, or the voxel list.
 
-void writeGrid(Writer& out, const Region& r, const VoxelFrame& frame) {
+void writeGrid(Writer& out, std::size_t id, const Region& r, const VoxelFrame& frame) {
   const VoxelBox& box = r.box;
   const std::int64_t nx = box.hi.x - box.lo.x + 1;
   const std::int64_t ny = box.hi.y - box.lo.y + 1;
@@ -326,6 +335,9 @@ void writeGrid(Writer& out, const Region& r, const VoxelFrame& frame) {
     const auto x = static_cast<std::int64_t>(v % dims_x) - box.lo.x;
     const auto y = static_cast<std::int64_t>((v / dims_x) % dims_y) - box.lo.y;
     const auto z = static_cast<std::int64_t>(v / (dims_x * dims_y)) - box.lo.z;
+    if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) {
+      throwInputError("region ", id, " has grid voxel ", v, " outside its box");
+    }
     const auto row = static_cast<std::size_t>(y + ny * z);
     first[row] = std::min(first[row], x);
     last[row] = std::max(last[row], x);
@@ -401,8 +413,9 @@ void readGrid(Reader& in, std::size_t id, const Region& r, const VoxelFrame& fra
       const bool has_below = rowSigned >= ny || rowSigned % ny != 0;
       const std::int64_t da = in.svarint("grid row");
       const std::int64_t db = in.svarint("grid row");
-      if (std::abs(da) > nx || std::abs(db) > nx)
+      if (da > nx || da < -nx || db > nx || db < -nx) {
         in.fail("region ", id, " has a grid row outside its box");
+      }
       a[row] = da + (has_below ? a[below] : 0);
       b[row] = db + (has_below ? b[below] : 0);
       const bool empty = a[row] == nx && b[row] == 0;
@@ -491,6 +504,7 @@ std::vector<RegionEdgeRecord> readEdges(Reader& in, std::size_t count,
     readBall(in, frame, regions[e.u].box.lo, e.edge.witness_m, e.edge.overlap_radius_m,
              "edge witness");
     e.edge.length_m = (regions[e.u].interior_point_m - regions[e.v].interior_point_m).norm();
+    if (!std::isfinite(e.edge.length_m)) in.fail("edge ", i, " has a length that is not finite");
   }
   return edges;
 }
@@ -806,7 +820,7 @@ Roadmap loadVersion5(const std::string& path, FileSource& src, const RoadmapLoad
   } catch (const InputError& e) {
     throwInputError("roadmap file '", path, "': ", e.what());
   }
-  if (!options.keep_voxels) {
+  if (!options.keep_voxels && !roadmap->hasGrids()) {
     detail::RoadmapAccess::keepGridBlocks(
         *roadmap, std::make_shared<const detail::LazyGrids>(path, std::move(kept)));
   }
@@ -817,38 +831,82 @@ Roadmap loadVersion5(const std::string& path, FileSource& src, const RoadmapLoad
 
 namespace detail {
 
-std::vector<std::uint32_t> LazyGrids::grid(const Roadmap& roadmap, std::size_t id) const {
-  const auto it =
-      std::upper_bound(blocks_.begin(), blocks_.end(), id,
-                       [](std::size_t r, const Block& b) { return r < b.first_region; });
-  VOXROAD_ASSERT(it != blocks_.begin(), "no grid block holds the region");
-  const Block& block = *(it - 1);
-  VOXROAD_ASSERT(id < block.first_region + block.regions, "no grid block holds the region");
-  Bytes inflated;
-  const std::uint8_t* data = block.stored.data();
-  std::size_t size = block.stored.size();
-  if (block.deflated) {
-    inflated = inflateBytes(path_, SectionKind::kGrids, block.file_offset, data, size,
-                            block.decoded_bytes);
-    data = inflated.data();
-    size = inflated.size();
-  }
-  Reader in(path_, data, size, 0, "grids");
+std::vector<int> LazyGrids::holding(const Roadmap& roadmap, const std::vector<int>& candidates,
+                                    std::size_t linear) const {
+  std::vector<int> ids;
   std::vector<std::uint32_t> voxels;
-  for (std::size_t r = block.first_region; r < id; ++r)
-    skipGrid(in, r, roadmap.regions()[r]);
-  readGrid(in, id, roadmap.regions()[id], roadmap.frame(), roadmap.occupancyBits(), voxels);
-  return voxels;
-}
-
-std::size_t LazyGrids::bytes() const {
-  std::size_t n = 0;
-  for (const Block& b : blocks_)
-    n += b.stored.size();
-  return n;
+  for (std::size_t i = 0; i < candidates.size();) {
+    // The candidates (ascending) of one block, decoded in one pass over it.
+    const auto id = static_cast<std::size_t>(candidates[i]);
+    const auto it =
+        std::upper_bound(blocks_.begin(), blocks_.end(), id,
+                         [](std::size_t r, const Block& b) { return r < b.first_region; });
+    VOXROAD_ASSERT(it != blocks_.begin(), "no grid block holds the region");
+    const Block& block = *(it - 1);
+    Bytes inflated;
+    const std::uint8_t* data = block.stored.data();
+    std::size_t size = block.stored.size();
+    if (block.deflated) {
+      inflated = inflateBytes(path_, SectionKind::kGrids, block.file_offset, data, size,
+                              block.decoded_bytes);
+      data = inflated.data();
+      size = inflated.size();
+    }
+    Reader in(path_, data, size, 0, "grids");
+    std::size_t r = block.first_region;
+    for (; i < candidates.size() &&
+           static_cast<std::size_t>(candidates[i]) < block.first_region + block.regions;
+         ++i) {
+      const auto want = static_cast<std::size_t>(candidates[i]);
+      for (; r < want; ++r)
+        skipGrid(in, r, roadmap.regions()[r]);
+      readGrid(in, r, roadmap.regions()[r], roadmap.frame(), roadmap.occupancyBits(), voxels);
+      ++r;
+      if (std::binary_search(voxels.begin(), voxels.end(), static_cast<std::uint32_t>(linear)))
+        ids.push_back(candidates[i]);
+    }
+  }
+  return ids;
 }
 
 }  // namespace detail
+
+namespace {
+
+// The sections of `roadmap`. @throws InputError naming the region a file cannot hold.
+void encodeSections(const Roadmap& roadmap, SectionWriter& sections) {
+  const VoxelFrame& frame = roadmap.frame();
+  {
+    Writer out;
+    file_codec::writeOccupancyRuns(out, roadmap);
+    sections.add(SectionKind::kOccupancy, 0, out.bytes());
+  }
+  {
+    Writer out;
+    for (std::size_t id = 0; id < roadmap.regionCount(); ++id)
+      writeRegion(out, id, roadmap.regions()[id], frame);
+    sections.add(SectionKind::kRegions, roadmap.regionCount(), out.bytes());
+  }
+  {
+    Writer out;
+    const std::vector<RegionEdgeRecord> edges = roadmap.edges();
+    writeEdges(out, edges, roadmap.regions(), frame);
+    sections.add(SectionKind::kEdges, edges.size(), out.bytes());
+  }
+  Writer block;
+  std::size_t in_block = 0;
+  for (std::size_t id = 0; id < roadmap.regionCount(); ++id) {
+    writeGrid(block, id, roadmap.regions()[id], frame);
+    if (++in_block == kGridBlockRegions || block.size() >= kGridBlockBytes) {
+      sections.add(SectionKind::kGrids, in_block, block.bytes());
+      block = Writer();
+      in_block = 0;
+    }
+  }
+  if (in_block > 0) sections.add(SectionKind::kGrids, in_block, block.bytes());
+}
+
+}  // namespace
 
 void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
   const VoxelFrame& frame = roadmap.frame();
@@ -865,41 +923,19 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
     }
   }
   SectionWriter sections;
-  {
-    Writer out;
-    file_codec::writeOccupancyRuns(out, roadmap);
-    sections.add(SectionKind::kOccupancy, 0, out.bytes());
+  try {
+    encodeSections(roadmap, sections);
+  } catch (const InputError& e) {
+    throwInputError("roadmap file '", path, "': ", e.what());
   }
-  {
-    Writer out;
-    for (const Region& r : roadmap.regions())
-      writeRegion(out, r, frame);
-    sections.add(SectionKind::kRegions, roadmap.regionCount(), out.bytes());
-  }
-  {
-    Writer out;
-    const std::vector<RegionEdgeRecord> edges = roadmap.edges();
-    writeEdges(out, edges, roadmap.regions(), frame);
-    sections.add(SectionKind::kEdges, edges.size(), out.bytes());
-  }
-  Writer block;
-  std::size_t in_block = 0;
-  for (const Region& r : roadmap.regions()) {
-    writeGrid(block, r, frame);
-    if (++in_block == kGridBlockRegions || block.size() >= kGridBlockBytes) {
-      sections.add(SectionKind::kGrids, in_block, block.bytes());
-      block = Writer();
-      in_block = 0;
-    }
-  }
-  if (in_block > 0) sections.add(SectionKind::kGrids, in_block, block.bytes());
   const Bytes bytes = sections.finish(roadmap);
   detail::writeFileAtomically(path, "roadmap file", bytes.data(), bytes.size());
 }
 
-Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out,
-                    const RoadmapLoadOptions& options) {
-  FileSource src(path);
+namespace {
+
+/// The file's version, after its magic (InputError for a wrong magic or a newer version).
+std::uint32_t readVersion(const std::string& path, FileSource& src) {
   const std::uint64_t size = src.size();
   if (size < sizeof file_codec::kMagic ||
       std::memcmp(src.read(0, sizeof file_codec::kMagic).data(), file_codec::kMagic,
@@ -916,6 +952,20 @@ Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out,
                     ", this build reads up to ", kRoadmapFormatVersion);
   }
   if (version == 0) throwInputError("roadmap file '", path, "': invalid version 0");
+  return version;
+}
+
+}  // namespace
+
+std::uint32_t roadmapFileVersion(const std::string& path) {
+  FileSource src(path);
+  return readVersion(path, src);
+}
+
+Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out,
+                    const RoadmapLoadOptions& options) {
+  FileSource src(path);
+  const std::uint32_t version = readVersion(path, src);
   Roadmap roadmap = version < 5 ? file_v4::decode(path, src.readAll(), version, options)
                                 : loadVersion5(path, src, options);
   if (version_out) *version_out = version;

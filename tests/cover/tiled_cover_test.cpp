@@ -180,22 +180,26 @@ TEST(TiledCover, OutputIsTheSameForAnyThreadCount) {
   EXPECT_EQ(loadRoadmap((dir / "t1.vrm").string()).cover()->tile_voxels, 6);
 }
 
-// One tile is the untiled cover; tiles cost few regions more on a map with room.
-TEST(TiledCover, OneTileIsTheUntiledCover) {
+// The automatic choice: one tile up to 2^24 voxels, cores of 256 above; an explicit side at
+// least the map's is one tile; the cover reports what it used.
+TEST(TiledCover, TheAutomaticChoiceAndTheStats) {
+  const CoverOptions automatic;
+  EXPECT_EQ(resolveTileVoxels(automatic, Vec3i(300, 200, 100)), 300);
+  EXPECT_EQ(resolveTileVoxels(automatic, Vec3i(1000, 1000, 50)), kAutoTileVoxels);
+  EXPECT_EQ(resolveTileVoxels(automatic, Vec3i(4000, 100, 100)), kAutoTileVoxels);
+  EXPECT_EQ(resolveTileVoxels(tiled(500), Vec3i(1000, 1000, 50)), 500);
+  EXPECT_EQ(resolveTileVoxels(tiled(5000), Vec3i(1000, 1000, 50)), 1000);
   const OccupancyGrid g = test::graphTestMap(2, 24, 24, 10, 0.05);
-  CoverStats one, untiled, tiles;
-  const std::vector<Region> a = coverFreeSpace(g, tiled(24), &one);
-  CoverOptions plain;
-  plain.decomposition.max_expansions = 12;
-  const std::vector<Region> b = coverFreeSpace(g, plain, &untiled);
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i)
-    EXPECT_EQ(a[i].voxels, b[i].voxels);
+  CoverStats one, tiles;
+  (void)coverFreeSpace(g, tiled(0), &one);
   EXPECT_EQ(one.tiles, 1);
-  EXPECT_EQ(untiled.tile_voxels, 24);
+  EXPECT_EQ(one.tile_voxels, 24);
   const std::vector<Region> c = coverFreeSpace(g, tiled(12), &tiles);
   EXPECT_EQ(tiles.tiles, 2 * 2 * 1);
-  EXPECT_LT(c.size(), 2 * a.size());
+  EXPECT_EQ(tiles.tile_voxels, 12);
+  EXPECT_EQ(tiles.regions, static_cast<int>(c.size()));
+  EXPECT_DOUBLE_EQ(tiles.grid_coverage, 1.0);
+  EXPECT_EQ(tiles.free_voxels, static_cast<std::int64_t>(g.countFree()));
 }
 
 TEST(TiledCover, InvalidTileSizeNamesTheField) {

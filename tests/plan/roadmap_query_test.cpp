@@ -282,8 +282,6 @@ TEST(RoadmapQuery, UnreachableAndBadEnds) {
                              "heuristic_weight: expected a finite value >= 1, got 0.9");
 }
 
-// A roadmap loaded without its grids is refused with a message (before the engine is built
-// from it).
 // A roadmap loaded without its grids plans exactly as the whole one: the grid blocks it keeps
 // answer the ends that lie in no polytope, and the box index the candidates. A roadmap made
 // without any grids is refused.

@@ -432,6 +432,42 @@ TEST_F(RoadmapFileTest, RegionOnAnOccupiedVoxel) {
   expectLoadError(path, "region 0 contains occupied voxel " + std::to_string(v), false);
 }
 
+// A roadmap of no regions (a map without free space) has no grid block; both ways of loading
+// read it.
+TEST_F(RoadmapFileTest, AnEmptyRoadmapLoadsBothWays) {
+  OccupancyGrid solid(5, 4, 3, 0.2, Vec3::Zero());
+  for (std::size_t i = 0; i < solid.size(); ++i)
+    solid.set(i, kOccupied);
+  const Roadmap empty = buildRoadmap(solid, RoadmapOptions{});
+  ASSERT_EQ(empty.regionCount(), 0u);
+  const std::string path = (dir_ / "empty.vrm").string();
+  saveRoadmap(empty, path);
+  EXPECT_EQ(SectionedFile(readBytes(path)).sections.size(), 3u);
+  for (const RoadmapLoadOptions& options : {RoadmapLoadOptions{}, withoutVoxels()}) {
+    const Roadmap loaded = loadRoadmap(path, nullptr, options);
+    EXPECT_EQ(loaded.regionCount(), 0u);
+    EXPECT_EQ(loaded.occupancyBits(), empty.occupancyBits());
+    EXPECT_TRUE(loaded.canFindGrids());
+  }
+}
+
+// More regions than a grid block holds: a lean load finds every voxel's grids in the right
+// block, as the eager load does.
+TEST_F(RoadmapFileTest, ManyGridBlocksAnswerAsTheEagerLoad) {
+  const OccupancyGrid grid = test::graphTestMap(5, 40, 36, 12, 0.1);
+  RoadmapContent rm;
+  rm.setMapFrom(grid);
+  rm.regions = test::graphTestRegions(grid, 5, 9000);
+  const Roadmap many(std::move(rm));
+  const std::string path = (dir_ / "many.vrm").string();
+  saveRoadmap(many, path);
+  EXPECT_GE(SectionedFile(readBytes(path)).sections.size(), 3u + 3u);
+  const Roadmap full = loadRoadmap(path);
+  const Roadmap lean = loadRoadmap(path, nullptr, withoutVoxels());
+  for (std::size_t v = 0; v < grid.size(); ++v)
+    ASSERT_EQ(lean.regionsHolding(v), full.regionsHolding(v)) << v;
+}
+
 // A 2D map's regions are prisms; they are stored by their shapes too and come back exactly.
 TEST_F(RoadmapFileTest, The2DMapRoundTrips) {
   OccupancyGrid plan(12, 9, 1, 0.1, Vec3(1.0, 2.0, 0.5));

@@ -118,7 +118,9 @@ struct CoverStats {
   int regions_pruned = 0;        ///< accepted regions the selection dropped
   std::int64_t free_voxels = 0;  ///< free voxels of the map
   double grid_coverage = 0.0;    ///< fraction of free voxels in some region's convex grid
-  double centre_coverage = 0.0;  ///< fraction of free voxel centres inside some polytope
+  /// Fraction of free voxel centres inside some polytope (tiled: each tile counts the centres
+  /// of its core inside its own regions, a lower bound)
+  double centre_coverage = 0.0;
   /// Regions (in output order) needed to reach 50, 80, 90, 95, 99, 100 % grid coverage; -1 if
   /// that fraction is never reached.
   std::vector<int> regions_at_grid_coverage;

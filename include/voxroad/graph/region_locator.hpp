@@ -13,7 +13,9 @@ namespace voxroad {
 
 /// The regions whose boxes meet each cell of 8 x 8 x 8 voxels of the map (CSR): the candidates of
 /// point location when the regions' grids, and so the voxel index, are not at hand. Memory: one
-/// offset per cell and one id per (region, cell) pair.
+/// offset per cell and one id per (region, cell) pair; a region whose box meets more than
+/// kMaxCellsPerRegion cells (none that the expansion grows) is kept in a list tested by every
+/// query instead.
 class RegionBoxIndex {
  public:
   RegionBoxIndex() = default;
@@ -25,9 +27,11 @@ class RegionBoxIndex {
 
  private:
   static constexpr int kCellShift = 3;
+  static constexpr std::int64_t kMaxCellsPerRegion = 64;
   Vec3i cells_ = Vec3i::Zero();
   std::vector<std::uint32_t> offsets_;
   std::vector<std::uint32_t> ids_;
+  std::vector<std::uint32_t> large_;  ///< regions of more than kMaxCellsPerRegion cells
 };
 
 /// Point location over a set of regions grown on one map. Holds references to the regions and

@@ -23,6 +23,10 @@ inline constexpr std::uint32_t kRoadmapFormatVersion = 5;
 /// without its grids (RoadmapLoadOptions::keep_voxels = false) or a region has no grid voxels.
 void saveRoadmap(const Roadmap& roadmap, const std::string& path);
 
+/// The format version of a roadmap file, from its first 12 bytes.
+/// @throws InputError as loadRoadmap does for a missing file, a wrong magic or a newer version.
+std::uint32_t roadmapFileVersion(const std::string& path);
+
 /// What loadRoadmap keeps of a file.
 struct RoadmapLoadOptions {
   /// Keep every region's convex grid (Region::voxels) and build the voxel -> region index.
