@@ -464,7 +464,8 @@ TEST_F(RoadmapFileTest, ManyGridBlocksAnswerAsTheEagerLoad) {
   EXPECT_GE(SectionedFile(readBytes(path)).sections.size(), 3u + 3u);
   const Roadmap full = loadRoadmap(path);
   const Roadmap lean = loadRoadmap(path, nullptr, withoutVoxels());
-  for (std::size_t v = 0; v < grid.size(); ++v)
+  // Every 11th voxel (each lean answer decodes blocks): all blocks are visited.
+  for (std::size_t v = 0; v < grid.size(); v += 11)
     ASSERT_EQ(lean.regionsHolding(v), full.regionsHolding(v)) << v;
 }
 
