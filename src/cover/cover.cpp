@@ -416,6 +416,41 @@ std::vector<std::size_t> selectCover(const std::deque<Candidate>& accepted, std:
 
 namespace {
 
+// The figures of `regions` over `s.free_voxels` free voxels of a map of `voxels` voxels (those
+// not marked in `outside`, when given), with `centres` of them centre-covered: grid coverage and
+// its curve, centre coverage, the mean constraints.
+void regionFigures(const std::vector<Region>& regions, std::size_t voxels,
+                   const std::vector<std::uint8_t>& outside, std::int64_t centres, CoverStats& s) {
+  const std::vector<double>& fractions = coverCurveFractions();
+  s.regions_at_grid_coverage.assign(fractions.size(), -1);
+  std::vector<std::uint8_t> grid_covered(voxels, 0);
+  std::int64_t covered = 0;
+  std::size_t next = 0;
+  double raw_rows = 0.0, rows = 0.0;
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    for (const std::uint32_t v : regions[r].voxels) {
+      if (!grid_covered[v] && (outside.empty() || !outside[v])) {
+        grid_covered[v] = 1;
+        ++covered;
+      }
+    }
+    while (next < fractions.size() &&
+           static_cast<double>(covered) >= fractions[next] * static_cast<double>(s.free_voxels)) {
+      s.regions_at_grid_coverage[next++] = static_cast<int>(r) + 1;
+    }
+    raw_rows += regions[r].rawConstraints();
+    rows += regions[r].irredundantConstraints();
+  }
+  if (s.free_voxels > 0) {
+    s.grid_coverage = static_cast<double>(covered) / static_cast<double>(s.free_voxels);
+    s.centre_coverage = static_cast<double>(centres) / static_cast<double>(s.free_voxels);
+  }
+  if (!regions.empty()) {
+    s.mean_raw_constraints = raw_rows / static_cast<double>(regions.size());
+    s.mean_irredundant_constraints = rows / static_cast<double>(regions.size());
+  }
+}
+
 // The cover of `grid`'s free voxels in `core` (all of them when empty): seeds only there, and
 // only their grid and centre coverage counts. With `finish`, the kept regions get their
 // irredundant rows and interior balls; else their polytope is left empty.
@@ -558,7 +593,7 @@ std::vector<Region> coverGrid(const OccupancyGrid& grid, const CoverOptions& opt
   }
   std::vector<Region> regions;
   regions.reserve(chosen.size());
-  std::vector<std::uint8_t> grid_covered(grid.size(), 0), centre_covered(grid.size(), 0);
+  std::vector<std::uint8_t> centre_covered(grid.size(), 0);
   for (std::size_t i : chosen) {
     accepted[i].forEachCentre([&](std::uint32_t v) { centre_covered[v] = 1; });
     regions.push_back(std::move(accepted[i].region));
@@ -584,36 +619,10 @@ std::vector<Region> coverGrid(const OccupancyGrid& grid, const CoverOptions& opt
     s.regions = static_cast<int>(regions.size());
     s.candidates_grown = grown;
     s.regions_pruned = static_cast<int>(accepted.size() - regions.size());
-    const std::vector<double>& fractions = coverCurveFractions();
-    s.regions_at_grid_coverage.assign(fractions.size(), -1);
-    std::int64_t covered = 0;
-    std::size_t next = 0;
-    double raw_rows = 0.0, rows = 0.0;
-    for (std::size_t r = 0; r < regions.size(); ++r) {
-      for (std::uint32_t v : regions[r].voxels) {
-        if (!grid_covered[v] && (outside.empty() || !outside[v])) {
-          grid_covered[v] = 1;
-          ++covered;
-        }
-      }
-      while (next < fractions.size() &&
-             static_cast<double>(covered) >= fractions[next] * static_cast<double>(s.free_voxels)) {
-        s.regions_at_grid_coverage[next++] = static_cast<int>(r) + 1;
-      }
-      raw_rows += regions[r].rawConstraints();
-      rows += regions[r].irredundantConstraints();
-    }
     std::int64_t centres = 0;
     for (std::size_t v = 0; v < centre_covered.size(); ++v)
       centres += centre_covered[v] && (outside.empty() || !outside[v]) ? 1 : 0;
-    if (s.free_voxels > 0) {
-      s.grid_coverage = static_cast<double>(covered) / static_cast<double>(s.free_voxels);
-      s.centre_coverage = static_cast<double>(centres) / static_cast<double>(s.free_voxels);
-    }
-    if (!regions.empty()) {
-      s.mean_raw_constraints = raw_rows / static_cast<double>(regions.size());
-      s.mean_irredundant_constraints = rows / static_cast<double>(regions.size());
-    }
+    regionFigures(regions, grid.size(), outside, centres, s);
     s.cover_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     *stats = std::move(s);
@@ -749,36 +758,11 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
     }
     s.regions = static_cast<int>(regions.size());
     s.status = s.free_voxels == 0 ? CoverStatus::kNoFreeSpace : CoverStatus::kComplete;
-    std::vector<std::uint8_t> covered(grid.size(), 0);
-    std::int64_t grid_covered = 0;
-    double raw_rows = 0.0, rows = 0.0;
-    const std::vector<double>& fractions = coverCurveFractions();
-    s.regions_at_grid_coverage.assign(fractions.size(), -1);
-    std::size_t next = 0;
-    for (std::size_t r = 0; r < regions.size(); ++r) {
-      for (const std::uint32_t v : regions[r].voxels) {
-        grid_covered += covered[v] ? 0 : 1;
-        covered[v] = 1;
-      }
-      while (next < fractions.size() && static_cast<double>(grid_covered) >=
-                                            fractions[next] * static_cast<double>(s.free_voxels)) {
-        s.regions_at_grid_coverage[next++] = static_cast<int>(r) + 1;
-      }
-      raw_rows += regions[r].rawConstraints();
-      rows += regions[r].irredundantConstraints();
-    }
     // A tile counts the centres of its core that its regions' polytopes contain.
     std::int64_t centres = 0;
     for (const CoverStats& t : tile_stats)
       centres += std::llround(t.centre_coverage * static_cast<double>(t.free_voxels));
-    if (s.free_voxels > 0) {
-      s.grid_coverage = static_cast<double>(grid_covered) / static_cast<double>(s.free_voxels);
-      s.centre_coverage = static_cast<double>(centres) / static_cast<double>(s.free_voxels);
-    }
-    if (!regions.empty()) {
-      s.mean_raw_constraints = raw_rows / static_cast<double>(regions.size());
-      s.mean_irredundant_constraints = rows / static_cast<double>(regions.size());
-    }
+    regionFigures(regions, grid.size(), {}, centres, s);
     s.cover_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     *stats = std::move(s);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fuzz/fuzz_input.hpp"
+#include "roadmap/file_codec.hpp"
 #include "voxroad/roadmap/roadmap_file.hpp"
 
 namespace {
@@ -22,14 +23,6 @@ std::uint64_t getLe(const std::uint8_t* p, int bytes) {
 void putLe(std::uint8_t* p, std::uint64_t v, int bytes) {
   for (int i = 0; i < bytes; ++i)
     p[i] = static_cast<std::uint8_t>(v >> (8 * i));
-}
-std::uint64_t fnv(const std::uint8_t* data, std::size_t n) {
-  std::uint64_t h = 14695981039346656037ULL;
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= data[i];
-    h *= 1099511628211ULL;
-  }
-  return h;
 }
 
 // The input as a version-5 file with every section stored and every checksum right; nullopt
@@ -72,10 +65,10 @@ std::optional<Bytes> resealed(const std::uint8_t* data, std::size_t size) {
     putLe(e + 8, next, 8);
     putLe(e + 16, bodies[i].size(), 8);
     if (e[1] == 0) putLe(e + 24, bodies[i].size(), 8);
-    putLe(e + 32, fnv(bodies[i].data(), bodies[i].size()), 8);
+    putLe(e + 32, voxroad::file_codec::fnv1a64(bodies[i].data(), bodies[i].size()), 8);
     next += bodies[i].size();
   }
-  putLe(out.data() + out.size() - 8, fnv(out.data(), out.size() - 8), 8);
+  putLe(out.data() + out.size() - 8, voxroad::file_codec::fnv1a64(out.data(), out.size() - 8), 8);
   for (const Bytes& body : bodies)
     out.insert(out.end(), body.begin(), body.end());
   return out;

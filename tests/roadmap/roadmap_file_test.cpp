@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "graph/graph_test_maps.hpp"
+#include "roadmap/file_codec.hpp"
+#include "roadmap/roadmap_file_test_util.hpp"
 #include "test_util.hpp"
 #include "voxroad/decomp/convex_grid.hpp"
 #include "voxroad/error.hpp"
@@ -27,36 +29,11 @@
 namespace voxroad {
 namespace {
 
-using Bytes = std::vector<std::uint8_t>;
-
-Roadmap makeRoadmap() {
-  const OccupancyGrid grid = test::graphTestMap(7, 16, 11, 9, 0.08);
-  RoadmapContent rm;
-  rm.setMapFrom(grid);
-  rm.map.robot = RobotBody::cylinder(0.15, 0.4);
-  rm.map.source = "random map seed 7";
-  rm.map.unknown_policy = UnknownPolicy::kFree;
-  rm.decomposition.max_expansions = 36;
-  CoverOptions cover;
-  cover.decomposition = rm.decomposition;
-  cover.seeding = SeedingStrategy::kScanOrder;
-  cover.centre_coverage_goal = 0.99;
-  rm.cover = cover;
-  rm.regions = test::graphTestRegions(grid, 7, 70);
-  rm.edges = confirmedEdges(grid, rm.regions);
-  return Roadmap(std::move(rm));
-}
-
-Bytes readBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return Bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-void writeBytes(const std::string& path, const Bytes& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()),
-            static_cast<std::streamsize>(bytes.size()));
-}
+using test::Bytes;
+using test::expectLoadError;
+using test::readBytes;
+using test::withoutVoxels;
+using test::writeBytes;
 
 std::uint64_t getLe(const Bytes& b, std::size_t at, int bytes) {
   std::uint64_t v = 0;
@@ -67,15 +44,6 @@ std::uint64_t getLe(const Bytes& b, std::size_t at, int bytes) {
 void putLe(Bytes& b, std::size_t at, std::uint64_t v, int bytes) {
   for (int i = 0; i < bytes; ++i)
     b[at + i] = static_cast<std::uint8_t>(v >> (8 * i));
-}
-
-std::uint64_t fnv(const std::uint8_t* data, std::size_t n) {
-  std::uint64_t h = 14695981039346656037ULL;
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= data[i];
-    h *= 1099511628211ULL;
-  }
-  return h;
 }
 
 // A version-5 file taken apart by its documented layout: the header up to the section table,
@@ -131,38 +99,15 @@ struct SectionedFile {
       putLe(out, e + 8, offset, 8);
       putLe(out, e + 16, s.decoded.size(), 8);
       putLe(out, e + 24, s.decoded.size(), 8);
-      putLe(out, e + 32, fnv(s.decoded.data(), s.decoded.size()), 8);
+      putLe(out, e + 32, file_codec::fnv1a64(s.decoded.data(), s.decoded.size()), 8);
       offset += s.decoded.size();
     }
-    putLe(out, out.size() - 8, fnv(out.data(), out.size() - 8), 8);
+    putLe(out, out.size() - 8, file_codec::fnv1a64(out.data(), out.size() - 8), 8);
     for (const Section& s : sections)
       out.insert(out.end(), s.decoded.begin(), s.decoded.end());
     return out;
   }
 };
-
-RoadmapLoadOptions withoutVoxels() {
-  RoadmapLoadOptions o;
-  o.keep_voxels = false;
-  return o;
-}
-
-void expectLoadError(const std::string& path, const std::string& problem, bool lean_too = true) {
-  for (const bool keep : {true, false}) {
-    if (!keep && !lean_too) continue;
-    RoadmapLoadOptions options;
-    options.keep_voxels = keep;
-    try {
-      (void)loadRoadmap(path, nullptr, options);
-      FAIL() << "loaded a bad file (keep_voxels " << keep << "), expected an error containing '"
-             << problem << "'";
-    } catch (const InputError& e) {
-      const std::string what = e.what();
-      EXPECT_NE(what.find(path), std::string::npos) << what;
-      EXPECT_NE(what.find(problem), std::string::npos) << what;
-    }
-  }
-}
 
 // Exactly the same roadmap: every number bit for bit (rows rebuilt from the stored integers
 // are the ones the expansion made).
@@ -214,7 +159,7 @@ class RoadmapFileTest : public ::testing::Test {
     return path;
   }
 
-  const Roadmap roadmap_ = makeRoadmap();
+  const Roadmap roadmap_ = test::fileTestRoadmap();
   std::filesystem::path dir_;
   std::string good_;
   Bytes bytes_;
@@ -355,7 +300,7 @@ TEST_F(RoadmapFileTest, CorruptSectionTable) {
     const std::size_t entry = file.head.size() + 4 + 40;  // the regions section
     putLe(b, entry + 24, std::uint64_t{1} << 50, 8);      // decoded length
     putLe(b, file.head.size() + 4 + 40 * file.sections.size(),
-          fnv(b.data(), file.head.size() + 4 + 40 * file.sections.size()), 8);
+          file_codec::fnv1a64(b.data(), file.head.size() + 4 + 40 * file.sections.size()), 8);
     expectLoadError(variant("claims.vrm", b), "claims 1125899906842624 decoded bytes");
   }
   {

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "graph/graph_test_maps.hpp"
+#include "roadmap/roadmap_file_test_util.hpp"
 #include "roadmap/roadmap_file_v4.hpp"
 #include "test_util.hpp"
 #include "voxroad/error.hpp"
@@ -29,35 +30,11 @@
 namespace voxroad {
 namespace {
 
-using Bytes = std::vector<std::uint8_t>;
-
-Roadmap makeRoadmap() {
-  const OccupancyGrid grid = test::graphTestMap(7, 16, 11, 9, 0.08);
-  RoadmapContent rm;
-  rm.setMapFrom(grid);
-  rm.map.robot = RobotBody::cylinder(0.15, 0.4);
-  rm.map.source = "random map seed 7";
-  rm.map.unknown_policy = UnknownPolicy::kFree;
-  rm.decomposition.max_expansions = 36;
-  // Cover options other than the defaults, so that every field's round trip shows.
-  CoverOptions cover;
-  cover.decomposition = rm.decomposition;
-  cover.seeding = SeedingStrategy::kScanOrder;
-  cover.legacy_candidates = true;
-  cover.legacy_max_expansions = 20;
-  cover.centre_repair_expansions = 5;
-  cover.centre_coverage_goal = 0.99;
-  rm.cover = cover;
-  rm.regions = test::graphTestRegions(grid, 7, 70);
-  rm.edges = confirmedEdges(grid, rm.regions);
-  return Roadmap(std::move(rm));
-}
-
-void writeBytes(const std::string& path, const Bytes& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()),
-            static_cast<std::streamsize>(bytes.size()));
-}
+using test::Bytes;
+using test::expectLoadError;
+using test::readBytes;
+using test::withoutVoxels;
+using test::writeBytes;
 
 std::uint64_t getU64(const Bytes& b, std::size_t at) {
   std::uint64_t v = 0;
@@ -125,29 +102,6 @@ Layout layoutOf(const Bytes& b, std::size_t edges) {
   return l;
 }
 
-RoadmapLoadOptions withoutVoxels() {
-  RoadmapLoadOptions o;
-  o.keep_voxels = false;
-  return o;
-}
-
-// Both ways of loading reject the file with the same message.
-void expectLoadError(const std::string& path, const std::string& problem) {
-  for (const bool keep : {true, false}) {
-    RoadmapLoadOptions options;
-    options.keep_voxels = keep;
-    try {
-      (void)loadRoadmap(path, nullptr, options);
-      FAIL() << "loaded a bad file (keep_voxels " << keep << "), expected an error containing '"
-             << problem << "'";
-    } catch (const InputError& e) {
-      const std::string what = e.what();
-      EXPECT_NE(what.find(path), std::string::npos) << what;
-      EXPECT_NE(what.find(problem), std::string::npos) << what;
-    }
-  }
-}
-
 class RoadmapFileV4Test : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -167,7 +121,7 @@ class RoadmapFileV4Test : public ::testing::Test {
     return path;
   }
 
-  const Roadmap roadmap_ = makeRoadmap();
+  const Roadmap roadmap_ = test::fileTestRoadmap();
   std::filesystem::path dir_;
   std::string good_;
   Bytes bytes_;
