@@ -416,6 +416,24 @@ std::vector<std::size_t> selectCover(const std::deque<Candidate>& accepted, std:
 
 namespace {
 
+// The LPs that the candidates' growth skipped, with the caller's options: irredundant rows
+// and the interior ball (or the seed's centre) on the map of `frame`.
+void finishRegions(WorkerPool& pool, const DecompositionOptions& options, const VoxelFrame& frame,
+                   std::vector<Region>& regions) {
+  pool.run(static_cast<int>(regions.size()), [&](int i, int) {
+    Region& r = regions[static_cast<std::size_t>(i)];
+    r.polytope = options.remove_redundant ? r.polytope_raw.removeRedundant() : r.polytope_raw;
+    if (options.compute_interior_point) {
+      const ChebyshevBall ball = interiorBall(r.polytope, frame);
+      r.interior_point_m = ball.centre;
+      r.inscribed_radius_m = ball.radius_m;
+    } else {
+      r.interior_point_m = frame.centreOf(r.seed);
+      r.inscribed_radius_m = 0.0;
+    }
+  });
+}
+
 // The figures of `regions` over `s.free_voxels` free voxels of a map of `voxels` voxels (those
 // not marked in `outside`, when given), with `centres` of them centre-covered: grid coverage and
 // its curve, centre coverage, the mean constraints.
@@ -600,17 +618,7 @@ std::vector<Region> coverGrid(const OccupancyGrid& grid, const CoverOptions& opt
   }
   if (progress) progress(0.95);
 
-  // The LPs that growRegion skipped for the candidates, with the caller's options.
-  pool.run(finish ? static_cast<int>(regions.size()) : 0, [&](int i, int) {
-    Region& r = regions[static_cast<std::size_t>(i)];
-    r.polytope =
-        options.decomposition.remove_redundant ? r.polytope_raw.removeRedundant() : r.polytope_raw;
-    if (options.decomposition.compute_interior_point) {
-      const ChebyshevBall ball = interiorBall(r.polytope, grid.frame());
-      r.interior_point_m = ball.centre;
-      r.inscribed_radius_m = ball.radius_m;
-    }
-  });
+  if (finish) finishRegions(pool, options.decomposition, grid.frame(), regions);
 
   if (stats) {
     CoverStats s;
@@ -734,19 +742,7 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
       regions.push_back(std::move(r));
   }
   if (progress) progress(0.95);
-  pool.run(static_cast<int>(regions.size()), [&](int i, int) {
-    Region& r = regions[static_cast<std::size_t>(i)];
-    r.polytope =
-        options.decomposition.remove_redundant ? r.polytope_raw.removeRedundant() : r.polytope_raw;
-    if (options.decomposition.compute_interior_point) {
-      const ChebyshevBall ball = interiorBall(r.polytope, grid.frame());
-      r.interior_point_m = ball.centre;
-      r.inscribed_radius_m = ball.radius_m;
-    } else {
-      r.interior_point_m = grid.centreOf(r.seed);
-      r.inscribed_radius_m = 0.0;
-    }
-  });
+  finishRegions(pool, options.decomposition, grid.frame(), regions);
   if (stats) {
     CoverStats s;
     s.tiles = tile_count;

@@ -80,4 +80,28 @@ inline void expectLoadError(const std::string& path, const std::string& problem,
   }
 }
 
+/// Every prefix of `bytes` of a list of lengths (the first `head`, 60 spread over the file, the
+/// last 60) fails to load both ways, with an error naming the file (written at `path`).
+inline void expectEveryTruncationFails(const Bytes& bytes, const std::string& path,
+                                       std::size_t head) {
+  std::vector<std::size_t> lengths;
+  for (std::size_t n = 0; n < head && n < bytes.size(); ++n)
+    lengths.push_back(n);
+  for (std::size_t i = 0; i < 60; ++i)
+    lengths.push_back(bytes.size() * i / 60);
+  for (std::size_t n = 1; n <= 60 && n <= bytes.size(); ++n)
+    lengths.push_back(bytes.size() - n);
+  for (const std::size_t n : lengths) {
+    writeBytes(path, Bytes(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(n)));
+    for (const RoadmapLoadOptions& options : {RoadmapLoadOptions{}, withoutVoxels()}) {
+      try {
+        (void)loadRoadmap(path, nullptr, options);
+        ADD_FAILURE() << "loaded a file truncated to " << n << " bytes";
+      } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      }
+    }
+  }
+}
+
 }  // namespace voxroad::test

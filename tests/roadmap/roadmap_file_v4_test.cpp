@@ -373,26 +373,7 @@ TEST_F(RoadmapFileV4Test, CorruptedCoverOptions) {
 }
 
 TEST_F(RoadmapFileV4Test, EveryTruncationThrows) {
-  std::vector<std::size_t> lengths;
-  for (std::size_t n = 0; n < 120; ++n)
-    lengths.push_back(n);
-  for (std::size_t i = 0; i < 60; ++i)
-    lengths.push_back(bytes_.size() * i / 60);
-  for (std::size_t n = 1; n <= 60; ++n)
-    lengths.push_back(bytes_.size() - n);
-  const std::string path = (dir_ / "truncated.vrm").string();
-  for (std::size_t n : lengths) {
-    ASSERT_LT(n, bytes_.size());
-    writeBytes(path, Bytes(bytes_.begin(), bytes_.begin() + static_cast<std::ptrdiff_t>(n)));
-    for (const RoadmapLoadOptions& options : {RoadmapLoadOptions{}, withoutVoxels()}) {
-      try {
-        (void)loadRoadmap(path, nullptr, options);
-        FAIL() << "loaded a file truncated to " << n << " bytes";
-      } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-      }
-    }
-  }
+  test::expectEveryTruncationFails(bytes_, (dir_ / "truncated.vrm").string(), 120);
 }
 
 TEST_F(RoadmapFileV4Test, FlippedByteFailsTheChecksum) {
