@@ -76,7 +76,8 @@ struct SectionedFile {
       const std::size_t decoded = getLe(b, at + 24, 8);
       s.decoded.resize(decoded);
       if (encoding == 0) {
-        std::memcpy(s.decoded.data(), b.data() + offset, stored);
+        s.decoded.assign(b.begin() + static_cast<std::ptrdiff_t>(offset),
+                         b.begin() + static_cast<std::ptrdiff_t>(offset + stored));
       } else {
         uLongf size = decoded;
         EXPECT_EQ(uncompress(s.decoded.data(), &size, b.data() + offset, stored), Z_OK);
