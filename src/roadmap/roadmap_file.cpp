@@ -708,17 +708,45 @@ Bytes storedBytes(FileSource& src, const std::string& path, const Section& s) {
   return stored;
 }
 
-/// Inflates the stored bytes of section `kind` at `offset` to exactly `decoded` bytes.
+/// Inflates the stored bytes of section `kind` at `offset` to exactly `decoded` bytes. The
+/// buffer grows as the output arrives, so a decoded length the data does not back costs no
+/// memory.
 Bytes inflateBytes(const std::string& path, SectionKind kind, std::uint64_t offset,
                    const std::uint8_t* stored, std::size_t stored_size, std::uint64_t decoded) {
-  Bytes out(static_cast<std::size_t>(decoded));
-  uLongf size = static_cast<uLongf>(decoded);
-  const int status = uncompress(out.data(), &size, stored, static_cast<uLong>(stored_size));
-  if (status != Z_OK || size != decoded) {
+  const auto fail = [&](int status) {
     throwInputError("roadmap file '", path, "': the ", sectionName(kind),
                     " section at byte offset ", offset, " does not inflate to its ", decoded,
                     " bytes (zlib status ", status, ")");
+  };
+  z_stream zs{};
+  if (inflateInit(&zs) != Z_OK) fail(Z_MEM_ERROR);
+  zs.next_in = const_cast<Bytef*>(stored);
+  zs.avail_in = static_cast<uInt>(stored_size);
+  constexpr std::uint64_t kFirstChunk = 1 << 16;
+  Bytes out;
+  int status = Z_OK;
+  while (status == Z_OK) {
+    const std::uint64_t have = out.size();
+    if (have == decoded) {
+      // Everything claimed is in: the stream must end here.
+      std::uint8_t probe = 0;
+      zs.next_out = &probe;
+      zs.avail_out = 1;
+      status = inflate(&zs, Z_NO_FLUSH);
+      if (status == Z_STREAM_END && zs.avail_out == 1) break;
+      inflateEnd(&zs);
+      fail(status == Z_STREAM_END ? Z_DATA_ERROR : status);
+    }
+    const std::uint64_t grown = std::min(decoded, std::max(kFirstChunk, 2 * have));
+    out.resize(static_cast<std::size_t>(grown));
+    zs.next_out = out.data() + have;
+    zs.avail_out = static_cast<uInt>(std::min<std::uint64_t>(grown - have, UINT32_MAX));
+    status = inflate(&zs, Z_NO_FLUSH);
+    out.resize(static_cast<std::size_t>(zs.total_out));
+    if (status == Z_BUF_ERROR && zs.avail_in == 0) break;  // the data ended early
   }
+  inflateEnd(&zs);
+  if (status != Z_STREAM_END || out.size() != decoded) fail(status);
   return out;
 }
 

@@ -287,6 +287,19 @@ TEST_F(RoadmapFileTest, CorruptSectionTable) {
     expectLoadError(variant("claims.vrm", b), "claims 1125899906842624 decoded bytes");
   }
   {
+    // The file as written (its regions deflated), claiming 500 times its decoded length: the
+    // data does not back it, and the reader allocates only what inflates.
+    Bytes b = bytes_;
+    const std::size_t table = file.head.size() + 4;
+    ASSERT_EQ(b[table + 40 + 1], 1) << "the regions section is deflated";
+    const std::uint64_t stored = getLe(b, table + 40 + 16, 8);
+    putLe(b, table + 40 + 24, 500 * stored, 8);
+    const std::size_t end = table + 40 * file.sections.size();
+    putLe(b, end, file_codec::fnv1a64(b.data(), end), 8);
+    expectLoadError(variant("inflate.vrm", b),
+                    "does not inflate to its " + std::to_string(500 * stored) + " bytes");
+  }
+  {
     Bytes b = file.assemble();
     b.push_back(0);
     expectLoadError(variant("stray.vrm", b), "1 unexpected bytes after the last section");
