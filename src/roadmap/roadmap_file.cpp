@@ -329,12 +329,9 @@ void writeGrid(Writer& out, std::size_t id, const Region& r, const VoxelFrame& f
   const auto rows = static_cast<std::size_t>(ny * nz);
   // Per row: first and last x (relative), and the voxel count.
   std::vector<std::int64_t> first(rows, nx), last(rows, -1), count(rows, 0);
-  const auto dims_x = static_cast<std::uint64_t>(frame.dims().x());
-  const auto dims_y = static_cast<std::uint64_t>(frame.dims().y());
   for (const std::uint32_t v : r.voxels) {
-    const auto x = static_cast<std::int64_t>(v % dims_x) - box.lo.x;
-    const auto y = static_cast<std::int64_t>((v / dims_x) % dims_y) - box.lo.y;
-    const auto z = static_cast<std::int64_t>(v / (dims_x * dims_y)) - box.lo.z;
+    const Voxel at = frame.voxelOfIndex(v);
+    const std::int64_t x = at.x - box.lo.x, y = at.y - box.lo.y, z = at.z - box.lo.z;
     if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) {
       throwInputError("region ", id, " has grid voxel ", v, " outside its box");
     }
@@ -394,11 +391,8 @@ void readGrid(Reader& in, std::size_t id, const Region& r, const VoxelFrame& fra
       }
       value += delta;
       voxels[i] = static_cast<std::uint32_t>(value);
-      const Voxel v{static_cast<int>(value % frame.dims().x()),
-                    static_cast<int>((value / frame.dims().x()) % frame.dims().y()),
-                    static_cast<int>(
-                        value / (static_cast<std::uint64_t>(frame.dims().x()) * frame.dims().y()))};
-      if (!box.contains(v)) in.fail("region ", id, " has a grid voxel outside its box");
+      if (!box.contains(frame.voxelOfIndex(static_cast<std::size_t>(value))))
+        in.fail("region ", id, " has a grid voxel outside its box");
     }
   } else if (kind == kGridRows) {
     const std::int64_t nx = box.hi.x - box.lo.x + 1;
@@ -618,13 +612,13 @@ class FileSource {
   /// The whole file.
   Bytes readAll() { return all_ ? std::move(*all_) : read(0, size_); }
 
-  /// The file's first `n` bytes, or an error saying it is too short for the header.
-  Bytes readPrefix(std::uint64_t n) {
-    if (size_ < n) {
+  /// Bytes [offset, offset + n) of the header, or an error saying the file is too short for it.
+  Bytes readHeaderPart(std::uint64_t offset, std::uint64_t n) {
+    if (size_ < offset || size_ - offset < n) {
       throwInputError("roadmap file '", path_, "': truncated: ", size_,
                       " bytes, too short for the header");
     }
-    return read(0, n);
+    return read(offset, n);
   }
 
  private:
@@ -637,12 +631,11 @@ class FileSource {
 /// The bytes of a version-5 header, up to and including its checksum.
 Bytes readHeaderBytes(FileSource& src) {
   std::uint64_t at = file_codec::kHeaderFixedBytes;
-  Bytes head = src.readPrefix(at);
   const auto u32At = [&](std::uint64_t offset) {
-    const Bytes b = src.readPrefix(offset + 4);
+    const Bytes b = src.readHeaderPart(offset, 4);
     std::uint32_t v = 0;
     for (int i = 0; i < 4; ++i)
-      v |= static_cast<std::uint32_t>(b[static_cast<std::size_t>(offset) + i]) << (8 * i);
+      v |= static_cast<std::uint32_t>(b[static_cast<std::size_t>(i)]) << (8 * i);
     return v;
   };
   for (int s = 0; s < 3; ++s)
@@ -650,7 +643,7 @@ Bytes readHeaderBytes(FileSource& src) {
   at += file_codec::kHeaderTailBytesV5;
   const std::uint64_t sections = u32At(at);
   at += 4 + kSectionEntryBytes * sections + kChecksumBytes;
-  return src.readPrefix(at);
+  return src.readHeaderPart(0, at);
 }
 
 std::vector<Section> readSectionTable(Reader& in, std::uint64_t file_size,
@@ -805,7 +798,6 @@ Roadmap loadVersion5(const std::string& path, FileSource& src, const RoadmapLoad
     if (edges.remaining() != 0) edges.fail(edges.remaining(), " bytes after the last edge");
   }
   std::size_t next = 0;
-  std::vector<std::uint32_t> voxels;
   std::vector<detail::LazyGrids::Block> kept;
   for (std::size_t i = 3; i < sections.size(); ++i) {
     const Section& s = sections[i];
@@ -833,8 +825,8 @@ Roadmap loadVersion5(const std::string& path, FileSource& src, const RoadmapLoad
       grids.fail("grid count ", s.items, " does not fit the section's ", bytes.size(), " bytes");
     }
     for (std::size_t k = 0; k < s.items; ++k, ++next) {
-      readGrid(grids, next, rm.regions[next], frame, rm.occupancy_bits, voxels);
-      rm.regions[next].voxels = voxels;
+      Region& region = rm.regions[next];
+      readGrid(grids, next, region, frame, rm.occupancy_bits, region.voxels);
     }
     if (grids.remaining() != 0) grids.fail(grids.remaining(), " bytes after the last grid");
   }
@@ -971,7 +963,7 @@ std::uint32_t readVersion(const std::string& path, FileSource& src) {
     throwInputError("roadmap file '", path,
                     "': wrong magic, not a voxroad roadmap (expected \"VXRDMAP\\0\")");
   }
-  const Bytes prefix = src.readPrefix(file_codec::kPrefixBytes);
+  const Bytes prefix = src.readHeaderPart(0, file_codec::kPrefixBytes);
   std::uint32_t version = 0;
   for (int i = 0; i < 4; ++i)
     version |= static_cast<std::uint32_t>(prefix[sizeof file_codec::kMagic + i]) << (8 * i);

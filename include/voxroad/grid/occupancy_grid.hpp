@@ -56,11 +56,7 @@ class OccupancyGrid {
                (static_cast<std::size_t>(y) + static_cast<std::size_t>(ny_) * z);
   }
   std::size_t linearIndex(const Voxel& v) const { return linearIndex(v.x, v.y, v.z); }
-  Voxel voxelOfIndex(std::size_t linear) const {
-    const std::size_t plane = static_cast<std::size_t>(nx_) * ny_;
-    return {static_cast<int>(linear % nx_), static_cast<int>((linear / nx_) % ny_),
-            static_cast<int>(linear / plane)};
-  }
+  Voxel voxelOfIndex(std::size_t linear) const { return frame_.voxelOfIndex(linear); }
 
   /// Voxel containing world point p (floor((p - corner) / res)); may be outside the map.
   Voxel voxelOf(const Vec3& p_world) const;
