@@ -186,7 +186,7 @@ if(TARGET voxroad)
                    reachable forest.vrm --from 3 6 66)
   voxroad_cli_case(locate_finds_region 0 "region [0-9]+: component 0" locate forest.vrm 3 6 6)
   voxroad_cli_case(info_describes 0
-                   "format version 5, written by voxroad [0-9]+\\.[0-9]+\\.[0-9]+\\).*robot: point.*cover: seeding max_clearance, selection, centre repair n = 8, centre goal 0.997.*regions: [0-9]+ .*edges: [0-9]+, graph components: [0-9]+"
+                   "format version 6, written by voxroad [0-9]+\\.[0-9]+\\.[0-9]+\\).*robot: point.*cover: seeding max_clearance, selection, centre repair n = 8, centre goal 0.997.*regions: [0-9]+ .*edges: [0-9]+, graph components: [0-9]+"
                    info forest.vrm)
   voxroad_cli_case(export_png 0 "wrote forest.png \\([0-9]+ regions"
                    export forest.vrm --format png --slice-z 6 -o forest.png)

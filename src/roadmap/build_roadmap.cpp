@@ -351,6 +351,7 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
   content.decomposition = options.cover.decomposition;
   content.cover = options.cover;
   content.cover->threads = CoverOptions{}.threads;  // not part of the result
+  content.graph = options.graph;
   std::vector<Region>& regions = content.regions;
 
   t0 = std::chrono::steady_clock::now();
@@ -391,6 +392,7 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
     appendEdgesOf(grid.frame(), regions, index, first_bridge, options.graph, edges, &s.graph);
     components = connectedComponents(regions.size(), edges);
   }
+  content.bridge_regions = static_cast<std::size_t>(s.bridge_regions);
   s.bridge_ms = msSince(t0);
   report(BuildStage::kBridges, 1.0);
 

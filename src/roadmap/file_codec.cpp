@@ -10,6 +10,36 @@ namespace {
 /// normals normalised to rounding, ~1e-16).
 constexpr double kUnitNormalTolerance = 1e-9;
 
+// The version-6 build record: the graph options and the bridge count, each when recorded.
+void readBuildRecord(Reader& in, RoadmapContent& rm) {
+  const std::uint8_t flags = in.u8("build record flags");
+  if ((flags & ~(kRecordedGraph | kRecordedBridges)) != 0) {
+    in.fail("build record flags must be below 4, got ", int{flags});
+  }
+  for (int k = 0; k < 3; ++k) {
+    if (in.u8("reserved build record byte") != 0) in.fail("reserved build record bytes must be 0");
+  }
+  const double min_overlap_radius_m = in.f64("graph min_overlap_radius_m");
+  const std::uint32_t bridges = in.u32("bridge regions");
+  if ((flags & kRecordedGraph) != 0) {
+    GraphOptions g;
+    g.min_overlap_radius_m = min_overlap_radius_m;
+    try {
+      g.validate();
+    } catch (const InputError& e) {
+      in.fail("invalid graph options: ", e.what());
+    }
+    rm.graph = g;
+  } else if (min_overlap_radius_m != 0.0) {
+    in.fail("graph options not recorded but min_overlap_radius_m is ", min_overlap_radius_m);
+  }
+  if ((flags & kRecordedBridges) != 0) {
+    rm.bridge_regions = bridges;
+  } else if (bridges != 0) {
+    in.fail("bridge count not recorded but it is ", bridges);
+  }
+}
+
 }  // namespace
 
 void writeHeader(Writer& out, const Roadmap& roadmap, std::uint32_t version) {
@@ -58,6 +88,16 @@ void writeHeader(Writer& out, const Roadmap& roadmap, std::uint32_t version) {
   out.f64(c ? c->centre_coverage_goal : 0.0);
   // Tiles of the cover (version 5).
   if (version >= 5) out.u32(c ? static_cast<std::uint32_t>(c->tile_voxels) : 0);
+  if (version < 6) return;
+  // The build record (version 6).
+  const std::optional<GraphOptions>& g = roadmap.graphOptions();
+  const std::optional<std::size_t>& bridges = roadmap.bridgeRegions();
+  out.u8(static_cast<std::uint8_t>((g ? kRecordedGraph : 0) | (bridges ? kRecordedBridges : 0)));
+  out.u8(0);
+  out.u8(0);
+  out.u8(0);
+  out.f64(g ? g->min_overlap_radius_m : 0.0);
+  out.u32(bridges ? static_cast<std::uint32_t>(*bridges) : 0);
 }
 
 void readHeader(Reader& in, std::uint32_t version, RoadmapContent& rm) {
@@ -151,6 +191,7 @@ void readHeader(Reader& in, std::uint32_t version, RoadmapContent& rm) {
   c.centre_repair_expansions = in.i32("centre_repair_expansions");
   c.centre_coverage_goal = in.f64("centre_coverage_goal");
   const std::uint32_t tile_voxels = version >= 5 ? in.u32("cover tile_voxels") : 0;
+  if (version >= 6) readBuildRecord(in, rm);
   if (!recorded) {
     if (c.legacy_max_expansions != 0 || c.centre_repair_expansions != 0 ||
         c.centre_coverage_goal != 0.0 || tile_voxels != 0) {

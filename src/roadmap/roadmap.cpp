@@ -54,6 +54,9 @@ void Roadmap::adopt(RoadmapContent& content) {
     throwInputError("Roadmap: ", with_grids, " of ", n,
                     " regions have their convex grid; all or none must");
   }
+  if (content.bridge_regions && *content.bridge_regions > n) {
+    throwInputError("Roadmap: ", *content.bridge_regions, " bridge regions of ", n, " regions");
+  }
   for (std::size_t i = 0; i < content.edges.size(); ++i) {
     const RegionEdgeRecord& e = content.edges[i];
     if (!(e.u < e.v && e.v < n)) {
@@ -71,6 +74,9 @@ void Roadmap::adopt(RoadmapContent& content) {
   occupancy_bits_ = std::move(content.occupancy_bits);
   decomposition_ = content.decomposition;
   cover_ = content.cover;
+  graph_options_ = content.graph;
+  if (graph_options_) graph_options_->threads = GraphOptions{}.threads;
+  bridge_regions_ = content.bridge_regions;
   has_grids_ = n == 0 || with_grids == n;
   if (!has_grids_) box_index_ = RegionBoxIndex(map_.frame, content.regions);
   // Filled in place: Boost's adjacency_list has no move constructor.
@@ -85,6 +91,8 @@ Roadmap::Roadmap(const Roadmap& other)
       occupancy_bits_(other.occupancy_bits_),
       decomposition_(other.decomposition_),
       cover_(other.cover_),
+      graph_options_(other.graph_options_),
+      bridge_regions_(other.bridge_regions_),
       regions_(other.regions_),
       graph_(std::make_unique<RegionGraph>(*other.graph_)),
       index_(other.index_),
@@ -144,6 +152,8 @@ RoadmapContent Roadmap::content() const {
   c.occupancy_bits = occupancy_bits_;
   c.decomposition = decomposition_;
   c.cover = cover_;
+  c.graph = graph_options_;
+  c.bridge_regions = bridge_regions_;
   c.regions = regions_;
   c.edges = edges();
   c.writer = writer_;

@@ -1,4 +1,4 @@
-// The roadmap file, version 5 (docs/roadmap-format.md): a checksummed header with a table of
+// The roadmap file, versions 5-6 (docs/roadmap-format.md): a checksummed header with a table of
 // sections, then the sections (occupancy, regions, edges, grid blocks), each checksummed and
 // deflated when that is smaller. Regions are stored as the integers they were made of.
 #include "voxroad/roadmap/roadmap_file.hpp"
@@ -628,8 +628,8 @@ class FileSource {
   std::optional<Bytes> all_;
 };
 
-/// The bytes of a version-5 header, up to and including its checksum.
-Bytes readHeaderBytes(FileSource& src) {
+/// The bytes of a version 5-6 header, up to and including its checksum.
+Bytes readHeaderBytes(FileSource& src, std::uint32_t version) {
   std::uint64_t at = file_codec::kHeaderFixedBytes;
   const auto u32At = [&](std::uint64_t offset) {
     const Bytes b = src.readHeaderPart(offset, 4);
@@ -640,7 +640,7 @@ Bytes readHeaderBytes(FileSource& src) {
   };
   for (int s = 0; s < 3; ++s)
     at += 4 + static_cast<std::uint64_t>(u32At(at));
-  at += file_codec::kHeaderTailBytesV5;
+  at += version >= 6 ? file_codec::kHeaderTailBytesV6 : file_codec::kHeaderTailBytesV5;
   const std::uint64_t sections = u32At(at);
   at += 4 + kSectionEntryBytes * sections + kChecksumBytes;
   return src.readHeaderPart(0, at);
@@ -750,12 +750,14 @@ Bytes sectionBytes(FileSource& src, const std::string& path, const Section& s) {
   return inflateBytes(path, s.kind, s.offset, stored.data(), stored.size(), s.decoded);
 }
 
-Roadmap loadVersion5(const std::string& path, FileSource& src, const RoadmapLoadOptions& options) {
-  const Bytes header = readHeaderBytes(src);
+// A file of version 5 or 6 (6 adds the build record to the header).
+Roadmap loadSectioned(const std::string& path, FileSource& src, std::uint32_t version,
+                      const RoadmapLoadOptions& options) {
+  const Bytes header = readHeaderBytes(src, version);
   Reader in(path, header.data(), header.size() - kChecksumBytes);
   in.skip(file_codec::kPrefixBytes);
   RoadmapContent rm;
-  file_codec::readHeader(in, kRoadmapFormatVersion, rm);
+  file_codec::readHeader(in, version, rm);
   const std::vector<Section> sections = readSectionTable(in, src.size(), header.size());
   if (in.remaining() != 0) in.fail(in.remaining(), " unexpected bytes before the header checksum");
   std::uint64_t stored = 0;
@@ -786,6 +788,10 @@ Roadmap loadVersion5(const std::string& path, FileSource& src, const RoadmapLoad
     for (std::size_t id = 0; id < s.items; ++id)
       rm.regions.push_back(readRegion(regions, id, frame));
     if (regions.remaining() != 0) regions.fail(regions.remaining(), " bytes after the last region");
+    if (rm.bridge_regions && *rm.bridge_regions > rm.regions.size()) {
+      regions.fail("the header records ", *rm.bridge_regions, " bridge regions of ",
+                   rm.regions.size(), " regions");
+    }
   }
   {
     const Section& s = sections[2];
@@ -987,7 +993,7 @@ Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out,
   FileSource src(path);
   const std::uint32_t version = readVersion(path, src);
   Roadmap roadmap = version < 5 ? file_v4::decode(path, src.readAll(), version, options)
-                                : loadVersion5(path, src, options);
+                                : loadSectioned(path, src, version, options);
   if (version_out) *version_out = version;
   return roadmap;
 }

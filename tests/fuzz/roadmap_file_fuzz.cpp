@@ -1,4 +1,4 @@
-// Fuzz target: the roadmap file loader, both ways of loading; a version-5 input is also loaded
+// Fuzz target: the roadmap file loader, both ways of loading; a version 5-6 input is also loaded
 // with its deflated sections inflated and its checksums recomputed, so that mutations reach
 // the section decoders behind the checksums.
 #include <zlib.h>
@@ -25,18 +25,20 @@ void putLe(std::uint8_t* p, std::uint64_t v, int bytes) {
     p[i] = static_cast<std::uint8_t>(v >> (8 * i));
 }
 
-// The input as a version-5 file with every section stored and every checksum right; nullopt
-// when its header or section table does not have the version-5 layout.
+// The input as a version 5-6 file with every section stored and every checksum right; nullopt
+// when its header or section table does not have the layout of those versions.
 std::optional<Bytes> resealed(const std::uint8_t* data, std::size_t size) {
   constexpr std::size_t kMaxSections = 64;
   constexpr std::uint64_t kMaxDecoded = 1 << 20;
-  if (size < 72 || getLe(data + 8, 4) != 5) return std::nullopt;
+  if (size < 72) return std::nullopt;
+  const std::uint64_t version = getLe(data + 8, 4);
+  if (version != 5 && version != 6) return std::nullopt;
   std::size_t at = 68;
   for (int s = 0; s < 3; ++s) {
     if (at + 4 > size) return std::nullopt;
     at += 4 + getLe(data + at, 4);
   }
-  at += 68;
+  at += version == 5 ? 68 : 84;
   if (at + 4 > size) return std::nullopt;
   const std::uint64_t count = getLe(data + at, 4);
   if (count > kMaxSections || at + 4 + 40 * count + 8 > size) return std::nullopt;

@@ -1,4 +1,4 @@
-// Roadmap file, version 5: a save -> load round trip is exact (every row, witness and grid bit
+// Roadmap file, version 6: a save -> load round trip is exact (every row, witness and grid bit
 // for bit) and deterministic; every error path (wrong magic, newer version, truncation,
 // flipped bytes, a corrupt section table, structural errors inside each section behind valid
 // checksums) is an InputError naming the file and the problem, in both ways of loading.
@@ -46,7 +46,7 @@ void putLe(Bytes& b, std::size_t at, std::uint64_t v, int bytes) {
     b[at + i] = static_cast<std::uint8_t>(v >> (8 * i));
 }
 
-// A version-5 file taken apart by its documented layout: the header up to the section table,
+// A version-6 file taken apart by its documented layout: the header up to the section table,
 // and each section decoded; assemble() writes it back (sections stored, checksums recomputed),
 // so a test reaches the structural check it targets.
 struct SectionedFile {
@@ -55,14 +55,14 @@ struct SectionedFile {
     std::uint32_t items = 0;
     Bytes decoded;
   };
-  Bytes head;  // magic to the cover options
+  Bytes head;  // magic to the build record
   std::vector<Section> sections;
 
   explicit SectionedFile(const Bytes& b) {
     std::size_t at = 68;
     for (int s = 0; s < 3; ++s)
       at += 4 + getLe(b, at, 4);
-    at += 68;
+    at += 84;
     head.assign(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(at));
     const std::size_t count = getLe(b, at, 4);
     at += 4;
@@ -117,6 +117,11 @@ void expectSameRoadmap(const Roadmap& a, const Roadmap& b) {
   EXPECT_EQ(a.map().robot, b.map().robot);
   EXPECT_EQ(a.map().source, b.map().source);
   EXPECT_EQ(a.occupancyBits(), b.occupancyBits());
+  EXPECT_EQ(a.graphOptions().has_value(), b.graphOptions().has_value());
+  if (a.graphOptions() && b.graphOptions()) {
+    EXPECT_EQ(a.graphOptions()->min_overlap_radius_m, b.graphOptions()->min_overlap_radius_m);
+  }
+  EXPECT_EQ(a.bridgeRegions(), b.bridgeRegions());
   ASSERT_EQ(a.regionCount(), b.regionCount());
   for (std::size_t i = 0; i < a.regionCount(); ++i) {
     const Region& x = a.regions()[i];
@@ -246,7 +251,7 @@ TEST_F(RoadmapFileTest, WrongMagicAndNewerVersion) {
   expectLoadError(variant("empty.vrm", {}), "wrong magic");
   b = bytes_;
   putLe(b, 8, 7, 4);
-  expectLoadError(variant("newer.vrm", b), "newer version 7, this build reads up to 5");
+  expectLoadError(variant("newer.vrm", b), "newer version 7, this build reads up to 6");
 }
 
 TEST_F(RoadmapFileTest, EveryTruncationThrows) {
@@ -267,6 +272,62 @@ TEST_F(RoadmapFileTest, EveryFlippedByteThrows) {
   Bytes b = bytes_;
   b[b.size() - 1] ^= 0x01;
   expectLoadError(variant("last.vrm", b), "checksum mismatch in the grids section");
+}
+
+// Version 5 is version 6 without the build record: such a file loads to the same roadmap, with
+// the graph options and the bridge count not recorded.
+TEST_F(RoadmapFileTest, VersionFiveLoadsWithoutTheBuildRecord) {
+  SectionedFile f(bytes_);
+  putLe(f.head, 8, 5, 4);
+  f.head.resize(f.head.size() - 16);
+  const std::string path = variant("v5.vrm", f.assemble());
+  for (const bool keep : {true, false}) {
+    RoadmapLoadOptions options;
+    options.keep_voxels = keep;
+    std::uint32_t version = 0;
+    const Roadmap loaded = loadRoadmap(path, &version, options);
+    EXPECT_EQ(version, 5u);
+    EXPECT_FALSE(loaded.graphOptions().has_value());
+    EXPECT_FALSE(loaded.bridgeRegions().has_value());
+    ASSERT_EQ(loaded.regionCount(), roadmap_.regionCount());
+    EXPECT_EQ(loaded.edges().size(), roadmap_.edges().size());
+  }
+}
+
+// The build record's fields are checked: its flags, its reserved bytes, a radius or a count
+// that is not recorded, an invalid radius, more bridges than regions.
+TEST_F(RoadmapFileTest, CorruptBuildRecord) {
+  const SectionedFile file(bytes_);
+  const std::size_t record = file.head.size() - 16;
+  const auto withRecord = [&](const std::string& name, auto&& change) {
+    SectionedFile f = file;
+    change(f.head);
+    return variant(name, f.assemble());
+  };
+  expectLoadError(withRecord("flags.vrm", [&](Bytes& h) { h[record] = 4; }),
+                  "build record flags must be below 4, got 4");
+  expectLoadError(withRecord("reserved.vrm", [&](Bytes& h) { h[record + 2] = 1; }),
+                  "reserved build record bytes must be 0");
+  expectLoadError(withRecord("radius.vrm",
+                             [&](Bytes& h) {
+                               h[record] = 2;  // bridges only
+                             }),
+                  "graph options not recorded but min_overlap_radius_m is 2e-06");
+  expectLoadError(withRecord("count.vrm",
+                             [&](Bytes& h) {
+                               h[record] = 1;  // graph options only
+                             }),
+                  "bridge count not recorded but it is 3");
+  expectLoadError(withRecord("negative.vrm",
+                             [&](Bytes& h) {
+                               const double r = -1.0;
+                               std::uint64_t bits = 0;
+                               std::memcpy(&bits, &r, 8);
+                               putLe(h, record + 4, bits, 8);
+                             }),
+                  "invalid graph options: GraphOptions.min_overlap_radius_m must be finite");
+  expectLoadError(withRecord("bridges.vrm", [&](Bytes& h) { putLe(h, record + 12, 71, 4); }),
+                  "the header records 71 bridge regions of 70 regions");
 }
 
 TEST_F(RoadmapFileTest, CorruptSectionTable) {

@@ -1,4 +1,4 @@
-// The roadmap file tests' common parts (versions 5 and 1-4): a small roadmap with every option
+// The roadmap file tests' common parts (versions 5-6 and 1-4): a small roadmap with every option
 // set, file bytes in and out, and the check that a bad file is an error naming it.
 #pragma once
 
@@ -38,7 +38,11 @@ inline Roadmap fileTestRoadmap() {
   cover.centre_coverage_goal = 0.99;
   cover.tile_voxels = 16;
   rm.cover = cover;
+  GraphOptions graph;
+  graph.min_overlap_radius_m = 2e-6;
+  rm.graph = graph;
   rm.regions = graphTestRegions(grid, 7, 70);
+  rm.bridge_regions = 3;
   rm.edges = confirmedEdges(grid, rm.regions);
   return Roadmap(std::move(rm));
 }

@@ -49,6 +49,13 @@ struct RoadmapContent {
   /// `threads` is not recorded). Empty for a roadmap read from a version-1 file or assembled
   /// by hand.
   std::optional<CoverOptions> cover;
+  /// The graph options the edges were confirmed with (`threads` is not recorded). Empty for a
+  /// roadmap read from a file before version 6 or assembled by hand.
+  std::optional<GraphOptions> graph;
+  /// How many regions, at the end of `regions`, are bridges of the connectivity repair
+  /// (build_roadmap.hpp); the ones before them come from the cover. Empty when not recorded,
+  /// as for `graph`.
+  std::optional<std::size_t> bridge_regions;
   /// Region i is vertex i of the graph. Either every region has its convex grid
   /// (Region::voxels) or none has (a roadmap loaded without its grids).
   std::vector<Region> regions;
@@ -86,7 +93,8 @@ class Roadmap {
   /// component labels.
   /// @throws InputError naming the first inconsistency: an empty map, occupancy bits of the wrong
   /// size, a region box outside the map, a region of a 2D map that is not a prism, some regions
-  /// with grids and some without, edges out of range or out of order.
+  /// with grids and some without, edges out of range or out of order, more bridge regions than
+  /// regions.
   explicit Roadmap(RoadmapContent content);
   Roadmap(const Roadmap& other);
   Roadmap& operator=(const Roadmap& other);
@@ -100,6 +108,10 @@ class Roadmap {
   bool isPlanar() const { return map_.frame.isPlanar(); }
   const DecompositionOptions& decomposition() const { return decomposition_; }
   const std::optional<CoverOptions>& cover() const { return cover_; }
+  /// See RoadmapContent::graph.
+  const std::optional<GraphOptions>& graphOptions() const { return graph_options_; }
+  /// See RoadmapContent::bridge_regions.
+  const std::optional<std::size_t>& bridgeRegions() const { return bridge_regions_; }
   const std::vector<Region>& regions() const { return regions_; }
   const Region& region(int id) const {
     VOXROAD_ASSERT(id >= 0 && static_cast<std::size_t>(id) < regions_.size(),
@@ -179,6 +191,8 @@ class Roadmap {
   std::vector<std::uint64_t> occupancy_bits_;
   DecompositionOptions decomposition_;
   std::optional<CoverOptions> cover_;
+  std::optional<GraphOptions> graph_options_;
+  std::optional<std::size_t> bridge_regions_;
   std::vector<Region> regions_;
   std::unique_ptr<RegionGraph> graph_;
   VoxelRegionIndex index_;

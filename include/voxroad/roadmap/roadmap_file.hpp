@@ -15,8 +15,8 @@ namespace voxroad {
 /// Version written by saveRoadmap and the newest one loadRoadmap reads (it reads every older
 /// one too; version 1 has no cover options, versions 1-2 record only a sphere radius, versions
 /// 1-3 have no 2D maps, versions 1-4 store every row as numbers and every grid as a voxel list
-/// in one checksummed block).
-inline constexpr std::uint32_t kRoadmapFormatVersion = 5;
+/// in one checksummed block, versions 1-5 do not record the graph options and the bridge count).
+inline constexpr std::uint32_t kRoadmapFormatVersion = 6;
 
 /// Writes `roadmap` to `path` (overwriting it).
 /// @throws InputError naming the path if the file cannot be written, if the roadmap was loaded
