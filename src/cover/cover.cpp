@@ -682,71 +682,125 @@ Region moveRegion(Region r, const OccupancyGrid& crop, const OccupancyGrid& grid
 
 }  // namespace
 
-std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions& options,
-                                   CoverStats* stats, const std::function<void(double)>& progress) {
+TileLayout::TileLayout(const CoverOptions& options, const Vec3i& dims) : dims_(dims) {
   options.validate();
+  tile_voxels_ = resolveTileVoxels(options, dims);
+  std::int64_t total = 1;
+  for (int k = 0; k < 3; ++k) {
+    tiles_[k] =
+        static_cast<int>((static_cast<std::int64_t>(dims[k]) + tile_voxels_ - 1) / tile_voxels_);
+    total *= tiles_[k];
+  }
+  // Tiles smaller than a region's reach only repeat their halos' work.
+  constexpr std::int64_t kMaxTiles = std::int64_t{1} << 22;
+  if (total > kMaxTiles) {
+    throwInputError("CoverOptions.tile_voxels: ", tile_voxels_, " makes ", total,
+                    " tiles of this map, more than 2^22");
+  }
+  halo_voxels_ = total == 1 ? 0 : tileHaloVoxels(options);
+}
+
+VoxelBox TileLayout::core(int tile) const {
+  VOXROAD_ASSERT(tile >= 0 && tile < count(), "tile out of range");
+  const int at[3] = {tile % tiles_.x(), (tile / tiles_.x()) % tiles_.y(),
+                     tile / (tiles_.x() * tiles_.y())};
+  int lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = at[k] * tile_voxels_;
+    hi[k] = std::min(dims_[k], (at[k] + 1) * tile_voxels_) - 1;
+  }
+  return VoxelBox{Voxel{lo[0], lo[1], lo[2]}, Voxel{hi[0], hi[1], hi[2]}};
+}
+
+VoxelBox TileLayout::window(int tile) const {
+  const VoxelBox c = core(tile);
+  const int h = halo_voxels_;
+  return VoxelBox{Voxel{std::max(0, c.lo.x - h), std::max(0, c.lo.y - h), std::max(0, c.lo.z - h)},
+                  Voxel{std::min(dims_.x() - 1, c.hi.x + h), std::min(dims_.y() - 1, c.hi.y + h),
+                        std::min(dims_.z() - 1, c.hi.z + h)}};
+}
+
+int TileLayout::tileOf(const Voxel& v) const {
+  return v.x / tile_voxels_ + tiles_.x() * (v.y / tile_voxels_ + tiles_.y() * (v.z / tile_voxels_));
+}
+
+namespace {
+
+void checkGridSize(const OccupancyGrid& grid) {
   if (grid.size() > std::numeric_limits<std::uint32_t>::max()) {
     throwInputError("coverFreeSpace: the grid has ", grid.size(),
                     " voxels, more than the supported 2^32 - 1");
   }
-  const Vec3i dims = grid.frame().dims();
-  const int tile = resolveTileVoxels(options, dims);
-  Vec3i tiles;
-  for (int k = 0; k < 3; ++k)
-    tiles[k] = static_cast<int>((static_cast<std::int64_t>(dims[k]) + tile - 1) / tile);
-  const std::int64_t tile_total = static_cast<std::int64_t>(tiles.x()) * tiles.y() * tiles.z();
-  // Tiles smaller than a region's reach only repeat their halos' work.
-  constexpr std::int64_t kMaxTiles = std::int64_t{1} << 22;
-  if (tile_total > kMaxTiles) {
-    throwInputError("CoverOptions.tile_voxels: ", tile, " makes ", tile_total,
-                    " tiles of this map, more than 2^22");
+}
+
+// Tile `tile` of a layout of several: covered on the crop of its window on one thread, the
+// regions moved into the map and finished there.
+std::vector<Region> coverOneOfTiles(const OccupancyGrid& grid, const CoverOptions& options,
+                                    const TileLayout& layout, int tile, CoverStats* stats) {
+  CoverOptions tile_options = options;
+  tile_options.threads = 1;
+  const VoxelBox window = layout.window(tile), core = layout.core(tile);
+  const auto inWindow = [&](const Voxel& v) {
+    return Voxel{v.x - window.lo.x, v.y - window.lo.y, v.z - window.lo.z};
+  };
+  const OccupancyGrid crop = cropGrid(grid, window);
+  std::vector<Region> regions = coverGrid(
+      crop, tile_options, VoxelBox{inWindow(core.lo), inWindow(core.hi)}, false, stats, {});
+  for (Region& r : regions)
+    r = moveRegion(std::move(r), crop, grid, window.lo);
+  WorkerPool one(1);
+  finishRegions(one, options.decomposition, grid.frame(), regions);
+  return regions;
+}
+
+}  // namespace
+
+std::vector<Region> coverTile(const OccupancyGrid& grid, const CoverOptions& options,
+                              const TileLayout& layout, int tile, CoverStats* stats) {
+  options.validate();
+  checkGridSize(grid);
+  if (tile < 0 || tile >= layout.count()) {
+    throwInputError("coverTile: tile ", tile, " of a layout of ", layout.count(), " tiles");
   }
-  if (tile_total == 1) {
+  if (layout.count() == 1) return coverFreeSpace(grid, options, stats);
+  return coverOneOfTiles(grid, options, layout, tile, stats);
+}
+
+std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions& options,
+                                   CoverStats* stats, const std::function<void(double)>& progress) {
+  options.validate();
+  checkGridSize(grid);
+  const TileLayout layout(options, grid.frame().dims());
+  if (layout.count() == 1) {
     std::vector<Region> regions = coverGrid(grid, options, std::nullopt, true, stats, progress);
-    if (stats) stats->tile_voxels = tile;
+    if (stats) stats->tile_voxels = layout.tileVoxels();
     return regions;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const int halo = tileHaloVoxels(options);
-  const auto tile_count = static_cast<int>(tile_total);
+  const int tile_count = layout.count();
   // Each tile on one thread, the tiles on all of them; joined in tile order.
-  CoverOptions tile_options = options;
-  tile_options.threads = 1;
   std::vector<std::vector<Region>> per_tile(static_cast<std::size_t>(tile_count));
   std::vector<CoverStats> tile_stats(static_cast<std::size_t>(tile_count));
   WorkerPool pool(resolveThreads(options.threads));
-  pool.run(tile_count, [&](int t, int) {
-    const Vec3i at(t % tiles.x(), (t / tiles.x()) % tiles.y(), t / (tiles.x() * tiles.y()));
-    Voxel lo, hi, core_lo, core_hi;
-    int* const bounds[4][3] = {{&lo.x, &lo.y, &lo.z},
-                               {&hi.x, &hi.y, &hi.z},
-                               {&core_lo.x, &core_lo.y, &core_lo.z},
-                               {&core_hi.x, &core_hi.y, &core_hi.z}};
-    for (int k = 0; k < 3; ++k) {
-      const int c0 = at[k] * tile, c1 = std::min(dims[k], (at[k] + 1) * tile) - 1;
-      *bounds[0][k] = std::max(0, c0 - halo);
-      *bounds[1][k] = std::min(dims[k] - 1, c1 + halo);
-      *bounds[2][k] = c0 - *bounds[0][k];
-      *bounds[3][k] = c1 - *bounds[0][k];
-    }
-    const OccupancyGrid crop = cropGrid(grid, VoxelBox{lo, hi});
-    std::vector<Region> regions = coverGrid(crop, tile_options, VoxelBox{core_lo, core_hi}, false,
-                                            &tile_stats[static_cast<std::size_t>(t)], {});
-    for (Region& r : regions)
-      r = moveRegion(std::move(r), crop, grid, lo);
-    per_tile[static_cast<std::size_t>(t)] = std::move(regions);
-  });
+  // In rounds of a few tiles per thread, so that progress is reported between them.
+  const int round = 8 * pool.threads();
+  for (int first = 0; first < tile_count; first += round) {
+    const int n = std::min(round, tile_count - first);
+    pool.run(n, [&](int i, int) {
+      const auto k = static_cast<std::size_t>(first + i);
+      per_tile[k] = coverOneOfTiles(grid, options, layout, first + i, &tile_stats[k]);
+    });
+    if (progress) progress(0.99 * static_cast<double>(first + n) / tile_count);
+  }
   std::vector<Region> regions;
   for (std::vector<Region>& part : per_tile) {
     for (Region& r : part)
       regions.push_back(std::move(r));
   }
-  if (progress) progress(0.95);
-  finishRegions(pool, options.decomposition, grid.frame(), regions);
   if (stats) {
     CoverStats s;
     s.tiles = tile_count;
-    s.tile_voxels = tile;
+    s.tile_voxels = layout.tileVoxels();
     for (const CoverStats& t : tile_stats) {
       s.free_voxels += t.free_voxels;
       s.candidates_grown += t.candidates_grown;

@@ -5,6 +5,7 @@
 // depend on the number of threads.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -200,6 +201,48 @@ TEST(TiledCover, TheAutomaticChoiceAndTheStats) {
   EXPECT_EQ(tiles.regions, static_cast<int>(c.size()));
   EXPECT_DOUBLE_EQ(tiles.grid_coverage, 1.0);
   EXPECT_EQ(tiles.free_voxels, static_cast<std::int64_t>(g.countFree()));
+}
+
+// The layout: cores tile the map (each voxel in the core tileOf names), windows are the cores
+// grown by the halo and clipped; coverTile of every tile, joined in tile order, is the cover.
+TEST(TiledCover, CoverTileOfEachTileIsTheCover) {
+  const OccupancyGrid g = test::graphTestMap(5, 23, 17, 9, 0.1);
+  const CoverOptions options = tiled(7);
+  const TileLayout layout(options, g.dims());
+  EXPECT_EQ(layout.tilesPerAxis(), Vec3i(4, 3, 2));
+  EXPECT_EQ(layout.haloVoxels(), tileHaloVoxels(options));
+  std::vector<int> cores(g.size(), 0);
+  for (int t = 0; t < layout.count(); ++t) {
+    const VoxelBox core = layout.core(t), window = layout.window(t);
+    for (int z = core.lo.z; z <= core.hi.z; ++z)
+      for (int y = core.lo.y; y <= core.hi.y; ++y)
+        for (int x = core.lo.x; x <= core.hi.x; ++x) {
+          ++cores[g.linearIndex(x, y, z)];
+          EXPECT_EQ(layout.tileOf(Voxel{x, y, z}), t);
+        }
+    EXPECT_EQ(window.lo.x, std::max(0, core.lo.x - layout.haloVoxels()));
+    EXPECT_EQ(window.hi.z, std::min(g.nz() - 1, core.hi.z + layout.haloVoxels()));
+  }
+  EXPECT_EQ(std::count(cores.begin(), cores.end(), 1), static_cast<std::ptrdiff_t>(g.size()));
+  const std::vector<Region> whole = coverFreeSpace(g, options);
+  std::vector<Region> joined;
+  for (int t = 0; t < layout.count(); ++t) {
+    for (Region& r : coverTile(g, options, layout, t)) {
+      EXPECT_EQ(layout.tileOf(r.seed), t);
+      joined.push_back(std::move(r));
+    }
+  }
+  ASSERT_EQ(joined.size(), whole.size());
+  for (std::size_t i = 0; i < whole.size(); ++i) {
+    EXPECT_EQ(joined[i].voxels, whole[i].voxels) << i;
+    EXPECT_EQ(joined[i].polytope.b(), whole[i].polytope.b()) << i;
+    EXPECT_EQ(joined[i].interior_point_m, whole[i].interior_point_m) << i;
+  }
+  test::expectInputErrorWith([&] { (void)coverTile(g, options, layout, layout.count()); },
+                             "coverTile: tile 24 of a layout of 24 tiles");
+  const TileLayout one(tiled(0), g.dims());
+  EXPECT_EQ(one.count(), 1);
+  EXPECT_EQ(one.window(0).hi, (Voxel{22, 16, 8}));
 }
 
 TEST(TiledCover, InvalidTileSizeNamesTheField) {

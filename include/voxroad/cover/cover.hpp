@@ -102,6 +102,35 @@ int resolveTileVoxels(const CoverOptions& options, const Vec3i& dims);
 /// its rules look at beyond its faces.
 int tileHaloVoxels(const CoverOptions& options);
 
+/// The tiles of a cover of a map of `dims` voxels with `options`: cores of tileVoxels() voxels per
+/// side (the last along an axis smaller), numbered x fastest, then y, then z. A tile's regions
+/// are grown from seeds in its core on the occupancy of its window, the core with
+/// haloVoxels() around it clipped to the map, and depend on nothing else (docs/cover.md,
+/// "Tiles"). One tile (count() = 1) is the untiled cover, its window the whole map.
+class TileLayout {
+ public:
+  /// @throws InputError if the options are invalid or make more than 2^22 tiles.
+  TileLayout(const CoverOptions& options, const Vec3i& dims);
+
+  int tileVoxels() const { return tile_voxels_; }
+  int haloVoxels() const { return halo_voxels_; }
+  /// Tiles along each axis.
+  const Vec3i& tilesPerAxis() const { return tiles_; }
+  int count() const { return tiles_.x() * tiles_.y() * tiles_.z(); }
+  /// The core of tile `tile` (< count()), in map voxels.
+  VoxelBox core(int tile) const;
+  /// The window of tile `tile`: its core and the halo, clipped to the map.
+  VoxelBox window(int tile) const;
+  /// The tile whose core holds voxel `v` (inside the map).
+  int tileOf(const Voxel& v) const;
+
+ private:
+  Vec3i dims_;
+  Vec3i tiles_;
+  int tile_voxels_ = 0;
+  int halo_voxels_ = 0;
+};
+
 /// Outcome of a cover.
 enum class CoverStatus {
   kComplete,     ///< every free voxel is in at least one region's convex grid
@@ -146,5 +175,13 @@ inline const std::vector<double>& coverCurveFractions() {
                                                  const CoverOptions& options = {},
                                                  CoverStats* stats = nullptr,
                                                  const std::function<void(double)>& progress = {});
+
+/// The regions of tile `tile` of `layout` (TileLayout(options, grid.dims())): those that
+/// coverFreeSpace returns for that tile, in its order. With one tile, coverFreeSpace itself.
+/// Several tiles are covered on one thread each; `stats` then counts the tile's core.
+/// @throws InputError as coverFreeSpace, or if `tile` is not a tile of the layout.
+[[nodiscard]] std::vector<Region> coverTile(const OccupancyGrid& grid, const CoverOptions& options,
+                                            const TileLayout& layout, int tile,
+                                            CoverStats* stats = nullptr);
 
 }  // namespace voxroad
