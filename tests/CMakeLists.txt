@@ -188,6 +188,23 @@ if(TARGET voxroad)
   voxroad_cli_case(info_describes 0
                    "format version 6, written by voxroad [0-9]+\\.[0-9]+\\.[0-9]+\\).*robot: point.*cover: seeding max_clearance, selection, centre repair n = 8, centre goal 0.997.*regions: [0-9]+ .*edges: [0-9]+, graph components: [0-9]+"
                    info forest.vrm)
+  # update: the same map reuses every region and writes the bytes of the build; other options
+  # build everything again and say why.
+  voxroad_cli_case(update_same_map 0
+                   "update: rebuilt 0 of 1 tiles; reused [0-9]+ regions and [0-9]+ edges"
+                   update forest.vrm -o forest_same.vrm)
+  set_tests_properties(cli_update_same_map PROPERTIES FIXTURES_REQUIRED forest_roadmap
+                                                      FIXTURES_SETUP forest_updated)
+  add_test(NAME cli_update_writes_the_build
+           COMMAND ${CMAKE_COMMAND} -E compare_files forest.vrm forest_same.vrm
+           WORKING_DIRECTORY ${cli_dir})
+  set_tests_properties(cli_update_writes_the_build PROPERTIES LABELS cli
+                                                              FIXTURES_REQUIRED forest_updated)
+  voxroad_cli_case(update_other_options 0
+                   "built everything again: the old roadmap cannot be reused \\(it was grown with other decomposition options\\)"
+                   update forest.vrm -n 20 -o forest_n20.vrm)
+  voxroad_cli_case(update_missing_old nonzero "roadmap file 'none.vrm'"
+                   update none.vrm -o none_updated.vrm -q)
   voxroad_cli_case(export_png 0 "wrote forest.png \\([0-9]+ regions"
                    export forest.vrm --format png --slice-z 6 -o forest.png)
   voxroad_cli_case(bench_cover_manifest 0 "tb3_low +384 x 384 x 6 +0.05 +[0-9]+ "
@@ -202,7 +219,7 @@ if(TARGET voxroad)
                    -q)
   set_tests_properties(cli_reachable_yes cli_locate_grid_only_point cli_reachable_grid_only_from
                        cli_reachable_grid_only_to cli_reachable_outside cli_locate_finds_region
-                       cli_info_describes cli_export_png
+                       cli_info_describes cli_export_png cli_update_other_options
                        PROPERTIES FIXTURES_REQUIRED forest_roadmap)
   # A robot body: recorded in the roadmap, and a start within its reach of the map's face is
   # refused.

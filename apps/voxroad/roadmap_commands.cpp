@@ -1,4 +1,4 @@
-// `voxroad build | info | locate | reachable` and `voxroad bench cover`.
+// `voxroad build | update | info | locate | reachable` and `voxroad bench cover`.
 #include <unistd.h>
 
 #include <algorithm>
@@ -258,92 +258,146 @@ void printReachable(const Roadmap& rm, const PointArgs& args) {
   }
 }
 
+// The options `build` and `update` share.
+void addBuildOptions(CLI::App& cmd, BuildArgs& args) {
+  addMapOptions(cmd, args.map);
+  cmd.add_option("-o,--output", args.out, "Roadmap file to write (.vrm)")->required();
+  addCoverOptions(cmd, args.cover);
+  cmd.add_option("--threads", args.threads, "Threads (0: all cores)")
+      ->capture_default_str()
+      ->check(nonNegative());
+  cmd.add_option("--json", args.json, "Write build statistics as JSON");
+  cmd.add_option("--min-free-volume", args.min_free_volume_m3,
+                 "Make free components smaller than this (m^3) occupied: the specks of SLAM "
+                 "maps (default 0: keep all)")
+      ->check(nonNegative());
+  cmd.add_option("--min-free-area", args.min_free_area_m2,
+                 "2D maps (--2d): the same by area (m^2; default 0: keep all)")
+      ->check(nonNegative());
+}
+
+// What `update` says it did: the tiles it covered again, or why it built everything.
+std::string updateText(const UpdateStats& u) {
+  if (!u.full_rebuild_reason.empty()) {
+    return "update: built everything again: the old roadmap cannot be reused (" +
+           u.full_rebuild_reason +
+           "); give `update` the options the old one was built with (`voxroad info` shows "
+           "them)\n";
+  }
+  std::string tiles;
+  for (std::size_t i = 0; i < u.rebuilt_tiles.size() && i < 20; ++i)
+    tiles += (i ? ", " : " (") + std::to_string(u.rebuilt_tiles[i]);
+  if (u.rebuilt_tiles.size() > 20) tiles += ", ...";
+  if (!u.rebuilt_tiles.empty()) tiles += ")";
+  return format("update: rebuilt %zu of %d tiles%s; reused %d regions and %lld edges\n",
+                u.rebuilt_tiles.size(), u.tiles, tiles.c_str(), u.regions_reused,
+                static_cast<long long>(u.edges_reused));
+}
+
+// `build`, or with `old_path` `update`: the map read and built (from the old roadmap's tiles
+// where its map did not change), the roadmap written, the figures printed.
+void runBuild(const BuildArgs& args, const GlobalOptions& global, const std::string* old_path) {
+  refuseOverwritingInput(args.map.path, args.out, "-o");
+  StageProgress progress(old_path ? "update" : "build", !global.quiet);
+  std::optional<Roadmap> old;
+  if (old_path) {
+    progress.report("load old roadmap", 0.0);
+    old = loadRoadmap(*old_path);
+  }
+  progress.report("load", 0.0);
+  std::vector<std::string> map_warnings;
+  const OccupancyGrid map = loadMap(args.map, &map_warnings);
+  RoadmapOptions options = roadmapOptions(args.cover, args.threads);
+  options.source = args.map.path.empty() ? mapName(args.map) : args.map.path;
+  options.unknown_policy = unknownPolicy(args.map.unknown);
+  if (map.frame().isPlanar() && args.min_free_volume_m3 > 0.0) {
+    throwInputError(
+        "--min-free-volume: a 2D map's free components are measured by area; use "
+        "--min-free-area M2");
+  }
+  if (!map.frame().isPlanar() && args.min_free_area_m2 > 0.0) {
+    throwInputError("--min-free-area: only 2D maps (--2d) use it; use --min-free-volume M3");
+  }
+  options.min_free_component_m3 = args.min_free_volume_m3;
+  options.min_free_component_m2 = args.min_free_area_m2;
+  RoadmapStats stats;
+  UpdateStats update;
+  const BuildProgress stage = [&progress](BuildStage st, double fraction) {
+    progress.report(toString(st), fraction);
+  };
+  const Roadmap rm = old ? updateRoadmap(*old, map, options, &stats, &update, stage)
+                         : buildRoadmap(map, options, &stats, stage);
+  old.reset();
+  progress.report("write", 0.0);
+  saveRoadmap(rm, args.out);
+  progress.report("coverage", 0.0);
+  const OccupancyGrid grid = rm.occupancyGrid();
+  const double volume = volumeCoverage(grid, rm.regions(), options.cover.threads);
+  progress.end();
+  std::cout << "map " << options.source << ": " << mapSizeText(map.frame()) << "\n"
+            << (old_path ? updateText(update) : std::string())
+            << format("regions %d (%d from the cover, %d bridges), edges %lld\n", stats.regions,
+                      stats.cover.regions, stats.bridge_regions,
+                      static_cast<long long>(stats.edges))
+            << format("coverage: grid %.4f %%, centres %.4f %%, volume %.3f %%\n",
+                      100 * stats.grid_coverage, 100 * stats.centre_coverage, 100 * volume)
+            << format("components: graph %d, free space %d (%s)\n", stats.graph_components,
+                      stats.free_components, toString(stats.status))
+            << (stats.dropped_free_components > 0
+                    ? format(
+                          "dropped %d free components below %g %s (%lld %s made "
+                          "occupied)\n",
+                          stats.dropped_free_components,
+                          map.frame().isPlanar() ? args.min_free_area_m2 : args.min_free_volume_m3,
+                          map.frame().isPlanar() ? "m^2" : "m^3",
+                          static_cast<long long>(stats.dropped_free_voxels),
+                          map.frame().isPlanar() ? "cells" : "voxels")
+                    : std::string())
+            << format("time: cover %.1f ms, graph %.1f ms, bridges %.1f ms, total %.1f ms\n",
+                      stats.cover_ms, stats.graph_ms, stats.bridge_ms, stats.total_ms)
+            << "wrote " << args.out << std::endl;
+  if (!args.json.empty()) {
+    json j = statsJson(stats, grid, volume, options.robot, map_warnings);
+    if (old_path) {
+      j["update"] = {{"full_rebuild_reason", update.full_rebuild_reason},
+                     {"tiles", update.tiles},
+                     {"rebuilt_tiles", update.rebuilt_tiles},
+                     {"regions_reused", update.regions_reused},
+                     {"edges_reused", update.edges_reused}};
+    }
+    writeJsonFile(j, args.json);
+  }
+  if (stats.status == RoadmapStatus::kNoFreeSpace) {
+    std::cerr << "voxroad: warning: the map has no free voxel"
+              << (args.map.unknown == "occupied" ? " (unknown cells count as occupied; "
+                                                   "--unknown free treats them as free)"
+                                                 : "")
+              << "; the roadmap is empty\n";
+  }
+  if (stats.status == RoadmapStatus::kComponentMismatch) {
+    throwInputError("the region graph has ", stats.graph_components,
+                    " components but free space has ", stats.free_components);
+  }
+}
+
 }  // namespace
 
 void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& global) {
   auto args = std::make_shared<BuildArgs>();
   CLI::App* build = app.add_subcommand("build", "Build a roadmap (regions + graph) of a map");
-  addMapOptions(*build, args->map);
-  build->add_option("-o,--output", args->out, "Roadmap file to write (.vrm)")->required();
-  addCoverOptions(*build, args->cover);
-  build->add_option("--threads", args->threads, "Threads (0: all cores)")
-      ->capture_default_str()
-      ->check(nonNegative());
-  build->add_option("--json", args->json, "Write build statistics as JSON");
-  build
-      ->add_option("--min-free-volume", args->min_free_volume_m3,
-                   "Make free components smaller than this (m^3) occupied: the specks of SLAM "
-                   "maps (default 0: keep all)")
-      ->check(nonNegative());
-  build
-      ->add_option("--min-free-area", args->min_free_area_m2,
-                   "2D maps (--2d): the same by area (m^2; default 0: keep all)")
-      ->check(nonNegative());
-  build->callback([args, &global]() {
-    refuseOverwritingInput(args->map.path, args->out, "-o");
-    StageProgress progress("build", !global.quiet);
-    progress.report("load", 0.0);
-    std::vector<std::string> map_warnings;
-    const OccupancyGrid map = loadMap(args->map, &map_warnings);
-    RoadmapOptions options = roadmapOptions(args->cover, args->threads);
-    options.source = args->map.path.empty() ? mapName(args->map) : args->map.path;
-    options.unknown_policy = unknownPolicy(args->map.unknown);
-    if (map.frame().isPlanar() && args->min_free_volume_m3 > 0.0) {
-      throwInputError(
-          "--min-free-volume: a 2D map's free components are measured by area; use "
-          "--min-free-area M2");
-    }
-    if (!map.frame().isPlanar() && args->min_free_area_m2 > 0.0) {
-      throwInputError("--min-free-area: only 2D maps (--2d) use it; use --min-free-volume M3");
-    }
-    options.min_free_component_m3 = args->min_free_volume_m3;
-    options.min_free_component_m2 = args->min_free_area_m2;
-    RoadmapStats stats;
-    const Roadmap rm =
-        buildRoadmap(map, options, &stats, [&progress](BuildStage stage, double fraction) {
-          progress.report(toString(stage), fraction);
-        });
-    progress.report("write", 0.0);
-    saveRoadmap(rm, args->out);
-    progress.report("coverage", 0.0);
-    const OccupancyGrid grid = rm.occupancyGrid();
-    const double volume = volumeCoverage(grid, rm.regions(), options.cover.threads);
-    progress.end();
-    std::cout << "map " << options.source << ": " << mapSizeText(map.frame()) << "\n"
-              << format("regions %d (%d from the cover, %d bridges), edges %lld\n", stats.regions,
-                        stats.cover.regions, stats.bridge_regions,
-                        static_cast<long long>(stats.edges))
-              << format("coverage: grid %.4f %%, centres %.4f %%, volume %.3f %%\n",
-                        100 * stats.grid_coverage, 100 * stats.centre_coverage, 100 * volume)
-              << format("components: graph %d, free space %d (%s)\n", stats.graph_components,
-                        stats.free_components, toString(stats.status))
-              << (stats.dropped_free_components > 0
-                      ? format("dropped %d free components below %g %s (%lld %s made "
-                               "occupied)\n",
-                               stats.dropped_free_components,
-                               map.frame().isPlanar() ? args->min_free_area_m2
-                                                      : args->min_free_volume_m3,
-                               map.frame().isPlanar() ? "m^2" : "m^3",
-                               static_cast<long long>(stats.dropped_free_voxels),
-                               map.frame().isPlanar() ? "cells" : "voxels")
-                      : std::string())
-              << format("time: cover %.1f ms, graph %.1f ms, bridges %.1f ms, total %.1f ms\n",
-                        stats.cover_ms, stats.graph_ms, stats.bridge_ms, stats.total_ms)
-              << "wrote " << args->out << std::endl;
-    if (!args->json.empty())
-      writeJsonFile(statsJson(stats, grid, volume, options.robot, map_warnings), args->json);
-    if (stats.status == RoadmapStatus::kNoFreeSpace) {
-      std::cerr << "voxroad: warning: the map has no free voxel"
-                << (args->map.unknown == "occupied" ? " (unknown cells count as occupied; "
-                                                      "--unknown free treats them as free)"
-                                                    : "")
-                << "; the roadmap is empty\n";
-    }
-    if (stats.status == RoadmapStatus::kComponentMismatch) {
-      throwInputError("the region graph has ", stats.graph_components,
-                      " components but free space has ", stats.free_components);
-    }
-  });
+  addBuildOptions(*build, *args);
+  build->callback([args, &global]() { runBuild(*args, global, nullptr); });
+
+  auto update_args = std::make_shared<BuildArgs>();
+  auto old_path = std::make_shared<std::string>();
+  CLI::App* update = app.add_subcommand(
+      "update",
+      "Build the roadmap of a changed map from the roadmap of its earlier version: tiles whose "
+      "occupancy did not change are reused; the result is the file `build` writes");
+  update->add_option("old", *old_path, "Roadmap of the earlier map (.vrm)")->required();
+  addBuildOptions(*update, *update_args);
+  update->callback(
+      [update_args, old_path, &global]() { runBuild(*update_args, global, old_path.get()); });
 
   auto info_path = std::make_shared<std::string>();
   CLI::App* info = app.add_subcommand("info", "Describe a roadmap file");

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "voxroad/graph/region_graph.hpp"
@@ -16,6 +17,15 @@ void appendEdgesOf(const VoxelFrame& frame, const std::vector<Region>& regions,
                    const VoxelRegionIndex& index, std::size_t first_new,
                    const GraphOptions& options, std::vector<RegionEdgeRecord>& edges,
                    GraphStats* stats = nullptr);
+
+/// The confirmed edges (confirmedEdges) of the pairs of `regions` with at least one end flagged
+/// in `fresh` (one flag per region), sorted by (u, v): the edges an update of some regions
+/// adds to the edges among the others. `stats` counts these pairs only.
+std::vector<RegionEdgeRecord> confirmedEdgesTouching(const OccupancyGrid& grid,
+                                                     const std::vector<Region>& regions,
+                                                     const std::vector<std::uint8_t>& fresh,
+                                                     const GraphOptions& options,
+                                                     GraphStats* stats = nullptr);
 
 /// The region graph with `region_count` vertices and these edges, added in their order.
 RegionGraph makeRegionGraph(std::size_t region_count, const std::vector<RegionEdgeRecord>& edges);

@@ -102,8 +102,10 @@ void fillIndex(const std::vector<Region>& regions, std::size_t grid_voxels,
 /// (which lies in both boxes) against a's voxels as bits, stopping at the first hit. Listing
 /// partners voxel by voxel through the index instead visits every pair once per shared voxel,
 /// about 130 times per pair on the forest maps.
+/// With `fresh` (a flag per region), only the pairs with a flagged end.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
-    const OccupancyGrid& grid, const std::vector<Region>& regions) {
+    const OccupancyGrid& grid, const std::vector<Region>& regions,
+    const std::vector<std::uint8_t>* fresh = nullptr) {
   const std::size_t n = regions.size();
   const Vec3i dims = grid.dims();
   const int axis = dims.x() >= dims.y() && dims.x() >= dims.z() ? 0 : dims.y() >= dims.z() ? 1 : 2;
@@ -157,6 +159,12 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
     ++open;
   }
   overlapping.resize(found);
+  if (fresh) {
+    overlapping.erase(
+        std::remove_if(overlapping.begin(), overlapping.end(),
+                       [&](const auto& p) { return !(*fresh)[p.first] && !(*fresh)[p.second]; }),
+        overlapping.end());
+  }
   std::vector<std::uint32_t> start(n + 1, 0);
   for (const auto& p : overlapping)
     ++start[p.first + 1];
@@ -417,6 +425,25 @@ std::vector<RegionEdgeRecord> confirmedEdges(const OccupancyGrid& grid,
   options.validate();
   const auto start = std::chrono::steady_clock::now();
   const auto pairs = candidatePairs(grid, regions);
+  std::vector<RegionEdgeRecord> edges = confirmPairs(grid.frame(), regions, pairs, options);
+  if (stats) {
+    stats->candidate_pairs = static_cast<std::int64_t>(pairs.size());
+    stats->confirmed_edges = static_cast<std::int64_t>(edges.size());
+    stats->rejected_pairs = stats->candidate_pairs - stats->confirmed_edges;
+    stats->graph_ms = msSince(start);
+  }
+  return edges;
+}
+
+std::vector<RegionEdgeRecord> confirmedEdgesTouching(const OccupancyGrid& grid,
+                                                     const std::vector<Region>& regions,
+                                                     const std::vector<std::uint8_t>& fresh,
+                                                     const GraphOptions& options,
+                                                     GraphStats* stats) {
+  options.validate();
+  VOXROAD_ASSERT(fresh.size() == regions.size(), "one flag per region");
+  const auto start = std::chrono::steady_clock::now();
+  const auto pairs = candidatePairs(grid, regions, &fresh);
   std::vector<RegionEdgeRecord> edges = confirmPairs(grid.frame(), regions, pairs, options);
   if (stats) {
     stats->candidate_pairs = static_cast<std::int64_t>(pairs.size());

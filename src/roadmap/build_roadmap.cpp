@@ -1,10 +1,12 @@
 #include "voxroad/roadmap/build_roadmap.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <utility>
 
 #include "graph/region_edges.hpp"
@@ -39,17 +41,23 @@ std::uint64_t mortonKey(const VoxelBox& box) {
 }
 
 // Regions in Z-order of their boxes (stable): regions close in space get close ids, so the
-// per-region arrays of the graph build and of the queries are read with locality.
-void sortSpatially(std::vector<Region>& regions) {
+// per-region arrays of the graph build and of the queries are read with locality. Returns the
+// old position of each region.
+std::vector<std::size_t> sortSpatially(std::vector<Region>& regions) {
   std::vector<std::pair<std::uint64_t, std::size_t>> keys(regions.size());
   for (std::size_t i = 0; i < regions.size(); ++i)
     keys[i] = {mortonKey(regions[i].box), i};
   std::sort(keys.begin(), keys.end());
   std::vector<Region> sorted;
   sorted.reserve(regions.size());
-  for (const auto& k : keys)
+  std::vector<std::size_t> order;
+  order.reserve(regions.size());
+  for (const auto& k : keys) {
     sorted.push_back(std::move(regions[k.second]));
+    order.push_back(k.second);
+  }
   regions = std::move(sorted);
+  return order;
 }
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -313,8 +321,19 @@ const char* toString(BuildStage stage) {
   return "unknown";
 }
 
-Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, RoadmapStats* stats,
-                     const BuildProgress& progress) {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Reports stages to an optional BuildProgress.
+struct StageReporter {
+  const BuildProgress& progress;
+  void operator()(BuildStage stage, double fraction) const {
+    if (progress) progress(stage, fraction);
+  }
+};
+
+void checkOptions(const OccupancyGrid& map, const RoadmapOptions& options) {
   options.validate();
   if (map.frame().isPlanar() ? options.min_free_component_m3 > 0.0
                              : options.min_free_component_m2 > 0.0) {
@@ -324,15 +343,13 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
                         : "RoadmapOptions.min_free_component_m2 is for 2D maps; a 3D map's free "
                           "components are measured by volume (min_free_component_m3)");
   }
-  const auto report = [&progress](BuildStage stage, double fraction) {
-    if (progress) progress(stage, fraction);
-  };
-  const auto t_start = std::chrono::steady_clock::now();
-  RoadmapStats local;
-  RoadmapStats& s = stats ? *stats : local;
-  s = RoadmapStats{};
+}
 
-  auto t0 = std::chrono::steady_clock::now();
+// The grid the regions are grown on: the map inflated for the body, small free components
+// dropped.
+OccupancyGrid preparedGrid(const OccupancyGrid& map, const RoadmapOptions& options, RoadmapStats& s,
+                           const StageReporter& report) {
+  const auto t0 = Clock::now();
   report(BuildStage::kInflate, 0.0);
   OccupancyGrid grid = inflateForBody(map, options.robot, resolveThreads(options.cover.threads));
   const double res = grid.resolutionM();
@@ -342,7 +359,11 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
   if (min_voxels > 0.0) dropSmallFreeComponents(grid, min_voxels, s);
   s.inflate_ms = msSince(t0);
   report(BuildStage::kInflate, 1.0);
+  return grid;
+}
 
+// The content's map and options (the regions and edges are the stages' to fill).
+RoadmapContent contentOf(const OccupancyGrid& grid, const RoadmapOptions& options) {
   RoadmapContent content;
   content.setMapFrom(grid);
   content.map.robot = options.robot;
@@ -351,27 +372,40 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
   content.decomposition = options.cover.decomposition;
   content.cover = options.cover;
   content.cover->threads = CoverOptions{}.threads;  // not part of the result
-  content.graph = options.graph;
-  std::vector<Region>& regions = content.regions;
-
-  t0 = std::chrono::steady_clock::now();
-  report(BuildStage::kCover, 0.0);
-  regions = coverFreeSpace(grid, options.cover, &s.cover,
-                           [&report](double f) { report(BuildStage::kCover, std::min(f, 1.0)); });
-  sortSpatially(regions);
   // The tiles used are part of the result (an automatic choice is recorded as what it chose).
-  content.cover->tile_voxels = s.cover.tile_voxels;
+  content.cover->tile_voxels = resolveTileVoxels(options.cover, grid.frame().dims());
+  content.graph = options.graph;
+  content.graph->threads = GraphOptions{}.threads;
+  return content;
+}
+
+// The cover and its edges, from scratch.
+void coverAndConnect(const OccupancyGrid& grid, const RoadmapOptions& options,
+                     RoadmapContent& content, RoadmapStats& s, const StageReporter& report) {
+  auto t0 = Clock::now();
+  report(BuildStage::kCover, 0.0);
+  content.regions = coverFreeSpace(grid, options.cover, &s.cover, [&report](double f) {
+    report(BuildStage::kCover, std::min(f, 1.0));
+  });
+  sortSpatially(content.regions);
   s.cover_ms = msSince(t0);
   report(BuildStage::kCover, 1.0);
-
-  // The edges stay a plain sorted list until the repair is done; the Boost graph is built once.
-  t0 = std::chrono::steady_clock::now();
+  t0 = Clock::now();
   report(BuildStage::kGraph, 0.0);
-  VoxelRegionIndex index(regions, grid.size());
-  std::vector<RegionEdgeRecord>& edges = content.edges;
-  edges = confirmedEdges(grid, regions, options.graph, &s.graph);
-  ComponentLabels components = connectedComponents(regions.size(), edges);
+  content.edges = confirmedEdges(grid, content.regions, options.graph, &s.graph);
   s.graph_ms = msSince(t0);
+}
+
+// After the cover's edges: the bridges, the figures, the roadmap.
+Roadmap finishRoadmap(RoadmapContent content, const OccupancyGrid& grid,
+                      const RoadmapOptions& options, RoadmapStats& s, const StageReporter& report,
+                      Clock::time_point t_start) {
+  auto t0 = Clock::now();
+  std::vector<Region>& regions = content.regions;
+  std::vector<RegionEdgeRecord>& edges = content.edges;
+  VoxelRegionIndex index(regions, grid.size());
+  ComponentLabels components = connectedComponents(regions.size(), edges);
+  s.graph_ms += msSince(t0);
   report(BuildStage::kGraph, 1.0);
 
   const FreeComponents free = labelFreeComponents(grid);
@@ -379,7 +413,7 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
 
   // Connectivity repair: regions of one free component that form several graph components are
   // joined by bridge regions where those components touch.
-  t0 = std::chrono::steady_clock::now();
+  t0 = Clock::now();
   report(BuildStage::kBridges, 0.0);
   if (components.count > free.count) {
     std::vector<Region> bridges = bridgeRegions(grid, regions, index, components, free.count);
@@ -408,12 +442,213 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
         s.graph_components == free.count ? RoadmapStatus::kOk : RoadmapStatus::kComponentMismatch;
   }
 
-  t0 = std::chrono::steady_clock::now();
+  t0 = Clock::now();
   Roadmap roadmap =
       detail::RoadmapAccess::assemble(std::move(content), std::move(index), std::move(components));
   s.graph_ms += msSince(t0);
   s.total_ms = msSince(t_start);
   return roadmap;
+}
+
+}  // namespace
+
+Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, RoadmapStats* stats,
+                     const BuildProgress& progress) {
+  checkOptions(map, options);
+  const StageReporter report{progress};
+  const auto t_start = Clock::now();
+  RoadmapStats local;
+  RoadmapStats& s = stats ? *stats : local;
+  s = RoadmapStats{};
+  const OccupancyGrid grid = preparedGrid(map, options, s, report);
+  RoadmapContent content = contentOf(grid, options);
+  coverAndConnect(grid, options, content, s, report);
+  return finishRoadmap(std::move(content), grid, options, s, report, t_start);
+}
+
+namespace {
+
+// Why the tiles of `old` cannot be reused for `content` (the new roadmap's map and options),
+// or empty.
+std::string reuseRefusal(const Roadmap& old, const RoadmapContent& content) {
+  if (!old.cover()) return "it does not record its cover options";
+  if (!old.graphOptions() || !old.bridgeRegions()) {
+    return "it does not record its graph options and bridges (a file before version 6)";
+  }
+  if (!(old.frame() == content.map.frame)) return "its map has another size, voxel or corner";
+  const CoverOptions &a = *old.cover(), &b = *content.cover;
+  const DecompositionOptions &da = a.decomposition, &db = b.decomposition;
+  if (da.mode != db.mode || da.max_expansions != db.max_expansions ||
+      da.remove_redundant != db.remove_redundant ||
+      da.compute_interior_point != db.compute_interior_point) {
+    return "it was grown with other decomposition options";
+  }
+  if (a.seeding != b.seeding || a.prune_redundant != b.prune_redundant ||
+      a.legacy_candidates != b.legacy_candidates ||
+      a.legacy_max_expansions != b.legacy_max_expansions || a.centre_repair != b.centre_repair ||
+      a.centre_repair_expansions != b.centre_repair_expansions ||
+      a.centre_coverage_goal != b.centre_coverage_goal) {
+    return "it was covered with other cover options";
+  }
+  if (a.tile_voxels != b.tile_voxels) {
+    return "it was covered in tiles of " + std::to_string(a.tile_voxels) +
+           " voxels, this build uses " + std::to_string(b.tile_voxels);
+  }
+  if (old.graphOptions()->min_overlap_radius_m != content.graph->min_overlap_radius_m) {
+    return "its edges were confirmed with another min_overlap_radius_m";
+  }
+  return {};
+}
+
+// Flags of the tiles whose window holds a voxel whose occupancy differs between `old` and `bits`.
+std::vector<std::uint8_t> changedTiles(const TileLayout& layout, const VoxelFrame& frame,
+                                       const std::vector<std::uint64_t>& old,
+                                       const std::vector<std::uint64_t>& bits) {
+  std::vector<std::uint8_t> changed(static_cast<std::size_t>(layout.count()), 0);
+  const int h = layout.haloVoxels(), side = layout.tileVoxels();
+  const Vec3i& tiles = layout.tilesPerAxis();
+  const Vec3i dims = frame.dims();
+  for (std::size_t w = 0; w < bits.size(); ++w) {
+    for (std::uint64_t diff = old[w] ^ bits[w]; diff != 0; diff &= diff - 1) {
+      const std::size_t linear = 64 * w + static_cast<std::size_t>(__builtin_ctzll(diff));
+      const Voxel v = frame.voxelOfIndex(linear);
+      // The tiles whose window (core grown by h) holds v, along each axis.
+      int lo[3], hi[3];
+      const int c[3] = {v.x, v.y, v.z};
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::max(0, c[k] - h) / side;
+        hi[k] = std::min(dims[k] - 1, c[k] + h) / side;
+      }
+      for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y)
+          for (int x = lo[0]; x <= hi[0]; ++x)
+            changed[static_cast<std::size_t>(x + tiles.x() * (y + tiles.y() * z))] = 1;
+    }
+  }
+  return changed;
+}
+
+}  // namespace
+
+Roadmap updateRoadmap(const Roadmap& old, const OccupancyGrid& map, const RoadmapOptions& options,
+                      RoadmapStats* stats, UpdateStats* update, const BuildProgress& progress) {
+  checkOptions(map, options);
+  if (!old.hasGrids()) {
+    throwInputError("updateRoadmap: the old roadmap was loaded without its grids");
+  }
+  const StageReporter report{progress};
+  const auto t_start = Clock::now();
+  RoadmapStats local;
+  RoadmapStats& s = stats ? *stats : local;
+  s = RoadmapStats{};
+  UpdateStats local_update;
+  UpdateStats& u = update ? *update : local_update;
+  u = UpdateStats{};
+  const OccupancyGrid grid = preparedGrid(map, options, s, report);
+  RoadmapContent content = contentOf(grid, options);
+  const TileLayout layout(options.cover, grid.frame().dims());
+  u.tiles = layout.count();
+  u.full_rebuild_reason = reuseRefusal(old, content);
+  if (!u.full_rebuild_reason.empty()) {
+    for (int t = 0; t < layout.count(); ++t)
+      u.rebuilt_tiles.push_back(t);
+    coverAndConnect(grid, options, content, s, report);
+    return finishRoadmap(std::move(content), grid, options, s, report, t_start);
+  }
+
+  auto t0 = Clock::now();
+  report(BuildStage::kCover, 0.0);
+  const std::vector<std::uint8_t> changed =
+      changedTiles(layout, grid.frame(), old.occupancyBits(), content.occupancy_bits);
+  const std::size_t old_cover = old.regionCount() - *old.bridgeRegions();
+  std::vector<std::vector<std::uint32_t>> old_of_tile(static_cast<std::size_t>(layout.count()));
+  for (std::size_t r = 0; r < old_cover; ++r) {
+    const Region& region = old.regions()[r];
+    const auto t = static_cast<std::size_t>(layout.tileOf(region.seed));
+    if (!changed[t]) old_of_tile[t].push_back(static_cast<std::uint32_t>(r));
+  }
+  for (int t = 0; t < layout.count(); ++t) {
+    if (changed[static_cast<std::size_t>(t)]) u.rebuilt_tiles.push_back(t);
+  }
+  std::vector<std::vector<Region>> fresh_of_tile(u.rebuilt_tiles.size());
+  std::vector<CoverStats> tile_stats(u.rebuilt_tiles.size());
+  {
+    // One rebuilt tile per thread at a time (coverTile of one of several tiles runs on one).
+    CoverOptions tile_options = options.cover;
+    const int threads = resolveThreads(options.cover.threads);
+    if (layout.count() > 1) tile_options.threads = 1;
+    std::atomic<std::size_t> next{0};
+    runOnThreads(layout.count() > 1 ? threads : 1, [&](int) {
+      for (std::size_t i; (i = next++) < u.rebuilt_tiles.size();)
+        fresh_of_tile[i] =
+            coverTile(grid, tile_options, layout, u.rebuilt_tiles[i], &tile_stats[i]);
+    });
+  }
+  // The regions in the order the cover returns them, but for the kept tiles, whose regions come
+  // in the order of the old roadmap: the stable Z-order sort then gives the build's order, since
+  // two regions of one tile with the same key are in the same order in both.
+  std::vector<Region>& regions = content.regions;
+  std::vector<std::int64_t> origin;  // the old id of a kept region, -1 for a new one
+  for (std::size_t t = 0, rebuilt = 0; t < changed.size(); ++t) {
+    if (changed[t]) {
+      for (Region& r : fresh_of_tile[rebuilt++]) {
+        regions.push_back(std::move(r));
+        origin.push_back(-1);
+      }
+    } else {
+      for (const std::uint32_t r : old_of_tile[t]) {
+        regions.push_back(old.regions()[r]);
+        origin.push_back(r);
+      }
+    }
+  }
+  const std::vector<std::size_t> order = sortSpatially(regions);
+  std::vector<std::int64_t> new_id(old_cover, -1);
+  std::vector<std::uint8_t> fresh(regions.size(), 0);
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const std::int64_t was = origin[order[i]];
+    if (was >= 0) {
+      new_id[static_cast<std::size_t>(was)] = static_cast<std::int64_t>(i);
+      ++u.regions_reused;
+    } else {
+      fresh[i] = 1;
+    }
+  }
+  CoverStats& c = s.cover;
+  c.regions = static_cast<int>(regions.size());
+  c.tiles = layout.count();
+  c.tile_voxels = layout.tileVoxels();
+  c.free_voxels = static_cast<std::int64_t>(grid.countFree());
+  c.status = c.free_voxels == 0 ? CoverStatus::kNoFreeSpace : CoverStatus::kComplete;
+  for (const CoverStats& t : tile_stats) {
+    c.candidates_grown += t.candidates_grown;
+    c.regions_pruned += t.regions_pruned;
+  }
+  s.cover_ms = msSince(t0);
+  c.cover_ms = s.cover_ms;
+  report(BuildStage::kCover, 1.0);
+
+  t0 = Clock::now();
+  report(BuildStage::kGraph, 0.0);
+  std::vector<RegionEdgeRecord>& edges = content.edges;
+  edges = confirmedEdgesTouching(grid, regions, fresh, options.graph, &s.graph);
+  for (RegionEdgeRecord e : old.edges()) {
+    if (e.v >= old_cover) continue;  // a bridge's
+    const std::int64_t a = new_id[e.u], b = new_id[e.v];
+    if (a < 0 || b < 0) continue;
+    VOXROAD_ASSERT(a < b, "kept regions keep their order");
+    e.u = static_cast<std::uint32_t>(a);
+    e.v = static_cast<std::uint32_t>(b);
+    edges.push_back(e);
+    ++u.edges_reused;
+  }
+  std::sort(edges.begin(), edges.end(), [](const RegionEdgeRecord& x, const RegionEdgeRecord& y) {
+    return x.u != y.u ? x.u < y.u : x.v < y.v;
+  });
+  s.graph.candidate_pairs += u.edges_reused;
+  s.graph.confirmed_edges += u.edges_reused;
+  s.graph_ms = msSince(t0);
+  return finishRoadmap(std::move(content), grid, options, s, report, t_start);
 }
 
 }  // namespace voxroad

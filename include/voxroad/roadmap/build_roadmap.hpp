@@ -4,8 +4,10 @@
 /// when they are connected in free space (6-connectivity of free voxels).
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "voxroad/cover/cover.hpp"
 #include "voxroad/graph/region_graph.hpp"
@@ -93,6 +95,36 @@ using BuildProgress = std::function<void(BuildStage stage, double fraction)>;
 [[nodiscard]] Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options,
                                    RoadmapStats* stats = nullptr,
                                    const BuildProgress& progress = {});
+
+/// What updateRoadmap took from the old roadmap and what it made again.
+struct UpdateStats {
+  /// Why the old roadmap could not be used, so that everything was built again (its cover or
+  /// graph options differ, it records no bridge count, its map's frame differs, ...); empty when
+  /// its tiles were compared.
+  std::string full_rebuild_reason;
+  int tiles = 0;  ///< tiles of the cover (CoverOptions::tile_voxels; 1: untiled)
+  /// Tiles covered again (ascending): those whose window's occupancy changed. Every tile on a
+  /// full rebuild.
+  std::vector<int> rebuilt_tiles;
+  int regions_reused = 0;         ///< cover regions taken from the old roadmap
+  std::int64_t edges_reused = 0;  ///< edges between them taken from it
+};
+
+/// The roadmap buildRoadmap(map, options) builds, made from `old` (a roadmap of an earlier
+/// version of the map, with its grids) where the map did not change: a tile of the cover whose
+/// window (core and halo, TileLayout) has the same occupancy after the inflation keeps its
+/// regions, and an edge between two kept regions is kept; the other tiles are covered again,
+/// their edges confirmed, and the bridges, which depend on the whole map, are made again. The
+/// result is the one buildRoadmap gives, field for field (saveRoadmap writes the same bytes).
+/// Needs `old` to record its cover and graph options (equal to `options`' but for the threads)
+/// and its bridge count (a file of version 6 on) on the same frame; else it builds everything,
+/// and says why in `update`. `stats` is as buildRoadmap's, except that stats->cover counts the
+/// grown candidates and the pruned regions of the rebuilt tiles only.
+/// @throws InputError as buildRoadmap does, or if `old` has no grids (loaded without them).
+[[nodiscard]] Roadmap updateRoadmap(const Roadmap& old, const OccupancyGrid& map,
+                                    const RoadmapOptions& options, RoadmapStats* stats = nullptr,
+                                    UpdateStats* update = nullptr,
+                                    const BuildProgress& progress = {});
 
 /// Fraction of free voxel centres of `grid` that lie in at least one region's polytope.
 double centreCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions,
