@@ -18,6 +18,7 @@ add_executable(voxroad
   voxroad/main.cpp
   voxroad/corridor_commands.cpp
   voxroad/roadmap_commands.cpp
+  voxroad/scale_bench.cpp
   voxroad/export_commands.cpp
   voxroad/plan_commands.cpp
 )

@@ -203,6 +203,13 @@ if(TARGET voxroad)
   voxroad_cli_case(update_other_options 0
                    "built everything again: the old roadmap cannot be reused \\(it was grown with other decomposition options\\)"
                    update forest.vrm -n 20 -o forest_n20.vrm)
+  # bench scale on the shipped floor plan in tiles of 64: the builds, the update and the cold
+  # queries run as child processes; the update writes the bytes of the build.
+  voxroad_cli_case(bench_scale_small 0
+                   "same file for 1 and 2 threads +yes.*update = build, byte for byte +yes.*cold plan: wall s +[0-9.]+"
+                   bench scale ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml
+                   --edited ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --work scale
+                   "--build-options=--tile-voxels 64" -q)
   voxroad_cli_case(update_missing_old nonzero "roadmap file 'none.vrm'"
                    update none.vrm -o none_updated.vrm -q)
   voxroad_cli_case(export_png 0 "wrote forest.png \\([0-9]+ regions"

@@ -16,4 +16,7 @@ void registerCorridorCommands(CLI::App& app, CLI::App& bench, const GlobalOption
 /// `voxroad build`, `info`, `locate`, `reachable` and `voxroad bench cover`.
 void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& global);
 
+/// `voxroad bench scale`.
+void registerScaleBench(CLI::App& bench, const GlobalOptions& global);
+
 }  // namespace voxroad::cli

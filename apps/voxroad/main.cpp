@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   bench->fallthrough();
   voxroad::cli::registerCorridorCommands(app, *bench, global);
   voxroad::cli::registerRoadmapCommands(app, *bench, global);
+  voxroad::cli::registerScaleBench(*bench, global);
   voxroad::cli::registerExportCommands(app, global);
   voxroad::cli::registerPlanCommands(app, *bench, global);
   try {

@@ -194,6 +194,8 @@ json statsJson(const RoadmapStats& s, const OccupancyGrid& grid, double volume_c
           {"bridge_ms", s.bridge_ms},
           {"total_ms", s.total_ms},
           {"peak_rss_mb", peakRssMb()},
+          {"tiles", s.cover.tiles},
+          {"tile_voxels", s.cover.tile_voxels},
           {"robot", robotJson(robot)},
           {"dims", {grid.nx(), grid.ny(), grid.nz()}},
           {"map_warnings", map_warnings},
@@ -299,10 +301,10 @@ std::string updateText(const UpdateStats& u) {
 void runBuild(const BuildArgs& args, const GlobalOptions& global, const std::string* old_path) {
   refuseOverwritingInput(args.map.path, args.out, "-o");
   StageProgress progress(old_path ? "update" : "build", !global.quiet);
-  std::optional<Roadmap> old;
+  std::optional<RoadmapContent> old;
   if (old_path) {
     progress.report("load old roadmap", 0.0);
-    old = loadRoadmap(*old_path);
+    old = loadRoadmapContent(*old_path);
   }
   progress.report("load", 0.0);
   std::vector<std::string> map_warnings;
@@ -325,9 +327,14 @@ void runBuild(const BuildArgs& args, const GlobalOptions& global, const std::str
   const BuildProgress stage = [&progress](BuildStage st, double fraction) {
     progress.report(toString(st), fraction);
   };
-  const Roadmap rm = old ? updateRoadmap(*old, map, options, &stats, &update, stage)
-                         : buildRoadmap(map, options, &stats, stage);
-  old.reset();
+  std::optional<Roadmap> built;
+  if (old) {
+    built.emplace(updateRoadmap(std::move(*old), map, options, &stats, &update, stage));
+    old.reset();
+  } else {
+    built.emplace(buildRoadmap(map, options, &stats, stage));
+  }
+  const Roadmap& rm = *built;
   progress.report("write", 0.0);
   saveRoadmap(rm, args.out);
   progress.report("coverage", 0.0);
@@ -358,6 +365,7 @@ void runBuild(const BuildArgs& args, const GlobalOptions& global, const std::str
             << "wrote " << args.out << std::endl;
   if (!args.json.empty()) {
     json j = statsJson(stats, grid, volume, options.robot, map_warnings);
+    j["file_bytes"] = std::filesystem::file_size(args.out);
     if (old_path) {
       j["update"] = {{"full_rebuild_reason", update.full_rebuild_reason},
                      {"tiles", update.tiles},

@@ -186,6 +186,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
                                   static_cast<std::size_t>(r.box.hi.z - r.box.lo.z + 1);
   };
   for (std::size_t a = 0; a < n; ++a) {
+    if (start[a] == start[a + 1]) continue;  // no partner to test
     const VoxelBox& box_a = regions[a].box;
     for (const std::uint32_t v : regions[a].voxels)
       in_a[v / 64] |= std::uint64_t{1} << (v % 64);

@@ -470,13 +470,13 @@ namespace {
 
 // Why the tiles of `old` cannot be reused for `content` (the new roadmap's map and options),
 // or empty.
-std::string reuseRefusal(const Roadmap& old, const RoadmapContent& content) {
-  if (!old.cover()) return "it does not record its cover options";
-  if (!old.graphOptions() || !old.bridgeRegions()) {
+std::string reuseRefusal(const RoadmapContent& old, const RoadmapContent& content) {
+  if (!old.cover) return "it does not record its cover options";
+  if (!old.graph || !old.bridge_regions) {
     return "it does not record its graph options and bridges (a file before version 6)";
   }
-  if (!(old.frame() == content.map.frame)) return "its map has another size, voxel or corner";
-  const CoverOptions &a = *old.cover(), &b = *content.cover;
+  if (!(old.map.frame == content.map.frame)) return "its map has another size, voxel or corner";
+  const CoverOptions &a = *old.cover, &b = *content.cover;
   const DecompositionOptions &da = a.decomposition, &db = b.decomposition;
   if (da.mode != db.mode || da.max_expansions != db.max_expansions ||
       da.remove_redundant != db.remove_redundant ||
@@ -494,7 +494,7 @@ std::string reuseRefusal(const Roadmap& old, const RoadmapContent& content) {
     return "it was covered in tiles of " + std::to_string(a.tile_voxels) +
            " voxels, this build uses " + std::to_string(b.tile_voxels);
   }
-  if (old.graphOptions()->min_overlap_radius_m != content.graph->min_overlap_radius_m) {
+  if (old.graph->min_overlap_radius_m != content.graph->min_overlap_radius_m) {
     return "its edges were confirmed with another min_overlap_radius_m";
   }
   return {};
@@ -530,10 +530,11 @@ std::vector<std::uint8_t> changedTiles(const TileLayout& layout, const VoxelFram
 
 }  // namespace
 
-Roadmap updateRoadmap(const Roadmap& old, const OccupancyGrid& map, const RoadmapOptions& options,
+Roadmap updateRoadmap(RoadmapContent old, const OccupancyGrid& map, const RoadmapOptions& options,
                       RoadmapStats* stats, UpdateStats* update, const BuildProgress& progress) {
   checkOptions(map, options);
-  if (!old.hasGrids()) {
+  Roadmap::checkContent(old);
+  if (!old.regions.empty() && old.regions.front().voxels.empty()) {
     throwInputError("updateRoadmap: the old roadmap was loaded without its grids");
   }
   const StageReporter report{progress};
@@ -559,11 +560,11 @@ Roadmap updateRoadmap(const Roadmap& old, const OccupancyGrid& map, const Roadma
   auto t0 = Clock::now();
   report(BuildStage::kCover, 0.0);
   const std::vector<std::uint8_t> changed =
-      changedTiles(layout, grid.frame(), old.occupancyBits(), content.occupancy_bits);
-  const std::size_t old_cover = old.regionCount() - *old.bridgeRegions();
+      changedTiles(layout, grid.frame(), old.occupancy_bits, content.occupancy_bits);
+  const std::size_t old_cover = old.regions.size() - *old.bridge_regions;
   std::vector<std::vector<std::uint32_t>> old_of_tile(static_cast<std::size_t>(layout.count()));
   for (std::size_t r = 0; r < old_cover; ++r) {
-    const Region& region = old.regions()[r];
+    const Region& region = old.regions[r];
     const auto t = static_cast<std::size_t>(layout.tileOf(region.seed));
     if (!changed[t]) old_of_tile[t].push_back(static_cast<std::uint32_t>(r));
   }
@@ -597,7 +598,7 @@ Roadmap updateRoadmap(const Roadmap& old, const OccupancyGrid& map, const Roadma
       }
     } else {
       for (const std::uint32_t r : old_of_tile[t]) {
-        regions.push_back(old.regions()[r]);
+        regions.push_back(std::move(old.regions[r]));
         origin.push_back(r);
       }
     }
@@ -632,7 +633,7 @@ Roadmap updateRoadmap(const Roadmap& old, const OccupancyGrid& map, const Roadma
   report(BuildStage::kGraph, 0.0);
   std::vector<RegionEdgeRecord>& edges = content.edges;
   edges = confirmedEdgesTouching(grid, regions, fresh, options.graph, &s.graph);
-  for (RegionEdgeRecord e : old.edges()) {
+  for (RegionEdgeRecord e : old.edges) {
     if (e.v >= old_cover) continue;  // a bridge's
     const std::int64_t a = new_id[e.u], b = new_id[e.v];
     if (a < 0 || b < 0) continue;
@@ -649,6 +650,14 @@ Roadmap updateRoadmap(const Roadmap& old, const OccupancyGrid& map, const Roadma
   s.graph.confirmed_edges += u.edges_reused;
   s.graph_ms = msSince(t0);
   return finishRoadmap(std::move(content), grid, options, s, report, t_start);
+}
+
+Roadmap updateRoadmap(const Roadmap& old, const OccupancyGrid& map, const RoadmapOptions& options,
+                      RoadmapStats* stats, UpdateStats* update, const BuildProgress& progress) {
+  if (!old.hasGrids()) {
+    throwInputError("updateRoadmap: the old roadmap was loaded without its grids");
+  }
+  return updateRoadmap(old.content(), map, options, stats, update, progress);
 }
 
 }  // namespace voxroad

@@ -29,7 +29,7 @@ Roadmap::Roadmap(RoadmapContent content, VoxelRegionIndex index, ComponentLabels
   components_ = std::move(components);
 }
 
-void Roadmap::adopt(RoadmapContent& content) {
+void Roadmap::checkContent(const RoadmapContent& content) {
   const VoxelFrame& frame = content.map.frame;
   const std::size_t voxels = frame.voxelCount();
   if (voxels == 0) throwInputError("Roadmap: the map has no voxels");
@@ -70,6 +70,14 @@ void Roadmap::adopt(RoadmapContent& content) {
       }
     }
   }
+}
+
+void Roadmap::adopt(RoadmapContent& content) {
+  checkContent(content);
+  const std::size_t n = content.regions.size();
+  std::size_t with_grids = 0;
+  for (const Region& r : content.regions)
+    with_grids += r.voxels.empty() ? 0 : 1;
   map_ = std::move(content.map);
   occupancy_bits_ = std::move(content.occupancy_bits);
   decomposition_ = content.decomposition;

@@ -750,9 +750,11 @@ Bytes sectionBytes(FileSource& src, const std::string& path, const Section& s) {
   return inflateBytes(path, s.kind, s.offset, stored.data(), stored.size(), s.decoded);
 }
 
-// A file of version 5 or 6 (6 adds the build record to the header).
-Roadmap loadSectioned(const std::string& path, FileSource& src, std::uint32_t version,
-                      const RoadmapLoadOptions& options) {
+// The content of a file of version 5 or 6 (6 adds the build record to the header); without
+// options.keep_voxels, the grid blocks as stored go to `kept`.
+RoadmapContent decodeSectioned(const std::string& path, FileSource& src, std::uint32_t version,
+                               const RoadmapLoadOptions& options,
+                               std::vector<detail::LazyGrids::Block>& kept) {
   const Bytes header = readHeaderBytes(src, version);
   Reader in(path, header.data(), header.size() - kChecksumBytes);
   in.skip(file_codec::kPrefixBytes);
@@ -804,7 +806,6 @@ Roadmap loadSectioned(const std::string& path, FileSource& src, std::uint32_t ve
     if (edges.remaining() != 0) edges.fail(edges.remaining(), " bytes after the last edge");
   }
   std::size_t next = 0;
-  std::vector<detail::LazyGrids::Block> kept;
   for (std::size_t i = 3; i < sections.size(); ++i) {
     const Section& s = sections[i];
     if (s.items == 0 || s.items > rm.regions.size() - next) {
@@ -840,6 +841,13 @@ Roadmap loadSectioned(const std::string& path, FileSource& src, std::uint32_t ve
     throwInputError("roadmap file '", path, "': the grid blocks hold ", next, " grids for ",
                     rm.regions.size(), " regions");
   }
+  return rm;
+}
+
+Roadmap loadSectioned(const std::string& path, FileSource& src, std::uint32_t version,
+                      const RoadmapLoadOptions& options) {
+  std::vector<detail::LazyGrids::Block> kept;
+  RoadmapContent rm = decodeSectioned(path, src, version, options, kept);
   std::optional<Roadmap> roadmap;
   try {
     roadmap.emplace(std::move(rm));
@@ -986,6 +994,21 @@ std::uint32_t readVersion(const std::string& path, FileSource& src) {
 std::uint32_t roadmapFileVersion(const std::string& path) {
   FileSource src(path);
   return readVersion(path, src);
+}
+
+RoadmapContent loadRoadmapContent(const std::string& path, std::uint32_t* version_out) {
+  FileSource src(path);
+  const std::uint32_t version = readVersion(path, src);
+  if (version_out) *version_out = version;
+  if (version < 5) return file_v4::decode(path, src.readAll(), version, {}).content();
+  std::vector<detail::LazyGrids::Block> kept;
+  RoadmapContent rm = decodeSectioned(path, src, version, {}, kept);
+  try {
+    Roadmap::checkContent(rm);
+  } catch (const InputError& e) {
+    throwInputError("roadmap file '", path, "': ", e.what());
+  }
+  return rm;
 }
 
 Roadmap loadRoadmap(const std::string& path, std::uint32_t* version_out,

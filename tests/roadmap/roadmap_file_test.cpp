@@ -330,6 +330,23 @@ TEST_F(RoadmapFileTest, CorruptBuildRecord) {
                   "the header records 71 bridge regions of 70 regions");
 }
 
+// loadRoadmapContent gives the parts loadRoadmap makes its roadmap of, with the same checks.
+TEST_F(RoadmapFileTest, ContentLoadIsTheLoadsParts) {
+  std::uint32_t version = 0;
+  const RoadmapContent content = loadRoadmapContent(good_, &version);
+  EXPECT_EQ(version, kRoadmapFormatVersion);
+  expectSameRoadmap(Roadmap(content), roadmap_);
+  Bytes b = bytes_;
+  b[b.size() / 2] ^= 0x5A;
+  const std::string flipped = variant("flipped.vrm", b);
+  EXPECT_THROW((void)loadRoadmapContent(flipped), InputError);
+  SectionedFile f(bytes_);
+  putLe(f.head, f.head.size() - 4, 71, 4);  // 71 bridges of 70 regions
+  test::expectInputErrorWith(
+      [&] { (void)loadRoadmapContent(variant("bridges.vrm", f.assemble())); },
+      "the header records 71 bridge regions of 70 regions");
+}
+
 TEST_F(RoadmapFileTest, CorruptSectionTable) {
   const SectionedFile file(bytes_);
   ASSERT_GE(file.sections.size(), 4u);

@@ -78,7 +78,10 @@ UpdateStats expectUpdateIsTheBuild(const OccupancyGrid& before, const OccupancyG
   const Roadmap old = throughFile(buildRoadmap(before, options));
   RoadmapStats stats;
   UpdateStats update;
-  const Roadmap updated = updateRoadmap(old, after, options, &stats, &update);
+  // As `voxroad update` does: from the file's parts, without a Roadmap of them.
+  const std::string path = (test::tempDir() / "old.vrm").string();
+  saveRoadmap(old, path);
+  const Roadmap updated = updateRoadmap(loadRoadmapContent(path), after, options, &stats, &update);
   const Roadmap full = buildRoadmap(after, options);
   EXPECT_EQ(fileBytes(updated, "updated.vrm"), fileBytes(full, "full.vrm"));
   EXPECT_EQ(update.full_rebuild_reason, "");

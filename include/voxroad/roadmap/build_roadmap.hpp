@@ -126,6 +126,14 @@ struct UpdateStats {
                                     UpdateStats* update = nullptr,
                                     const BuildProgress& progress = {});
 
+/// updateRoadmap from the parts of the old roadmap (loadRoadmapContent), which it takes over:
+/// no copy of its regions, and no graph or index of it is built.
+/// @throws InputError as above, or if `old` is not a valid content (Roadmap::checkContent).
+[[nodiscard]] Roadmap updateRoadmap(RoadmapContent old, const OccupancyGrid& map,
+                                    const RoadmapOptions& options, RoadmapStats* stats = nullptr,
+                                    UpdateStats* update = nullptr,
+                                    const BuildProgress& progress = {});
+
 /// Fraction of free voxel centres of `grid` that lie in at least one region's polytope.
 double centreCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions,
                       const VoxelRegionIndex& index);

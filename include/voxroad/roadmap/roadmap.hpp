@@ -96,6 +96,9 @@ class Roadmap {
   /// with grids and some without, edges out of range or out of order, more bridge regions than
   /// regions.
   explicit Roadmap(RoadmapContent content);
+  /// The checks of the constructor, without building anything.
+  /// @throws InputError as the constructor does.
+  static void checkContent(const RoadmapContent& content);
   Roadmap(const Roadmap& other);
   Roadmap& operator=(const Roadmap& other);
   Roadmap(Roadmap&&) = default;

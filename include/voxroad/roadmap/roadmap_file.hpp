@@ -55,4 +55,11 @@ struct RoadmapLoadOptions {
 [[nodiscard]] Roadmap loadRoadmap(const std::string& path, std::uint32_t* version = nullptr,
                                   const RoadmapLoadOptions& options = {});
 
+/// The parts of a roadmap file, grids included, checked as loadRoadmap checks them, without
+/// the graph and the index a Roadmap derives: for a caller that makes a new roadmap from them
+/// (updateRoadmap), at about half the memory and time of loadRoadmap.
+/// @throws InputError as loadRoadmap does.
+[[nodiscard]] RoadmapContent loadRoadmapContent(const std::string& path,
+                                                std::uint32_t* version = nullptr);
+
 }  // namespace voxroad
