@@ -1,5 +1,7 @@
 #include "roadmap/file_codec.hpp"
 
+#include <algorithm>
+
 #include "voxroad/version.hpp"
 
 namespace voxroad::file_codec {
@@ -219,17 +221,25 @@ void readHeader(Reader& in, std::uint32_t version, RoadmapContent& rm) {
 
 void writeOccupancyRuns(Writer& out, const Roadmap& roadmap) {
   const std::size_t voxel_count = roadmap.frame().voxelCount();
+  const std::vector<std::uint64_t>& bits = roadmap.occupancyBits();
+  // Word by word: a run ends at the next bit that differs from its own value.
   bool occupied = false;
-  std::uint64_t run = 0;
-  for (std::size_t i = 0; i < voxel_count; ++i) {
-    if (roadmap.isOccupied(i) != occupied) {
-      out.varint(run);
+  std::size_t run_start = 0;
+  for (std::size_t w = 0; w < bits.size(); ++w) {
+    for (;;) {
+      const std::uint64_t word = occupied ? ~bits[w] : bits[w];  // set where the run ends
+      const std::size_t from = std::max(run_start, 64 * w) - 64 * w;
+      if (from >= 64) break;
+      const std::uint64_t ahead = from == 0 ? word : word & (~std::uint64_t{0} << from);
+      if (ahead == 0) break;
+      const std::size_t end = 64 * w + static_cast<std::size_t>(__builtin_ctzll(ahead));
+      if (end >= voxel_count) break;  // the bits past the last voxel
+      out.varint(end - run_start);
+      run_start = end;
       occupied = !occupied;
-      run = 0;
     }
-    ++run;
   }
-  out.varint(run);
+  out.varint(voxel_count - run_start);
 }
 
 void readOccupancyRuns(Reader& in, std::size_t limit, RoadmapContent& rm) {

@@ -329,9 +329,20 @@ void writeGrid(Writer& out, std::size_t id, const Region& r, const VoxelFrame& f
   const auto rows = static_cast<std::size_t>(ny * nz);
   // Per row: first and last x (relative), and the voxel count.
   std::vector<std::int64_t> first(rows, nx), last(rows, -1), count(rows, 0);
+  // The voxels are sorted: the map row of the previous one usually holds the next, so its
+  // coordinates come without a division.
+  const auto map_nx = static_cast<std::size_t>(frame.dims().x());
+  std::size_t row_start = 0, row_end = 0;  // linear indices of the current map row
+  std::int64_t y = 0, z = 0;
   for (const std::uint32_t v : r.voxels) {
-    const Voxel at = frame.voxelOfIndex(v);
-    const std::int64_t x = at.x - box.lo.x, y = at.y - box.lo.y, z = at.z - box.lo.z;
+    if (v < row_start || v >= row_end) {
+      const Voxel at = frame.voxelOfIndex(v);
+      row_start = v - static_cast<std::size_t>(at.x);
+      row_end = row_start + map_nx;
+      y = at.y - box.lo.y;
+      z = at.z - box.lo.z;
+    }
+    const std::int64_t x = static_cast<std::int64_t>(v - row_start) - box.lo.x;
     if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) {
       throwInputError("region ", id, " has grid voxel ", v, " outside its box");
     }

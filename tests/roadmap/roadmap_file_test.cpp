@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <string>
 #include <thread>
@@ -345,6 +346,34 @@ TEST_F(RoadmapFileTest, ContentLoadIsTheLoadsParts) {
   test::expectInputErrorWith(
       [&] { (void)loadRoadmapContent(variant("bridges.vrm", f.assemble())); },
       "the header records 71 bridge regions of 70 regions");
+}
+
+// The occupancy runs, written word by word, on the patterns at the words' edges: all free, all
+// occupied, a first voxel occupied, maps of exactly 64 and 128 voxels, alternating voxels,
+// runs that end on a word's last bit.
+TEST(RoadmapFileOccupancy, RunsRoundTripOnEveryPattern) {
+  const std::string dir = test::tempDir().string();
+  const std::vector<std::pair<Vec3i, std::function<bool(std::size_t)>>> cases = {
+      {Vec3i(7, 5, 3), [](std::size_t) { return false; }},
+      {Vec3i(7, 5, 3), [](std::size_t) { return true; }},
+      {Vec3i(8, 8, 1), [](std::size_t i) { return i == 0; }},
+      {Vec3i(8, 8, 2), [](std::size_t i) { return i % 2 == 1; }},
+      {Vec3i(8, 8, 2), [](std::size_t i) { return i == 63 || i == 64 || i == 127; }},
+      {Vec3i(9, 9, 3), [](std::size_t i) { return (i / 64) % 2 == 0; }},
+      {Vec3i(10, 10, 10), [](std::size_t i) { return (i * 2654435761u) % 7 < 3; }},
+  };
+  int n = 0;
+  for (const auto& [dims, occupied] : cases) {
+    SCOPED_TRACE(n);
+    OccupancyGrid g(dims.x(), dims.y(), dims.z(), 0.1);
+    for (std::size_t i = 0; i < g.size(); ++i)
+      g.set(i, occupied(i) ? kOccupied : kFree);
+    RoadmapContent content;
+    content.setMapFrom(g);
+    const std::string path = dir + "/occupancy" + std::to_string(n++) + ".vrm";
+    saveRoadmap(Roadmap(content), path);
+    EXPECT_EQ(loadRoadmap(path).occupancyBits(), content.occupancy_bits);
+  }
 }
 
 TEST_F(RoadmapFileTest, CorruptSectionTable) {
