@@ -186,32 +186,40 @@ if(TARGET voxroad)
                    reachable forest.vrm --from 3 6 66)
   voxroad_cli_case(locate_finds_region 0 "region [0-9]+: component 0" locate forest.vrm 3 6 6)
   voxroad_cli_case(info_describes 0
-                   "format version 6, written by voxroad [0-9]+\\.[0-9]+\\.[0-9]+\\).*robot: point.*cover: seeding max_clearance, selection, centre repair n = 8, centre goal 0.997.*regions: [0-9]+ .*edges: [0-9]+, graph components: [0-9]+"
+                   "format version 6, written by voxroad [0-9]+\\.[0-9]+\\.[0-9]+\\).*robot: point.*cover: seeding max_clearance, selection, centre repair n = 8, centre goal 0.997.*regions: [0-9]+ .*edges: [0-9]+, graph components: [0-9]+.*build record: [0-9]+ bridge regions, edges need an overlap radius > 1e-09 m"
                    info forest.vrm)
   # update: the same map reuses every region and writes the bytes of the build; other options
-  # build everything again and say why.
+  # build everything again and say why; the map is required.
+  set(tb3 ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml)
+  voxroad_cli_case(build_tb3_tiles 0 "components: graph [0-9]+, free space [0-9]+ \\(ok\\)"
+                   build ${tb3} --tile-voxels 64 -o tb3.vrm -q)
+  set_tests_properties(cli_build_tb3_tiles PROPERTIES FIXTURES_SETUP tb3_roadmap)
   voxroad_cli_case(update_same_map 0
-                   "update: rebuilt 0 of 1 tiles; reused [0-9]+ regions and [0-9]+ edges"
-                   update forest.vrm -o forest_same.vrm)
-  set_tests_properties(cli_update_same_map PROPERTIES FIXTURES_REQUIRED forest_roadmap
-                                                      FIXTURES_SETUP forest_updated)
+                   "update: rebuilt 0 of 36 tiles; reused [0-9]+ regions and [0-9]+ edges"
+                   update tb3.vrm ${tb3} --tile-voxels 64 -o tb3_same.vrm)
+  set_tests_properties(cli_update_same_map PROPERTIES FIXTURES_REQUIRED tb3_roadmap
+                                                      FIXTURES_SETUP tb3_updated)
   add_test(NAME cli_update_writes_the_build
-           COMMAND ${CMAKE_COMMAND} -E compare_files forest.vrm forest_same.vrm
+           COMMAND ${CMAKE_COMMAND} -E compare_files tb3.vrm tb3_same.vrm
            WORKING_DIRECTORY ${cli_dir})
   set_tests_properties(cli_update_writes_the_build PROPERTIES LABELS cli
-                                                              FIXTURES_REQUIRED forest_updated)
+                                                              FIXTURES_REQUIRED tb3_updated)
   voxroad_cli_case(update_other_options 0
-                   "built everything again: the old roadmap cannot be reused \\(it was grown with other decomposition options\\)"
-                   update forest.vrm -n 20 -o forest_n20.vrm)
-  # bench scale on the shipped floor plan in tiles of 64: the builds, the update and the cold
-  # queries run as child processes; the update writes the bytes of the build.
-  voxroad_cli_case(bench_scale_small 0
-                   "same file for 1 and 2 threads +yes.*update = build, byte for byte +yes.*cold plan: wall s +[0-9.]+"
-                   bench scale ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml
-                   --edited ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml --work scale
-                   "--build-options=--tile-voxels 64" -q)
+                   "built everything again: the old roadmap cannot be reused \\(it was covered in tiles of 64 voxels, this build uses 384"
+                   update tb3.vrm ${tb3} -o tb3_untiled.vrm)
+  voxroad_cli_case(update_without_map nonzero "map is required" update tb3.vrm -o x.vrm -q)
+  set_tests_properties(cli_update_other_options cli_update_without_map
+                       PROPERTIES FIXTURES_REQUIRED tb3_roadmap)
   voxroad_cli_case(update_missing_old nonzero "roadmap file 'none.vrm'"
-                   update none.vrm -o none_updated.vrm -q)
+                   update none.vrm ${tb3} -o none_updated.vrm -q)
+  # bench scale on the shipped floor plan in tiles of 64, the edited copy with a 1 m square
+  # painted in: the builds, the update and the cold queries run as child processes; the update
+  # rebuilds some tiles and writes the bytes of the build.
+  voxroad_cli_case(bench_scale_small 0
+                   "same file for 1 and 2 threads +yes.*update: tiles rebuilt +[1-9][0-9]*.*update = build, byte for byte +yes.*cold plan: wall s +[0-9.]+"
+                   bench scale ${PROJECT_SOURCE_DIR}/maps/tb3_sandbox.yaml
+                   --edited ${CMAKE_CURRENT_SOURCE_DIR}/apps/tb3_sandbox_edited.yaml --work scale
+                   "--build-options=--tile-voxels 64" -q)
   voxroad_cli_case(export_png 0 "wrote forest.png \\([0-9]+ regions"
                    export forest.vrm --format png --slice-z 6 -o forest.png)
   voxroad_cli_case(bench_cover_manifest 0 "tb3_low +384 x 384 x 6 +0.05 +[0-9]+ "
@@ -226,7 +234,7 @@ if(TARGET voxroad)
                    -q)
   set_tests_properties(cli_reachable_yes cli_locate_grid_only_point cli_reachable_grid_only_from
                        cli_reachable_grid_only_to cli_reachable_outside cli_locate_finds_region
-                       cli_info_describes cli_export_png cli_update_other_options
+                       cli_info_describes cli_export_png
                        PROPERTIES FIXTURES_REQUIRED forest_roadmap)
   # A robot body: recorded in the roadmap, and a start within its reach of the map's face is
   # refused.

@@ -282,9 +282,7 @@ void addBuildOptions(CLI::App& cmd, BuildArgs& args) {
 std::string updateText(const UpdateStats& u) {
   if (!u.full_rebuild_reason.empty()) {
     return "update: built everything again: the old roadmap cannot be reused (" +
-           u.full_rebuild_reason +
-           "); give `update` the options the old one was built with (`voxroad info` shows "
-           "them)\n";
+           u.full_rebuild_reason + "; `voxroad info` shows what it was built with)\n";
   }
   std::string tiles;
   for (std::size_t i = 0; i < u.rebuilt_tiles.size() && i < 20; ++i)
@@ -404,6 +402,7 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       "occupancy did not change are reused; the result is the file `build` writes");
   update->add_option("old", *old_path, "Roadmap of the earlier map (.vrm)")->required();
   addBuildOptions(*update, *update_args);
+  update->get_option("map")->required()->description("The changed map, read as `build` reads it");
   update->callback(
       [update_args, old_path, &global]() { runBuild(*update_args, global, old_path.get()); });
 
@@ -453,7 +452,13 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
               << format("regions: %zu (constraints per region: %.2f raw, %.2f irredundant)\n",
                         rm.regions().size(), raw / n, irr / n)
               << format("edges: %zu, graph components: %d\n", boost::num_edges(rm.graph()),
-                        rm.componentCount());
+                        rm.componentCount())
+              << "build record: "
+              << (rm.graphOptions() && rm.bridgeRegions()
+                      ? format("%zu bridge regions, edges need an overlap radius > %g m",
+                               *rm.bridgeRegions(), rm.graphOptions()->min_overlap_radius_m)
+                      : std::string("not recorded (format version 5 or older)"))
+              << "\n";
   });
 
   auto loc = std::make_shared<PointArgs>();

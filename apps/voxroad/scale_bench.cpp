@@ -4,6 +4,7 @@
 // per region, an update to an edited map against a full build of it (the same bytes?), and a
 // cold plan and locate on the saved roadmap.
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -26,6 +27,7 @@
 
 #include "commands.hpp"
 #include "json_output.hpp"
+#include "map_input.hpp"
 #include "stats_table.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/roadmap/roadmap.hpp"
@@ -67,21 +69,31 @@ ChildRun runChild(const std::string& exe, const std::vector<std::string>& args,
     argv.push_back(a.data());
   argv.push_back(nullptr);
   posix_spawn_file_actions_t files;
-  posix_spawn_file_actions_init(&files);
-  posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawn_file_actions_adddup2(&files, STDOUT_FILENO, STDERR_FILENO);
+  if (posix_spawn_file_actions_init(&files) != 0) {
+    throwInputError("bench scale: posix_spawn_file_actions_init failed");
+  }
+  const int opened = posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, log.c_str(),
+                                                      O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const int joined =
+      opened == 0 ? posix_spawn_file_actions_adddup2(&files, STDOUT_FILENO, STDERR_FILENO) : opened;
   const auto t0 = std::chrono::steady_clock::now();
   pid_t pid = 0;
-  const int started = posix_spawn(&pid, exe.c_str(), &files, nullptr, argv.data(), environ);
+  const int started =
+      joined == 0 ? posix_spawn(&pid, exe.c_str(), &files, nullptr, argv.data(), environ) : joined;
   posix_spawn_file_actions_destroy(&files);
   if (started != 0) {
-    throwInputError("bench scale: cannot run '", exe, "': ", std::strerror(started));
+    throwInputError("bench scale: cannot run '", exe, "' (log '", log,
+                    "'): ", std::strerror(started));
   }
   int status = 0;
   rusage usage{};
   while (wait4(pid, &status, 0, &usage) < 0) {
-    if (errno != EINTR) throwInputError("bench scale: wait4: ", std::strerror(errno));
+    if (errno != EINTR) {
+      const int error = errno;
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+      throwInputError("bench scale: wait4: ", std::strerror(error));
+    }
   }
   ChildRun run;
   run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -120,11 +132,11 @@ struct FarPoints {
   Vec3 a, b;
   bool planar = false;
 };
-std::optional<FarPoints> farPoints(const std::string& path) {
+FarPoints farPointsOf(const std::string& path) {
   RoadmapLoadOptions lean;
   lean.keep_voxels = false;
   const Roadmap rm = loadRoadmap(path, nullptr, lean);
-  if (rm.regionCount() == 0) return std::nullopt;
+  if (rm.regionCount() == 0) throwInputError("roadmap '", path, "' has no region");
   std::vector<std::size_t> size(static_cast<std::size_t>(rm.componentCount()), 0);
   for (std::size_t r = 0; r < rm.regionCount(); ++r)
     ++size[static_cast<std::size_t>(rm.componentOf(static_cast<int>(r)))];
@@ -137,6 +149,44 @@ std::optional<FarPoints> farPoints(const std::string& path) {
     if (!hi || p.sum() > hi->sum()) hi = p;
   }
   return FarPoints{*lo, *hi, rm.isPlanar()};
+}
+
+// farPointsOf in a child process, so that this process stays small: a child's peak RSS
+// (wait4) is at least that of the process it was spawned from. Empty if the child failed.
+std::optional<FarPoints> farPoints(const std::string& path) {
+  int fds[2];
+  if (pipe(fds) != 0) return std::nullopt;
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fds[0]);
+    close(fds[1]);
+    return std::nullopt;
+  }
+  if (pid == 0) {
+    close(fds[0]);
+    int code = 1;
+    try {
+      const FarPoints f = farPointsOf(path);
+      const double out[7] = {
+          f.a.x(), f.a.y(), f.a.z(), f.b.x(), f.b.y(), f.b.z(), f.planar ? 1.0 : 0.0};
+      code = write(fds[1], out, sizeof out) == static_cast<ssize_t>(sizeof out) ? 0 : 1;
+    } catch (...) {
+    }
+    _exit(code);
+  }
+  close(fds[1]);
+  double in[7];
+  std::size_t got = 0;
+  while (got < sizeof in) {
+    const ssize_t n = read(fds[0], reinterpret_cast<char*>(in) + got, sizeof in - got);
+    if (n <= 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (got != sizeof in || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return std::nullopt;
+  return FarPoints{Vec3(in[0], in[1], in[2]), Vec3(in[3], in[4], in[5]), in[6] != 0.0};
 }
 
 void appendPoint(std::vector<std::string>& out, const Vec3& p, bool planar) {
@@ -165,7 +215,7 @@ class ToolRuns {
     record("build_2_threads", two, "t2");
     built_ = two.ok;
     if (!built_) return;
-    if (args_.single_thread) {
+    if (args_.single_thread && j_["build_1_thread"]["ok"].get<bool>()) {
       j_["identical_across_threads"] = sameBytes(file("t1.vrm"), file("t2.vrm"));
       j_["speedup_2_threads"] = j_["build_1_thread"]["wall_s"].get<double>() / two.wall_s;
     }
@@ -179,8 +229,9 @@ class ToolRuns {
     record("build_untiled", build(args_.map, "untiled", 2, {"--tile-voxels", "1073741824"}, true),
            "untiled");
     const int untiled = j_["build_untiled"]["regions"].get<int>();
-    j_["region_ratio_tiled_untiled"] =
-        untiled > 0 ? j_["build_2_threads"]["regions"].get<double>() / untiled : 0.0;
+    if (j_["build_untiled"]["ok"].get<bool>() && untiled > 0) {
+      j_["region_ratio_tiled_untiled"] = j_["build_2_threads"]["regions"].get<double>() / untiled;
+    }
   }
   void buildEdited() {
     if (!args_.edited.empty() && built_)
@@ -188,6 +239,7 @@ class ToolRuns {
   }
   void update() {
     if (args_.edited.empty() || !built_) return;
+    clean("update");
     std::vector<std::string> a{
         "update", file("t2.vrm"), args_.edited,        "-o", file("update.vrm"), "--threads",
         "2",      "--json",       file("update.json"), "-q"};
@@ -197,13 +249,18 @@ class ToolRuns {
     record("update", run, "update");
     const json u = readJson(file("update.json"));
     if (u.contains("update")) j_["update"]["rebuilt_tiles"] = u["update"]["rebuilt_tiles"].size();
-    j_["update"]["fraction_of_build"] = run.wall_s / j_["build_edited"]["wall_s"].get<double>();
-    j_["update"]["identical_to_build"] = sameBytes(file("update.vrm"), file("edited.vrm"));
+    if (run.ok && j_["build_edited"]["ok"].get<bool>()) {
+      j_["update"]["fraction_of_build"] = run.wall_s / j_["build_edited"]["wall_s"].get<double>();
+      j_["update"]["identical_to_build"] = sameBytes(file("update.vrm"), file("edited.vrm"));
+    }
   }
   void coldQueries() {
     if (!built_) return;
     const std::optional<FarPoints> ends = farPoints(file("t2.vrm"));
-    if (!ends) return;
+    if (!ends) {
+      j_["cold_plan"] = {{"ok", false}};
+      return;
+    }
     std::vector<std::string> plan{"plan", file("t2.vrm"), "--from"};
     appendPoint(plan, ends->a, ends->planar);
     plan.emplace_back("--to");
@@ -220,6 +277,11 @@ class ToolRuns {
 
  private:
   std::string file(const std::string& name) const { return (dir_ / name).string(); }
+  // Removes what an earlier run of a step left, so that a failed run shows no stale figure.
+  void clean(const std::string& name) const {
+    for (const char* ext : {".vrm", ".json", ".log"})
+      std::filesystem::remove(file(name + ext));
+  }
   void step(const std::string& what) const {
     if (!quiet_) std::cerr << "voxroad bench scale: " << tag_ << ": " << what << std::endl;
   }
@@ -241,6 +303,7 @@ class ToolRuns {
     }
     a.insert(a.end(), more.begin(), more.end());
     step("build " + name);
+    clean(name);
     return runChild(exe_, a, file(name + ".log"));
   }
   void record(const std::string& key, const ChildRun& run, const std::string& name) {
@@ -359,7 +422,12 @@ void registerScaleBench(CLI::App& bench, const GlobalOptions& global) {
     printTable(tools);
     if (!args->json.empty()) {
       const std::string name = std::filesystem::path(args->map).stem().string();
-      json out = {{"benchmark", "scale"}, {"maps", {name}}, {"threads", 2}, {"methods", {}}};
+      // A child's peak RSS (wait4) includes at least this process's own.
+      json out = {{"benchmark", "scale"},
+                  {"maps", {name}},
+                  {"threads", 2},
+                  {"bench_peak_rss_mb", peakRssMb()},
+                  {"methods", {}}};
       for (const auto& [tool, figures] : tools)
         out["methods"][tool] = {{"per_map", {{name, figures}}}};
       writeJsonFile(out, args->json);

@@ -76,6 +76,17 @@ void CoverOptions::validate() const {
   }
 }
 
+bool CoverOptions::sameResultAs(const CoverOptions& o) const {
+  const DecompositionOptions &a = decomposition, &b = o.decomposition;
+  return a.mode == b.mode && a.max_expansions == b.max_expansions &&
+         a.remove_redundant == b.remove_redundant &&
+         a.compute_interior_point == b.compute_interior_point && seeding == o.seeding &&
+         prune_redundant == o.prune_redundant && legacy_candidates == o.legacy_candidates &&
+         legacy_max_expansions == o.legacy_max_expansions &&
+         centre_coverage_goal == o.centre_coverage_goal && centre_repair == o.centre_repair &&
+         centre_repair_expansions == o.centre_repair_expansions && tile_voxels == o.tile_voxels;
+}
+
 int resolveTileVoxels(const CoverOptions& options, const Vec3i& dims) {
   const int largest = dims.maxCoeff();
   if (options.tile_voxels > 0) return std::min(options.tile_voxels, largest);
@@ -684,6 +695,10 @@ Region moveRegion(Region r, const OccupancyGrid& crop, const OccupancyGrid& grid
 
 TileLayout::TileLayout(const CoverOptions& options, const Vec3i& dims) : dims_(dims) {
   options.validate();
+  if (dims.minCoeff() <= 0) {
+    throwInputError("TileLayout: the map's sides must be positive, got ", dims.x(), " x ", dims.y(),
+                    " x ", dims.z());
+  }
   tile_voxels_ = resolveTileVoxels(options, dims);
   std::int64_t total = 1;
   for (int k = 0; k < 3; ++k) {
@@ -755,42 +770,64 @@ std::vector<Region> coverOneOfTiles(const OccupancyGrid& grid, const CoverOption
 
 }  // namespace
 
-std::vector<Region> coverTile(const OccupancyGrid& grid, const CoverOptions& options,
-                              const TileLayout& layout, int tile, CoverStats* stats) {
+std::vector<std::vector<Region>> coverTiles(const OccupancyGrid& grid, const CoverOptions& options,
+                                            const TileLayout& layout, const std::vector<int>& tiles,
+                                            std::vector<CoverStats>* stats,
+                                            const std::function<void(double)>& progress) {
   options.validate();
   checkGridSize(grid);
-  if (tile < 0 || tile >= layout.count()) {
-    throwInputError("coverTile: tile ", tile, " of a layout of ", layout.count(), " tiles");
+  if (!(layout == TileLayout(options, grid.frame().dims()))) {
+    throwInputError("coverTiles: the tile layout is not that of this grid and these options");
   }
-  if (layout.count() == 1) return coverFreeSpace(grid, options, stats);
-  return coverOneOfTiles(grid, options, layout, tile, stats);
+  std::vector<std::uint8_t> seen(static_cast<std::size_t>(layout.count()), 0);
+  for (const int t : tiles) {
+    if (t < 0 || t >= layout.count() || seen[static_cast<std::size_t>(t)]++) {
+      throwInputError("coverTiles: tile ", t, " is not a tile of the layout's ", layout.count(),
+                      " or is listed twice");
+    }
+  }
+  std::vector<std::vector<Region>> out(tiles.size());
+  std::vector<CoverStats> figures(tiles.size());
+  if (layout.count() == 1) {
+    if (!tiles.empty())
+      out[0] = coverGrid(grid, options, std::nullopt, true, &figures[0], progress);
+  } else {
+    // Each tile on one thread, the tiles on all of them, in rounds of a few tiles per thread
+    // so that progress is reported between them.
+    WorkerPool pool(resolveThreads(options.threads));
+    const int count = static_cast<int>(tiles.size());
+    const int round = 8 * pool.threads();
+    for (int first = 0; first < count; first += round) {
+      const int n = std::min(round, count - first);
+      pool.run(n, [&](int i, int) {
+        const auto k = static_cast<std::size_t>(first + i);
+        out[k] = coverOneOfTiles(grid, options, layout, tiles[k], &figures[k]);
+      });
+      if (progress) progress(0.99 * static_cast<double>(first + n) / count);
+    }
+  }
+  for (CoverStats& f : figures)
+    f.tile_voxels = layout.tileVoxels();
+  if (stats) *stats = std::move(figures);
+  if (progress) progress(1.0);
+  return out;
 }
 
 std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions& options,
                                    CoverStats* stats, const std::function<void(double)>& progress) {
   options.validate();
   checkGridSize(grid);
-  const TileLayout layout(options, grid.frame().dims());
-  if (layout.count() == 1) {
-    std::vector<Region> regions = coverGrid(grid, options, std::nullopt, true, stats, progress);
-    if (stats) stats->tile_voxels = layout.tileVoxels();
-    return regions;
-  }
   const auto t0 = std::chrono::steady_clock::now();
-  const int tile_count = layout.count();
-  // Each tile on one thread, the tiles on all of them; joined in tile order.
-  std::vector<std::vector<Region>> per_tile(static_cast<std::size_t>(tile_count));
-  std::vector<CoverStats> tile_stats(static_cast<std::size_t>(tile_count));
-  WorkerPool pool(resolveThreads(options.threads));
-  // In rounds of a few tiles per thread, so that progress is reported between them.
-  const int round = 8 * pool.threads();
-  for (int first = 0; first < tile_count; first += round) {
-    const int n = std::min(round, tile_count - first);
-    pool.run(n, [&](int i, int) {
-      const auto k = static_cast<std::size_t>(first + i);
-      per_tile[k] = coverOneOfTiles(grid, options, layout, first + i, &tile_stats[k]);
-    });
-    if (progress) progress(0.99 * static_cast<double>(first + n) / tile_count);
+  const TileLayout layout(options, grid.frame().dims());
+  std::vector<int> all(static_cast<std::size_t>(layout.count()));
+  for (int t = 0; t < layout.count(); ++t)
+    all[static_cast<std::size_t>(t)] = t;
+  std::vector<CoverStats> tile_stats;
+  std::vector<std::vector<Region>> per_tile =
+      coverTiles(grid, options, layout, all, &tile_stats, progress);
+  if (layout.count() == 1) {
+    if (stats) *stats = std::move(tile_stats[0]);
+    return std::move(per_tile[0]);
   }
   std::vector<Region> regions;
   for (std::vector<Region>& part : per_tile) {
@@ -799,7 +836,7 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
   }
   if (stats) {
     CoverStats s;
-    s.tiles = tile_count;
+    s.tiles = layout.count();
     s.tile_voxels = layout.tileVoxels();
     for (const CoverStats& t : tile_stats) {
       s.free_voxels += t.free_voxels;
@@ -817,7 +854,6 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     *stats = std::move(s);
   }
-  if (progress) progress(1.0);
   return regions;
 }
 

@@ -1,7 +1,6 @@
 #include "voxroad/roadmap/build_roadmap.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -18,6 +17,7 @@
 #include "voxroad/grid/distance_transform.hpp"
 #include "voxroad/grid/free_components.hpp"
 #include "voxroad/grid/robot_body.hpp"
+#include "voxroad/version.hpp"
 
 namespace voxroad {
 
@@ -475,27 +475,40 @@ std::string reuseRefusal(const RoadmapContent& old, const RoadmapContent& conten
   if (!old.graph || !old.bridge_regions) {
     return "it does not record its graph options and bridges (a file before version 6)";
   }
+  // Another version of the program may grow other regions from the same occupancy.
+  const std::string writer = std::string("voxroad ") + kVersion;
+  if (!old.writer.empty() && old.writer != writer) {
+    return "it was written by " + old.writer + ", this is " + writer;
+  }
   if (!(old.map.frame == content.map.frame)) return "its map has another size, voxel or corner";
   const CoverOptions &a = *old.cover, &b = *content.cover;
-  const DecompositionOptions &da = a.decomposition, &db = b.decomposition;
-  if (da.mode != db.mode || da.max_expansions != db.max_expansions ||
-      da.remove_redundant != db.remove_redundant ||
-      da.compute_interior_point != db.compute_interior_point) {
-    return "it was grown with other decomposition options";
-  }
-  if (a.seeding != b.seeding || a.prune_redundant != b.prune_redundant ||
-      a.legacy_candidates != b.legacy_candidates ||
-      a.legacy_max_expansions != b.legacy_max_expansions || a.centre_repair != b.centre_repair ||
-      a.centre_repair_expansions != b.centre_repair_expansions ||
-      a.centre_coverage_goal != b.centre_coverage_goal) {
-    return "it was covered with other cover options";
-  }
   if (a.tile_voxels != b.tile_voxels) {
     return "it was covered in tiles of " + std::to_string(a.tile_voxels) +
            " voxels, this build uses " + std::to_string(b.tile_voxels);
   }
+  if (!a.sameResultAs(b)) return "it was covered with other cover or decomposition options";
   if (old.graph->min_overlap_radius_m != content.graph->min_overlap_radius_m) {
     return "its edges were confirmed with another min_overlap_radius_m";
+  }
+  return {};
+}
+
+// Why the cover regions of `old` are not in the order a build of `layout` makes (Z-order of
+// their boxes, ties in tile order, seeds in the map), or empty: then a kept region's edges map
+// to edges (u < v) of the new roadmap.
+std::string orderRefusal(const RoadmapContent& old, std::size_t cover_regions,
+                         const TileLayout& layout) {
+  for (std::size_t r = 0; r < cover_regions; ++r) {
+    const Region& region = old.regions[r];
+    if (!old.map.frame.inside(region.seed) || !region.box.contains(region.seed)) {
+      return "its region " + std::to_string(r) + " has a seed outside its box or the map";
+    }
+    if (r == 0) continue;
+    const Region& before = old.regions[r - 1];
+    const std::uint64_t k0 = mortonKey(before.box), k1 = mortonKey(region.box);
+    if (k1 < k0 || (k1 == k0 && layout.tileOf(region.seed) < layout.tileOf(before.seed))) {
+      return "its regions are not in the order of a build (region " + std::to_string(r) + ")";
+    }
   }
   return {};
 }
@@ -505,24 +518,11 @@ std::vector<std::uint8_t> changedTiles(const TileLayout& layout, const VoxelFram
                                        const std::vector<std::uint64_t>& old,
                                        const std::vector<std::uint64_t>& bits) {
   std::vector<std::uint8_t> changed(static_cast<std::size_t>(layout.count()), 0);
-  const int h = layout.haloVoxels(), side = layout.tileVoxels();
-  const Vec3i& tiles = layout.tilesPerAxis();
-  const Vec3i dims = frame.dims();
   for (std::size_t w = 0; w < bits.size(); ++w) {
     for (std::uint64_t diff = old[w] ^ bits[w]; diff != 0; diff &= diff - 1) {
       const std::size_t linear = 64 * w + static_cast<std::size_t>(__builtin_ctzll(diff));
-      const Voxel v = frame.voxelOfIndex(linear);
-      // The tiles whose window (core grown by h) holds v, along each axis.
-      int lo[3], hi[3];
-      const int c[3] = {v.x, v.y, v.z};
-      for (int k = 0; k < 3; ++k) {
-        lo[k] = std::max(0, c[k] - h) / side;
-        hi[k] = std::min(dims[k] - 1, c[k] + h) / side;
-      }
-      for (int z = lo[2]; z <= hi[2]; ++z)
-        for (int y = lo[1]; y <= hi[1]; ++y)
-          for (int x = lo[0]; x <= hi[0]; ++x)
-            changed[static_cast<std::size_t>(x + tiles.x() * (y + tiles.y() * z))] = 1;
+      layout.forEachWindowHolding(frame.voxelOfIndex(linear),
+                                  [&](int t) { changed[static_cast<std::size_t>(t)] = 1; });
     }
   }
   return changed;
@@ -550,6 +550,9 @@ Roadmap updateRoadmap(RoadmapContent old, const OccupancyGrid& map, const Roadma
   const TileLayout layout(options.cover, grid.frame().dims());
   u.tiles = layout.count();
   u.full_rebuild_reason = reuseRefusal(old, content);
+  if (u.full_rebuild_reason.empty()) {
+    u.full_rebuild_reason = orderRefusal(old, old.regions.size() - *old.bridge_regions, layout);
+  }
   if (!u.full_rebuild_reason.empty()) {
     for (int t = 0; t < layout.count(); ++t)
       u.rebuilt_tiles.push_back(t);
@@ -571,20 +574,10 @@ Roadmap updateRoadmap(RoadmapContent old, const OccupancyGrid& map, const Roadma
   for (int t = 0; t < layout.count(); ++t) {
     if (changed[static_cast<std::size_t>(t)]) u.rebuilt_tiles.push_back(t);
   }
-  std::vector<std::vector<Region>> fresh_of_tile(u.rebuilt_tiles.size());
-  std::vector<CoverStats> tile_stats(u.rebuilt_tiles.size());
-  {
-    // One rebuilt tile per thread at a time (coverTile of one of several tiles runs on one).
-    CoverOptions tile_options = options.cover;
-    const int threads = resolveThreads(options.cover.threads);
-    if (layout.count() > 1) tile_options.threads = 1;
-    std::atomic<std::size_t> next{0};
-    runOnThreads(layout.count() > 1 ? threads : 1, [&](int) {
-      for (std::size_t i; (i = next++) < u.rebuilt_tiles.size();)
-        fresh_of_tile[i] =
-            coverTile(grid, tile_options, layout, u.rebuilt_tiles[i], &tile_stats[i]);
-    });
-  }
+  std::vector<CoverStats> tile_stats;
+  std::vector<std::vector<Region>> fresh_of_tile =
+      coverTiles(grid, options.cover, layout, u.rebuilt_tiles, &tile_stats,
+                 [&report](double f) { report(BuildStage::kCover, std::min(f, 1.0)); });
   // The regions in the order the cover returns them, but for the kept tiles, whose regions come
   // in the order of the old roadmap: the stable Z-order sort then gives the build's order, since
   // two regions of one tile with the same key are in the same order in both.
@@ -624,6 +617,14 @@ Roadmap updateRoadmap(RoadmapContent old, const OccupancyGrid& map, const Roadma
   for (const CoverStats& t : tile_stats) {
     c.candidates_grown += t.candidates_grown;
     c.regions_pruned += t.regions_pruned;
+  }
+  for (const Region& r : regions) {
+    c.mean_raw_constraints += r.rawConstraints();
+    c.mean_irredundant_constraints += r.irredundantConstraints();
+  }
+  if (!regions.empty()) {
+    c.mean_raw_constraints /= static_cast<double>(regions.size());
+    c.mean_irredundant_constraints /= static_cast<double>(regions.size());
   }
   s.cover_ms = msSince(t0);
   c.cover_ms = s.cover_ms;

@@ -204,14 +204,16 @@ TEST(TiledCover, TheAutomaticChoiceAndTheStats) {
 }
 
 // The layout: cores tile the map (each voxel in the core tileOf names), windows are the cores
-// grown by the halo and clipped; coverTile of every tile, joined in tile order, is the cover.
-TEST(TiledCover, CoverTileOfEachTileIsTheCover) {
+// grown by the halo and clipped, forEachWindowHolding names exactly the windows holding a
+// voxel; coverTiles of any tiles, in any order, gives those tiles' part of the cover.
+TEST(TiledCover, CoverTilesGivesEachTilesPartOfTheCover) {
   const OccupancyGrid g = test::graphTestMap(5, 23, 17, 9, 0.1);
   const CoverOptions options = tiled(7);
   const TileLayout layout(options, g.dims());
   EXPECT_EQ(layout.tilesPerAxis(), Vec3i(4, 3, 2));
   EXPECT_EQ(layout.haloVoxels(), tileHaloVoxels(options));
   std::vector<int> cores(g.size(), 0);
+  std::vector<std::set<int>> windows(g.size());
   for (int t = 0; t < layout.count(); ++t) {
     const VoxelBox core = layout.core(t), window = layout.window(t);
     for (int z = core.lo.z; z <= core.hi.z; ++z)
@@ -220,29 +222,68 @@ TEST(TiledCover, CoverTileOfEachTileIsTheCover) {
           ++cores[g.linearIndex(x, y, z)];
           EXPECT_EQ(layout.tileOf(Voxel{x, y, z}), t);
         }
+    for (int z = window.lo.z; z <= window.hi.z; ++z)
+      for (int y = window.lo.y; y <= window.hi.y; ++y)
+        for (int x = window.lo.x; x <= window.hi.x; ++x)
+          windows[g.linearIndex(x, y, z)].insert(t);
     EXPECT_EQ(window.lo.x, std::max(0, core.lo.x - layout.haloVoxels()));
     EXPECT_EQ(window.hi.z, std::min(g.nz() - 1, core.hi.z + layout.haloVoxels()));
   }
   EXPECT_EQ(std::count(cores.begin(), cores.end(), 1), static_cast<std::ptrdiff_t>(g.size()));
-  const std::vector<Region> whole = coverFreeSpace(g, options);
-  std::vector<Region> joined;
-  for (int t = 0; t < layout.count(); ++t) {
-    for (Region& r : coverTile(g, options, layout, t)) {
-      EXPECT_EQ(layout.tileOf(r.seed), t);
-      joined.push_back(std::move(r));
+  for (std::size_t v = 0; v < g.size(); ++v) {
+    std::set<int> visited;
+    layout.forEachWindowHolding(g.voxelOfIndex(v), [&](int t) { visited.insert(t); });
+    ASSERT_EQ(visited, windows[v]) << v;
+  }
+  std::vector<std::vector<Region>> parts(static_cast<std::size_t>(layout.count()));
+  for (const std::vector<int>& tiles : {std::vector<int>{5, 2, 17}, std::vector<int>{0, 1, 3, 4},
+                                        std::vector<int>{6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16},
+                                        std::vector<int>{23, 22, 21, 20, 19, 18}}) {
+    std::vector<CoverStats> stats;
+    std::vector<std::vector<Region>> got = coverTiles(g, options, layout, tiles, &stats);
+    ASSERT_EQ(got.size(), tiles.size());
+    ASSERT_EQ(stats.size(), tiles.size());
+    for (std::size_t i = 0; i < tiles.size(); ++i) {
+      EXPECT_EQ(stats[i].regions, static_cast<int>(got[i].size()));
+      for (const Region& r : got[i])
+        EXPECT_EQ(layout.tileOf(r.seed), tiles[i]);
+      parts[static_cast<std::size_t>(tiles[i])] = std::move(got[i]);
     }
   }
+  std::vector<Region> joined;
+  for (std::vector<Region>& part : parts) {
+    for (Region& r : part)
+      joined.push_back(std::move(r));
+  }
+  const std::vector<Region> whole = coverFreeSpace(g, options);
   ASSERT_EQ(joined.size(), whole.size());
   for (std::size_t i = 0; i < whole.size(); ++i) {
     EXPECT_EQ(joined[i].voxels, whole[i].voxels) << i;
     EXPECT_EQ(joined[i].polytope.b(), whole[i].polytope.b()) << i;
     EXPECT_EQ(joined[i].interior_point_m, whole[i].interior_point_m) << i;
   }
-  test::expectInputErrorWith([&] { (void)coverTile(g, options, layout, layout.count()); },
-                             "coverTile: tile 24 of a layout of 24 tiles");
+  test::expectInputErrorWith([&] { (void)coverTiles(g, options, layout, {24}); },
+                             "coverTiles: tile 24 is not a tile of the layout's 24");
+  test::expectInputErrorWith(
+      [&] {
+        (void)coverTiles(g, options, layout, {3, 3});
+      },
+      "or is listed twice");
+  test::expectInputErrorWith([&] { (void)coverTiles(g, tiled(8), layout, {0}); },
+                             "not that of this grid and these options");
+  test::expectInputErrorWith([&] { (void)TileLayout(options, Vec3i(4, 0, 2)); },
+                             "sides must be positive, got 4 x 0 x 2");
   const TileLayout one(tiled(0), g.dims());
   EXPECT_EQ(one.count(), 1);
+  EXPECT_EQ(one.haloVoxels(), 0);
   EXPECT_EQ(one.window(0).hi, (Voxel{22, 16, 8}));
+  CoverOptions threads = tiled(0);
+  threads.threads = 3;
+  EXPECT_TRUE(threads.sameResultAs(tiled(0)));
+  EXPECT_FALSE(tiled(7).sameResultAs(tiled(0)));
+  CoverOptions goal = tiled(0);
+  goal.centre_coverage_goal = 0.5;
+  EXPECT_FALSE(goal.sameResultAs(tiled(0)));
 }
 
 TEST(TiledCover, InvalidTileSizeNamesTheField) {

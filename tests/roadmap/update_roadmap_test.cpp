@@ -139,9 +139,35 @@ TEST(UpdateRoadmap, EditsInACoreOnASeamAndAtACorner) {
   EXPECT_GT(u.edges_reused, 0);
 }
 
+// Options under which regions of one tile often share a sort key (legacy and shape-aware
+// candidates from one seed, every candidate kept): the ties the ordering argument is about.
+TEST(UpdateRoadmap, RegionsWithTheSameSortKeyInAKeptTile) {
+  const OccupancyGrid map = test::graphTestMap(12, 24, 20, 8, 0.12);
+  RoadmapOptions options = tiledOptions();
+  options.cover.legacy_candidates = true;
+  options.cover.legacy_max_expansions = 12;
+  options.cover.prune_redundant = false;
+  options.cover.seeding = SeedingStrategy::kScanOrder;
+  options.cover.decomposition.compute_interior_point = false;
+  const Roadmap built = buildRoadmap(map, options);
+  const TileLayout layout(options.cover, map.dims());
+  int ties = 0;
+  for (std::size_t r = 1; r < built.regionCount() - *built.bridgeRegions(); ++r) {
+    const Region &a = built.regions()[r - 1], &b = built.regions()[r];
+    ties += a.box.lo.x + a.box.hi.x == b.box.lo.x + b.box.hi.x &&
+            a.box.lo.y + a.box.hi.y == b.box.lo.y + b.box.hi.y &&
+            a.box.lo.z + a.box.hi.z == b.box.lo.z + b.box.hi.z &&
+            layout.tileOf(a.seed) == layout.tileOf(b.seed);
+  }
+  EXPECT_GT(ties, 10);
+  OccupancyGrid edited = map;
+  paint(edited, VoxelBox{{10, 10, 3}, {11, 11, 4}}, kOccupied);
+  expectUpdateIsTheBuild(map, edited, options);
+}
+
 // The edit of a map whose free space winds through it: the one corridor is cut (two free
 // components where there was one) and joined again (the bridges change).
-TEST(UpdateRoadmap, CuttingAndJoiningACorridor) {
+TEST(UpdateRoadmap, CorridorsCutAndJoinedAndBridgesMadeAgain) {
   OccupancyGrid map(30, 8, 4, 0.1);
   paint(map, VoxelBox{{0, 0, 0}, {29, 7, 3}}, kOccupied);
   paint(map, VoxelBox{{1, 2, 1}, {28, 3, 2}}, kFree);
@@ -149,6 +175,15 @@ TEST(UpdateRoadmap, CuttingAndJoiningACorridor) {
   paint(cut, VoxelBox{{15, 0, 0}, {15, 7, 3}}, kOccupied);
   expectUpdateIsTheBuild(map, cut, tiledOptions(5));
   expectUpdateIsTheBuild(cut, map, tiledOptions(5));
+  // A map whose tiled cover needs many bridges: the old bridge tail is dropped and the
+  // bridges made again, edits removing or adding some.
+  const OccupancyGrid cluttered = test::graphTestMap(1, 26, 20, 10, 0.3);
+  ASSERT_GT(*buildRoadmap(cluttered, tiledOptions()).bridgeRegions(), 10u);
+  for (const std::uint8_t value : {kOccupied, kFree}) {
+    OccupancyGrid edited = cluttered;
+    paint(edited, VoxelBox{{12, 8, 4}, {14, 10, 6}}, value);
+    expectUpdateIsTheBuild(cluttered, edited, tiledOptions());
+  }
 }
 
 TEST(UpdateRoadmap, A2DMapAndAnInflatingBody) {
@@ -198,10 +233,10 @@ TEST(UpdateRoadmap, WhatCannotBeReusedIsBuiltAgain) {
   };
   RoadmapOptions other = tiledOptions();
   other.cover.decomposition.max_expansions = 10;
-  expectFullBuild(old, map, other, "other decomposition options");
+  expectFullBuild(old, map, other, "other cover or decomposition options");
   other = tiledOptions();
   other.cover.centre_coverage_goal = 0.99;
-  expectFullBuild(old, map, other, "other cover options");
+  expectFullBuild(old, map, other, "other cover or decomposition options");
   expectFullBuild(old, map, tiledOptions(7), "tiles of 6 voxels, this build uses 7");
   other = tiledOptions();
   other.graph.min_overlap_radius_m = 1e-4;
@@ -213,8 +248,21 @@ TEST(UpdateRoadmap, WhatCannotBeReusedIsBuiltAgain) {
   expectFullBuild(Roadmap(unrecorded), map, tiledOptions(), "before version 6");
   unrecorded.cover.reset();
   expectFullBuild(Roadmap(unrecorded), map, tiledOptions(), "does not record its cover options");
-  // The threads are not part of the result: no reason to rebuild.
-  EXPECT_TRUE(updateRoadmap(old, map, tiledOptions(6, 2)).regionCount() == old.regionCount());
+  // Another writer's roadmap, or regions not in a build's order (a roadmap assembled by hand):
+  // built again, not trusted.
+  RoadmapContent foreign = old.content();
+  foreign.writer = "voxroad 0.0.1";
+  expectFullBuild(Roadmap(foreign), map, tiledOptions(), "written by voxroad 0.0.1, this is");
+  RoadmapContent shuffled = old.content();
+  std::swap(shuffled.regions[1], shuffled.regions[shuffled.regions.size() / 2]);
+  shuffled.edges.clear();
+  expectFullBuild(Roadmap(shuffled), map, tiledOptions(), "not in the order of a build");
+  // The threads are not part of the result: nothing to rebuild.
+  UpdateStats two;
+  const Roadmap on_two = updateRoadmap(old, map, tiledOptions(6, 2), nullptr, &two);
+  EXPECT_EQ(two.full_rebuild_reason, "");
+  EXPECT_TRUE(two.rebuilt_tiles.empty());
+  EXPECT_EQ(fileBytes(on_two, "two.vrm"), fileBytes(old, "one.vrm"));
 
   const std::string path = (test::tempDir() / "lean.vrm").string();
   saveRoadmap(old, path);

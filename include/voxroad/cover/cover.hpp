@@ -10,6 +10,8 @@
 /// of these regions that still grid-covers every free voxel and keeps the covered centres.
 #pragma once
 
+#include <algorithm>
+
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -80,6 +82,10 @@ struct CoverOptions {
   /// @throws InputError naming the first invalid field and its value.
   void validate() const;
 
+  /// True if a cover with `other` returns the same regions: every field equal but `threads`
+  /// (tile_voxels as given: 0 is the automatic choice, compare resolved sizes for two maps).
+  bool sameResultAs(const CoverOptions& other) const;
+
   static DecompositionOptions defaultDecomposition() {
     DecompositionOptions d;
     d.mode = ExpansionMode::kShapeAware;
@@ -109,11 +115,13 @@ int tileHaloVoxels(const CoverOptions& options);
 /// "Tiles"). One tile (count() = 1) is the untiled cover, its window the whole map.
 class TileLayout {
  public:
-  /// @throws InputError if the options are invalid or make more than 2^22 tiles.
+  /// @throws InputError if the options are invalid, a side of `dims` is not positive or the
+  /// options make more than 2^22 tiles.
   TileLayout(const CoverOptions& options, const Vec3i& dims);
 
   int tileVoxels() const { return tile_voxels_; }
   int haloVoxels() const { return halo_voxels_; }
+  const Vec3i& dims() const { return dims_; }
   /// Tiles along each axis.
   const Vec3i& tilesPerAxis() const { return tiles_; }
   int count() const { return tiles_.x() * tiles_.y() * tiles_.z(); }
@@ -123,6 +131,26 @@ class TileLayout {
   VoxelBox window(int tile) const;
   /// The tile whose core holds voxel `v` (inside the map).
   int tileOf(const Voxel& v) const;
+  /// Calls visit(tile) for every tile whose window holds voxel `v` (inside the map): the tiles
+  /// whose occupancy changes when that voxel's does.
+  template <class Visit>
+  void forEachWindowHolding(const Voxel& v, Visit&& visit) const {
+    const int c[3] = {v.x, v.y, v.z};
+    int lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::max(0, c[k] - halo_voxels_) / tile_voxels_;
+      hi[k] = std::min(dims_[k] - 1, c[k] + halo_voxels_) / tile_voxels_;
+    }
+    for (int z = lo[2]; z <= hi[2]; ++z)
+      for (int y = lo[1]; y <= hi[1]; ++y)
+        for (int x = lo[0]; x <= hi[0]; ++x)
+          visit(x + tiles_.x() * (y + tiles_.y() * z));
+  }
+
+  bool operator==(const TileLayout& other) const {
+    return dims_ == other.dims_ && tile_voxels_ == other.tile_voxels_ &&
+           halo_voxels_ == other.halo_voxels_;
+  }
 
  private:
   Vec3i dims_;
@@ -176,12 +204,16 @@ inline const std::vector<double>& coverCurveFractions() {
                                                  CoverStats* stats = nullptr,
                                                  const std::function<void(double)>& progress = {});
 
-/// The regions of tile `tile` of `layout` (TileLayout(options, grid.dims())): those that
-/// coverFreeSpace returns for that tile, in its order. With one tile, coverFreeSpace itself.
-/// Several tiles are covered on one thread each; `stats` then counts the tile's core.
-/// @throws InputError as coverFreeSpace, or if `tile` is not a tile of the layout.
-[[nodiscard]] std::vector<Region> coverTile(const OccupancyGrid& grid, const CoverOptions& options,
-                                            const TileLayout& layout, int tile,
-                                            CoverStats* stats = nullptr);
+/// The regions of the tiles `tiles` (distinct) of `layout`, which must be TileLayout(options,
+/// grid.dims()): element i holds those that coverFreeSpace returns for tile tiles[i], in its
+/// order. The tiles are covered one per thread on options.threads threads (one tile alone, the
+/// untiled cover, on all of them); the result does not depend on the number. `stats`, when set,
+/// receives each tile's figures (over its core). `progress` as coverFreeSpace's.
+/// @throws InputError as coverFreeSpace, or if the layout is not that of the grid and options
+/// or a tile is not one of its tiles.
+[[nodiscard]] std::vector<std::vector<Region>> coverTiles(
+    const OccupancyGrid& grid, const CoverOptions& options, const TileLayout& layout,
+    const std::vector<int>& tiles, std::vector<CoverStats>* stats = nullptr,
+    const std::function<void(double)>& progress = {});
 
 }  // namespace voxroad

@@ -117,9 +117,12 @@ struct UpdateStats {
 /// their edges confirmed, and the bridges, which depend on the whole map, are made again. The
 /// result is the one buildRoadmap gives, field for field (saveRoadmap writes the same bytes).
 /// Needs `old` to record its cover and graph options (equal to `options`' but for the threads)
-/// and its bridge count (a file of version 6 on) on the same frame; else it builds everything,
-/// and says why in `update`. `stats` is as buildRoadmap's, except that stats->cover counts the
-/// grown candidates and the pruned regions of the rebuilt tiles only.
+/// and its bridge count (a file of version 6 on), to be written by this version of voxroad (or
+/// built in memory), on the same frame, with its regions in the order a build makes; else it
+/// builds everything, and says why in `update`. `stats` is as buildRoadmap's, except for
+/// stats->cover: its grown candidates and pruned regions are those of the rebuilt tiles, and its
+/// coverage figures and curve (which the full cover computes in its own order) are not set;
+/// stats->grid_coverage and centre_coverage, of the final roadmap, are.
 /// @throws InputError as buildRoadmap does, or if `old` has no grids (loaded without them).
 [[nodiscard]] Roadmap updateRoadmap(const Roadmap& old, const OccupancyGrid& map,
                                     const RoadmapOptions& options, RoadmapStats* stats = nullptr,
