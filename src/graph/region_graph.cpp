@@ -420,12 +420,16 @@ void GraphOptions::validate() const {
   if (threads < 1) throwInputError("GraphOptions.threads must be >= 1, got ", threads);
 }
 
-std::vector<RegionEdgeRecord> confirmedEdges(const OccupancyGrid& grid,
-                                             const std::vector<Region>& regions,
-                                             const GraphOptions& options, GraphStats* stats) {
+namespace {
+
+// The confirmed edges of the candidate pairs (all, or those with a flagged end).
+std::vector<RegionEdgeRecord> confirmedEdgesOf(const OccupancyGrid& grid,
+                                               const std::vector<Region>& regions,
+                                               const std::vector<std::uint8_t>* fresh,
+                                               const GraphOptions& options, GraphStats* stats) {
   options.validate();
   const auto start = std::chrono::steady_clock::now();
-  const auto pairs = candidatePairs(grid, regions);
+  const auto pairs = candidatePairs(grid, regions, fresh);
   std::vector<RegionEdgeRecord> edges = confirmPairs(grid.frame(), regions, pairs, options);
   if (stats) {
     stats->candidate_pairs = static_cast<std::int64_t>(pairs.size());
@@ -436,23 +440,21 @@ std::vector<RegionEdgeRecord> confirmedEdges(const OccupancyGrid& grid,
   return edges;
 }
 
+}  // namespace
+
+std::vector<RegionEdgeRecord> confirmedEdges(const OccupancyGrid& grid,
+                                             const std::vector<Region>& regions,
+                                             const GraphOptions& options, GraphStats* stats) {
+  return confirmedEdgesOf(grid, regions, nullptr, options, stats);
+}
+
 std::vector<RegionEdgeRecord> confirmedEdgesTouching(const OccupancyGrid& grid,
                                                      const std::vector<Region>& regions,
                                                      const std::vector<std::uint8_t>& fresh,
                                                      const GraphOptions& options,
                                                      GraphStats* stats) {
-  options.validate();
   VOXROAD_ASSERT(fresh.size() == regions.size(), "one flag per region");
-  const auto start = std::chrono::steady_clock::now();
-  const auto pairs = candidatePairs(grid, regions, &fresh);
-  std::vector<RegionEdgeRecord> edges = confirmPairs(grid.frame(), regions, pairs, options);
-  if (stats) {
-    stats->candidate_pairs = static_cast<std::int64_t>(pairs.size());
-    stats->confirmed_edges = static_cast<std::int64_t>(edges.size());
-    stats->rejected_pairs = stats->candidate_pairs - stats->confirmed_edges;
-    stats->graph_ms = msSince(start);
-  }
-  return edges;
+  return confirmedEdgesOf(grid, regions, &fresh, options, stats);
 }
 
 void appendEdgesOf(const VoxelFrame& frame, const std::vector<Region>& regions,
