@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "voxroad/graph/region_graph.hpp"
@@ -17,6 +18,13 @@ void appendEdgesOf(const VoxelFrame& frame, const std::vector<Region>& regions,
                    const VoxelRegionIndex& index, std::size_t first_new,
                    const GraphOptions& options, std::vector<RegionEdgeRecord>& edges,
                    GraphStats* stats = nullptr);
+
+/// The same with the regions holding a voxel given by `regions_at` (ascending ids; only the
+/// voxels of the new regions are asked).
+void appendEdgesOf(const VoxelFrame& frame, const std::vector<Region>& regions,
+                   const std::function<VoxelRegionIndex::Span(std::size_t)>& regions_at,
+                   std::size_t first_new, const GraphOptions& options,
+                   std::vector<RegionEdgeRecord>& edges, GraphStats* stats = nullptr);
 
 /// The confirmed edges (confirmedEdges) of the pairs of `regions` with at least one end flagged
 /// in `fresh` (one flag per region), sorted by (u, v): the edges an update of some regions

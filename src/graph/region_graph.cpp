@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <utility>
@@ -461,13 +462,22 @@ void appendEdgesOf(const VoxelFrame& frame, const std::vector<Region>& regions,
                    const VoxelRegionIndex& index, std::size_t first_new,
                    const GraphOptions& options, std::vector<RegionEdgeRecord>& edges,
                    GraphStats* stats) {
+  appendEdgesOf(
+      frame, regions, [&index](std::size_t v) { return index.regionsAt(v); }, first_new, options,
+      edges, stats);
+}
+
+void appendEdgesOf(const VoxelFrame& frame, const std::vector<Region>& regions,
+                   const std::function<VoxelRegionIndex::Span(std::size_t)>& regions_at,
+                   std::size_t first_new, const GraphOptions& options,
+                   std::vector<RegionEdgeRecord>& edges, GraphStats* stats) {
   options.validate();
   // Pairs (r, b), r < b, with b new, in increasing b and then in voxel order of b.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   std::vector<std::size_t> seen(regions.size(), SIZE_MAX);
   for (std::size_t b = first_new; b < regions.size(); ++b) {
     for (std::uint32_t voxel : regions[b].voxels) {
-      for (std::uint32_t r : index.regionsAt(voxel)) {
+      for (std::uint32_t r : regions_at(voxel)) {
         if (r == b || seen[r] == b) continue;
         seen[r] = b;
         if (r > b) continue;  // a later new region handles this pair

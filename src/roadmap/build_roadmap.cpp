@@ -91,31 +91,43 @@ const char* toString(RoadmapStatus status) {
   return "unknown";
 }
 
-double centreCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions,
-                      const VoxelRegionIndex& index) {
-  std::size_t free = 0, covered = 0;
-  for (std::size_t v = 0; v < grid.size(); ++v) {
-    if (grid.at(v) != kFree) continue;
-    ++free;
-    const Vec3 c = grid.centreOf(grid.voxelOfIndex(v));
-    for (std::uint32_t r : index.regionsAt(v)) {
-      if (regions[r].polytope.contains(c)) {
-        ++covered;
-        break;
+double centreCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions, int threads) {
+  // Region by region, on contiguous ranges of regions: a centre counts once some polytope of a
+  // grid holding its voxel contains it. A bit is only ever set, so the threads' races decide
+  // nothing but who sets it.
+  std::vector<std::uint64_t> covered((grid.size() + 63) / 64, 0);
+  runOnRanges(std::max(1, threads), regions.size(), [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Region& r = regions[i];
+      for (const std::uint32_t v : r.voxels) {
+        std::uint64_t* word = &covered[v / 64];
+        const std::uint64_t bit = std::uint64_t{1} << (v % 64);
+        if ((__atomic_load_n(word, __ATOMIC_RELAXED) & bit) ||
+            !r.polytope.contains(grid.centreOf(grid.voxelOfIndex(v))))
+          continue;
+        __atomic_fetch_or(word, bit, __ATOMIC_RELAXED);
       }
     }
-  }
-  return free ? static_cast<double>(covered) / static_cast<double>(free) : 1.0;
+  });
+  std::size_t count = 0;
+  for (const std::uint64_t w : covered)
+    count += static_cast<std::size_t>(__builtin_popcountll(w));  // grid voxels are free
+  const std::size_t free = grid.countFree();
+  return free ? static_cast<double>(count) / static_cast<double>(free) : 1.0;
 }
 
-double gridCoverage(const OccupancyGrid& grid, const VoxelRegionIndex& index) {
-  std::size_t free = 0, covered = 0;
-  for (std::size_t v = 0; v < grid.size(); ++v) {
-    if (grid.at(v) != kFree) continue;
-    ++free;
-    if (!index.regionsAt(v).empty()) ++covered;
+double gridCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions) {
+  std::vector<std::uint64_t> covered((grid.size() + 63) / 64, 0);
+  for (const Region& r : regions) {
+    for (const std::uint32_t v : r.voxels)
+      covered[v / 64] |= std::uint64_t{1} << (v % 64);
   }
-  return free ? static_cast<double>(covered) / static_cast<double>(free) : 1.0;
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < grid.size(); ++v) {
+    if (grid.at(v) == kFree && ((covered[v / 64] >> (v % 64)) & 1U)) ++count;
+  }
+  const std::size_t free = grid.countFree();
+  return free ? static_cast<double>(count) / static_cast<double>(free) : 1.0;
 }
 
 namespace {
@@ -146,12 +158,80 @@ constexpr double kProbe[9][3] = {{0.5, 0.5, 0.5},    {0.25, 0.25, 0.25}, {0.75, 
                                  {0.25, 0.75, 0.25}, {0.75, 0.75, 0.25}, {0.25, 0.25, 0.75},
                                  {0.75, 0.25, 0.75}, {0.25, 0.75, 0.75}, {0.75, 0.75, 0.75}};
 
+// The regions (ascending ids) whose convex grids hold each voxel of a chosen set: the voxel
+// index for the few voxels the connectivity repair looks at, found in one pass over the grids
+// (a region whose box meets no 8^3 cell with a chosen voxel is skipped). The whole map's index
+// would hold every grid voxel (721.7 M on the nav2 warehouse, 6.2 per free voxel).
+class SparseVoxelRegions {
+ public:
+  SparseVoxelRegions(const VoxelFrame& frame, const std::vector<Region>& regions,
+                     const std::vector<std::uint64_t>& chosen) {
+    const Vec3i dims = frame.dims();
+    const Vec3i cells((dims.x() + 7) / 8, (dims.y() + 7) / 8, (dims.z() + 7) / 8);
+    std::vector<std::uint8_t> cell_has(static_cast<std::size_t>(cells.prod()), 0);
+    for (std::size_t w = 0; w < chosen.size(); ++w) {
+      for (std::uint64_t bits = chosen[w]; bits != 0; bits &= bits - 1) {
+        const Voxel v =
+            frame.voxelOfIndex(64 * w + static_cast<std::size_t>(__builtin_ctzll(bits)));
+        cell_has[static_cast<std::size_t>(v.x / 8 +
+                                          cells.x() * (v.y / 8 + cells.y() * (v.z / 8)))] = 1;
+      }
+    }
+    std::vector<std::uint64_t> pairs;  // voxel << 32 | region
+    for (std::size_t r = 0; r < regions.size(); ++r) {
+      const VoxelBox& b = regions[r].box;
+      bool meets = false;
+      for (int z = b.lo.z / 8; z <= b.hi.z / 8 && !meets; ++z)
+        for (int y = b.lo.y / 8; y <= b.hi.y / 8 && !meets; ++y)
+          for (int x = b.lo.x / 8; x <= b.hi.x / 8 && !meets; ++x)
+            meets = cell_has[static_cast<std::size_t>(x + cells.x() * (y + cells.y() * z))] != 0;
+      if (!meets) continue;
+      for (const std::uint32_t v : regions[r].voxels) {
+        if ((chosen[v / 64] >> (v % 64)) & 1U) pairs.push_back(std::uint64_t{v} << 32 | r);
+      }
+    }
+    std::sort(pairs.begin(), pairs.end());
+    voxels_.reserve(pairs.size());
+    ids_.reserve(pairs.size());
+    for (const std::uint64_t p : pairs) {
+      voxels_.push_back(static_cast<std::uint32_t>(p >> 32));
+      ids_.push_back(static_cast<std::uint32_t>(p));
+    }
+  }
+  /// The regions holding voxel `v`; empty for a voxel that was not chosen.
+  VoxelRegionIndex::Span at(std::size_t v) const {
+    const auto range = std::equal_range(voxels_.begin(), voxels_.end(), v);
+    const auto first = static_cast<std::size_t>(range.first - voxels_.begin());
+    return {ids_.data() + first, static_cast<std::size_t>(range.second - range.first)};
+  }
+
+ private:
+  std::vector<std::uint32_t> voxels_;
+  std::vector<std::uint32_t> ids_;
+};
+
+bool testBit(const std::vector<std::uint64_t>& bits, std::size_t i) {
+  return (bits[i / 64] >> (i % 64)) & 1U;
+}
+void setBit(std::vector<std::uint64_t>& bits, std::size_t i) {
+  bits[i / 64] |= std::uint64_t{1} << (i % 64);
+}
+
+// Whether polytope `r` contains a point strictly inside voxel v's box (one of kProbe).
+bool meetsVoxel(const OccupancyGrid& grid, const Region& r, std::size_t v) {
+  const Vec3 lo = grid.minCornerOf(grid.voxelOfIndex(v));
+  const double res = grid.resolutionM();
+  for (const auto& f : kProbe) {
+    if (r.polytope.contains(lo + res * Vec3(f[0], f[1], f[2]), 0.0)) return true;
+  }
+  return false;
+}
+
 // Graph component of a region whose polytope contains a point strictly inside the voxel's box
-// (so the polytope meets the box with interior), or -1.
+// (so the polytope meets the box with interior), or -1: the probes in order, for each the
+// regions `at` in ascending order.
 int voxelComponent(const OccupancyGrid& grid, const std::vector<Region>& regions,
-                   const VoxelRegionIndex& index, const ComponentLabels& components,
-                   std::size_t v) {
-  const auto at = index.regionsAt(v);
+                   VoxelRegionIndex::Span at, const ComponentLabels& components, std::size_t v) {
   if (at.empty()) return -1;
   const Vec3 lo = grid.minCornerOf(grid.voxelOfIndex(v));
   const double res = grid.resolutionM();
@@ -168,32 +248,37 @@ int voxelComponent(const OccupancyGrid& grid, const std::vector<Region>& regions
 // (see boxRegion). Pass 1 bridges face-adjacent voxels whose boxes meet polytopes of different
 // components; pass 2 threads chains of bridges through voxels whose boxes meet no polytope.
 std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<Region>& regions,
-                                  const VoxelRegionIndex& index, const ComponentLabels& components,
-                                  int free_components) {
-  // Labels are probed lazily: a voxel whose regions all lie in one component c can only have
-  // label c or none, so a pair of such voxels with the same c never needs a bridge.
+                                  const ComponentLabels& components, int free_components,
+                                  int threads) {
+  // The one component of each voxel's regions: -1 for none or several, -2 for occupied; made
+  // region by region (kNone: no region yet).
   // The per-voxel arrays are hundreds of MB on large maps: huge pages make their first touch
   // several times cheaper (huge_page_allocator.hpp).
-  constexpr int kUnknown = -2;
-  HugePageVector<std::int32_t> label(grid.size(), kUnknown);
-  auto labelOf = [&](std::size_t v) {
-    if (label[v] == kUnknown) label[v] = voxelComponent(grid, regions, index, components, v);
-    return label[v];
-  };
-  // The one component of each voxel's regions: -1 for none or several, -2 for occupied.
+  constexpr std::int32_t kNone = -3;
   HugePageVector<std::int32_t> uniform(grid.size(), -2);
   for (std::size_t v = 0; v < grid.size(); ++v) {
-    if (grid.at(v) != kFree) continue;
-    const auto at = index.regionsAt(v);
-    int c = at.empty() ? -1 : components.component[at[0]];
-    for (std::uint32_t r : at) {
-      if (components.component[r] != c) c = -1;
-    }
-    uniform[v] = c;
+    if (grid.at(v) == kFree) uniform[v] = kNone;
   }
-  DisjointSets sets(static_cast<std::size_t>(components.count));
-  int set_count = components.count;
-  std::vector<Region> bridges;
+  // On contiguous ranges of regions: a voxel's value only moves from kNone to a component to
+  // -1, whatever the order of the regions that update it.
+  runOnRanges(threads, regions.size(), [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t r = begin; r < end; ++r) {
+      const std::int32_t c = components.component[r];
+      for (const std::uint32_t v : regions[r].voxels) {
+        std::int32_t* u = &uniform[v];
+        std::int32_t now = __atomic_load_n(u, __ATOMIC_RELAXED);
+        for (;;) {
+          const std::int32_t next = now == kNone || now == c ? c : -1;
+          if (next == now ||
+              __atomic_compare_exchange_n(u, &now, next, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED))
+            break;
+        }
+      }
+    }
+  });
+  for (std::int32_t& u : uniform) {
+    if (u == kNone) u = -1;
+  }
   const std::size_t strides[3] = {1, static_cast<std::size_t>(grid.nx()),
                                   static_cast<std::size_t>(grid.nx()) * grid.ny()};
   const int dims[3] = {grid.nx(), grid.ny(), grid.nz()};
@@ -211,6 +296,29 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
           }
         }
   };
+  // Labels are probed lazily: a voxel whose regions all lie in one component c can only have
+  // label c or none, so a pair of such voxels with the same c never needs a bridge. The voxels
+  // that can be probed (those of the other pairs, and every voxel of several components) get
+  // their regions listed.
+  std::vector<std::uint64_t> probed((grid.size() + 63) / 64, 0);
+  for (std::size_t v = 0; v < grid.size(); ++v) {
+    if (uniform[v] == -1) setBit(probed, v);
+  }
+  forEachForwardPair([&](std::size_t u, std::size_t v) {
+    if (uniform[u] >= 0 && uniform[u] == uniform[v]) return;
+    setBit(probed, u);
+    setBit(probed, v);
+  });
+  const SparseVoxelRegions at(grid.frame(), regions, probed);
+  constexpr int kUnknown = -2;
+  HugePageVector<std::int32_t> label(grid.size(), kUnknown);
+  auto labelOf = [&](std::size_t v) {
+    if (label[v] == kUnknown) label[v] = voxelComponent(grid, regions, at.at(v), components, v);
+    return label[v];
+  };
+  DisjointSets sets(static_cast<std::size_t>(components.count));
+  int set_count = components.count;
+  std::vector<Region> bridges;
   forEachForwardPair([&](std::size_t u, std::size_t v) {
     if (uniform[u] >= 0 && uniform[u] == uniform[v]) return;
     const int lu = labelOf(u), lv = lu >= 0 ? labelOf(v) : -1;
@@ -223,8 +331,24 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
   if (set_count <= free_components) return bridges;
   // Pass 2: breadth-first search from every labelled voxel through unlabelled ones; when the
   // search from one set reaches a voxel of another set, the path becomes a chain of bridges.
+  // Every free voxel's label first: the probed ones through their region lists; any other has
+  // regions of one component c, so its label is c when one of them meets its box (tested
+  // region by region), else none.
   for (std::size_t v = 0; v < grid.size(); ++v) {
-    if (grid.at(v) == kFree) labelOf(v);
+    if (grid.at(v) == kFree && testBit(probed, v)) labelOf(v);
+  }
+  // On contiguous ranges of regions: every thread that labels a voxel writes the same value.
+  runOnRanges(threads, regions.size(), [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t r = begin; r < end; ++r) {
+      for (const std::uint32_t v : regions[r].voxels) {
+        std::int32_t* l = &label[v];
+        if (__atomic_load_n(l, __ATOMIC_RELAXED) == kUnknown && meetsVoxel(grid, regions[r], v))
+          __atomic_store_n(l, uniform[v], __ATOMIC_RELAXED);
+      }
+    }
+  });
+  for (std::size_t v = 0; v < grid.size(); ++v) {
+    if (grid.at(v) == kFree && label[v] == kUnknown) label[v] = -1;
   }
   // The search's per-voxel state: the set it reached the voxel from (uniform is no longer
   // needed, so its storage is reused) and the voxel it came from (grids have < 2^31 voxels).
@@ -401,9 +525,9 @@ Roadmap finishRoadmap(RoadmapContent content, const OccupancyGrid& grid,
                       const RoadmapOptions& options, RoadmapStats& s, const StageReporter& report,
                       Clock::time_point t_start) {
   auto t0 = Clock::now();
+  const int threads = resolveThreads(options.cover.threads);
   std::vector<Region>& regions = content.regions;
   std::vector<RegionEdgeRecord>& edges = content.edges;
-  VoxelRegionIndex index(regions, grid.size());
   ComponentLabels components = connectedComponents(regions.size(), edges);
   s.graph_ms += msSince(t0);
   report(BuildStage::kGraph, 1.0);
@@ -416,14 +540,20 @@ Roadmap finishRoadmap(RoadmapContent content, const OccupancyGrid& grid,
   t0 = Clock::now();
   report(BuildStage::kBridges, 0.0);
   if (components.count > free.count) {
-    std::vector<Region> bridges = bridgeRegions(grid, regions, index, components, free.count);
+    std::vector<Region> bridges = bridgeRegions(grid, regions, components, free.count, threads);
     s.bridge_regions = static_cast<int>(bridges.size());
     s.bridge_rounds = 1;
     const std::size_t first_bridge = regions.size();
-    for (Region& r : bridges)
+    std::vector<std::uint64_t> bridge_voxels((grid.size() + 63) / 64, 0);
+    for (Region& r : bridges) {
+      for (const std::uint32_t v : r.voxels)
+        setBit(bridge_voxels, v);
       regions.push_back(std::move(r));
-    index.append(regions, first_bridge);
-    appendEdgesOf(grid.frame(), regions, index, first_bridge, options.graph, edges, &s.graph);
+    }
+    const SparseVoxelRegions at(grid.frame(), regions, bridge_voxels);
+    appendEdgesOf(
+        grid.frame(), regions, [&at](std::size_t v) { return at.at(v); }, first_bridge,
+        options.graph, edges, &s.graph);
     components = connectedComponents(regions.size(), edges);
   }
   content.bridge_regions = static_cast<std::size_t>(s.bridge_regions);
@@ -433,8 +563,8 @@ Roadmap finishRoadmap(RoadmapContent content, const OccupancyGrid& grid,
   s.regions = static_cast<int>(regions.size());
   s.edges = static_cast<std::int64_t>(edges.size());
   s.graph_components = components.count;
-  s.grid_coverage = gridCoverage(grid, index);
-  s.centre_coverage = centreCoverage(grid, regions, index);
+  s.grid_coverage = gridCoverage(grid, regions);
+  s.centre_coverage = centreCoverage(grid, regions, threads);
   if (free.count == 0) {
     s.status = RoadmapStatus::kNoFreeSpace;
   } else {
@@ -443,8 +573,7 @@ Roadmap finishRoadmap(RoadmapContent content, const OccupancyGrid& grid,
   }
 
   t0 = Clock::now();
-  Roadmap roadmap =
-      detail::RoadmapAccess::assemble(std::move(content), std::move(index), std::move(components));
+  Roadmap roadmap = detail::RoadmapAccess::assemble(std::move(content), std::move(components));
   s.graph_ms += msSince(t0);
   s.total_ms = msSince(t_start);
   return roadmap;

@@ -1,6 +1,7 @@
 #include "voxroad/roadmap/roadmap.hpp"
 
 #include <algorithm>
+#include <mutex>
 #include <utility>
 
 #include "graph/region_edges.hpp"
@@ -13,20 +14,27 @@ void RoadmapContent::setMapFrom(const OccupancyGrid& grid) {
   occupancy_bits = packOccupancy(grid);
 }
 
+struct Roadmap::IndexOnce {
+  std::once_flag built;
+  VoxelRegionIndex index;
+};
+
 Roadmap::Roadmap(RoadmapContent content) {
   adopt(content);
-  if (has_grids_) index_ = VoxelRegionIndex(regions_, map_.frame.voxelCount());
   components_ = connectedComponents(*graph_);
 }
 
-Roadmap::Roadmap(RoadmapContent content, VoxelRegionIndex index, ComponentLabels components,
-                 Derived) {
+Roadmap::Roadmap(RoadmapContent content, ComponentLabels components, Derived) {
   adopt(content);
-  VOXROAD_ASSERT(!has_grids_ || index.gridVoxels() == map_.frame.voxelCount(),
-                 "index of a different map");
   VOXROAD_ASSERT(components.component.size() == regions_.size(), "labels of other regions");
-  index_ = std::move(index);
   components_ = std::move(components);
+}
+
+const VoxelRegionIndex& Roadmap::index() const {
+  VOXROAD_ASSERT(has_grids_, "the roadmap was loaded without its grids: it has no index");
+  std::call_once(index_->built,
+                 [this] { index_->index = VoxelRegionIndex(regions_, map_.frame.voxelCount()); });
+  return index_->index;
 }
 
 void Roadmap::checkContent(const RoadmapContent& content) {
@@ -86,6 +94,7 @@ void Roadmap::adopt(RoadmapContent& content) {
   if (graph_options_) graph_options_->threads = GraphOptions{}.threads;
   bridge_regions_ = content.bridge_regions;
   has_grids_ = n == 0 || with_grids == n;
+  index_ = std::make_unique<IndexOnce>();
   if (!has_grids_) box_index_ = RegionBoxIndex(map_.frame, content.regions);
   // Filled in place: Boost's adjacency_list has no move constructor.
   graph_ = std::make_unique<RegionGraph>();
@@ -103,7 +112,7 @@ Roadmap::Roadmap(const Roadmap& other)
       bridge_regions_(other.bridge_regions_),
       regions_(other.regions_),
       graph_(std::make_unique<RegionGraph>(*other.graph_)),
-      index_(other.index_),
+      index_(std::make_unique<IndexOnce>()),
       box_index_(other.box_index_),
       lazy_grids_(other.lazy_grids_),
       components_(other.components_),
@@ -115,13 +124,15 @@ Roadmap& Roadmap::operator=(const Roadmap& other) {
   return *this;
 }
 
+Roadmap::Roadmap(Roadmap&&) noexcept = default;
+Roadmap& Roadmap::operator=(Roadmap&&) noexcept = default;
 Roadmap::~Roadmap() = default;
 
 std::vector<int> Roadmap::regionsHolding(std::size_t linear) const {
   VOXROAD_ASSERT(linear < map_.frame.voxelCount(), "voxel index outside the map");
   std::vector<int> ids;
   if (has_grids_) {
-    for (const std::uint32_t r : index_.regionsAt(linear))
+    for (const std::uint32_t r : index().regionsAt(linear))
       ids.push_back(static_cast<int>(r));
     return ids;
   }

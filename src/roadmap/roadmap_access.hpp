@@ -1,5 +1,5 @@
-// Internal: the builder's way to make a Roadmap from an index and component labels it derived
-// itself (incrementally, with the connectivity bridges), without deriving them a second time;
+// Internal: the builder's way to make a Roadmap from component labels it derived itself
+// (incrementally, with the connectivity bridges), without deriving them a second time;
 // the loader's way to hand a roadmap loaded without its grids the file's grid blocks.
 #pragma once
 
@@ -11,11 +11,9 @@
 namespace voxroad::detail {
 
 struct RoadmapAccess {
-  /// `index` and `components` must be those of content.regions and content.edges (asserted
-  /// by size only).
-  static Roadmap assemble(RoadmapContent content, VoxelRegionIndex index,
-                          ComponentLabels components) {
-    return Roadmap(std::move(content), std::move(index), std::move(components), Roadmap::Derived{});
+  /// `components` must be those of content.regions and content.edges (asserted by size only).
+  static Roadmap assemble(RoadmapContent content, ComponentLabels components) {
+    return Roadmap(std::move(content), std::move(components), Roadmap::Derived{});
   }
   /// Gives a roadmap loaded without its grids the file's grid blocks (roadmap/lazy_grids.hpp).
   static void keepGridBlocks(Roadmap& roadmap, std::shared_ptr<const LazyGrids> grids) {

@@ -137,11 +137,12 @@ struct UpdateStats {
                                     UpdateStats* update = nullptr,
                                     const BuildProgress& progress = {});
 
-/// Fraction of free voxel centres of `grid` that lie in at least one region's polytope.
+/// Fraction of free voxel centres of `grid` that lie in the polytope of at least one region
+/// whose convex grid holds the voxel, on `threads` threads (the result does not depend on it).
 double centreCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions,
-                      const VoxelRegionIndex& index);
+                      int threads = 1);
 
 /// Fraction of free voxels of `grid` that lie in at least one region's convex grid.
-double gridCoverage(const OccupancyGrid& grid, const VoxelRegionIndex& index);
+double gridCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions);
 
 }  // namespace voxroad

@@ -101,8 +101,8 @@ class Roadmap {
   static void checkContent(const RoadmapContent& content);
   Roadmap(const Roadmap& other);
   Roadmap& operator=(const Roadmap& other);
-  Roadmap(Roadmap&&) = default;
-  Roadmap& operator=(Roadmap&&) = default;
+  Roadmap(Roadmap&&) noexcept;
+  Roadmap& operator=(Roadmap&&) noexcept;
   ~Roadmap();
 
   const MapInfo& map() const { return map_; }
@@ -139,11 +139,10 @@ class Roadmap {
   /// through the index, or by decoding the grids of the regions whose box holds the voxel.
   /// @throws InputError if !canFindGrids(), or a kept grid block of the file does not decode.
   std::vector<int> regionsHolding(std::size_t linear) const;
-  /// The voxel -> region index. Requires hasGrids() (assertion).
-  const VoxelRegionIndex& index() const {
-    VOXROAD_ASSERT(has_grids_, "the roadmap was loaded without its grids: it has no index");
-    return index_;
-  }
+  /// The voxel -> region index, built on the first call (from any thread; later calls return
+  /// it): on large maps it holds several ids per free voxel (the nav2 warehouse: 721.7 M), so a
+  /// roadmap that is built and saved never builds it. Requires hasGrids() (assertion).
+  const VoxelRegionIndex& index() const;
   const ComponentLabels& components() const { return components_; }
 
   /// True if voxel `linear` (< frame().voxelCount()) is occupied.
@@ -161,7 +160,7 @@ class Roadmap {
 
   /// Point location over this roadmap's regions (valid while the roadmap lives).
   RegionLocator locator() const {
-    return RegionLocator(map_.frame, regions_, has_grids_ ? &index_ : nullptr, &box_index_);
+    return RegionLocator(map_.frame, regions_, has_grids_ ? &index() : nullptr, &box_index_);
   }
   /// Ids (ascending) of the regions whose polytope contains p_world to within tol metres
   /// (RegionLocator::locate).
@@ -186,8 +185,8 @@ class Roadmap {
  private:
   friend struct detail::RoadmapAccess;
   struct Derived {};
-  // Takes an index and labels the caller derived from the same content (the builder has them).
-  Roadmap(RoadmapContent content, VoxelRegionIndex index, ComponentLabels components, Derived);
+  // Takes labels the caller derived from the same content (the builder has them).
+  Roadmap(RoadmapContent content, ComponentLabels components, Derived);
   void adopt(RoadmapContent& content);
 
   MapInfo map_;
@@ -198,8 +197,9 @@ class Roadmap {
   std::optional<std::size_t> bridge_regions_;
   std::vector<Region> regions_;
   std::unique_ptr<RegionGraph> graph_;
-  VoxelRegionIndex index_;
-  RegionBoxIndex box_index_;  ///< built only without grids
+  struct IndexOnce;                   // the index and the flag that built it once
+  std::unique_ptr<IndexOnce> index_;  ///< with grids; its index built by index()
+  RegionBoxIndex box_index_;          ///< built only without grids
   std::shared_ptr<const detail::LazyGrids> lazy_grids_;
   ComponentLabels components_;
   bool has_grids_ = true;
