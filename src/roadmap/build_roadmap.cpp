@@ -532,15 +532,17 @@ Roadmap finishRoadmap(RoadmapContent content, const OccupancyGrid& grid,
   s.graph_ms += msSince(t0);
   report(BuildStage::kGraph, 1.0);
 
-  const FreeComponents free = labelFreeComponents(grid);
-  s.free_components = free.count;
+  // Only the count is kept: the labels are a 32-bit id per voxel.
+  const int free_components = labelFreeComponents(grid).count;
+  s.free_components = free_components;
 
   // Connectivity repair: regions of one free component that form several graph components are
   // joined by bridge regions where those components touch.
   t0 = Clock::now();
   report(BuildStage::kBridges, 0.0);
-  if (components.count > free.count) {
-    std::vector<Region> bridges = bridgeRegions(grid, regions, components, free.count, threads);
+  if (components.count > free_components) {
+    std::vector<Region> bridges =
+        bridgeRegions(grid, regions, components, free_components, threads);
     s.bridge_regions = static_cast<int>(bridges.size());
     s.bridge_rounds = 1;
     const std::size_t first_bridge = regions.size();
@@ -565,11 +567,11 @@ Roadmap finishRoadmap(RoadmapContent content, const OccupancyGrid& grid,
   s.graph_components = components.count;
   s.grid_coverage = gridCoverage(grid, regions);
   s.centre_coverage = centreCoverage(grid, regions, threads);
-  if (free.count == 0) {
+  if (free_components == 0) {
     s.status = RoadmapStatus::kNoFreeSpace;
   } else {
-    s.status =
-        s.graph_components == free.count ? RoadmapStatus::kOk : RoadmapStatus::kComponentMismatch;
+    s.status = s.graph_components == free_components ? RoadmapStatus::kOk
+                                                     : RoadmapStatus::kComponentMismatch;
   }
 
   t0 = Clock::now();
