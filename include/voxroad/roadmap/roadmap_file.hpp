@@ -29,23 +29,23 @@ std::uint32_t roadmapFileVersion(const std::string& path);
 
 /// What loadRoadmap keeps of a file.
 struct RoadmapLoadOptions {
-  /// Keep every region's convex grid (Region::voxels) and build the voxel -> region index.
-  /// false: the grids are still read and checked, but every Region::voxels is left empty, the
-  /// index is not built and Roadmap::hasGrids() is false, so Roadmap::locate tests every
-  /// region's box instead; RoadmapQuery and saveRoadmap refuse such a roadmap. For users
-  /// of the polytopes, the graph and the occupancy only: on large maps the grids and the index
-  /// are most of a loaded roadmap (MovingAI BC1: 174 M grid voxels, about 1.4 GB).
+  /// Keep every region's convex grid (Region::voxels); the voxel -> region index is then built
+  /// on its first use (Roadmap::index). false: the grids are still read and checked, but every
+  /// Region::voxels is left empty, the index is not built and Roadmap::hasGrids() is false, so
+  /// Roadmap::locate tests every region's box instead; RoadmapQuery and saveRoadmap refuse such a
+  /// roadmap. For users of the polytopes, the graph and the occupancy only: on large maps the grids
+  /// and the index are most of a loaded roadmap (MovingAI BC1: 174 M grid voxels, about 1.4 GB).
   bool keep_voxels = true;
   /// When set, called with the map and its occupancy bits (RoadmapContent::occupancy_bits) as
-  /// soon as they are read: for a file of version 5 before its regions, edges and grids are
+  /// soon as they are read: for a file of version 5 on before its regions, edges and grids are
   /// read. An exception it throws ends the load (a query tool rejects a point outside the map
   /// or in an occupied voxel before it reads the rest of a large file).
   std::function<void(const MapInfo& map, const std::vector<std::uint64_t>& occupancy_bits)>
       after_occupancy;
 };
 
-/// Reads a roadmap written by saveRoadmap and rebuilds its index (unless options.keep_voxels is
-/// false) and components. Validates the whole file before returning, grids included; never
+/// Reads a roadmap written by saveRoadmap and derives its graph and components (the voxel index
+/// on first use). Validates the whole file before returning, grids included; never
 /// returns a partial roadmap.
 /// @throws InputError naming the path and the problem (missing file, wrong magic, a newer
 /// version, truncation, out-of-range counts or indices, unsorted voxels, non-finite numbers,
