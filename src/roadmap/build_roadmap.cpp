@@ -59,6 +59,13 @@ std::vector<std::size_t> sortSpatially(std::vector<Region>& regions) {
   regions = std::move(sorted);
   return order;
 }
+bool testBit(const std::vector<std::uint64_t>& bits, std::size_t i) {
+  return (bits[i / 64] >> (i % 64)) & 1U;
+}
+void setBit(std::vector<std::uint64_t>& bits, std::size_t i) {
+  bits[i / 64] |= std::uint64_t{1} << (i % 64);
+}
+
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -100,6 +107,7 @@ double centreCoverage(const OccupancyGrid& grid, const std::vector<Region>& regi
     for (std::size_t i = begin; i < end; ++i) {
       const Region& r = regions[i];
       for (const std::uint32_t v : r.voxels) {
+        VOXROAD_ASSERT(v < grid.size(), "a grid voxel outside the map");
         std::uint64_t* word = &covered[v / 64];
         const std::uint64_t bit = std::uint64_t{1} << (v % 64);
         if ((__atomic_load_n(word, __ATOMIC_RELAXED) & bit) ||
@@ -110,8 +118,9 @@ double centreCoverage(const OccupancyGrid& grid, const std::vector<Region>& regi
     }
   });
   std::size_t count = 0;
-  for (const std::uint64_t w : covered)
-    count += static_cast<std::size_t>(__builtin_popcountll(w));  // grid voxels are free
+  for (std::size_t v = 0; v < grid.size(); ++v) {
+    if (grid.at(v) == kFree && testBit(covered, v)) ++count;
+  }
   const std::size_t free = grid.countFree();
   return free ? static_cast<double>(count) / static_cast<double>(free) : 1.0;
 }
@@ -119,12 +128,14 @@ double centreCoverage(const OccupancyGrid& grid, const std::vector<Region>& regi
 double gridCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions) {
   std::vector<std::uint64_t> covered((grid.size() + 63) / 64, 0);
   for (const Region& r : regions) {
-    for (const std::uint32_t v : r.voxels)
-      covered[v / 64] |= std::uint64_t{1} << (v % 64);
+    for (const std::uint32_t v : r.voxels) {
+      VOXROAD_ASSERT(v < grid.size(), "a grid voxel outside the map");
+      setBit(covered, v);
+    }
   }
   std::size_t count = 0;
   for (std::size_t v = 0; v < grid.size(); ++v) {
-    if (grid.at(v) == kFree && ((covered[v / 64] >> (v % 64)) & 1U)) ++count;
+    if (grid.at(v) == kFree && testBit(covered, v)) ++count;
   }
   const std::size_t free = grid.countFree();
   return free ? static_cast<double>(count) / static_cast<double>(free) : 1.0;
@@ -210,19 +221,16 @@ class SparseVoxelRegions {
   std::vector<std::uint32_t> ids_;
 };
 
-bool testBit(const std::vector<std::uint64_t>& bits, std::size_t i) {
-  return (bits[i / 64] >> (i % 64)) & 1U;
-}
-void setBit(std::vector<std::uint64_t>& bits, std::size_t i) {
-  bits[i / 64] |= std::uint64_t{1} << (i % 64);
+// Probe point `f` of kProbe in the voxel whose box has its low corner at `lo`.
+Vec3 probePoint(const Vec3& lo, double res, const double (&f)[3]) {
+  return lo + res * Vec3(f[0], f[1], f[2]);
 }
 
 // Whether polytope `r` contains a point strictly inside voxel v's box (one of kProbe).
 bool meetsVoxel(const OccupancyGrid& grid, const Region& r, std::size_t v) {
   const Vec3 lo = grid.minCornerOf(grid.voxelOfIndex(v));
-  const double res = grid.resolutionM();
   for (const auto& f : kProbe) {
-    if (r.polytope.contains(lo + res * Vec3(f[0], f[1], f[2]), 0.0)) return true;
+    if (r.polytope.contains(probePoint(lo, grid.resolutionM(), f), 0.0)) return true;
   }
   return false;
 }
@@ -234,9 +242,8 @@ int voxelComponent(const OccupancyGrid& grid, const std::vector<Region>& regions
                    VoxelRegionIndex::Span at, const ComponentLabels& components, std::size_t v) {
   if (at.empty()) return -1;
   const Vec3 lo = grid.minCornerOf(grid.voxelOfIndex(v));
-  const double res = grid.resolutionM();
   for (const auto& f : kProbe) {
-    const Vec3 p = lo + res * Vec3(f[0], f[1], f[2]);
+    const Vec3 p = probePoint(lo, grid.resolutionM(), f);
     for (std::uint32_t r : at) {
       if (regions[r].polytope.contains(p, 0.0)) return components.component[r];
     }
@@ -261,13 +268,16 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
   }
   // On contiguous ranges of regions: a voxel's value only moves from kNone to a component to
   // -1, whatever the order of the regions that update it.
+  threads = std::max(1, threads);
   runOnRanges(threads, regions.size(), [&](int, std::size_t begin, std::size_t end) {
     for (std::size_t r = begin; r < end; ++r) {
       const std::int32_t c = components.component[r];
       for (const std::uint32_t v : regions[r].voxels) {
+        VOXROAD_ASSERT(v < uniform.size(), "a grid voxel outside the map");
         std::int32_t* u = &uniform[v];
         std::int32_t now = __atomic_load_n(u, __ATOMIC_RELAXED);
         for (;;) {
+          if (now == -2) break;  // occupied: no grid holds such a voxel
           const std::int32_t next = now == kNone || now == c ? c : -1;
           if (next == now ||
               __atomic_compare_exchange_n(u, &now, next, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED))

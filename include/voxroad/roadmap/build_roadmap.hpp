@@ -130,7 +130,9 @@ struct UpdateStats {
                                     const BuildProgress& progress = {});
 
 /// updateRoadmap from the parts of the old roadmap (loadRoadmapContent), which it takes over:
-/// no copy of its regions, and no graph or index of it is built.
+/// no copy of its regions, and no graph or index of it is built. Its grids must be valid (in the
+/// map, inside their boxes, on free voxels), as loadRoadmapContent and buildRoadmap give them;
+/// a grid voxel outside the map is an assertion failure.
 /// @throws InputError as above, or if `old` is not a valid content (Roadmap::checkContent).
 [[nodiscard]] Roadmap updateRoadmap(RoadmapContent old, const OccupancyGrid& map,
                                     const RoadmapOptions& options, RoadmapStats* stats = nullptr,

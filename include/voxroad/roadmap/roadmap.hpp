@@ -89,8 +89,8 @@ class LazyGrids;
 /// is held by pointer).
 class Roadmap {
  public:
-  /// Checks the content, builds the graph, the index (when the regions have their grids) and the
-  /// component labels.
+  /// Checks the content, builds the graph and the component labels (the voxel index is built on
+  /// first use, index()).
   /// @throws InputError naming the first inconsistency: an empty map, occupancy bits of the wrong
   /// size, a region box outside the map, a region of a 2D map that is not a prism, some regions
   /// with grids and some without, edges out of range or out of order, more bridge regions than
