@@ -457,7 +457,8 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
               << (rm.graphOptions() && rm.bridgeRegions()
                       ? format("%zu bridge regions, edges need an overlap radius > %g m",
                                *rm.bridgeRegions(), rm.graphOptions()->min_overlap_radius_m)
-                      : std::string("not recorded (format version 5 or older)"))
+                      : std::string(version < 6 ? "not recorded (format version 5 or older)"
+                                                : "not recorded"))
               << "\n";
   });
 
