@@ -49,7 +49,7 @@ class VoxelRegionIndex {
   VoxelRegionIndex(const std::vector<Region>& regions, std::size_t grid_voxels);
 
   /// Adds regions[first_new ..] (ids first_new, ...) to the index of regions[0 .. first_new).
-  /// Cheaper than a new index when few voxels are added (the connectivity bridges): one pass
+  /// Cheaper than a new index when few voxels are added (a few regions added to many): one pass
   /// that moves the existing lists, instead of reading every region again.
   void append(const std::vector<Region>& regions, std::size_t first_new);
 
