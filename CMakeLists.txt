@@ -82,6 +82,7 @@ target_link_libraries(voxroad_roadmap PUBLIC voxroad_core Boost::headers
 add_library(voxroad_plan
   src/plan/segment_check.cpp
   src/plan/query_ends.cpp
+  src/plan/region_corridor.cpp
   src/plan/query_run.cpp
   src/plan/refinement.cpp
   src/plan/region_search.cpp

@@ -384,6 +384,30 @@ if(TARGET voxroad)
                    --opacity 0.1 -o forest_faint.svg)
   set_tests_properties(cli_export_ply_counts_no_edges cli_export_svg_opacity
                        PROPERTIES FIXTURES_REQUIRED forest_roadmap)
+  # plan --csv writes the path that export --path draws; export --corridor writes the path's
+  # regions (and their neighbours) only, and needs both ends.
+  voxroad_cli_case(plan_csv 0 "length: [0-9.]+ m"
+                   plan forest.vrm --from 3 6 6 --to 47 6 6 --csv forest_path.csv)
+  set_tests_properties(cli_plan_csv PROPERTIES FIXTURES_REQUIRED forest_roadmap
+                                               FIXTURES_SETUP forest_path)
+  voxroad_cli_case(export_png_draws_planned_path 0 "wrote forest_path.png"
+                   export forest.vrm -f png --path forest_path.csv -o forest_path.png)
+  set_tests_properties(cli_export_png_draws_planned_path PROPERTIES FIXTURES_REQUIRED
+                                                                    "forest_roadmap;forest_path")
+  voxroad_cli_case(export_corridor 0
+                   "corridor: [0-9]+ of [0-9]+ regions, [0-9]+ on the path and the others within 0 hops of it\nwrote corridor.yaml and corridor.edges.json \\([0-9]+ regions, [0-9]+ edges\\)"
+                   export forest.vrm -f drake -o corridor.yaml --corridor --from 3 6 6 --to 47 6 6
+                   --hops 0)
+  voxroad_cli_case(export_corridor_needs_ends nonzero "--corridor requires --from"
+                   export forest.vrm -f drake -o corridor.yaml --corridor)
+  voxroad_cli_case(export_corridor_drake_only 2 "--corridor applies to --format drake only"
+                   export forest.vrm -f svg -o corridor.svg --corridor --from 3 6 6 --to 47 6 6)
+  voxroad_cli_case(export_corridor_no_path 3 "no path: goal unreachable"
+                   export forest.vrm -f drake -o corridor.yaml --corridor --from 3 6 6
+                   --to 27.15 3.45 0.15)
+  set_tests_properties(cli_export_corridor cli_export_corridor_needs_ends
+                       cli_export_corridor_drake_only cli_export_corridor_no_path
+                       PROPERTIES FIXTURES_REQUIRED forest_roadmap)
   voxroad_cli_case(plan_json_full_disk 2 "--json '/dev/full': write failed"
                    plan forest.vrm --from 3 6 6 --to 47 6 6 --json /dev/full)
   voxroad_cli_case(export_refuses_its_input 2 "-o 'forest.vrm' is the input file"

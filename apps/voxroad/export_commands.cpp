@@ -2,10 +2,14 @@
 #include "export_commands.hpp"
 #include "map_input.hpp"
 #include "option_alias.hpp"
+#include "plan_commands.hpp"
+#include "roadmap_points.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +22,7 @@
 #include "voxroad/export/png.hpp"
 #include "voxroad/export/svg.hpp"
 #include "voxroad/io/path_csv.hpp"
+#include "voxroad/plan/region_corridor.hpp"
 #include "voxroad/roadmap/roadmap_file.hpp"
 
 namespace voxroad::cli {
@@ -35,6 +40,10 @@ struct ExportArgs {
   double opacity = HtmlOptions{}.region_opacity;
   double clip_m = 0.0;
   bool no_edges = false;
+  bool corridor = false;
+  std::vector<double> from;
+  std::vector<double> to;
+  int hops = 1;
 };
 
 // Rejects an option given for a format it does not apply to.
@@ -83,8 +92,25 @@ void registerExportCommands(CLI::App& app, const GlobalOptions&) {
                                       "html: initial cut height z (m; default: none)");
   CLI::Option* no_edges =
       cmd->add_flag("--no-edges", args->no_edges, "html: do not outline the regions");
-  cmd->callback([args, height, old_height, edges, path, ascii, max_boxes, opacity, clip,
-                 no_edges]() {
+  CLI::Option* corridor = cmd->add_flag(
+      "--corridor", args->corridor,
+      "drake: only the regions of the path --from -> --to (as `plan` finds it) and their "
+      "--hops neighbours, with the edges among them: a graph-of-convex-sets problem's size");
+  CLI::Option* from =
+      cmd->add_option("--from", args->from, std::string("--corridor: start ") + kPointHelp)
+          ->expected(2, 3)
+          ->needs(corridor);
+  CLI::Option* to = cmd->add_option("--to", args->to, std::string("--corridor: goal ") + kPointHelp)
+                        ->expected(2, 3)
+                        ->needs(corridor);
+  cmd->add_option("--hops", args->hops,
+                  "--corridor: also the regions this many edges away from the path's")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber)
+      ->needs(corridor);
+  corridor->needs(from)->needs(to);
+  cmd->callback([args, height, old_height, edges, path, ascii, max_boxes, opacity, clip, no_edges,
+                 corridor]() {
     const std::string& format = args->format;
     requireFormat(height, format, {"svg", "png"});
     requireFormat(old_height, format, {"svg", "png"});
@@ -96,8 +122,13 @@ void registerExportCommands(CLI::App& app, const GlobalOptions&) {
     requireFormat(opacity, format, {"html", "svg", "png"});
     requireFormat(clip, format, {"html"});
     requireFormat(no_edges, format, {"html"});
+    requireFormat(corridor, format, {"drake"});
     refuseOverwritingInput(args->roadmap, args->out, "-o");
-    const Roadmap rm = loadRoadmap(args->roadmap);
+    // The Drake files hold polytopes and edges only: the grids are not loaded.
+    const Roadmap rm =
+        format == "drake"
+            ? loadForQueries(args->roadmap, {{"--from", args->from}, {"--to", args->to}})
+            : loadRoadmap(args->roadmap);
     const double z_lo = rm.frame().cornerM().z();
     const double z_hi = rm.frame().maxCornerM().z();
     if (slice_given && !(args->height_m >= z_lo && args->height_m <= z_hi)) {
@@ -105,14 +136,32 @@ void registerExportCommands(CLI::App& app, const GlobalOptions&) {
                       z_hi, "] m");
     }
     std::string also;
+    std::size_t written_regions = rm.regions().size();
+    std::size_t written_edges = boost::num_edges(rm.graph());
     if (format == "drake") {
       DrakeOptions options;
       options.edges_path =
           args->edges.empty()
               ? std::filesystem::path(args->out).replace_extension(".edges.json").string()
               : args->edges;
+      std::optional<RegionCorridor> c;
+      if (args->corridor) {
+        const PlanResult r = checkedPlan(rm, pointOf(rm, args->from, "--from"),
+                                         pointOf(rm, args->to, "--to"), commandPlannerOptions());
+        requireSolved(r);
+        c = corridorOfPlan(rm, r, args->hops);
+        options.regions = c->regions;
+      }
       writeDrake(rm, args->out, options);
       also = options.edges_path;
+      if (c) {
+        const auto on_path = std::count(c->hops.begin(), c->hops.end(), 0);
+        std::cout << "corridor: " << c->regions.size() << " of " << rm.regions().size()
+                  << " regions, " << on_path << " on the path and the others within " << args->hops
+                  << (args->hops == 1 ? " hop" : " hops") << " of it\n";
+        written_regions = c->regions.size();
+        written_edges = c->edges.size();
+      }
     } else if (format == "ply") {
       PlyOptions options;
       options.binary = !args->ascii;
@@ -149,9 +198,9 @@ void registerExportCommands(CLI::App& app, const GlobalOptions&) {
     // Meshes hold the regions only; the other formats hold the edges too.
     const bool has_edges = format != "ply" && format != "obj";
     std::cout << "wrote " << args->out << (also.empty() ? "" : " and " + also) << " ("
-              << rm.regions().size() << " regions"
-              << (has_edges ? ", " + std::to_string(boost::num_edges(rm.graph())) + " edges" : "")
-              << ")" << std::endl;
+              << written_regions << " regions"
+              << (has_edges ? ", " + std::to_string(written_edges) + " edges" : "") << ")"
+              << std::endl;
   });
 }
 

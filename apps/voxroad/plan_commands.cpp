@@ -12,12 +12,14 @@
 
 #include "exit_codes.hpp"
 #include "json_output.hpp"
+#include "map_input.hpp"
 #include "number_checks.hpp"
 #include "plan_bench.hpp"
 #include "roadmap_points.hpp"
 #include "robot_text.hpp"
 #include "tool_modules.hpp"
 #include "voxroad/error.hpp"
+#include "voxroad/io/path_csv.hpp"
 #include "voxroad/plan/roadmap_query.hpp"
 #include "voxroad/roadmap/roadmap_file.hpp"
 
@@ -32,9 +34,10 @@ struct PlanArgs {
   std::vector<double> from;
   std::vector<double> to;
   std::string json;
-  double time_limit_s = 1.0;
-  int alternatives = 3;
-  double heuristic_weight = PlannerOptions{}.heuristic_weight;
+  std::string csv;
+  double time_limit_s = commandPlannerOptions().time_limit_s;
+  int alternatives = commandPlannerOptions().alternatives;
+  double heuristic_weight = commandPlannerOptions().heuristic_weight;
 };
 
 /// Throws InputError for a failed end point (bad user input); other statuses return.
@@ -85,6 +88,26 @@ json resultJson(const Roadmap& rm, const PlanResult& r) {
 }
 
 }  // namespace
+
+PlannerOptions commandPlannerOptions() {
+  PlannerOptions options;
+  options.alternatives = 3;
+  return options;
+}
+
+PlanResult checkedPlan(const Roadmap& rm, const Vec3& from, const Vec3& to,
+                       const PlannerOptions& options) {
+  const RoadmapQuery query(rm);
+  PlanResult r = query.plan(from, to, options);
+  rejectBadEnds(rm, r, from, to);
+  return r;
+}
+
+void requireSolved(const PlanResult& r) {
+  if (r.status == PlanStatus::kSolved) return;
+  std::cout << "no path: " << toString(r.status) << " (" << r.message << ")\n";
+  throw CLI::RuntimeError(kExitNoPath);
+}
 
 #ifdef VOXROAD_HAVE_OMPL
 void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
@@ -149,6 +172,8 @@ void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& g
       ->required();
   plan->add_option("--to", args->to, std::string("Goal ") + kPointHelp)->expected(2, 3)->required();
   plan->add_option("--json", args->json, "Write the result as JSON");
+  plan->add_option("--csv", args->csv,
+                   "Write the waypoints as a path CSV (x,y,z; what `export --path` reads)");
   plan->add_option("--time-limit", args->time_limit_s, "Time budget of the query (s)")
       ->capture_default_str();
   plan->add_option("--alternatives", args->alternatives,
@@ -158,24 +183,21 @@ void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& g
                    "Weight >= 1 on the search heuristic (1: plain A*)")
       ->capture_default_str();
   plan->callback([args]() {
+    refuseOverwritingInput(args->path, args->csv, "--csv");
     const Roadmap rm = loadForQueries(args->path, {{"--from", args->from}, {"--to", args->to}});
-    PlannerOptions options;
+    PlannerOptions options = commandPlannerOptions();
     options.time_limit_s = args->time_limit_s;
     options.alternatives = args->alternatives;
     options.heuristic_weight = args->heuristic_weight;
     options.validate();
     const Vec3 from = pointOf(rm, args->from, "--from");
     const Vec3 to = pointOf(rm, args->to, "--to");
-    const RoadmapQuery query(rm);
-    const PlanResult r = query.plan(from, to, options);
-    rejectBadEnds(rm, r, from, to);
+    const PlanResult r = checkedPlan(rm, from, to, options);
     if (!args->json.empty()) {
       writeJsonFile(resultJson(rm, r), args->json);
     }
-    if (r.status != PlanStatus::kSolved) {
-      std::cout << "no path: " << toString(r.status) << " (" << r.message << ")\n";
-      throw CLI::RuntimeError(kExitNoPath);
-    }
+    requireSolved(r);
+    if (!args->csv.empty()) writePathCsv(r.waypoints, args->csv);
     char line[160];
     std::snprintf(line, sizeof line,
                   "length: %.4f m (through the witnesses: %.4f m), %zu waypoints\n", r.length_m,

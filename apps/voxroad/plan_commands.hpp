@@ -5,12 +5,26 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "voxroad/plan/roadmap_query.hpp"
+#include "voxroad/roadmap/roadmap.hpp"
 
 namespace voxroad::cli {
 
 /// `voxroad plan ROADMAP.vrm --from X Y Z --to X Y Z [--json FILE] [--time-limit S]
 /// [--alternatives K]`. Also registers `voxroad bench plan` on `bench`.
 void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& global);
+
+/// The planner options of `voxroad plan` without its flags: PlannerOptions with 3 alternatives.
+PlannerOptions commandPlannerOptions();
+
+/// The query of `voxroad plan` from `from` (given to --from) to `to` (--to), solved or not.
+/// @throws InputError for an end outside the map, occupied or in no region.
+PlanResult checkedPlan(const Roadmap& rm, const Vec3& from, const Vec3& to,
+                       const PlannerOptions& options);
+
+/// Prints why there is no path and throws CLI::RuntimeError with kExitNoPath, unless `r` is
+/// solved.
+void requireSolved(const PlanResult& r);
 
 /// `voxroad bench plan`: roadmap queries against OMPL planners and voxel A*, run in its module
 /// (plan_bench.hpp).

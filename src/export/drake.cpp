@@ -1,10 +1,12 @@
 #include "voxroad/export/drake.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <tuple>
 #include <vector>
 
 #include "output_file.hpp"
+#include "voxroad/error.hpp"
 #include "voxroad/export/common.hpp"
 
 namespace voxroad {
@@ -27,6 +29,32 @@ std::vector<int> rowsToWrite(const HPolytope& p, int dimension) {
   return rows;
 }
 
+/// The ids options.regions names (checked), or every id.
+std::vector<std::size_t> regionsToWrite(const Roadmap& roadmap,
+                                        const std::optional<std::vector<int>>& regions) {
+  const std::size_t n = roadmap.regionCount();
+  std::vector<std::size_t> ids;
+  if (!regions) {
+    ids.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      ids[i] = i;
+    return ids;
+  }
+  ids.reserve(regions->size());
+  for (const int id : *regions) {
+    if (id < 0 || static_cast<std::size_t>(id) >= n) {
+      throwInputError("DrakeOptions.regions: region ", id, " is not in the roadmap (", n,
+                      " regions)");
+    }
+    if (!ids.empty() && static_cast<std::size_t>(id) <= ids.back()) {
+      throwInputError("DrakeOptions.regions: must be ascending without repeats, got ", id,
+                      " after ", ids.back());
+    }
+    ids.push_back(static_cast<std::size_t>(id));
+  }
+  return ids;
+}
+
 struct DirectedEdge {
   std::size_t from = 0;
   std::size_t to = 0;
@@ -36,15 +64,18 @@ struct DirectedEdge {
 }  // namespace
 
 void writeDrake(const Roadmap& roadmap, const std::string& path, const DrakeOptions& options) {
+  const std::vector<std::size_t> ids = regionsToWrite(roadmap, options.regions);
   detail::OutputFile file(path);
   std::ostream& out = file.stream();
   const std::size_t n = roadmap.regions().size();
   out << "# voxroad regions as Drake IrisRegions (name -> HPolyhedron {x : A x <= b}), world "
          "metres; "
-      << n << " regions\n";
-  if (n == 0) out << "{}\n";
+      << ids.size() << " regions";
+  if (options.regions) out << " of " << n;
+  out << "\n";
+  if (ids.empty()) out << "{}\n";
   const int dimension = roadmap.isPlanar() ? 2 : 3;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (const std::size_t i : ids) {
     const HPolytope& p = roadmap.regions()[i].polytope;
     const std::vector<int> rows = rowsToWrite(p, dimension);
     out << regionName(i, n) << ":\n  ambient_dimension: " << dimension << "\n  A:";
@@ -61,17 +92,28 @@ void writeDrake(const Roadmap& roadmap, const std::string& path, const DrakeOpti
     out << "]\n";
   }
   // The edges file first: if it fails, the YAML is not replaced either.
-  if (!options.edges_path.empty()) writeRegionEdgesJson(roadmap, options.edges_path);
+  if (!options.edges_path.empty()) {
+    writeRegionEdgesJson(roadmap, options.edges_path,
+                         options.regions ? &*options.regions : nullptr);
+  }
   file.close();
 }
 
-void writeRegionEdgesJson(const Roadmap& roadmap, const std::string& path) {
+void writeRegionEdgesJson(const Roadmap& roadmap, const std::string& path,
+                          const std::vector<int>* regions) {
+  const std::vector<std::size_t> ids =
+      regionsToWrite(roadmap, regions ? std::optional(*regions) : std::nullopt);
+  // Position of each written region in the list (kNone: not written).
+  constexpr std::size_t kNone = ~std::size_t{0};
+  std::vector<std::size_t> position(roadmap.regionCount(), kNone);
+  for (std::size_t k = 0; k < ids.size(); ++k)
+    position[ids[k]] = k;
   const RegionGraph& g = roadmap.graph();
   std::vector<DirectedEdge> edges;
-  edges.reserve(2 * boost::num_edges(g));
   for (auto [it, end] = boost::edges(g); it != end; ++it) {
     const auto u = static_cast<std::size_t>(boost::source(*it, g));
     const auto v = static_cast<std::size_t>(boost::target(*it, g));
+    if (position[u] == kNone || position[v] == kNone) continue;
     edges.push_back({u, v, &g[*it]});
     edges.push_back({v, u, &g[*it]});
   }
@@ -85,12 +127,14 @@ void writeRegionEdgesJson(const Roadmap& roadmap, const std::string& path) {
   const int dimension = roadmap.isPlanar() ? 2 : 3;
   out << "{\n  \"format\": \"voxroad_region_edges\",\n  \"version\": 1,\n"
       << "  \"units\": \"m\",\n  \"ambient_dimension\": " << dimension
-      << ",\n  \"region_count\": " << n << ",\n  \"edges\": [";
+      << ",\n  \"region_count\": " << ids.size();
+  if (regions) out << ",\n  \"roadmap_region_count\": " << n;
+  out << ",\n  \"edges\": [";
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const DirectedEdge& e = edges[i];
     out << (i > 0 ? "," : "") << "\n    {\"from\": \"" << regionName(e.from, n) << "\", \"to\": \""
-        << regionName(e.to, n) << "\", \"from_index\": " << e.from << ", \"to_index\": " << e.to
-        << ", \"witness_m\": ";
+        << regionName(e.to, n) << "\", \"from_index\": " << position[e.from]
+        << ", \"to_index\": " << position[e.to] << ", \"witness_m\": ";
     writeVector(out, e.edge->witness_m, dimension);
     out << ", \"overlap_radius_m\": " << formatNumber(e.edge->overlap_radius_m)
         << ", \"length_m\": " << formatNumber(e.edge->length_m) << '}';

@@ -12,6 +12,7 @@
 
 #include "export/export_test_util.hpp"
 #include "test_util.hpp"
+#include "voxroad/export/common.hpp"
 #include "voxroad/export/drake.hpp"
 
 namespace voxroad {
@@ -128,7 +129,9 @@ TEST(DrakeExport, A2DRoadmapGivesPolygons) {
   ASSERT_GE(rm.regions().size(), 3U);
   const std::string path = (test::tempDir() / "plan2d.yaml").string();
   const std::string edges = (test::tempDir() / "plan2d.edges.json").string();
-  writeDrake(rm, path, DrakeOptions{edges});
+  DrakeOptions options;
+  options.edges_path = edges;
+  writeDrake(rm, path, options);
   const YamlRegions yaml = parseDrakeYaml(test::readBytes(path));
   ASSERT_EQ(yaml.names.size(), rm.regions().size());
   const double z = rm.frame().planeZM();
@@ -239,6 +242,71 @@ TEST(DrakeExport, EdgesJsonListsBothDirections) {
       EXPECT_EQ(got[4], e.length_m);
     }
   }
+}
+
+// A subset (a corridor's regions): only those regions, under their roadmap names, and only the
+// edges among them, indexed by position in the subset.
+TEST(DrakeExport, SubsetWritesItsRegionsAndTheEdgesAmongThem) {
+  const Roadmap& rm = test::smallExportRoadmap();
+  const std::size_t n = rm.regions().size();
+  ASSERT_GE(n, 4U);
+  std::vector<int> subset;
+  for (std::size_t i = 0; i < n; i += 2)
+    subset.push_back(static_cast<int>(i));
+  const auto dir = test::tempDir();
+  DrakeOptions options;
+  options.edges_path = (dir / "subset.edges.json").string();
+  options.regions = subset;
+  const std::string path = (dir / "subset.yaml").string();
+  writeDrake(rm, path, options);
+  const YamlRegions yaml = parseDrakeYaml(test::readBytes(path));
+  ASSERT_EQ(yaml.names.size(), subset.size());
+  for (std::size_t k = 0; k < subset.size(); ++k) {
+    EXPECT_EQ(yaml.names[k], regionName(static_cast<std::size_t>(subset[k]), n));
+    EXPECT_EQ(yaml.regions.at(yaml.names[k]).b.size(),
+              static_cast<std::size_t>(
+                  rm.regions()[static_cast<std::size_t>(subset[k])].polytope.rows()));
+  }
+  std::set<std::pair<std::size_t, std::size_t>> expected;
+  for (const RegionEdgeRecord& e : rm.edges()) {
+    const auto u = std::find(subset.begin(), subset.end(), static_cast<int>(e.u));
+    const auto v = std::find(subset.begin(), subset.end(), static_cast<int>(e.v));
+    if (u == subset.end() || v == subset.end()) continue;
+    const auto pu = static_cast<std::size_t>(u - subset.begin());
+    const auto pv = static_cast<std::size_t>(v - subset.begin());
+    expected.insert({pu, pv});
+    expected.insert({pv, pu});
+  }
+  const std::string text = test::readBytes(options.edges_path);
+  EXPECT_NE(text.find("\"region_count\": " + std::to_string(subset.size()) +
+                      ",\n  \"roadmap_region_count\": " + std::to_string(n)),
+            std::string::npos)
+      << text;
+  const std::regex entry(
+      "\"from\": \"region_([0-9]+)\", \"to\": \"region_([0-9]+)\", \"from_index\": ([0-9]+), "
+      "\"to_index\": ([0-9]+)");
+  std::set<std::pair<std::size_t, std::size_t>> got;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), entry);
+       it != std::sregex_iterator(); ++it) {
+    const std::smatch& m = *it;
+    const std::size_t from = std::stoul(m[3]), to = std::stoul(m[4]);
+    ASSERT_LT(from, subset.size());
+    ASSERT_LT(to, subset.size());
+    EXPECT_EQ(std::stoi(m[1]), subset[from]);
+    EXPECT_EQ(std::stoi(m[2]), subset[to]);
+    got.insert({from, to});
+  }
+  EXPECT_EQ(got, expected);
+  EXPECT_FALSE(expected.empty());
+
+  options.regions = std::vector<int>{2, 1};
+  test::expectInputErrorWith([&] { writeDrake(rm, path, options); },
+                             "DrakeOptions.regions: must be ascending without repeats, got 1 "
+                             "after 2");
+  options.regions = std::vector<int>{static_cast<int>(n)};
+  test::expectInputErrorWith(
+      [&] { writeDrake(rm, path, options); },
+      "DrakeOptions.regions: region " + std::to_string(n) + " is not in the roadmap");
 }
 
 TEST(DrakeExport, UnwritablePathsThrowNamingThePath) {

@@ -1,0 +1,152 @@
+// Corridors of planned paths: exactly the regions within k hops of the path (checked against a
+// breadth-first search over the roadmap's edge list), exactly the roadmap edges among them,
+// each path segment inside its corridor region, and the start and goal regions.
+#include "voxroad/plan/region_corridor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <random>
+#include <set>
+#include <vector>
+
+#include "graph/graph_test_maps.hpp"
+#include "plan/plan_test_util.hpp"
+#include "test_util.hpp"
+#include "voxroad/roadmap/build_roadmap.hpp"
+
+namespace voxroad {
+namespace {
+
+// Graph distance of every region from the nearest of `sources` (-1: not reached), from the
+// edge list alone.
+std::vector<int> bruteHops(const Roadmap& rm, const std::set<int>& sources) {
+  std::vector<int> hop(rm.regionCount(), -1);
+  for (const int s : sources)
+    hop[static_cast<std::size_t>(s)] = 0;
+  const std::vector<RegionEdgeRecord> edges = rm.edges();
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const RegionEdgeRecord& e : edges) {
+      const int hu = hop[e.u], hv = hop[e.v];
+      if (hu >= 0 && (hv < 0 || hv > hu + 1)) {
+        hop[e.v] = hu + 1;
+        changed = true;
+      }
+      if (hv >= 0 && (hu < 0 || hu > hv + 1)) {
+        hop[e.u] = hv + 1;
+        changed = true;
+      }
+    }
+  }
+  return hop;
+}
+
+void expectCorridorOf(const Roadmap& rm, const PlanResult& r, int k) {
+  const RegionCorridor c = corridorOfPlan(rm, r, k);
+  std::set<int> path;
+  for (const int id : r.regions)
+    if (id >= 0) path.insert(id);
+  const std::vector<int> hop = bruteHops(rm, path);
+  std::vector<int> expected;
+  for (std::size_t id = 0; id < hop.size(); ++id)
+    if (hop[id] >= 0 && hop[id] <= k) expected.push_back(static_cast<int>(id));
+  ASSERT_EQ(c.regions, expected) << "k = " << k;
+  ASSERT_EQ(c.hops.size(), c.regions.size());
+  for (std::size_t i = 0; i < c.regions.size(); ++i) {
+    EXPECT_EQ(c.hops[i], hop[static_cast<std::size_t>(c.regions[i])]);
+    EXPECT_EQ(c.localIndexOf(c.regions[i]), static_cast<int>(i));
+  }
+  std::vector<std::array<int, 2>> edges;
+  for (const RegionEdgeRecord& e : rm.edges()) {
+    const int u = c.localIndexOf(static_cast<int>(e.u));
+    const int v = c.localIndexOf(static_cast<int>(e.v));
+    if (u >= 0 && v >= 0) edges.push_back({u, v});
+  }
+  EXPECT_EQ(c.edges, edges);
+  const std::vector<std::array<int, 2>> directed = c.directedEdges();
+  ASSERT_EQ(directed.size(), 2 * edges.size());
+  EXPECT_TRUE(std::is_sorted(directed.begin(), directed.end()));
+  for (const auto& e : directed) {
+    EXPECT_TRUE(std::binary_search(edges.begin(), edges.end(),
+                                   std::array<int, 2>{std::min(e[0], e[1]), std::max(e[0], e[1])}));
+  }
+  // Each path segment lies in its region, which is in the corridor.
+  for (std::size_t s = 0; s < r.regions.size(); ++s) {
+    if (r.regions[s] < 0) continue;
+    const int local = c.localIndexOf(r.regions[s]);
+    ASSERT_GE(local, 0);
+    const HPolytope& p = rm.region(r.regions[s]).polytope;
+    EXPECT_TRUE(p.contains(r.waypoints[s], 1e-7));
+    EXPECT_TRUE(p.contains(r.waypoints[s + 1], 1e-7));
+  }
+  for (const auto& [ends, point] : {std::pair{&c.start_regions, r.waypoints.front()},
+                                    std::pair{&c.goal_regions, r.waypoints.back()}}) {
+    for (const int local : *ends)
+      EXPECT_TRUE(rm.region(c.regions[static_cast<std::size_t>(local)]).polytope.contains(point));
+  }
+  if (r.regions.front() >= 0) {
+    EXPECT_NE(std::find(c.start_regions.begin(), c.start_regions.end(),
+                        c.localIndexOf(r.regions.front())),
+              c.start_regions.end());
+  }
+  if (r.regions.back() >= 0) {
+    EXPECT_NE(
+        std::find(c.goal_regions.begin(), c.goal_regions.end(), c.localIndexOf(r.regions.back())),
+        c.goal_regions.end());
+  }
+}
+
+TEST(RegionCorridor, RegionsWithinKHopsAndTheirEdges) {
+  int checked = 0;
+  for (std::uint64_t seed = 0; seed < 3; ++seed) {
+    const OccupancyGrid g = test::graphTestMap(seed, 16, 12, 8, 0.08);
+    RoadmapStats stats;
+    const Roadmap rm = buildRoadmap(g, RoadmapOptions{}, &stats);
+    ASSERT_EQ(stats.status, RoadmapStatus::kOk);
+    const RoadmapQuery query(rm);
+    std::mt19937_64 rng(seed + 5);
+    for (int i = 0; i < 12; ++i) {
+      const PlanResult r =
+          query.plan(test::randomFreeCentre(rm, rng), test::randomFreeCentre(rm, rng), {});
+      if (r.status != PlanStatus::kSolved) continue;
+      for (int k = 0; k <= 3; ++k)
+        expectCorridorOf(rm, r, k);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 20);
+}
+
+TEST(RegionCorridor, GrowsWithHopsAndSkipsJoiningSegments) {
+  const OccupancyGrid g = test::graphTestMap(7, 14, 10, 6, 0.1);
+  const Roadmap rm = buildRoadmap(g, RoadmapOptions{});
+  ASSERT_GT(rm.regionCount(), 3U);
+  const RegionCorridor none = corridorAround(rm, {-1}, 2);
+  EXPECT_TRUE(none.regions.empty());
+  EXPECT_TRUE(none.edges.empty());
+  std::vector<int> previous;
+  for (int k = 0; k <= 4; ++k) {
+    const RegionCorridor c = corridorAround(rm, {-1, 0, 0, -1}, k);
+    EXPECT_TRUE(
+        std::includes(c.regions.begin(), c.regions.end(), previous.begin(), previous.end()));
+    EXPECT_EQ(c.regions.front(), 0);
+    previous = c.regions;
+  }
+}
+
+TEST(RegionCorridor, BadArguments) {
+  const Roadmap rm = buildRoadmap(test::graphTestMap(1, 10, 8, 6, 0.05), RoadmapOptions{});
+  test::expectInputErrorWith([&] { (void)corridorAround(rm, {0}, -1); },
+                             "corridor hops: must be >= 0, got -1");
+  test::expectInputErrorWith([&] { (void)corridorAround(rm, {1 << 20}, 1); },
+                             "corridor: region 1048576 is not in the roadmap");
+  PlanResult unsolved;
+  unsolved.status = PlanStatus::kUnreachable;
+  test::expectInputErrorWith([&] { (void)corridorOfPlan(rm, unsolved, 1); },
+                             "corridor: the plan has no path (goal unreachable)");
+}
+
+}  // namespace
+}  // namespace voxroad
