@@ -3,6 +3,7 @@ project(voxroad VERSION 0.2.0 LANGUAGES CXX)
 
 option(VOXROAD_BUILD_APPS "Build the voxroad command-line tool" ON)
 option(VOXROAD_BUILD_BENCHMARKS "Build benchmark programs" ON)
+option(VOXROAD_BUILD_PYTHON "Build the Python module voxroad when pybind11 and numpy are found (docs/python.md)" ON)
 option(VOXROAD_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang; scripts/fuzz.sh)" OFF)
 include(CTest)  # provides BUILD_TESTING (ON by default)
 
@@ -129,6 +130,10 @@ include(cmake/ompl_target.cmake)
 
 if(VOXROAD_BUILD_APPS)
   add_subdirectory(apps)
+endif()
+
+if(VOXROAD_BUILD_PYTHON)
+  include(cmake/python_module.cmake)
 endif()
 
 if(BUILD_TESTING)

@@ -23,7 +23,8 @@ read -r -a TARGETS <<< "${VOXROAD_FUZZ_TARGETS:-nrrd floorplan movingai roadmap_
 FLAGS="-O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined"
 CONFIGURE=(-S "${ROOT}" -B "${BUILD}" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_COMPILER=clang++
   "-DCMAKE_CXX_FLAGS=${FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined"
-  -DVOXROAD_BUILD_FUZZERS=ON -DVOXROAD_BUILD_BENCHMARKS=OFF -DVOXROAD_BUILD_APPS=OFF)
+  -DVOXROAD_BUILD_FUZZERS=ON -DVOXROAD_BUILD_BENCHMARKS=OFF -DVOXROAD_BUILD_APPS=OFF
+  -DVOXROAD_BUILD_PYTHON=OFF)
 if command -v ccache >/dev/null 2>&1; then
   CONFIGURE+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi

@@ -118,6 +118,17 @@ add_test(NAME consumer_find_package
     -P "${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake")
 set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 600 LABELS consumer)
 
+# The Python module's tests (pytest, tests/python), against the tool's answers on the same maps.
+# No bytecode is written: the tests stay out of the source tree.
+if(TARGET voxroad_python AND TARGET voxroad)
+  add_test(NAME python_module
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES
+    LABELS python
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;VOXROAD_CLI=$<TARGET_FILE:voxroad>")
+endif()
+
 # Command-line cases: exit codes and messages of the voxroad tool. Cases run in one folder; the
 # build case is a fixture the query cases need.
 if(TARGET voxroad)

@@ -16,7 +16,6 @@
 #include "number_checks.hpp"
 #include "plan_bench.hpp"
 #include "roadmap_points.hpp"
-#include "robot_text.hpp"
 #include "tool_modules.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/io/path_csv.hpp"
@@ -39,29 +38,6 @@ struct PlanArgs {
   int alternatives = commandPlannerOptions().alternatives;
   double heuristic_weight = commandPlannerOptions().heuristic_weight;
 };
-
-/// Throws InputError for a failed end point (bad user input); other statuses return.
-void rejectBadEnds(const Roadmap& rm, const PlanResult& r, const Vec3& from, const Vec3& to) {
-  const std::string inflated = robotReachNote(rm.map());
-  switch (r.status) {
-    case PlanStatus::kStartOutside:
-      throwInputError("--from ", pointText(rm, from), " is outside the map ", mapBoxText(rm));
-    case PlanStatus::kGoalOutside:
-      throwInputError("--to ", pointText(rm, to), " is outside the map ", mapBoxText(rm));
-    case PlanStatus::kStartOccupied:
-      throwInputError("--from ", pointText(rm, from), " is in an occupied voxel", inflated);
-    case PlanStatus::kGoalOccupied:
-      throwInputError("--to ", pointText(rm, to), " is in an occupied voxel", inflated);
-    case PlanStatus::kStartNotCovered:
-      throwInputError("--from ", pointText(rm, from),
-                      " is free but in no region and cannot be joined to one");
-    case PlanStatus::kGoalNotCovered:
-      throwInputError("--to ", pointText(rm, to),
-                      " is free but in no region and cannot be joined to one");
-    default:
-      return;
-  }
-}
 
 json resultJson(const Roadmap& rm, const PlanResult& r) {
   json waypoints = json::array();
@@ -99,7 +75,8 @@ PlanResult checkedPlan(const Roadmap& rm, const Vec3& from, const Vec3& to,
                        const PlannerOptions& options) {
   const RoadmapQuery query(rm);
   PlanResult r = query.plan(from, to, options);
-  rejectBadEnds(rm, r, from, to);
+  const std::string bad_end = endFailureMessage(rm, r, from, to, "--from", "--to");
+  if (!bad_end.empty()) throw InputError(bad_end);
   return r;
 }
 

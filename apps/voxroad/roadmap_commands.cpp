@@ -20,7 +20,6 @@
 #include "number_checks.hpp"
 #include "progress.hpp"
 #include "roadmap_points.hpp"
-#include "robot_text.hpp"
 #include "stats_table.hpp"
 #include "voxroad/cover/cover_bound.hpp"
 #include "voxroad/error.hpp"

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "robot_text.hpp"
+#include "roadmap/roadmap_text.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/roadmap/roadmap.hpp"
 #include "voxroad/roadmap/roadmap_file.hpp"
@@ -33,16 +33,6 @@ inline Vec3 pointOf(const Roadmap& rm, const std::vector<double>& v, const std::
   return pointOf(rm.map(), v, what);
 }
 
-/// "(x, y, z)", or "(x, y)" for a point at the height of a 2D roadmap's layer.
-inline std::string pointText(const MapInfo& map, const Vec3& p) {
-  char buf[96];
-  if (map.frame.isPlanar() && p.z() == map.frame.planeZM()) {
-    std::snprintf(buf, sizeof buf, "(%g, %g)", p.x(), p.y());
-  } else {
-    std::snprintf(buf, sizeof buf, "(%g, %g, %g)", p.x(), p.y(), p.z());
-  }
-  return buf;
-}
 inline std::string pointText(const Roadmap& rm, const Vec3& p) {
   return pointText(rm.map(), p);
 }
@@ -58,19 +48,6 @@ inline std::string coordinatesText(const Roadmap& rm, const Vec3& p) {
   return buf;
 }
 
-/// The map's box for messages: "(x0, y0, z0) - (x1, y1, z1)", in 2D "(x0, y0) - (x1, y1)".
-inline std::string mapBoxText(const MapInfo& map) {
-  const Vec3 lo = map.frame.cornerM(), hi = map.frame.maxCornerM();
-  char buf[192];
-  if (map.frame.isPlanar()) {
-    std::snprintf(buf, sizeof buf, "(%g, %g) - (%g, %g), layer z %g - %g", lo.x(), lo.y(), hi.x(),
-                  hi.y(), lo.z(), hi.z());
-  } else {
-    std::snprintf(buf, sizeof buf, "(%g, %g, %g) - (%g, %g, %g)", lo.x(), lo.y(), lo.z(), hi.x(),
-                  hi.y(), hi.z());
-  }
-  return buf;
-}
 inline std::string mapBoxText(const Roadmap& rm) {
   return mapBoxText(rm.map());
 }

@@ -1,5 +1,7 @@
 #include "voxroad/plan/roadmap_query.hpp"
 
+#include "roadmap/roadmap_text.hpp"
+
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -129,6 +131,30 @@ PlanResult planPath(const Roadmap& roadmap, const Vec3& start, const Vec3& goal,
                     const PlannerOptions& options) {
   options.validate();
   return RoadmapQuery(roadmap).plan(start, goal, options);
+}
+
+std::string endFailureMessage(const Roadmap& roadmap, const PlanResult& result, const Vec3& start,
+                              const Vec3& goal, const std::string& start_name,
+                              const std::string& goal_name) {
+  const MapInfo& map = roadmap.map();
+  const std::string from = start_name + " " + pointText(map, start);
+  const std::string to = goal_name + " " + pointText(map, goal);
+  switch (result.status) {
+    case PlanStatus::kStartOutside:
+      return from + " is outside the map " + mapBoxText(map);
+    case PlanStatus::kGoalOutside:
+      return to + " is outside the map " + mapBoxText(map);
+    case PlanStatus::kStartOccupied:
+      return from + " is in an occupied voxel" + robotReachNote(map);
+    case PlanStatus::kGoalOccupied:
+      return to + " is in an occupied voxel" + robotReachNote(map);
+    case PlanStatus::kStartNotCovered:
+      return from + " is free but in no region and cannot be joined to one";
+    case PlanStatus::kGoalNotCovered:
+      return to + " is free but in no region and cannot be joined to one";
+    default:
+      return "";
+  }
 }
 
 }  // namespace voxroad

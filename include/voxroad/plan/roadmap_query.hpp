@@ -142,6 +142,13 @@ class RoadmapQuery {
   std::unique_ptr<Impl> impl_;
 };
 
+/// What is wrong with the start or the goal of a query that failed for it (kStartOutside to
+/// kGoalNotCovered), naming the end `start_name` or `goal_name` and its point: "start (3, 6, 66)
+/// is outside the map (0, 0, 0) - (50, 12, 12)". Empty for every other status.
+std::string endFailureMessage(const Roadmap& roadmap, const PlanResult& result, const Vec3& start,
+                              const Vec3& goal, const std::string& start_name = "start",
+                              const std::string& goal_name = "goal");
+
 /// One query without reuse (builds a RoadmapQuery).
 /// @throws InputError if the options are invalid or the roadmap was loaded without its grids.
 [[nodiscard]] PlanResult planPath(const Roadmap& roadmap, const Vec3& start, const Vec3& goal,

@@ -1,0 +1,83 @@
+// Shared parts of the Python module's sources: the Python-side objects and the translation of
+// voxroad's errors into Python exceptions.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "voxroad/error.hpp"
+#include "voxroad/grid/occupancy_grid.hpp"
+#include "voxroad/grid/unknown_policy.hpp"
+#include "voxroad/plan/roadmap_query.hpp"
+#include "voxroad/roadmap/roadmap.hpp"
+
+namespace voxroad::python {
+
+namespace py = pybind11;
+
+/// voxroad.OccupancyGrid: a map with what a build records of where it came from.
+struct PyGrid {
+  OccupancyGrid grid;
+  std::string source;  ///< file name, or what made the map
+  UnknownPolicy unknown = UnknownPolicy::kOccupied;
+};
+
+/// voxroad.Roadmap: a roadmap (shared with the results that refer to it), the build's figures
+/// when it was built here, and the query engine, made on the first plan.
+class PyRoadmap {
+ public:
+  PyRoadmap(Roadmap roadmap, py::object build_stats);
+  const Roadmap& roadmap() const { return *roadmap_; }
+  const py::object& buildStats() const { return build_stats_; }
+  /// The query engine (made on first use; call with the GIL held).
+  const RoadmapQuery& query() const;
+
+ private:
+  std::shared_ptr<const Roadmap> roadmap_;
+  py::object build_stats_;
+  mutable std::unique_ptr<RoadmapQuery> query_;
+};
+
+/// Runs `call`; an InputError becomes ValueError with its message, or OSError(errno, message,
+/// path) when `path` names a file that cannot be opened for reading (`reading`) or the call
+/// was writing it.
+template <class Call>
+auto fileCall(const std::string& path, bool reading, Call&& call) -> decltype(call());
+
+/// OSError(errno, message, path) if `path` cannot be opened for reading, else nothing.
+[[noreturn]] void throwFileOrValueError(const std::string& path, bool reading,
+                                        const std::string& message);
+
+template <class Call>
+auto fileCall(const std::string& path, bool reading, Call&& call) -> decltype(call()) {
+  try {
+    return call();
+  } catch (const InputError& e) {
+    throwFileOrValueError(path, reading, e.what());
+  }
+}
+
+/// A float64 (n, dims) array of points from any array-like of shape (n, dims) or (dims,);
+/// `what` names the argument in errors. dims is 3, or 2 or 3 on a 2D roadmap (`planar`).
+py::array_t<double, py::array::c_style | py::array::forcecast> pointsArray(const py::handle& points,
+                                                                           bool planar,
+                                                                           const char* what);
+
+/// Point k of pointsArray's result in world metres: X Y on a 2D map lies at its layer's height.
+Vec3 pointAt(const py::array_t<double, py::array::c_style | py::array::forcecast>& points,
+             py::ssize_t k, const VoxelFrame& frame);
+
+/// (A, b) numpy arrays of a polytope: A (rows, 3), b (rows,).
+py::tuple polytopeArrays(const HPolytope& p);
+
+using RoadmapClass = py::class_<PyRoadmap, std::shared_ptr<PyRoadmap>>;
+
+void bindGrid(py::module_& m);
+RoadmapClass bindRoadmap(py::module_& m);
+void bindPlan(py::module_& m, RoadmapClass& roadmap);
+
+}  // namespace voxroad::python
