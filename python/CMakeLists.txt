@@ -20,13 +20,18 @@ foreach(file ${package_files})
 endforeach()
 
 # Installed into the interpreter's site-packages under the install prefix (site_dir.py), or
-# VOXROAD_PYTHON_INSTALL_DIR.
+# VOXROAD_PYTHON_INSTALL_DIR; a folder under the prefix is kept relative to it, so that
+# `cmake --install --prefix P` moves it along.
 if(NOT VOXROAD_PYTHON_INSTALL_DIR)
   execute_process(
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/site_dir.py ${CMAKE_INSTALL_PREFIX}
     OUTPUT_VARIABLE site_dir OUTPUT_STRIP_TRAILING_WHITESPACE)
+  file(RELATIVE_PATH relative_site_dir ${CMAKE_INSTALL_PREFIX} ${site_dir})
+  if(NOT relative_site_dir MATCHES "^\\.\\.")
+    set(site_dir ${relative_site_dir})
+  endif()
   set(VOXROAD_PYTHON_INSTALL_DIR ${site_dir} CACHE PATH
-      "Folder the Python package voxroad is installed into (default: the interpreter's site-packages under CMAKE_INSTALL_PREFIX)")
+      "Folder the Python package voxroad is installed into, absolute or relative to the install prefix (default: the interpreter's site-packages under CMAKE_INSTALL_PREFIX)")
 endif()
 install(TARGETS voxroad_python LIBRARY DESTINATION ${VOXROAD_PYTHON_INSTALL_DIR}/voxroad)
 list(TRANSFORM package_files PREPEND voxroad/)

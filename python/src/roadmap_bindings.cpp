@@ -332,6 +332,14 @@ RoadmapClass bindRoadmap(py::module_& m) {
       .def_property_readonly(
           "robot", [](const PyRoadmap& s) { return robotDict(s.roadmap().map().robot); },
           "the body the map was inflated for")
+      .def(
+          "occupancy",
+          [](const PyRoadmap& s) {
+            return PyGrid{s.roadmap().occupancyGrid(), s.roadmap().map().source,
+                          s.roadmap().map().unknown_policy};
+          },
+          "The occupancy the regions were grown on (inflated for the robot body, small free "
+          "components dropped) as an OccupancyGrid (a copy)")
       .def_property_readonly("has_grids", [](const PyRoadmap& s) { return s.roadmap().hasGrids(); })
       .def_property_readonly("build_stats", &PyRoadmap::buildStats,
                              "the figures of build_roadmap (those of `voxroad build --json`), "

@@ -60,6 +60,13 @@ def test_chebyshev_balls_lie_in_their_regions(forest):
         assert radii[i] > 0
 
 
+def test_occupancy_is_the_inflated_map(forest):
+    grid = voxroad.forest_map()
+    np.testing.assert_array_equal(forest.occupancy().to_numpy(), grid.to_numpy())
+    inflated = voxroad.build_roadmap(grid, robot_radius_m=0.3).occupancy().to_numpy()
+    assert (inflated >= grid.to_numpy()).all() and inflated.sum() > grid.to_numpy().sum()
+
+
 def test_components_and_reachable(forest, forest_vrm):
     components = forest.components()
     assert components.shape == (len(forest),)
