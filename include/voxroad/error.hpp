@@ -13,6 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace voxroad {
 
@@ -20,6 +21,22 @@ namespace voxroad {
 class InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
+};
+
+/// An InputError about a file itself rather than its content: it cannot be opened, read or
+/// written (missing, a folder, no permission, a full disk). Front ends that tell the two apart
+/// (the Python module: OSError against ValueError) catch this one first.
+class FileError : public InputError {
+ public:
+  /// `error_number`: the errno of the failure, 0 when the system gave none.
+  FileError(const std::string& message, std::string path, int error_number)
+      : InputError(message), path_(std::move(path)), error_number_(error_number) {}
+  const std::string& path() const { return path_; }
+  int errorNumber() const { return error_number_; }
+
+ private:
+  std::string path_;
+  int error_number_ = 0;
 };
 
 namespace detail {
@@ -38,6 +55,13 @@ std::string concat(const Args&... args) {
   return out.str();
 }
 }  // namespace detail
+
+/// Throws FileError about `path` (errno `error_number`, 0: none) with the concatenation of the
+/// arguments as message.
+template <typename... Args>
+[[noreturn]] void throwFileError(const std::string& path, int error_number, const Args&... args) {
+  throw FileError(detail::concat(args...), path, error_number);
+}
 
 /// Throws InputError with the concatenation of the arguments as message.
 template <typename... Args>

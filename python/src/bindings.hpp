@@ -33,31 +33,40 @@ class PyRoadmap {
   PyRoadmap(Roadmap roadmap, py::object build_stats);
   const Roadmap& roadmap() const { return *roadmap_; }
   const py::object& buildStats() const { return build_stats_; }
-  /// The query engine (made on first use; call with the GIL held).
+  /// The query engine, made on first use with the GIL released (on a roadmap with grids it
+  /// builds the voxel index: seconds on a large map); threads asking meanwhile wait for it.
+  /// Call with the GIL held.
   const RoadmapQuery& query() const;
 
  private:
   std::shared_ptr<const Roadmap> roadmap_;
   py::object build_stats_;
+  std::unique_ptr<std::once_flag> query_once_ = std::make_unique<std::once_flag>();
   mutable std::unique_ptr<RoadmapQuery> query_;
 };
 
-/// Runs `call`; an InputError becomes ValueError with its message, or OSError(errno, message,
-/// path) when `path` names a file that cannot be opened for reading (`reading`) or the call
-/// was writing it.
-template <class Call>
-auto fileCall(const std::string& path, bool reading, Call&& call) -> decltype(call());
+/// Raises OSError(error_number, message, path): the subclass of the errno (FileNotFoundError,
+/// PermissionError, ...), with `filename`.
+[[noreturn]] void throwOSError(int error_number, const std::string& message,
+                               const std::string& path);
 
-/// OSError(errno, message, path) if `path` cannot be opened for reading, else nothing.
-[[noreturn]] void throwFileOrValueError(const std::string& path, bool reading,
-                                        const std::string& message);
+/// Runs `call`, which reads the file `path`. A FileError becomes OSError (as everywhere, by the
+/// module's translator); another InputError too when `path` cannot be opened for reading (a
+/// reader that found it missing in its own words), else ValueError.
+template <class Call>
+auto readingCall(const std::string& path, Call&& call) -> decltype(call());
+
+/// OSError for `path` if it cannot be opened for reading, else ValueError, with `message`.
+[[noreturn]] void throwReadError(const std::string& path, const std::string& message);
 
 template <class Call>
-auto fileCall(const std::string& path, bool reading, Call&& call) -> decltype(call()) {
+auto readingCall(const std::string& path, Call&& call) -> decltype(call()) {
   try {
     return call();
+  } catch (const FileError&) {
+    throw;
   } catch (const InputError& e) {
-    throwFileOrValueError(path, reading, e.what());
+    throwReadError(path, e.what());
   }
 }
 

@@ -40,21 +40,19 @@ void copyCells(const py::array& array, OccupancyGrid& grid) {
         "dtype ",
         std::string(py::str(static_cast<const py::handle&>(dt))));
   }
-  if (dt.kind() != 'b') {
+  if (dt.kind() != 'b' && (array.attr("min")().cast<long long>() < 0 ||
+                           array.attr("max")().cast<unsigned long long>() > 1)) {
     // Values other than 0 and 1 (a probability map, 255 for occupied) are refused, not
-    // guessed: the message says where.
+    // guessed: the message says where (this search makes temporaries; the check above none).
     const py::object np = py::module_::import("numpy");
+    const py::object flat = array.attr("ravel")("F");
     const py::object bad = np.attr("flatnonzero")(
-        np.attr("logical_and")(np.attr("not_equal")(array, 0), np.attr("not_equal")(array, 1))
-            .attr("ravel")("F"));
-    if (py::len(bad) > 0) {
-      const auto first = bad.attr("__getitem__")(0).cast<std::size_t>();
-      const Voxel v = grid.voxelOfIndex(first);
-      const py::object value =
-          array.attr("ravel")("F").attr("__getitem__")(static_cast<py::ssize_t>(first));
-      throwInputError("from_numpy: cells must be 0 (free) or 1 (occupied), got ",
-                      std::string(py::str(value)), " at (", v.x, ", ", v.y, ", ", v.z, ")");
-    }
+        np.attr("logical_or")(np.attr("less")(flat, 0), np.attr("greater")(flat, 1)));
+    const auto first = bad.attr("__getitem__")(0).cast<std::size_t>();
+    const Voxel v = grid.voxelOfIndex(first);
+    const py::object value = flat.attr("__getitem__")(static_cast<py::ssize_t>(first));
+    throwInputError("from_numpy: cells must be 0 (free) or 1 (occupied), got ",
+                    std::string(py::str(value)), " at (", v.x, ", ", v.y, ", ", v.z, ")");
   }
   const auto cells = py::array_t<std::uint8_t, py::array::f_style | py::array::forcecast>::ensure(
       array.attr("astype")("uint8", py::arg("order") = "F", py::arg("copy") = false));
@@ -125,7 +123,7 @@ PyGrid readMapFile(const std::string& path, const std::optional<std::string>& fo
   std::vector<std::string> warnings;
   o.on_warning = [&warnings](const std::string& w) { warnings.push_back(w); };
   std::optional<OccupancyGrid> grid;
-  fileCall(path, true, [&] {
+  readingCall(path, [&] {
     py::gil_scoped_release release;
     grid.emplace(readMap(path, o));
   });

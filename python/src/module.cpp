@@ -1,10 +1,8 @@
 // The module `voxroad._voxroad`, re-exported by the package `voxroad` (python/voxroad).
 #include <pybind11/pybind11.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 
 #include "bindings.hpp"
@@ -12,24 +10,25 @@
 
 namespace voxroad::python {
 
-void throwFileOrValueError(const std::string& path, bool reading, const std::string& message) {
-  int error = 0;
-  if (reading) {
-    errno = 0;
-    std::ifstream in(path, std::ios::binary);
-    if (!in) error = errno != 0 ? errno : ENOENT;
-  } else {
-    // A write fails for the file's sake only (the caller checked the content): the folder's
-    // errno when it is not writable, else EIO.
-    const std::filesystem::path parent = std::filesystem::absolute(path).parent_path();
-    error = ::access(parent.c_str(), W_OK) != 0 ? errno : EIO;
-  }
-  if (error == 0) throw py::value_error(message);
-  // OSError(errno, message, filename) picks the subclass of the errno (FileNotFoundError, ...).
-  PyObject* args = Py_BuildValue("(iss)", error, message.c_str(), path.c_str());
-  PyErr_SetObject(PyExc_OSError, args);
-  Py_XDECREF(args);
+void throwOSError(int error_number, const std::string& message, const std::string& path) {
+  // OSError(errno, message, filename) picks the subclass of the errno. Texts that are not
+  // UTF-8 (a file name) are decoded as the file system does.
+  py::object os_error = py::reinterpret_borrow<py::object>(PyExc_OSError);
+  py::object text = py::reinterpret_steal<py::object>(
+      PyUnicode_DecodeUTF8(message.data(), static_cast<py::ssize_t>(message.size()), "replace"));
+  py::object name = py::reinterpret_steal<py::object>(
+      PyUnicode_DecodeFSDefaultAndSize(path.data(), static_cast<py::ssize_t>(path.size())));
+  if (!text || !name) throw py::error_already_set();
+  const py::object error = os_error(error_number, text, name);
+  PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(error.ptr())), error.ptr());
   throw py::error_already_set();
+}
+
+void throwReadError(const std::string& path, const std::string& message) {
+  errno = 0;
+  std::ifstream in(path, std::ios::binary);
+  if (in) throw py::value_error(message);
+  throwOSError(errno != 0 ? errno : ENOENT, message, path);
 }
 
 }  // namespace voxroad::python
@@ -40,11 +39,17 @@ PYBIND11_MODULE(_voxroad, m) {
       "voxroad: roadmaps of convex free-space regions of 3D occupancy maps, and planning through "
       "them (docs/python.md).";
   m.attr("__version__") = VOXROAD_PYTHON_VERSION;
-  // Bad input anywhere (an option value, a point outside the map) is a ValueError with the
-  // library's message; the file functions turn unreadable files into OSError first.
+  // A file that cannot be opened, read or written is an OSError; other bad input (an option
+  // value, a point outside the map, a corrupt file) a ValueError, with the library's message.
   pybind11::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
+    } catch (const voxroad::FileError& e) {
+      try {
+        vp::throwOSError(e.errorNumber() != 0 ? e.errorNumber() : EIO, e.what(), e.path());
+      } catch (pybind11::error_already_set& set) {
+        set.restore();
+      }
     } catch (const voxroad::InputError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
     }

@@ -3,6 +3,7 @@
 #include <pybind11/stl.h>
 
 #include <chrono>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -61,8 +62,15 @@ struct PyPlanResult {
 /// voxroad.Corridor.
 struct PyCorridor {
   RegionCorridor corridor;
-  py::list regions;  ///< [(A, b)] in local order
+  py::list regions;   ///< [(A, b)] in local order
+  int dimension = 3;  ///< 2 on a 2D roadmap: its points are X Y
 };
+
+py::array_t<double> endArray(const Vec3& p, int dimension) {
+  py::array_t<double> a(dimension);
+  std::copy(p.data(), p.data() + dimension, a.mutable_data());
+  return a;
+}
 
 PlannerOptions plannerOptions(double time_limit_s, int alternatives, double heuristic_weight) {
   PlannerOptions o;
@@ -116,7 +124,11 @@ PyCorridor corridor(const PyRoadmap& self, const PyPlanResult& r, int hops) {
   if (r.roadmap.get() != &self) {
     throwInputError("corridor: the plan result is of another roadmap");
   }
-  PyCorridor c{corridorOfPlan(self.roadmap(), r.result, hops), py::list()};
+  PyCorridor c{RegionCorridor{}, py::list(), self.roadmap().isPlanar() ? 2 : 3};
+  {
+    py::gil_scoped_release release;
+    c.corridor = corridorOfPlan(self.roadmap(), r.result, hops);
+  }
   for (const int id : c.corridor.regions)
     c.regions.append(polytopeArrays(self.roadmap().region(id).polytope));
   return c;
@@ -151,7 +163,8 @@ double planLoopSeconds(const std::shared_ptr<PyRoadmap>& self, const py::handle&
   const auto t0 = std::chrono::steady_clock::now();
   for (py::ssize_t k = 0; k < s.shape(0); ++k) {
     const PlanResult r = query.plan(pointAt(s, k, rm.frame()), pointAt(g, k, rm.frame()), options);
-    VOXROAD_ASSERT(r.status != PlanStatus::kValidationFailed, "a query failed its check");
+    if (r.status == PlanStatus::kValidationFailed)
+      throw std::runtime_error("a query failed its check");
   }
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -219,10 +232,17 @@ void bindPlan(py::module_& m, RoadmapClass& cls) {
           "(m, 2) each edge once, u < v, sorted")
       .def_property_readonly(
           "start_regions", [](const PyCorridor& c) { return c.corridor.start_regions; },
-          "local indices of the regions holding the path's start (where a GCS source connects)")
+          "local indices of the regions holding start_m (where a GCS source connects)")
       .def_property_readonly(
           "goal_regions", [](const PyCorridor& c) { return c.corridor.goal_regions; },
-          "local indices of the regions holding the path's goal")
+          "local indices of the regions holding goal_m")
+      .def_property_readonly(
+          "start_m", [](const PyCorridor& c) { return endArray(c.corridor.start_m, c.dimension); },
+          "the point start_regions hold: the path's start, or when the start lies in no region, "
+          "the end of the path's first segment (which joins it to a region)")
+      .def_property_readonly(
+          "goal_m", [](const PyCorridor& c) { return endArray(c.corridor.goal_m, c.dimension); },
+          "the point goal_regions hold: the path's goal, or the start of its last segment")
       .def("__len__", [](const PyCorridor& c) { return c.corridor.regions.size(); })
       .def("__repr__", [](const PyCorridor& c) {
         return "<voxroad.Corridor " + std::to_string(c.corridor.regions.size()) + " regions, " +

@@ -7,10 +7,11 @@
 #include <exception>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bindings.hpp"
-#include "internal/run_on_threads.hpp"
+#include "roadmap/roadmap_text.hpp"
 #include "voxroad/export/drake.hpp"
 #include "voxroad/grid/free_components.hpp"
 #include "voxroad/roadmap/build_roadmap.hpp"
@@ -92,7 +93,8 @@ PyRoadmap build(const PyGrid& grid, double robot_radius_m, const Doubles& robot_
   o.cover.centre_coverage_goal = centre_goal;
   o.cover.tile_voxels = tile_voxels;
   if (threads < 0) throwInputError("threads: must be >= 0 (0: all cores), got ", threads);
-  o.cover.threads = resolveThreads(threads);
+  o.cover.threads =
+      threads > 0 ? threads : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   o.graph.threads = o.cover.threads;
   o.source = grid.source;
   o.unknown_policy = grid.unknown;
@@ -133,7 +135,7 @@ PyRoadmap build(const PyGrid& grid, double robot_radius_m, const Doubles& robot_
 }
 
 PyRoadmap load(const std::string& path, bool grids) {
-  return fileCall(path, true, [&] {
+  return readingCall(path, [&] {
     py::gil_scoped_release release;
     RoadmapLoadOptions options;
     // Without the grids, a query decodes one from the file's grid blocks when it needs it;
@@ -202,33 +204,50 @@ py::array_t<std::int64_t> locateAll(const PyRoadmap& self, const py::handle& poi
   return out;
 }
 
+// `voxroad reachable --from` for one point: its component (None if no region holds it), the
+// component's regions and the free volume (area on a 2D map) connected to the point.
 py::dict reachable(const PyRoadmap& self, const py::handle& point) {
   const Roadmap& rm = self.roadmap();
   const auto p = pointsArray(point, rm.isPlanar(), "point");
   if (p.shape(0) != 1) throwInputError("reachable: expected one point, got ", p.shape(0));
   const Vec3 q = pointAt(p, 0, rm.frame());
   const std::optional<std::size_t> voxel = rm.frame().linearAt(q);
-  if (!voxel) throwInputError("reachable: the point is outside the map");
-  if (rm.isOccupied(*voxel)) throwInputError("reachable: the point is in an occupied voxel");
-  std::vector<int> holders = rm.locate(q);
-  if (holders.empty() && rm.canFindGrids()) holders = rm.regionsHolding(*voxel);
+  if (!voxel) {
+    throwInputError("point ", pointText(rm.map(), q), " is outside the map ", mapBoxText(rm.map()));
+  }
+  if (rm.isOccupied(*voxel)) {
+    throwInputError("point ", pointText(rm.map(), q), " is in an occupied voxel",
+                    robotReachNote(rm.map()));
+  }
+  std::vector<int> holders;
+  double cells = 0.0;
+  {
+    py::gil_scoped_release release;
+    holders = rm.locate(q);
+    if (holders.empty() && rm.canFindGrids()) holders = rm.regionsHolding(*voxel);
+    cells = static_cast<double>(connectedFreeVoxels(rm.frame().dims(), rm.occupancyBits(), *voxel));
+  }
   py::dict d;
   const double res = rm.frame().resolutionM();
-  const double cells =
-      static_cast<double>(connectedFreeVoxels(rm.frame().dims(), rm.occupancyBits(), *voxel));
   d["free_voxels"] = static_cast<std::int64_t>(cells);
-  d["free_volume_m3"] = cells * res * res * res;
+  if (rm.isPlanar()) {
+    d["free_area_m2"] = cells * res * res;
+  } else {
+    d["free_volume_m3"] = cells * res * res * res;
+  }
   if (holders.empty()) {
     d["component"] = py::none();
-    d["regions"] = py::list();
+    d["regions"] = py::array_t<std::int64_t>(0);
     return d;
   }
   const int component = rm.componentOf(holders.front());
-  py::list regions;
+  std::vector<std::int64_t> regions;
   for (std::size_t r = 0; r < rm.regionCount(); ++r)
-    if (rm.componentOf(static_cast<int>(r)) == component) regions.append(r);
+    if (rm.componentOf(static_cast<int>(r)) == component)
+      regions.push_back(static_cast<std::int64_t>(r));
   d["component"] = component;
-  d["regions"] = regions;
+  d["regions"] =
+      py::array_t<std::int64_t>(static_cast<py::ssize_t>(regions.size()), regions.data());
   return d;
 }
 
@@ -238,10 +257,8 @@ void save(const PyRoadmap& self, const std::string& path) {
         "save: the roadmap was loaded without its grids (load_roadmap(path, "
         "grids=True) keeps them)");
   }
-  fileCall(path, false, [&] {
-    py::gil_scoped_release release;
-    saveRoadmap(self.roadmap(), path);
-  });
+  py::gil_scoped_release release;
+  saveRoadmap(self.roadmap(), path);
 }
 
 void exportDrake(const PyRoadmap& self, const std::string& path,
@@ -250,7 +267,7 @@ void exportDrake(const PyRoadmap& self, const std::string& path,
   DrakeOptions options;
   if (edges_path) options.edges_path = *edges_path;
   options.regions = regions;
-  fileCall(path, false, [&] { writeDrake(self.roadmap(), path, options); });
+  writeDrake(self.roadmap(), path, options);
 }
 
 }  // namespace
@@ -269,7 +286,8 @@ PyRoadmap::PyRoadmap(Roadmap roadmap, py::object build_stats)
       build_stats_(std::move(build_stats)) {}
 
 const RoadmapQuery& PyRoadmap::query() const {
-  if (!query_) query_ = std::make_unique<RoadmapQuery>(*roadmap_);
+  py::gil_scoped_release release;
+  std::call_once(*query_once_, [this] { query_ = std::make_unique<RoadmapQuery>(*roadmap_); });
   return *query_;
 }
 
@@ -415,10 +433,11 @@ RoadmapClass bindRoadmap(py::module_& m) {
           py::arg("point"), py::arg("tol_m") = kGeometryTolerance,
           "Ids (ascending) of every region whose polytope contains the point within tol_m")
       .def("reachable", &reachable, py::arg("point"),
-           "What the robot reaches from a free point, as `voxroad reachable`: its graph "
-           "component (None if no region holds the point), the regions of that component and "
-           "the free volume connected to the point. ValueError for a point outside the map or "
-           "in an occupied voxel.")
+           "What the robot reaches from a free point, as `voxroad reachable`: a dict of its "
+           "graph component (None if no region holds the point), the regions of that component "
+           "(array of ids), and the free voxels connected to the point with their volume "
+           "(free_volume_m3; free_area_m2 on a 2D map). ValueError for a point outside the map "
+           "or in an occupied voxel.")
       .def("save", &save, py::arg("path"),
            "Writes the roadmap file (.vrm) atomically. Raises OSError if it cannot be written.")
       .def("export_drake", &exportDrake, py::arg("path"), py::kw_only(),

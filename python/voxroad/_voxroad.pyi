@@ -114,7 +114,8 @@ class Roadmap:
     def locate(self, points: npt.ArrayLike, tol_m: float = 1e-09) -> npt.NDArray[np.int64]:
         """For each point of (N, 3) (or (N, 2) in 2D) the lowest region id holding it, or -1."""
     def locate_all(self, point: npt.ArrayLike, tol_m: float = 1e-09) -> list[int]: ...
-    def reachable(self, point: npt.ArrayLike) -> dict[str, object]: ...
+    def reachable(self, point: npt.ArrayLike) -> dict[str, object]:
+        """component, regions, free_voxels, free_volume_m3 (free_area_m2 on a 2D map)."""
     def save(self, path: str) -> None: ...
     def export_drake(
         self, path: str, *, edges_path: Optional[str] = None, regions: Optional[Sequence[int]] = None
@@ -168,4 +169,10 @@ class Corridor:
     def start_regions(self) -> list[int]: ...
     @property
     def goal_regions(self) -> list[int]: ...
+    @property
+    def start_m(self) -> npt.NDArray[np.float64]:
+        """The point start_regions hold: the path's start, or its first segment's end."""
+    @property
+    def goal_m(self) -> npt.NDArray[np.float64]:
+        """The point goal_regions hold: the path's goal, or its last segment's start."""
     def __len__(self) -> int: ...

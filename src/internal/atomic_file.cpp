@@ -61,7 +61,7 @@ AtomicFile::AtomicFile(const std::string& path, const std::string& what, bool bi
   struct stat st {};
   const bool exists = ::stat(path.c_str(), &st) == 0;
   if (exists && S_ISDIR(st.st_mode)) {
-    throwInputError(what, " '", path, "': is a folder, not a file");
+    throwFileError(path, EISDIR, what, " '", path, "': is a folder, not a file");
   }
   struct stat link {};
   const bool is_link = ::lstat(path.c_str(), &link) == 0 && S_ISLNK(link.st_mode);
@@ -71,7 +71,9 @@ AtomicFile::AtomicFile(const std::string& path, const std::string& what, bool bi
     temp_ = createTemp(path);
     // A folder where no file can be created (read-only): the file is written in place.
     if (temp_.empty() && errno != EACCES && errno != EROFS) {
-      throwInputError(what, " '", path, "': cannot open for writing: ", std::strerror(errno));
+      const int error = errno;
+      throwFileError(path, error, what, " '", path,
+                     "': cannot open for writing: ", std::strerror(error));
     }
     if (!temp_.empty() && exists) ::chmod(temp_.c_str(), st.st_mode & 07777);
   }
@@ -81,7 +83,8 @@ AtomicFile::AtomicFile(const std::string& path, const std::string& what, bool bi
   if (!out_) {
     const int error = errno;
     if (!temp_.empty()) std::remove(temp_.c_str());
-    throwInputError(what, " '", path, "': cannot open for writing: ", std::strerror(error));
+    throwFileError(path, error, what, " '", path,
+                   "': cannot open for writing: ", std::strerror(error));
   }
 }
 
@@ -97,17 +100,21 @@ void AtomicFile::commit() {
   const bool written = static_cast<bool>(out_);
   out_.close();
   if (!written || !out_) {
-    throwInputError(what_, " '", path_, "': write failed (disk full?)");
+    throwFileError(path_, ENOSPC, what_, " '", path_, "': write failed (disk full?)");
   }
   if (temp_.empty()) {
     committed_ = true;
     return;
   }
   if (!syncPath(temp_, O_WRONLY)) {
-    throwInputError(what_, " '", path_, "': cannot sync to disk: ", std::strerror(errno));
+    const int error = errno;
+    throwFileError(path_, error, what_, " '", path_,
+                   "': cannot sync to disk: ", std::strerror(error));
   }
   if (std::rename(temp_.c_str(), path_.c_str()) != 0) {
-    throwInputError(what_, " '", path_, "': cannot replace the file: ", std::strerror(errno));
+    const int error = errno;
+    throwFileError(path_, error, what_, " '", path_,
+                   "': cannot replace the file: ", std::strerror(error));
   }
   committed_ = true;
   // The rename is durable once the folder is synced; a failure here leaves a complete file.

@@ -1,6 +1,7 @@
 #include "voxroad/io/nrrd.hpp"
 
 #include <zlib.h>
+#include <cerrno>
 
 #include <algorithm>
 #include <array>
@@ -389,7 +390,10 @@ std::string formatVector(const Vec3& v) {
 
 OccupancyGrid readNrrd(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throwInputError("NRRD '", path, "': cannot open the file for reading");
+  if (!in) {
+    throwFileError(path, errno != 0 ? errno : ENOENT, "NRRD '", path,
+                   "': cannot open the file for reading");
+  }
   const Header h = readHeader(in, path);
   if (!h.dimension) fail(path, "dimension", "missing required field");
   if (!h.type_seen) fail(path, "type", "missing required field");

@@ -1,5 +1,6 @@
 #include "voxroad/io/path_csv.hpp"
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -26,7 +27,10 @@ bool parseFinite(std::string_view s, double& value) {
 
 std::vector<Vec3> readPathCsv(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throwInputError("path CSV '", path, "': cannot open the file for reading");
+  if (!in) {
+    throwFileError(path, errno != 0 ? errno : ENOENT, "path CSV '", path,
+                   "': cannot open the file for reading");
+  }
   std::string line;
   std::size_t line_no = 0;
   // The header is the first non-blank line; a UTF-8 byte order mark is tolerated.

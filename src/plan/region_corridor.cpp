@@ -85,8 +85,14 @@ RegionCorridor corridorAround(const Roadmap& roadmap, const std::vector<int>& pa
     }
   }
   std::sort(corridor.edges.begin(), corridor.edges.end());
-  if (start_m) corridor.start_regions = regionsContaining(roadmap, corridor, *start_m, tol_m);
-  if (goal_m) corridor.goal_regions = regionsContaining(roadmap, corridor, *goal_m, tol_m);
+  if (start_m) {
+    corridor.start_m = *start_m;
+    corridor.start_regions = regionsContaining(roadmap, corridor, *start_m, tol_m);
+  }
+  if (goal_m) {
+    corridor.goal_m = *goal_m;
+    corridor.goal_regions = regionsContaining(roadmap, corridor, *goal_m, tol_m);
+  }
   return corridor;
 }
 
@@ -94,9 +100,15 @@ RegionCorridor corridorOfPlan(const Roadmap& roadmap, const PlanResult& result, 
   if (result.status != PlanStatus::kSolved) {
     throwInputError("corridor: the plan has no path (", toString(result.status), ")");
   }
-  VOXROAD_ASSERT(!result.waypoints.empty(), "a solved plan has waypoints");
-  return corridorAround(roadmap, result.regions, hops, &result.waypoints.front(),
-                        &result.waypoints.back());
+  const std::vector<Vec3>& w = result.waypoints;
+  const std::vector<int>& r = result.regions;
+  VOXROAD_ASSERT(w.size() >= 2 && r.size() + 1 == w.size(), "a solved plan's segments");
+  // An end joined by a segment outside every region: the segment's other end is in a region.
+  const Vec3& start = r.front() >= 0 || w.size() == 2 ? w.front() : w[1];
+  const Vec3& goal = r.back() >= 0 || w.size() == 2 ? w.back() : w[w.size() - 2];
+  // The path's own points lie in its regions to within the refinement's rounding.
+  constexpr double kPathTolM = 1e-7;
+  return corridorAround(roadmap, r, hops, &start, &goal, kPathTolM);
 }
 
 }  // namespace voxroad

@@ -4,6 +4,7 @@
 #include "voxroad/roadmap/roadmap_file.hpp"
 
 #include <zlib.h>
+#include <cerrno>
 
 #include <algorithm>
 #include <cstdlib>
@@ -585,9 +586,12 @@ class FileSource {
   explicit FileSource(const std::string& path) : path_(path), file_(path, std::ios::binary) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) {
-      throwInputError("roadmap file '", path, "': is a folder, not a roadmap file");
+      throwFileError(path, EISDIR, "roadmap file '", path, "': is a folder, not a roadmap file");
     }
-    if (!file_) throwInputError("roadmap file '", path, "': cannot open for reading");
+    if (!file_) {
+      throwFileError(path, errno != 0 ? errno : ENOENT, "roadmap file '", path,
+                     "': cannot open for reading");
+    }
     std::streamoff size = -1;
     if (file_.seekg(0, std::ios::end)) size = file_.tellg();
     if (size >= 0 && file_.seekg(0, std::ios::beg)) {

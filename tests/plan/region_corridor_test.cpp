@@ -81,21 +81,22 @@ void expectCorridorOf(const Roadmap& rm, const PlanResult& r, int k) {
     EXPECT_TRUE(p.contains(r.waypoints[s], 1e-7));
     EXPECT_TRUE(p.contains(r.waypoints[s + 1], 1e-7));
   }
-  for (const auto& [ends, point] : {std::pair{&c.start_regions, r.waypoints.front()},
-                                    std::pair{&c.goal_regions, r.waypoints.back()}}) {
+  // The ends: the path's own, or the joining segment's end in a region.
+  const std::size_t w = r.waypoints.size();
+  EXPECT_EQ(c.start_m, r.waypoints[r.regions.front() >= 0 ? 0 : 1]);
+  EXPECT_EQ(c.goal_m, r.waypoints[r.regions.back() >= 0 ? w - 1 : w - 2]);
+  for (const auto& [ends, point] :
+       {std::pair{&c.start_regions, c.start_m}, std::pair{&c.goal_regions, c.goal_m}}) {
     for (const int local : *ends)
-      EXPECT_TRUE(rm.region(c.regions[static_cast<std::size_t>(local)]).polytope.contains(point));
+      EXPECT_TRUE(
+          rm.region(c.regions[static_cast<std::size_t>(local)]).polytope.contains(point, 1e-7));
   }
-  if (r.regions.front() >= 0) {
-    EXPECT_NE(std::find(c.start_regions.begin(), c.start_regions.end(),
-                        c.localIndexOf(r.regions.front())),
-              c.start_regions.end());
-  }
-  if (r.regions.back() >= 0) {
-    EXPECT_NE(
-        std::find(c.goal_regions.begin(), c.goal_regions.end(), c.localIndexOf(r.regions.back())),
-        c.goal_regions.end());
-  }
+  const int first = r.regions.front() >= 0 ? r.regions.front() : r.regions[1];
+  const int last = r.regions.back() >= 0 ? r.regions.back() : r.regions[r.regions.size() - 2];
+  EXPECT_NE(std::find(c.start_regions.begin(), c.start_regions.end(), c.localIndexOf(first)),
+            c.start_regions.end());
+  EXPECT_NE(std::find(c.goal_regions.begin(), c.goal_regions.end(), c.localIndexOf(last)),
+            c.goal_regions.end());
 }
 
 TEST(RegionCorridor, RegionsWithinKHopsAndTheirEdges) {
@@ -117,6 +118,33 @@ TEST(RegionCorridor, RegionsWithinKHopsAndTheirEdges) {
     }
   }
   EXPECT_GT(checked, 20);
+}
+
+// A start in no polytope, joined to a region by a segment: the corridor's start is that
+// segment's end, which its start regions hold.
+TEST(RegionCorridor, JoinedEndsConnectWhereTheSegmentEntersARegion) {
+  int joined = 0;
+  for (std::uint64_t seed = 0; seed < 4 && joined < 10; ++seed) {
+    const Roadmap rm = buildRoadmap(test::graphTestMap(seed, 16, 12, 8, 0.08), RoadmapOptions{});
+    const RoadmapQuery query(rm);
+    const OccupancyGrid occ = rm.occupancyGrid();
+    std::mt19937_64 rng(seed + 3);
+    for (std::size_t i = 0; i < occ.size() && joined < 10; ++i) {
+      if (occ.at(i) != kFree) continue;
+      const Vec3 p = occ.centreOf(occ.voxelOfIndex(i));
+      if (!rm.locate(p).empty()) continue;
+      const PlanResult r = query.plan(p, test::randomFreeCentre(rm, rng), {});
+      if (r.status != PlanStatus::kSolved || r.regions.size() < 3) continue;
+      ASSERT_EQ(r.regions.front(), -1);
+      for (int k = 0; k <= 1; ++k)
+        expectCorridorOf(rm, r, k);
+      const RegionCorridor c = corridorOfPlan(rm, r, 0);
+      EXPECT_FALSE(c.start_regions.empty());
+      EXPECT_EQ(c.start_m, r.waypoints[1]);
+      ++joined;
+    }
+  }
+  EXPECT_GE(joined, 10);
 }
 
 TEST(RegionCorridor, GrowsWithHopsAndSkipsJoiningSegments) {

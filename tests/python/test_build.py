@@ -133,21 +133,29 @@ def test_a_map_without_free_space_warns():
 
 
 def test_the_gil_is_released_during_a_build():
+    """The main thread counts while another thread builds; the build's progress callback (which
+    takes the GIL) records the count when the cover starts and ends. With the GIL held through
+    the cover, the count could not move in between."""
     grid = voxroad.forest_map()
+    ticks = [0]
+    at = {}
     done = threading.Event()
 
+    def progress(stage, fraction):
+        if stage == "cover" and fraction in (0.0, 1.0):
+            at[fraction] = ticks[0]
+
     def build():
-        voxroad.build_roadmap(grid, threads=1)
-        done.set()
+        try:
+            voxroad.build_roadmap(grid, threads=1, progress=progress)
+        finally:
+            done.set()
 
     worker = threading.Thread(target=build)
-    ticks = 0
-    start = time.perf_counter()
     worker.start()
     while not done.is_set():
-        ticks += 1
+        ticks[0] += 1
     worker.join()
-    elapsed = time.perf_counter() - start
-    # The build takes about 0.3 s; with the GIL held this thread would barely run at all.
-    assert elapsed > 0.05
-    assert ticks > 10000, ticks
+    assert set(at) == {0.0, 1.0}
+    # The cover takes about 0.2 s; the main thread counts millions a second.
+    assert at[1.0] - at[0.0] > 10000, at

@@ -36,15 +36,27 @@ def test_slices_and_2d_maps():
 
 
 def test_to_numpy_is_a_read_only_view_that_keeps_the_map():
-    grid = voxroad.OccupancyGrid.from_numpy(random_cells((6, 6, 6)), 0.1)
+    import gc
+    import weakref
+
+    grid = voxroad.OccupancyGrid.from_numpy(random_cells((60, 50, 40)), 0.1)
     a, b = grid.to_numpy(), grid.to_numpy()
     assert np.shares_memory(a, b)
+    assert a.base is grid
     assert a.flags.f_contiguous and not a.flags.writeable
     with pytest.raises(ValueError):
         a[0, 0, 0] = 1
-    expected = a.copy()
-    del grid
+    expected = np.array(a)
+    alive = weakref.ref(grid) if hasattr(grid, "__weakref__") else None
+    del grid, b
+    gc.collect()
     np.testing.assert_array_equal(a, expected)
+    if alive is not None:
+        assert alive() is not None  # the view holds the map
+        base = a.base
+        del a, base
+        gc.collect()
+        assert alive() is None  # and lets it go with the view
 
 
 @pytest.mark.parametrize(

@@ -67,6 +67,19 @@ def test_occupancy_is_the_inflated_map(forest):
     assert (inflated >= grid.to_numpy()).all() and inflated.sum() > grid.to_numpy().sum()
 
 
+def test_reachable_errors_and_2d_area(forest, forest_vrm):
+    occupied = (np.argwhere(forest.occupancy().to_numpy() == 1)[0] + 0.5) * 0.3
+    for point in ((3, 6, 66), tuple(occupied)):
+        message = cli_error("reachable", forest_vrm, "--from", *point)
+        with pytest.raises(ValueError) as error:
+            forest.reachable(point)
+        assert str(error.value) == message.replace("--from", "point")
+    plan = voxroad.build_roadmap(voxroad.read_map(str(TB3), planar=True))
+    here = plan.reachable((-1.5, -0.5))
+    assert "free_area_m2" in here and "free_volume_m3" not in here
+    assert here["free_area_m2"] == pytest.approx(here["free_voxels"] * 0.05 ** 2)
+
+
 def test_components_and_reachable(forest, forest_vrm):
     components = forest.components()
     assert components.shape == (len(forest),)
@@ -76,6 +89,7 @@ def test_components_and_reachable(forest, forest_vrm):
     volume = float(re.search(r"reachable free volume ([0-9.]+) m3", tool).group(1))
     assert round(here["free_volume_m3"], 3) == volume
     assert len(here["regions"]) == int(re.search(r"([0-9]+) regions", tool).group(1))
+    assert (components[here["regions"]] == here["component"]).all()
     assert forest.reachable(POCKET)["component"] != here["component"]
 
 
@@ -112,6 +126,50 @@ def test_plan_is_the_tools(forest, forest_vrm, tmp_path):
     assert math.isclose(result.length_m, np.linalg.norm(np.diff(result.path, axis=0), axis=1).sum())
     lean = voxroad.load_roadmap(str(forest_vrm))
     np.testing.assert_array_equal(lean.plan(FROM, TO).path, result.path)
+
+
+def test_plans_from_several_threads_are_the_plans_of_one(forest):
+    import threading
+
+    rng = np.random.default_rng(11)
+    free = np.argwhere(forest.occupancy().to_numpy() == 0)
+    pairs = [((free[rng.integers(len(free))] + 0.5) * 0.3, (free[rng.integers(len(free))] + 0.5) * 0.3)
+             for _ in range(40)]
+    alone = []
+    for a, b in pairs:
+        try:
+            alone.append(forest.plan(a, b).path)
+        except ValueError:  # a free voxel that no region holds and none can be joined to
+            alone.append(None)
+    together = [None] * len(pairs)
+
+    def work(first):
+        for k in range(first, len(pairs), 4):
+            if alone[k] is not None:
+                together[k] = forest.plan(*pairs[k]).path
+
+    threads = [threading.Thread(target=work, args=(t,)) for t in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    solved = 0
+    for got, want in zip(together, alone):
+        if want is not None:
+            np.testing.assert_array_equal(got, want)
+            solved += 1
+    assert solved > 30
+
+
+def test_export_drake_errors(forest, tmp_path):
+    with pytest.raises(ValueError, match="must be ascending without repeats, got 3 after 5"):
+        forest.export_drake(str(tmp_path / "r.yaml"), regions=[5, 3])
+    with pytest.raises(ValueError, match="region 99999 is not in the roadmap"):
+        forest.export_drake(str(tmp_path / "r.yaml"), regions=[99999])
+    with pytest.raises(FileNotFoundError) as error:
+        forest.export_drake(str(tmp_path / "r.yaml"), edges_path=str(tmp_path / "no" / "e.json"))
+    assert error.value.filename == str(tmp_path / "no" / "e.json")
+    assert not (tmp_path / "r.yaml").exists()  # the YAML is not written without its edges
 
 
 def test_no_path_is_a_status(forest):
@@ -165,11 +223,16 @@ def test_corridor_edges_are_the_roadmap_edges_among_its_regions(forest, hops):
             A, b = corridor.regions[local[int(region)]]
             for point in (result.path[s], result.path[s + 1]):
                 assert (A @ point <= b + 1e-7).all()
-        for ends, point in ((corridor.start_regions, start), (corridor.goal_regions, goal)):
+        np.testing.assert_array_equal(
+            corridor.start_m, result.path[0 if result.regions[0] >= 0 else 1])
+        np.testing.assert_array_equal(
+            corridor.goal_m, result.path[-1 if result.regions[-1] >= 0 else -2])
+        for ends, point in ((corridor.start_regions, corridor.start_m),
+                            (corridor.goal_regions, corridor.goal_m)):
             assert ends
             for k in ends:
                 A, b = corridor.regions[k]
-                assert (A @ point <= b + 1e-9).all()
+                assert (A @ point <= b + 1e-7).all()
     assert checked >= 8
 
 

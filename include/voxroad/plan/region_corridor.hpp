@@ -24,10 +24,16 @@ struct RegionCorridor {
   /// Every roadmap edge whose two ends are both in the corridor, once, as (u, v) with u < v,
   /// sorted. GCS solvers that take directed edges need each one both ways (directedEdges).
   std::vector<std::array<int, 2>> edges;
-  /// Corridor regions whose polytope contains the path's start (goal): where a GCS source
-  /// (target) point connects. Empty when the path has no waypoints.
+  /// Corridor regions whose polytope contains start_m (goal_m): where a GCS source (target)
+  /// point connects. Empty when no end point was given.
   std::vector<int> start_regions;
   std::vector<int> goal_regions;
+  /// The points start_regions and goal_regions hold. For corridorOfPlan: the path's start and
+  /// goal, or, for an end that lies in no region and was joined to one by a straight free
+  /// segment (PlanResult::regions -1 there), that segment's end inside the region, the path's
+  /// second (second to last) waypoint.
+  Vec3 start_m = Vec3::Zero();
+  Vec3 goal_m = Vec3::Zero();
 
   /// `edges` in both directions, sorted by (from, to): 2 * edges.size() pairs.
   std::vector<std::array<int, 2>> directedEdges() const;
@@ -46,8 +52,8 @@ struct RegionCorridor {
                                             const Vec3* goal_m = nullptr,
                                             double tol_m = kGeometryTolerance);
 
-/// The corridor of a solved plan: corridorAround(result.regions) with the path's first and last
-/// waypoints as start and goal.
+/// The corridor of a solved plan: corridorAround(result.regions) with the first and last
+/// waypoints that lie in a region of the path as start and goal (see RegionCorridor::start_m).
 /// @throws InputError if the result is not kSolved, or as corridorAround.
 [[nodiscard]] RegionCorridor corridorOfPlan(const Roadmap& roadmap, const PlanResult& result,
                                             int hops);
