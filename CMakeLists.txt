@@ -65,6 +65,7 @@ target_link_libraries(voxroad_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFAC
 add_library(voxroad_roadmap
   src/cover/cover.cpp
   src/cover/cover_bound.cpp
+  src/cover/tile_bytes.cpp
   src/graph/region_graph.cpp
   src/graph/region_locator.cpp
   src/roadmap/roadmap.cpp

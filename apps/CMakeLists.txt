@@ -14,6 +14,11 @@ add_library(voxroad_tool_helpers STATIC
 set_target_properties(voxroad_tool_helpers PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(voxroad_tool_helpers PUBLIC voxroad::io CLI11::CLI11 ${CMAKE_DL_LIBS}
                                            PRIVATE voxroad_internal)
+# `build` and `update` (their options, figures and run), for the tool and the distributed build.
+add_library(voxroad_build_command STATIC voxroad/build_command.cpp)
+target_link_libraries(voxroad_build_command PUBLIC voxroad_tool_helpers voxroad::roadmap
+                                            nlohmann_json::nlohmann_json
+                                            PRIVATE voxroad_internal)
 add_executable(voxroad
   voxroad/main.cpp
   voxroad/corridor_commands.cpp
@@ -22,7 +27,7 @@ add_executable(voxroad
   voxroad/export_commands.cpp
   voxroad/plan_commands.cpp
 )
-target_link_libraries(voxroad PRIVATE voxroad_tool_helpers voxroad::io voxroad::roadmap
+target_link_libraries(voxroad PRIVATE voxroad_build_command voxroad_tool_helpers voxroad::io voxroad::roadmap
                                       voxroad::plan voxroad::export CLI11::CLI11
                                       nlohmann_json::nlohmann_json voxroad_internal)
 
@@ -69,3 +74,19 @@ if(TARGET voxroad_ompl)
 endif()
 target_compile_definitions(voxroad_tool_helpers PUBLIC ${tool_definitions})
 install(TARGETS voxroad RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The distributed build (apps/voxroad_mpi, docs/distributed.md): an executable of its own, so that
+# the tool neither links MPI nor needs it installed. It lies next to the tool and loads the same
+# reader modules.
+option(VOXROAD_BUILD_MPI "Build voxroad-mpi, the build on MPI ranks, when MPI is found" ON)
+if(VOXROAD_BUILD_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    add_executable(voxroad-mpi voxroad_mpi/main.cpp)
+    target_include_directories(voxroad-mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/voxroad)
+    target_link_libraries(voxroad-mpi PRIVATE voxroad_build_command MPI::MPI_CXX voxroad_internal)
+    install(TARGETS voxroad-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  else()
+    message(STATUS "voxroad-mpi not built: no MPI found (Debian: libopenmpi-dev, openmpi-bin)")
+  endif()
+endif()

@@ -35,6 +35,7 @@ group ompl      libompl-dev                                            # voxroad
 group io-ext    liboctomap-dev libpcl-dev libassimp-dev                # io_octomap, io_pcl, io_mesh readers
 group browser   chromium                                               # html export test (headless)
 group python    pybind11-dev python3-dev python3-numpy python3-pytest python3-yaml # the Python module and its tests
+group mpi       libopenmpi-dev openmpi-bin                             # voxroad-mpi, the build on MPI ranks
 
 if [[ ${#PACKAGES[@]} -eq 0 ]]; then
   echo "setup.sh: no packages selected (VOXROAD_SETUP_SKIP='${VOXROAD_SETUP_SKIP:-}')"

@@ -118,6 +118,16 @@ add_test(NAME consumer_find_package
     -P "${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake")
 set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 600 LABELS consumer)
 
+# The distributed build against the single-process one (tests/apps/mpi_build_test.sh).
+if(TARGET voxroad-mpi AND TARGET voxroad)
+  add_test(NAME cli_mpi_build_same_bytes
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/mpi_build_test.sh $<TARGET_FILE:voxroad>
+                   $<TARGET_FILE:voxroad-mpi> ${VOXROAD_SHARED_MAPS_DIR} ${PROJECT_SOURCE_DIR}/maps
+                   ${CMAKE_CURRENT_BINARY_DIR}/mpi)
+  set_tests_properties(cli_mpi_build_same_bytes PROPERTIES LABELS "cli;mpi" TIMEOUT 600
+                       PASS_REGULAR_EXPRESSION "ok: [0-9]+ maps, same bytes")
+endif()
+
 # The Python module's tests (pytest, tests/python), against the tool's answers on the same maps.
 # No bytecode is written: the tests stay out of the source tree.
 if(TARGET voxroad_python AND TARGET voxroad)

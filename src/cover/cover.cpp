@@ -826,7 +826,8 @@ std::vector<std::vector<Region>> coverTiles(const OccupancyGrid& grid, const Cov
 }
 
 std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions& options,
-                                   CoverStats* stats, const std::function<void(double)>& progress) {
+                                   CoverStats* stats, const std::function<void(double)>& progress,
+                                   const TileCoverer& cover_tiles) {
   options.validate();
   checkGridSize(grid);
   const auto t0 = std::chrono::steady_clock::now();
@@ -835,8 +836,13 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
   for (int t = 0; t < layout.count(); ++t)
     all[static_cast<std::size_t>(t)] = t;
   std::vector<CoverStats> tile_stats;
+  // One tile is the untiled cover: nothing to share out, and its figures are all its own.
   std::vector<std::vector<Region>> per_tile =
-      coverTiles(grid, options, layout, all, &tile_stats, progress);
+      cover_tiles && layout.count() > 1
+          ? cover_tiles(grid, options, layout, all, &tile_stats, progress)
+          : coverTiles(grid, options, layout, all, &tile_stats, progress);
+  VOXROAD_ASSERT(per_tile.size() == all.size() && tile_stats.size() == all.size(),
+                 "a tile coverer returns every tile and its figures");
   if (layout.count() == 1) {
     if (stats) *stats = std::move(tile_stats[0]);
     return std::move(per_tile[0]);

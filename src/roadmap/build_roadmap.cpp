@@ -515,12 +515,13 @@ RoadmapContent contentOf(const OccupancyGrid& grid, const RoadmapOptions& option
 
 // The cover and its edges, from scratch.
 void coverAndConnect(const OccupancyGrid& grid, const RoadmapOptions& options,
-                     RoadmapContent& content, RoadmapStats& s, const StageReporter& report) {
+                     RoadmapContent& content, RoadmapStats& s, const StageReporter& report,
+                     const TileCoverer& cover_tiles) {
   auto t0 = Clock::now();
   report(BuildStage::kCover, 0.0);
-  content.regions = coverFreeSpace(grid, options.cover, &s.cover, [&report](double f) {
-    report(BuildStage::kCover, std::min(f, 1.0));
-  });
+  content.regions = coverFreeSpace(
+      grid, options.cover, &s.cover,
+      [&report](double f) { report(BuildStage::kCover, std::min(f, 1.0)); }, cover_tiles);
   sortSpatially(content.regions);
   s.cover_ms = msSince(t0);
   report(BuildStage::kCover, 1.0);
@@ -594,7 +595,7 @@ Roadmap finishRoadmap(RoadmapContent content, const OccupancyGrid& grid,
 }  // namespace
 
 Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, RoadmapStats* stats,
-                     const BuildProgress& progress) {
+                     const BuildProgress& progress, const TileCoverer& cover_tiles) {
   checkOptions(map, options);
   const StageReporter report{progress};
   const auto t_start = Clock::now();
@@ -603,7 +604,7 @@ Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, Ro
   s = RoadmapStats{};
   const OccupancyGrid grid = preparedGrid(map, options, s, report);
   RoadmapContent content = contentOf(grid, options);
-  coverAndConnect(grid, options, content, s, report);
+  coverAndConnect(grid, options, content, s, report, cover_tiles);
   return finishRoadmap(std::move(content), grid, options, s, report, t_start);
 }
 
@@ -697,7 +698,7 @@ Roadmap updateRoadmap(RoadmapContent old, const OccupancyGrid& map, const Roadma
   if (!u.full_rebuild_reason.empty()) {
     for (int t = 0; t < layout.count(); ++t)
       u.rebuilt_tiles.push_back(t);
-    coverAndConnect(grid, options, content, s, report);
+    coverAndConnect(grid, options, content, s, report, {});
     return finishRoadmap(std::move(content), grid, options, s, report, t_start);
   }
 

@@ -194,16 +194,6 @@ inline const std::vector<double>& coverCurveFractions() {
   return fractions;
 }
 
-/// Covers the free space of `grid` (see file comment). Regions are returned in selection order
-/// (seeding order when prune_redundant is off);
-/// the result depends only on the map and the options (not on `threads`). `progress`, when
-/// set, is called from the calling thread with a fraction in [0, 1] (ending with 1).
-/// @throws InputError if the options are invalid or the grid has 2^32 voxels or more.
-[[nodiscard]] std::vector<Region> coverFreeSpace(const OccupancyGrid& grid,
-                                                 const CoverOptions& options = {},
-                                                 CoverStats* stats = nullptr,
-                                                 const std::function<void(double)>& progress = {});
-
 /// The regions of the tiles `tiles` (distinct) of `layout`, which must be TileLayout(options,
 /// grid.dims()): element i holds those that coverFreeSpace returns for tile tiles[i], in its
 /// order. The tiles are covered one per thread on options.threads threads (one tile alone, the
@@ -215,5 +205,27 @@ inline const std::vector<double>& coverCurveFractions() {
     const OccupancyGrid& grid, const CoverOptions& options, const TileLayout& layout,
     const std::vector<int>& tiles, std::vector<CoverStats>* stats = nullptr,
     const std::function<void(double)>& progress = {});
+
+/// What covers the tiles of a cover: coverTiles, or a function that returns exactly what
+/// coverTiles returns for the same arguments (regions and the figures `stats` needs:
+/// free_voxels, candidates_grown, regions_pruned, centre_coverage of each tile), computed
+/// elsewhere: on other processes of a distributed build (apps/voxroad_mpi, docs/distributed.md).
+using TileCoverer = std::function<std::vector<std::vector<Region>>(
+    const OccupancyGrid& grid, const CoverOptions& options, const TileLayout& layout,
+    const std::vector<int>& tiles, std::vector<CoverStats>* stats,
+    const std::function<void(double)>& progress)>;
+
+/// Covers the free space of `grid` (see file comment). Regions are returned in selection order
+/// (seeding order when prune_redundant is off);
+/// the result depends only on the map and the options (not on `threads`). `progress`, when
+/// set, is called from the calling thread with a fraction in [0, 1] (ending with 1). The tiles
+/// of a tiled cover are covered by `cover_tiles` when set, else by coverTiles (an untiled cover
+/// always by coverTiles); the result is the same.
+/// @throws InputError if the options are invalid or the grid has 2^32 voxels or more.
+[[nodiscard]] std::vector<Region> coverFreeSpace(const OccupancyGrid& grid,
+                                                 const CoverOptions& options = {},
+                                                 CoverStats* stats = nullptr,
+                                                 const std::function<void(double)>& progress = {},
+                                                 const TileCoverer& cover_tiles = {});
 
 }  // namespace voxroad

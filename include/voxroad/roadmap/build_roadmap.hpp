@@ -90,11 +90,14 @@ using BuildProgress = std::function<void(BuildStage stage, double fraction)>;
 /// regions get nearby ids, so the per-region arrays of the graph build and of the queries are
 /// read with locality (BC1: graph 11.2 -> 6.0 s, bridges 4.5 -> 3.0 s; docs/benchmarks.md §2).
 /// @param progress optional callback: the stage running and the fraction of it done.
+/// @param cover_tiles optional: covers the tiles of a tiled cover elsewhere (coverFreeSpace), as
+/// a distributed build does; the roadmap is the same.
 /// @throws InputError if the options are invalid, or the minimum free component size is given
 /// for the other kind of map (min_free_component_m3 for a 2D map, m2 for a 3D one).
 [[nodiscard]] Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options,
                                    RoadmapStats* stats = nullptr,
-                                   const BuildProgress& progress = {});
+                                   const BuildProgress& progress = {},
+                                   const TileCoverer& cover_tiles = {});
 
 /// What updateRoadmap took from the old roadmap and what it made again.
 struct UpdateStats {

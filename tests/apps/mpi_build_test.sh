@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# voxroad-mpi against the single-process build: the same bytes for 2 and 3 ranks and 1 or 2
+# threads per rank, on forest maps of several seeds, the shipped floor plan and (when present)
+# two shared maps; the figures name the ranks; a rank that fails ends the job, names itself and
+# the tile, and leaves no output.
+#   mpi_build_test.sh VOXROAD VOXROAD_MPI SHARED_MAPS_DIR PROJECT_MAPS_DIR WORK_DIR
+set -euo pipefail
+tool=$1 mpi_tool=$2 shared=$3 maps=$4 work=$5
+mkdir -p "${work}" && cd "${work}"
+# CI runs as root; two cores run three ranks.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+mpi() { local n=$1; shift; mpirun --oversubscribe --bind-to none -n "${n}" "${mpi_tool}" "$@"; }
+
+cases=0
+same_bytes() {  # NAME MAP_ARGS...
+  local name=$1; shift
+  "${tool}" build "$@" --threads 1 -o "${name}.vrm" -q > /dev/null
+  for layout in "2 1" "3 1" "2 2"; do
+    read -r ranks threads <<< "${layout}"
+    mpi "${ranks}" build "$@" --threads "${threads}" -o "${name}_${ranks}x${threads}.vrm" -q \
+      --json "${name}_${ranks}x${threads}.json" > "${name}_${ranks}x${threads}.txt"
+    cmp "${name}.vrm" "${name}_${ranks}x${threads}.vrm" ||
+      { echo "FAIL: ${name}: ${ranks} ranks x ${threads} threads differ from the build"; exit 1; }
+    grep -q "^ranks: ${ranks} (tiles per rank:" "${name}_${ranks}x${threads}.txt" ||
+      { echo "FAIL: ${name}: no ranks line"; cat "${name}_${ranks}x${threads}.txt"; exit 1; }
+    python3 - "${name}_${ranks}x${threads}.json" "${ranks}" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["ranks"] == int(sys.argv[2]), j["ranks"]
+assert len(j["tiles_per_rank"]) == j["ranks"] and sum(j["tiles_per_rank"]) == j["tiles"], j
+PY
+  done
+  cases=$((cases + 1))
+  echo "same bytes: ${name} ($*)"
+}
+
+same_bytes forest1 --forest-seed 1 --tile-voxels 32
+same_bytes forest2 --forest-seed 2 --tile-voxels 24 --robot-radius 0.3
+same_bytes tb3 "${maps}/tb3_sandbox.yaml" --tile-voxels 64
+if [[ -d "${shared}" ]]; then
+  same_bytes small_house "${shared}/floorplans/aws_small_house/map.yaml" --tile-voxels 64
+  same_bytes maze "${shared}/octomap/upo_heuristic_planners/maze.bt" --tile-voxels 32
+else
+  echo "shared maps not found (${shared}): 2 cases skipped"
+fi
+
+rm -f failed.vrm
+if VOXROAD_MPI_TEST_FAIL_TILE=5 mpi 2 build --tile-voxels 32 --threads 1 -o failed.vrm -q \
+     > failed.txt 2>&1; then
+  echo "FAIL: a failing rank did not fail the job"; exit 1
+fi
+grep -Eq "voxroad-mpi: rank [01]: error: tile 5: failure asked for" failed.txt ||
+  { echo "FAIL: the failure does not name the rank and the tile"; cat failed.txt; exit 1; }
+[[ ! -e failed.vrm ]] || { echo "FAIL: a failed job left failed.vrm"; exit 1; }
+ls failed.vrm.* > /dev/null 2>&1 && { echo "FAIL: a failed job left a temporary file"; exit 1; }
+echo "ok: ${cases} maps, same bytes on 2 and 3 ranks; a failing rank ends the job"
