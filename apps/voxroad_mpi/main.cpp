@@ -30,6 +30,7 @@
 
 #include "build_command.hpp"
 #include "exit_codes.hpp"
+#include "heap_pages.hpp"
 #include "voxroad/cover/tile_bytes.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/grid/free_components.hpp"
@@ -175,8 +176,11 @@ CoveredTiles coverBatch(const OccupancyGrid& grid, const CoverOptions& options,
 // Rank 0's side of the cover: the tile queue, its own threads' share, the workers' requests.
 class Dispatcher {
  public:
-  explicit Dispatcher(int ranks)
-      : ranks_(ranks), tiles_per_rank_(static_cast<std::size_t>(ranks)) {}
+  // `cover_threads`: the threads rank 0 covers its share of the tiles on.
+  Dispatcher(int ranks, int cover_threads)
+      : ranks_(ranks),
+        cover_threads_(cover_threads),
+        tiles_per_rank_(static_cast<std::size_t>(ranks)) {}
 
   std::vector<std::vector<Region>> cover(const OccupancyGrid& grid, const CoverOptions& options,
                                          const TileLayout& layout, const std::vector<int>& tiles,
@@ -265,16 +269,17 @@ class Dispatcher {
   }
 
   // Rank 0's threads: batches of one tile per thread from the queue until it is empty.
-  void coverLocally(const OccupancyGrid& grid, const CoverOptions& options,
-                    const TileLayout& layout) {
+  void coverLocally(const OccupancyGrid& grid, CoverOptions options, const TileLayout& layout) {
+    options.threads = cover_threads_;
     for (;;) {
-      const std::vector<int> batch = take(std::max(1, options.threads));
+      const std::vector<int> batch = take(options.threads);
       if (batch.empty()) return;
       store(coverBatch(grid, options, layout, batch), 0);
     }
   }
 
   int ranks_;
+  int cover_threads_;
   bool started_ = false;
   std::mutex mutex_;
   std::vector<int> queue_;
@@ -322,6 +327,13 @@ int run(int argc, char** argv) {
   cli::BuildArgs args;
   CLI::App* build = app.add_subcommand("build", "Build a roadmap of a map (as voxroad build)");
   cli::addBuildOptions(*build, args);
+  int rank0_threads = 0;
+  build
+      ->add_option("--rank0-threads", rank0_threads,
+                   "Threads of rank 0 for all but its share of the tiles (reading, inflation, "
+                   "graph, bridges, figures; default: --threads). On one machine the other "
+                   "ranks are done by then: K ranks of T threads may give rank 0 K x T")
+      ->check(CLI::NonNegativeNumber);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -337,7 +349,8 @@ int run(int argc, char** argv) {
     }
     return cli::kExitOk;
   }
-  Dispatcher dispatcher(ranks);
+  Dispatcher dispatcher(ranks, cli::roadmapOptions(args.cover, args.threads).cover.threads);
+  if (rank0_threads > 0) args.threads = rank0_threads;
   cli::BuildHooks hooks;
   if (ranks > 1) {
     hooks.cover_tiles = [&dispatcher](const OccupancyGrid& grid, const CoverOptions& options,
@@ -375,6 +388,8 @@ int run(int argc, char** argv) {
 }  // namespace voxroad::mpi
 
 int main(int argc, char** argv) {
+  // The tool's heap setup (heap_pages.hpp), before MPI allocates anything.
+  voxroad::cli::adviseHugePagesForHeap(voxroad::cli::kAdvisedHeapBytes);
   int provided = 0;
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
   if (provided < MPI_THREAD_FUNNELED) {

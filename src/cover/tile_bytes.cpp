@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
+#include <utility>
 
 #include "voxroad/error.hpp"
 #include "voxroad/version.hpp"
@@ -13,7 +14,7 @@ namespace {
 
 // The tag: the format of these bytes and the voxroad version that wrote them.
 std::string tag() {
-  return std::string("voxroad tiles 1 ") + kVersion;
+  return std::string("voxroad tiles 2 ") + kVersion;
 }
 
 class Writer {
@@ -29,6 +30,32 @@ class Writer {
   void putArray(const T* data, std::size_t count) {
     put(static_cast<std::uint64_t>(count));
     out_.append(reinterpret_cast<const char*>(data), count * sizeof(T));
+  }
+  void putVarint(std::uint64_t v) {
+    while (v >= 0x80) {
+      out_.push_back(static_cast<char>(v | 0x80));
+      v >>= 7;
+    }
+    out_.push_back(static_cast<char>(v));
+  }
+  // A sorted voxel list as runs of consecutive indices (a convex grid is one run per row of its
+  // box): the run count, then per run the gap from the previous run's end and the length.
+  void putVoxelRuns(const std::vector<std::uint32_t>& voxels) {
+    std::uint64_t runs = 0;
+    for (std::size_t i = 0; i < voxels.size(); ++i)
+      runs += i == 0 || voxels[i] != voxels[i - 1] + 1;
+    putVarint(runs);
+    std::uint64_t end = 0;  // one past the previous run
+    for (std::size_t i = 0; i < voxels.size();) {
+      std::size_t j = i + 1;
+      while (j < voxels.size() && voxels[j] == voxels[j - 1] + 1)
+        ++j;
+      VOXROAD_ASSERT(voxels[i] >= end, "a region's grid voxels are sorted and distinct");
+      putVarint(voxels[i] - end);
+      putVarint(j - i);
+      end = std::uint64_t{voxels[j - 1]} + 1;
+      i = j;
+    }
   }
   void putVec(const Vec3& v) {
     put(v.x());
@@ -61,6 +88,35 @@ class Reader {
     std::vector<T> v(static_cast<std::size_t>(count));
     take(v.data(), v.size() * sizeof(T));
     return v;
+  }
+  std::uint64_t getVarint() {
+    std::uint64_t v = 0;
+    for (int shift = 0; shift < 64; shift += 7) {
+      const auto byte = static_cast<std::uint8_t>(get<char>());
+      v |= std::uint64_t{byte & 0x7FU} << shift;
+      if ((byte & 0x80U) == 0) return v;
+    }
+    fail("a varint past 64 bits");
+  }
+  std::vector<std::uint32_t> getVoxelRuns() {
+    const std::uint64_t count = getVarint();
+    if (count > static_cast<std::uint64_t>(end_ - p_) / 2) fail("a run count past the end");
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> runs(static_cast<std::size_t>(count));
+    std::uint64_t end = 0, voxels = 0;
+    for (auto& [start, length] : runs) {
+      start = end + getVarint();
+      length = getVarint();
+      if (length == 0 || start + length > (std::uint64_t{1} << 32)) fail("a voxel run");
+      end = start + length;
+      voxels += length;
+    }
+    std::vector<std::uint32_t> out(static_cast<std::size_t>(voxels));
+    std::uint32_t* at = out.data();
+    for (const auto& [start, length] : runs) {
+      for (std::uint64_t v = start; v < start + length; ++v)
+        *at++ = static_cast<std::uint32_t>(v);
+    }
+    return out;
   }
   Vec3 getVec() {
     const auto x = get<double>();
@@ -96,7 +152,7 @@ class Reader {
 void putRegion(Writer& w, const Region& r) {
   w.put(r.seed);
   w.put(r.box);
-  w.putArray(r.voxels.data(), r.voxels.size());
+  w.putVoxelRuns(r.voxels);
   w.putPolytope(r.polytope_raw);
   w.putPolytope(r.polytope);
   w.put(static_cast<std::uint8_t>(r.shape.has_value()));
@@ -116,7 +172,7 @@ Region getRegion(Reader& in) {
   Region r;
   r.seed = in.get<Voxel>();
   r.box = in.get<VoxelBox>();
-  r.voxels = in.getArray<std::uint32_t>();
+  r.voxels = in.getVoxelRuns();
   r.polytope_raw = in.getPolytope();
   r.polytope = in.getPolytope();
   if (in.get<std::uint8_t>() != 0) {
