@@ -278,7 +278,7 @@ void runBuild(const BuildArgs& args, const GlobalOptions& global, const std::str
                     : std::string())
             << format("time: cover %.1f ms, graph %.1f ms, bridges %.1f ms, total %.1f ms\n",
                       stats.cover_ms, stats.graph_ms, stats.bridge_ms, stats.total_ms)
-            << (hooks.summary ? hooks.summary() : std::string()) << "wrote " << args.out
+            << (hooks.summary ? hooks.summary(stats) : std::string()) << "wrote " << args.out
             << std::endl;
   if (!args.json.empty()) {
     json j = statsJson(stats, grid, volume, options.robot, map_warnings);
@@ -290,7 +290,7 @@ void runBuild(const BuildArgs& args, const GlobalOptions& global, const std::str
                      {"regions_reused", update.regions_reused},
                      {"edges_reused", update.edges_reused}};
     }
-    if (hooks.add_json) hooks.add_json(j);
+    if (hooks.add_json) hooks.add_json(j, stats);
     writeJsonFile(j, args.json);
   }
   if (stats.status == RoadmapStatus::kNoFreeSpace) {

@@ -63,10 +63,10 @@ nlohmann::json statsJson(const RoadmapStats& s, const OccupancyGrid& grid, doubl
 struct BuildHooks {
   /// Covers the tiles (buildRoadmap's cover_tiles); empty: this process does.
   TileCoverer cover_tiles;
-  /// Lines printed after the figures ("ranks: ...").
-  std::function<std::string()> summary;
+  /// Lines printed after the figures ("ranks: ..."), from the build's figures.
+  std::function<std::string(const RoadmapStats&)> summary;
   /// Adds its fields to the --json object.
-  std::function<void(nlohmann::json&)> add_json;
+  std::function<void(nlohmann::json&, const RoadmapStats&)> add_json;
 };
 
 /// `build`, or with `old_path` `update`: the map read and built (from the old roadmap's tiles

@@ -39,8 +39,8 @@
 namespace voxroad::mpi {
 namespace {
 
-// Message tags.
-constexpr int kTagStart = 1;    // 0 -> worker: the prepared map, or an empty message: no cover
+// Message tags (the prepared map goes to every rank by MPI_Bcast: empty when there is no cover
+// to share).
 constexpr int kTagRequest = 2;  // worker -> 0: a tile count wanted (int)
 constexpr int kTagTiles = 3;    // 0 -> worker: tile ids (none: stop)
 constexpr int kTagResult = 4;   // worker -> 0: covered tiles (encodeCoveredTiles), then a request
@@ -85,6 +85,18 @@ std::string receiveBytes(int source, int tag) {
              MPI_STATUS_IGNORE);
   }
   return bytes;
+}
+
+// Bytes from rank 0 to every rank (MPI_Bcast, in chunks): `bytes` is rank 0's, and is filled in
+// on the others.
+void broadcastBytes(std::string& bytes) {
+  std::uint64_t size = bytes.size();
+  MPI_Bcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  bytes.resize(static_cast<std::size_t>(size));
+  for (std::size_t at = 0; at < bytes.size(); at += kChunkBytes) {
+    const std::size_t n = std::min(kChunkBytes, bytes.size() - at);
+    MPI_Bcast(bytes.data() + at, static_cast<int>(n), MPI_BYTE, 0, MPI_COMM_WORLD);
+  }
 }
 
 // The prepared map as bytes: its frame, then its occupancy bits (packOccupancy).
@@ -187,9 +199,8 @@ class Dispatcher {
                                          std::vector<CoverStats>* stats,
                                          const std::function<void(double)>& progress) {
     started_ = true;
-    const std::string map = mapBytes(grid);
-    for (int r = 1; r < ranks_; ++r)
-      sendBytes(map, r, kTagStart);
+    std::string map = mapBytes(grid);
+    broadcastBytes(map);
     queue_ = handOutOrder(grid, layout, tiles);
     std::reverse(queue_.begin(), queue_.end());  // taken from the back
     slot_.assign(static_cast<std::size_t>(layout.count()), -1);
@@ -197,39 +208,18 @@ class Dispatcher {
       slot_[static_cast<std::size_t>(tiles[k])] = static_cast<int>(k);
     regions_.assign(tiles.size(), {});
     figures_.assign(tiles.size(), {});
-    const int total = static_cast<int>(tiles.size());
-    std::exception_ptr local_error;
-    std::thread local([&] {
-      try {
-        coverLocally(grid, options, layout);
-      } catch (...) {
-        local_error = std::current_exception();
-      }
-    });
-    int active = ranks_ - 1;
-    while (done_ < total || active > 0) {
-      if (local_error) break;
-      int waiting = 0;
-      MPI_Status status;
-      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &waiting, &status);
-      if (!waiting) {
-        if (progress) progress(0.99 * done_ / std::max(1, total));
-        std::this_thread::sleep_for(std::chrono::microseconds(200));
-        continue;
-      }
-      int wanted = 0;
-      if (status.MPI_TAG == kTagResult) {
-        store(decodeCoveredTiles(receiveBytes(status.MPI_SOURCE, kTagResult)), status.MPI_SOURCE);
-      }
-      MPI_Recv(&wanted, 1, MPI_INT, status.MPI_SOURCE, kTagRequest, MPI_COMM_WORLD,
-               MPI_STATUS_IGNORE);
-      const std::vector<int> batch = take(wanted);
-      MPI_Send(batch.data(), static_cast<int>(batch.size()), MPI_INT, status.MPI_SOURCE, kTagTiles,
-               MPI_COMM_WORLD);
-      if (batch.empty()) --active;
+    // Rank 0's threads each take one tile at a time from the queue.
+    std::vector<std::thread> local;
+    for (int t = 0; t < cover_threads_; ++t)
+      local.emplace_back([&] { coverLocally(grid, options, layout); });
+    try {
+      serveWorkers(static_cast<int>(tiles.size()), progress);
+    } catch (...) {
+      fail(std::current_exception());
     }
-    local.join();
-    if (local_error) std::rethrow_exception(local_error);
+    for (std::thread& t : local)
+      t.join();
+    if (failed_.load(std::memory_order_acquire)) std::rethrow_exception(error_);
     if (stats) *stats = std::move(figures_);
     if (progress) progress(1.0);
     return std::move(regions_);
@@ -239,13 +229,55 @@ class Dispatcher {
   // told that there is nothing to do.
   void release() {
     if (started_) return;
-    for (int r = 1; r < ranks_; ++r)
-      sendBytes(std::string(), r, kTagStart);
+    std::string none;
+    broadcastBytes(none);
   }
 
-  const std::vector<int>& tilesPerRank() const { return tiles_per_rank_; }
+  // The tiles each rank covered; all rank 0's when the build had no tiles to share out.
+  std::vector<int> tilesPerRank(int tiles) const {
+    if (started_) return tiles_per_rank_;
+    std::vector<int> counts(tiles_per_rank_.size(), 0);
+    counts[0] = tiles;
+    return counts;
+  }
 
  private:
+  // Answers the workers' requests (storing the tiles that come with them) until every tile is
+  // in and every worker has been told to stop, or a local thread failed.
+  void serveWorkers(int total, const std::function<void(double)>& progress) {
+    int active = ranks_ - 1;
+    while ((done_ < total || active > 0) && !failed_.load(std::memory_order_acquire)) {
+      int waiting = 0;
+      MPI_Status status;
+      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &waiting, &status);
+      if (!waiting) {
+        if (progress) progress(0.99 * done_ / std::max(1, total));
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+        continue;
+      }
+      if (status.MPI_TAG == kTagResult) {
+        store(decodeCoveredTiles(receiveBytes(status.MPI_SOURCE, kTagResult)), status.MPI_SOURCE);
+      }
+      int wanted = 0;
+      MPI_Recv(&wanted, 1, MPI_INT, status.MPI_SOURCE, kTagRequest, MPI_COMM_WORLD,
+               MPI_STATUS_IGNORE);
+      const std::vector<int> batch = take(wanted);
+      MPI_Send(batch.data(), static_cast<int>(batch.size()), MPI_INT, status.MPI_SOURCE, kTagTiles,
+               MPI_COMM_WORLD);
+      if (batch.empty()) --active;
+    }
+  }
+
+  // Keeps the first failure and empties the queue, so that the local threads stop.
+  void fail(std::exception_ptr error) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!failed_.load(std::memory_order_relaxed)) {
+      error_ = std::move(error);
+      failed_.store(true, std::memory_order_release);
+    }
+    queue_.clear();
+  }
+
   std::vector<int> take(int wanted) {
     const std::lock_guard<std::mutex> lock(mutex_);
     std::vector<int> batch;
@@ -268,13 +300,17 @@ class Dispatcher {
     done_ += static_cast<int>(covered.tiles.size());
   }
 
-  // Rank 0's threads: batches of one tile per thread from the queue until it is empty.
+  // One of rank 0's threads: one tile at a time from the queue until it is empty.
   void coverLocally(const OccupancyGrid& grid, CoverOptions options, const TileLayout& layout) {
-    options.threads = cover_threads_;
-    for (;;) {
-      const std::vector<int> batch = take(options.threads);
-      if (batch.empty()) return;
-      store(coverBatch(grid, options, layout, batch), 0);
+    options.threads = 1;
+    try {
+      for (;;) {
+        const std::vector<int> batch = take(1);
+        if (batch.empty()) return;
+        store(coverBatch(grid, options, layout, batch), 0);
+      }
+    } catch (...) {
+      fail(std::current_exception());
     }
   }
 
@@ -288,11 +324,14 @@ class Dispatcher {
   std::vector<CoverStats> figures_;
   std::vector<int> tiles_per_rank_;
   std::atomic<int> done_{0};
+  std::atomic<bool> failed_{false};
+  std::exception_ptr error_;  ///< the first failure (set before failed_)
 };
 
 // A worker rank: the prepared map, then tiles until rank 0 has none left.
 void work(const cli::BuildArgs& args) {
-  const std::string map = receiveBytes(0, kTagStart);
+  std::string map;
+  broadcastBytes(map);
   if (map.empty()) return;
   const OccupancyGrid grid = mapOfBytes(map);
   CoverOptions options = cli::roadmapOptions(args.cover, args.threads).cover;
@@ -330,9 +369,10 @@ int run(int argc, char** argv) {
   int rank0_threads = 0;
   build
       ->add_option("--rank0-threads", rank0_threads,
-                   "Threads of rank 0 for all but its share of the tiles (reading, inflation, "
-                   "graph, bridges, figures; default: --threads). On one machine the other "
-                   "ranks are done by then: K ranks of T threads may give rank 0 K x T")
+                   "Threads of rank 0 for all but its share of the tiles (inflation, graph, "
+                   "bridges, figures; default: --threads). On one machine the other ranks "
+                   "have ended once the cover is done: K ranks of T threads may give rank 0 "
+                   "K x T (docs/distributed.md)")
       ->check(CLI::NonNegativeNumber);
   try {
     app.parse(argc, argv);
@@ -349,7 +389,10 @@ int run(int argc, char** argv) {
     }
     return cli::kExitOk;
   }
-  Dispatcher dispatcher(ranks, cli::roadmapOptions(args.cover, args.threads).cover.threads);
+  const int cover_threads =
+      args.threads > 0 ? args.threads
+                       : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  Dispatcher dispatcher(ranks, cover_threads);
   if (rank0_threads > 0) args.threads = rank0_threads;
   cli::BuildHooks hooks;
   if (ranks > 1) {
@@ -360,15 +403,15 @@ int run(int argc, char** argv) {
       return dispatcher.cover(grid, options, layout, tiles, stats, progress);
     };
   }
-  hooks.summary = [&dispatcher, ranks]() {
+  hooks.summary = [&dispatcher, ranks](const RoadmapStats& stats) {
     std::string line = "ranks: " + std::to_string(ranks) + " (tiles per rank:";
-    for (const int n : dispatcher.tilesPerRank())
+    for (const int n : dispatcher.tilesPerRank(stats.cover.tiles))
       line += " " + std::to_string(n);
     return line + ")\n";
   };
-  hooks.add_json = [&dispatcher, ranks](nlohmann::json& j) {
+  hooks.add_json = [&dispatcher, ranks](nlohmann::json& j, const RoadmapStats& stats) {
     j["ranks"] = ranks;
-    j["tiles_per_rank"] = dispatcher.tilesPerRank();
+    j["tiles_per_rank"] = dispatcher.tilesPerRank(stats.cover.tiles);
   };
   try {
     cli::runBuild(args, global, nullptr, hooks);

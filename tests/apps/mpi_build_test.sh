@@ -27,7 +27,8 @@ same_bytes() {  # NAME MAP_ARGS...
 import json, sys
 j = json.load(open(sys.argv[1]))
 assert j["ranks"] == int(sys.argv[2]), j["ranks"]
-assert len(j["tiles_per_rank"]) == j["ranks"] and sum(j["tiles_per_rank"]) == j["tiles"], j
+assert len(j["tiles_per_rank"]) == j["ranks"], j["tiles_per_rank"]
+assert sum(j["tiles_per_rank"]) == j["tiles"], (j["tiles_per_rank"], j["tiles"])
 PY
   done
   cases=$((cases + 1))
@@ -35,6 +36,8 @@ PY
 }
 
 same_bytes forest1 --forest-seed 1 --tile-voxels 32
+same_bytes forest_untiled --forest-seed 3              # one tile: the other ranks get no map
+same_bytes forest_two_tiles --forest-seed 4 --tile-voxels 100   # fewer tiles than ranks
 same_bytes forest2 --forest-seed 2 --tile-voxels 24 --robot-radius 0.3
 same_bytes tb3 "${maps}/tb3_sandbox.yaml" --tile-voxels 64
 if [[ -d "${shared}" ]]; then
@@ -43,6 +46,14 @@ if [[ -d "${shared}" ]]; then
 else
   echo "shared maps not found (${shared}): 2 cases skipped"
 fi
+
+# Bad input on every rank: rank 0 says what, exit code 2, no output.
+if mpi 2 build --mode fancy -o bad.vrm -q > bad.txt 2>&1; then
+  echo "FAIL: a bad option did not fail the job"; exit 1
+fi
+grep -q "voxroad-mpi: error: mode: expected 'legacy' or 'shape_aware', got 'fancy'" bad.txt ||
+  { echo "FAIL: the bad option is not named"; cat bad.txt; exit 1; }
+[[ ! -e bad.vrm ]] || { echo "FAIL: a failed job left bad.vrm"; exit 1; }
 
 rm -f failed.vrm
 if VOXROAD_MPI_TEST_FAIL_TILE=5 mpi 2 build --tile-voxels 32 --threads 1 -o failed.vrm -q \
