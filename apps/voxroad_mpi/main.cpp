@@ -137,27 +137,6 @@ OccupancyGrid mapOfBytes(const std::string& bytes) {
   return grid;
 }
 
-// The tiles in the order they are handed out: most free core voxels first (as coverTiles
-// orders them), so that the last to go are small.
-std::vector<int> handOutOrder(const OccupancyGrid& grid, const TileLayout& layout,
-                              const std::vector<int>& tiles) {
-  std::vector<std::pair<std::int64_t, int>> order;
-  for (const int t : tiles) {
-    const VoxelBox core = layout.core(t);
-    std::int64_t free = 0;
-    for (int z = core.lo.z; z <= core.hi.z; ++z)
-      for (int y = core.lo.y; y <= core.hi.y; ++y)
-        for (int x = core.lo.x; x <= core.hi.x; ++x)
-          free += grid.isFree(x, y, z) ? 1 : 0;
-    order.push_back({-free, t});
-  }
-  std::sort(order.begin(), order.end());
-  std::vector<int> out;
-  for (const auto& [free, t] : order)
-    out.push_back(t);
-  return out;
-}
-
 // Tests make a rank fail on one tile: VOXROAD_MPI_TEST_FAIL_TILE=N (docs/distributed.md).
 void failIfAsked(const std::vector<int>& batch) {
   const char* tile = std::getenv("VOXROAD_MPI_TEST_FAIL_TILE");
@@ -201,8 +180,10 @@ class Dispatcher {
     started_ = true;
     std::string map = mapBytes(grid);
     broadcastBytes(map);
-    queue_ = handOutOrder(grid, layout, tiles);
-    std::reverse(queue_.begin(), queue_.end());  // taken from the back
+    // The largest tiles first, as coverTiles starts them: the queue is taken from the back.
+    for (const std::size_t k : largestTilesFirst(grid, layout, tiles))
+      queue_.push_back(tiles[k]);
+    std::reverse(queue_.begin(), queue_.end());
     slot_.assign(static_cast<std::size_t>(layout.count()), -1);
     for (std::size_t k = 0; k < tiles.size(); ++k)
       slot_[static_cast<std::size_t>(tiles[k])] = static_cast<int>(k);

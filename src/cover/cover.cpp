@@ -770,6 +770,27 @@ std::vector<Region> coverOneOfTiles(const OccupancyGrid& grid, const CoverOption
 
 }  // namespace
 
+std::vector<std::size_t> largestTilesFirst(const OccupancyGrid& grid, const TileLayout& layout,
+                                           const std::vector<int>& tiles) {
+  std::vector<std::pair<std::int64_t, std::size_t>> order(tiles.size());
+  for (std::size_t k = 0; k < tiles.size(); ++k) {
+    const VoxelBox core = layout.core(tiles[k]);
+    std::int64_t free = 0;
+    for (int z = core.lo.z; z <= core.hi.z; ++z)
+      for (int y = core.lo.y; y <= core.hi.y; ++y) {
+        const std::size_t row = grid.linearIndex(core.lo.x, y, z);
+        for (int x = 0; x <= core.hi.x - core.lo.x; ++x)
+          free += grid.at(row + static_cast<std::size_t>(x)) == kFree ? 1 : 0;
+      }
+    order[k] = {-free, k};
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<std::size_t> positions(tiles.size());
+  for (std::size_t k = 0; k < order.size(); ++k)
+    positions[k] = order[k].second;
+  return positions;
+}
+
 std::vector<std::vector<Region>> coverTiles(const OccupancyGrid& grid, const CoverOptions& options,
                                             const TileLayout& layout, const std::vector<int>& tiles,
                                             std::vector<CoverStats>* stats,
@@ -792,27 +813,15 @@ std::vector<std::vector<Region>> coverTiles(const OccupancyGrid& grid, const Cov
     if (!tiles.empty())
       out[0] = coverGrid(grid, options, std::nullopt, true, &figures[0], progress);
   } else {
-    // Each tile on one thread, the tiles on all of them, those with the most free voxels in
-    // their core first (the last tiles to start are then the small ones, and no thread waits
-    // long for the others). The calling thread reports the progress between its tiles.
-    std::vector<std::pair<std::int64_t, std::size_t>> order(tiles.size());
-    for (std::size_t k = 0; k < tiles.size(); ++k) {
-      const VoxelBox core = layout.core(tiles[k]);
-      std::int64_t free = 0;
-      for (int z = core.lo.z; z <= core.hi.z; ++z)
-        for (int y = core.lo.y; y <= core.hi.y; ++y) {
-          const std::size_t row = grid.linearIndex(core.lo.x, y, z);
-          for (int x = 0; x <= core.hi.x - core.lo.x; ++x)
-            free += grid.at(row + static_cast<std::size_t>(x)) == kFree ? 1 : 0;
-        }
-      order[k] = {-free, k};
-    }
-    std::sort(order.begin(), order.end());
+    // Each tile on one thread, the tiles on all of them, the largest first (the last tiles to
+    // start are then the small ones, and no thread waits long for the others). The calling
+    // thread reports the progress between its tiles.
+    const std::vector<std::size_t> order = largestTilesFirst(grid, layout, tiles);
     WorkerPool pool(resolveThreads(options.threads));
     std::atomic<int> done{0};
     const int count = static_cast<int>(tiles.size());
     pool.run(count, [&](int i, int thread) {
-      const std::size_t k = order[static_cast<std::size_t>(i)].second;
+      const std::size_t k = order[static_cast<std::size_t>(i)];
       out[k] = coverOneOfTiles(grid, options, layout, tiles[k], &figures[k]);
       const int finished = ++done;
       if (thread == 0 && progress) progress(0.99 * static_cast<double>(finished) / count);

@@ -111,6 +111,34 @@ TEST(TileBytes, ABuildThroughBytesWritesTheSameFile) {
   }
 }
 
+// The order tiles start in (and are handed out in): most free core voxels first, ties by position.
+TEST(TileBytes, LargestTilesComeFirst) {
+  const OccupancyGrid g = test::graphTestMap(5, 30, 20, 9, 0.15);
+  const TileLayout layout(tiledOptions(), g.frame().dims());
+  std::vector<int> tiles;
+  for (int t = layout.count() - 1; t >= 0; --t)
+    tiles.push_back(t);
+  const std::vector<std::size_t> order = largestTilesFirst(g, layout, tiles);
+  ASSERT_EQ(order.size(), tiles.size());
+  std::vector<std::int64_t> free;
+  for (const std::size_t k : order) {
+    const VoxelBox core = layout.core(tiles[k]);
+    std::int64_t n = 0;
+    for (int z = core.lo.z; z <= core.hi.z; ++z)
+      for (int y = core.lo.y; y <= core.hi.y; ++y)
+        for (int x = core.lo.x; x <= core.hi.x; ++x)
+          n += g.isFree(x, y, z);
+    free.push_back(n);
+  }
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    EXPECT_GE(free[i - 1], free[i]);
+    if (free[i - 1] == free[i]) {
+      EXPECT_LT(order[i - 1], order[i]);
+    }
+  }
+  EXPECT_NE(free.front(), free.back());
+}
+
 TEST(TileBytes, MalformedBytesAreRefused) {
   const OccupancyGrid g = test::graphTestMap(1, 12, 10, 6, 0.1);
   const CoverOptions options = tiledOptions();

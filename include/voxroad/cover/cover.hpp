@@ -206,6 +206,12 @@ inline const std::vector<double>& coverCurveFractions() {
     const std::vector<int>& tiles, std::vector<CoverStats>* stats = nullptr,
     const std::function<void(double)>& progress = {});
 
+/// Positions in `tiles` (tiles of `layout`, TileLayout of grid's dims) ordered by the free voxels
+/// of each tile's core, most first, ties by position: the order coverTiles starts them in, and a
+/// distributed build hands them out in, so that the last to start are small.
+std::vector<std::size_t> largestTilesFirst(const OccupancyGrid& grid, const TileLayout& layout,
+                                           const std::vector<int>& tiles);
+
 /// What covers the tiles of a cover: coverTiles, or a function that returns exactly what
 /// coverTiles returns for the same arguments (regions and the figures `stats` needs:
 /// free_voxels, candidates_grown, regions_pruned, centre_coverage of each tile), computed
