@@ -24,7 +24,6 @@
 #include "stats_table.hpp"
 #include "voxroad/cover/cover_bound.hpp"
 #include "voxroad/error.hpp"
-#include "voxroad/geometry/lattice_volume.hpp"
 #include "voxroad/grid/free_components.hpp"
 #include "voxroad/roadmap/build_roadmap.hpp"
 #include "voxroad/roadmap/roadmap_file.hpp"

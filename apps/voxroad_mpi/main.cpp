@@ -31,6 +31,7 @@
 #include "build_command.hpp"
 #include "exit_codes.hpp"
 #include "heap_pages.hpp"
+#include "internal/run_on_threads.hpp"
 #include "voxroad/cover/tile_bytes.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/grid/free_components.hpp"
@@ -125,16 +126,11 @@ OccupancyGrid mapOfBytes(const std::string& bytes) {
       Vec3i(static_cast<int>(header[0]), static_cast<int>(header[1]), static_cast<int>(header[2])),
       header[3], Vec3(header[4], header[5], header[6]));
   if (bytes[sizeof header] != 0) frame = frame.asPlanar();
-  OccupancyGrid grid(frame);
-  const char* bits = bytes.data() + sizeof header + 1;
-  VOXROAD_ASSERT(bytes.size() == sizeof header + 1 + 8 * ((grid.size() + 63) / 64),
-                 "the map message holds every voxel's bit");
-  for (std::size_t i = 0; i < grid.size(); ++i) {
-    std::uint64_t word;
-    std::copy(bits + 8 * (i / 64), bits + 8 * (i / 64 + 1), reinterpret_cast<char*>(&word));
-    grid.set(i, ((word >> (i % 64)) & 1U) ? kOccupied : kFree);
-  }
-  return grid;
+  const std::size_t at = sizeof header + 1;
+  std::vector<std::uint64_t> bits((bytes.size() - at) / sizeof(std::uint64_t));
+  VOXROAD_ASSERT(at + bits.size() * sizeof(std::uint64_t) == bytes.size(), "whole words");
+  std::copy(bytes.data() + at, bytes.data() + bytes.size(), reinterpret_cast<char*>(bits.data()));
+  return unpackOccupancy(frame, bits);
 }
 
 // Tests make a rank fail on one tile: VOXROAD_MPI_TEST_FAIL_TILE=N (docs/distributed.md).
@@ -370,10 +366,7 @@ int run(int argc, char** argv) {
     }
     return cli::kExitOk;
   }
-  const int cover_threads =
-      args.threads > 0 ? args.threads
-                       : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  Dispatcher dispatcher(ranks, cover_threads);
+  Dispatcher dispatcher(ranks, resolveThreads(args.threads));
   if (rank0_threads > 0) args.threads = rank0_threads;
   cli::BuildHooks hooks;
   if (ranks > 1) {

@@ -5,6 +5,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -42,6 +43,8 @@ class PyRoadmap {
   std::shared_ptr<const Roadmap> roadmap_;
   py::object build_stats_;
   std::unique_ptr<std::once_flag> query_once_ = std::make_unique<std::once_flag>();
+  /// Set once query_ is made: later calls skip releasing the GIL.
+  std::unique_ptr<std::atomic<bool>> query_ready_ = std::make_unique<std::atomic<bool>>(false);
   mutable std::unique_ptr<RoadmapQuery> query_;
 };
 

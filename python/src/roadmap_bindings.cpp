@@ -7,10 +7,10 @@
 #include <exception>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "bindings.hpp"
+#include "internal/run_on_threads.hpp"
 #include "roadmap/roadmap_text.hpp"
 #include "voxroad/export/drake.hpp"
 #include "voxroad/grid/free_components.hpp"
@@ -93,8 +93,7 @@ PyRoadmap build(const PyGrid& grid, double robot_radius_m, const Doubles& robot_
   o.cover.centre_coverage_goal = centre_goal;
   o.cover.tile_voxels = tile_voxels;
   if (threads < 0) throwInputError("threads: must be >= 0 (0: all cores), got ", threads);
-  o.cover.threads =
-      threads > 0 ? threads : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  o.cover.threads = resolveThreads(threads);
   o.graph.threads = o.cover.threads;
   o.source = grid.source;
   o.unknown_policy = grid.unknown;
@@ -286,8 +285,13 @@ PyRoadmap::PyRoadmap(Roadmap roadmap, py::object build_stats)
       build_stats_(std::move(build_stats)) {}
 
 const RoadmapQuery& PyRoadmap::query() const {
-  py::gil_scoped_release release;
-  std::call_once(*query_once_, [this] { query_ = std::make_unique<RoadmapQuery>(*roadmap_); });
+  if (!query_ready_->load(std::memory_order_acquire)) {
+    py::gil_scoped_release release;
+    std::call_once(*query_once_, [this] {
+      query_ = std::make_unique<RoadmapQuery>(*roadmap_);
+      query_ready_->store(true, std::memory_order_release);
+    });
+  }
   return *query_;
 }
 
@@ -412,8 +416,9 @@ RoadmapClass bindRoadmap(py::module_& m) {
           "components",
           [](const PyRoadmap& s) {
             const std::vector<int>& c = s.roadmap().components().component;
-            return py::array_t<std::int64_t>(static_cast<py::ssize_t>(c.size()),
-                                             std::vector<std::int64_t>(c.begin(), c.end()).data());
+            py::array_t<std::int64_t> out(static_cast<py::ssize_t>(c.size()));
+            std::copy(c.begin(), c.end(), out.mutable_data());
+            return out;
           },
           "(n,) the graph component of each region")
       .def_property_readonly("component_count",

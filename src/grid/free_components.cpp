@@ -81,6 +81,18 @@ std::vector<std::uint64_t> packOccupancy(const OccupancyGrid& grid) {
   return bits;
 }
 
+OccupancyGrid unpackOccupancy(const VoxelFrame& frame, const std::vector<std::uint64_t>& bits) {
+  OccupancyGrid grid(frame);
+  VOXROAD_ASSERT(bits.size() == (grid.size() + 63) / 64, "one bit per voxel");
+  std::uint8_t* cells = grid.cells().data();
+  for (std::size_t w = 0; w < bits.size(); ++w) {
+    const std::size_t end = std::min(grid.size(), 64 * w + 64);
+    for (std::size_t i = 64 * w; i < end; ++i)
+      cells[i] = static_cast<std::uint8_t>((bits[w] >> (i % 64)) & 1U);
+  }
+  return grid;
+}
+
 std::int64_t connectedFreeVoxels(const Vec3i& dims, const std::vector<std::uint64_t>& occupied,
                                  std::size_t start) {
   if (dims.minCoeff() <= 0) {

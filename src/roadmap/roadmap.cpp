@@ -1,5 +1,7 @@
 #include "voxroad/roadmap/roadmap.hpp"
 
+#include "voxroad/grid/free_components.hpp"
+
 #include <algorithm>
 #include <mutex>
 #include <utility>
@@ -144,10 +146,7 @@ std::vector<int> Roadmap::regionsHolding(std::size_t linear) const {
 }
 
 OccupancyGrid Roadmap::occupancyGrid() const {
-  OccupancyGrid grid(map_.frame);
-  for (std::size_t i = 0; i < grid.size(); ++i)
-    grid.set(i, isOccupied(i) ? kOccupied : kFree);
-  return grid;
+  return unpackOccupancy(map_.frame, occupancy_bits_);
 }
 
 std::vector<RegionEdgeRecord> Roadmap::edges() const {

@@ -28,6 +28,10 @@ FreeComponents labelFreeComponents(const OccupancyGrid& grid);
 /// 1 = occupied; bits past the last voxel are 0.
 std::vector<std::uint64_t> packOccupancy(const OccupancyGrid& grid);
 
+/// The grid of `frame` whose occupancy is `bits` (packOccupancy's layout), a 2D map's too.
+/// Asserts that the bits fit the frame.
+OccupancyGrid unpackOccupancy(const VoxelFrame& frame, const std::vector<std::uint64_t>& bits);
+
 /// Number of free voxels 6-connected to voxel `start` (itself included) of a map of `dims`
 /// voxels whose occupancy bits (the layout of packOccupancy) are `occupied`. A scanline fill
 /// along x: besides the bits it needs one bit per voxel and the runs still to be scanned,
