@@ -106,28 +106,21 @@ namespace {
 constexpr std::uint8_t kCentreCovered = 1;
 constexpr std::uint8_t kSeeded = 2;
 
-// A grown region and the voxels of its grid whose centre its polytope contains, as one bit
-// per grid voxel (bit i of word i / 64: region.voxels[i]; a candidate's grid is kept until the
-// selection, so this is most of the cover's memory after the grids themselves).
+// A grown region and the voxels of its grid whose centre its polytope contains (a candidate's
+// grid is kept until the selection, so this is most of the cover's memory after the grids
+// themselves).
 struct Candidate {
   Region region;
-  std::vector<std::uint64_t> centre_bits;
+  VoxelRuns centres;  // gridCentresInside: a subset of region.voxels
 
-  bool centreInside(std::size_t i) const { return (centre_bits[i / 64] >> (i % 64)) & 1U; }
   // f(v) for every grid voxel v whose centre is inside, in increasing order.
   template <class F>
   void forEachCentre(F&& f) const {
-    for (std::size_t w = 0; w < centre_bits.size(); ++w) {
-      for (std::uint64_t bits = centre_bits[w]; bits != 0; bits &= bits - 1)
-        f(region.voxels[w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits))]);
-    }
+    for (const std::uint32_t v : centres)
+      f(v);
   }
   // Whether the polytope contains the centre of grid voxel v (false if v is not in the grid).
-  bool containsCentre(std::uint32_t v) const {
-    const auto it = std::lower_bound(region.voxels.begin(), region.voxels.end(), v);
-    return it != region.voxels.end() && *it == v &&
-           centreInside(static_cast<std::size_t>(it - region.voxels.begin()));
-  }
+  bool containsCentre(std::uint32_t v) const { return centres.contains(v); }
 };
 
 // Runs job(i) for i in [0, n) on a fixed set of threads (the caller included). Persistent so
@@ -280,7 +273,7 @@ void growCandidate(const OccupancyGrid& grid, std::uint32_t seed,
   // Only the raw rows are used until the kept regions are finished; releasing the copy at once
   // lets the next candidates reuse its memory.
   out.region.polytope = HPolytope();
-  out.centre_bits = gridCentresInside(grid, out.region);
+  out.centres = gridCentresInside(grid, out.region);
 }
 
 // Chooses a subset of the accepted regions whose grids still contain every free voxel and
@@ -326,9 +319,13 @@ std::vector<std::size_t> selectCover(const std::deque<Candidate>& accepted, std:
     if (first) {
       listed[r] = 1;
       const Candidate& c = accepted[r];
-      list.resize(c.region.voxels.size());
-      for (std::size_t i = 0; i < list.size(); ++i)
-        list[i] = c.region.voxels[i] << 1 | (c.centreInside(i) ? 1U : 0U);
+      list.reserve(c.region.voxels.size());
+      auto centre = c.centres.begin();
+      for (const std::uint32_t v : c.region.voxels) {
+        const bool inside = centre != c.centres.end() && *centre == v;
+        if (inside) ++centre;
+        list.push_back(v << 1 | (inside ? 1U : 0U));
+      }
     }
     std::size_t w = 0;
     for (const std::uint32_t e : list) {
@@ -345,9 +342,8 @@ std::vector<std::size_t> selectCover(const std::deque<Candidate>& accepted, std:
   heap.reserve(n);
   for (std::size_t r = 0; r < n; ++r) {
     const Candidate& c = accepted[r];
-    std::int64_t bound = static_cast<std::int64_t>(c.region.voxels.size());
-    for (const std::uint64_t w : c.centre_bits)
-      bound += centres_count ? __builtin_popcountll(w) : 0;
+    const std::int64_t bound = static_cast<std::int64_t>(c.region.voxels.size()) +
+                               (centres_count ? static_cast<std::int64_t>(c.centres.size()) : 0);
     heap.emplace_back(bound, -static_cast<std::int64_t>(r));
   }
   std::make_heap(heap.begin(), heap.end());
@@ -389,11 +385,11 @@ std::vector<std::size_t> selectCover(const std::deque<Candidate>& accepted, std:
   std::uint32_t* const centre_count = per_voxel.data() + voxels;
   for (std::size_t r : selected) {
     const Candidate& c = accepted[r];
-    for (std::size_t i = 0; i < c.region.voxels.size(); ++i) {
-      const std::uint32_t v = c.region.voxels[i];
-      ++grid_count[v];
-      centre_count[v] += c.centreInside(i) ? 1 : 0;
-    }
+    c.region.voxels.forEachRun([&](std::uint32_t first, std::uint32_t count) {
+      for (std::uint32_t k = 0; k < count; ++k)
+        ++grid_count[first + k];
+    });
+    c.forEachCentre([&](std::uint32_t v) { ++centre_count[v]; });
   }
   // The greedy stops marking centres once they no longer count: recount what the selection holds.
   const auto counts = [&outside](std::uint32_t v) { return outside.empty() || !outside[v]; };
@@ -677,8 +673,20 @@ Region moveRegion(Region r, const OccupancyGrid& crop, const OccupancyGrid& grid
   };
   r.seed = move(r.seed);
   r.box = VoxelBox{move(r.box.lo), move(r.box.hi)};
-  for (std::uint32_t& v : r.voxels)
-    v = static_cast<std::uint32_t>(grid.linearIndex(move(crop.voxelOfIndex(v))));
+  // A run of the crop may go on from one of its rows to the next: each row's part is moved.
+  VoxelRuns moved;
+  const auto crop_nx = static_cast<std::uint32_t>(crop.nx());
+  r.voxels.forEachRun([&](std::uint32_t first, std::uint32_t count) {
+    while (count > 0) {
+      const std::uint32_t part = std::min(count, crop_nx - first % crop_nx);
+      moved.appendRun(static_cast<std::uint32_t>(grid.linearIndex(move(crop.voxelOfIndex(first)))),
+                      part);
+      first += part;
+      count -= part;
+    }
+  });
+  moved.shrink_to_fit();
+  r.voxels = std::move(moved);
   VOXROAD_ASSERT(r.shape.has_value(), "a grown region has a shape");
   for (std::size_t e = 0; e < r.shape->chamfers.size(); ++e) {
     RegionShape::Chamfer& c = r.shape->chamfers[e];

@@ -62,11 +62,10 @@ CoverBound coverBound(const OccupancyGrid& grid, const DecompositionOptions& opt
         const std::size_t end = std::min(seeds.size(), (c + 1) * kSeedsPerChunk);
         for (std::size_t i = c * kSeedsPerChunk; i < end; ++i) {
           const Region r = growRegion(grid, grid.voxelOfIndex(seeds[i]), grow, scratch);
-          const std::vector<std::uint64_t> inside = gridCentresInside(grid, r);
-          for (std::size_t k = 0; k < r.voxels.size(); ++k) {
-            ++count[r.voxels[k]];
-            if ((inside[k / 64] >> (k % 64)) & 1U) centre[r.voxels[k]] = 1;
-          }
+          for (const std::uint32_t v : r.voxels)
+            ++count[v];
+          for (const std::uint32_t v : gridCentresInside(grid, r))
+            centre[v] = 1;
           out.voxels.insert(out.voxels.end(), r.voxels.begin(), r.voxels.end());
           out.sizes.push_back(static_cast<std::uint32_t>(r.voxels.size()));
         }

@@ -38,23 +38,15 @@ class Writer {
     }
     out_.push_back(static_cast<char>(v));
   }
-  // A sorted voxel list as runs of consecutive indices (a convex grid is one run per row of its
-  // box): the run count, then per run the gap from the previous run's end and the length.
-  void putVoxelRuns(const std::vector<std::uint32_t>& voxels) {
-    std::uint64_t runs = 0;
-    for (std::size_t i = 0; i < voxels.size(); ++i)
-      runs += i == 0 || voxels[i] != voxels[i - 1] + 1;
-    putVarint(runs);
+  // A grid's runs (a convex grid is one run per row of its box): the run count, then per run
+  // the gap from the previous run's end and the length.
+  void putVoxelRuns(const VoxelRuns& voxels) {
+    putVarint(voxels.runs().size());
     std::uint64_t end = 0;  // one past the previous run
-    for (std::size_t i = 0; i < voxels.size();) {
-      std::size_t j = i + 1;
-      while (j < voxels.size() && voxels[j] == voxels[j - 1] + 1)
-        ++j;
-      VOXROAD_ASSERT(voxels[i] >= end, "a region's grid voxels are sorted and distinct");
-      putVarint(voxels[i] - end);
-      putVarint(j - i);
-      end = std::uint64_t{voxels[j - 1]} + 1;
-      i = j;
+    for (const VoxelRuns::Run& run : voxels.runs()) {
+      putVarint(run.first - end);
+      putVarint(run.count);
+      end = run.end();
     }
   }
   void putVec(const Vec3& v) {
@@ -98,23 +90,17 @@ class Reader {
     }
     fail("a varint past 64 bits");
   }
-  std::vector<std::uint32_t> getVoxelRuns() {
+  VoxelRuns getVoxelRuns() {
     const std::uint64_t count = getVarint();
     if (count > static_cast<std::uint64_t>(end_ - p_) / 2) fail("a run count past the end");
-    std::vector<std::pair<std::uint64_t, std::uint64_t>> runs(static_cast<std::size_t>(count));
-    std::uint64_t end = 0, voxels = 0;
-    for (auto& [start, length] : runs) {
-      start = end + getVarint();
-      length = getVarint();
+    VoxelRuns out;
+    std::uint64_t end = 0;
+    for (std::uint64_t i = 0; i < count; ++i) {
+      const std::uint64_t start = end + getVarint();
+      const std::uint64_t length = getVarint();
       if (length == 0 || start + length > (std::uint64_t{1} << 32)) fail("a voxel run");
+      out.appendRun(static_cast<std::uint32_t>(start), static_cast<std::uint32_t>(length));
       end = start + length;
-      voxels += length;
-    }
-    std::vector<std::uint32_t> out(static_cast<std::size_t>(voxels));
-    std::uint32_t* at = out.data();
-    for (const auto& [start, length] : runs) {
-      for (std::uint64_t v = start; v < start + length; ++v)
-        *at++ = static_cast<std::uint32_t>(v);
     }
     return out;
   }

@@ -626,8 +626,7 @@ Region Expander::buildRegion(const Voxel& seed) const {
   Voxel lo{s_.face_voxel[3].c[0], s_.face_voxel[0].c[1], s_.face_voxel[5].c[2]};
   Voxel hi{s_.face_voxel[1].c[0], s_.face_voxel[2].c[1], s_.face_voxel[4].c[2]};
   region.box = VoxelBox{lo, hi};
-  // Sorted voxel list by scanning the box in linear order (cheaper than sorting).
-  region.voxels.reserve(s_.grid_voxels);
+  // The runs by scanning the box in linear order.
   for (int z = lo.z; z <= hi.z; ++z) {
     for (int y = lo.y; y <= hi.y; ++y) {
       const std::size_t row = grid_.linearIndex(lo.x, y, z);
@@ -638,6 +637,7 @@ Region Expander::buildRegion(const Voxel& seed) const {
       }
     }
   }
+  region.voxels.shrink_to_fit();
   RegionShape shape;
   for (int e = 0; e < kEdges; ++e) {
     const Corner& c = s_.corners[e];

@@ -50,9 +50,7 @@ AlignedBox voxelWorldBox(const OccupancyGrid& grid, const Voxel& v) {
   return worldBox(grid, VoxelBox{v, v});
 }
 
-std::vector<std::uint64_t> gridCentresInside(const OccupancyGrid& grid, const Region& region) {
-  const std::size_t count = region.voxels.size();
-  std::vector<std::uint64_t> bits((count + 63) / 64, 0);
+VoxelRuns gridCentresInside(const OccupancyGrid& grid, const Region& region) {
   // The rows expressed per voxel step, so that the loop over the grid needs no coordinate
   // conversion to metres.
   const HPolytope& p = region.polytope_raw;
@@ -78,35 +76,31 @@ std::vector<std::uint64_t> gridCentresInside(const OccupancyGrid& grid, const Re
     }
     if (corner_max + kMargin > row_slack) slack[active++] = row_slack;
   }
-  if (active == 0) {
-    for (std::size_t w = 0; w < bits.size(); ++w)
-      bits[w] = ~std::uint64_t{0};
-    if (count % 64 != 0) bits.back() = (std::uint64_t{1} << (count % 64)) - 1;
-    return bits;
-  }
+  if (active == 0) return region.voxels;
   const std::size_t nx = static_cast<std::size_t>(grid.nx());
   const std::size_t plane = nx * static_cast<std::size_t>(grid.ny());
-  // Coordinates are decoded once per run of consecutive voxels along x (the list is sorted).
-  int dx = 0, dy = 0, dz = 0;
+  VoxelRuns inside_runs;
+  // Coordinates are decoded once per run of consecutive voxels along x.
   const int width = box.hi.x - box.lo.x;
-  std::uint32_t previous = 0;
-  for (std::size_t i = 0; i < count; ++i) {
-    const std::uint32_t v = region.voxels[i];
-    if (i > 0 && v == previous + 1 && dx < width) {
-      ++dx;
-    } else {
-      dz = static_cast<int>(v / plane) - box.lo.z;
-      dy = static_cast<int>((v % plane) / nx) - box.lo.y;
-      dx = static_cast<int>(v % nx) - box.lo.x;
+  for (const VoxelRuns::Run& run : region.voxels.runs()) {
+    int dx = 0, dy = 0, dz = 0;
+    for (std::uint32_t k = 0; k < run.count; ++k) {
+      const std::uint32_t v = run.first + k;
+      if (k > 0 && dx < width) {
+        ++dx;
+      } else {
+        dz = static_cast<int>(v / plane) - box.lo.z;
+        dy = static_cast<int>((v % plane) / nx) - box.lo.y;
+        dx = static_cast<int>(v % nx) - box.lo.x;
+      }
+      bool inside = true;
+      for (int r = 0; r < active && inside; ++r) {
+        inside = dx * step[0][r] + dy * step[1][r] + dz * step[2][r] <= slack[r];
+      }
+      if (inside) inside_runs.push_back(v);
     }
-    previous = v;
-    bool inside = true;
-    for (int r = 0; r < active && inside; ++r) {
-      inside = dx * step[0][r] + dy * step[1][r] + dz * step[2][r] <= slack[r];
-    }
-    if (inside) bits[i / 64] |= std::uint64_t{1} << (i % 64);
   }
-  return bits;
+  return inside_runs;
 }
 
 }  // namespace voxroad

@@ -32,7 +32,7 @@ bool regionInsideOwnGrid(const OccupancyGrid& grid, const Region& region, double
       for (int x = b.lo.x; x <= b.hi.x; ++x) {
         const Voxel v{x, y, z};
         const auto lin = static_cast<std::uint32_t>(grid.linearIndex(v));
-        if (std::binary_search(region.voxels.begin(), region.voxels.end(), lin)) continue;
+        if (region.voxels.contains(lin)) continue;
         if (region.polytope.intersectsBoxInterior(voxelWorldBox(grid, v), tol)) return false;
       }
     }

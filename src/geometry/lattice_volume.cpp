@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "internal/bit_array.hpp"
 #include "internal/run_on_threads.hpp"
 #include "voxroad/error.hpp"
 
@@ -12,23 +13,6 @@ namespace voxroad {
 
 namespace {
 constexpr double kMaxLatticeCells = 17179869184.0;  // 2^34: 2 GiB of bits
-
-/// Sets bits first..last (inclusive) of a bit array, a word at a time.
-void setBits(std::vector<std::uint64_t>& bits, std::uint64_t first, std::uint64_t last) {
-  const std::uint64_t w0 = first >> 6;
-  const std::uint64_t w1 = last >> 6;
-  const std::uint64_t head = ~std::uint64_t{0} << (first & 63);
-  const std::uint64_t tail = ~std::uint64_t{0} >> (63 - (last & 63));
-  if (w0 == w1) {
-    bits[w0] |= head & tail;
-    return;
-  }
-  bits[w0] |= head;
-  for (std::uint64_t w = w0 + 1; w < w1; ++w)
-    bits[w] = ~std::uint64_t{0};
-  bits[w1] |= tail;
-}
-
 }  // namespace
 
 double unionVolumeOnLattice(const std::vector<const HPolytope*>& polytopes, const AlignedBox& clip,

@@ -51,12 +51,13 @@ void fillIndex(const std::vector<Region>& regions, std::size_t grid_voxels,
   const std::size_t blocks = (grid_voxels + kIndexBlockVoxels - 1) / kIndexBlockVoxels;
   // Regions waiting for a block: singly linked lists through next_region, one per block.
   std::vector<std::uint32_t> head(blocks, kNone), next_region(regions.size(), kNone);
-  std::vector<std::size_t> cursor(regions.size(), 0);  // next voxel of each region
+  std::vector<VoxelRuns::const_iterator> cursor(regions.size());  // next voxel of each region
+  for (std::size_t id = 0; id < regions.size(); ++id)
+    cursor[id] = regions[id].voxels.begin();
   const auto queue = [&](std::uint32_t id) {
-    const std::vector<std::uint32_t>& voxels = regions[id].voxels;
-    if (cursor[id] == voxels.size()) return;
-    VOXROAD_ASSERT(voxels[cursor[id]] < grid_voxels, "region voxel outside the map");
-    const std::size_t block = voxels[cursor[id]] / kIndexBlockVoxels;
+    if (cursor[id] == regions[id].voxels.end()) return;
+    VOXROAD_ASSERT(*cursor[id] < grid_voxels, "region voxel outside the map");
+    const std::size_t block = *cursor[id] / kIndexBlockVoxels;
     next_region[id] = head[block];
     head[block] = id;
   };
@@ -74,9 +75,9 @@ void fillIndex(const std::vector<Region>& regions, std::size_t grid_voxels,
     const std::size_t last = std::min(grid_voxels, first + kIndexBlockVoxels);
     std::fill(fill.begin(), fill.end(), 0);
     for (const std::uint32_t id : here) {
-      const std::vector<std::uint32_t>& voxels = regions[id].voxels;
-      for (std::size_t k = cursor[id]; k < voxels.size() && voxels[k] < last; ++k)
-        ++fill[voxels[k] - first];
+      const VoxelRuns::const_iterator end = regions[id].voxels.end();
+      for (auto k = cursor[id]; k != end && *k < last; ++k)
+        ++fill[*k - first];
     }
     for (std::size_t i = 0; i < last - first; ++i) {
       offsets[first + i] = written;
@@ -85,11 +86,10 @@ void fillIndex(const std::vector<Region>& regions, std::size_t grid_voxels,
       written += count;
     }
     for (const std::uint32_t id : here) {
-      const std::vector<std::uint32_t>& voxels = regions[id].voxels;
-      std::size_t k = cursor[id];
-      for (; k < voxels.size() && voxels[k] < last; ++k)
-        ids[static_cast<std::size_t>(fill[voxels[k] - first]++)] = id;
-      VOXROAD_ASSERT(k == voxels.size() || voxels[k] >= last, "region voxels not increasing");
+      const VoxelRuns::const_iterator end = regions[id].voxels.end();
+      auto k = cursor[id];
+      for (; k != end && *k < last; ++k)
+        ids[static_cast<std::size_t>(fill[*k - first]++)] = id;
       cursor[id] = k;
       queue(id);
     }
@@ -207,13 +207,12 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
       const std::size_t middle =
           grid.linearIndex((shared.lo.x + shared.hi.x) / 2, (shared.lo.y + shared.hi.y) / 2,
                            (shared.lo.z + shared.hi.z) / 2);
-      if (inA(middle) && (fillsBox(b) || std::binary_search(b.voxels.begin(), b.voxels.end(),
-                                                            static_cast<std::uint32_t>(middle)))) {
+      if (inA(middle) && (fillsBox(b) || b.voxels.contains(middle))) {
         pairs.emplace_back(static_cast<std::uint32_t>(a), *it);
         continue;
       }
       const std::size_t last = grid.linearIndex(shared.hi);
-      for (auto v = std::lower_bound(b.voxels.begin(), b.voxels.end(), grid.linearIndex(shared.lo));
+      for (auto v = b.voxels.lowerBound(grid.linearIndex(shared.lo));
            v != b.voxels.end() && *v <= last; ++v) {
         if (inA(*v)) {
           pairs.emplace_back(static_cast<std::uint32_t>(a), *it);

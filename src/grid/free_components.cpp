@@ -1,6 +1,10 @@
 #include "voxroad/grid/free_components.hpp"
 
+#include <algorithm>
 #include <limits>
+#include <vector>
+
+#include "internal/disjoint_sets.hpp"
 
 #include "voxroad/error.hpp"
 
@@ -70,6 +74,52 @@ FreeComponents labelFreeComponents(const OccupancyGrid& grid) {
     }
   }
   return out;
+}
+
+int countFreeComponents(const OccupancyGrid& grid) {
+  const int nx = grid.nx(), ny = grid.ny(), nz = grid.nz();
+  const std::size_t rows = static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz);
+  // The runs [begin, end) of free voxels of each row (y, z), rows in linear order.
+  std::vector<std::pair<int, int>> runs;
+  std::vector<std::size_t> row_first(rows + 1, 0);
+  const std::uint8_t* cells = grid.cells().data();
+  for (std::size_t row = 0; row < rows; ++row) {
+    row_first[row] = runs.size();
+    const std::uint8_t* line = cells + row * static_cast<std::size_t>(nx);
+    for (int x = 0; x < nx;) {
+      if (line[x] != kFree) {
+        ++x;
+        continue;
+      }
+      const int begin = x;
+      while (x < nx && line[x] == kFree)
+        ++x;
+      runs.emplace_back(begin, x);
+    }
+  }
+  row_first[rows] = runs.size();
+  DisjointSets sets(runs.size());
+  std::size_t count = runs.size();
+  // Joins the runs of row a with those of row b that share an x (face neighbours).
+  const auto joinRows = [&](std::size_t a, std::size_t b) {
+    std::size_t i = row_first[a], j = row_first[b];
+    while (i < row_first[a + 1] && j < row_first[b + 1]) {
+      if (std::max(runs[i].first, runs[j].first) < std::min(runs[i].second, runs[j].second) &&
+          sets.unite(i, j)) {
+        --count;
+      }
+      if (runs[i].second < runs[j].second) {
+        ++i;
+      } else {
+        ++j;
+      }
+    }
+  };
+  for (std::size_t row = 0; row < rows; ++row) {
+    if (row % static_cast<std::size_t>(ny) != 0) joinRows(row - 1, row);
+    if (row >= static_cast<std::size_t>(ny)) joinRows(row - static_cast<std::size_t>(ny), row);
+  }
+  return static_cast<int>(count);
 }
 
 std::vector<std::uint64_t> packOccupancy(const OccupancyGrid& grid) {

@@ -4,11 +4,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
 
 #include "graph/region_edges.hpp"
+#include "internal/bit_array.hpp"
 #include "internal/disjoint_sets.hpp"
 #include "internal/huge_page_allocator.hpp"
 #include "internal/run_on_threads.hpp"
@@ -58,12 +60,6 @@ std::vector<std::size_t> sortSpatially(std::vector<Region>& regions) {
   }
   regions = std::move(sorted);
   return order;
-}
-bool testBit(const std::vector<std::uint64_t>& bits, std::size_t i) {
-  return (bits[i / 64] >> (i % 64)) & 1U;
-}
-void setBit(std::vector<std::uint64_t>& bits, std::size_t i) {
-  bits[i / 64] |= std::uint64_t{1} << (i % 64);
 }
 
 double msSince(std::chrono::steady_clock::time_point t0) {
@@ -254,15 +250,16 @@ int voxelComponent(const OccupancyGrid& grid, const std::vector<Region>& regions
 // Joins graph components that lie in one free-space component with box regions of two voxels
 // (see boxRegion). Pass 1 bridges face-adjacent voxels whose boxes meet polytopes of different
 // components; pass 2 threads chains of bridges through voxels whose boxes meet no polytope.
-std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<Region>& regions,
-                                  const ComponentLabels& components, int free_components,
-                                  int threads) {
+template <class Label>
+std::vector<Region> bridgeRegionsWith(const OccupancyGrid& grid, const std::vector<Region>& regions,
+                                      const ComponentLabels& components, int free_components,
+                                      int threads) {
   // The one component of each voxel's regions: -1 for none or several, -2 for occupied; made
   // region by region (kNone: no region yet).
   // The per-voxel arrays are hundreds of MB on large maps: huge pages make their first touch
   // several times cheaper (huge_page_allocator.hpp).
-  constexpr std::int32_t kNone = -3;
-  HugePageVector<std::int32_t> uniform(grid.size(), -2);
+  constexpr Label kNone = -3;
+  HugePageVector<Label> uniform(grid.size(), -2);
   for (std::size_t v = 0; v < grid.size(); ++v) {
     if (grid.at(v) == kFree) uniform[v] = kNone;
   }
@@ -271,14 +268,14 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
   threads = std::max(1, threads);
   runOnRanges(threads, regions.size(), [&](int, std::size_t begin, std::size_t end) {
     for (std::size_t r = begin; r < end; ++r) {
-      const std::int32_t c = components.component[r];
+      const auto c = static_cast<Label>(components.component[r]);
       for (const std::uint32_t v : regions[r].voxels) {
         VOXROAD_ASSERT(v < uniform.size(), "a grid voxel outside the map");
-        std::int32_t* u = &uniform[v];
-        std::int32_t now = __atomic_load_n(u, __ATOMIC_RELAXED);
+        Label* u = &uniform[v];
+        Label now = __atomic_load_n(u, __ATOMIC_RELAXED);
         for (;;) {
           if (now == -2) break;  // occupied: no grid holds such a voxel
-          const std::int32_t next = now == kNone || now == c ? c : -1;
+          const Label next = now == kNone || now == c ? c : Label{-1};
           if (next == now ||
               __atomic_compare_exchange_n(u, &now, next, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED))
             break;
@@ -286,7 +283,7 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
       }
     }
   });
-  for (std::int32_t& u : uniform) {
+  for (Label& u : uniform) {
     if (u == kNone) u = -1;
   }
   const std::size_t strides[3] = {1, static_cast<std::size_t>(grid.nx()),
@@ -320,10 +317,11 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
     setBit(probed, v);
   });
   const SparseVoxelRegions at(grid.frame(), regions, probed);
-  constexpr int kUnknown = -2;
-  HugePageVector<std::int32_t> label(grid.size(), kUnknown);
+  constexpr Label kUnknown = -2;
+  HugePageVector<Label> label(grid.size(), kUnknown);
   auto labelOf = [&](std::size_t v) {
-    if (label[v] == kUnknown) label[v] = voxelComponent(grid, regions, at.at(v), components, v);
+    if (label[v] == kUnknown)
+      label[v] = static_cast<Label>(voxelComponent(grid, regions, at.at(v), components, v));
     return label[v];
   };
   DisjointSets sets(static_cast<std::size_t>(components.count));
@@ -351,7 +349,7 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
   runOnRanges(threads, regions.size(), [&](int, std::size_t begin, std::size_t end) {
     for (std::size_t r = begin; r < end; ++r) {
       for (const std::uint32_t v : regions[r].voxels) {
-        std::int32_t* l = &label[v];
+        Label* l = &label[v];
         if (__atomic_load_n(l, __ATOMIC_RELAXED) == kUnknown && meetsVoxel(grid, regions[r], v))
           __atomic_store_n(l, uniform[v], __ATOMIC_RELAXED);
       }
@@ -360,11 +358,12 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
   for (std::size_t v = 0; v < grid.size(); ++v) {
     if (grid.at(v) == kFree && label[v] == kUnknown) label[v] = -1;
   }
-  // The search's per-voxel state: the set it reached the voxel from (uniform is no longer
-  // needed, so its storage is reused) and the voxel it came from (grids have < 2^31 voxels).
-  HugePageVector<std::int32_t>& origin = uniform;
-  std::fill(origin.begin(), origin.end(), -1);
-  HugePageVector<std::int32_t> parent(grid.size(), -1);
+  HugePageVector<Label>().swap(uniform);
+  // The search's per-voxel state: the set it reached the voxel from (a labelled voxel's own
+  // label, so the labels' storage is reused; -1: not reached) and the axis and side it came
+  // from (a byte; 0 for a start).
+  HugePageVector<Label>& origin = label;
+  HugePageVector<std::uint8_t> came_from(grid.size(), 0);
   std::vector<std::size_t> queue;
   const auto forEachFreeNeighbour = [&](std::size_t v, int x, int y, int z, auto&& visit) {
     const int c[3] = {x, y, z};
@@ -387,17 +386,27 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
     for (int z = 0; z < grid.nz(); ++z)
       for (int y = 0; y < grid.ny(); ++y)
         for (int x = 0; x < grid.nx(); ++x, ++v) {
-          if (label[v] < 0) continue;
-          origin[v] = label[v];
+          if (origin[v] < 0) continue;
           bool next_to_unlabelled = false;
           forEachFreeNeighbour(v, x, y, z,
-                               [&](std::size_t w) { next_to_unlabelled |= label[w] < 0; });
+                               [&](std::size_t w) { next_to_unlabelled |= origin[w] < 0; });
           if (next_to_unlabelled) queue.push_back(v);
         }
   }
+  // came_from: 1 + 2 * axis for the voxel below on that axis, 2 + 2 * axis for the one above.
+  const auto cameFrom = [&](std::size_t w, std::size_t v) {
+    for (std::uint8_t axis = 0; axis < 3; ++axis) {
+      if (v + strides[axis] == w) return static_cast<std::uint8_t>(1 + 2 * axis);
+      if (w + strides[axis] == v) return static_cast<std::uint8_t>(2 + 2 * axis);
+    }
+    VOXROAD_ASSERT(false, "the search steps to a face neighbour");
+    return std::uint8_t{0};
+  };
   auto chain = [&](std::size_t v) {  // bridges from v back to its labelled origin
-    while (parent[v] >= 0) {
-      const auto p = static_cast<std::size_t>(parent[v]);
+    while (came_from[v] != 0) {
+      const std::uint8_t step = came_from[v];
+      const std::size_t stride = strides[(step - 1) / 2];
+      const std::size_t p = step % 2 == 1 ? v - stride : v + stride;
       bridges.push_back(boxRegion(grid, p, v));
       v = p;
     }
@@ -407,7 +416,7 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
     forEachFreeNeighbourOf(v, [&](std::size_t w) {
       if (origin[w] < 0) {
         origin[w] = origin[v];
-        parent[w] = static_cast<std::int32_t>(v);
+        came_from[w] = cameFrom(w, v);
         queue.push_back(w);
       } else if (sets.unite(static_cast<std::size_t>(origin[w]),
                             static_cast<std::size_t>(origin[v]))) {
@@ -418,6 +427,17 @@ std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<R
     });
   }
   return bridges;
+}
+
+// bridgeRegionsWith on 16-bit labels when the components' ids fit them (half the memory of the
+// two per-voxel label arrays), else on 32-bit ones.
+std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<Region>& regions,
+                                  const ComponentLabels& components, int free_components,
+                                  int threads) {
+  if (components.count < std::numeric_limits<std::int16_t>::max()) {
+    return bridgeRegionsWith<std::int16_t>(grid, regions, components, free_components, threads);
+  }
+  return bridgeRegionsWith<std::int32_t>(grid, regions, components, free_components, threads);
 }
 
 // Makes the free components of `grid` with less volume than min_m3 occupied; counts them.
@@ -543,8 +563,7 @@ Roadmap finishRoadmap(RoadmapContent content, const OccupancyGrid& grid,
   s.graph_ms += msSince(t0);
   report(BuildStage::kGraph, 1.0);
 
-  // Only the count is kept: the labels are a 32-bit id per voxel.
-  const int free_components = labelFreeComponents(grid).count;
+  const int free_components = countFreeComponents(grid);
   s.free_components = free_components;
 
   // Connectivity repair: regions of one free component that form several graph components are

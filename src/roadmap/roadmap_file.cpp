@@ -17,6 +17,7 @@
 
 #include "graph/witness_lattice.hpp"
 #include "internal/atomic_file.hpp"
+#include "internal/bit_array.hpp"
 #include "roadmap/file_codec.hpp"
 #include "roadmap/lazy_grids.hpp"
 #include "roadmap/roadmap_access.hpp"
@@ -383,7 +384,7 @@ void writeGrid(Writer& out, std::size_t id, const Region& r, const VoxelFrame& f
 /// Reads region `id`'s grid into `voxels` (sorted), checking that it lies in the box, is free
 /// and holds the seed.
 void readGrid(Reader& in, std::size_t id, const Region& r, const VoxelFrame& frame,
-              const std::vector<std::uint64_t>& occupancy, std::vector<std::uint32_t>& voxels) {
+              const std::vector<std::uint64_t>& occupancy, VoxelRuns& voxels) {
   voxels.clear();
   const VoxelBox& box = r.box;
   const std::size_t voxel_count = frame.voxelCount();
@@ -393,16 +394,15 @@ void readGrid(Reader& in, std::size_t id, const Region& r, const VoxelFrame& fra
     if (count == 0 || count > in.remaining()) {
       in.fail("region ", id, " has ", count, " grid voxels in ", in.remaining(), " bytes");
     }
-    voxels.resize(static_cast<std::size_t>(count));
     std::uint64_t value = 0;
-    for (std::size_t i = 0; i < voxels.size(); ++i) {
+    for (std::uint64_t i = 0; i < count; ++i) {
       const std::uint64_t delta = in.varint("grid voxels");
       if (i > 0 && delta == 0) in.fail("region ", id, " grid voxels are not strictly increasing");
       if (delta >= voxel_count || value + delta >= voxel_count) {
         in.fail("region ", id, " has a grid voxel outside the map");
       }
       value += delta;
-      voxels[i] = static_cast<std::uint32_t>(value);
+      voxels.push_back(static_cast<std::uint32_t>(value));
       if (!box.contains(frame.voxelOfIndex(static_cast<std::size_t>(value))))
         in.fail("region ", id, " has a grid voxel outside its box");
     }
@@ -432,22 +432,19 @@ void readGrid(Reader& in, std::size_t id, const Region& r, const VoxelFrame& fra
       const Voxel start{box.lo.x + static_cast<int>(a[row]),
                         box.lo.y + static_cast<int>(rowSigned % ny),
                         box.lo.z + static_cast<int>(rowSigned / ny)};
-      const std::size_t begin = frame.linearIndex(start);
-      const std::size_t end = begin + static_cast<std::size_t>(nx - a[row] - b[row]);
-      for (std::size_t v = begin; v < end; ++v)
-        voxels.push_back(static_cast<std::uint32_t>(v));
+      voxels.appendRun(static_cast<std::uint32_t>(frame.linearIndex(start)),
+                       static_cast<std::uint32_t>(nx - a[row] - b[row]));
     }
     if (voxels.empty()) in.fail("region ", id, " has an empty grid");
     // Rows are in (z, y) order, so the voxels come out sorted.
   } else {
     in.fail("region ", id, " has grid kind ", int{kind}, " (0 or 1)");
   }
-  for (const std::uint32_t v : voxels) {
-    if ((occupancy[v / 64] >> (v % 64)) & 1U)
-      in.fail("region ", id, " contains occupied voxel ", v);
+  for (const VoxelRuns::Run& run : voxels.runs()) {
+    const std::optional<std::uint64_t> v = firstSetBit(occupancy, run.first, run.end());
+    if (v) in.fail("region ", id, " contains occupied voxel ", *v);
   }
-  if (!std::binary_search(voxels.begin(), voxels.end(),
-                          static_cast<std::uint32_t>(frame.linearIndex(r.seed)))) {
+  if (!voxels.contains(frame.linearIndex(r.seed))) {
     in.fail("region ", id, " does not contain its seed voxel");
   }
 }
@@ -883,7 +880,7 @@ namespace detail {
 std::vector<int> LazyGrids::holding(const Roadmap& roadmap, const std::vector<int>& candidates,
                                     std::size_t linear) const {
   std::vector<int> ids;
-  std::vector<std::uint32_t> voxels;
+  VoxelRuns voxels;
   for (std::size_t i = 0; i < candidates.size();) {
     // The candidates (ascending) of one block, decoded in one pass over it.
     const auto id = static_cast<std::size_t>(candidates[i]);
@@ -911,8 +908,7 @@ std::vector<int> LazyGrids::holding(const Roadmap& roadmap, const std::vector<in
         skipGrid(in, r, roadmap.regions()[r]);
       readGrid(in, r, roadmap.regions()[r], roadmap.frame(), roadmap.occupancyBits(), voxels);
       ++r;
-      if (std::binary_search(voxels.begin(), voxels.end(), static_cast<std::uint32_t>(linear)))
-        ids.push_back(candidates[i]);
+      if (voxels.contains(linear)) ids.push_back(candidates[i]);
     }
   }
   return ids;

@@ -1,8 +1,11 @@
 #include "roadmap/roadmap_file_v4.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <utility>
 #include <vector>
+
+#include "internal/bit_array.hpp"
 
 namespace voxroad::file_v4 {
 
@@ -29,7 +32,7 @@ bool voxelInside(const Voxel& v, const Vec3i& dims) {
 // Reads region `id`; its convex grid (checked: sorted, in the map and the box, holding the seed)
 // goes to `voxels`, not to the region.
 Region readRegion(Reader& in, std::size_t id, const Vec3i& dims, std::size_t voxel_count,
-                  std::vector<std::uint32_t>& voxels) {
+                  VoxelRuns& voxels) {
   Region r;
   r.seed = in.voxel("region seed");
   if (!voxelInside(r.seed, dims)) {
@@ -68,21 +71,21 @@ Region readRegion(Reader& in, std::size_t id, const Vec3i& dims, std::size_t vox
     in.fail("region ", id, " has ", count, " voxels in ", bytes, " bytes");
   }
   const std::size_t limit = in.pos() + static_cast<std::size_t>(bytes);
-  voxels.resize(static_cast<std::size_t>(count));
+  voxels.clear();
   std::uint64_t value = 0;
   // The voxel's coordinates, carried along with the deltas (a division only when a delta
   // leaves the row).
   const auto nx = static_cast<std::uint64_t>(dims.x());
   const auto ny = static_cast<std::uint64_t>(dims.y());
   std::uint64_t x = 0, y = 0, z = 0;
-  for (std::size_t i = 0; i < voxels.size(); ++i) {
+  for (std::uint64_t i = 0; i < count; ++i) {
     const std::uint64_t delta = in.varint(limit, "region voxels");
     if (i > 0 && delta == 0) in.fail("region ", id, " voxels are not strictly increasing");
     if (delta >= voxel_count || value + delta >= voxel_count) {
       in.fail("region ", id, " has a voxel index outside the map (", voxel_count, " voxels)");
     }
     value += delta;
-    voxels[i] = static_cast<std::uint32_t>(value);
+    voxels.push_back(static_cast<std::uint32_t>(value));
     x += delta;
     if (x >= nx) {
       y += x / nx;
@@ -101,7 +104,7 @@ Region readRegion(Reader& in, std::size_t id, const Vec3i& dims, std::size_t vox
       static_cast<std::uint64_t>(r.seed.x) +
       static_cast<std::uint64_t>(dims.x()) *
           (static_cast<std::uint64_t>(r.seed.y) + static_cast<std::uint64_t>(dims.y()) * r.seed.z);
-  if (!std::binary_search(voxels.begin(), voxels.end(), static_cast<std::uint32_t>(seed_linear))) {
+  if (!voxels.contains(seed_linear)) {
     in.fail("region ", id, " does not contain its seed voxel");
   }
   return r;
@@ -180,14 +183,14 @@ Roadmap decode(const std::string& path, const Bytes& bytes, std::uint32_t versio
             " bytes");
   }
   rm.regions.reserve(static_cast<std::size_t>(region_count));
-  std::vector<std::uint32_t> voxels;
+  VoxelRuns voxels;
   for (std::size_t id = 0; id < region_count; ++id) {
     rm.regions.push_back(readRegion(in, id, dims, static_cast<std::size_t>(voxel_count), voxels));
-    for (std::uint32_t v : voxels) {
-      if ((rm.occupancy_bits[v / 64] >> (v % 64)) & 1U)
-        in.fail("region ", id, " contains occupied voxel ", v);
+    for (const VoxelRuns::Run& run : voxels.runs()) {
+      const std::optional<std::uint64_t> v = firstSetBit(rm.occupancy_bits, run.first, run.end());
+      if (v) in.fail("region ", id, " contains occupied voxel ", *v);
     }
-    if (options.keep_voxels) rm.regions.back().voxels.swap(voxels);
+    if (options.keep_voxels) std::swap(rm.regions.back().voxels, voxels);
   }
 
   const std::uint64_t edge_count = in.u64("edge count");

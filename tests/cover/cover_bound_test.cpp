@@ -26,7 +26,7 @@ std::vector<std::vector<std::uint32_t>> allGrids(const OccupancyGrid& g,
                                                  const DecompositionOptions& d) {
   std::vector<std::vector<std::uint32_t>> grids;
   for (std::size_t v = 0; v < g.size(); ++v) {
-    if (g.at(v) == kFree) grids.push_back(growRegion(g, g.voxelOfIndex(v), d).voxels);
+    if (g.at(v) == kFree) grids.push_back(growRegion(g, g.voxelOfIndex(v), d).voxels.toVector());
   }
   return grids;
 }

@@ -61,7 +61,7 @@ TEST_P(BothModes, ZeroExpansionsGiveTheSeedVoxel) {
   const OccupancyGrid g = emptyGrid(5);
   const Region r = growRegion(g, Voxel{2, 1, 3}, optionsFor(GetParam(), 0));
   ASSERT_EQ(r.voxels.size(), 1u);
-  EXPECT_EQ(r.voxels[0], g.linearIndex(2, 1, 3));
+  EXPECT_EQ(r.voxels.front(), g.linearIndex(2, 1, 3));
   EXPECT_NEAR(r.polytope.volume(), std::pow(kRes, 3), 1e-12);
 }
 
@@ -135,7 +135,7 @@ TEST(ConvexGridRules, CornerPocketLegacyCreatesFortyFiveDegreeChamfer) {
       static_cast<std::uint32_t>(g.linearIndex(4, 4, 4)),
       static_cast<std::uint32_t>(g.linearIndex(5, 4, 4)),
       static_cast<std::uint32_t>(g.linearIndex(4, 5, 4))};
-  EXPECT_EQ(r.voxels, expected_voxels);
+  EXPECT_EQ(r.voxels.toVector(), expected_voxels);
   EXPECT_EQ(r.box.lo, (Voxel{4, 3, 4}));
   EXPECT_EQ(r.box.hi, (Voxel{5, 5, 4}));
   ASSERT_EQ(r.rawConstraints(), 7);  // the chamfer first, then the six faces

@@ -43,14 +43,8 @@ std::vector<EdgeRecord> edgeList(const RegionGraph& g) {
 }
 
 bool shareVoxel(const Region& a, const Region& b) {
-  std::size_t i = 0, j = 0;
-  while (i < a.voxels.size() && j < b.voxels.size()) {
-    if (a.voxels[i] == b.voxels[j]) return true;
-    if (a.voxels[i] < b.voxels[j]) {
-      ++i;
-    } else {
-      ++j;
-    }
+  for (const std::uint32_t v : a.voxels) {
+    if (b.voxels.contains(v)) return true;
   }
   return false;
 }

@@ -53,6 +53,7 @@ void expectSame(const OccupancyGrid& g) {
   ASSERT_EQ(fast.count, ref.count);
   EXPECT_EQ(fast.voxel_count, ref.voxel_count);
   EXPECT_EQ(fast.label, ref.label);
+  EXPECT_EQ(countFreeComponents(g), ref.count);
 }
 
 TEST(FreeComponents, MatchesBruteForceOnRandomMaps) {

@@ -154,8 +154,8 @@ TEST(BuildRoadmap, RegionsAreTheCoversInSpatialOrder) {
   ASSERT_EQ(static_cast<std::size_t>(s.cover.regions), cover.size());
   std::multiset<std::vector<std::uint32_t>> from_cover, in_roadmap;
   for (std::size_t i = 0; i < cover.size(); ++i) {
-    from_cover.insert(cover[i].voxels);
-    in_roadmap.insert(rm.regions()[i].voxels);
+    from_cover.insert(cover[i].voxels.toVector());
+    in_roadmap.insert(rm.regions()[i].voxels.toVector());
   }
   EXPECT_EQ(in_roadmap, from_cover);
   const auto meanStep = [](const std::vector<Region>& regions, std::size_t n) {

@@ -9,6 +9,7 @@
 
 #include "voxroad/geometry/hpolytope.hpp"
 #include "voxroad/grid/occupancy_grid.hpp"
+#include "voxroad/grid/voxel_runs.hpp"
 
 namespace voxroad {
 
@@ -41,9 +42,9 @@ struct RegionShape {
 
 /// The output of one convex-grid expansion (convex_grid.md, Part A.5).
 struct Region {
-  Voxel seed;                         ///< seed voxel
-  std::vector<std::uint32_t> voxels;  ///< the convex grid: sorted linear voxel indices
-  VoxelBox box;                       ///< integer bounding box of the convex grid
+  Voxel seed;        ///< seed voxel
+  VoxelRuns voxels;  ///< the convex grid: linear voxel indices, as runs
+  VoxelBox box;      ///< integer bounding box of the convex grid
   /// Polytope rows as produced by the expansion, in metres with unit normals: one row per
   /// chamfered bounding-box edge (in edge order 0..11), then the six box faces in face order.
   HPolytope polytope_raw;
@@ -82,9 +83,9 @@ AlignedBox worldBox(const OccupancyGrid& grid, const VoxelBox& box);
 /// World-metre box of a single voxel.
 AlignedBox voxelWorldBox(const OccupancyGrid& grid, const Voxel& v);
 
-/// Which grid voxels' centres the raw polytope contains: bit i % 64 of word i / 64 is set when
-/// region.polytope_raw contains the centre of grid.voxelOfIndex(region.voxels[i]) (the test of
+/// The grid voxels whose centre the raw polytope contains: those v of region.voxels for which
+/// region.polytope_raw contains the centre of grid.voxelOfIndex(v) (the test of
 /// HPolytope::contains, tolerance kGeometryTolerance, evaluated per voxel step of the grid box).
-std::vector<std::uint64_t> gridCentresInside(const OccupancyGrid& grid, const Region& region);
+VoxelRuns gridCentresInside(const OccupancyGrid& grid, const Region& region);
 
 }  // namespace voxroad

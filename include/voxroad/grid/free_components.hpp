@@ -24,6 +24,10 @@ struct FreeComponents {
 /// @throws InputError if the grid has more than 2^31 - 1 voxels.
 FreeComponents labelFreeComponents(const OccupancyGrid& grid);
 
+/// The number of 6-connected components of free voxels, labelFreeComponents(grid).count,
+/// from the runs of free voxels along x: memory per run (16 bytes) instead of per voxel.
+int countFreeComponents(const OccupancyGrid& grid);
+
 /// The occupancy of a grid as one bit per voxel: bit `linear % 64` of word `linear / 64`,
 /// 1 = occupied; bits past the last voxel are 0.
 std::vector<std::uint64_t> packOccupancy(const OccupancyGrid& grid);

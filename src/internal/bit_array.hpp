@@ -1,0 +1,51 @@
+/// @file
+/// Bit arrays as vectors of 64-bit words: bit i is bit i % 64 of word i / 64.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace voxroad {
+
+inline bool testBit(const std::vector<std::uint64_t>& bits, std::uint64_t i) {
+  return (bits[i / 64] >> (i % 64)) & 1U;
+}
+
+inline void setBit(std::vector<std::uint64_t>& bits, std::uint64_t i) {
+  bits[i / 64] |= std::uint64_t{1} << (i % 64);
+}
+
+/// Sets bits first..last (inclusive), a word at a time.
+inline void setBits(std::vector<std::uint64_t>& bits, std::uint64_t first, std::uint64_t last) {
+  const std::uint64_t w0 = first >> 6;
+  const std::uint64_t w1 = last >> 6;
+  const std::uint64_t head = ~std::uint64_t{0} << (first & 63);
+  const std::uint64_t tail = ~std::uint64_t{0} >> (63 - (last & 63));
+  if (w0 == w1) {
+    bits[w0] |= head & tail;
+    return;
+  }
+  bits[w0] |= head;
+  for (std::uint64_t w = w0 + 1; w < w1; ++w)
+    bits[w] = ~std::uint64_t{0};
+  bits[w1] |= tail;
+}
+
+/// The first set bit in [first, end), a word at a time; none if all are clear.
+inline std::optional<std::uint64_t> firstSetBit(const std::vector<std::uint64_t>& bits,
+                                                std::uint64_t first, std::uint64_t end) {
+  for (std::uint64_t i = first; i < end;) {
+    const std::uint64_t word = bits[i / 64] >> (i % 64);
+    const std::uint64_t left = 64 - i % 64;
+    if (word != 0) {
+      const std::uint64_t at = i + static_cast<std::uint64_t>(__builtin_ctzll(word));
+      if (at < end) return at;
+      return std::nullopt;
+    }
+    i += left;
+  }
+  return std::nullopt;
+}
+
+}  // namespace voxroad
