@@ -1,6 +1,7 @@
 #include "voxroad/cover/tile_bytes.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
@@ -95,10 +96,16 @@ class Reader {
     if (count > static_cast<std::uint64_t>(end_ - p_) / 2) fail("a run count past the end");
     VoxelRuns out;
     std::uint64_t end = 0;
+    constexpr std::uint64_t kLimit = std::uint64_t{1} << 32;  // one past the largest index
     for (std::uint64_t i = 0; i < count; ++i) {
-      const std::uint64_t start = end + getVarint();
+      const std::uint64_t gap = getVarint();
       const std::uint64_t length = getVarint();
-      if (length == 0 || start + length > (std::uint64_t{1} << 32)) fail("a voxel run");
+      // Each run starts past the previous one's end and ends by 2^32 (no sum can wrap).
+      if ((i > 0 && gap == 0) || gap >= kLimit - end || length == 0 ||
+          length > kLimit - (end + gap)) {
+        fail("a voxel run");
+      }
+      const std::uint64_t start = end + gap;
       out.appendRun(static_cast<std::uint32_t>(start), static_cast<std::uint32_t>(length));
       end = start + length;
     }
@@ -118,6 +125,11 @@ class Reader {
     Eigen::VectorXd b(rows);
     take(A.data(), sizeof(double) * 3 * rows);
     take(b.data(), sizeof(double) * rows);
+    for (Eigen::Index r = 0; r < A.rows(); ++r) {
+      if (!(std::abs(A.row(r).norm() - 1.0) <= 1e-9) || !std::isfinite(b[r])) {
+        fail("a polytope row that is not a unit normal and a finite offset");
+      }
+    }
     return rows == 0 ? HPolytope() : HPolytope::fromUnitRows(A, b);
   }
   bool done() const { return p_ == end_; }

@@ -119,6 +119,10 @@ int countFreeComponents(const OccupancyGrid& grid) {
     if (row % static_cast<std::size_t>(ny) != 0) joinRows(row - 1, row);
     if (row >= static_cast<std::size_t>(ny)) joinRows(row - static_cast<std::size_t>(ny), row);
   }
+  if (count > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+    throwInputError("countFreeComponents: the map has ", count,
+                    " free components, more than the supported 2^31 - 1");
+  }
   return static_cast<int>(count);
 }
 

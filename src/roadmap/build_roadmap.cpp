@@ -12,6 +12,7 @@
 #include "graph/region_edges.hpp"
 #include "internal/bit_array.hpp"
 #include "internal/disjoint_sets.hpp"
+#include "internal/free_heap.hpp"
 #include "internal/huge_page_allocator.hpp"
 #include "internal/run_on_threads.hpp"
 #include "roadmap/roadmap_access.hpp"
@@ -317,12 +318,23 @@ std::vector<Region> bridgeRegionsWith(const OccupancyGrid& grid, const std::vect
     setBit(probed, v);
   });
   const SparseVoxelRegions at(grid.frame(), regions, probed);
+  // The labels of the probed voxels (a small part of the map), by rank among them.
+  std::vector<std::uint32_t> probed_before(probed.size() + 1, 0);
+  for (std::size_t w = 0; w < probed.size(); ++w)
+    probed_before[w + 1] =
+        probed_before[w] + static_cast<std::uint32_t>(__builtin_popcountll(probed[w]));
+  const auto rankOf = [&](std::size_t v) {
+    VOXROAD_ASSERT(testBit(probed, v), "only probed voxels are labelled one by one");
+    const std::uint64_t below = probed[v / 64] & ((std::uint64_t{1} << (v % 64)) - 1);
+    return probed_before[v / 64] + static_cast<std::size_t>(__builtin_popcountll(below));
+  };
   constexpr Label kUnknown = -2;
-  HugePageVector<Label> label(grid.size(), kUnknown);
+  std::vector<Label> probed_label(probed_before.back(), kUnknown);
   auto labelOf = [&](std::size_t v) {
-    if (label[v] == kUnknown)
-      label[v] = static_cast<Label>(voxelComponent(grid, regions, at.at(v), components, v));
-    return label[v];
+    Label& l = probed_label[rankOf(v)];
+    if (l == kUnknown)
+      l = static_cast<Label>(voxelComponent(grid, regions, at.at(v), components, v));
+    return l;
   };
   DisjointSets sets(static_cast<std::size_t>(components.count));
   int set_count = components.count;
@@ -341,27 +353,36 @@ std::vector<Region> bridgeRegionsWith(const OccupancyGrid& grid, const std::vect
   // search from one set reaches a voxel of another set, the path becomes a chain of bridges.
   // Every free voxel's label first: the probed ones through their region lists; any other has
   // regions of one component c, so its label is c when one of them meets its box (tested
-  // region by region), else none.
+  // region by region), else none. The labels then replace `uniform` in place.
   for (std::size_t v = 0; v < grid.size(); ++v) {
-    if (grid.at(v) == kFree && testBit(probed, v)) labelOf(v);
+    if (testBit(probed, v)) labelOf(v);
   }
-  // On contiguous ranges of regions: every thread that labels a voxel writes the same value.
+  // On contiguous ranges of regions: a bit is only ever set.
+  std::vector<std::uint64_t> meets(probed.size(), 0);
   runOnRanges(threads, regions.size(), [&](int, std::size_t begin, std::size_t end) {
     for (std::size_t r = begin; r < end; ++r) {
       for (const std::uint32_t v : regions[r].voxels) {
-        Label* l = &label[v];
-        if (__atomic_load_n(l, __ATOMIC_RELAXED) == kUnknown && meetsVoxel(grid, regions[r], v))
-          __atomic_store_n(l, uniform[v], __ATOMIC_RELAXED);
+        std::uint64_t* word = &meets[v / 64];
+        const std::uint64_t bit = std::uint64_t{1} << (v % 64);
+        if (testBit(probed, v) || (__atomic_load_n(word, __ATOMIC_RELAXED) & bit) ||
+            !meetsVoxel(grid, regions[r], v))
+          continue;
+        __atomic_fetch_or(word, bit, __ATOMIC_RELAXED);
       }
     }
   });
+  HugePageVector<Label>& label = uniform;
   for (std::size_t v = 0; v < grid.size(); ++v) {
-    if (grid.at(v) == kFree && label[v] == kUnknown) label[v] = -1;
+    if (grid.at(v) != kFree) continue;
+    if (testBit(probed, v)) {
+      label[v] = probed_label[rankOf(v)];
+    } else if (!testBit(meets, v)) {
+      label[v] = -1;
+    }
   }
-  HugePageVector<Label>().swap(uniform);
   // The search's per-voxel state: the set it reached the voxel from (a labelled voxel's own
-  // label, so the labels' storage is reused; -1: not reached) and the axis and side it came
-  // from (a byte; 0 for a start).
+  // label, so the labels' storage is reused; -1: not reached, -2: occupied) and the axis and
+  // side it came from (a byte; 0 for a start).
   HugePageVector<Label>& origin = label;
   HugePageVector<std::uint8_t> came_from(grid.size(), 0);
   std::vector<std::size_t> queue;
@@ -543,6 +564,7 @@ void coverAndConnect(const OccupancyGrid& grid, const RoadmapOptions& options,
       grid, options.cover, &s.cover,
       [&report](double f) { report(BuildStage::kCover, std::min(f, 1.0)); }, cover_tiles);
   sortSpatially(content.regions);
+  releaseFreeHeap();
   s.cover_ms = msSince(t0);
   report(BuildStage::kCover, 1.0);
   t0 = Clock::now();
@@ -560,6 +582,7 @@ Roadmap finishRoadmap(RoadmapContent content, const OccupancyGrid& grid,
   std::vector<Region>& regions = content.regions;
   std::vector<RegionEdgeRecord>& edges = content.edges;
   ComponentLabels components = connectedComponents(regions.size(), edges);
+  releaseFreeHeap();
   s.graph_ms += msSince(t0);
   report(BuildStage::kGraph, 1.0);
 
@@ -589,6 +612,7 @@ Roadmap finishRoadmap(RoadmapContent content, const OccupancyGrid& grid,
     components = connectedComponents(regions.size(), edges);
   }
   content.bridge_regions = static_cast<std::size_t>(s.bridge_regions);
+  releaseFreeHeap();
   s.bridge_ms = msSince(t0);
   report(BuildStage::kBridges, 1.0);
 
@@ -787,6 +811,7 @@ Roadmap updateRoadmap(RoadmapContent old, const OccupancyGrid& map, const Roadma
     c.mean_raw_constraints /= static_cast<double>(regions.size());
     c.mean_irredundant_constraints /= static_cast<double>(regions.size());
   }
+  releaseFreeHeap();
   s.cover_ms = msSince(t0);
   c.cover_ms = s.cover_ms;
   report(BuildStage::kCover, 1.0);

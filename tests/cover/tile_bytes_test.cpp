@@ -157,5 +157,40 @@ TEST(TileBytes, MalformedBytesAreRefused) {
   test::expectInputErrorWith([&] { (void)decodeCoveredTiles(other); }, "covered tiles: written by");
 }
 
+// Varints of 2^64 - 1 written over every place of the bytes (a gap or a length that would wrap
+// past 2^64 among them): each is refused or decodes to valid regions, never an abort.
+TEST(TileBytes, HugeVarintsAnywhereAreRefusedOrValid) {
+  const OccupancyGrid g = test::graphTestMap(1, 12, 10, 6, 0.1);
+  const CoverOptions options = tiledOptions();
+  const TileLayout layout(options, g.frame().dims());
+  CoveredTiles covered;
+  covered.tiles = {0};
+  covered.regions = coverTiles(g, options, layout, covered.tiles, &covered.stats);
+  const std::string bytes = encodeCoveredTiles(covered);
+  int refused = 0;
+  for (std::size_t at = 0; at + 10 <= bytes.size(); ++at) {
+    std::string bad = bytes;
+    for (std::size_t k = 0; k < 9; ++k)
+      bad[at + k] = static_cast<char>(0xFF);
+    bad[at + 9] = 0x01;
+    try {
+      const CoveredTiles back = decodeCoveredTiles(bad);
+      for (const std::vector<Region>& tile : back.regions) {
+        for (const Region& r : tile) {
+          std::uint64_t end = 0;
+          for (const VoxelRuns::Run& run : r.voxels.runs()) {
+            EXPECT_TRUE(run.count > 0 && run.first >= end);
+            end = run.end();
+          }
+          EXPECT_LE(end, std::uint64_t{1} << 32);
+        }
+      }
+    } catch (const InputError&) {
+      ++refused;
+    }
+  }
+  EXPECT_GT(refused, 0);
+}
+
 }  // namespace
 }  // namespace voxroad
