@@ -224,16 +224,17 @@ void runBuild(const BuildArgs& args, const GlobalOptions& global, const std::str
   }
   progress.report("load", 0.0);
   std::vector<std::string> map_warnings;
-  const OccupancyGrid map = loadMap(args.map, &map_warnings);
+  OccupancyGrid map = loadMap(args.map, &map_warnings);
+  const VoxelFrame frame = map.frame();
   RoadmapOptions options = roadmapOptions(args.cover, args.threads);
   options.source = args.map.path.empty() ? mapName(args.map) : args.map.path;
   options.unknown_policy = unknownPolicy(args.map.unknown);
-  if (map.frame().isPlanar() && args.min_free_volume_m3 > 0.0) {
+  if (frame.isPlanar() && args.min_free_volume_m3 > 0.0) {
     throwInputError(
         "--min-free-volume: a 2D map's free components are measured by area; use "
         "--min-free-area M2");
   }
-  if (!map.frame().isPlanar() && args.min_free_area_m2 > 0.0) {
+  if (!frame.isPlanar() && args.min_free_area_m2 > 0.0) {
     throwInputError("--min-free-area: only 2D maps (--2d) use it; use --min-free-volume M3");
   }
   options.min_free_component_m3 = args.min_free_volume_m3;
@@ -248,7 +249,7 @@ void runBuild(const BuildArgs& args, const GlobalOptions& global, const std::str
     built.emplace(updateRoadmap(std::move(*old), map, options, &stats, &update, stage));
     old.reset();
   } else {
-    built.emplace(buildRoadmap(map, options, &stats, stage, hooks.cover_tiles));
+    built.emplace(buildRoadmap(std::move(map), options, &stats, stage, hooks.cover_tiles));
   }
   const Roadmap& rm = *built;
   progress.report("write", 0.0);
@@ -257,7 +258,7 @@ void runBuild(const BuildArgs& args, const GlobalOptions& global, const std::str
   const OccupancyGrid grid = rm.occupancyGrid();
   const double volume = volumeCoverage(grid, rm.regions(), options.cover.threads);
   progress.end();
-  std::cout << "map " << options.source << ": " << mapSizeText(map.frame()) << "\n"
+  std::cout << "map " << options.source << ": " << mapSizeText(frame) << "\n"
             << (old_path ? updateText(update) : std::string())
             << format("regions %d (%d from the cover, %d bridges), edges %lld\n", stats.regions,
                       stats.cover.regions, stats.bridge_regions,
@@ -267,14 +268,13 @@ void runBuild(const BuildArgs& args, const GlobalOptions& global, const std::str
             << format("components: graph %d, free space %d (%s)\n", stats.graph_components,
                       stats.free_components, toString(stats.status))
             << (stats.dropped_free_components > 0
-                    ? format(
-                          "dropped %d free components below %g %s (%lld %s made "
-                          "occupied)\n",
-                          stats.dropped_free_components,
-                          map.frame().isPlanar() ? args.min_free_area_m2 : args.min_free_volume_m3,
-                          map.frame().isPlanar() ? "m^2" : "m^3",
-                          static_cast<long long>(stats.dropped_free_voxels),
-                          map.frame().isPlanar() ? "cells" : "voxels")
+                    ? format("dropped %d free components below %g %s (%lld %s made "
+                             "occupied)\n",
+                             stats.dropped_free_components,
+                             frame.isPlanar() ? args.min_free_area_m2 : args.min_free_volume_m3,
+                             frame.isPlanar() ? "m^2" : "m^3",
+                             static_cast<long long>(stats.dropped_free_voxels),
+                             frame.isPlanar() ? "cells" : "voxels")
                     : std::string())
             << format("time: cover %.1f ms, graph %.1f ms, bridges %.1f ms, total %.1f ms\n",
                       stats.cover_ms, stats.graph_ms, stats.bridge_ms, stats.total_ms)

@@ -12,6 +12,7 @@
 
 #include "graph/region_edges.hpp"
 #include "graph/witness_lattice.hpp"
+#include "internal/bit_array.hpp"
 #include "internal/disjoint_sets.hpp"
 #include "internal/huge_page_allocator.hpp"
 #include "internal/run_on_threads.hpp"
@@ -189,8 +190,9 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
   for (std::size_t a = 0; a < n; ++a) {
     if (start[a] == start[a + 1]) continue;  // no partner to test
     const VoxelBox& box_a = regions[a].box;
-    for (const std::uint32_t v : regions[a].voxels)
-      in_a[v / 64] |= std::uint64_t{1} << (v % 64);
+    regions[a].voxels.forEachRun([&](std::uint32_t first, std::uint32_t count) {
+      setBits(in_a, first, first + std::uint64_t{count} - 1);
+    });
     const auto begin = partners.begin() + start[a];
     const auto end = partners.begin() + start[a + 1];
     std::sort(begin, end);
@@ -220,8 +222,9 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
         }
       }
     }
-    for (const std::uint32_t v : regions[a].voxels)
-      in_a[v / 64] = 0;
+    regions[a].voxels.forEachRun([&](std::uint32_t first, std::uint32_t count) {
+      std::fill(in_a.begin() + first / 64, in_a.begin() + (first + count - 1) / 64 + 1, 0);
+    });
   }
   return pairs;
 }

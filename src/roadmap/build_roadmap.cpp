@@ -125,10 +125,10 @@ double centreCoverage(const OccupancyGrid& grid, const std::vector<Region>& regi
 double gridCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions) {
   std::vector<std::uint64_t> covered((grid.size() + 63) / 64, 0);
   for (const Region& r : regions) {
-    for (const std::uint32_t v : r.voxels) {
-      VOXROAD_ASSERT(v < grid.size(), "a grid voxel outside the map");
-      setBit(covered, v);
-    }
+    r.voxels.forEachRun([&](std::uint32_t first, std::uint32_t count) {
+      VOXROAD_ASSERT(first + std::uint64_t{count} <= grid.size(), "a grid voxel outside the map");
+      setBits(covered, first, first + std::uint64_t{count} - 1);
+    });
   }
   std::size_t count = 0;
   for (std::size_t v = 0; v < grid.size(); ++v) {
@@ -194,9 +194,13 @@ class SparseVoxelRegions {
           for (int x = b.lo.x / 8; x <= b.hi.x / 8 && !meets; ++x)
             meets = cell_has[static_cast<std::size_t>(x + cells.x() * (y + cells.y() * z))] != 0;
       if (!meets) continue;
-      for (const std::uint32_t v : regions[r].voxels) {
-        if ((chosen[v / 64] >> (v % 64)) & 1U) pairs.push_back(std::uint64_t{v} << 32 | r);
-      }
+      regions[r].voxels.forEachRun([&](std::uint32_t first, std::uint32_t count) {
+        const std::uint64_t end = first + std::uint64_t{count};
+        for (std::optional<std::uint64_t> v = firstSetBit(chosen, first, end); v;
+             v = firstSetBit(chosen, *v + 1, end)) {
+          pairs.push_back(*v << 32 | r);
+        }
+      });
     }
     std::sort(pairs.begin(), pairs.end());
     voxels_.reserve(pairs.size());
@@ -522,11 +526,18 @@ void checkOptions(const OccupancyGrid& map, const RoadmapOptions& options) {
 
 // The grid the regions are grown on: the map inflated for the body, small free components
 // dropped.
-OccupancyGrid preparedGrid(const OccupancyGrid& map, const RoadmapOptions& options, RoadmapStats& s,
+// A map the caller gives up (`consumed`) is moved, not copied, for a point robot, and freed
+// once inflated otherwise.
+OccupancyGrid preparedGrid(const OccupancyGrid& map, OccupancyGrid* consumed,
+                           const RoadmapOptions& options, RoadmapStats& s,
                            const StageReporter& report) {
   const auto t0 = Clock::now();
   report(BuildStage::kInflate, 0.0);
-  OccupancyGrid grid = inflateForBody(map, options.robot, resolveThreads(options.cover.threads));
+  OccupancyGrid grid =
+      consumed && options.robot.isPoint()
+          ? std::move(*consumed)
+          : inflateForBody(map, options.robot, resolveThreads(options.cover.threads));
+  if (consumed) *consumed = OccupancyGrid();
   const double res = grid.resolutionM();
   const double min_voxels = grid.frame().isPlanar()
                                 ? options.min_free_component_m2 / (res * res)
@@ -637,18 +648,34 @@ Roadmap finishRoadmap(RoadmapContent content, const OccupancyGrid& grid,
 
 }  // namespace
 
-Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, RoadmapStats* stats,
-                     const BuildProgress& progress, const TileCoverer& cover_tiles) {
+namespace {
+
+// buildRoadmap; `consumed` is `map` when the caller gave it up, else null.
+Roadmap buildFrom(const OccupancyGrid& map, OccupancyGrid* consumed, const RoadmapOptions& options,
+                  RoadmapStats* stats, const BuildProgress& progress,
+                  const TileCoverer& cover_tiles) {
   checkOptions(map, options);
   const StageReporter report{progress};
   const auto t_start = Clock::now();
   RoadmapStats local;
   RoadmapStats& s = stats ? *stats : local;
   s = RoadmapStats{};
-  const OccupancyGrid grid = preparedGrid(map, options, s, report);
+  const OccupancyGrid grid = preparedGrid(map, consumed, options, s, report);
   RoadmapContent content = contentOf(grid, options);
   coverAndConnect(grid, options, content, s, report, cover_tiles);
   return finishRoadmap(std::move(content), grid, options, s, report, t_start);
+}
+
+}  // namespace
+
+Roadmap buildRoadmap(const OccupancyGrid& map, const RoadmapOptions& options, RoadmapStats* stats,
+                     const BuildProgress& progress, const TileCoverer& cover_tiles) {
+  return buildFrom(map, nullptr, options, stats, progress, cover_tiles);
+}
+
+Roadmap buildRoadmap(OccupancyGrid&& map, const RoadmapOptions& options, RoadmapStats* stats,
+                     const BuildProgress& progress, const TileCoverer& cover_tiles) {
+  return buildFrom(map, &map, options, stats, progress, cover_tiles);
 }
 
 namespace {
@@ -730,7 +757,7 @@ Roadmap updateRoadmap(RoadmapContent old, const OccupancyGrid& map, const Roadma
   UpdateStats local_update;
   UpdateStats& u = update ? *update : local_update;
   u = UpdateStats{};
-  const OccupancyGrid grid = preparedGrid(map, options, s, report);
+  const OccupancyGrid grid = preparedGrid(map, nullptr, options, s, report);
   RoadmapContent content = contentOf(grid, options);
   const TileLayout layout(options.cover, grid.frame().dims());
   u.tiles = layout.count();

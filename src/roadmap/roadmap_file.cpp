@@ -331,27 +331,28 @@ void writeGrid(Writer& out, std::size_t id, const Region& r, const VoxelFrame& f
   const auto rows = static_cast<std::size_t>(ny * nz);
   // Per row: first and last x (relative), and the voxel count.
   std::vector<std::int64_t> first(rows, nx), last(rows, -1), count(rows, 0);
-  // The voxels are sorted: the map row of the previous one usually holds the next, so its
-  // coordinates come without a division.
-  const auto map_nx = static_cast<std::size_t>(frame.dims().x());
-  std::size_t row_start = 0, row_end = 0;  // linear indices of the current map row
-  std::int64_t y = 0, z = 0;
-  for (const std::uint32_t v : r.voxels) {
-    if (v < row_start || v >= row_end) {
-      const Voxel at = frame.voxelOfIndex(v);
-      row_start = v - static_cast<std::size_t>(at.x);
-      row_end = row_start + map_nx;
-      y = at.y - box.lo.y;
-      z = at.z - box.lo.z;
+  // Run by run, each split where it leaves a map row (only a box as wide as the map has such).
+  const auto map_nx = static_cast<std::uint64_t>(frame.dims().x());
+  for (const VoxelRuns::Run& run : r.voxels.runs()) {
+    for (std::uint64_t v = run.first; v < run.end();) {
+      const Voxel at = frame.voxelOfIndex(static_cast<std::size_t>(v));
+      const std::uint64_t part = std::min(run.end() - v, map_nx - static_cast<std::uint64_t>(at.x));
+      const std::int64_t x0 = at.x - box.lo.x;
+      const std::int64_t x1 = x0 + static_cast<std::int64_t>(part) - 1;
+      const std::int64_t y = at.y - box.lo.y, z = at.z - box.lo.z;
+      if (x0 < 0 || y < 0 || z < 0 || y >= ny || z >= nz || x0 >= nx) {
+        throwInputError("region ", id, " has grid voxel ", v, " outside its box");
+      }
+      if (x1 >= nx) {
+        throwInputError("region ", id, " has grid voxel ", v + static_cast<std::uint64_t>(nx - x0),
+                        " outside its box");
+      }
+      const auto row = static_cast<std::size_t>(y + ny * z);
+      first[row] = std::min(first[row], x0);
+      last[row] = std::max(last[row], x1);
+      count[row] += static_cast<std::int64_t>(part);
+      v += part;
     }
-    const std::int64_t x = static_cast<std::int64_t>(v - row_start) - box.lo.x;
-    if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) {
-      throwInputError("region ", id, " has grid voxel ", v, " outside its box");
-    }
-    const auto row = static_cast<std::size_t>(y + ny * z);
-    first[row] = std::min(first[row], x);
-    last[row] = std::max(last[row], x);
-    ++count[row];
   }
   bool intervals = true;
   for (std::size_t row = 0; row < rows && intervals; ++row)
@@ -447,6 +448,7 @@ void readGrid(Reader& in, std::size_t id, const Region& r, const VoxelFrame& fra
   if (!voxels.contains(frame.linearIndex(r.seed))) {
     in.fail("region ", id, " does not contain its seed voxel");
   }
+  voxels.shrink_to_fit();
 }
 
 /// Steps over region `id`'s grid without decoding it (readGrid checks it when it is read).

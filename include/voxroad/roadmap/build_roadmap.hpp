@@ -98,6 +98,12 @@ using BuildProgress = std::function<void(BuildStage stage, double fraction)>;
                                    RoadmapStats* stats = nullptr,
                                    const BuildProgress& progress = {},
                                    const TileCoverer& cover_tiles = {});
+/// buildRoadmap of a map the build may consume: its memory is given back once the obstacles are
+/// inflated (a point robot's grid is the map itself), so a large map is not held twice.
+[[nodiscard]] Roadmap buildRoadmap(OccupancyGrid&& map, const RoadmapOptions& options,
+                                   RoadmapStats* stats = nullptr,
+                                   const BuildProgress& progress = {},
+                                   const TileCoverer& cover_tiles = {});
 
 /// What updateRoadmap took from the old roadmap and what it made again.
 struct UpdateStats {
