@@ -12,6 +12,7 @@
 #include "voxroad/decomp/region_checks.hpp"
 #include "voxroad/grid/free_components.hpp"
 #include "voxroad/roadmap/build_roadmap.hpp"
+#include "voxroad/roadmap/roadmap_file.hpp"
 
 namespace voxroad {
 namespace {
@@ -139,6 +140,25 @@ TEST(BuildRoadmap, RobotRadiusInflatesFirstAndThreadsDoNotChangeTheOutput) {
   for (std::size_t i = 0; i < g.size(); ++i)
     occupied += a.isOccupied(i) ? 1 : 0;
   EXPECT_GT(occupied, g.countOccupied());
+}
+
+// A map handed over to the build (moved for a point robot, freed after inflating for a sphere)
+// gives the file of the same map lent to it, and is left empty.
+TEST(BuildRoadmap, AMapGivenUpBuildsTheSameFile) {
+  const auto dir = test::tempDir();
+  const OccupancyGrid g = test::graphTestMap(4, 20, 16, 10, 0.05);
+  for (const RobotBody& robot : {RobotBody{}, RobotBody::sphere(0.2)}) {
+    RoadmapOptions options;
+    options.robot = robot;
+    OccupancyGrid given = g;
+    const Roadmap lent_to = buildRoadmap(g, options);
+    const Roadmap from_given = buildRoadmap(std::move(given), options);
+    EXPECT_EQ(given.size(), 0u);
+    const auto a = dir / "lent.vrm", b = dir / "given.vrm";
+    saveRoadmap(lent_to, a.string());
+    saveRoadmap(from_given, b.string());
+    EXPECT_EQ(test::readBytes(a), test::readBytes(b)) << "point robot: " << robot.isPoint();
+  }
 }
 
 // The roadmap keeps the cover's regions, reordered along a Z-order curve of their boxes:
