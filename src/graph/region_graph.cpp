@@ -1,6 +1,7 @@
 #include "voxroad/graph/region_graph.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <boost/graph/connected_components.hpp>
 #include <chrono>
 #include <cmath>
@@ -99,14 +100,72 @@ void fillIndex(const std::vector<Region>& regions, std::size_t grid_voxels,
   VOXROAD_ASSERT(static_cast<std::size_t>(written) == total, "region voxels not increasing");
 }
 
+/// A region's grid as bits over its box: bit (x - lo.x) + nx * ((y - lo.y) + ny * (z - lo.z)).
+class BoxBits {
+ public:
+  void assign(const VoxelFrame& frame, const Region& r) {
+    box_ = r.box;
+    nx_ = box_.hi.x - box_.lo.x + 1;
+    ny_ = box_.hi.y - box_.lo.y + 1;
+    const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_) *
+                              static_cast<std::size_t>(box_.hi.z - box_.lo.z + 1);
+    bits_.assign((cells + 63) / 64, 0);
+    forEachRowPart(frame, r.voxels, [&](const Voxel& at, int length) {
+      const std::size_t first = local(at);
+      setBits(bits_, first, first + static_cast<std::size_t>(length) - 1);
+      return true;
+    });
+  }
+  bool contains(const Voxel& v) const { return box_.contains(v) && testBit(bits_, local(v)); }
+  /// Whether a voxel x0..x1 (inclusive) of row (y, z) is set; the row lies in the box.
+  bool anyInRow(int x0, int x1, int y, int z) const {
+    x0 = std::max(x0, box_.lo.x);
+    x1 = std::min(x1, box_.hi.x);
+    if (x0 > x1) return false;
+    const std::size_t first = local(Voxel{x0, y, z});
+    return firstSetBit(bits_, first, first + static_cast<std::size_t>(x1 - x0) + 1).has_value();
+  }
+  /// f(start, length) for each part of `runs` in one map row, in order.
+  template <class F>
+  static void forEachRowPart(const VoxelFrame& frame, const VoxelRuns& runs, F&& f) {
+    forEachRowPart(frame, runs.runs().data(), runs.runs().data() + runs.runs().size(), 0, f);
+  }
+  template <class F>
+  static void forEachRowPart(const VoxelFrame& frame, const VoxelRuns::Run* begin,
+                             const VoxelRuns::Run* end, std::uint64_t from, F&& f) {
+    const auto map_nx = static_cast<std::uint64_t>(frame.dims().x());
+    for (const VoxelRuns::Run* run = begin; run != end; ++run) {
+      for (std::uint64_t v = std::max<std::uint64_t>(run->first, from); v < run->end();) {
+        const Voxel at = frame.voxelOfIndex(static_cast<std::size_t>(v));
+        const std::uint64_t part =
+            std::min(run->end() - v, map_nx - static_cast<std::uint64_t>(at.x));
+        if (!f(at, static_cast<int>(part))) return;
+        v += part;
+      }
+    }
+  }
+
+ private:
+  std::size_t local(const Voxel& v) const {
+    return static_cast<std::size_t>(v.x - box_.lo.x) +
+           static_cast<std::size_t>(nx_) *
+               (static_cast<std::size_t>(v.y - box_.lo.y) +
+                static_cast<std::size_t>(ny_) * static_cast<std::size_t>(v.z - box_.lo.z));
+  }
+  VoxelBox box_;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::uint64_t> bits_;
+};
+
 /// Candidate pairs (a, b), a < b, sorted, of regions sharing a voxel. Pairs of overlapping
 /// boxes come from a sweep along the map's longest axis; each is then tested for a shared voxel
 /// (which lies in both boxes) against a's voxels as bits, stopping at the first hit. Listing
 /// partners voxel by voxel through the index instead visits every pair once per shared voxel,
 /// about 130 times per pair on the forest maps.
-/// With `fresh` (a flag per region), only the pairs with a flagged end.
+/// With `fresh` (a flag per region), only the pairs with a flagged end. On `threads` threads, by
+/// chunks of regions a, each with its own bit set; the pairs come out in the same order.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
-    const OccupancyGrid& grid, const std::vector<Region>& regions,
+    const OccupancyGrid& grid, const std::vector<Region>& regions, int threads,
     const std::vector<std::uint8_t>* fresh = nullptr) {
   const std::size_t n = regions.size();
   const Vec3i dims = grid.dims();
@@ -178,21 +237,21 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
     for (const auto& p : overlapping)
       partners[fill[p.first]++] = p.second;
   }
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-  // The voxels of region a as bits (a few tens of kB: stays in the cache while b's are tested).
-  std::vector<std::uint64_t> in_a((grid.size() + 63) / 64, 0);
-  const auto inA = [&](std::size_t v) { return (in_a[v / 64] >> (v % 64)) & 1U; };
   const auto fillsBox = [](const Region& r) {
     return r.voxels.size() == static_cast<std::size_t>(r.box.hi.x - r.box.lo.x + 1) *
                                   static_cast<std::size_t>(r.box.hi.y - r.box.lo.y + 1) *
                                   static_cast<std::size_t>(r.box.hi.z - r.box.lo.z + 1);
   };
-  for (std::size_t a = 0; a < n; ++a) {
-    if (start[a] == start[a + 1]) continue;  // no partner to test
+  // Chunks of regions a on the threads, each with its pairs, joined in chunk order.
+  constexpr std::size_t kChunkRegions = 256;
+  const std::size_t chunks = (n + kChunkRegions - 1) / kChunkRegions;
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found_in(chunks);
+  std::atomic<std::size_t> next_chunk{0};
+  // The partners b of region a that share a voxel with it, appended to `pairs`.
+  const auto testPartners = [&](std::size_t a, BoxBits& in_a,
+                                std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs) {
     const VoxelBox& box_a = regions[a].box;
-    regions[a].voxels.forEachRun([&](std::uint32_t first, std::uint32_t count) {
-      setBits(in_a, first, first + std::uint64_t{count} - 1);
-    });
+    in_a.assign(grid.frame(), regions[a]);
     const auto begin = partners.begin() + start[a];
     const auto end = partners.begin() + start[a + 1];
     std::sort(begin, end);
@@ -204,27 +263,54 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
           Voxel{std::min(box_a.hi.x, b.box.hi.x), std::min(box_a.hi.y, b.box.hi.y),
                 std::min(box_a.hi.z, b.box.hi.z)}};
       // First the voxel in the middle of the boxes' intersection (shared by most pairs; a grid
-      // that fills its box holds it without a search), then every voxel of b in the linear
-      // range of the intersection.
-      const std::size_t middle =
-          grid.linearIndex((shared.lo.x + shared.hi.x) / 2, (shared.lo.y + shared.hi.y) / 2,
-                           (shared.lo.z + shared.hi.z) / 2);
-      if (inA(middle) && (fillsBox(b) || b.voxels.contains(middle))) {
+      // that fills its box holds it without a search), then b's runs in the linear range of the
+      // intersection, a row part at a time against a's bits.
+      const Voxel middle{(shared.lo.x + shared.hi.x) / 2, (shared.lo.y + shared.hi.y) / 2,
+                         (shared.lo.z + shared.hi.z) / 2};
+      if (in_a.contains(middle) && (fillsBox(b) || b.voxels.contains(grid.linearIndex(middle)))) {
         pairs.emplace_back(static_cast<std::uint32_t>(a), *it);
         continue;
       }
-      const std::size_t last = grid.linearIndex(shared.hi);
-      for (auto v = b.voxels.lowerBound(grid.linearIndex(shared.lo));
-           v != b.voxels.end() && *v <= last; ++v) {
-        if (inA(*v)) {
-          pairs.emplace_back(static_cast<std::uint32_t>(a), *it);
-          break;
-        }
+      const std::uint64_t first = grid.linearIndex(shared.lo);
+      const std::uint64_t last = grid.linearIndex(shared.hi);
+      const std::vector<VoxelRuns::Run>& runs = b.voxels.runs();
+      const auto from =
+          std::upper_bound(runs.begin(), runs.end(), first,
+                           [](std::uint64_t i, const VoxelRuns::Run& r) { return i < r.end(); });
+      bool hit = false;
+      BoxBits::forEachRowPart(grid.frame(), runs.data() + (from - runs.begin()),
+                              runs.data() + runs.size(), first, [&](const Voxel& at, int length) {
+                                if (grid.linearIndex(at) > last) return false;
+                                if (at.y >= shared.lo.y && at.y <= shared.hi.y &&
+                                    at.z >= shared.lo.z && at.z <= shared.hi.z) {
+                                  hit = in_a.anyInRow(std::max(at.x, shared.lo.x),
+                                                      std::min(at.x + length - 1, shared.hi.x),
+                                                      at.y, at.z);
+                                }
+                                return !hit;
+                              });
+      if (hit) pairs.emplace_back(static_cast<std::uint32_t>(a), *it);
+    }
+  };
+  const auto workers = static_cast<int>(std::min<std::size_t>(
+      static_cast<std::size_t>(std::max(threads, 1)), std::max<std::size_t>(chunks, 1)));
+  runOnThreads(workers, [&](int) {
+    BoxBits in_a;  // region a's voxels (stays in the cache while its partners are tested)
+    for (std::size_t chunk; (chunk = next_chunk++) < chunks;) {
+      for (std::size_t a = chunk * kChunkRegions; a < std::min(n, (chunk + 1) * kChunkRegions);
+           ++a) {
+        if (start[a] != start[a + 1]) testPartners(a, in_a, found_in[chunk]);
       }
     }
-    regions[a].voxels.forEachRun([&](std::uint32_t first, std::uint32_t count) {
-      std::fill(in_a.begin() + first / 64, in_a.begin() + (first + count - 1) / 64 + 1, 0);
-    });
+  });
+  std::size_t total = 0;
+  for (const auto& f : found_in)
+    total += f.size();
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  pairs.reserve(total);
+  for (auto& f : found_in) {
+    pairs.insert(pairs.end(), f.begin(), f.end());
+    std::vector<std::pair<std::uint32_t, std::uint32_t>>().swap(f);
   }
   return pairs;
 }
@@ -432,7 +518,7 @@ std::vector<RegionEdgeRecord> confirmedEdgesOf(const OccupancyGrid& grid,
                                                const GraphOptions& options, GraphStats* stats) {
   options.validate();
   const auto start = std::chrono::steady_clock::now();
-  const auto pairs = candidatePairs(grid, regions, fresh);
+  const auto pairs = candidatePairs(grid, regions, options.threads, fresh);
   std::vector<RegionEdgeRecord> edges = confirmPairs(grid.frame(), regions, pairs, options);
   if (stats) {
     stats->candidate_pairs = static_cast<std::int64_t>(pairs.size());
