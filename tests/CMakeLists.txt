@@ -76,7 +76,7 @@ endif()
 # voxroad_fuzz_<name> (scripts/fuzz.sh runs them).
 # The optional readers' targets exist only when their libraries were found.
 foreach(entry nrrd=voxroad::io floorplan=voxroad::io movingai=voxroad::io
-              roadmap_file=voxroad::roadmap octomap=voxroad::io_octomap
+              roadmap_file=voxroad::roadmap tile_bytes=voxroad::roadmap octomap=voxroad::io_octomap
               pointcloud=voxroad::io_pcl mesh=voxroad::io_mesh)
   string(REPLACE "=" ";" parts ${entry})
   list(GET parts 0 name)

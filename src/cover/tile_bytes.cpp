@@ -140,6 +140,7 @@ class Reader {
  private:
   void take(void* out, std::size_t n) {
     if (n > static_cast<std::size_t>(end_ - p_)) fail("truncated");
+    if (n == 0) return;  // an empty polytope's arrays have no storage to copy into
     std::memcpy(out, p_, n);
     p_ += n;
   }
