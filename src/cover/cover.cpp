@@ -675,15 +675,10 @@ Region moveRegion(Region r, const OccupancyGrid& crop, const OccupancyGrid& grid
   r.box = VoxelBox{move(r.box.lo), move(r.box.hi)};
   // A run of the crop may go on from one of its rows to the next: each row's part is moved.
   VoxelRuns moved;
-  const auto crop_nx = static_cast<std::uint32_t>(crop.nx());
-  r.voxels.forEachRun([&](std::uint32_t first, std::uint32_t count) {
-    while (count > 0) {
-      const std::uint32_t part = std::min(count, crop_nx - first % crop_nx);
-      moved.appendRun(static_cast<std::uint32_t>(grid.linearIndex(move(crop.voxelOfIndex(first)))),
-                      part);
-      first += part;
-      count -= part;
-    }
+  r.voxels.forEachRowPart(crop.nx(), [&](std::uint32_t first, std::uint32_t count) {
+    moved.appendRun(static_cast<std::uint32_t>(grid.linearIndex(move(crop.voxelOfIndex(first)))),
+                    count);
+    return true;
   });
   moved.shrink_to_fit();
   r.voxels = std::move(moved);

@@ -77,29 +77,21 @@ VoxelRuns gridCentresInside(const OccupancyGrid& grid, const Region& region) {
     if (corner_max + kMargin > row_slack) slack[active++] = row_slack;
   }
   if (active == 0) return region.voxels;
-  const std::size_t nx = static_cast<std::size_t>(grid.nx());
-  const std::size_t plane = nx * static_cast<std::size_t>(grid.ny());
   VoxelRuns inside_runs;
-  // Coordinates are decoded once per run of consecutive voxels along x.
-  const int width = box.hi.x - box.lo.x;
-  for (const VoxelRuns::Run& run : region.voxels.runs()) {
-    int dx = 0, dy = 0, dz = 0;
-    for (std::uint32_t k = 0; k < run.count; ++k) {
-      const std::uint32_t v = run.first + k;
-      if (k > 0 && dx < width) {
-        ++dx;
-      } else {
-        dz = static_cast<int>(v / plane) - box.lo.z;
-        dy = static_cast<int>((v % plane) / nx) - box.lo.y;
-        dx = static_cast<int>(v % nx) - box.lo.x;
-      }
+  // Coordinates are decoded once per run part in a map row.
+  region.voxels.forEachRowPart(grid.nx(), [&](std::uint32_t first, std::uint32_t count) {
+    const Voxel at = grid.voxelOfIndex(first);
+    const int dy = at.y - box.lo.y, dz = at.z - box.lo.z;
+    for (std::uint32_t k = 0; k < count; ++k) {
+      const int dx = at.x - box.lo.x + static_cast<int>(k);
       bool inside = true;
       for (int r = 0; r < active && inside; ++r) {
         inside = dx * step[0][r] + dy * step[1][r] + dz * step[2][r] <= slack[r];
       }
-      if (inside) inside_runs.push_back(v);
+      if (inside) inside_runs.push_back(first + k);
     }
-  }
+    return true;
+  });
   return inside_runs;
 }
 

@@ -110,9 +110,9 @@ class BoxBits {
     const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_) *
                               static_cast<std::size_t>(box_.hi.z - box_.lo.z + 1);
     bits_.assign((cells + 63) / 64, 0);
-    forEachRowPart(frame, r.voxels, [&](const Voxel& at, int length) {
-      const std::size_t first = local(at);
-      setBits(bits_, first, first + static_cast<std::size_t>(length) - 1);
+    r.voxels.forEachRowPart(frame.dims().x(), [&](std::uint32_t first, std::uint32_t count) {
+      const std::size_t at = local(frame.voxelOfIndex(first));
+      setBits(bits_, at, at + count - 1);
       return true;
     });
   }
@@ -124,25 +124,6 @@ class BoxBits {
     if (x0 > x1) return false;
     const std::size_t first = local(Voxel{x0, y, z});
     return firstSetBit(bits_, first, first + static_cast<std::size_t>(x1 - x0) + 1).has_value();
-  }
-  /// f(start, length) for each part of `runs` in one map row, in order.
-  template <class F>
-  static void forEachRowPart(const VoxelFrame& frame, const VoxelRuns& runs, F&& f) {
-    forEachRowPart(frame, runs.runs().data(), runs.runs().data() + runs.runs().size(), 0, f);
-  }
-  template <class F>
-  static void forEachRowPart(const VoxelFrame& frame, const VoxelRuns::Run* begin,
-                             const VoxelRuns::Run* end, std::uint64_t from, F&& f) {
-    const auto map_nx = static_cast<std::uint64_t>(frame.dims().x());
-    for (const VoxelRuns::Run* run = begin; run != end; ++run) {
-      for (std::uint64_t v = std::max<std::uint64_t>(run->first, from); v < run->end();) {
-        const Voxel at = frame.voxelOfIndex(static_cast<std::size_t>(v));
-        const std::uint64_t part =
-            std::min(run->end() - v, map_nx - static_cast<std::uint64_t>(at.x));
-        if (!f(at, static_cast<int>(part))) return;
-        v += part;
-      }
-    }
   }
 
  private:
@@ -273,22 +254,21 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
       }
       const std::uint64_t first = grid.linearIndex(shared.lo);
       const std::uint64_t last = grid.linearIndex(shared.hi);
-      const std::vector<VoxelRuns::Run>& runs = b.voxels.runs();
-      const auto from =
-          std::upper_bound(runs.begin(), runs.end(), first,
-                           [](std::uint64_t i, const VoxelRuns::Run& r) { return i < r.end(); });
       bool hit = false;
-      BoxBits::forEachRowPart(grid.frame(), runs.data() + (from - runs.begin()),
-                              runs.data() + runs.size(), first, [&](const Voxel& at, int length) {
-                                if (grid.linearIndex(at) > last) return false;
-                                if (at.y >= shared.lo.y && at.y <= shared.hi.y &&
-                                    at.z >= shared.lo.z && at.z <= shared.hi.z) {
-                                  hit = in_a.anyInRow(std::max(at.x, shared.lo.x),
-                                                      std::min(at.x + length - 1, shared.hi.x),
-                                                      at.y, at.z);
-                                }
-                                return !hit;
-                              });
+      b.voxels.forEachRowPart(
+          grid.nx(),
+          [&](std::uint32_t part, std::uint32_t count) {
+            if (part > last) return false;
+            const Voxel at = grid.voxelOfIndex(part);
+            if (at.y >= shared.lo.y && at.y <= shared.hi.y && at.z >= shared.lo.z &&
+                at.z <= shared.hi.z) {
+              hit = in_a.anyInRow(std::max(at.x, shared.lo.x),
+                                  std::min(at.x + static_cast<int>(count) - 1, shared.hi.x), at.y,
+                                  at.z);
+            }
+            return !hit;
+          },
+          first);
       if (hit) pairs.emplace_back(static_cast<std::uint32_t>(a), *it);
     }
   };

@@ -35,9 +35,7 @@ void VoxelRuns::appendRun(std::uint32_t first, std::uint32_t count) {
 }
 
 VoxelRuns::const_iterator VoxelRuns::lowerBound(std::uint64_t index) const {
-  // The first run that ends above index holds it or starts above it.
-  const auto it = std::upper_bound(runs_.begin(), runs_.end(), index,
-                                   [](std::uint64_t i, const Run& r) { return i < r.end(); });
+  const auto it = firstRunEndingAfter(index);
   if (it == runs_.end()) return end();
   const std::uint32_t offset =
       index > it->first ? static_cast<std::uint32_t>(index - it->first) : 0;
@@ -45,8 +43,7 @@ VoxelRuns::const_iterator VoxelRuns::lowerBound(std::uint64_t index) const {
 }
 
 bool VoxelRuns::contains(std::uint64_t index) const {
-  const auto it = std::upper_bound(runs_.begin(), runs_.end(), index,
-                                   [](std::uint64_t i, const Run& r) { return i < r.end(); });
+  const auto it = firstRunEndingAfter(index);
   return it != runs_.end() && it->first <= index;
 }
 

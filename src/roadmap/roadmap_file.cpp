@@ -332,28 +332,24 @@ void writeGrid(Writer& out, std::size_t id, const Region& r, const VoxelFrame& f
   // Per row: first and last x (relative), and the voxel count.
   std::vector<std::int64_t> first(rows, nx), last(rows, -1), count(rows, 0);
   // Run by run, each split where it leaves a map row (only a box as wide as the map has such).
-  const auto map_nx = static_cast<std::uint64_t>(frame.dims().x());
-  for (const VoxelRuns::Run& run : r.voxels.runs()) {
-    for (std::uint64_t v = run.first; v < run.end();) {
-      const Voxel at = frame.voxelOfIndex(static_cast<std::size_t>(v));
-      const std::uint64_t part = std::min(run.end() - v, map_nx - static_cast<std::uint64_t>(at.x));
-      const std::int64_t x0 = at.x - box.lo.x;
-      const std::int64_t x1 = x0 + static_cast<std::int64_t>(part) - 1;
-      const std::int64_t y = at.y - box.lo.y, z = at.z - box.lo.z;
-      if (x0 < 0 || y < 0 || z < 0 || y >= ny || z >= nz || x0 >= nx) {
-        throwInputError("region ", id, " has grid voxel ", v, " outside its box");
-      }
-      if (x1 >= nx) {
-        throwInputError("region ", id, " has grid voxel ", v + static_cast<std::uint64_t>(nx - x0),
-                        " outside its box");
-      }
-      const auto row = static_cast<std::size_t>(y + ny * z);
-      first[row] = std::min(first[row], x0);
-      last[row] = std::max(last[row], x1);
-      count[row] += static_cast<std::int64_t>(part);
-      v += part;
+  r.voxels.forEachRowPart(frame.dims().x(), [&](std::uint32_t v, std::uint32_t part) {
+    const Voxel at = frame.voxelOfIndex(v);
+    const std::int64_t x0 = at.x - box.lo.x;
+    const std::int64_t x1 = x0 + static_cast<std::int64_t>(part) - 1;
+    const std::int64_t y = at.y - box.lo.y, z = at.z - box.lo.z;
+    if (x0 < 0 || y < 0 || z < 0 || y >= ny || z >= nz || x0 >= nx) {
+      throwInputError("region ", id, " has grid voxel ", v, " outside its box");
     }
-  }
+    if (x1 >= nx) {
+      throwInputError("region ", id, " has grid voxel ", v + static_cast<std::uint64_t>(nx - x0),
+                      " outside its box");
+    }
+    const auto row = static_cast<std::size_t>(y + ny * z);
+    first[row] = std::min(first[row], x0);
+    last[row] = std::max(last[row], x1);
+    count[row] += static_cast<std::int64_t>(part);
+    return true;
+  });
   bool intervals = true;
   for (std::size_t row = 0; row < rows && intervals; ++row)
     intervals = count[row] == 0 || count[row] == last[row] - first[row] + 1;

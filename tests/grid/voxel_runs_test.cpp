@@ -67,6 +67,39 @@ TEST(VoxelRuns, MatchesASortedList) {
   expectMatches(VoxelRuns(), {}, 10);
 }
 
+// Row parts: every index from `from` on once, in order, each part inside one row and as long as
+// the run allows there; stopping ends the walk.
+TEST(VoxelRuns, RowPartsSplitRunsAtRowEnds) {
+  const std::vector<std::uint32_t> sorted = randomSorted(7, 400, 0.05);
+  const VoxelRuns runs = VoxelRuns::fromSorted(sorted);
+  for (const std::uint64_t row : {1u, 7u, 16u, 50u, 1000u}) {
+    for (const std::uint64_t from : {0u, 3u, 101u, 399u, 500u}) {
+      SCOPED_TRACE(testing::Message() << "row " << row << " from " << from);
+      std::vector<std::uint32_t> seen;
+      runs.forEachRowPart(
+          row,
+          [&](std::uint32_t first, std::uint32_t count) {
+            EXPECT_GT(count, 0u);
+            EXPECT_EQ(first / row, (first + count - 1) / row);  // one row
+            const bool longest = (first + count) % row == 0 || !runs.contains(first + count);
+            EXPECT_TRUE(longest) << first;
+            for (std::uint32_t k = 0; k < count; ++k)
+              seen.push_back(first + k);
+            return true;
+          },
+          from);
+      std::vector<std::uint32_t> expected;
+      for (const std::uint32_t v : sorted) {
+        if (v >= from) expected.push_back(v);
+      }
+      EXPECT_EQ(seen, expected);
+    }
+  }
+  int parts = 0;
+  runs.forEachRowPart(7, [&](std::uint32_t, std::uint32_t) { return ++parts < 3; });
+  EXPECT_EQ(parts, 3);
+}
+
 // Runs appended piece by piece, touching ones included, make the same set as its indices.
 TEST(VoxelRuns, AppendedRunsMergeWhenTheyTouch) {
   VoxelRuns runs;

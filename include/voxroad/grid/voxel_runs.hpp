@@ -2,6 +2,7 @@
 /// VoxelRuns: a set of linear voxel indices held as runs of consecutive indices.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <initializer_list>
@@ -101,6 +102,20 @@ class VoxelRuns {
     for (const Run& r : runs_)
       f(r.first, r.count);
   }
+  /// f(first, count) for the parts of the runs that lie in one row of `row_voxels` indices (a
+  /// map row when it is the map's x size): a run that goes on from one row to the next is split
+  /// there. The parts from index `from` on, in order (the first one cut at `from`); f returns
+  /// false to stop.
+  template <class F>
+  void forEachRowPart(std::uint64_t row_voxels, F&& f, std::uint64_t from = 0) const {
+    for (auto run = firstRunEndingAfter(from); run != runs_.end(); ++run) {
+      for (std::uint64_t v = std::max<std::uint64_t>(run->first, from); v < run->end();) {
+        const std::uint64_t part = std::min(run->end() - v, row_voxels - v % row_voxels);
+        if (!f(static_cast<std::uint32_t>(v), static_cast<std::uint32_t>(part))) return;
+        v += part;
+      }
+    }
+  }
 
   std::vector<std::uint32_t> toVector() const;
   void clear() {
@@ -115,6 +130,12 @@ class VoxelRuns {
   bool operator!=(const VoxelRuns& o) const { return !(*this == o); }
 
  private:
+  /// The first run whose end is above `index` (it holds index or starts above it).
+  std::vector<Run>::const_iterator firstRunEndingAfter(std::uint64_t index) const {
+    return std::upper_bound(runs_.begin(), runs_.end(), index,
+                            [](std::uint64_t i, const Run& r) { return i < r.end(); });
+  }
+
   std::vector<Run> runs_;
   std::size_t size_ = 0;
 };
