@@ -384,12 +384,16 @@ if(TARGET voxroad)
                    build -o neg.vrm --robot-radius -1 -q)
   voxroad_cli_case(build_robot_zero_box nonzero "--robot-box: must be a finite number > 0, got 0"
                    build -o box.vrm --robot-box 0.2 0 0.2 -q)
-  voxroad_cli_case(plan_path 0 "length: [0-9.]+ m .*region [0-9]+"
+  # The straight 44 m segment runs along voxel faces outside the regions' chamfers: the path
+  # in the regions is longer, the straightened one is the segment.
+  voxroad_cli_case(plan_path 0 "length: 44.0000 m \\(in the regions: 44\\.[0-9]*[1-9][0-9]* m.*, 2 waypoints\n.*exact check: passed"
                    plan forest.vrm --from 3 6 6 --to 47 6 6)
+  voxroad_cli_case(plan_in_regions 0 "length: 44\\.[0-9]*[1-9][0-9]* m .*\n  3.000000 6.000000 6.000000  region [0-9]+\n"
+                   plan forest.vrm --from 3 6 6 --to 47 6 6 --in-regions)
   voxroad_cli_case(plan_bad_weight nonzero
                    "heuristic_weight: expected a finite value >= 1, got 0.5"
                    plan forest.vrm --from 3 6 6 --to 47 6 6 --heuristic-weight 0.5)
-  set_tests_properties(cli_plan_path cli_plan_bad_weight
+  set_tests_properties(cli_plan_path cli_plan_in_regions cli_plan_bad_weight
                        PROPERTIES FIXTURES_REQUIRED forest_roadmap)
   voxroad_cli_case(plan_within_robot_reach nonzero
                    "--to \\(47, 6, 11.9\\) is in an occupied voxel or within reach of the robot body"

@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -37,21 +38,29 @@ struct PlanArgs {
   double time_limit_s = commandPlannerOptions().time_limit_s;
   int alternatives = commandPlannerOptions().alternatives;
   double heuristic_weight = commandPlannerOptions().heuristic_weight;
+  bool in_regions = false;
 };
 
-json resultJson(const Roadmap& rm, const PlanResult& r) {
-  json waypoints = json::array();
-  for (const Vec3& p : r.waypoints) {
+json pointsJson(const Roadmap& rm, const std::vector<Vec3>& points) {
+  json out = json::array();
+  for (const Vec3& p : points) {
     if (rm.isPlanar()) {
-      waypoints.push_back({p.x(), p.y()});
+      out.push_back({p.x(), p.y()});
     } else {
-      waypoints.push_back({p.x(), p.y(), p.z()});
+      out.push_back({p.x(), p.y(), p.z()});
     }
   }
+  return out;
+}
+
+json resultJson(const Roadmap& rm, const PlanResult& r) {
   return {{"status", toString(r.status)},
-          {"waypoints", waypoints},
+          {"waypoints", pointsJson(rm, r.waypoints)},
           {"regions", r.regions},
+          {"region_path", pointsJson(rm, r.region_path)},
+          {"region_path_regions", r.region_path_regions},
           {"length_m", r.length_m},
+          {"region_path_length_m", r.region_path_length_m},
           {"unrefined_length_m", r.unrefined_length_m},
           {"sequences_tried", r.sequences_tried},
           {"refine_sweeps", r.refine_sweeps},
@@ -59,6 +68,7 @@ json resultJson(const Roadmap& rm, const PlanResult& r) {
           {"search_ms", r.search_ms},
           {"refine_ms", r.refine_ms},
           {"validate_ms", r.validate_ms},
+          {"straighten_ms", r.straighten_ms},
           {"total_ms", r.total_ms},
           {"message", r.message}};
 }
@@ -66,9 +76,7 @@ json resultJson(const Roadmap& rm, const PlanResult& r) {
 }  // namespace
 
 PlannerOptions commandPlannerOptions() {
-  PlannerOptions options;
-  options.alternatives = 3;
-  return options;
+  return PlannerOptions{};
 }
 
 PlanResult checkedPlan(const Roadmap& rm, const Vec3& from, const Vec3& to,
@@ -159,6 +167,9 @@ void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& g
   plan->add_option("--heuristic-weight", args->heuristic_weight,
                    "Weight >= 1 on the search heuristic (1: plain A*)")
       ->capture_default_str();
+  plan->add_flag("--in-regions", args->in_regions,
+                 "Keep every segment inside one region (no straightening; for users of the "
+                 "regions, e.g. GCS)");
   plan->callback([args]() {
     refuseOverwritingInput(args->path, args->csv, "--csv");
     const Roadmap rm = loadForQueries(args->path, {{"--from", args->from}, {"--to", args->to}});
@@ -166,6 +177,7 @@ void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& g
     options.time_limit_s = args->time_limit_s;
     options.alternatives = args->alternatives;
     options.heuristic_weight = args->heuristic_weight;
+    options.straighten = !args->in_regions;
     options.validate();
     const Vec3 from = pointOf(rm, args->from, "--from");
     const Vec3 to = pointOf(rm, args->to, "--to");
@@ -175,17 +187,23 @@ void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& g
     }
     requireSolved(r);
     if (!args->csv.empty()) writePathCsv(r.waypoints, args->csv);
-    char line[160];
+    char line[200];
     std::snprintf(line, sizeof line,
-                  "length: %.4f m (through the witnesses: %.4f m), %zu waypoints\n", r.length_m,
-                  r.unrefined_length_m, r.waypoints.size());
+                  "length: %.4f m (in the regions: %.4f m; through the witnesses: %.4f m), %zu "
+                  "waypoints\n",
+                  r.length_m, r.region_path_length_m, r.unrefined_length_m, r.waypoints.size());
     std::cout << line;
     std::snprintf(line, sizeof line,
-                  "time: %.3f ms (locate %.3f, search %.3f, refine %.3f, check %.3f; %d "
-                  "sequences)\n",
-                  r.total_ms, r.locate_ms, r.search_ms, r.refine_ms, r.validate_ms,
+                  "time: %.3f ms (locate %.3f, search %.3f, refine %.3f, check %.3f, straighten "
+                  "%.3f; sequences tried: %d)\n",
+                  r.total_ms, r.locate_ms, r.search_ms, r.refine_ms, r.validate_ms, r.straighten_ms,
                   r.sequences_tried);
     std::cout << line;
+    const bool outside = std::find(r.regions.begin(), r.regions.end(), -1) != r.regions.end();
+    std::cout << "exact check: passed, every segment is free of the occupied voxels"
+              << (outside ? " (region -1: a joining or straightened segment, in no one region)"
+                          : "")
+              << "\n";
     for (std::size_t k = 0; k < r.waypoints.size(); ++k) {
       std::cout << "  " << coordinatesText(rm, r.waypoints[k]);
       if (k < r.regions.size()) std::cout << "  region " << r.regions[k];

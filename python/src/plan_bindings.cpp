@@ -72,11 +72,13 @@ py::array_t<double> endArray(const Vec3& p, int dimension) {
   return a;
 }
 
-PlannerOptions plannerOptions(double time_limit_s, int alternatives, double heuristic_weight) {
+PlannerOptions plannerOptions(double time_limit_s, int alternatives, double heuristic_weight,
+                              bool straighten) {
   PlannerOptions o;
   o.time_limit_s = time_limit_s;
   o.alternatives = alternatives;
   o.heuristic_weight = heuristic_weight;
+  o.straighten = straighten;
   o.validate();
   return o;
 }
@@ -94,10 +96,11 @@ std::pair<Vec3, Vec3> endsOf(const Roadmap& rm, const py::handle& start, const p
 
 PyPlanResult plan(const std::shared_ptr<PyRoadmap>& self, const py::handle& start,
                   const py::handle& goal, double time_limit_s, int alternatives,
-                  double heuristic_weight) {
+                  double heuristic_weight, bool straighten) {
   const Roadmap& rm = self->roadmap();
   const auto [a, b] = endsOf(rm, start, goal);
-  const PlannerOptions options = plannerOptions(time_limit_s, alternatives, heuristic_weight);
+  const PlannerOptions options =
+      plannerOptions(time_limit_s, alternatives, heuristic_weight, straighten);
   const RoadmapQuery& query = self->query();
   PyPlanResult out{PlanResult{}, self};
   {
@@ -109,8 +112,8 @@ PyPlanResult plan(const std::shared_ptr<PyRoadmap>& self, const py::handle& star
   return out;
 }
 
-py::array pathArray(const PyPlanResult& r) {
-  const std::vector<Vec3>& w = r.result.waypoints;
+// (k, 3) points ((k, 2) on a 2D roadmap).
+py::array pointsOf(const PyPlanResult& r, const std::vector<Vec3>& w) {
   const int dims = r.roadmap->roadmap().isPlanar() ? 2 : 3;
   py::array_t<double> path({static_cast<py::ssize_t>(w.size()), static_cast<py::ssize_t>(dims)});
   auto p = path.mutable_unchecked<2>();
@@ -118,6 +121,13 @@ py::array pathArray(const PyPlanResult& r) {
     for (int c = 0; c < dims; ++c)
       p(static_cast<py::ssize_t>(k), c) = w[k][c];
   return path;
+}
+
+py::array pathArray(const PyPlanResult& r) {
+  return pointsOf(r, r.result.waypoints);
+}
+py::array regionPathArray(const PyPlanResult& r) {
+  return pointsOf(r, r.result.region_path);
 }
 
 PyCorridor corridor(const PyRoadmap& self, const PyPlanResult& r, int hops) {
@@ -152,12 +162,13 @@ py::list pairList(const std::vector<std::array<int, 2>>& edges) {
 // (the baseline of the module's overhead figure, docs/python.md).
 double planLoopSeconds(const std::shared_ptr<PyRoadmap>& self, const py::handle& starts,
                        const py::handle& goals, double time_limit_s, int alternatives,
-                       double heuristic_weight) {
+                       double heuristic_weight, bool straighten) {
   const Roadmap& rm = self->roadmap();
   const Points s = pointsArray(starts, rm.isPlanar(), "starts");
   const Points g = pointsArray(goals, rm.isPlanar(), "goals");
   if (s.shape(0) != g.shape(0)) throwInputError("starts and goals differ in length");
-  const PlannerOptions options = plannerOptions(time_limit_s, alternatives, heuristic_weight);
+  const PlannerOptions options =
+      plannerOptions(time_limit_s, alternatives, heuristic_weight, straighten);
   const RoadmapQuery& query = self->query();
   py::gil_scoped_release release;
   const auto t0 = std::chrono::steady_clock::now();
@@ -185,8 +196,15 @@ void bindPlan(py::module_& m, RoadmapClass& cls) {
       .def_property_readonly("length_m", [](const PyPlanResult& r) { return r.result.length_m; })
       .def_property_readonly(
           "regions", [](const PyPlanResult& r) { return intArray(r.result.regions); },
-          "(k - 1,) region holding each path segment; -1 for a segment that joins an end lying "
-          "in no polytope")
+          "(k - 1,) region holding each path segment; -1 for a segment in no one region (one "
+          "that joins an end lying in no polytope, or a straightened one)")
+      .def_property_readonly("region_path", &regionPathArray,
+                             "the path inside the regions, before the straightening (equal to "
+                             "path with straighten=False); Roadmap.corridor's path")
+      .def_property_readonly(
+          "region_path_regions",
+          [](const PyPlanResult& r) { return intArray(r.result.region_path_regions); },
+          "region holding each segment of region_path (-1: a joining segment)")
       .def_property_readonly("message", [](const PyPlanResult& r) { return r.result.message; })
       .def_property_readonly(
           "total_ms", [](const PyPlanResult& r) { return r.result.total_ms; },
@@ -250,10 +268,11 @@ void bindPlan(py::module_& m, RoadmapClass& cls) {
       });
 
   cls.def("plan", &plan, py::arg("start"), py::arg("goal"), py::kw_only(),
-          py::arg("time_limit_s") = d.time_limit_s, py::arg("alternatives") = 3,
-          py::arg("heuristic_weight") = d.heuristic_weight,
+          py::arg("time_limit_s") = d.time_limit_s, py::arg("alternatives") = d.alternatives,
+          py::arg("heuristic_weight") = d.heuristic_weight, py::arg("straighten") = d.straighten,
           "Shortest path from start to goal through the regions, as `voxroad plan` finds it (the "
-          "same options and defaults: --time-limit, --alternatives, --heuristic-weight). No "
+          "same options and defaults: --time-limit, --alternatives, --heuristic-weight; "
+          "straighten=False is --in-regions: every segment inside one region). No "
           "path (another component, the time limit) is a status, not an error; a start or goal "
           "outside the map, occupied or in no region is a ValueError. The GIL is released "
           "while it works.")
@@ -261,8 +280,9 @@ void bindPlan(py::module_& m, RoadmapClass& cls) {
            "The corridor of a solved plan: its regions and every region within `hops` edges of "
            "them, with the edges among them (a Corridor). ValueError for an unsolved plan.")
       .def("_plan_loop_seconds", &planLoopSeconds, py::arg("starts"), py::arg("goals"),
-           py::kw_only(), py::arg("time_limit_s") = d.time_limit_s, py::arg("alternatives") = 3,
-           py::arg("heuristic_weight") = d.heuristic_weight);
+           py::kw_only(), py::arg("time_limit_s") = d.time_limit_s,
+           py::arg("alternatives") = d.alternatives,
+           py::arg("heuristic_weight") = d.heuristic_weight, py::arg("straighten") = d.straighten);
 }
 
 }  // namespace voxroad::python

@@ -126,8 +126,9 @@ class Roadmap:
         goal: npt.ArrayLike,
         *,
         time_limit_s: float = 1.0,
-        alternatives: int = 3,
+        alternatives: int = 0,
         heuristic_weight: float = 1.05,
+        straighten: bool = True,
     ) -> PlanResult:
         """Shortest path through the regions, as `voxroad plan` finds it; releases the GIL."""
     def corridor(self, plan_result: PlanResult, hops: int = 1) -> Corridor:
@@ -146,6 +147,10 @@ class PlanResult:
     def length_m(self) -> float: ...
     @property
     def regions(self) -> npt.NDArray[np.int64]: ...
+    @property
+    def region_path(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def region_path_regions(self) -> npt.NDArray[np.int64]: ...
     @property
     def message(self) -> str: ...
     @property

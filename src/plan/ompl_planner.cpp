@@ -174,6 +174,8 @@ RoadmapPlanner::RoadmapPlanner(const ob::SpaceInformationPtr& si,
                      &RoadmapPlanner::getExactTransitionSearch, "0,1");
   declareParam<bool>("choose_direction", this, &RoadmapPlanner::setChooseDirection,
                      &RoadmapPlanner::getChooseDirection, "0,1");
+  declareParam<bool>("straighten", this, &RoadmapPlanner::setStraighten,
+                     &RoadmapPlanner::getStraighten, "0,1");
 }
 
 RoadmapPlanner::~RoadmapPlanner() {
@@ -217,6 +219,10 @@ void RoadmapPlanner::setExactTransitionSearch(bool exact) {
 
 void RoadmapPlanner::setChooseDirection(bool choose) {
   setOption(&PlannerOptions::choose_direction, choose);
+}
+
+void RoadmapPlanner::setStraighten(bool straighten) {
+  setOption(&PlannerOptions::straighten, straighten);
 }
 
 void RoadmapPlanner::setup() {

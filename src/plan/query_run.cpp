@@ -7,6 +7,9 @@
 namespace voxroad {
 namespace {
 
+/// Consecutive waypoints this close (metres) are one.
+constexpr double kSameWaypointM = 1e-9;
+
 /// A query end of a 2D roadmap inside the layer, at the layer's height. Other points stay as
 /// they are (above or below the layer, they are outside the map), as do those of a 3D roadmap.
 Vec3 onLayer(const Roadmap& roadmap, const Vec3& p) {
@@ -183,9 +186,21 @@ PlanResult QueryRun::fail(PlanStatus status, const std::string& message) {
 }
 
 PlanResult QueryRun::finish() {
-  result_.length_m = 0.0;
-  for (std::size_t k = 0; k + 1 < result_.waypoints.size(); ++k)
-    result_.length_m += (result_.waypoints[k + 1] - result_.waypoints[k]).norm();
+  const auto length = [this] {
+    double sum = 0.0;
+    for (std::size_t k = 0; k + 1 < result_.waypoints.size(); ++k)
+      sum += (result_.waypoints[k + 1] - result_.waypoints[k]).norm();
+    return sum;
+  };
+  result_.region_path_length_m = length();
+  result_.region_path = result_.waypoints;
+  result_.region_path_regions = result_.regions;
+  if (options_.straighten) {
+    const auto ts = Clock::now();
+    straighten();
+    result_.straighten_ms = msSince(ts);
+  }
+  result_.length_m = length();
   result_.status = PlanStatus::kSolved;
   result_.total_ms = msSince(t0_);
   return result_;
@@ -215,6 +230,23 @@ bool QueryRun::assemble(const Candidate& c) {
     for (Vec3& p : result_.waypoints)
       p = roadmap_.frame().pointOnPlane(p.x(), p.y());
   }
+  // A transition point can coincide with the start, the goal or the next one (a sequence
+  // through a corner): such a waypoint and its empty segment go. The next segment's region
+  // holds the point (to the polytopes' tolerance, checked below).
+  std::size_t kept = 0;
+  for (std::size_t k = 1; k < result_.waypoints.size(); ++k) {
+    if ((result_.waypoints[k] - result_.waypoints[kept]).norm() <= kSameWaypointM) {
+      // The goal replaces a transition point on it.
+      if (k + 1 == result_.waypoints.size() && kept > 0)
+        result_.waypoints[kept] = result_.waypoints[k];
+      if (k + 1 < result_.waypoints.size() || kept > 0) continue;
+    }
+    ++kept;
+    result_.waypoints[kept] = result_.waypoints[k];
+    result_.regions[kept - 1] = result_.regions[k - 1];
+  }
+  result_.waypoints.resize(kept + 1);
+  result_.regions.resize(kept);
   for (std::size_t k = 0; k + 1 < result_.waypoints.size(); ++k) {
     const int r = result_.regions[k];
     if (r >= 0) {

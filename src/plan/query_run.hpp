@@ -44,7 +44,8 @@ class QueryRun {
   // ---- query_run.cpp: results and lengths
   PlanResult fail(PlanStatus status, const std::string& message);
   PlanResult finish();
-  /// Fills result_.waypoints / regions from `c` and re-checks every segment.
+  /// Fills result_.waypoints / regions from `c` (no two consecutive waypoints equal) and
+  /// re-checks every segment.
   bool assemble(const Candidate& c);
   /// Joining segments' lengths (zero for an end inside its regions).
   double startOffset(std::size_t i) const { return (start_ - s_.points[i]).norm(); }
@@ -78,6 +79,10 @@ class QueryRun {
                       std::vector<int>& sequence, std::vector<Vec3>& exits) const;
   bool straightCandidate(Candidate& out);
   bool shortcut(Candidate& c) const;
+  /// PlannerOptions::straighten on the checked result_.
+  void straighten();
+  /// A region of result_.regions[i, j) holding waypoints i and j, or -1.
+  int regionHolding(std::size_t i, std::size_t j) const;
 
   QueryEngine& engine_;
   const Roadmap& roadmap_;

@@ -100,8 +100,8 @@ RegionCorridor corridorOfPlan(const Roadmap& roadmap, const PlanResult& result, 
   if (result.status != PlanStatus::kSolved) {
     throwInputError("corridor: the plan has no path (", toString(result.status), ")");
   }
-  const std::vector<Vec3>& w = result.waypoints;
-  const std::vector<int>& r = result.regions;
+  const std::vector<Vec3>& w = result.region_path;
+  const std::vector<int>& r = result.region_path_regions;
   VOXROAD_ASSERT(w.size() >= 2 && r.size() + 1 == w.size(), "a solved plan's segments");
   // An end joined by a segment outside every region: the segment's other end is in a region.
   const Vec3& start = r.front() >= 0 || w.size() == 2 ? w.front() : w[1];

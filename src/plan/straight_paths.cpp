@@ -4,6 +4,12 @@
 #include <utility>
 
 namespace voxroad {
+namespace {
+
+/// Upper bound on the straightening's greedy passes.
+constexpr int kStraightenPasses = 4;
+
+}  // namespace
 
 // Walks the segment a -> b through the regions, from `first` (the regions holding a), each time
 // taking the region at the current point that contains the longest further piece of it.
@@ -105,6 +111,54 @@ bool QueryRun::shortcut(Candidate& c) const {
   }
   if (changed) c = std::move(out);
   return changed;
+}
+
+// The straightening of a checked path (PlannerOptions::straighten): the start -> goal segment
+// when it is free, otherwise a greedy pass, each kept waypoint skipping the following ones as
+// long as the exact check finds the segment to the next one free. Every segment kept or made is
+// free by SegmentChecker, so the path stays valid; it only gets shorter (triangle inequality).
+void QueryRun::straighten() {
+  std::vector<Vec3>& w = result_.waypoints;
+  std::vector<int>& regions = result_.regions;
+  const std::size_t n = w.size();
+  if (n <= 2) return;
+  std::vector<Vec3> out{w.front()};
+  std::vector<int> out_regions;
+  if (checker_.segmentIsFree(w.front(), w.back())) {
+    out_regions.push_back(regionHolding(0, n - 1));
+    out.push_back(w.back());
+    w = std::move(out);
+    regions = std::move(out_regions);
+    return;
+  }
+  // A pass can make a waypoint see past the next kept one, so passes repeat while they drop
+  // waypoints (a few: each removes most of the remaining ones).
+  for (int pass = 0; pass < kStraightenPasses && w.size() > 2 && !stop_(); ++pass) {
+    out.assign(1, w.front());
+    out_regions.clear();
+    std::size_t i = 0;
+    while (i + 1 < w.size()) {
+      std::size_t j = i + 1;
+      while (j + 1 < w.size() && !stop_() && checker_.segmentIsFree(w[i], w[j + 1]))
+        ++j;
+      out_regions.push_back(j == i + 1 ? regions[i] : regionHolding(i, j));
+      out.push_back(w[j]);
+      i = j;
+    }
+    const bool dropped = out.size() < w.size();
+    w.swap(out);
+    regions.swap(out_regions);
+    if (!dropped) break;
+  }
+}
+
+int QueryRun::regionHolding(std::size_t i, std::size_t j) const {
+  const std::vector<Vec3>& w = result_.waypoints;
+  for (std::size_t k = i; k < j; ++k) {
+    const int r = result_.regions[k];
+    if (r >= 0 && engine_.contains(r, w[i]) && engine_.contains(r, w[j])) return r;
+  }
+  return -1;
 }
 
 }  // namespace voxroad

@@ -150,6 +150,9 @@ TEST_F(OmplPlanner, PlannerDataAndParams) {
   EXPECT_TRUE(s.planner->getChooseDirection());
   EXPECT_TRUE(s.planner->params().setParam("choose_direction", "0"));
   EXPECT_FALSE(s.planner->getChooseDirection());
+  EXPECT_TRUE(s.planner->getStraighten());
+  EXPECT_TRUE(s.planner->params().setParam("straighten", "0"));
+  EXPECT_FALSE(s.planner->getStraighten());
   EXPECT_TRUE(s.planner->getSpecs().optimizingPaths);
   EXPECT_FALSE(s.planner->getSpecs().approximateSolutions);
 }

@@ -45,8 +45,11 @@ std::vector<int> bruteHops(const Roadmap& rm, const std::set<int>& sources) {
 
 void expectCorridorOf(const Roadmap& rm, const PlanResult& r, int k) {
   const RegionCorridor c = corridorOfPlan(rm, r, k);
+  // The corridor is of the path inside the regions.
+  const std::vector<int>& regions = r.region_path_regions;
+  const std::vector<Vec3>& points = r.region_path;
   std::set<int> path;
-  for (const int id : r.regions)
+  for (const int id : regions)
     if (id >= 0) path.insert(id);
   const std::vector<int> hop = bruteHops(rm, path);
   std::vector<int> expected;
@@ -73,26 +76,26 @@ void expectCorridorOf(const Roadmap& rm, const PlanResult& r, int k) {
                                    std::array<int, 2>{std::min(e[0], e[1]), std::max(e[0], e[1])}));
   }
   // Each path segment lies in its region, which is in the corridor.
-  for (std::size_t s = 0; s < r.regions.size(); ++s) {
-    if (r.regions[s] < 0) continue;
-    const int local = c.localIndexOf(r.regions[s]);
+  for (std::size_t s = 0; s < regions.size(); ++s) {
+    if (regions[s] < 0) continue;
+    const int local = c.localIndexOf(regions[s]);
     ASSERT_GE(local, 0);
-    const HPolytope& p = rm.region(r.regions[s]).polytope;
-    EXPECT_TRUE(p.contains(r.waypoints[s], 1e-7));
-    EXPECT_TRUE(p.contains(r.waypoints[s + 1], 1e-7));
+    const HPolytope& p = rm.region(regions[s]).polytope;
+    EXPECT_TRUE(p.contains(points[s], 1e-7));
+    EXPECT_TRUE(p.contains(points[s + 1], 1e-7));
   }
   // The ends: the path's own, or the joining segment's end in a region.
-  const std::size_t w = r.waypoints.size();
-  EXPECT_EQ(c.start_m, r.waypoints[r.regions.front() >= 0 ? 0 : 1]);
-  EXPECT_EQ(c.goal_m, r.waypoints[r.regions.back() >= 0 ? w - 1 : w - 2]);
+  const std::size_t w = points.size();
+  EXPECT_EQ(c.start_m, points[regions.front() >= 0 ? 0 : 1]);
+  EXPECT_EQ(c.goal_m, points[regions.back() >= 0 ? w - 1 : w - 2]);
   for (const auto& [ends, point] :
        {std::pair{&c.start_regions, c.start_m}, std::pair{&c.goal_regions, c.goal_m}}) {
     for (const int local : *ends)
       EXPECT_TRUE(
           rm.region(c.regions[static_cast<std::size_t>(local)]).polytope.contains(point, 1e-7));
   }
-  const int first = r.regions.front() >= 0 ? r.regions.front() : r.regions[1];
-  const int last = r.regions.back() >= 0 ? r.regions.back() : r.regions[r.regions.size() - 2];
+  const int first = regions.front() >= 0 ? regions.front() : regions[1];
+  const int last = regions.back() >= 0 ? regions.back() : regions[regions.size() - 2];
   EXPECT_NE(std::find(c.start_regions.begin(), c.start_regions.end(), c.localIndexOf(first)),
             c.start_regions.end());
   EXPECT_NE(std::find(c.goal_regions.begin(), c.goal_regions.end(), c.localIndexOf(last)),
@@ -134,13 +137,13 @@ TEST(RegionCorridor, JoinedEndsConnectWhereTheSegmentEntersARegion) {
       const Vec3 p = occ.centreOf(occ.voxelOfIndex(i));
       if (!rm.locate(p).empty()) continue;
       const PlanResult r = query.plan(p, test::randomFreeCentre(rm, rng), {});
-      if (r.status != PlanStatus::kSolved || r.regions.size() < 3) continue;
-      ASSERT_EQ(r.regions.front(), -1);
+      if (r.status != PlanStatus::kSolved || r.region_path_regions.size() < 3) continue;
+      ASSERT_EQ(r.region_path_regions.front(), -1);
       for (int k = 0; k <= 1; ++k)
         expectCorridorOf(rm, r, k);
       const RegionCorridor c = corridorOfPlan(rm, r, 0);
       EXPECT_FALSE(c.start_regions.empty());
-      EXPECT_EQ(c.start_m, r.waypoints[1]);
+      EXPECT_EQ(c.start_m, r.region_path[1]);
       ++joined;
     }
   }

@@ -72,6 +72,29 @@ void expectValidPath(const Roadmap& rm, const PlanResult& r, const Vec3& start, 
   EXPECT_NEAR(length, r.length_m, 1e-9);
   EXPECT_LE(r.length_m, r.unrefined_length_m + 1e-12);
   EXPECT_GE(r.length_m, (goal - start).norm() - 1e-12);
+  for (std::size_t k = 0; k + 1 < r.waypoints.size() && start != goal; ++k)
+    EXPECT_GT((r.waypoints[k + 1] - r.waypoints[k]).norm(), 1e-9) << "repeated waypoint " << k;
+  // The path inside the regions: every segment in its region but a joining one (-1 at an end).
+  const std::vector<Vec3>& w = r.region_path;
+  ASSERT_GE(w.size(), 2U);
+  ASSERT_EQ(r.region_path_regions.size() + 1, w.size());
+  EXPECT_EQ(w.front(), start);
+  EXPECT_EQ(w.back(), goal);
+  double region_length = 0.0;
+  for (std::size_t k = 0; k + 1 < w.size(); ++k) {
+    region_length += (w[k + 1] - w[k]).norm();
+    const int id = r.region_path_regions[k];
+    if (id < 0) {
+      EXPECT_TRUE(k == 0 || k + 2 == w.size()) << "segment " << k << " in no region";
+      continue;
+    }
+    const HPolytope& p = rm.regions()[static_cast<std::size_t>(id)].polytope;
+    EXPECT_TRUE(p.contains(w[k]) && p.contains(w[k + 1])) << k;
+  }
+  test::expectPathFree(rm, w);
+  EXPECT_NEAR(region_length, r.region_path_length_m, 1e-9);
+  EXPECT_LE(r.length_m, r.region_path_length_m + 1e-12);
+  EXPECT_LE(r.region_path_length_m, r.unrefined_length_m + 1e-12);
 }
 
 TEST(RoadmapQuery, PathsAreValidAndRefined) {
@@ -118,6 +141,51 @@ TEST(RoadmapQuery, RandomQueriesOnRandomMaps) {
     }
     EXPECT_GT(solved, 20) << "seed " << seed << ", unreachable " << unreachable;
   }
+}
+
+// The straightening keeps the path in the regions as region_path (the path of straighten =
+// false), drops some of its waypoints and nothing else, and never makes it longer; a free
+// start -> goal segment is the whole path. Every segment is free (expectValidPath).
+TEST(RoadmapQuery, StraighteningDropsWaypointsWhereTheExactCheckAllows) {
+  int shortened = 0;
+  int straight = 0;
+  for (std::uint64_t seed = 0; seed < 3; ++seed) {
+    const Roadmap rm = buildOn(test::graphTestMap(seed, 16, 12, 8, 0.08));
+    const RoadmapQuery query(rm);
+    const SegmentChecker checker(rm);
+    std::mt19937_64 rng(seed + 17);
+    for (int i = 0; i < 40; ++i) {
+      const Vec3 a = test::randomFreeCentre(rm, rng);
+      const Vec3 b = test::randomFreeCentre(rm, rng);
+      PlannerOptions in_regions;
+      in_regions.straighten = false;
+      const PlanResult inside = query.plan(a, b, in_regions);
+      const PlanResult r = query.plan(a, b, PlannerOptions{});
+      ASSERT_EQ(r.status, inside.status);
+      if (r.status != PlanStatus::kSolved) continue;
+      expectValidPath(rm, r, a, b);
+      EXPECT_EQ(r.region_path, inside.waypoints);
+      EXPECT_EQ(r.region_path_regions, inside.regions);
+      EXPECT_EQ(inside.region_path, inside.waypoints);
+      EXPECT_EQ(inside.length_m, inside.region_path_length_m);
+      EXPECT_LE(r.length_m, inside.length_m + 1e-12);
+      // A subsequence of the path in the regions.
+      std::size_t k = 0;
+      for (const Vec3& p : r.waypoints) {
+        while (k < inside.waypoints.size() && inside.waypoints[k] != p)
+          ++k;
+        ASSERT_LT(k, inside.waypoints.size()) << "a waypoint not of the path in the regions";
+      }
+      if (checker.segmentIsFree(a, b)) {
+        EXPECT_EQ(r.waypoints.size(), 2U);
+        EXPECT_NEAR(r.length_m, (b - a).norm(), 1e-12);
+        straight += inside.waypoints.size() > 2 ? 1 : 0;
+      }
+      shortened += r.length_m < inside.length_m - 1e-9 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(shortened, 10);
+  EXPECT_GT(straight, 0);
 }
 
 // On a 2D roadmap every waypoint lies at the layer's height, and a start or goal elsewhere in
@@ -372,11 +440,12 @@ TEST(RoadmapQuery, UncoveredEndsJoinAtTheRegionBoundary) {
       const PlanResult r = query.plan(p, goal, PlannerOptions{});
       if (r.status == PlanStatus::kUnreachable) continue;
       expectValidPath(rm, r, p, goal);
-      ASSERT_GE(r.regions.size(), 2U);
-      EXPECT_EQ(r.regions.front(), -1);
-      const Region& region = rm.regions()[static_cast<std::size_t>(r.regions[1])];
-      EXPECT_TRUE(region.polytope.contains(r.waypoints[1]));
-      EXPECT_LE((r.waypoints[1] - p).norm(), (region.interior_point_m - p).norm() + 1e-12);
+      const std::vector<int>& regions = r.region_path_regions;
+      ASSERT_GE(regions.size(), 2U);
+      EXPECT_EQ(regions.front(), -1);
+      const Region& region = rm.regions()[static_cast<std::size_t>(regions[1])];
+      EXPECT_TRUE(region.polytope.contains(r.region_path[1]));
+      EXPECT_LE((r.region_path[1] - p).norm(), (region.interior_point_m - p).norm() + 1e-12);
       ++joined;
     }
   }

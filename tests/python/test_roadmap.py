@@ -128,6 +128,21 @@ def test_plan_is_the_tools(forest, forest_vrm, tmp_path):
     np.testing.assert_array_equal(lean.plan(FROM, TO).path, result.path)
 
 
+def test_straightening_shortens_the_path_in_the_regions(forest, forest_vrm, tmp_path):
+    result = forest.plan(FROM, TO)
+    inside = forest.plan(FROM, TO, straighten=False)
+    np.testing.assert_array_equal(result.region_path, inside.path)
+    np.testing.assert_array_equal(result.region_path_regions, inside.regions)
+    np.testing.assert_array_equal(inside.region_path, inside.path)
+    assert result.length_m <= inside.length_m
+    assert (inside.regions >= 0).all()
+    run_cli("plan", forest_vrm, "--from", *FROM, "--to", *TO, "--in-regions", "--json",
+            tmp_path / "p.json")
+    tool = json.loads((tmp_path / "p.json").read_text())
+    np.testing.assert_array_equal(inside.path, np.array(tool["waypoints"]))
+    np.testing.assert_array_equal(inside.path, np.array(tool["region_path"]))
+
+
 def test_plans_from_several_threads_are_the_plans_of_one(forest):
     import threading
 
@@ -213,20 +228,20 @@ def test_corridor_edges_are_the_roadmap_edges_among_its_regions(forest, hops):
         expected = sorted((local[i], local[j]) for i, j in pairs if i in local and j in local)
         assert [tuple(e) for e in corridor.undirected_edges.tolist()] == expected
         assert corridor.edges == sorted(expected + [(v, u) for u, v in expected])
-        path_regions = {int(r) for r in result.regions if r >= 0}
+        # The corridor is of the path inside the regions (before the straightening).
+        path_regions = {int(r) for r in result.region_path_regions if r >= 0}
         assert {int(ids[k]) for k in np.flatnonzero(corridor.hops == 0)} == path_regions
         assert corridor.hops.max(initial=0) <= hops
         # Every corridor region of a path segment holds that segment's two ends.
-        for s, region in enumerate(result.regions):
+        for s, region in enumerate(result.region_path_regions):
             if region < 0:
                 continue
             A, b = corridor.regions[local[int(region)]]
-            for point in (result.path[s], result.path[s + 1]):
+            for point in (result.region_path[s], result.region_path[s + 1]):
                 assert (A @ point <= b + 1e-7).all()
-        np.testing.assert_array_equal(
-            corridor.start_m, result.path[0 if result.regions[0] >= 0 else 1])
-        np.testing.assert_array_equal(
-            corridor.goal_m, result.path[-1 if result.regions[-1] >= 0 else -2])
+        inside, regions = result.region_path, result.region_path_regions
+        np.testing.assert_array_equal(corridor.start_m, inside[0 if regions[0] >= 0 else 1])
+        np.testing.assert_array_equal(corridor.goal_m, inside[-1 if regions[-1] >= 0 else -2])
         for ends, point in ((corridor.start_regions, corridor.start_m),
                             (corridor.goal_regions, corridor.goal_m)):
             assert ends

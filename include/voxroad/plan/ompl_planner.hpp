@@ -132,6 +132,8 @@ class RoadmapPlanner : public ompl::base::Planner {
   bool getExactTransitionSearch() const { return options_.exact_transition_search; }
   void setChooseDirection(bool choose);
   bool getChooseDirection() const { return options_.choose_direction; }
+  void setStraighten(bool straighten);
+  bool getStraighten() const { return options_.straighten; }
 
   /// Status and details of the last solve() (PlanResult::message says why it failed).
   PlanStatus lastPlanStatus() const { return last_.status; }

@@ -30,8 +30,8 @@ struct RegionCorridor {
   std::vector<int> goal_regions;
   /// The points start_regions and goal_regions hold. For corridorOfPlan: the path's start and
   /// goal, or, for an end that lies in no region and was joined to one by a straight free
-  /// segment (PlanResult::regions -1 there), that segment's end inside the region, the path's
-  /// second (second to last) waypoint.
+  /// segment (PlanResult::region_path_regions -1 there), that segment's end inside the region, the
+  /// second (second to last) point of PlanResult::region_path.
   Vec3 start_m = Vec3::Zero();
   Vec3 goal_m = Vec3::Zero();
 
@@ -52,8 +52,9 @@ struct RegionCorridor {
                                             const Vec3* goal_m = nullptr,
                                             double tol_m = kGeometryTolerance);
 
-/// The corridor of a solved plan: corridorAround(result.regions) with the first and last
-/// waypoints that lie in a region of the path as start and goal (see RegionCorridor::start_m).
+/// The corridor of a solved plan: corridorAround(result.region_path_regions) with the first and
+/// last points of result.region_path that lie in a region of the path as start and goal (see
+/// RegionCorridor::start_m).
 /// @throws InputError if the result is not kSolved, or as corridorAround.
 [[nodiscard]] RegionCorridor corridorOfPlan(const Roadmap& roadmap, const PlanResult& result,
                                             int hops);

@@ -10,8 +10,9 @@
 /// problem, solved by block-coordinate descent with exact closed-form subproblems, runs of
 /// collinear waypoints straightened in one step), shortcuts through regions that contain two path
 /// points, and tries the search in the other direction and re-searches as alternatives
-/// (docs/planning.md). Every returned path stays in the union of its regions and is re-checked by
-/// SegmentChecker.
+/// (docs/planning.md). Every path is re-checked by SegmentChecker, then straightened where that
+/// exact check proves a shortcut free (unless PlannerOptions::straighten is off: the path then
+/// stays in the union of its regions).
 #pragma once
 
 #include <functional>
@@ -64,6 +65,14 @@ struct PlannerOptions {
   /// obstacles near its target (low heuristic, long way round), so starting at the more
   /// obstructed end expands fewer regions (docs/planning.md). false: always from the start.
   bool choose_direction = true;
+  /// true (default): the checked path is straightened where the exact voxel check
+  /// (SegmentChecker) proves a shortcut free: straight from the start to the goal when that
+  /// segment is free, otherwise each kept waypoint skips the following ones as long as the
+  /// segment to the next is free. The path is then what a user would draw, but a straightened
+  /// segment may leave the union of the regions (it touches occupied voxels' faces where the
+  /// regions' chamfers do not): its entry in PlanResult::regions is a region holding both its ends,
+  /// or -1. false: every segment stays in one region (for users of the regions, e.g. GCS).
+  bool straighten = true;
   /// Tolerance (metres) for "a point lies in a region's polytope" when locating the start and
   /// the goal (>= 0, below a quarter voxel).
   double locate_tolerance_m = kGeometryTolerance;
@@ -96,20 +105,29 @@ struct PlanResult {
   /// boundary, or the interior point itself) follows the start (precedes the goal) as an extra
   /// waypoint.
   std::vector<Vec3> waypoints;
+  /// No two consecutive waypoints are equal, unless the start is the goal (two waypoints).
   /// regions[i] contains the segment waypoints[i] -> waypoints[i + 1] (size waypoints - 1);
-  /// -1 for a joining segment outside every region (checked by SegmentChecker only).
+  /// -1 for a joining or straightened segment outside every region (checked by SegmentChecker
+  /// only).
   std::vector<int> regions;
-  double length_m = 0.0;            ///< length of the returned path
-  double unrefined_length_m = 0.0;  ///< first A* path through the witnesses, before refinement
-  int sequences_tried = 0;          ///< region sequences refined (first one included)
-  int refine_sweeps = 0;            ///< total refinement sweeps
-  long long search_expansions = 0;  ///< states expanded by all A* searches
-  double locate_ms = 0.0;           ///< locating the start and the goal
-  double search_ms = 0.0;           ///< all A* searches
-  double refine_ms = 0.0;           ///< all refinements
-  double validate_ms = 0.0;         ///< segment re-checks
-  double total_ms = 0.0;            ///< whole query
-  std::string message;              ///< human-readable reason when not kSolved
+  /// The path inside the regions that the straightening (PlannerOptions::straighten) started
+  /// from: every segment in its region of region_path_regions, but a joining one (-1). Equal to
+  /// waypoints / regions without the straightening. corridorOfPlan takes its regions from it.
+  std::vector<Vec3> region_path;
+  std::vector<int> region_path_regions;
+  double length_m = 0.0;              ///< length of the returned path
+  double region_path_length_m = 0.0;  ///< length of region_path
+  double unrefined_length_m = 0.0;    ///< first A* path through the witnesses, before refinement
+  int sequences_tried = 0;            ///< region sequences refined (first one included)
+  int refine_sweeps = 0;              ///< total refinement sweeps
+  long long search_expansions = 0;    ///< states expanded by all A* searches
+  double locate_ms = 0.0;             ///< locating the start and the goal
+  double search_ms = 0.0;             ///< all A* searches
+  double refine_ms = 0.0;             ///< all refinements
+  double validate_ms = 0.0;           ///< segment re-checks
+  double straighten_ms = 0.0;         ///< the straightening's segment checks
+  double total_ms = 0.0;              ///< whole query
+  std::string message;                ///< human-readable reason when not kSolved
 };
 
 /// Reusable query engine on one roadmap: precomputes the adjacency of the region graph and
