@@ -14,6 +14,7 @@
 #include <ompl/util/Console.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -21,6 +22,7 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <optional>
 #include <random>
 #include <string>
@@ -84,7 +86,13 @@ struct Outcome {
   bool recheck_ok = true;      ///< every segment free by SegmentChecker
   double threshold_ms = -1.0;  ///< RRT* / BIT*: time to a path <= voxroad's; < 0 not reached
   bool has_threshold = false;  ///< a threshold was set (voxroad solved the query)
+  /// voxroad: the query's stages (ms), in the order of kStageNames.
+  std::array<double, 5> stage_ms{};
 };
+
+/// The stages of a voxroad query (PlanResult's timings).
+const std::array<const char*, 5> kStageNames = {"locate", "search", "refine", "check",
+                                                "straighten"};
 
 /// Per-method results of one map.
 struct MethodRun {
@@ -251,6 +259,7 @@ struct Summary {
   int threshold_reached = 0;
   std::vector<double> threshold_ms;
   std::vector<double> speedup_lower;  ///< (time to voxroad's length, or budget) / voxroad time
+  std::array<std::vector<double>, 5> stage_ms;  ///< voxroad: per stage, per query
 };
 
 void accumulate(Summary& s, const std::vector<Query>& queries, const MethodRun& m,
@@ -264,6 +273,8 @@ void accumulate(Summary& s, const std::vector<Query>& queries, const MethodRun& 
     if (!feasible) ++s.unreachable_true;
     if (o.unreachable) ++s.unreachable_reported;
     s.ms.push_back(o.ms);
+    for (std::size_t k = 0; k < kStageNames.size(); ++k)
+      s.stage_ms[k].push_back(o.stage_ms[k]);
     if (o.solved) {
       ++s.solved;
       if (!o.recheck_ok) ++s.recheck_failures;
@@ -299,6 +310,15 @@ json summaryJson(const Summary& s, const MethodRun& m) {
             {"length_le_optimal_fraction",
              s.ratios.empty() ? 0.0 : static_cast<double>(s.le_optimal) / s.ratios.size()},
             {"query_ms", {{"median", quantile(s.ms, 0.5)}, {"p99", quantile(s.ms, 0.99)}}}};
+  if (m.key == "voxroad") {
+    for (std::size_t k = 0; k < kStageNames.size(); ++k) {
+      const std::vector<double>& v = s.stage_ms[k];
+      j["stage_ms"][kStageNames[k]] = {
+          {"median", quantile(v, 0.5)},
+          {"mean", v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / v.size()},
+          {"p99", quantile(v, 0.99)}};
+    }
+  }
   if (m.budget_s > 0.0) j["budget_s"] = m.budget_s;
   if (m.uses_threshold) {
     j["cost_threshold_set"] = s.threshold_set;
@@ -334,6 +354,18 @@ void addTableRow(TextTable& table, const Summary& s, const MethodRun& m) {
                 s.ratios.empty() ? "-" : format("%.1f", 100.0 * s.le_optimal / s.ratios.size()),
                 format("%.3f", quantile(s.ms, 0.5)), format("%.3f", quantile(s.ms, 0.99)),
                 std::to_string(s.recheck_failures), threshold, speedup});
+}
+
+// "voxroad stages, median / mean ms: locate a / b, ..." (a line, empty without queries).
+std::string stagesText(const Summary& s) {
+  if (s.ms.empty()) return "";
+  std::string out = "voxroad stages, median / mean ms:";
+  for (std::size_t k = 0; k < kStageNames.size(); ++k) {
+    const std::vector<double>& v = s.stage_ms[k];
+    out += format("%s %s %.3f / %.3f", k == 0 ? "" : ",", kStageNames[k], quantile(v, 0.5),
+                  std::accumulate(v.begin(), v.end(), 0.0) / v.size());
+  }
+  return out + "\n";
 }
 
 TextTable makeTable() {
@@ -390,7 +422,8 @@ void runPlanBench(const PlanBenchArgs& args, const GlobalOptions& global) {
                {{"alternatives", args.alternatives},
                 {"heuristic_weight", args.heuristic_weight},
                 {"exact_transition_search", args.exact_search},
-                {"choose_direction", !args.forward_only}}},
+                {"choose_direction", !args.forward_only},
+                {"straighten", !args.in_regions}}},
               {"maps", json::array()}};
   std::vector<std::string> keys;
   std::vector<Summary> pooled;
@@ -446,12 +479,14 @@ void runPlanBench(const PlanBenchArgs& args, const GlobalOptions& global) {
     po.heuristic_weight = args.heuristic_weight;
     po.exact_transition_search = args.exact_search;
     po.choose_direction = !args.forward_only;
+    po.straighten = !args.in_regions;
     po.validate();
     for (const Query& q : queries) {
       Outcome o;
       const Clock::time_point t0 = Clock::now();
       const PlanResult r = query.plan(q.start, q.goal, po);
       o.ms = msSince(t0);
+      o.stage_ms = {r.locate_ms, r.search_ms, r.refine_ms, r.validate_ms, r.straighten_ms};
       o.unreachable = r.status == PlanStatus::kUnreachable;
       if (r.status == PlanStatus::kSolved) {
         o.solved = true;
@@ -498,10 +533,12 @@ void runPlanBench(const PlanBenchArgs& args, const GlobalOptions& global) {
 
     out["maps"].push_back(name);
     TextTable table = makeTable();
+    std::string stages;
     for (std::size_t m = 0; m < runs.size(); ++m) {
       Summary s;
       accumulate(s, queries, runs[m], &vox);
       addTableRow(table, s, runs[m]);
+      if (runs[m].key == "voxroad") stages = stagesText(s);
       json j = summaryJson(s, runs[m]);
       if (runs[m].key == "voxroad") {
         j["build_ms"] = stats.total_ms;
@@ -519,12 +556,15 @@ void runPlanBench(const PlanBenchArgs& args, const GlobalOptions& global) {
         "map %s: %d x %d x %d voxels of %g m%s, %d regions, %lld edges, build "
         "%.1f ms; %zu %s\n\n",
         name.c_str(), map.nx(), map.ny(), map.nz(), map.resolutionM(),
-        movingai ? format(" (cropped, margin %d)", ma.crop_margin_voxels).c_str() : "",
+        !movingai ? ""
+        : ma.crop_margin_voxels >= 0
+            ? format(" (cropped, margin %d)", ma.crop_margin_voxels).c_str()
+            : " (uncropped)",
         stats.regions, static_cast<long long>(stats.edges), stats.total_ms, queries.size(),
         movingai ? "MovingAI scenarios (reference: optimal_length)"
                  : "random free voxel-centre pairs (reference: voxel A*)");
     table.print(std::cout);
-    std::cout << "\n";
+    std::cout << stages << "\n";
   }
   for (std::size_t m = 0; m < pooled.size(); ++m)
     out["methods"][templates[m].key]["summary"] = summaryJson(pooled[m], templates[m]);

@@ -27,6 +27,7 @@ struct PlanBenchArgs {
   double heuristic_weight = PlannerOptions{}.heuristic_weight;
   bool exact_search = false;
   bool forward_only = false;
+  bool in_regions = false;
   MapArgs map;
 };
 

@@ -131,6 +131,8 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
                "voxroad: A* with one state per (edge, direction) instead of per region");
   bp->add_flag("--forward-only", a->forward_only,
                "voxroad: always search from the start (no choice of direction)");
+  bp->add_flag("--in-regions", a->in_regions,
+               "voxroad: keep every segment inside one region (no straightening)");
   bp->add_option("--json", a->json, "Write the results as JSON");
   bp->add_option("--ompl-log", a->ompl_log,
                  "Write OMPL's benchmark log (Planner Arena) for the first map's middle query");
