@@ -101,6 +101,7 @@ target_link_libraries(voxroad_plan PUBLIC voxroad_roadmap PRIVATE $<BUILD_INTERF
 add_library(voxroad_io
   src/io/nrrd.cpp
   src/io/path_csv.cpp
+  src/io/query_csv.cpp
   src/io/floorplan.cpp
   src/io/movingai.cpp
   src/io/png_writer.cpp

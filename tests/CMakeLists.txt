@@ -390,10 +390,21 @@ if(TARGET voxroad)
                    plan forest.vrm --from 3 6 6 --to 47 6 6)
   voxroad_cli_case(plan_in_regions 0 "length: 44\\.[0-9]*[1-9][0-9]* m .*\n  3.000000 6.000000 6.000000  region [0-9]+\n"
                    plan forest.vrm --from 3 6 6 --to 47 6 6 --in-regions)
+  # A batch: a line per query (an end outside the map is that query's status), a summary, and
+  # exit 3 when a query has no path.
+  file(WRITE ${cli_dir}/queries.csv
+       "start_x,start_y,start_z,goal_x,goal_y,goal_z\n3,6,6,47,6,6\n# outside\n3,6,66,47,6,6\n")
+  voxroad_cli_case(plan_batch 3 "query 0 \\(line 2\\): solved, 44.0000 m, 2 waypoints.*\nquery 1 \\(line 4\\): no path: start outside the map \\(start \\(3, 6, 66\\) is outside the map.*queries: 2, solved 1; query ms: median"
+                   plan forest.vrm --queries queries.csv --json batch.json)
+  file(WRITE ${cli_dir}/queries_bad.csv "start_x,start_y,start_z,goal_x,goal_y,goal_z\n3,6,6,47,6\n")
+  voxroad_cli_case(plan_batch_bad_line 2 "query CSV 'queries_bad.csv' line 2: expected 6 comma-separated numbers, got '3,6,6,47,6'"
+                   plan forest.vrm --queries queries_bad.csv)
+  voxroad_cli_case(plan_no_ends 2 "give --from and --to, or --queries FILE" plan forest.vrm)
   voxroad_cli_case(plan_bad_weight nonzero
                    "heuristic_weight: expected a finite value >= 1, got 0.5"
                    plan forest.vrm --from 3 6 6 --to 47 6 6 --heuristic-weight 0.5)
-  set_tests_properties(cli_plan_path cli_plan_in_regions cli_plan_bad_weight
+  set_tests_properties(cli_plan_path cli_plan_in_regions cli_plan_batch cli_plan_batch_bad_line
+                       cli_plan_no_ends cli_plan_bad_weight
                        PROPERTIES FIXTURES_REQUIRED forest_roadmap)
   voxroad_cli_case(plan_within_robot_reach nonzero
                    "--to \\(47, 6, 11.9\\) is in an occupied voxel or within reach of the robot body"

@@ -4,9 +4,12 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,9 +20,11 @@
 #include "number_checks.hpp"
 #include "plan_bench.hpp"
 #include "roadmap_points.hpp"
+#include "stats_table.hpp"
 #include "tool_modules.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/io/path_csv.hpp"
+#include "voxroad/io/query_csv.hpp"
 #include "voxroad/plan/roadmap_query.hpp"
 #include "voxroad/roadmap/roadmap_file.hpp"
 
@@ -35,6 +40,7 @@ struct PlanArgs {
   std::vector<double> to;
   std::string json;
   std::string csv;
+  std::string queries;
   double time_limit_s = commandPlannerOptions().time_limit_s;
   int alternatives = commandPlannerOptions().alternatives;
   double heuristic_weight = commandPlannerOptions().heuristic_weight;
@@ -71,6 +77,87 @@ json resultJson(const Roadmap& rm, const PlanResult& r) {
           {"straighten_ms", r.straighten_ms},
           {"total_ms", r.total_ms},
           {"message", r.message}};
+}
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// One line of a batch: "query 3 (line 5): solved, 12.3456 m, 4 waypoints, 0.412 ms".
+std::string batchLine(std::size_t k, std::size_t line, const PlanResult& r,
+                      const std::string& bad_end) {
+  const std::string out = format("query %zu (line %zu): ", k, line);
+  if (r.status == PlanStatus::kSolved) {
+    return out + format("solved, %.4f m, %zu waypoints, %.3f ms", r.length_m, r.waypoints.size(),
+                        r.total_ms);
+  }
+  return out + "no path: " + toString(r.status) + " (" + (bad_end.empty() ? r.message : bad_end) +
+         ")";
+}
+
+// Nearest-rank quantile of sorted, non-empty values.
+double rankQuantile(const std::vector<double>& sorted, double q) {
+  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(sorted.size())));
+  return sorted[std::max<std::size_t>(rank, 1) - 1];
+}
+
+// `voxroad plan ROADMAP --queries FILE`: every query of the file on one engine, a line each,
+// a summary, and (--json) every result with the summary. Exit 3 when a query has no path.
+void runBatch(const PlanArgs& args, const PlannerOptions& options) {
+  const QueryCsv file = readQueryCsv(args.queries);
+  const Roadmap rm = loadForQueries(args.path, {});
+  if (file.dimensions == 2 && !rm.isPlanar()) {
+    throwInputError("query CSV '", args.queries, "' has X Y points, but the roadmap is 3D (",
+                    rm.frame().dims().z(), " layers): give start_x,start_y,start_z,goal_x,...");
+  }
+  const auto onMap = [&](const Vec3& p) {
+    return file.dimensions == 2 ? rm.frame().pointOnPlane(p.x(), p.y()) : p;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const RoadmapQuery query(rm);
+  json results = json::array();
+  std::vector<double> ms;
+  int solved = 0;
+  std::map<std::string, int> statuses;
+  for (std::size_t k = 0; k < file.starts.size(); ++k) {
+    const Vec3 from = onMap(file.starts[k]);
+    const Vec3 to = onMap(file.goals[k]);
+    const PlanResult r = query.plan(from, to, options);
+    const std::string bad_end = endFailureMessage(rm, r, from, to);
+    std::cout << batchLine(k, file.lines[k], r, bad_end) << "\n";
+    ms.push_back(r.total_ms);
+    solved += r.status == PlanStatus::kSolved ? 1 : 0;
+    ++statuses[toString(r.status)];
+    if (!args.json.empty()) {
+      json j = resultJson(rm, r);
+      j["line"] = file.lines[k];
+      if (!bad_end.empty()) j["message"] = bad_end;
+      results.push_back(std::move(j));
+    }
+  }
+  const double wall_s = msSince(t0) / 1000.0;
+  std::vector<double> sorted = ms;
+  std::sort(sorted.begin(), sorted.end());
+  std::cout << format(
+      "queries: %zu, solved %d; query ms: median %.3f, p99 %.3f, max %.3f; wall %.3f s "
+      "(with the engine's set-up)\n",
+      ms.size(), solved, rankQuantile(sorted, 0.5), rankQuantile(sorted, 0.99), sorted.back(),
+      wall_s);
+  for (const auto& [status, count] : statuses) {
+    if (status != toString(PlanStatus::kSolved))
+      std::cout << "  " << status << ": " << count << "\n";
+  }
+  if (!args.json.empty()) {
+    const json summary = {{"queries", ms.size()},
+                          {"solved", solved},
+                          {"statuses", statuses},
+                          {"query_ms_median", rankQuantile(sorted, 0.5)},
+                          {"query_ms_p99", rankQuantile(sorted, 0.99)},
+                          {"query_ms_max", sorted.back()},
+                          {"wall_s", wall_s}};
+    writeJsonFile({{"summary", summary}, {"results", results}}, args.json);
+  }
+  if (solved < static_cast<int>(ms.size())) throw CLI::RuntimeError(kExitNoPath);
 }
 
 }  // namespace
@@ -154,13 +241,20 @@ void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& g
   auto args = std::make_shared<PlanArgs>();
   CLI::App* plan = app.add_subcommand("plan", "Shortest path through the roadmap's regions");
   plan->add_option("roadmap", args->path, "Roadmap file (.vrm)")->required();
-  plan->add_option("--from", args->from, std::string("Start ") + kPointHelp)
-      ->expected(2, 3)
-      ->required();
-  plan->add_option("--to", args->to, std::string("Goal ") + kPointHelp)->expected(2, 3)->required();
+  CLI::Option* from =
+      plan->add_option("--from", args->from, std::string("Start ") + kPointHelp)->expected(2, 3);
+  CLI::Option* to =
+      plan->add_option("--to", args->to, std::string("Goal ") + kPointHelp)->expected(2, 3);
+  CLI::Option* batch =
+      plan->add_option("--queries", args->queries,
+                       "Answer every query of a CSV (header start_x,start_y,start_z,goal_x,"
+                       "goal_y,goal_z; X Y points on a 2D roadmap), a line each and a summary")
+          ->excludes(from)
+          ->excludes(to);
   plan->add_option("--json", args->json, "Write the result as JSON");
   plan->add_option("--csv", args->csv,
-                   "Write the waypoints as a path CSV (x,y,z; what `export --path` reads)");
+                   "Write the waypoints as a path CSV (x,y,z; what `export --path` reads)")
+      ->excludes(batch);
   plan->add_option("--time-limit", args->time_limit_s, "Time budget of the query (s)")
       ->capture_default_str();
   plan->add_option("--alternatives", args->alternatives,
@@ -173,14 +267,21 @@ void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& g
                  "Keep every segment inside one region (no straightening; for users of the "
                  "regions, e.g. GCS)");
   plan->callback([args]() {
-    refuseOverwritingInput(args->path, args->csv, "--csv");
-    const Roadmap rm = loadForQueries(args->path, {{"--from", args->from}, {"--to", args->to}});
     PlannerOptions options = commandPlannerOptions();
     options.time_limit_s = args->time_limit_s;
     options.alternatives = args->alternatives;
     options.heuristic_weight = args->heuristic_weight;
     options.straighten = !args->in_regions;
     options.validate();
+    if (!args->queries.empty()) {
+      refuseOverwritingInput(args->path, args->json, "--json");
+      runBatch(*args, options);
+      return;
+    }
+    if (args->from.empty() || args->to.empty())
+      throwInputError("plan: give --from and --to, or --queries FILE");
+    refuseOverwritingInput(args->path, args->csv, "--csv");
+    const Roadmap rm = loadForQueries(args->path, {{"--from", args->from}, {"--to", args->to}});
     const Vec3 from = pointOf(rm, args->from, "--from");
     const Vec3 to = pointOf(rm, args->to, "--to");
     const PlanResult r = checkedPlan(rm, from, to, options);

@@ -143,6 +143,25 @@ def test_straightening_shortens_the_path_in_the_regions(forest, forest_vrm, tmp_
     np.testing.assert_array_equal(inside.path, np.array(tool["region_path"]))
 
 
+def test_a_batch_of_queries_gives_each_querys_plan(forest, forest_vrm, tmp_path):
+    rng = np.random.default_rng(5)
+    free = np.argwhere(voxroad.forest_map().to_numpy() == 0)
+    pairs = [(FROM, TO)] + [
+        tuple((free[rng.integers(len(free))] + 0.5) * 0.3 for _ in range(2)) for _ in range(6)
+    ]
+    rows = ["start_x,start_y,start_z,goal_x,goal_y,goal_z"]
+    rows += [",".join(repr(float(c)) for c in (*a, *b)) for a, b in pairs]
+    (tmp_path / "q.csv").write_text("\n".join(rows) + "\n")
+    out = run_cli("plan", forest_vrm, "--queries", tmp_path / "q.csv", "--json", tmp_path / "b.json")
+    batch = json.loads((tmp_path / "b.json").read_text())
+    assert batch["summary"]["queries"] == len(pairs) == len(batch["results"])
+    assert f"queries: {len(pairs)}, solved {batch['summary']['solved']}" in out
+    for (a, b), result in zip(pairs, batch["results"]):
+        alone = forest.plan(a, b)
+        assert result["status"] == alone.status
+        np.testing.assert_array_equal(np.array(result["waypoints"]).reshape(-1, 3), alone.path)
+
+
 def test_plans_from_several_threads_are_the_plans_of_one(forest):
     import threading
 
