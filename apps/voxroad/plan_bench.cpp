@@ -88,6 +88,7 @@ struct Outcome {
   bool has_threshold = false;  ///< a threshold was set (voxroad solved the query)
   /// voxroad: the query's stages (ms), in the order of kStageNames.
   std::array<double, 5> stage_ms{};
+  double expansions = 0.0;  ///< voxroad: regions expanded by the searches
 };
 
 /// The stages of a voxroad query (PlanResult's timings).
@@ -260,6 +261,7 @@ struct Summary {
   std::vector<double> threshold_ms;
   std::vector<double> speedup_lower;  ///< (time to voxroad's length, or budget) / voxroad time
   std::array<std::vector<double>, 5> stage_ms;  ///< voxroad: per stage, per query
+  std::vector<double> expansions;               ///< voxroad: per query
 };
 
 void accumulate(Summary& s, const std::vector<Query>& queries, const MethodRun& m,
@@ -275,6 +277,7 @@ void accumulate(Summary& s, const std::vector<Query>& queries, const MethodRun& 
     s.ms.push_back(o.ms);
     for (std::size_t k = 0; k < kStageNames.size(); ++k)
       s.stage_ms[k].push_back(o.stage_ms[k]);
+    s.expansions.push_back(o.expansions);
     if (o.solved) {
       ++s.solved;
       if (!o.recheck_ok) ++s.recheck_failures;
@@ -318,6 +321,10 @@ json summaryJson(const Summary& s, const MethodRun& m) {
           {"mean", v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / v.size()},
           {"p99", quantile(v, 0.99)}};
     }
+    j["search_expansions"] = {
+        {"median", quantile(s.expansions, 0.5)},
+        {"mean", std::accumulate(s.expansions.begin(), s.expansions.end(), 0.0) /
+                     std::max<std::size_t>(s.expansions.size(), 1)}};
   }
   if (m.budget_s > 0.0) j["budget_s"] = m.budget_s;
   if (m.uses_threshold) {
@@ -365,7 +372,9 @@ std::string stagesText(const Summary& s) {
     out += format("%s %s %.3f / %.3f", k == 0 ? "" : ",", kStageNames[k], quantile(v, 0.5),
                   std::accumulate(v.begin(), v.end(), 0.0) / v.size());
   }
-  return out + "\n";
+  return out + format("; expansions median %.0f, mean %.1f\n", quantile(s.expansions, 0.5),
+                      std::accumulate(s.expansions.begin(), s.expansions.end(), 0.0) /
+                          static_cast<double>(s.expansions.size()));
 }
 
 TextTable makeTable() {
@@ -487,6 +496,7 @@ void runPlanBench(const PlanBenchArgs& args, const GlobalOptions& global) {
       const PlanResult r = query.plan(q.start, q.goal, po);
       o.ms = msSince(t0);
       o.stage_ms = {r.locate_ms, r.search_ms, r.refine_ms, r.validate_ms, r.straighten_ms};
+      o.expansions = static_cast<double>(r.search_expansions);
       o.unreachable = r.status == PlanStatus::kUnreachable;
       if (r.status == PlanStatus::kSolved) {
         o.solved = true;
