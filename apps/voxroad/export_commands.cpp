@@ -35,6 +35,7 @@ struct ExportArgs {
   double height_m = 0.0;
   std::string edges;
   std::string path_csv;
+  bool path_regions_only = false;
   bool ascii = false;
   std::size_t max_boxes = HtmlOptions{}.max_boxes;
   double opacity = HtmlOptions{}.region_opacity;
@@ -79,6 +80,11 @@ void registerExportCommands(CLI::App& app, const GlobalOptions&) {
       "--edges", args->edges, "drake: edges JSON to write (default: OUTPUT with .edges.json)");
   CLI::Option* path =
       cmd->add_option("--path", args->path_csv, "svg, png, html: path CSV (x,y,z) to draw");
+  CLI::Option* path_only =
+      cmd->add_flag("--path-regions-only", args->path_regions_only,
+                    "svg, png, html: only the regions along --path (html: a checkbox on the page "
+                    "switches back to all)")
+          ->needs(path);
   CLI::Option* ascii = cmd->add_flag("--ascii", args->ascii, "ply: ASCII instead of binary");
   CLI::Option* max_boxes =
       cmd->add_option("--max-boxes", args->max_boxes,
@@ -109,13 +115,14 @@ void registerExportCommands(CLI::App& app, const GlobalOptions&) {
       ->check(CLI::NonNegativeNumber)
       ->needs(corridor);
   corridor->needs(from)->needs(to);
-  cmd->callback([args, height, old_height, edges, path, ascii, max_boxes, opacity, clip, no_edges,
-                 corridor]() {
+  cmd->callback([args, height, old_height, edges, path, path_only, ascii, max_boxes, opacity, clip,
+                 no_edges, corridor]() {
     const std::string& format = args->format;
     requireFormat(height, format, {"svg", "png"});
     requireFormat(old_height, format, {"svg", "png"});
     const bool slice_given = height->count() + old_height->count() > 0;
     requireFormat(path, format, {"svg", "png", "html"});
+    requireFormat(path_only, format, {"svg", "png", "html"});
     requireFormat(edges, format, {"drake"});
     requireFormat(ascii, format, {"ply"});
     requireFormat(max_boxes, format, {"html"});
@@ -181,18 +188,21 @@ void registerExportCommands(CLI::App& app, const GlobalOptions&) {
       options.region_edges = !args->no_edges;
       if (clip->count() > 0) options.clip_z_m = args->clip_m;
       if (!args->path_csv.empty()) options.path_m = readPathCsv(args->path_csv);
+      options.path_regions_only = args->path_regions_only;
       writeHtml(rm, args->out, options);
     } else if (format == "png") {
       PngOptions options;
       if (opacity->count() > 0) options.fill_opacity = args->opacity;
       if (slice_given) options.z_m = args->height_m;
       if (!args->path_csv.empty()) options.path_m = readPathCsv(args->path_csv);
+      options.path_regions_only = args->path_regions_only;
       writePng(rm, args->out, options);
     } else {
       SvgOptions options;
       if (opacity->count() > 0) options.fill_opacity = args->opacity;
       if (slice_given) options.z_m = args->height_m;
       if (!args->path_csv.empty()) options.path_m = readPathCsv(args->path_csv);
+      options.path_regions_only = args->path_regions_only;
       writeSvg(rm, args->out, options);
     }
     // Meshes hold the regions only; the other formats hold the edges too.

@@ -84,6 +84,52 @@ std::string regionName(std::size_t region, std::size_t region_count) {
   return "region_" + id;
 }
 
+namespace {
+
+// True if the segment a -> b meets the polytope (rows relaxed by tol_m): the segment clipped
+// against every row keeps a parameter.
+bool segmentMeets(const HPolytope& polytope, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                  double tol_m) {
+  const Eigen::Vector3d d = b - a;
+  double lo = 0.0;
+  double hi = 1.0;
+  for (int i = 0; i < polytope.rows(); ++i) {
+    const Eigen::Vector3d n = polytope.A().row(i).transpose();
+    const double slack = polytope.b()[i] + tol_m - n.dot(a);
+    const double rate = n.dot(d);
+    if (rate == 0.0) {
+      if (slack < 0.0) return false;
+    } else if (rate > 0.0) {
+      hi = std::min(hi, slack / rate);
+    } else {
+      lo = std::max(lo, slack / rate);
+    }
+    if (lo > hi) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::vector<int> regionsAlongPath(const Roadmap& roadmap,
+                                  const std::vector<Eigen::Vector3d>& path_m, double tol_m) {
+  std::vector<int> out;
+  // The segments; a path of one point is one segment of length 0.
+  const std::size_t segments = path_m.size() > 1 ? path_m.size() - 1 : path_m.size();
+  for (std::size_t r = 0; r < roadmap.regions().size(); ++r) {
+    const HPolytope& polytope = roadmap.regions()[r].polytope;
+    for (std::size_t k = 0; k < segments; ++k) {
+      const Eigen::Vector3d& a = path_m[k];
+      const Eigen::Vector3d& b = path_m[std::min(k + 1, path_m.size() - 1)];
+      if (segmentMeets(polytope, a, b, tol_m)) {
+        out.push_back(static_cast<int>(r));
+        break;
+      }
+    }
+  }
+  return out;
+}
+
 std::string formatNumber(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
@@ -104,6 +150,17 @@ double niceLength(double target) {
     if (f * decade <= target) return f * decade;
   }
   return decade;
+}
+
+std::vector<char> regionsToDraw(const Roadmap& roadmap, const std::string& format,
+                                const std::vector<Eigen::Vector3d>& path_m,
+                                bool path_regions_only) {
+  if (!path_regions_only) return std::vector<char>(roadmap.regions().size(), 1);
+  if (path_m.empty()) throwInputError(format, " path_regions_only is set without a path");
+  std::vector<char> draw(roadmap.regions().size(), 0);
+  for (const int r : regionsAlongPath(roadmap, path_m))
+    draw[static_cast<std::size_t>(r)] = 1;
+  return draw;
 }
 
 SliceLayout sliceLayout(const Roadmap& roadmap, const std::string& format,

@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 
+#include "export/slice_layout.hpp"
 #include "output_file.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/export/common.hpp"
@@ -120,6 +121,8 @@ void writeHtml(const Roadmap& roadmap, const std::string& path, const HtmlOption
   for (const Eigen::Vector3d& p : options.path_m) {
     if (!p.allFinite()) throwInputError("html path point (", p.transpose(), ") is not finite");
   }
+  if (options.path_regions_only && options.path_m.empty())
+    throwInputError("html path_regions_only is set without a path");
   std::size_t chunk_count = 0;
   const char* const* chunks = detail::htmlViewerChunks(&chunk_count);
   if (chunk_count == 0) {
@@ -211,7 +214,10 @@ void writeHtml(const Roadmap& roadmap, const std::string& path, const HtmlOption
       << "\"style\":{\"region_opacity\":" << formatNumber(options.region_opacity)
       << ",\"region_edges\":" << (options.region_edges ? "true" : "false")
       << ",\"background\":\"#ffffff\",\"voxel_low\":\"#6b717a\",\"voxel_high\":\"#cdd1d6\""
-      << ",\"path_colour\":\"#111111\",\"clip_z\":"
+      << ",\"path_colour\":\"#111111\",\"start_colour\":\"" << hexColour(detail::kStartColour)
+      << "\",\"goal_colour\":\"" << hexColour(detail::kGoalColour) << "\""
+      << ",\"path_regions_only\":" << (options.path_regions_only ? "true" : "false")
+      << ",\"clip_z\":"
       << (options.clip_z_m ? formatNumber(*options.clip_z_m) : std::string("null"))
       << "},\n\"path\":[";
   for (std::size_t p = 0; p < options.path_m.size(); ++p) {
@@ -219,6 +225,11 @@ void writeHtml(const Roadmap& roadmap, const std::string& path, const HtmlOption
     out << (p > 0 ? "," : "") << compactNumber(q.x()) << ',' << compactNumber(q.y()) << ','
         << compactNumber(q.z());
   }
+  out << "],\n\"path_regions\":[";
+  const std::vector<int> along =
+      options.path_m.empty() ? std::vector<int>{} : regionsAlongPath(roadmap, options.path_m);
+  for (std::size_t k = 0; k < along.size(); ++k)
+    out << (k > 0 ? "," : "") << along[k];
   out << "],\n\"regions\":[";
   for (std::size_t r = 0; r < roadmap.regions().size(); ++r) {
     const PolytopeMesh mesh = polytopeMesh(roadmap.regions()[r].polytope);

@@ -20,6 +20,9 @@ using Point2 = Eigen::Vector2d;
 constexpr Rgb kWhite{255, 255, 255};
 constexpr Rgb kBlack{0, 0, 0};
 constexpr Rgb kGrey{128, 128, 128};
+/// The path's start and goal discs: radius (pixels) and sides of the polygon drawn.
+constexpr double kMarkerRadiusPx = 4.0;
+constexpr int kMarkerSides = 16;
 
 /// An opaque RGBA image; shapes are given in pixel coordinates (x right, y down, pixel (i, j)
 /// covering [i, i + 1) x [j, j + 1)) and paint the pixels whose centres they contain.
@@ -200,7 +203,10 @@ void writePng(const Roadmap& roadmap, const std::string& path, const PngOptions&
                        kGrey);
   }
 
+  const std::vector<char> draw =
+      detail::regionsToDraw(roadmap, "png", options.path_m, options.path_regions_only);
   for (std::size_t r = 0; r < roadmap.regions().size(); ++r) {
+    if (!draw[r]) continue;
     std::vector<Point2> poly = sliceAtHeight(roadmap.regions()[r].polytope, layout.z_m);
     if (poly.empty()) continue;
     for (Point2& p : poly)
@@ -217,6 +223,19 @@ void writePng(const Roadmap& roadmap, const std::string& path, const PngOptions&
   if (options.path_m.size() == 1) {
     const Point2 p = toPx(options.path_m[0].x(), options.path_m[0].y());
     canvas.strokeSegment(p, p, 2.0, kBlack);
+  }
+  if (!options.path_m.empty()) {
+    const auto disc = [&](const Eigen::Vector3d& centre, Rgb colour) {
+      const Point2 c = toPx(centre.x(), centre.y());
+      std::vector<Point2> poly;
+      for (int k = 0; k < kMarkerSides; ++k) {
+        const double a = 2.0 * M_PI * k / kMarkerSides;
+        poly.push_back(c + kMarkerRadiusPx * Point2(std::cos(a), std::sin(a)));
+      }
+      canvas.fillPolygon(poly, colour);
+    };
+    disc(options.path_m.front(), detail::kStartColour);
+    disc(options.path_m.back(), detail::kGoalColour);
   }
 
   // Scale bar: as in the svg, 3 line widths thick (at least 2 px), labelled to its right with

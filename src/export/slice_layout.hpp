@@ -49,6 +49,16 @@ struct VoxelRun {
   int length = 0;
 };
 
+/// Colours of the path's start and goal markers (the html view's too).
+inline constexpr Rgb kStartColour{0x1a, 0x98, 0x50};
+inline constexpr Rgb kGoalColour{0xd7, 0x30, 0x27};
+
+/// Which regions a slice draws: all, or with path_regions_only those along the path (a flag
+/// per region).
+/// @throws InputError naming `format` if path_regions_only is set without a path.
+std::vector<char> regionsToDraw(const Roadmap& roadmap, const std::string& format,
+                                const std::vector<Eigen::Vector3d>& path_m, bool path_regions_only);
+
 /// The occupied voxels of one layer of the roadmap's map merged into runs along x, ordered by
 /// y, then x.
 std::vector<VoxelRun> occupiedRuns(const Roadmap& roadmap, int layer);

@@ -133,7 +133,10 @@ void writeSvg(const Roadmap& roadmap, const std::string& path, const SvgOptions&
   out << "<g id=\"regions\" fill-opacity=\"" << formatNumber(options.fill_opacity)
       << "\" stroke-width=\"" << formatNumber(line_m) << "\" stroke-linejoin=\"round\">\n";
   const std::size_t n = roadmap.regions().size();
+  const std::vector<char> draw =
+      detail::regionsToDraw(roadmap, "svg", options.path_m, options.path_regions_only);
   for (std::size_t r = 0; r < n; ++r) {
+    if (!draw[r]) continue;
     const std::vector<Point2> poly = sliceAtHeight(roadmap.regions()[r].polytope, z_m);
     if (poly.empty()) continue;
     const std::string colour = hexColour(regionColour(static_cast<int>(r)));
@@ -151,6 +154,14 @@ void writeSvg(const Roadmap& roadmap, const std::string& path, const SvgOptions&
     for (std::size_t k = 0; k < options.path_m.size(); ++k)
       out << (k > 0 ? " " : "") << svgPoint(options.path_m[k].head<2>());
     out << "\"/>\n";
+    const std::pair<const char*, const Eigen::Vector3d*> ends[] = {
+        {"start", &options.path_m.front()}, {"goal", &options.path_m.back()}};
+    for (const auto& [name, point] : ends) {
+      const Point2 c = point->head<2>();
+      out << "<circle id=\"" << name << "\" cx=\"" << formatNumber(c.x()) << "\" cy=\""
+          << formatNumber(-c.y()) << "\" r=\"" << formatNumber(4.0 * line_m) << "\" fill=\""
+          << hexColour(name[0] == 's' ? detail::kStartColour : detail::kGoalColour) << "\"/>\n";
+    }
   }
 
   const double bar_m = layout.bar_m;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <png.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdlib>
 #include <filesystem>
@@ -145,6 +146,47 @@ TEST_F(HtmlBrowser, OpaqueRegionsShowTheirPaletteColours) {
                      << ::testing::PrintToString(counts) << ")\n"
                      << test::readBytes(work / "chromium.log");
   EXPECT_GE(total, 20000) << "the regions cover a good part of the view";
+}
+
+// The path is drawn over opaque regions that enclose it, with its start and goal markers; with
+// only the path's regions shown fewer region pixels remain.
+TEST_F(HtmlBrowser, PathAndEndsShowOverOpaqueRegions) {
+  const Roadmap& rm = test::smallExportRoadmap();
+  const fs::path work = test::tempDir();
+  HtmlOptions options;
+  options.region_opacity = 1.0;
+  options.region_edges = false;
+  options.show_voxels = false;
+  options.path_m = {{1.1, -1.9, 0.6}, {2.0, -1.0, 1.0}, {3.5, 0.25, 1.5}};
+  const std::vector<Rgb> marks = {{0x11, 0x11, 0x11}, {0x1a, 0x98, 0x50}, {0xd7, 0x30, 0x27}};
+  std::vector<Rgb> palette;
+  for (std::size_t r = 0; r < rm.regions().size(); ++r)
+    palette.push_back(regionColour(static_cast<int>(r)));
+  const auto shoot = [&](const std::string& name) {
+    writeHtml(rm, (work / (name + ".html")).string(), options);
+    EXPECT_EQ(screenshot(chromium_, work / (name + ".html"), work / (name + ".png"), work), 0)
+        << test::readBytes(work / "chromium.log");
+    return readPng(work / (name + ".png"));
+  };
+  const Image all = shoot("all");
+  const std::vector<int> seen = countNear(all, marks, 3);
+  EXPECT_GE(seen[0], 200) << "path pixels " << ::testing::PrintToString(seen);
+  EXPECT_GE(seen[1], 20) << "start marker pixels " << ::testing::PrintToString(seen);
+  EXPECT_GE(seen[2], 20) << "goal marker pixels " << ::testing::PrintToString(seen);
+  options.path_regions_only = true;
+  const Image only = shoot("only");
+  // The regions off the path: some seen on the first page, none on the second.
+  const std::vector<int> along = regionsAlongPath(rm, options.path_m);
+  const std::vector<int> in_all = countNear(all, palette, 3);
+  const std::vector<int> in_only = countNear(only, palette, 3);
+  int off_seen = 0;
+  for (std::size_t r = 0; r < palette.size(); ++r) {
+    if (std::binary_search(along.begin(), along.end(), static_cast<int>(r))) continue;
+    off_seen += in_all[r] >= 200 ? 1 : 0;
+    EXPECT_LT(in_only[r], 50) << "region " << r << " is off the path";
+  }
+  EXPECT_GE(off_seen, 1) << ::testing::PrintToString(in_all);
+  EXPECT_GE(countNear(only, marks, 3)[0], 200);
 }
 
 TEST_F(HtmlBrowser, DefaultPageDrawsTranslucentRegionsAndVoxels) {

@@ -162,6 +162,28 @@ TEST(HtmlExport, StyleOptionsReachThePage) {
   EXPECT_FALSE(style["region_edges"].get<bool>());
 }
 
+TEST(HtmlExport, PathRegionsAndEndColoursReachThePage) {
+  const Roadmap& rm = test::smallExportRoadmap();
+  HtmlOptions options;
+  options.path_m = {{1.1, -1.9, 0.6}, {2.0, -1.0, 1.0}, {3.5, 0.25, 1.5}};
+  const auto path = test::tempDir() / "along.html";
+  writeHtml(rm, path.string(), options);
+  nlohmann::json data = pageData(test::readBytes(path));
+  const std::vector<int> along = regionsAlongPath(rm, options.path_m);
+  EXPECT_FALSE(along.empty());
+  EXPECT_LT(along.size(), rm.regions().size());
+  EXPECT_EQ(data["path_regions"].get<std::vector<int>>(), along);
+  EXPECT_FALSE(data["style"]["path_regions_only"].get<bool>());
+  EXPECT_EQ(data["style"]["start_colour"], "#1a9850");
+  EXPECT_EQ(data["style"]["goal_colour"], "#d73027");
+  options.path_regions_only = true;
+  writeHtml(rm, path.string(), options);
+  data = pageData(test::readBytes(path));
+  EXPECT_TRUE(data["style"]["path_regions_only"].get<bool>());
+  writeHtml(rm, path.string(), HtmlOptions{});
+  EXPECT_TRUE(pageData(test::readBytes(path))["path_regions"].empty());
+}
+
 TEST(HtmlExport, RejectsBadOptionsAndUnwritablePaths) {
   const Roadmap& rm = test::smallExportRoadmap();
   const std::string out = (test::tempDir() / "map.html").string();
@@ -177,6 +199,10 @@ TEST(HtmlExport, RejectsBadOptionsAndUnwritablePaths) {
   options = {};
   options.clip_z_m = std::numeric_limits<double>::infinity();
   EXPECT_THROW(writeHtml(rm, out, options), InputError);
+  options = {};
+  options.path_regions_only = true;
+  test::expectInputErrorWith([&] { writeHtml(rm, out, options); },
+                             "html path_regions_only is set without a path");
   try {
     writeHtml(rm, "/nonexistent-dir/map.html");
     ADD_FAILURE() << "expected InputError";

@@ -164,6 +164,28 @@ TEST(PngExport, DrawsVoxelsBlendedRegionsOutlinesPathAndScaleBar) {
   EXPECT_TRUE(near(colourAt(image, 2.0, 4.1), kWhite, 0));
 }
 
+// The start and goal discs in their colours; with path_regions_only region 1 (off the path)
+// is not drawn: its pixel shows white.
+TEST(PngExport, EndMarkersAndPathRegionsOnly) {
+  const Roadmap rm = test::handBuiltSliceRoadmap();
+  PngOptions options;
+  options.z_m = 0.5;
+  options.width_px = kWidthPx;
+  options.path_m = {Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(1.5, 2.5, 0.5)};
+  options.path_regions_only = true;
+  const std::string path = (test::tempDir() / "markers.png").string();
+  writePng(rm, path, options);
+  const Image image = readPng(path);
+  const Rgb start = colourAt(image, 0.5, 0.5);
+  const Rgb goal = colourAt(image, 1.5, 2.5);
+  EXPECT_TRUE(near(start, Rgb{0x1a, 0x98, 0x50}, 0)) << show(start);
+  EXPECT_TRUE(near(goal, Rgb{0xd7, 0x30, 0x27}, 0)) << show(goal);
+  EXPECT_TRUE(near(colourAt(image, 3.5, 1.5), kWhite, 0)) << show(colourAt(image, 3.5, 1.5));
+  options.path_regions_only = false;
+  writePng(rm, path, options);
+  EXPECT_FALSE(near(colourAt(readPng(path), 3.5, 1.5), kWhite, 10));
+}
+
 TEST(PngExport, UpperLayerShowsItsOwnVoxelsAndOnlyTheRegionsItCuts) {
   const Roadmap rm = test::handBuiltSliceRoadmap();
   PngOptions options;

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <random>
 #include <regex>
 #include <sstream>
 
@@ -121,6 +123,74 @@ TEST(SvgExport, WritesFlippedPolygonsVoxelRunsPathAndViewBox) {
   EXPECT_GT(x0 + w, 4.0);
   EXPECT_GT(y0 + h, 0.0);
   EXPECT_NE(svg.find("<g id=\"scale_bar\">"), std::string::npos);
+}
+
+// The regions along a path: exact on the two boxes (a point, a segment in one, one that
+// touches a face, one in none), and on a built roadmap every region holding a sample of a
+// random segment is reported.
+TEST(SvgExport, RegionsAlongAPathAreThoseItMeets) {
+  const Roadmap rm = test::handBuiltSliceRoadmap();
+  using P = std::vector<Eigen::Vector3d>;
+  EXPECT_EQ(regionsAlongPath(rm, P{{3.5, 1.5, 1.5}}), (std::vector<int>{1}));
+  EXPECT_EQ(regionsAlongPath(rm, P{{0.5, 0.5, 0.5}, {1.5, 0.5, 0.5}}), (std::vector<int>{0}));
+  EXPECT_EQ(regionsAlongPath(rm, P{{0.5, 0.5, 0.5}, {1.5, 0.5, 0.5}, {3.5, 1.5, 1.5}}),
+            (std::vector<int>{0, 1}));
+  EXPECT_EQ(regionsAlongPath(rm, P{{4.0, 1.5, 0.0}, {4.0, 1.5, 2.0}}), (std::vector<int>{1}));
+  EXPECT_TRUE(regionsAlongPath(rm, P{{3.5, 3.5, 0.5}, {3.9, 3.9, 1.5}}).empty());
+  EXPECT_TRUE(regionsAlongPath(rm, P{}).empty());
+
+  const Roadmap& built = test::smallExportRoadmap();
+  std::mt19937_64 rng(7);
+  const Vec3 lo = built.frame().cornerM();
+  const Vec3 size = built.frame().maxCornerM() - lo;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Vec3 a = lo + Vec3(u(rng), u(rng), u(rng)).cwiseProduct(size);
+    const Vec3 b = lo + Vec3(u(rng), u(rng), u(rng)).cwiseProduct(size);
+    const std::vector<int> along = regionsAlongPath(built, {a, b});
+    for (std::size_t r = 0; r < built.regions().size(); ++r) {
+      bool sampled = false;
+      for (int k = 0; k <= 200 && !sampled; ++k)
+        sampled = built.regions()[r].polytope.contains(a + (k / 200.0) * (b - a), 0.0);
+      if (sampled) {
+        EXPECT_TRUE(std::binary_search(along.begin(), along.end(), static_cast<int>(r)))
+            << "trial " << trial << ", region " << r;
+      }
+    }
+  }
+}
+
+// With path_regions_only only the regions along the path are drawn; the start and the goal get
+// their discs.
+TEST(SvgExport, PathRegionsOnlyAndEndMarkers) {
+  const Roadmap rm = test::handBuiltSliceRoadmap();
+  SvgOptions options;
+  options.z_m = 0.5;
+  options.path_m = {Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(1.5, 2.5, 0.5)};
+  options.path_regions_only = true;
+  const std::string path = (test::tempDir() / "only.svg").string();
+  writeSvg(rm, path, options);
+  const std::string svg = test::readBytes(path);
+  EXPECT_NE(svg.find("<polygon id=\"region_00000\""), std::string::npos);
+  EXPECT_EQ(svg.find("<polygon id=\"region_00001\""), std::string::npos);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(
+      svg, m,
+      std::regex("<circle id=\"start\" cx=\"([^\"]+)\" cy=\"([^\"]+)\"[^>]* fill=\"#1a9850\"")));
+  EXPECT_EQ(std::stod(m[1]), 0.5);
+  EXPECT_EQ(std::stod(m[2]), -0.5);
+  ASSERT_TRUE(std::regex_search(
+      svg, m,
+      std::regex("<circle id=\"goal\" cx=\"([^\"]+)\" cy=\"([^\"]+)\"[^>]* fill=\"#d73027\"")));
+  EXPECT_EQ(std::stod(m[1]), 1.5);
+  EXPECT_EQ(std::stod(m[2]), -2.5);
+  options.path_regions_only = false;
+  writeSvg(rm, path, options);
+  EXPECT_NE(test::readBytes(path).find("<polygon id=\"region_00001\""), std::string::npos);
+  options.path_regions_only = true;
+  options.path_m.clear();
+  test::expectInputErrorWith([&] { writeSvg(rm, path, options); },
+                             "svg path_regions_only is set without a path");
 }
 
 TEST(SvgExport, UpperLayerShowsItsOwnVoxelsAndOnlyTheRegionsItCuts) {

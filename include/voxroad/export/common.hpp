@@ -34,6 +34,12 @@ std::string hexColour(const Rgb& colour);
 /// sorts them by id (e.g. "region_00042").
 std::string regionName(std::size_t region, std::size_t region_count);
 
+/// The regions a path passes through: the ids, ascending, of the regions whose polytope meets
+/// (within tol_m) a segment of the polyline path_m (for a single point, contains it). What the
+/// views draw with their "path regions only" option.
+std::vector<int> regionsAlongPath(const Roadmap& roadmap,
+                                  const std::vector<Eigen::Vector3d>& path_m, double tol_m = 1e-9);
+
 /// Shortest decimal text that reads back to exactly `value` (round-trip), always with a
 /// decimal point in the mantissa ("3.0", "0.1", "1.0e-05", "-0.0"), so that YAML 1.1 readers
 /// see a float and JSON readers a number. Non-finite values give "nan", "inf" or "-inf".

@@ -16,8 +16,12 @@ namespace voxroad {
 
 /// Options of writeHtml.
 struct HtmlOptions {
-  /// Optional path drawn as a polyline (world metres).
+  /// Optional path drawn as a polyline (world metres) on top of everything, its start marked
+  /// green and its goal red.
   std::vector<Eigen::Vector3d> path_m;
+  /// With a path: the page opens showing only the regions it passes through
+  /// (regionsAlongPath); a checkbox switches between those and all regions.
+  bool path_regions_only = false;
   /// Page title; empty: "voxroad roadmap of <map source>".
   std::string title;
   double region_opacity = 0.35;  ///< opacity of the region meshes (0..1; 1 = opaque)
@@ -42,7 +46,8 @@ bool htmlViewerAvailable();
 /// map dims, resolution and corner; the exposed occupied voxels as runs along x (capped); each
 /// region's id, regionColour and polytopeMesh; the path) are both embedded. The page shows a 3D
 /// view (drag to orbit, scroll to zoom, right-drag to pan) with checkboxes to toggle the regions,
-/// the voxels and the path, and a slider for the cut height (clip_z_m).
+/// the voxels and the path (and, with a path, to show only the regions along it), and a slider
+/// for the cut height (clip_z_m).
 /// @throws InputError if region_opacity is outside [0, 1], max_boxes is 0 while show_voxels
 /// is set, a path point or clip_z_m is not finite, or the build has no viewer bundle
 /// (htmlViewerAvailable()); or naming the path if the file cannot be written.

@@ -40,20 +40,20 @@ function buildVoxels(data) {
   return mesh;
 }
 
-// All regions as one unlit, semi-transparent mesh with per-vertex colours (one draw call even
-// for tens of thousands of regions), plus their outlines as one line set in a darker shade.
-function buildRegions(data) {
+// Regions as one unlit, semi-transparent mesh with per-vertex colours (one draw call even for
+// tens of thousands of regions), plus their outlines as one line set in a darker shade.
+function buildRegions(data, regionList) {
   const group = new THREE.Group();
   const opacity = data.style.region_opacity;
   let triangleCount = 0;
-  for (const region of data.regions) triangleCount += region.triangles.length / 3;
+  for (const region of regionList) triangleCount += region.triangles.length / 3;
   const positions = new Float32Array(9 * triangleCount);
   const colours = new Float32Array(9 * triangleCount);
   const edgePositions = [];
   const edgeColours = [];
   const colour = new THREE.Color();
   let at = 0;
-  for (const region of data.regions) {
+  for (const region of regionList) {
     colour.set(region.colour);
     const v = region.vertices;
     const t = region.triangles;
@@ -95,6 +95,8 @@ function buildRegions(data) {
   return group;
 }
 
+// The path as cylinders, with a sphere on its start (green) and its goal (red). main() draws
+// it in a second pass over the rest, so that no region or voxel hides it.
 function buildPath(data) {
   const points = [];
   for (let p = 0; p + 2 < data.path.length; p += 3)
@@ -102,20 +104,30 @@ function buildPath(data) {
   const group = new THREE.Group();
   if (points.length < 2) return group;
   const radius = 0.35 * data.map.resolution;
+  const material = new THREE.MeshBasicMaterial({ color: data.style.path_colour });
   for (let s = 0; s + 1 < points.length; ++s) {
     const a = points[s], b = points[s + 1];
     const length = a.distanceTo(b);
     if (length === 0) continue;
-    const cylinder = new THREE.Mesh(
-      new THREE.CylinderGeometry(radius, radius, length, 8, 1),
-      new THREE.MeshBasicMaterial({ color: data.style.path_colour }),
-    );
+    const cylinder = new THREE.Mesh(new THREE.CylinderGeometry(radius, radius, length, 8, 1), material);
     cylinder.position.copy(a).add(b).multiplyScalar(0.5);
     cylinder.quaternion.setFromUnitVectors(
       new THREE.Vector3(0, 1, 0),
       new THREE.Vector3().subVectors(b, a).normalize(),
     );
     group.add(cylinder);
+  }
+  const ends = [
+    [points[0], data.style.start_colour],
+    [points[points.length - 1], data.style.goal_colour],
+  ];
+  for (const [point, colour] of ends) {
+    const marker = new THREE.Mesh(
+      new THREE.SphereGeometry(3 * radius, 16, 12),
+      new THREE.MeshBasicMaterial({ color: colour }),
+    );
+    marker.position.copy(point);
+    group.add(marker);
   }
   return group;
 }
@@ -155,14 +167,21 @@ function main() {
   const radius = 0.5 * size.length();
 
   const voxels = buildVoxels(data);
-  const regions = buildRegions(data);
+  const regions = buildRegions(data, data.regions);
+  const onPath = new Set(data.path_regions);
+  const pathRegions = buildRegions(
+    data,
+    data.regions.filter((region) => onPath.has(region.id)),
+  );
   const path = buildPath(data);
-  scene.add(voxels, regions, path);
+  scene.add(voxels, regions, pathRegions);
+  const pathScene = new THREE.Scene();
+  pathScene.add(path);
 
   // Cut height: keeps z <= clip on the voxels and regions.
   const clipPlane = new THREE.Plane(new THREE.Vector3(0, 0, -1), hi.z);
   renderer.localClippingEnabled = true;
-  for (const object of [voxels, regions]) {
+  for (const object of [voxels, regions, pathRegions]) {
     object.traverse((node) => {
       if (node.material) node.material.clippingPlanes = [clipPlane];
     });
@@ -180,7 +199,13 @@ function main() {
   controls.target.copy(centre);
   controls.update();
 
-  const render = () => renderer.render(scene, camera);
+  renderer.autoClear = false;
+  const render = () => {
+    renderer.clear();
+    renderer.render(scene, camera);
+    renderer.clearDepth();
+    renderer.render(pathScene, camera);
+  };
   const resize = () => {
     const w = container.clientWidth, h = container.clientHeight;
     renderer.setSize(w, h);
@@ -192,10 +217,31 @@ function main() {
   window.addEventListener('resize', resize);
 
   const panel = document.getElementById('voxroad-toggles');
-  const toggles = [
-    [addToggle(panel, 'regions (' + data.regions.length + ')', regions, true), regions],
-    [addToggle(panel, 'occupied voxels', voxels, data.voxels.runs.length > 0), voxels],
-  ];
+  const regionsBox = addToggle(panel, 'regions (' + data.regions.length + ')', regions, true);
+  // "only the path's regions": the regions along the path instead of all of them.
+  const onlyBox = document.createElement('input');
+  const showRegions = () => {
+    regions.visible = regionsBox.checked && !onlyBox.checked;
+    pathRegions.visible = regionsBox.checked && onlyBox.checked;
+  };
+  onlyBox.type = 'checkbox';
+  onlyBox.checked = data.path_regions.length > 0 && data.style.path_regions_only;
+  if (data.path.length >= 6) {
+    const row = document.createElement('label');
+    row.appendChild(onlyBox);
+    row.appendChild(
+      document.createTextNode(" only the path's regions (" + data.path_regions.length + ')'),
+    );
+    panel.appendChild(row);
+  }
+  showRegions();
+  for (const box of [regionsBox, onlyBox]) {
+    box.addEventListener('change', () => {
+      showRegions();
+      render();
+    });
+  }
+  const toggles = [[addToggle(panel, 'occupied voxels', voxels, data.voxels.runs.length > 0), voxels]];
   if (data.path.length >= 6) toggles.push([addToggle(panel, 'path', path, true), path]);
   const clipRow = document.createElement('label');
   const clipText = document.createElement('span');
