@@ -45,7 +45,15 @@ struct PlanArgs {
   int alternatives = commandPlannerOptions().alternatives;
   double heuristic_weight = commandPlannerOptions().heuristic_weight;
   bool in_regions = false;
+  std::vector<double> height_band;
 };
+
+// The query engine's options of the command line.
+QueryEngineOptions engineOptions(const PlanArgs& args) {
+  QueryEngineOptions o;
+  if (!args.height_band.empty()) o.height_band_m = {args.height_band[0], args.height_band[1]};
+  return o;
+}
 
 json pointsJson(const Roadmap& rm, const std::vector<Vec3>& points) {
   json out = json::array();
@@ -114,7 +122,7 @@ void runBatch(const PlanArgs& args, const PlannerOptions& options) {
     return file.dimensions == 2 ? rm.frame().pointOnPlane(p.x(), p.y()) : p;
   };
   const auto t0 = std::chrono::steady_clock::now();
-  const RoadmapQuery query(rm);
+  const RoadmapQuery query(rm, engineOptions(args));
   json results = json::array();
   std::vector<double> ms;
   int solved = 0;
@@ -167,8 +175,8 @@ PlannerOptions commandPlannerOptions() {
 }
 
 PlanResult checkedPlan(const Roadmap& rm, const Vec3& from, const Vec3& to,
-                       const PlannerOptions& options) {
-  const RoadmapQuery query(rm);
+                       const PlannerOptions& options, const QueryEngineOptions& engine) {
+  const RoadmapQuery query(rm, engine);
   PlanResult r = query.plan(from, to, options);
   const std::string bad_end = endFailureMessage(rm, r, from, to, "--from", "--to");
   if (!bad_end.empty()) throw InputError(bad_end);
@@ -263,6 +271,10 @@ void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& g
   plan->add_option("--heuristic-weight", args->heuristic_weight,
                    "Weight >= 1 on the search heuristic (1: plain A*)")
       ->capture_default_str();
+  plan->add_option("--height-band", args->height_band,
+                   "Keep the path at heights Z0 <= z <= Z1 (m; 3D roadmaps), e.g. a ground "
+                   "robot's on an extruded floor plan")
+      ->expected(2);
   plan->add_flag("--in-regions", args->in_regions,
                  "Keep every segment inside one region (no straightening; for users of the "
                  "regions, e.g. GCS)");
@@ -284,7 +296,7 @@ void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& g
     const Roadmap rm = loadForQueries(args->path, {{"--from", args->from}, {"--to", args->to}});
     const Vec3 from = pointOf(rm, args->from, "--from");
     const Vec3 to = pointOf(rm, args->to, "--to");
-    const PlanResult r = checkedPlan(rm, from, to, options);
+    const PlanResult r = checkedPlan(rm, from, to, options, engineOptions(*args));
     if (!args->json.empty()) {
       writeJsonFile(resultJson(rm, r), args->json);
     }

@@ -20,7 +20,7 @@ PlannerOptions commandPlannerOptions();
 /// The query of `voxroad plan` from `from` (given to --from) to `to` (--to), solved or not.
 /// @throws InputError for an end outside the map, occupied or in no region.
 PlanResult checkedPlan(const Roadmap& rm, const Vec3& from, const Vec3& to,
-                       const PlannerOptions& options);
+                       const PlannerOptions& options, const QueryEngineOptions& engine = {});
 
 /// Prints why there is no path and throws CLI::RuntimeError with kExitNoPath, unless `r` is
 /// solved.

@@ -3,8 +3,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -43,9 +45,12 @@ struct QueryEngine {
   }
   std::vector<Vec3> witness;              ///< per edge
   std::vector<std::pair<int, int>> ends;  ///< per edge (u, v)
-  explicit QueryEngine(const Roadmap& roadmap)
-      : packed(roadmap.regions()), locator(roadmap.locator()) {}
-  PackedRows packed;  ///< every region's polytope rows
+  /// `band_rows`: rows added to every region's (the height band's two, or none).
+  QueryEngine(const Roadmap& roadmap, const std::vector<Eigen::Vector4d>& band_rows)
+      : packed(roadmap.regions(), nullptr, band_rows), locator(roadmap.locator()) {}
+  PackedRows packed;  ///< every region's polytope rows (cut to the height band)
+  /// QueryEngineOptions::height_band_m.
+  std::optional<std::array<double, 2>> height_band_m;
   RegionLocator locator;
   /// World box of every region's convex grid, which contains its polytope (the six box faces
   /// are among its rows).

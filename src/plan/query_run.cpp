@@ -1,6 +1,8 @@
 #include "plan/query_run.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstdio>
 #include <limits>
 #include <utility>
 
@@ -46,6 +48,9 @@ PlanResult QueryRun::run() {
   result_.locate_ms = msSince(t0_);
   if (s_.status != PlanStatus::kSolved) return fail(s_.status, toString(s_.status));
   if (g_.status != PlanStatus::kSolved) return fail(g_.status, toString(g_.status));
+  if (engine_.height_band_m) {
+    if (const std::optional<PlanResult> out = keepEndsInBand()) return *out;
+  }
   if (!endsShareComponent(roadmap_, s_, g_)) {
     return fail(PlanStatus::kUnreachable,
                 "no region containing the start shares a graph component with one containing "
@@ -81,7 +86,15 @@ PlanResult QueryRun::run() {
   }
 
   Candidate first;
-  if (!searchChosen(first)) return fail(PlanStatus::kTimeout, "time limit before a path");
+  if (!searchChosen(first)) {
+    // Without a band the components prove that a path exists, so only the time can end the
+    // search without one.
+    if (engine_.height_band_m && !stop_()) {
+      return fail(PlanStatus::kUnreachable,
+                  "no way through the regions inside the height band " + bandText());
+    }
+    return fail(PlanStatus::kTimeout, "time limit before a path");
+  }
   Candidate best = first;
   double best_length = totalLength(first);
   result_.unrefined_length_m = best_length;
@@ -124,6 +137,46 @@ PlanResult QueryRun::run() {
     return fail(PlanStatus::kValidationFailed, "every candidate path failed the segment check");
   }
   return finish();
+}
+
+std::string QueryRun::bandText() const {
+  const std::array<double, 2>& band = *engine_.height_band_m;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "z in [%g, %g] m", band[0], band[1]);
+  return buf;
+}
+
+std::optional<PlanResult> QueryRun::keepEndsInBand() {
+  const std::array<double, 2>& band = *engine_.height_band_m;
+  const auto inBand = [&](const Vec3& p) {
+    return p.z() >= band[0] - kGeometryTolerance && p.z() <= band[1] + kGeometryTolerance;
+  };
+  // A joined end keeps the regions whose joining point is in the band: the joining segment
+  // then lies in it too.
+  for (QueryEnd* end : {&s_, &g_}) {
+    const Vec3& p = end == &s_ ? start_ : goal_;
+    const bool start = end == &s_;
+    if (!inBand(p)) {
+      return fail(
+          start ? PlanStatus::kStartNotCovered : PlanStatus::kGoalNotCovered,
+          std::string(start ? "start" : "goal") + " is outside the height band " + bandText());
+    }
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < end->regions.size(); ++i) {
+      if (!inBand(end->points[i])) continue;
+      end->regions[kept] = end->regions[i];
+      end->points[kept] = end->points[i];
+      ++kept;
+    }
+    end->regions.resize(kept);
+    end->points.resize(kept);
+    if (kept == 0) {
+      return fail(start ? PlanStatus::kStartNotCovered : PlanStatus::kGoalNotCovered,
+                  std::string(start ? "start" : "goal") +
+                      " is joined to no region inside the height band " + bandText());
+    }
+  }
+  return std::nullopt;
 }
 
 void QueryRun::prepareWorkspace() {

@@ -43,6 +43,11 @@ class QueryRun {
  private:
   // ---- query_run.cpp: results and lengths
   PlanResult fail(PlanStatus status, const std::string& message);
+  /// With a height band: the failure of an end outside it (or joined to no region inside it),
+  /// else none; the ends keep only their regions whose points lie in the band.
+  std::optional<PlanResult> keepEndsInBand();
+  /// "z in [lo, hi] m".
+  std::string bandText() const;
   PlanResult finish();
   /// Fills result_.waypoints / regions from `c` (no two consecutive waypoints equal) and
   /// re-checks every segment.

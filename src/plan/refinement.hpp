@@ -58,8 +58,10 @@ struct RowSpan {
 /// queries 20 % slower than on the same roadmap loaded from its file).
 class PackedRows {
  public:
-  /// The rows of every region or, with `only`, of those regions alone (the others get none).
-  explicit PackedRows(const std::vector<Region>& regions, const std::vector<int>* only = nullptr) {
+  /// The rows of every region or, with `only`, of those regions alone (the others get none);
+  /// `extra` rows are appended to every region's.
+  explicit PackedRows(const std::vector<Region>& regions, const std::vector<int>* only = nullptr,
+                      const std::vector<Eigen::Vector4d>& extra = {}) {
     std::vector<char> wanted;
     if (only) {
       wanted.assign(regions.size(), 0);
@@ -76,6 +78,7 @@ class PackedRows {
       const HPolytope& poly = regions[r].polytope;
       for (int i = 0; i < poly.rows(); ++i)
         rows_.emplace_back(poly.A()(i, 0), poly.A()(i, 1), poly.A()(i, 2), poly.b()[i]);
+      rows_.insert(rows_.end(), extra.begin(), extra.end());
     }
     begin_.push_back(rows_.size());
   }

@@ -2,6 +2,7 @@
 
 #include "roadmap/roadmap_text.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -73,50 +74,125 @@ const Roadmap& queryableRoadmap(const Roadmap& roadmap) {
   return roadmap;
 }
 
+// The options, checked against the roadmap.
+const QueryEngineOptions& checkedEngineOptions(const Roadmap& roadmap,
+                                               const QueryEngineOptions& options) {
+  options.validate();
+  if (options.height_band_m) {
+    const auto [lo, hi] = *options.height_band_m;
+    if (roadmap.isPlanar()) {
+      throwInputError("query option height_band_m: the roadmap is 2D (its paths lie in its layer)");
+    }
+    const double z0 = roadmap.frame().cornerM().z();
+    const double z1 = roadmap.frame().maxCornerM().z();
+    if (!(lo < z1 && hi > z0)) {
+      throwInputError("query option height_band_m: [", lo, ", ", hi, "] misses the map's z range [",
+                      z0, ", ", z1, "] m");
+    }
+  }
+  return options;
+}
+
+// The height band's two rows, z <= z_hi and -z <= -z_lo (none without a band).
+std::vector<Eigen::Vector4d> bandRows(const QueryEngineOptions& options) {
+  if (!options.height_band_m) return {};
+  const auto [lo, hi] = *options.height_band_m;
+  return {Eigen::Vector4d(0, 0, 1, hi), Eigen::Vector4d(0, 0, -1, -lo)};
+}
+
+// A point of regions u and v inside the band: the edge's witness moved to the band's nearest
+// height when both cut regions hold it, otherwise the Chebyshev centre of the cut
+// intersection; none when the cut regions do not meet.
+std::optional<Vec3> bandWitness(const QueryEngine& engine, const Roadmap& roadmap, int u, int v,
+                                const std::array<double, 2>& band, const Vec3& witness) {
+  Vec3 w = witness;
+  w.z() = std::clamp(w.z(), band[0], band[1]);
+  if (engine.packed.of(u).contains(w) && engine.packed.of(v).contains(w)) return w;
+  HPolytope cut = roadmap.regions()[static_cast<std::size_t>(u)].polytope;
+  cut.addHalfspace(Vec3(0, 0, 1), band[1]);
+  cut.addHalfspace(Vec3(0, 0, -1), -band[0]);
+  const std::optional<Witness> meet =
+      cut.intersects(roadmap.regions()[static_cast<std::size_t>(v)].polytope, kGeometryTolerance);
+  if (!meet) return std::nullopt;
+  return meet->point;
+}
+
 }  // namespace
 
-RoadmapQuery::RoadmapQuery(const Roadmap& roadmap)
+void QueryEngineOptions::validate() const {
+  if (!height_band_m) return;
+  const auto [lo, hi] = *height_band_m;
+  if (!(std::isfinite(lo) && std::isfinite(hi) && lo < hi)) {
+    throwInputError("query option height_band_m: expected finite z_lo < z_hi, got [", lo, ", ", hi,
+                    "]");
+  }
+}
+
+RoadmapQuery::RoadmapQuery(const Roadmap& roadmap, const QueryEngineOptions& options)
     : roadmap_(queryableRoadmap(roadmap)),
       checker_(roadmap),
-      impl_(std::make_unique<Impl>(roadmap)) {
+      options_(checkedEngineOptions(roadmap, options)),
+      impl_(std::make_unique<Impl>(roadmap, bandRows(options_))) {
   const std::size_t n = roadmap.regions().size();
   std::vector<AlignedBox>& boxes = impl_->boxes;
   boxes.reserve(n);
   const VoxelFrame& frame = roadmap.frame();
-  for (const Region& region : roadmap.regions())
-    boxes.push_back({frame.minCornerOf(region.box.lo), frame.maxCornerOf(region.box.hi)});
+  for (const Region& region : roadmap.regions()) {
+    AlignedBox box{frame.minCornerOf(region.box.lo), frame.maxCornerOf(region.box.hi)};
+    if (options_.height_band_m) {
+      box.lo.z() = std::max(box.lo.z(), (*options_.height_band_m)[0]);
+      box.hi.z() = std::min(box.hi.z(), (*options_.height_band_m)[1]);
+    }
+    boxes.push_back(box);
+  }
+  // The edges the search uses, with their transition points: all, or those whose regions still
+  // meet inside the height band.
+  std::vector<std::pair<int, int>> ends;
+  std::vector<Vec3> witnesses;
+  ends.reserve(roadmap.edgeCount());
+  witnesses.reserve(roadmap.edgeCount());
+  for (auto [it, end] = boost::edges(roadmap.graph()); it != end; ++it) {
+    const int u = static_cast<int>(boost::source(*it, roadmap.graph()));
+    const int v = static_cast<int>(boost::target(*it, roadmap.graph()));
+    const std::optional<Vec3> w = options_.height_band_m
+                                      ? bandWitness(*impl_, roadmap, u, v, *options_.height_band_m,
+                                                    roadmap.graph()[*it].witness_m)
+                                      : std::optional<Vec3>(roadmap.graph()[*it].witness_m);
+    if (!w) continue;
+    ends.emplace_back(u, v);
+    witnesses.push_back(*w);
+  }
   // Arcs in edge order per region (both directions of each edge), laid out by region.
   std::vector<std::size_t>& arc_begin = impl_->arc_begin;
   arc_begin.assign(n + 1, 0);
-  for (auto [it, end] = boost::edges(roadmap.graph()); it != end; ++it) {
-    ++arc_begin[boost::source(*it, roadmap.graph()) + 1];
-    ++arc_begin[boost::target(*it, roadmap.graph()) + 1];
+  for (const auto& [u, v] : ends) {
+    ++arc_begin[static_cast<std::size_t>(u) + 1];
+    ++arc_begin[static_cast<std::size_t>(v) + 1];
   }
   for (std::size_t r = 0; r < n; ++r)
     arc_begin[r + 1] += arc_begin[r];
   impl_->arcs.resize(arc_begin[n]);
-  impl_->witness.reserve(roadmap.edgeCount());
-  impl_->ends.reserve(roadmap.edgeCount());
   std::vector<std::size_t> fill(arc_begin.begin(), arc_begin.end() - 1);
-  for (auto [it, end] = boost::edges(roadmap.graph()); it != end; ++it) {
-    const int u = static_cast<int>(boost::source(*it, roadmap.graph()));
-    const int v = static_cast<int>(boost::target(*it, roadmap.graph()));
-    const int e = static_cast<int>(impl_->witness.size());
-    impl_->witness.push_back(roadmap.graph()[*it].witness_m);
-    impl_->ends.emplace_back(u, v);
+  for (std::size_t k = 0; k < ends.size(); ++k) {
+    const auto [u, v] = ends[k];
+    const int e = static_cast<int>(k);
     const AlignedBox& bu = boxes[static_cast<std::size_t>(u)];
     const AlignedBox& bv = boxes[static_cast<std::size_t>(v)];
     const Vec3 lo = bu.lo.cwiseMax(bv.lo);
     const Vec3 hi = bu.hi.cwiseMin(bv.hi);
     Eigen::Vector3f lo_f;
     Eigen::Vector3f hi_f;
-    for (int k = 0; k < 3; ++k) {
-      lo_f[k] = std::nextafter(static_cast<float>(lo[k]), -std::numeric_limits<float>::infinity());
-      hi_f[k] = std::nextafter(static_cast<float>(hi[k]), std::numeric_limits<float>::infinity());
+    for (int k3 = 0; k3 < 3; ++k3) {
+      lo_f[k3] =
+          std::nextafter(static_cast<float>(lo[k3]), -std::numeric_limits<float>::infinity());
+      hi_f[k3] = std::nextafter(static_cast<float>(hi[k3]), std::numeric_limits<float>::infinity());
     }
     impl_->arcs[fill[static_cast<std::size_t>(u)]++] = {v, e, lo_f, hi_f};
     impl_->arcs[fill[static_cast<std::size_t>(v)]++] = {u, e, lo_f, hi_f};
   }
+  impl_->witness = std::move(witnesses);
+  impl_->ends = std::move(ends);
+  impl_->height_band_m = options_.height_band_m;
 }
 
 RoadmapQuery::~RoadmapQuery() = default;
@@ -132,6 +208,17 @@ PlanResult planPath(const Roadmap& roadmap, const Vec3& start, const Vec3& goal,
   options.validate();
   return RoadmapQuery(roadmap).plan(start, goal, options);
 }
+
+namespace {
+
+// True for the message of an end that the height band leaves out ("start is outside the height
+// band ...").
+bool inBandMessage(const PlanResult& result, const std::string& end) {
+  return result.message.rfind(end + " is ", 0) == 0 &&
+         result.message.find("height band") != std::string::npos;
+}
+
+}  // namespace
 
 std::string endFailureMessage(const Roadmap& roadmap, const PlanResult& result, const Vec3& start,
                               const Vec3& goal, const std::string& start_name,
@@ -149,9 +236,13 @@ std::string endFailureMessage(const Roadmap& roadmap, const PlanResult& result, 
     case PlanStatus::kGoalOccupied:
       return to + " is in an occupied voxel" + robotReachNote(map);
     case PlanStatus::kStartNotCovered:
-      return from + " is free but in no region and cannot be joined to one";
+      return from + (inBandMessage(result, "start") ? result.message.substr(5)
+                                                    : " is free but in no region and cannot be "
+                                                      "joined to one");
     case PlanStatus::kGoalNotCovered:
-      return to + " is free but in no region and cannot be joined to one";
+      return to + (inBandMessage(result, "goal") ? result.message.substr(4)
+                                                 : " is free but in no region and cannot be "
+                                                   "joined to one");
     default:
       return "";
   }

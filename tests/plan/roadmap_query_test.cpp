@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -186,6 +187,102 @@ TEST(RoadmapQuery, StraighteningDropsWaypointsWhereTheExactCheckAllows) {
   }
   EXPECT_GT(shortened, 10);
   EXPECT_GT(straight, 0);
+}
+
+// An extruded floor plan (floor and ceiling occupied) with pillars of random heights, a beam at
+// x in [2, 2.25] m, y < 3 m, z in [0.75, 1.75] m (a way under it, over it or round its end) and a
+// wall whose only opening is a window at z in [1.5, 2.0] m: 0.25 m voxels.
+OccupancyGrid extrudedMap() {
+  OccupancyGrid g(32, 16, 10, 0.25);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 32; ++x) {
+      g.set(Voxel{x, y, 0}, kOccupied);
+      g.set(Voxel{x, y, 9}, kOccupied);
+    }
+  std::mt19937_64 rng(3);
+  std::uniform_int_distribution<int> px(1, 14), py(1, 14), pz(2, 8);
+  for (int k = 0; k < 12; ++k) {
+    const int x = px(rng), y = py(rng), top = pz(rng);
+    for (int z = 1; z < top; ++z)
+      g.set(Voxel{x, y, z}, kOccupied);
+  }
+  for (int z = 3; z < 7; ++z)
+    for (int y = 0; y < 12; ++y)
+      g.set(Voxel{8, y, z}, kOccupied);
+  for (int z = 1; z < 9; ++z)
+    for (int y = 0; y < 16; ++y)
+      if (!(z >= 6 && z < 8 && y >= 6 && y < 10)) g.set(Voxel{16, y, z}, kOccupied);
+  return g;
+}
+
+// With a height band every waypoint stays in it and the paths stay valid (without it, some go
+// under or over the beam); an end outside the band, a band below the only opening and bad
+// bands are reported.
+TEST(RoadmapQuery, HeightBandKeepsPathsInIt) {
+  const Roadmap rm = buildOn(extrudedMap());
+  const RoadmapQuery free_query(rm);
+  QueryEngineOptions band_options;
+  band_options.height_band_m = std::array<double, 2>{1.0, 1.25};
+  const RoadmapQuery band_query(rm, band_options);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> x(0.1, 3.9), y(0.1, 3.9);
+  int solved = 0;
+  int left_band = 0;
+  for (int i = 0; i < 40; ++i) {
+    const Vec3 a(x(rng), y(rng), 1.125);
+    const Vec3 b(x(rng), y(rng), 1.125);
+    if (!band_query.checker().pointIsFree(a) || !band_query.checker().pointIsFree(b)) continue;
+    const PlanResult r = band_query.plan(a, b, {});
+    const PlanResult unbanded = free_query.plan(a, b, {});
+    ASSERT_EQ(unbanded.status, PlanStatus::kSolved) << unbanded.message;
+    if (r.status != PlanStatus::kSolved) {
+      // Only a start or a goal in no region inside the band.
+      EXPECT_TRUE(r.status == PlanStatus::kStartNotCovered ||
+                  r.status == PlanStatus::kGoalNotCovered || r.status == PlanStatus::kUnreachable)
+          << r.message;
+      continue;
+    }
+    ++solved;
+    expectValidPath(rm, r, a, b);
+    for (const Vec3& w : r.waypoints) {
+      EXPECT_GE(w.z(), 1.0 - 1e-9);
+      EXPECT_LE(w.z(), 1.25 + 1e-9);
+    }
+    for (const Vec3& w : r.region_path)
+      EXPECT_TRUE(w.z() >= 1.0 - 1e-9 && w.z() <= 1.25 + 1e-9) << w.transpose();
+    for (const Vec3& w : unbanded.waypoints)
+      left_band += w.z() < 1.0 - 1e-9 || w.z() > 1.25 + 1e-9 ? 1 : 0;
+  }
+  EXPECT_GT(solved, 15);
+  EXPECT_GT(left_band, 0) << "without the band some paths leave it";
+
+  // Across the wall: through the window above the band only.
+  const Vec3 west(1.0, 2.0, 1.125), east(7.0, 2.0, 1.125);
+  ASSERT_EQ(free_query.plan(west, east, {}).status, PlanStatus::kSolved);
+  const PlanResult blocked = band_query.plan(west, east, {});
+  EXPECT_EQ(blocked.status, PlanStatus::kUnreachable);
+  EXPECT_NE(blocked.message.find("inside the height band z in [1, 1.25] m"), std::string::npos)
+      << blocked.message;
+  const PlanResult high = band_query.plan(Vec3(1.0, 2.0, 1.75), east, {});
+  EXPECT_EQ(high.status, PlanStatus::kStartNotCovered);
+  EXPECT_EQ(high.message, "start is outside the height band z in [1, 1.25] m");
+  EXPECT_EQ(endFailureMessage(rm, high, Vec3(1.0, 2.0, 1.75), east),
+            "start (1, 2, 1.75) is outside the height band z in [1, 1.25] m");
+
+  const auto bandError = [&](double lo, double hi, const std::string& fragment) {
+    QueryEngineOptions o;
+    o.height_band_m = std::array<double, 2>{lo, hi};
+    test::expectInputErrorWith([&] { const RoadmapQuery q(rm, o); }, fragment);
+  };
+  bandError(1.5, 1.0, "expected finite z_lo < z_hi, got [1.5, 1]");
+  bandError(std::nan(""), 1.0, "expected finite z_lo < z_hi");
+  bandError(3.0, 4.0, "misses the map's z range [0, 2.5] m");
+  OccupancyGrid plane = test::graphTestMap(2, 20, 20, 1, 0.1);
+  plane.markPlanar();
+  const Roadmap flat = buildOn(plane);
+  QueryEngineOptions o;
+  o.height_band_m = std::array<double, 2>{0.0, 0.5};
+  test::expectInputErrorWith([&] { const RoadmapQuery q(flat, o); }, "the roadmap is 2D");
 }
 
 // On a 2D roadmap every waypoint lies at the layer's height, and a start or goal elsewhere in

@@ -15,8 +15,10 @@
 /// stays in the union of its regions).
 #pragma once
 
+#include <array>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -130,14 +132,29 @@ struct PlanResult {
   std::string message;                ///< human-readable reason when not kSolved
 };
 
+/// Options of a RoadmapQuery engine, for all of its queries.
+struct QueryEngineOptions {
+  /// Keeps every path in the horizontal band z_lo <= z <= z_hi (world metres; 3D roadmaps
+  /// only), e.g. a ground robot's height on an extruded floor plan, where the shortest path
+  /// would dip towards the floor and back. Each region is cut to the band (two more rows); an
+  /// edge is used when its two cut regions still meet (its witness moved into the band, or the
+  /// Chebyshev centre of the cut intersection); the start and the goal must lie in the band.
+  /// A search that finds no way inside the band reports kUnreachable. Unset (default): no band.
+  std::optional<std::array<double, 2>> height_band_m;
+
+  /// @throws InputError if the band is not finite or z_lo >= z_hi.
+  void validate() const;
+};
+
 /// Reusable query engine on one roadmap: precomputes the adjacency of the region graph and
 /// packs the polytopes once. Holds a reference to the roadmap, which must outlive it and stay
 /// unchanged. Queries are const and may run concurrently; the engine keeps the search's arrays
 /// (about 60 bytes per region) between queries, one set per query running at the same time.
 class RoadmapQuery {
  public:
-  /// @throws InputError if the roadmap was loaded without its grids.
-  explicit RoadmapQuery(const Roadmap& roadmap);
+  /// @throws InputError if the roadmap was loaded without its grids, the options are invalid,
+  /// or a height band is set on a 2D roadmap or misses the map's z range.
+  explicit RoadmapQuery(const Roadmap& roadmap, const QueryEngineOptions& options = {});
   ~RoadmapQuery();
   RoadmapQuery(const RoadmapQuery&) = delete;
   RoadmapQuery& operator=(const RoadmapQuery&) = delete;
@@ -152,11 +169,13 @@ class RoadmapQuery {
 
   const Roadmap& roadmap() const { return roadmap_; }
   const SegmentChecker& checker() const { return checker_; }
+  const QueryEngineOptions& options() const { return options_; }
 
  private:
   struct Impl;
   const Roadmap& roadmap_;
   SegmentChecker checker_;
+  QueryEngineOptions options_;
   std::unique_ptr<Impl> impl_;
 };
 
