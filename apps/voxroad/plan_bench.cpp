@@ -3,6 +3,7 @@
 // that the tool loads for this command only (plan_bench.hpp): nothing else needs OMPL.
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/config.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -30,6 +31,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "internal/atomic_file.hpp"
 #include "json_output.hpp"
 #include "map_input.hpp"
 #include "plan_bench.hpp"
@@ -84,8 +86,12 @@ struct Outcome {
   double length_m = 0.0;
   double ms = 0.0;             ///< time to the returned path (or to giving up)
   bool recheck_ok = true;      ///< every segment free by SegmentChecker
-  double threshold_ms = -1.0;  ///< RRT* / BIT*: time to a path <= voxroad's; < 0 not reached
+  double threshold_ms = -1.0;  ///< RRT* / BIT* / PRM*: time to a path <= voxroad's; < 0 not
+                               ///< reached
   bool has_threshold = false;  ///< a threshold was set (voxroad solved the query)
+  /// OMPL planners: (ms, length) of each shorter path found, in time order (the returned one
+  /// last): the time-to-length curve.
+  std::vector<std::pair<double, double>> trace;
   /// voxroad: the query's stages (ms), in the order of kStageNames.
   std::array<double, 5> stage_ms{};
   double expansions = 0.0;  ///< voxroad: regions expanded by the searches
@@ -148,11 +154,32 @@ std::vector<Vec3> pathPoints(const ob::StateSpace& space, const og::PathGeometri
   return pts;
 }
 
-/// One OMPL query. threshold_m < 0: no cost threshold (the planner runs to its budget or, for
-/// RRTConnect, to its first path, which is then simplified within the remaining budget).
-Outcome runOmpl(OmplKind kind, const ob::SpaceInformationPtr& si, const SegmentChecker& checker,
+/// Time (ms) at which `trace` first reaches a length <= limit_m, or -1.
+double timeToLength(const std::vector<std::pair<double, double>>& trace, double limit_m) {
+  for (const auto& [ms, length] : trace) {
+    if (length <= limit_m + kLengthSlackM) return ms;
+  }
+  return -1.0;
+}
+
+/// The OMPL side of one map: the space information with voxroad's checkers, and PRM*'s
+/// roadmap, grown once before the queries (a multi-query planner, as PRM* is meant to be used).
+struct OmplSetup {
+  ob::SpaceInformationPtr si;
+  std::shared_ptr<og::PRMstar> prm;
+  double prm_construction_ms = 0.0;
+  unsigned prm_milestones = 0;
+};
+
+/// One OMPL query, each planner as its authors intend: RRTConnect stops at its first path, which
+/// PathSimplifier::simplifyMax then shortens; RRT* and BIT* refine their path to the end of the
+/// budget (every improvement is recorded); PRM* answers from its prebuilt roadmap, growing it
+/// while it searches, and stops at a path no longer than voxroad's (threshold_m >= 0) or at the
+/// budget.
+Outcome runOmpl(OmplKind kind, const OmplSetup& setup, const SegmentChecker& checker,
                 const Query& q, double budget_s, double threshold_m) {
   Outcome o;
+  const ob::SpaceInformationPtr& si = setup.si;
   const ob::StateSpace& space = *si->getStateSpace();
   ob::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
   setStatePosition(space, q.start, start.get());
@@ -161,27 +188,28 @@ Outcome runOmpl(OmplKind kind, const ob::SpaceInformationPtr& si, const SegmentC
   pdef->setStartAndGoalStates(start, goal);
   auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
   o.has_threshold = threshold_m >= 0.0;
-  bool reached = false;
-  Clock::time_point t0 = Clock::now();
-  if (o.has_threshold) {
+  // Only PRM* stops at voxroad's length; RRT* and BIT* never meet the default threshold, so
+  // they run to the budget.
+  if (kind == OmplKind::kPrmStar && o.has_threshold)
     objective->setCostThreshold(ob::Cost(threshold_m + kLengthSlackM));
-    pdef->setIntermediateSolutionCallback(
-        [&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost cost) {
-          if (!reached && cost.value() <= threshold_m + kLengthSlackM) {
-            reached = true;
-            o.threshold_ms = msSince(t0);
-          }
-        });
-  }
   pdef->setOptimizationObjective(objective);
-  ob::PlannerPtr planner = makePlanner(kind, si);
+  Clock::time_point t0 = Clock::now();
+  pdef->setIntermediateSolutionCallback(
+      [&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost cost) {
+        if (o.trace.empty() || cost.value() < o.trace.back().second)
+          o.trace.emplace_back(msSince(t0), cost.value());
+      });
+  ob::PlannerPtr planner;
+  if (kind == OmplKind::kPrmStar) {
+    setup.prm->clearQuery();  // keeps the roadmap
+    planner = setup.prm;
+  } else {
+    planner = makePlanner(kind, si);
+  }
   planner->setProblemDefinition(pdef);
   t0 = Clock::now();
   planner->setup();
-  const ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
-      ob::timedPlannerTerminationCondition(budget_s),
-      ob::PlannerTerminationCondition([&reached] { return reached; }));
-  const ob::PlannerStatus status = planner->solve(ptc);
+  const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(budget_s));
   if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
     o.ms = msSince(t0);
     return o;
@@ -189,18 +217,33 @@ Outcome runOmpl(OmplKind kind, const ob::SpaceInformationPtr& si, const SegmentC
   auto path = std::static_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
   og::PathGeometric result(*path);
   if (kind == OmplKind::kRrtConnect) {
-    const double left = std::max(0.0, budget_s - msSince(t0) / 1000.0);
+    o.trace.emplace_back(msSince(t0), result.length());
     og::PathSimplifier simplifier(si, pdef->getGoal(), objective);
-    simplifier.simplify(result, left);
+    simplifier.simplifyMax(result);
   }
   o.ms = msSince(t0);
   o.solved = true;
   o.length_m = result.length();
-  if (o.has_threshold && o.threshold_ms < 0.0 && o.length_m <= threshold_m + kLengthSlackM) {
-    o.threshold_ms = o.ms;
-  }
+  if (o.trace.empty() || o.length_m < o.trace.back().second) o.trace.emplace_back(o.ms, o.length_m);
+  if (o.has_threshold) o.threshold_ms = timeToLength(o.trace, threshold_m);
   o.recheck_ok = pathIsFree(checker, pathPoints(space, result));
   return o;
+}
+
+/// PRM*'s roadmap for a map, grown for construction_s before any query.
+void growPrm(OmplSetup& setup, const Query& first, double construction_s) {
+  setup.prm = std::make_shared<og::PRMstar>(setup.si);
+  auto pdef = std::make_shared<ob::ProblemDefinition>(setup.si);
+  ob::ScopedState<> start(setup.si->getStateSpace()), goal(setup.si->getStateSpace());
+  setStatePosition(*setup.si->getStateSpace(), first.start, start.get());
+  setStatePosition(*setup.si->getStateSpace(), first.goal, goal.get());
+  pdef->setStartAndGoalStates(start, goal);
+  setup.prm->setProblemDefinition(pdef);
+  setup.prm->setup();
+  const Clock::time_point t0 = Clock::now();
+  setup.prm->growRoadmap(construction_s);
+  setup.prm_construction_ms = msSince(t0);
+  setup.prm_milestones = setup.prm->milestoneCount();
 }
 
 /// MovingAI scenarios (start / goal voxel centres), or random free voxel-centre pairs with the
@@ -246,6 +289,9 @@ std::vector<Query> makeQueries(const std::string& path, const Roadmap& rm,
   return queries;
 }
 
+/// The time-to-length curves: multiples of voxroad's length.
+constexpr std::array<double, 6> kCurveRatios = {2.0, 1.5, 1.2, 1.1, 1.05, 1.0};
+
 struct Summary {
   int queries = 0;
   int feasible = 0;
@@ -262,6 +308,10 @@ struct Summary {
   std::vector<double> speedup_lower;  ///< (time to voxroad's length, or budget) / voxroad time
   std::array<std::vector<double>, 5> stage_ms;  ///< voxroad: per stage, per query
   std::vector<double> expansions;               ///< voxroad: per query
+  /// OMPL planners, on the queries voxroad solved: time to a path within kCurveRatios[k] of
+  /// voxroad's length (ms, the queries that reached it) and how many queries there were.
+  std::array<std::vector<double>, kCurveRatios.size()> ratio_ms;
+  int ratio_queries = 0;
 };
 
 void accumulate(Summary& s, const std::vector<Query>& queries, const MethodRun& m,
@@ -284,6 +334,15 @@ void accumulate(Summary& s, const std::vector<Query>& queries, const MethodRun& 
       if (feasible && q.optimal_m > 0.0) {
         s.ratios.push_back(o.length_m / q.optimal_m);
         if (o.length_m <= q.optimal_m + kLengthSlackM) ++s.le_optimal;
+      }
+    }
+    if (!o.trace.empty() || (m.budget_s > 0.0 && voxroad->outcomes[i].solved)) {
+      if (voxroad->outcomes[i].solved) {
+        ++s.ratio_queries;
+        for (std::size_t k = 0; k < kCurveRatios.size(); ++k) {
+          const double t = timeToLength(o.trace, kCurveRatios[k] * voxroad->outcomes[i].length_m);
+          if (t >= 0.0) s.ratio_ms[k].push_back(t);
+        }
       }
     }
     if (m.uses_threshold && o.has_threshold) {
@@ -326,7 +385,15 @@ json summaryJson(const Summary& s, const MethodRun& m) {
         {"mean", std::accumulate(s.expansions.begin(), s.expansions.end(), 0.0) /
                      std::max<std::size_t>(s.expansions.size(), 1)}};
   }
-  if (m.budget_s > 0.0) j["budget_s"] = m.budget_s;
+  if (m.budget_s > 0.0) {
+    j["budget_s"] = m.budget_s;
+    for (std::size_t k = 0; k < kCurveRatios.size(); ++k) {
+      j["time_to_ratio_ms"][format("%g", kCurveRatios[k])] = {
+          {"queries", s.ratio_queries},
+          {"reached", s.ratio_ms[k].size()},
+          {"median", quantile(s.ratio_ms[k], 0.5)}};
+    }
+  }
   if (m.uses_threshold) {
     j["cost_threshold_set"] = s.threshold_set;
     j["cost_threshold_reached"] = s.threshold_reached;
@@ -377,10 +444,35 @@ std::string stagesText(const Summary& s) {
                           static_cast<double>(s.expansions.size()));
 }
 
+// Per OMPL planner: reached/queries and the median time to a path within each ratio of
+// voxroad's length.
+void addCurveRow(TextTable& table, const Summary& s, const MethodRun& m) {
+  std::vector<std::string> row = {m.name};
+  for (std::size_t k = 0; k < kCurveRatios.size(); ++k) {
+    const std::vector<double>& v = s.ratio_ms[k];
+    row.push_back(v.empty()
+                      ? format("0/%d", s.ratio_queries)
+                      : format("%zu/%d (%.1f ms)", v.size(), s.ratio_queries, quantile(v, 0.5)));
+  }
+  table.addRow(row);
+}
+
+TextTable makeCurveTable() {
+  std::vector<std::string> head = {"time to <= r x voxroad's length"};
+  for (const double r : kCurveRatios)
+    head.push_back(format("r = %g", r));
+  return TextTable(head);
+}
+
 TextTable makeTable() {
   return TextTable({"method", "solved", "unreach rep/true", "ratio mean", "ratio med", "ratio max",
                     "<= opt %", "ms med", "ms p99", "recheck fail", "<= voxroad (t med)",
                     "min speedup"});
+}
+
+/// "1.5.2" (Debian's OMPL_VERSION is empty; the numbers are set).
+std::string omplVersion() {
+  return format("%d.%d.%d", OMPL_MAJOR_VERSION, OMPL_MINOR_VERSION, OMPL_PATCH_VERSION);
 }
 
 void writeOmplLog(const std::string& out, const std::shared_ptr<const Roadmap>& rm, const Query& q,
@@ -405,7 +497,20 @@ void writeOmplLog(const std::string& out, const std::shared_ptr<const Roadmap>& 
   ompl::tools::Benchmark::Request req(budget_s, 4096.0, static_cast<unsigned>(runs), 0.05, false,
                                       false, true);
   b.benchmark(req);
-  if (!b.saveResultsToFile(out.c_str())) throwInputError("--ompl-log: cannot write '", out, "'");
+  // Saved beside the output, then copied into it with the OMPL version filled in (the build's
+  // OMPL_VERSION string is empty on Debian) and renamed over it.
+  const std::string raw = out + ".ompl";
+  if (!b.saveResultsToFile(raw.c_str())) throwInputError("--ompl-log: cannot write '", raw, "'");
+  std::ifstream in(raw);
+  detail::AtomicFile file(out, "--ompl-log", false);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("OMPL version", 0) == 0) line = "OMPL version " + omplVersion();
+    file.stream() << line << '\n';
+  }
+  in.close();
+  std::error_code ignored;
+  fs::remove(raw, ignored);
+  file.commit();
 }
 
 }  // namespace
@@ -424,6 +529,8 @@ void runPlanBench(const PlanBenchArgs& args, const GlobalOptions& global) {
   };
   json out = {{"benchmark", "plan"},
               {"threads", 1},
+              {"ompl_version", omplVersion()},
+              {"prm_construction_s", args.prm_construction_s},
               {"queries_per_map", args.queries},
               {"budgets_s", args.budgets_s},
               {"crop_margin_voxels", args.map.crop_margin_voxels},
@@ -508,9 +615,12 @@ void runPlanBench(const PlanBenchArgs& args, const GlobalOptions& global) {
 
     std::vector<MethodRun> runs;
     if (wanted("voxroad")) runs.push_back(vox);
-    auto si = std::make_shared<ob::SpaceInformation>(makePositionSpace(*rm));
-    setVoxelCheckers(si, rm);
-    si->setup();
+    OmplSetup setup;
+    setup.si = std::make_shared<ob::SpaceInformation>(makePositionSpace(*rm));
+    setVoxelCheckers(setup.si, rm);
+    setup.si->setup();
+    if (wanted("prm_star") && !queries.empty())
+      growPrm(setup, queries.front(), args.prm_construction_s);
     std::size_t ompl_kinds = 0;
     for (const auto& kind : kinds)
       ompl_kinds += wanted(kind.second) ? 1 : 0;
@@ -520,14 +630,14 @@ void runPlanBench(const PlanBenchArgs& args, const GlobalOptions& global) {
     for (double budget : args.budgets_s) {
       for (std::size_t k = 0; k < kinds.size(); ++k) {
         if (!wanted(kinds[k].second)) continue;
-        const bool thr =
-            kinds[k].first == OmplKind::kRrtStar || kinds[k].first == OmplKind::kBitStar;
+        const bool thr = kinds[k].first != OmplKind::kRrtConnect;
         const std::string suffix = args.budgets_s.size() > 1 ? "_" + budgetText(budget) : "";
         MethodRun m{
             kinds[k].second + suffix, labels[k] + " " + budgetText(budget), thr, budget, {}};
         for (std::size_t i = 0; i < queries.size(); ++i) {
           const double threshold = thr && vox.outcomes[i].solved ? vox.outcomes[i].length_m : -1.0;
-          m.outcomes.push_back(runOmpl(kinds[k].first, si, checker, queries[i], budget, threshold));
+          m.outcomes.push_back(
+              runOmpl(kinds[k].first, setup, checker, queries[i], budget, threshold));
           bar.update(++done);
         }
         runs.push_back(std::move(m));
@@ -543,11 +653,17 @@ void runPlanBench(const PlanBenchArgs& args, const GlobalOptions& global) {
 
     out["maps"].push_back(name);
     TextTable table = makeTable();
+    TextTable curves = makeCurveTable();
+    bool any_curve = false;
     std::string stages;
     for (std::size_t m = 0; m < runs.size(); ++m) {
       Summary s;
       accumulate(s, queries, runs[m], &vox);
       addTableRow(table, s, runs[m]);
+      if (runs[m].budget_s > 0.0) {
+        addCurveRow(curves, s, runs[m]);
+        any_curve = true;
+      }
       if (runs[m].key == "voxroad") stages = stagesText(s);
       json j = summaryJson(s, runs[m]);
       if (runs[m].key == "voxroad") {
@@ -575,6 +691,18 @@ void runPlanBench(const PlanBenchArgs& args, const GlobalOptions& global) {
                  : "random free voxel-centre pairs (reference: voxel A*)");
     table.print(std::cout);
     std::cout << stages << "\n";
+    if (any_curve) {
+      curves.print(std::cout);
+      if (setup.prm) {
+        std::cout << format("PRM* roadmap grown for %.0f ms before the queries: %u milestones\n",
+                            setup.prm_construction_ms, setup.prm_milestones);
+      }
+      std::cout << "\n";
+    }
+    if (setup.prm) {
+      out["methods"]["prm_star"]["construction"][name] = {{"ms", setup.prm_construction_ms},
+                                                          {"milestones", setup.prm_milestones}};
+    }
   }
   for (std::size_t m = 0; m < pooled.size(); ++m)
     out["methods"][templates[m].key]["summary"] = summaryJson(pooled[m], templates[m]);

@@ -21,6 +21,7 @@ struct PlanBenchArgs {
   std::string json;
   std::string ompl_log;
   int ompl_log_runs = 10;
+  double prm_construction_s = 1.0;
   double robot_radius_m = 0.0;
   std::vector<std::string> planners;  ///< empty: all
   int alternatives = PlannerOptions{}.alternatives;

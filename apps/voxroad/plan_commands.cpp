@@ -231,6 +231,10 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
   bp->add_option("--json", a->json, "Write the results as JSON");
   bp->add_option("--ompl-log", a->ompl_log,
                  "Write OMPL's benchmark log (Planner Arena) for the first map's middle query");
+  bp->add_option("--prm-construction-s", a->prm_construction_s,
+                 "PRM*: seconds its roadmap grows on each map before the queries")
+      ->capture_default_str()
+      ->check(positive());
   bp->add_option("--ompl-log-runs", a->ompl_log_runs, "Runs per planner in the OMPL log")
       ->capture_default_str()
       ->check(positive());
