@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <istream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -33,6 +34,24 @@ inline std::string_view trim(std::string_view s) {
 }
 
 /// `s` in ASCII lower case.
+/// The header of a CSV text: its first line that is not blank (nor, with `comments`, a line
+/// starting with '#'), without blanks and tabs; a UTF-8 byte order mark on the first line is
+/// tolerated. `line_no` counts the lines read. Empty at the end of the text.
+inline std::string readCsvHeader(std::istream& in, std::size_t& line_no, bool comments) {
+  std::string line;
+  std::string header;
+  while (header.empty() && std::getline(in, line)) {
+    ++line_no;
+    std::string_view l = trim(line);
+    if (line_no == 1 && l.substr(0, 3) == "\xEF\xBB\xBF") l = trim(l.substr(3));
+    if (comments && !l.empty() && l.front() == '#') continue;
+    for (const char c : l) {
+      if (c != ' ' && c != '\t') header += c;
+    }
+  }
+  return header;
+}
+
 inline std::string lower(std::string_view s) {
   std::string out(s);
   for (char& c : out) {

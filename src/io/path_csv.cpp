@@ -33,16 +33,7 @@ std::vector<Vec3> readPathCsv(const std::string& path) {
   }
   std::string line;
   std::size_t line_no = 0;
-  // The header is the first non-blank line; a UTF-8 byte order mark is tolerated.
-  std::string header;
-  while (header.empty() && std::getline(in, line)) {
-    ++line_no;
-    std::string_view l = trim(line);
-    if (line_no == 1 && l.substr(0, 3) == "\xEF\xBB\xBF") l = trim(l.substr(3));
-    for (char c : l) {
-      if (c != ' ' && c != '\t') header += c;
-    }
-  }
+  const std::string header = io_detail::readCsvHeader(in, line_no, false);
   if (header != "x,y,z") {
     throwInputError("path CSV '", path, "' line ", line_no == 0 ? 1 : line_no,
                     ": expected the header 'x,y,z', got '", header, "'");

@@ -16,15 +16,6 @@ using io_detail::trim;
 constexpr const char* kHeader3 = "start_x,start_y,start_z,goal_x,goal_y,goal_z";
 constexpr const char* kHeader2 = "start_x,start_y,goal_x,goal_y";
 
-/// `line` without blanks and tabs.
-std::string squeezed(std::string_view line) {
-  std::string out;
-  for (const char c : line) {
-    if (c != ' ' && c != '\t') out += c;
-  }
-  return out;
-}
-
 }  // namespace
 
 QueryCsv readQueryCsv(const std::string& path) {
@@ -36,15 +27,7 @@ QueryCsv readQueryCsv(const std::string& path) {
   const auto skipped = [](std::string_view l) { return l.empty() || l.front() == '#'; };
   std::string line;
   std::size_t line_no = 0;
-  // The header is the first line that is neither blank nor a comment; a UTF-8 byte order
-  // mark is tolerated.
-  std::string header;
-  while (header.empty() && std::getline(in, line)) {
-    ++line_no;
-    std::string_view l = trim(line);
-    if (line_no == 1 && l.substr(0, 3) == "\xEF\xBB\xBF") l = trim(l.substr(3));
-    if (!skipped(l)) header = squeezed(l);
-  }
+  const std::string header = io_detail::readCsvHeader(in, line_no, true);
   QueryCsv out;
   if (header == kHeader3) {
     out.dimensions = 3;
