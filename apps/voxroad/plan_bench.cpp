@@ -210,6 +210,8 @@ Outcome runOmpl(OmplKind kind, const OmplSetup& setup, const SegmentChecker& che
   t0 = Clock::now();
   planner->setup();
   const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(budget_s));
+  // PRM* keeps the problem definition after this query: its callback must not outlive `o`.
+  pdef->setIntermediateSolutionCallback(nullptr);
   if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
     o.ms = msSince(t0);
     return o;
@@ -502,6 +504,7 @@ void writeOmplLog(const std::string& out, const std::shared_ptr<const Roadmap>& 
   const std::string raw = out + ".ompl";
   if (!b.saveResultsToFile(raw.c_str())) throwInputError("--ompl-log: cannot write '", raw, "'");
   std::ifstream in(raw);
+  if (!in) throwInputError("--ompl-log: cannot read back '", raw, "'");
   detail::AtomicFile file(out, "--ompl-log", false);
   for (std::string line; std::getline(in, line);) {
     if (line.rfind("OMPL version", 0) == 0) line = "OMPL version " + omplVersion();

@@ -33,7 +33,6 @@ inline std::string_view trim(std::string_view s) {
   return s;
 }
 
-/// `s` in ASCII lower case.
 /// The header of a CSV text: its first line that is not blank (nor, with `comments`, a line
 /// starting with '#'), without blanks and tabs; a UTF-8 byte order mark on the first line is
 /// tolerated. `line_no` counts the lines read. Empty at the end of the text.
@@ -52,6 +51,7 @@ inline std::string readCsvHeader(std::istream& in, std::size_t& line_no, bool co
   return header;
 }
 
+/// `s` in ASCII lower case.
 inline std::string lower(std::string_view s) {
   std::string out(s);
   for (char& c : out) {

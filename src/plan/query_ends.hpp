@@ -1,6 +1,8 @@
 // Internal: the first step of a roadmap query, where its start and goal enter the regions.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <vector>
 
 #include "voxroad/plan/roadmap_query.hpp"
@@ -27,10 +29,12 @@ Vec3 entryPoint(const HPolytope& poly, const Vec3& p, const Vec3& c);
 /// Locates one end p of a query. Outside the map or in an occupied voxel: that status. In
 /// regions (`locate(p)`, the ids of the polytopes containing p): those. Free but in none: joined
 /// to every region of its voxel's convex grids whose boundary (or interior point) it sees by a
-/// free straight segment; kStartNotCovered / kGoalNotCovered when there is none.
+/// free straight segment; kStartNotCovered / kGoalNotCovered when there is none. With a height
+/// band (`band`, or null) the joins aim at the regions cut to the band: at the interior point
+/// moved into the band when the cut region holds it, else at the cut region's Chebyshev centre.
 template <class Locate>
 QueryEnd locateQueryEnd(const Roadmap& roadmap, const SegmentChecker& checker, const Locate& locate,
-                        const Vec3& p, bool is_start) {
+                        const Vec3& p, bool is_start, const std::array<double, 2>* band = nullptr) {
   QueryEnd end;
   const std::optional<std::size_t> voxel = roadmap.frame().linearAt(p);
   if (!voxel) {
@@ -48,8 +52,21 @@ QueryEnd locateQueryEnd(const Roadmap& roadmap, const SegmentChecker& checker, c
   }
   for (const int r : roadmap.regionsHolding(*voxel)) {
     const Region& region = roadmap.regions()[static_cast<std::size_t>(r)];
-    for (const Vec3& c :
-         {entryPoint(region.polytope, p, region.interior_point_m), region.interior_point_m}) {
+    HPolytope cut;
+    Vec3 inner = region.interior_point_m;
+    if (band) {
+      cut = region.polytope;
+      cut.addHalfspace(Vec3(0, 0, 1), (*band)[1]);
+      cut.addHalfspace(Vec3(0, 0, -1), -(*band)[0]);
+      inner.z() = std::clamp(inner.z(), (*band)[0], (*band)[1]);
+      if (!cut.contains(inner)) {
+        const ChebyshevBall ball = cut.chebyshevCentre();
+        if (ball.radius_m < 0.0) continue;  // the region misses the band
+        inner = ball.centre;
+      }
+    }
+    const HPolytope& target = band ? cut : region.polytope;
+    for (const Vec3& c : {entryPoint(target, p, inner), inner}) {
       if (checker.segmentIsFree(p, c)) {
         end.regions.push_back(r);
         end.points.push_back(c);

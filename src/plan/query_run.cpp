@@ -12,6 +12,36 @@ namespace {
 /// Consecutive waypoints this close (metres) are one.
 constexpr double kSameWaypointM = 1e-9;
 
+/// The path without its empty segments. A transition point can coincide with the start, the
+/// goal or the next one (a sequence through a corner): such a waypoint goes (the goal replaces
+/// one on it), and the next segment's region holds the point (to the polytopes' tolerance,
+/// checked by assemble). Unless that leaves no segment in a region: an end on the point where
+/// the other end's joining segment enters its region keeps that region's empty segment, which
+/// corridors need.
+void dropRepeatedWaypoints(std::vector<Vec3>& waypoints, std::vector<int>& regions) {
+  const std::size_t n = waypoints.size();
+  std::vector<Vec3> kept{waypoints.front()};
+  std::vector<int> kept_regions;
+  for (std::size_t k = 1; k < n; ++k) {
+    if ((waypoints[k] - kept.back()).norm() <= kSameWaypointM) {
+      if (k + 1 < n) continue;
+      if (kept.size() > 1) {
+        kept.back() = waypoints[k];
+        continue;
+      }
+    }
+    kept.push_back(waypoints[k]);
+    kept_regions.push_back(regions[k - 1]);
+  }
+  const auto inRegion = [](int r) { return r >= 0; };
+  if (std::any_of(regions.begin(), regions.end(), inRegion) &&
+      std::none_of(kept_regions.begin(), kept_regions.end(), inRegion)) {
+    return;
+  }
+  waypoints = std::move(kept);
+  regions = std::move(kept_regions);
+}
+
 /// A query end of a 2D roadmap inside the layer, at the layer's height. Other points stay as
 /// they are (above or below the layer, they are outside the map), as do those of a 3D roadmap.
 Vec3 onLayer(const Roadmap& roadmap, const Vec3& p) {
@@ -42,9 +72,10 @@ QueryRun::QueryRun(QueryEngine& engine, const Roadmap& roadmap, const SegmentChe
 
 PlanResult QueryRun::run() {
   const auto locateIn = [&](const Vec3& p) { return engine_.locate(p, tol_); };
-  s_ = locateQueryEnd(roadmap_, checker_, locateIn, start_, true);
+  const std::array<double, 2>* band = engine_.height_band_m ? &*engine_.height_band_m : nullptr;
+  s_ = locateQueryEnd(roadmap_, checker_, locateIn, start_, true, band);
   if (s_.status == PlanStatus::kSolved)
-    g_ = locateQueryEnd(roadmap_, checker_, locateIn, goal_, false);
+    g_ = locateQueryEnd(roadmap_, checker_, locateIn, goal_, false, band);
   result_.locate_ms = msSince(t0_);
   if (s_.status != PlanStatus::kSolved) return fail(s_.status, toString(s_.status));
   if (g_.status != PlanStatus::kSolved) return fail(g_.status, toString(g_.status));
@@ -283,23 +314,7 @@ bool QueryRun::assemble(const Candidate& c) {
     for (Vec3& p : result_.waypoints)
       p = roadmap_.frame().pointOnPlane(p.x(), p.y());
   }
-  // A transition point can coincide with the start, the goal or the next one (a sequence
-  // through a corner): such a waypoint and its empty segment go. The next segment's region
-  // holds the point (to the polytopes' tolerance, checked below).
-  std::size_t kept = 0;
-  for (std::size_t k = 1; k < result_.waypoints.size(); ++k) {
-    if ((result_.waypoints[k] - result_.waypoints[kept]).norm() <= kSameWaypointM) {
-      // The goal replaces a transition point on it.
-      if (k + 1 == result_.waypoints.size() && kept > 0)
-        result_.waypoints[kept] = result_.waypoints[k];
-      if (k + 1 < result_.waypoints.size() || kept > 0) continue;
-    }
-    ++kept;
-    result_.waypoints[kept] = result_.waypoints[k];
-    result_.regions[kept - 1] = result_.regions[k - 1];
-  }
-  result_.waypoints.resize(kept + 1);
-  result_.regions.resize(kept);
+  dropRepeatedWaypoints(result_.waypoints, result_.regions);
   for (std::size_t k = 0; k + 1 < result_.waypoints.size(); ++k) {
     const int r = result_.regions[k];
     if (r >= 0) {

@@ -66,6 +66,10 @@ TEST(QueryCsv, Errors) {
   expectReadError(writeBytes(dir / "big.csv", h + "1,2,3,4,1e999,6\n"), {"line 2", "field 5"});
   expectReadError(writeBytes(dir / "planar.csv", "start_x,start_y,goal_x,goal_y\n1,2,3\n"),
                   {"line 2", "4 comma-separated"});
+  expectReadError(writeBytes(dir / "trailing.csv", h + "1,2,3,4,5,6,\n"), {"line 2", "6 comma"});
+  expectReadError(writeBytes(dir / "hole.csv", h + "1,2,,4,5,6\n"), {"line 2", "field 3", "''"});
+  expectReadError(writeBytes(dir / "hdr_comma.csv", h.substr(0, h.size() - 1) + ",\n1,2,3,4,5,6\n"),
+                  {"line 1", "header"});
 }
 
 }  // namespace

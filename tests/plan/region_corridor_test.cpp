@@ -150,6 +150,35 @@ TEST(RegionCorridor, JoinedEndsConnectWhereTheSegmentEntersARegion) {
   EXPECT_GE(joined, 10);
 }
 
+// An end on the point where the other end's joining segment enters its region: the empty
+// segment in that region is kept, so the corridor has it (and holds the end).
+TEST(RegionCorridor, AnEndOnTheOtherEndsJoiningPointKeepsItsRegion) {
+  int checked = 0;
+  for (std::uint64_t seed = 0; seed < 4 && checked < 8; ++seed) {
+    const Roadmap rm = buildRoadmap(test::graphTestMap(seed, 16, 12, 8, 0.08), RoadmapOptions{});
+    const RoadmapQuery query(rm);
+    const OccupancyGrid occ = rm.occupancyGrid();
+    std::mt19937_64 rng(seed + 5);
+    for (std::size_t i = 0; i < occ.size() && checked < 8; ++i) {
+      if (occ.at(i) != kFree) continue;
+      const Vec3 p = occ.centreOf(occ.voxelOfIndex(i));
+      if (!rm.locate(p).empty()) continue;
+      const PlanResult first = query.plan(p, test::randomFreeCentre(rm, rng), {});
+      if (first.status != PlanStatus::kSolved) continue;
+      const Vec3 joint = first.region_path[1];
+      for (const bool reversed : {false, true}) {
+        const PlanResult r = reversed ? query.plan(joint, p, {}) : query.plan(p, joint, {});
+        ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+        const RegionCorridor c = corridorOfPlan(rm, r, 0);
+        EXPECT_FALSE(c.regions.empty());
+        EXPECT_FALSE((reversed ? c.start_regions : c.goal_regions).empty());
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 8);
+}
+
 TEST(RegionCorridor, GrowsWithHopsAndSkipsJoiningSegments) {
   const OccupancyGrid g = test::graphTestMap(7, 14, 10, 6, 0.1);
   const Roadmap rm = buildRoadmap(g, RoadmapOptions{});

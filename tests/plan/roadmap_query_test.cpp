@@ -228,6 +228,7 @@ TEST(RoadmapQuery, HeightBandKeepsPathsInIt) {
   std::uniform_real_distribution<double> x(0.1, 3.9), y(0.1, 3.9);
   int solved = 0;
   int left_band = 0;
+  int not_covered = 0;
   for (int i = 0; i < 40; ++i) {
     const Vec3 a(x(rng), y(rng), 1.125);
     const Vec3 b(x(rng), y(rng), 1.125);
@@ -236,10 +237,11 @@ TEST(RoadmapQuery, HeightBandKeepsPathsInIt) {
     const PlanResult unbanded = free_query.plan(a, b, {});
     ASSERT_EQ(unbanded.status, PlanStatus::kSolved) << unbanded.message;
     if (r.status != PlanStatus::kSolved) {
-      // Only a start or a goal in no region inside the band.
+      // All points lie west of the wall: only an end that joins no region inside the band.
       EXPECT_TRUE(r.status == PlanStatus::kStartNotCovered ||
-                  r.status == PlanStatus::kGoalNotCovered || r.status == PlanStatus::kUnreachable)
+                  r.status == PlanStatus::kGoalNotCovered)
           << r.message;
+      ++not_covered;
       continue;
     }
     ++solved;
@@ -254,7 +256,16 @@ TEST(RoadmapQuery, HeightBandKeepsPathsInIt) {
       left_band += w.z() < 1.0 - 1e-9 || w.z() > 1.25 + 1e-9 ? 1 : 0;
   }
   EXPECT_GT(solved, 15);
+  EXPECT_LE(not_covered, 2);
   EXPECT_GT(left_band, 0) << "without the band some paths leave it";
+  // A free point of the band in no region joins a region inside the band (its join without the
+  // band leaves it: z 1.2506).
+  const Vec3 uncovered(0.673, 0.828, 1.125);
+  ASSERT_TRUE(rm.locate(uncovered).empty());
+  const PlanResult joined = band_query.plan(uncovered, Vec3(3.0, 3.0, 1.125), {});
+  ASSERT_EQ(joined.status, PlanStatus::kSolved) << joined.message;
+  for (const Vec3& w : joined.waypoints)
+    EXPECT_TRUE(w.z() >= 1.0 - 1e-9 && w.z() <= 1.25 + 1e-9) << w.transpose();
 
   // Across the wall: through the window above the band only.
   const Vec3 west(1.0, 2.0, 1.125), east(7.0, 2.0, 1.125);

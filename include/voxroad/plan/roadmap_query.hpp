@@ -90,9 +90,12 @@ enum class PlanStatus {
   kGoalOutside,       ///< the goal is outside the map
   kStartOccupied,     ///< the start is in an occupied (inflated) voxel
   kGoalOccupied,      ///< the goal is in an occupied (inflated) voxel
-  kStartNotCovered,   ///< the start is free but in no region and cannot be joined to one
-  kGoalNotCovered,    ///< the goal is free but in no region and cannot be joined to one
-  kUnreachable,       ///< no start region shares a graph component with a goal region (proof)
+  kStartNotCovered,   ///< the start is free but in no region and cannot be joined to one (or
+                      ///< it lies outside the engine's height band)
+  kGoalNotCovered,    ///< the goal is free but in no region and cannot be joined to one (or
+                      ///< it lies outside the engine's height band)
+  kUnreachable,       ///< no start region shares a graph component with a goal region (a
+                      ///< proof), or no way inside the engine's height band
   kTimeout,           ///< the time limit (or the stop request) came before a path
   kValidationFailed,  ///< every candidate path failed the segment re-check (a bug; report it)
 };
@@ -107,7 +110,9 @@ struct PlanResult {
   /// boundary, or the interior point itself) follows the start (precedes the goal) as an extra
   /// waypoint.
   std::vector<Vec3> waypoints;
-  /// No two consecutive waypoints are equal, unless the start is the goal (two waypoints).
+  /// No two consecutive waypoints are equal, unless the start is the goal (two waypoints) or,
+  /// with straighten off, one end is the point where the other end's joining segment enters
+  /// its region (the path then keeps that region's empty segment).
   /// regions[i] contains the segment waypoints[i] -> waypoints[i + 1] (size waypoints - 1);
   /// -1 for a joining or straightened segment outside every region (checked by SegmentChecker
   /// only).

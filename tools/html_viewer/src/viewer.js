@@ -102,7 +102,7 @@ function buildPath(data) {
   for (let p = 0; p + 2 < data.path.length; p += 3)
     points.push(new THREE.Vector3(data.path[p], data.path[p + 1], data.path[p + 2]));
   const group = new THREE.Group();
-  if (points.length < 2) return group;
+  if (points.length === 0) return group;
   const radius = 0.35 * data.map.resolution;
   const material = new THREE.MeshBasicMaterial({ color: data.style.path_colour });
   for (let s = 0; s + 1 < points.length; ++s) {
@@ -226,7 +226,7 @@ function main() {
   };
   onlyBox.type = 'checkbox';
   onlyBox.checked = data.path_regions.length > 0 && data.style.path_regions_only;
-  if (data.path.length >= 6) {
+  if (data.path.length >= 3) {
     const row = document.createElement('label');
     row.appendChild(onlyBox);
     row.appendChild(
@@ -242,7 +242,7 @@ function main() {
     });
   }
   const toggles = [[addToggle(panel, 'occupied voxels', voxels, data.voxels.runs.length > 0), voxels]];
-  if (data.path.length >= 6) toggles.push([addToggle(panel, 'path', path, true), path]);
+  if (data.path.length >= 3) toggles.push([addToggle(panel, 'path', path, true), path]);
   const clipRow = document.createElement('label');
   const clipText = document.createElement('span');
   const slider = document.createElement('input');
