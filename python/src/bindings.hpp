@@ -5,6 +5,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <array>
 #include <atomic>
 #include <memory>
 #include <mutex>
@@ -38,6 +39,10 @@ class PyRoadmap {
   /// builds the voxel index: seconds on a large map); threads asking meanwhile wait for it.
   /// Call with the GIL held.
   const RoadmapQuery& query() const;
+  /// The query engine of a height band (QueryEngineOptions::height_band_m), made with the GIL
+  /// released; the last band's engine is kept for the next call with the same band. Call with
+  /// the GIL held.
+  std::shared_ptr<const RoadmapQuery> bandQuery(const std::array<double, 2>& band) const;
 
  private:
   std::shared_ptr<const Roadmap> roadmap_;
@@ -46,6 +51,8 @@ class PyRoadmap {
   /// Set once query_ is made: later calls skip releasing the GIL.
   std::unique_ptr<std::atomic<bool>> query_ready_ = std::make_unique<std::atomic<bool>>(false);
   mutable std::unique_ptr<RoadmapQuery> query_;
+  mutable std::unique_ptr<std::mutex> band_mutex_ = std::make_unique<std::mutex>();
+  mutable std::shared_ptr<const RoadmapQuery> band_query_;  ///< of the last band asked for
 };
 
 /// Raises OSError(error_number, message, path): the subclass of the errno (FileNotFoundError,

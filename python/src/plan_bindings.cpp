@@ -2,7 +2,10 @@
 // arrays the queries take.
 #include <pybind11/stl.h>
 
+#include <array>
 #include <chrono>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -96,12 +99,16 @@ std::pair<Vec3, Vec3> endsOf(const Roadmap& rm, const py::handle& start, const p
 
 PyPlanResult plan(const std::shared_ptr<PyRoadmap>& self, const py::handle& start,
                   const py::handle& goal, double time_limit_s, int alternatives,
-                  double heuristic_weight, bool straighten) {
+                  double heuristic_weight, bool straighten,
+                  const std::optional<std::array<double, 2>>& height_band) {
   const Roadmap& rm = self->roadmap();
   const auto [a, b] = endsOf(rm, start, goal);
   const PlannerOptions options =
       plannerOptions(time_limit_s, alternatives, heuristic_weight, straighten);
-  const RoadmapQuery& query = self->query();
+  // The band's engine is held here: another thread may replace the kept one meanwhile.
+  const std::shared_ptr<const RoadmapQuery> band_query =
+      height_band ? self->bandQuery(*height_band) : nullptr;
+  const RoadmapQuery& query = band_query ? *band_query : self->query();
   PyPlanResult out{PlanResult{}, self};
   {
     py::gil_scoped_release release;
@@ -270,9 +277,11 @@ void bindPlan(py::module_& m, RoadmapClass& cls) {
   cls.def("plan", &plan, py::arg("start"), py::arg("goal"), py::kw_only(),
           py::arg("time_limit_s") = d.time_limit_s, py::arg("alternatives") = d.alternatives,
           py::arg("heuristic_weight") = d.heuristic_weight, py::arg("straighten") = d.straighten,
+          py::arg("height_band") = py::none(),
           "Shortest path from start to goal through the regions, as `voxroad plan` finds it (the "
           "same options and defaults: --time-limit, --alternatives, --heuristic-weight; "
-          "straighten=False is --in-regions: every segment inside one region). No "
+          "straighten=False is --in-regions: every segment inside one region; height_band=(z0, "
+          "z1) is --height-band, its engine kept for the next call with that band). No "
           "path (another component, the time limit) is a status, not an error; a start or goal "
           "outside the map, occupied or in no region is a ValueError. The GIL is released "
           "while it works.")

@@ -295,6 +295,17 @@ const RoadmapQuery& PyRoadmap::query() const {
   return *query_;
 }
 
+std::shared_ptr<const RoadmapQuery> PyRoadmap::bandQuery(const std::array<double, 2>& band) const {
+  py::gil_scoped_release release;
+  const std::lock_guard<std::mutex> lock(*band_mutex_);
+  if (!band_query_ || band_query_->options().height_band_m != band) {
+    QueryEngineOptions options;
+    options.height_band_m = band;
+    band_query_ = std::make_shared<const RoadmapQuery>(*roadmap_, options);
+  }
+  return band_query_;
+}
+
 RoadmapClass bindRoadmap(py::module_& m) {
   const CoverOptions cover;
   m.def("build_roadmap", &build, py::arg("grid"), py::kw_only(), py::arg("robot_radius_m") = 0.0,

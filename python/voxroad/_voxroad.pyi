@@ -129,6 +129,7 @@ class Roadmap:
         alternatives: int = 0,
         heuristic_weight: float = 1.05,
         straighten: bool = True,
+        height_band: Optional[tuple[float, float]] = None,
     ) -> PlanResult:
         """Shortest path through the regions, as `voxroad plan` finds it; releases the GIL."""
     def corridor(self, plan_result: PlanResult, hops: int = 1) -> Corridor:

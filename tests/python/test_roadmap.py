@@ -143,6 +143,18 @@ def test_straightening_shortens_the_path_in_the_regions(forest, forest_vrm, tmp_
     np.testing.assert_array_equal(inside.path, np.array(tool["region_path"]))
 
 
+def test_a_height_band_keeps_the_path_in_it(forest):
+    result = forest.plan(FROM, (47.0, 6.0, 6.2), height_band=(5.5, 6.5))
+    assert result.solved
+    assert ((result.path[:, 2] >= 5.5 - 1e-9) & (result.path[:, 2] <= 6.5 + 1e-9)).all()
+    again = forest.plan(FROM, (47.0, 6.0, 6.2), height_band=(5.5, 6.5))
+    np.testing.assert_array_equal(again.path, result.path)
+    with pytest.raises(ValueError, match="expected finite z_lo < z_hi"):
+        forest.plan(FROM, TO, height_band=(7.0, 5.0))
+    with pytest.raises(ValueError, match=r"goal \(47, 9, 2\) is outside the height band"):
+        forest.plan(FROM, (47.0, 9.0, 2.0), height_band=(5.0, 7.0))
+
+
 def test_a_batch_of_queries_gives_each_querys_plan(forest, forest_vrm, tmp_path):
     rng = np.random.default_rng(5)
     free = np.argwhere(voxroad.forest_map().to_numpy() == 0)
