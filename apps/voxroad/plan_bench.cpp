@@ -504,15 +504,19 @@ void writeOmplLog(const std::string& out, const std::shared_ptr<const Roadmap>& 
   const std::string raw = out + ".ompl";
   if (!b.saveResultsToFile(raw.c_str())) throwInputError("--ompl-log: cannot write '", raw, "'");
   std::ifstream in(raw);
-  if (!in) throwInputError("--ompl-log: cannot read back '", raw, "'");
+  const auto removeRaw = [&raw] {
+    std::error_code ignored;
+    fs::remove(raw, ignored);
+  };
   detail::AtomicFile file(out, "--ompl-log", false);
-  for (std::string line; std::getline(in, line);) {
+  for (std::string line; in && std::getline(in, line);) {
     if (line.rfind("OMPL version", 0) == 0) line = "OMPL version " + omplVersion();
     file.stream() << line << '\n';
   }
+  const bool read_ok = in.eof() && !in.bad();
   in.close();
-  std::error_code ignored;
-  fs::remove(raw, ignored);
+  removeRaw();
+  if (!read_ok) throwInputError("--ompl-log: cannot read back '", raw, "'");
   file.commit();
 }
 

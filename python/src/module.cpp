@@ -1,4 +1,5 @@
 // The module `voxroad._voxroad`, re-exported by the package `voxroad` (python/voxroad).
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include <cerrno>
@@ -39,6 +40,10 @@ PYBIND11_MODULE(_voxroad, m) {
       "voxroad: roadmaps of convex free-space regions of 3D occupancy maps, and planning through "
       "them (docs/python.md).";
   m.attr("__version__") = VOXROAD_PYTHON_VERSION;
+  // pybind11 looks numpy's C API up once, on the first array, inside a function-local static:
+  // made first from two threads that released the GIL, the lookup (which takes the GIL) and
+  // the static's guard deadlock. One array now makes it before any thread can.
+  (void)pybind11::array_t<double>(0);
   // A file that cannot be opened, read or written is an OSError; other bad input (an option
   // value, a point outside the map, a corrupt file) a ValueError, with the library's message.
   pybind11::register_exception_translator([](std::exception_ptr p) {

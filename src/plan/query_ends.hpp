@@ -58,12 +58,11 @@ QueryEnd locateQueryEnd(const Roadmap& roadmap, const SegmentChecker& checker, c
       cut = region.polytope;
       cut.addHalfspace(Vec3(0, 0, 1), (*band)[1]);
       cut.addHalfspace(Vec3(0, 0, -1), -(*band)[0]);
+      // A region that misses the band, or meets it in a face only, has no edge in it either.
+      const ChebyshevBall ball = cut.chebyshevCentre();
+      if (ball.radius_m <= kGeometryTolerance) continue;
       inner.z() = std::clamp(inner.z(), (*band)[0], (*band)[1]);
-      if (!cut.contains(inner)) {
-        const ChebyshevBall ball = cut.chebyshevCentre();
-        if (ball.radius_m < 0.0) continue;  // the region misses the band
-        inner = ball.centre;
-      }
+      if (!cut.contains(inner)) inner = ball.centre;
     }
     const HPolytope& target = band ? cut : region.polytope;
     for (const Vec3& c : {entryPoint(target, p, inner), inner}) {

@@ -15,28 +15,35 @@ constexpr double kSameWaypointM = 1e-9;
 /// The path without its empty segments. A transition point can coincide with the start, the
 /// goal or the next one (a sequence through a corner): such a waypoint goes (the goal replaces
 /// one on it), and the next segment's region holds the point (to the polytopes' tolerance,
-/// checked by assemble). Unless that leaves no segment in a region: an end on the point where
-/// the other end's joining segment enters its region keeps that region's empty segment, which
-/// corridors need.
+/// checked by assemble). Unless that leaves no segment in a region: then the first empty
+/// segment in a region is put back (an end on the point where the other end's joining segment
+/// enters its region; corridors need that region).
 void dropRepeatedWaypoints(std::vector<Vec3>& waypoints, std::vector<int>& regions) {
   const std::size_t n = waypoints.size();
   std::vector<Vec3> kept{waypoints.front()};
   std::vector<int> kept_regions;
+  // The first dropped empty segment in a region: where it went, its end and its region.
+  std::size_t dropped_at = 0;
+  Vec3 dropped_point = Vec3::Zero();
+  int dropped_region = -1;
   for (std::size_t k = 1; k < n; ++k) {
-    if ((waypoints[k] - kept.back()).norm() <= kSameWaypointM) {
-      if (k + 1 < n) continue;
-      if (kept.size() > 1) {
-        kept.back() = waypoints[k];
-        continue;
+    if ((waypoints[k] - kept.back()).norm() <= kSameWaypointM && (k + 1 < n || kept.size() > 1)) {
+      if (dropped_region < 0 && regions[k - 1] >= 0) {
+        dropped_at = kept.size();
+        dropped_point = waypoints[k];
+        dropped_region = regions[k - 1];
       }
+      if (k + 1 == n) kept.back() = waypoints[k];
+      continue;
     }
     kept.push_back(waypoints[k]);
     kept_regions.push_back(regions[k - 1]);
   }
-  const auto inRegion = [](int r) { return r >= 0; };
-  if (std::any_of(regions.begin(), regions.end(), inRegion) &&
-      std::none_of(kept_regions.begin(), kept_regions.end(), inRegion)) {
-    return;
+  if (dropped_region >= 0 &&
+      std::none_of(kept_regions.begin(), kept_regions.end(), [](int r) { return r >= 0; })) {
+    kept.insert(kept.begin() + static_cast<std::ptrdiff_t>(dropped_at), dropped_point);
+    kept_regions.insert(kept_regions.begin() + static_cast<std::ptrdiff_t>(dropped_at - 1),
+                        dropped_region);
   }
   waypoints = std::move(kept);
   regions = std::move(kept_regions);
@@ -73,6 +80,9 @@ QueryRun::QueryRun(QueryEngine& engine, const Roadmap& roadmap, const SegmentChe
 PlanResult QueryRun::run() {
   const auto locateIn = [&](const Vec3& p) { return engine_.locate(p, tol_); };
   const std::array<double, 2>* band = engine_.height_band_m ? &*engine_.height_band_m : nullptr;
+  if (band) {
+    if (const std::optional<PlanResult> out = endOutsideBand()) return *out;
+  }
   s_ = locateQueryEnd(roadmap_, checker_, locateIn, start_, true, band);
   if (s_.status == PlanStatus::kSolved)
     g_ = locateQueryEnd(roadmap_, checker_, locateIn, goal_, false, band);
@@ -177,21 +187,27 @@ std::string QueryRun::bandText() const {
   return buf;
 }
 
-std::optional<PlanResult> QueryRun::keepEndsInBand() {
+bool QueryRun::inBand(const Vec3& p) const {
   const std::array<double, 2>& band = *engine_.height_band_m;
-  const auto inBand = [&](const Vec3& p) {
-    return p.z() >= band[0] - kGeometryTolerance && p.z() <= band[1] + kGeometryTolerance;
-  };
-  // A joined end keeps the regions whose joining point is in the band: the joining segment
-  // then lies in it too.
-  for (QueryEnd* end : {&s_, &g_}) {
-    const Vec3& p = end == &s_ ? start_ : goal_;
-    const bool start = end == &s_;
-    if (!inBand(p)) {
+  return p.z() >= band[0] - kGeometryTolerance && p.z() <= band[1] + kGeometryTolerance;
+}
+
+std::optional<PlanResult> QueryRun::endOutsideBand() {
+  for (const bool start : {true, false}) {
+    if (!inBand(start ? start_ : goal_)) {
       return fail(
           start ? PlanStatus::kStartNotCovered : PlanStatus::kGoalNotCovered,
           std::string(start ? "start" : "goal") + " is outside the height band " + bandText());
     }
+  }
+  return std::nullopt;
+}
+
+std::optional<PlanResult> QueryRun::keepEndsInBand() {
+  // A joined end keeps the regions whose joining point is in the band: the joining segment
+  // then lies in it too.
+  for (QueryEnd* end : {&s_, &g_}) {
+    const bool start = end == &s_;
     std::size_t kept = 0;
     for (std::size_t i = 0; i < end->regions.size(); ++i) {
       if (!inBand(end->points[i])) continue;

@@ -43,9 +43,13 @@ class QueryRun {
  private:
   // ---- query_run.cpp: results and lengths
   PlanResult fail(PlanStatus status, const std::string& message);
-  /// With a height band: the failure of an end outside it (or joined to no region inside it),
-  /// else none; the ends keep only their regions whose points lie in the band.
+  /// With a height band: the failure of an end outside it, else none.
+  std::optional<PlanResult> endOutsideBand();
+  /// With a height band: the ends keep only their regions whose points lie in the band; the
+  /// failure of an end joined to no region inside it, else none.
   std::optional<PlanResult> keepEndsInBand();
+  /// p's height lies in the band (to kGeometryTolerance).
+  bool inBand(const Vec3& p) const;
   /// "z in [lo, hi] m".
   std::string bandText() const;
   PlanResult finish();

@@ -3,6 +3,8 @@ tool's exports and answers on the same file), corridors, files and errors."""
 import json
 import math
 import re
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -149,7 +151,7 @@ def test_a_height_band_keeps_the_path_in_it(forest):
     assert ((result.path[:, 2] >= 5.5 - 1e-9) & (result.path[:, 2] <= 6.5 + 1e-9)).all()
     again = forest.plan(FROM, (47.0, 6.0, 6.2), height_band=(5.5, 6.5))
     np.testing.assert_array_equal(again.path, result.path)
-    with pytest.raises(ValueError, match="expected finite z_lo < z_hi"):
+    with pytest.raises(ValueError, match=r"^height_band: expected finite z_lo < z_hi"):
         forest.plan(FROM, TO, height_band=(7.0, 5.0))
     with pytest.raises(ValueError, match=r"goal \(47, 9, 2\) is outside the height band"):
         forest.plan(FROM, (47.0, 9.0, 2.0), height_band=(5.0, 7.0))
@@ -172,6 +174,22 @@ def test_a_batch_of_queries_gives_each_querys_plan(forest, forest_vrm, tmp_path)
         alone = forest.plan(a, b)
         assert result["status"] == alone.status
         np.testing.assert_array_equal(np.array(result["waypoints"]).reshape(-1, 3), alone.path)
+
+
+def test_first_plans_from_several_threads_do_not_deadlock(forest_vrm):
+    # A fresh process: the module's first numpy arrays are made by threads that released the
+    # GIL (pybind11's numpy lookup once deadlocked there).
+    script = (
+        "import threading, voxroad\n"
+        f"rm = voxroad.load_roadmap({str(forest_vrm)!r})\n"
+        "ts = [threading.Thread(target=rm.plan, args=((3.0, 6.0, 6.0), (47.0, 9.0, 2.0)))"
+        " for _ in range(4)]\n"
+        "[t.start() for t in ts]\n[t.join() for t in ts]\nprint('ok')\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, timeout=120, check=False
+    )
+    assert done.returncode == 0 and done.stdout.strip() == "ok", done.stderr
 
 
 def test_plans_from_several_threads_are_the_plans_of_one(forest):

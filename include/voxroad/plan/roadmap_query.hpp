@@ -110,9 +110,10 @@ struct PlanResult {
   /// boundary, or the interior point itself) follows the start (precedes the goal) as an extra
   /// waypoint.
   std::vector<Vec3> waypoints;
-  /// No two consecutive waypoints are equal, unless the start is the goal (two waypoints) or,
-  /// with straighten off, one end is the point where the other end's joining segment enters
-  /// its region (the path then keeps that region's empty segment).
+  /// No two consecutive waypoints are equal, except: the start is the goal (two waypoints, or
+  /// with straighten off, for an end in no region, out along the joining segment and back), or
+  /// with straighten off one end is the point where the other end's joining segment enters its
+  /// region (the path keeps one empty segment in that region, which corridors need).
   /// regions[i] contains the segment waypoints[i] -> waypoints[i + 1] (size waypoints - 1);
   /// -1 for a joining or straightened segment outside every region (checked by SegmentChecker
   /// only).

@@ -117,10 +117,9 @@ function buildPath(data) {
     );
     group.add(cylinder);
   }
-  const ends = [
-    [points[0], data.style.start_colour],
-    [points[points.length - 1], data.style.goal_colour],
-  ];
+  // A path of one point gets the start's marker only.
+  const ends = [[points[0], data.style.start_colour]];
+  if (points.length > 1) ends.push([points[points.length - 1], data.style.goal_colour]);
   for (const [point, colour] of ends) {
     const marker = new THREE.Mesh(
       new THREE.SphereGeometry(3 * radius, 16, 12),
@@ -226,7 +225,7 @@ function main() {
   };
   onlyBox.type = 'checkbox';
   onlyBox.checked = data.path_regions.length > 0 && data.style.path_regions_only;
-  if (data.path.length >= 3) {
+  if (data.path_regions.length > 0) {
     const row = document.createElement('label');
     row.appendChild(onlyBox);
     row.appendChild(
