@@ -18,7 +18,7 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${VOXROAD_BUILD_DIR:-${ROOT}/build}-fuzz"
 JOBS="$(nproc 2>/dev/null || echo 2)"
 # VOXROAD_FUZZ_TARGETS: a space-separated list (default: every target).
-read -r -a TARGETS <<< "${VOXROAD_FUZZ_TARGETS:-nrrd floorplan movingai roadmap_file tile_bytes octomap pointcloud mesh}"
+read -r -a TARGETS <<< "${VOXROAD_FUZZ_TARGETS:-nrrd floorplan movingai csv roadmap_file tile_bytes octomap pointcloud mesh}"
 
 FLAGS="-O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined"
 CONFIGURE=(-S "${ROOT}" -B "${BUILD}" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_COMPILER=clang++

@@ -75,7 +75,7 @@ endif()
 # fuzz_replay_<name>; with VOXROAD_BUILD_FUZZERS (clang) each is also a libFuzzer program
 # voxroad_fuzz_<name> (scripts/fuzz.sh runs them).
 # The optional readers' targets exist only when their libraries were found.
-foreach(entry nrrd=voxroad::io floorplan=voxroad::io movingai=voxroad::io
+foreach(entry nrrd=voxroad::io floorplan=voxroad::io movingai=voxroad::io csv=voxroad::io
               roadmap_file=voxroad::roadmap tile_bytes=voxroad::roadmap octomap=voxroad::io_octomap
               pointcloud=voxroad::io_pcl mesh=voxroad::io_mesh)
   string(REPLACE "=" ";" parts ${entry})
