@@ -402,7 +402,7 @@ if(TARGET voxroad)
   voxroad_cli_case(plan_no_ends 2 "give --from and --to, or --queries FILE" plan forest.vrm)
   voxroad_cli_case(plan_height_band 0 "length: 44\\.[0-9]+ m.*exact check: passed"
                    plan forest.vrm --from 3 6 6 --to 47 6 6.2 --height-band 5.5 6.5)
-  voxroad_cli_case(plan_bad_band 2 "--height-band: expected finite z_lo < z_hi, got \\[7, 5\\]"
+  voxroad_cli_case(plan_bad_band 2 "query option height_band_m: expected finite z_lo < z_hi, got \\[7, 5\\]"
                    plan forest.vrm --from 3 6 6 --to 47 6 6 --height-band 7 5)
   voxroad_cli_case(plan_goal_outside_band 2 "--to \\(47, 9, 2\\) is outside the height band z in \\[5, 7\\] m"
                    plan forest.vrm --from 3 6 6 --to 47 9 2 --height-band 5 7)

@@ -55,20 +55,6 @@ QueryEngineOptions engineOptions(const PlanArgs& args) {
   return o;
 }
 
-// The query engine of `rm` for the command line's options; the library's messages about the
-// band name the option.
-RoadmapQuery makeQuery(const Roadmap& rm, const QueryEngineOptions& options) {
-  try {
-    return RoadmapQuery(rm, options);
-  } catch (const InputError& e) {
-    std::string message = e.what();
-    const std::string field = "query option height_band_m";
-    if (message.rfind(field, 0) == 0)
-      throw InputError("--height-band" + message.substr(field.size()));
-    throw;
-  }
-}
-
 json pointsJson(const Roadmap& rm, const std::vector<Vec3>& points) {
   json out = json::array();
   for (const Vec3& p : points) {
@@ -136,7 +122,7 @@ void runBatch(const PlanArgs& args, const PlannerOptions& options) {
     return file.dimensions == 2 ? rm.frame().pointOnPlane(p.x(), p.y()) : p;
   };
   const auto t0 = std::chrono::steady_clock::now();
-  const RoadmapQuery query = makeQuery(rm, engineOptions(args));
+  const RoadmapQuery query(rm, engineOptions(args));
   json results = json::array();
   std::vector<double> ms;
   int solved = 0;
@@ -190,7 +176,7 @@ PlannerOptions commandPlannerOptions() {
 
 PlanResult checkedPlan(const Roadmap& rm, const Vec3& from, const Vec3& to,
                        const PlannerOptions& options, const QueryEngineOptions& engine) {
-  const RoadmapQuery query = makeQuery(rm, engine);
+  const RoadmapQuery query(rm, engine);
   PlanResult r = query.plan(from, to, options);
   const std::string bad_end = endFailureMessage(rm, r, from, to, "--from", "--to");
   if (!bad_end.empty()) throw InputError(bad_end);

@@ -106,18 +106,8 @@ PyPlanResult plan(const std::shared_ptr<PyRoadmap>& self, const py::handle& star
   const PlannerOptions options =
       plannerOptions(time_limit_s, alternatives, heuristic_weight, straighten);
   // The band's engine is held here: another thread may replace the kept one meanwhile.
-  std::shared_ptr<const RoadmapQuery> band_query;
-  if (height_band) {
-    try {
-      band_query = self->bandQuery(*height_band);
-    } catch (const InputError& e) {
-      // The library names its field; the caller gave height_band.
-      const std::string message = e.what();
-      const std::string field = "query option height_band_m";
-      if (message.rfind(field, 0) != 0) throw;
-      throw InputError("height_band" + message.substr(field.size()));
-    }
-  }
+  const std::shared_ptr<const RoadmapQuery> band_query =
+      height_band ? self->bandQuery(*height_band) : nullptr;
   const RoadmapQuery& query = band_query ? *band_query : self->query();
   PyPlanResult out{PlanResult{}, self};
   {

@@ -22,6 +22,13 @@ struct QueryEnd {
   bool joined = false;  ///< the end lies in no region; points are joined to it
 };
 
+/// `polytope` cut to the height band z in [band[0], band[1]] (two more rows).
+inline HPolytope cutToBand(HPolytope polytope, const std::array<double, 2>& band) {
+  polytope.addHalfspace(Vec3(0, 0, 1), band[1]);
+  polytope.addHalfspace(Vec3(0, 0, -1), -band[0]);
+  return polytope;
+}
+
 /// First point of the segment p -> c (c inside `poly`) that lies in `poly`, nudged a
 /// millionth of the segment inside; c when the clip is degenerate.
 Vec3 entryPoint(const HPolytope& poly, const Vec3& p, const Vec3& c);
@@ -55,9 +62,7 @@ QueryEnd locateQueryEnd(const Roadmap& roadmap, const SegmentChecker& checker, c
     HPolytope cut;
     Vec3 inner = region.interior_point_m;
     if (band) {
-      cut = region.polytope;
-      cut.addHalfspace(Vec3(0, 0, 1), (*band)[1]);
-      cut.addHalfspace(Vec3(0, 0, -1), -(*band)[0]);
+      cut = cutToBand(region.polytope, *band);
       // A region that misses the band, or meets it in a face only, has no edge in it either.
       const ChebyshevBall ball = cut.chebyshevCentre();
       if (ball.radius_m <= kGeometryTolerance) continue;

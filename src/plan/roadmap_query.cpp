@@ -108,9 +108,7 @@ std::optional<Vec3> bandWitness(const QueryEngine& engine, const Roadmap& roadma
   Vec3 w = witness;
   w.z() = std::clamp(w.z(), band[0], band[1]);
   if (engine.packed.of(u).contains(w) && engine.packed.of(v).contains(w)) return w;
-  HPolytope cut = roadmap.regions()[static_cast<std::size_t>(u)].polytope;
-  cut.addHalfspace(Vec3(0, 0, 1), band[1]);
-  cut.addHalfspace(Vec3(0, 0, -1), -band[0]);
+  const HPolytope cut = cutToBand(roadmap.regions()[static_cast<std::size_t>(u)].polytope, band);
   const std::optional<Witness> meet =
       cut.intersects(roadmap.regions()[static_cast<std::size_t>(v)].polytope, kGeometryTolerance);
   if (!meet) return std::nullopt;

@@ -151,7 +151,7 @@ def test_a_height_band_keeps_the_path_in_it(forest):
     assert ((result.path[:, 2] >= 5.5 - 1e-9) & (result.path[:, 2] <= 6.5 + 1e-9)).all()
     again = forest.plan(FROM, (47.0, 6.0, 6.2), height_band=(5.5, 6.5))
     np.testing.assert_array_equal(again.path, result.path)
-    with pytest.raises(ValueError, match=r"^height_band: expected finite z_lo < z_hi"):
+    with pytest.raises(ValueError, match=r"^query option height_band_m: expected finite z_lo < z_hi"):
         forest.plan(FROM, TO, height_band=(7.0, 5.0))
     with pytest.raises(ValueError, match=r"goal \(47, 9, 2\) is outside the height band"):
         forest.plan(FROM, (47.0, 9.0, 2.0), height_band=(5.0, 7.0))
