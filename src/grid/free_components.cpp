@@ -76,7 +76,8 @@ FreeComponents labelFreeComponents(const OccupancyGrid& grid) {
   return out;
 }
 
-int countFreeComponents(const OccupancyGrid& grid) {
+FreeComponentsOfVoxels freeComponentsOf(const OccupancyGrid& grid,
+                                        const std::vector<std::size_t>& voxels) {
   const int nx = grid.nx(), ny = grid.ny(), nz = grid.nz();
   const std::size_t rows = static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz);
   // The runs [begin, end) of free voxels of each row (y, z), rows in linear order.
@@ -123,7 +124,39 @@ int countFreeComponents(const OccupancyGrid& grid) {
     throwInputError("countFreeComponents: the map has ", count,
                     " free components, more than the supported 2^31 - 1");
   }
-  return static_cast<int>(count);
+  FreeComponentsOfVoxels out;
+  out.count = static_cast<int>(count);
+  // Each voxel's run (by binary search in its row), then the run's root; the roots numbered in
+  // increasing order.
+  std::vector<std::size_t> roots;
+  roots.reserve(voxels.size());
+  for (const std::size_t v : voxels) {
+    if (v >= grid.size() || cells[v] != kFree) {
+      throwInputError("freeComponentsOf: voxel ", v, " is not a free voxel of the ", grid.size(),
+                      "-voxel map");
+    }
+    const std::size_t row = v / static_cast<std::size_t>(nx);
+    const int x = static_cast<int>(v % static_cast<std::size_t>(nx));
+    const auto first = runs.begin() + static_cast<std::ptrdiff_t>(row_first[row]);
+    const auto last = runs.begin() + static_cast<std::ptrdiff_t>(row_first[row + 1]);
+    const auto run = std::upper_bound(
+        first, last, x, [](int value, const std::pair<int, int>& r) { return value < r.second; });
+    VOXROAD_ASSERT(run != last && run->first <= x, "a free voxel lies in a run of its row");
+    roots.push_back(sets.find(static_cast<std::size_t>(run - runs.begin())));
+  }
+  std::vector<std::size_t> ids = roots;
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  out.component.reserve(voxels.size());
+  for (const std::size_t root : roots) {
+    out.component.push_back(
+        static_cast<int>(std::lower_bound(ids.begin(), ids.end(), root) - ids.begin()));
+  }
+  return out;
+}
+
+int countFreeComponents(const OccupancyGrid& grid) {
+  return freeComponentsOf(grid, {}).count;
 }
 
 std::vector<std::uint64_t> packOccupancy(const OccupancyGrid& grid) {

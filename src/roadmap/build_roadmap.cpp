@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <utility>
 
 #include "graph/region_edges.hpp"
@@ -236,159 +237,65 @@ bool meetsVoxel(const OccupancyGrid& grid, const Region& r, std::size_t v) {
   return false;
 }
 
-// Graph component of a region whose polytope contains a point strictly inside the voxel's box
-// (so the polytope meets the box with interior), or -1: the probes in order, for each the
-// regions `at` in ascending order.
+// The labels the connectivity repair works with, one per graph component. A component alone in
+// its free component needs no bridge, and no voxel of that free component lies in another
+// component's grid (a grid's voxels are face-connected, so they lie in one free component): all
+// such components share label 0. The others get 1, 2, ... in order. On the nav2 warehouse at
+// 0.015 m, 351 components make 57 labels, which fit the repair's per-voxel arrays in a byte.
+struct RepairLabels {
+  std::vector<int> of_component;
+  int count = 0;
+};
+
+// `free_component[c]`: the free component of graph component c's regions.
+RepairLabels repairLabels(const std::vector<int>& free_component, int free_components) {
+  std::vector<int> components_in(static_cast<std::size_t>(free_components), 0);
+  for (const int f : free_component)
+    ++components_in[static_cast<std::size_t>(f)];
+  RepairLabels labels;
+  labels.count = 1;
+  labels.of_component.reserve(free_component.size());
+  for (const int f : free_component)
+    labels.of_component.push_back(components_in[static_cast<std::size_t>(f)] == 1 ? 0
+                                                                                  : labels.count++);
+  return labels;
+}
+
+// Repair label (RepairLabels) of a region whose polytope contains a point strictly inside the
+// voxel's box (so the polytope meets the box with interior), or -1: the probes in order, for
+// each the regions `at` in ascending order.
 int voxelComponent(const OccupancyGrid& grid, const std::vector<Region>& regions,
-                   VoxelRegionIndex::Span at, const ComponentLabels& components, std::size_t v) {
+                   VoxelRegionIndex::Span at, const ComponentLabels& components,
+                   const RepairLabels& labels, std::size_t v) {
   if (at.empty()) return -1;
   const Vec3 lo = grid.minCornerOf(grid.voxelOfIndex(v));
   for (const auto& f : kProbe) {
     const Vec3 p = probePoint(lo, grid.resolutionM(), f);
     for (std::uint32_t r : at) {
-      if (regions[r].polytope.contains(p, 0.0)) return components.component[r];
+      if (regions[r].polytope.contains(p, 0.0)) {
+        return labels.of_component[static_cast<std::size_t>(components.component[r])];
+      }
     }
   }
   return -1;
 }
 
-// Joins graph components that lie in one free-space component with box regions of two voxels
-// (see boxRegion). Pass 1 bridges face-adjacent voxels whose boxes meet polytopes of different
-// components; pass 2 threads chains of bridges through voxels whose boxes meet no polytope.
+// Pass 2 of bridgeRegionsWith: a breadth-first search from every labelled voxel through the
+// unlabelled free ones (`label`: a free voxel's component or -1, -2 for an occupied one); when
+// the search from one set of `sets` reaches a voxel of another set, the path becomes a chain of
+// bridges, appended to `bridges`.
 template <class Label>
-std::vector<Region> bridgeRegionsWith(const OccupancyGrid& grid, const std::vector<Region>& regions,
-                                      const ComponentLabels& components, int free_components,
-                                      int threads) {
-  // The one component of each voxel's regions: -1 for none or several, -2 for occupied; made
-  // region by region (kNone: no region yet).
-  // The per-voxel arrays are hundreds of MB on large maps: huge pages make their first touch
-  // several times cheaper (huge_page_allocator.hpp).
-  constexpr Label kNone = -3;
-  HugePageVector<Label> uniform(grid.size(), -2);
-  for (std::size_t v = 0; v < grid.size(); ++v) {
-    if (grid.at(v) == kFree) uniform[v] = kNone;
-  }
-  // On contiguous ranges of regions: a voxel's value only moves from kNone to a component to
-  // -1, whatever the order of the regions that update it.
-  threads = std::max(1, threads);
-  runOnRanges(threads, regions.size(), [&](int, std::size_t begin, std::size_t end) {
-    for (std::size_t r = begin; r < end; ++r) {
-      const auto c = static_cast<Label>(components.component[r]);
-      for (const std::uint32_t v : regions[r].voxels) {
-        VOXROAD_ASSERT(v < uniform.size(), "a grid voxel outside the map");
-        Label* u = &uniform[v];
-        Label now = __atomic_load_n(u, __ATOMIC_RELAXED);
-        for (;;) {
-          if (now == -2) break;  // occupied: no grid holds such a voxel
-          const Label next = now == kNone || now == c ? c : Label{-1};
-          if (next == now ||
-              __atomic_compare_exchange_n(u, &now, next, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED))
-            break;
-        }
-      }
-    }
-  });
-  for (Label& u : uniform) {
-    if (u == kNone) u = -1;
-  }
+void bridgeThroughUnlabelled(const OccupancyGrid& grid, HugePageVector<Label>& label,
+                             DisjointSets& sets, std::vector<Region>& bridges) {
   const std::size_t strides[3] = {1, static_cast<std::size_t>(grid.nx()),
                                   static_cast<std::size_t>(grid.nx()) * grid.ny()};
   const int dims[3] = {grid.nx(), grid.ny(), grid.nz()};
-  auto forEachForwardPair = [&](auto&& visit) {
-    std::size_t v = 0;
-    for (int z = 0; z < grid.nz(); ++z)
-      for (int y = 0; y < grid.ny(); ++y)
-        for (int x = 0; x < grid.nx(); ++x, ++v) {
-          if (uniform[v] == -2) continue;
-          const int c[3] = {x, y, z};
-          for (int axis = 0; axis < 3; ++axis) {
-            if (c[axis] + 1 >= dims[axis]) continue;
-            const std::size_t w = v + strides[axis];
-            if (uniform[w] != -2) visit(v, w);
-          }
-        }
-  };
-  // Labels are probed lazily: a voxel whose regions all lie in one component c can only have
-  // label c or none, so a pair of such voxels with the same c never needs a bridge. The voxels
-  // that can be probed (those of the other pairs, and every voxel of several components) get
-  // their regions listed.
-  std::vector<std::uint64_t> probed((grid.size() + 63) / 64, 0);
-  for (std::size_t v = 0; v < grid.size(); ++v) {
-    if (uniform[v] == -1) setBit(probed, v);
-  }
-  forEachForwardPair([&](std::size_t u, std::size_t v) {
-    if (uniform[u] >= 0 && uniform[u] == uniform[v]) return;
-    setBit(probed, u);
-    setBit(probed, v);
-  });
-  const SparseVoxelRegions at(grid.frame(), regions, probed);
-  // The labels of the probed voxels (a small part of the map), by rank among them.
-  std::vector<std::uint32_t> probed_before(probed.size() + 1, 0);
-  for (std::size_t w = 0; w < probed.size(); ++w)
-    probed_before[w + 1] =
-        probed_before[w] + static_cast<std::uint32_t>(__builtin_popcountll(probed[w]));
-  const auto rankOf = [&](std::size_t v) {
-    VOXROAD_ASSERT(testBit(probed, v), "only probed voxels are labelled one by one");
-    const std::uint64_t below = probed[v / 64] & ((std::uint64_t{1} << (v % 64)) - 1);
-    return probed_before[v / 64] + static_cast<std::size_t>(__builtin_popcountll(below));
-  };
-  constexpr Label kUnknown = -2;
-  std::vector<Label> probed_label(probed_before.back(), kUnknown);
-  auto labelOf = [&](std::size_t v) {
-    Label& l = probed_label[rankOf(v)];
-    if (l == kUnknown)
-      l = static_cast<Label>(voxelComponent(grid, regions, at.at(v), components, v));
-    return l;
-  };
-  DisjointSets sets(static_cast<std::size_t>(components.count));
-  int set_count = components.count;
-  std::vector<Region> bridges;
-  forEachForwardPair([&](std::size_t u, std::size_t v) {
-    if (uniform[u] >= 0 && uniform[u] == uniform[v]) return;
-    const int lu = labelOf(u), lv = lu >= 0 ? labelOf(v) : -1;
-    if (lu >= 0 && lv >= 0 &&
-        sets.unite(static_cast<std::size_t>(lu), static_cast<std::size_t>(lv))) {
-      bridges.push_back(boxRegion(grid, u, v));
-      --set_count;
-    }
-  });
-  if (set_count <= free_components) return bridges;
-  // Pass 2: breadth-first search from every labelled voxel through unlabelled ones; when the
-  // search from one set reaches a voxel of another set, the path becomes a chain of bridges.
-  // Every free voxel's label first: the probed ones through their region lists; any other has
-  // regions of one component c, so its label is c when one of them meets its box (tested
-  // region by region), else none. The labels then replace `uniform` in place.
-  for (std::size_t v = 0; v < grid.size(); ++v) {
-    if (testBit(probed, v)) labelOf(v);
-  }
-  // On contiguous ranges of regions: a bit is only ever set.
-  std::vector<std::uint64_t> meets(probed.size(), 0);
-  runOnRanges(threads, regions.size(), [&](int, std::size_t begin, std::size_t end) {
-    for (std::size_t r = begin; r < end; ++r) {
-      for (const std::uint32_t v : regions[r].voxels) {
-        std::uint64_t* word = &meets[v / 64];
-        const std::uint64_t bit = std::uint64_t{1} << (v % 64);
-        if (testBit(probed, v) || (__atomic_load_n(word, __ATOMIC_RELAXED) & bit) ||
-            !meetsVoxel(grid, regions[r], v))
-          continue;
-        __atomic_fetch_or(word, bit, __ATOMIC_RELAXED);
-      }
-    }
-  });
-  HugePageVector<Label>& label = uniform;
-  for (std::size_t v = 0; v < grid.size(); ++v) {
-    if (grid.at(v) != kFree) continue;
-    if (testBit(probed, v)) {
-      label[v] = probed_label[rankOf(v)];
-    } else if (!testBit(meets, v)) {
-      label[v] = -1;
-    }
-  }
-  // The search's per-voxel state: the set it reached the voxel from (a labelled voxel's own
-  // label, so the labels' storage is reused; -1: not reached, -2: occupied) and the axis and
-  // side it came from (a byte; 0 for a start).
+  // The set the search reached a voxel from: a labelled voxel's own label, so the labels'
+  // storage is reused (-1: not reached, -2: occupied). The voxels it reaches are the unlabelled
+  // ones, few (6,589 of the nav2 warehouse's 141 M free and occupied voxels), so the axis and
+  // side each was reached from are kept by voxel, not in a byte per voxel of the map.
   HugePageVector<Label>& origin = label;
-  HugePageVector<std::uint8_t> came_from(grid.size(), 0);
+  std::unordered_map<std::size_t, std::uint8_t> came_from;
   std::vector<std::size_t> queue;
   const auto forEachFreeNeighbour = [&](std::size_t v, int x, int y, int z, auto&& visit) {
     const int c[3] = {x, y, z};
@@ -428,8 +335,8 @@ std::vector<Region> bridgeRegionsWith(const OccupancyGrid& grid, const std::vect
     return std::uint8_t{0};
   };
   auto chain = [&](std::size_t v) {  // bridges from v back to its labelled origin
-    while (came_from[v] != 0) {
-      const std::uint8_t step = came_from[v];
+    for (auto it = came_from.find(v); it != came_from.end(); it = came_from.find(v)) {
+      const std::uint8_t step = it->second;
       const std::size_t stride = strides[(step - 1) / 2];
       const std::size_t p = step % 2 == 1 ? v - stride : v + stride;
       bridges.push_back(boxRegion(grid, p, v));
@@ -441,7 +348,7 @@ std::vector<Region> bridgeRegionsWith(const OccupancyGrid& grid, const std::vect
     forEachFreeNeighbourOf(v, [&](std::size_t w) {
       if (origin[w] < 0) {
         origin[w] = origin[v];
-        came_from[w] = cameFrom(w, v);
+        came_from.emplace(w, cameFrom(w, v));
         queue.push_back(w);
       } else if (sets.unite(static_cast<std::size_t>(origin[w]),
                             static_cast<std::size_t>(origin[v]))) {
@@ -451,18 +358,161 @@ std::vector<Region> bridgeRegionsWith(const OccupancyGrid& grid, const std::vect
       }
     });
   }
+}
+
+// Joins graph components that lie in one free-space component with box regions of two voxels
+// (see boxRegion). Pass 1 bridges face-adjacent voxels whose boxes meet polytopes of different
+// components; pass 2 threads chains of bridges through voxels whose boxes meet no polytope.
+template <class Label>
+std::vector<Region> bridgeRegionsWith(const OccupancyGrid& grid, const std::vector<Region>& regions,
+                                      const ComponentLabels& components, const RepairLabels& labels,
+                                      int free_components, int threads) {
+  // The one component of each voxel's regions: -1 for none or several, -2 for occupied; made
+  // region by region (kNone: no region yet).
+  // The per-voxel arrays are hundreds of MB on large maps: huge pages make their first touch
+  // several times cheaper (huge_page_allocator.hpp).
+  constexpr Label kNone = -3;
+  HugePageVector<Label> uniform(grid.size(), -2);
+  for (std::size_t v = 0; v < grid.size(); ++v) {
+    if (grid.at(v) == kFree) uniform[v] = kNone;
+  }
+  // On contiguous ranges of regions: a voxel's value only moves from kNone to a component to
+  // -1, whatever the order of the regions that update it.
+  threads = std::max(1, threads);
+  runOnRanges(threads, regions.size(), [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t r = begin; r < end; ++r) {
+      const auto c = static_cast<Label>(
+          labels.of_component[static_cast<std::size_t>(components.component[r])]);
+      for (const std::uint32_t v : regions[r].voxels) {
+        VOXROAD_ASSERT(v < uniform.size(), "a grid voxel outside the map");
+        Label* u = &uniform[v];
+        Label now = __atomic_load_n(u, __ATOMIC_RELAXED);
+        for (;;) {
+          if (now == -2) break;  // occupied: no grid holds such a voxel
+          const Label next = now == kNone || now == c ? c : Label{-1};
+          if (next == now ||
+              __atomic_compare_exchange_n(u, &now, next, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED))
+            break;
+        }
+      }
+    }
+  });
+  for (Label& u : uniform) {
+    if (u == kNone) u = -1;
+  }
+  const std::size_t strides[3] = {1, static_cast<std::size_t>(grid.nx()),
+                                  static_cast<std::size_t>(grid.nx()) * grid.ny()};
+  const int dims[3] = {grid.nx(), grid.ny(), grid.nz()};
+  auto forEachForwardPair = [&](auto&& visit) {
+    std::size_t v = 0;
+    for (int z = 0; z < grid.nz(); ++z)
+      for (int y = 0; y < grid.ny(); ++y)
+        for (int x = 0; x < grid.nx(); ++x, ++v) {
+          if (uniform[v] == -2) continue;
+          const int c[3] = {x, y, z};
+          for (int axis = 0; axis < 3; ++axis) {
+            if (c[axis] + 1 >= dims[axis]) continue;
+            const std::size_t w = v + strides[axis];
+            if (uniform[w] != -2) visit(v, w);
+          }
+        }
+  };
+  // Sets of labels; set_count counts those of the components.
+  DisjointSets sets(static_cast<std::size_t>(labels.count));
+  int set_count = components.count;
+  std::vector<Region> bridges;
+  {
+    // Labels are probed lazily: a voxel whose regions all lie in one component c can only have
+    // label c or none, so a pair of such voxels with the same c never needs a bridge. The voxels
+    // that can be probed (those of the other pairs, and every voxel of several components) get
+    // their regions listed (freed at the end of this block, before the search of pass 2).
+    std::vector<std::uint64_t> probed((grid.size() + 63) / 64, 0);
+    for (std::size_t v = 0; v < grid.size(); ++v) {
+      if (uniform[v] == -1) setBit(probed, v);
+    }
+    forEachForwardPair([&](std::size_t u, std::size_t v) {
+      if (uniform[u] >= 0 && uniform[u] == uniform[v]) return;
+      setBit(probed, u);
+      setBit(probed, v);
+    });
+    const SparseVoxelRegions at(grid.frame(), regions, probed);
+    // The labels of the probed voxels (a small part of the map), by rank among them.
+    std::vector<std::uint32_t> probed_before(probed.size() + 1, 0);
+    for (std::size_t w = 0; w < probed.size(); ++w)
+      probed_before[w + 1] =
+          probed_before[w] + static_cast<std::uint32_t>(__builtin_popcountll(probed[w]));
+    const auto rankOf = [&](std::size_t v) {
+      VOXROAD_ASSERT(testBit(probed, v), "only probed voxels are labelled one by one");
+      const std::uint64_t below = probed[v / 64] & ((std::uint64_t{1} << (v % 64)) - 1);
+      return probed_before[v / 64] + static_cast<std::size_t>(__builtin_popcountll(below));
+    };
+    constexpr Label kUnknown = -2;
+    std::vector<Label> probed_label(probed_before.back(), kUnknown);
+    auto labelOf = [&](std::size_t v) {
+      Label& l = probed_label[rankOf(v)];
+      if (l == kUnknown)
+        l = static_cast<Label>(voxelComponent(grid, regions, at.at(v), components, labels, v));
+      return l;
+    };
+    forEachForwardPair([&](std::size_t u, std::size_t v) {
+      if (uniform[u] >= 0 && uniform[u] == uniform[v]) return;
+      const int lu = labelOf(u), lv = lu >= 0 ? labelOf(v) : -1;
+      if (lu >= 0 && lv >= 0 &&
+          sets.unite(static_cast<std::size_t>(lu), static_cast<std::size_t>(lv))) {
+        bridges.push_back(boxRegion(grid, u, v));
+        --set_count;
+      }
+    });
+    if (set_count <= free_components) return bridges;
+    // Pass 2 needs every free voxel's label first: the probed ones through their region lists;
+    // any other has regions of one component c, so its label is c when one of them meets its box
+    // (tested region by region), else none. The labels then replace `uniform` in place.
+    for (std::size_t v = 0; v < grid.size(); ++v) {
+      if (testBit(probed, v)) labelOf(v);
+    }
+    // On contiguous ranges of regions: a bit is only ever set.
+    std::vector<std::uint64_t> meets(probed.size(), 0);
+    runOnRanges(threads, regions.size(), [&](int, std::size_t begin, std::size_t end) {
+      for (std::size_t r = begin; r < end; ++r) {
+        for (const std::uint32_t v : regions[r].voxels) {
+          std::uint64_t* word = &meets[v / 64];
+          const std::uint64_t bit = std::uint64_t{1} << (v % 64);
+          if (testBit(probed, v) || (__atomic_load_n(word, __ATOMIC_RELAXED) & bit) ||
+              !meetsVoxel(grid, regions[r], v))
+            continue;
+          __atomic_fetch_or(word, bit, __ATOMIC_RELAXED);
+        }
+      }
+    });
+    HugePageVector<Label>& label = uniform;
+    for (std::size_t v = 0; v < grid.size(); ++v) {
+      if (grid.at(v) != kFree) continue;
+      if (testBit(probed, v)) {
+        label[v] = probed_label[rankOf(v)];
+      } else if (!testBit(meets, v)) {
+        label[v] = -1;
+      }
+    }
+  }
+  bridgeThroughUnlabelled(grid, uniform, sets, bridges);
   return bridges;
 }
 
-// bridgeRegionsWith on 16-bit labels when the components' ids fit them (half the memory of the
-// two per-voxel label arrays), else on 32-bit ones.
+// bridgeRegionsWith on labels (RepairLabels) of a byte when they fit one, else of 16 or 32 bits
+// (the two per-voxel arrays are most of the repair's memory).
 std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<Region>& regions,
-                                  const ComponentLabels& components, int free_components,
-                                  int threads) {
-  if (components.count < std::numeric_limits<std::int16_t>::max()) {
-    return bridgeRegionsWith<std::int16_t>(grid, regions, components, free_components, threads);
+                                  const ComponentLabels& components, const RepairLabels& labels,
+                                  int free_components, int threads) {
+  if (labels.count < std::numeric_limits<std::int8_t>::max()) {
+    return bridgeRegionsWith<std::int8_t>(grid, regions, components, labels, free_components,
+                                          threads);
   }
-  return bridgeRegionsWith<std::int32_t>(grid, regions, components, free_components, threads);
+  if (labels.count < std::numeric_limits<std::int16_t>::max()) {
+    return bridgeRegionsWith<std::int16_t>(grid, regions, components, labels, free_components,
+                                           threads);
+  }
+  return bridgeRegionsWith<std::int32_t>(grid, regions, components, labels, free_components,
+                                         threads);
 }
 
 // Makes the free components of `grid` with less volume than min_m3 occupied; counts them.
@@ -597,7 +647,15 @@ Roadmap finishRoadmap(RoadmapContent content, const OccupancyGrid& grid,
   s.graph_ms += msSince(t0);
   report(BuildStage::kGraph, 1.0);
 
-  const int free_components = countFreeComponents(grid);
+  // The free component of each graph component: that of the seed of its first region.
+  std::vector<std::size_t> seeds(static_cast<std::size_t>(components.count),
+                                 std::numeric_limits<std::size_t>::max());
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    std::size_t& seed = seeds[static_cast<std::size_t>(components.component[r])];
+    if (seed == std::numeric_limits<std::size_t>::max()) seed = grid.linearIndex(regions[r].seed);
+  }
+  const FreeComponentsOfVoxels free = freeComponentsOf(grid, seeds);
+  const int free_components = free.count;
   s.free_components = free_components;
 
   // Connectivity repair: regions of one free component that form several graph components are
@@ -606,7 +664,8 @@ Roadmap finishRoadmap(RoadmapContent content, const OccupancyGrid& grid,
   report(BuildStage::kBridges, 0.0);
   if (components.count > free_components) {
     std::vector<Region> bridges =
-        bridgeRegions(grid, regions, components, free_components, threads);
+        bridgeRegions(grid, regions, components, repairLabels(free.component, free_components),
+                      free_components, threads);
     s.bridge_regions = static_cast<int>(bridges.size());
     s.bridge_rounds = 1;
     const std::size_t first_bridge = regions.size();

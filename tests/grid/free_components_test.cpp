@@ -5,9 +5,12 @@
 
 #include <cstdint>
 #include <deque>
+#include <map>
+#include <set>
 #include <string>
 
 #include "test_maps.hpp"
+#include "test_util.hpp"
 #include "voxroad/error.hpp"
 
 namespace voxroad {
@@ -54,6 +57,24 @@ void expectSame(const OccupancyGrid& g) {
   EXPECT_EQ(fast.voxel_count, ref.voxel_count);
   EXPECT_EQ(fast.label, ref.label);
   EXPECT_EQ(countFreeComponents(g), ref.count);
+  // The components of every free voxel, asked in reverse order: one id per component, numbered
+  // in the order the reverse list first meets them.
+  std::vector<std::size_t> free;
+  for (std::size_t v = g.size(); v-- > 0;) {
+    if (g.at(v) == kFree) free.push_back(v);
+  }
+  const FreeComponentsOfVoxels of = freeComponentsOf(g, free);
+  EXPECT_EQ(of.count, ref.count);
+  ASSERT_EQ(of.component.size(), free.size());
+  std::map<int, int> id_of_label;
+  for (std::size_t i = 0; i < free.size(); ++i) {
+    const auto seen = id_of_label.emplace(ref.label[free[i]], of.component[i]);
+    ASSERT_EQ(seen.first->second, of.component[i]) << "voxel " << free[i];
+  }
+  std::set<int> ids;
+  for (const auto& [label, id] : id_of_label)
+    ids.insert(id);
+  EXPECT_EQ(ids.size(), id_of_label.size()) << "two components share an id";
 }
 
 TEST(FreeComponents, MatchesBruteForceOnRandomMaps) {
@@ -65,6 +86,17 @@ TEST(FreeComponents, MatchesBruteForceOnRandomMaps) {
       expectSame(randomMap(seed, 7 + rep, 5 + rep % 3, 4 + rep % 4, fill));
     }
   }
+}
+
+TEST(FreeComponents, ComponentsOfVoxelsRefusesOccupiedOrOutsideVoxels) {
+  OccupancyGrid g(4, 3, 2, 0.1);
+  g.set(Voxel{1, 1, 1}, kOccupied);
+  test::expectInputErrorWith(
+      [&] {
+        (void)freeComponentsOf(g, {0, g.linearIndex(Voxel{1, 1, 1})});
+      },
+      "voxel 17 is not a free voxel of the 24-voxel map");
+  test::expectInputErrorWith([&] { (void)freeComponentsOf(g, {24}); }, "voxel 24 is not a free");
 }
 
 TEST(FreeComponents, DegenerateShapes) {

@@ -28,6 +28,20 @@ FreeComponents labelFreeComponents(const OccupancyGrid& grid);
 /// from the runs of free voxels along x: memory per run (16 bytes) instead of per voxel.
 int countFreeComponents(const OccupancyGrid& grid);
 
+/// The components of some free voxels, from the runs of countFreeComponents.
+struct FreeComponentsOfVoxels {
+  int count = 0;  ///< countFreeComponents(grid)
+  /// For each voxel asked about, its component as an id among those of the voxels asked about:
+  /// 0, 1, ... in the order of the components' first runs (two voxels have the same id exactly
+  /// when they are in one component).
+  std::vector<int> component;
+};
+
+/// countFreeComponents and the components of the free voxels `voxels` (linear indices).
+/// @throws InputError as countFreeComponents, or if a voxel is outside the map or occupied.
+FreeComponentsOfVoxels freeComponentsOf(const OccupancyGrid& grid,
+                                        const std::vector<std::size_t>& voxels);
+
 /// The occupancy of a grid as one bit per voxel: bit `linear % 64` of word `linear / 64`,
 /// 1 = occupied; bits past the last voxel are 0.
 std::vector<std::uint64_t> packOccupancy(const OccupancyGrid& grid);
