@@ -42,6 +42,7 @@ add_library(voxroad_core
   src/grid/forest_generator.cpp
   src/grid/voxel_astar.cpp
   src/grid/free_components.cpp
+  src/grid/occupancy_bits.cpp
   src/grid/voxel_runs.cpp
   src/geometry/hpolytope.cpp
   src/geometry/lp.cpp

@@ -26,6 +26,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "build_command.hpp"
@@ -35,6 +36,7 @@
 #include "voxroad/cover/tile_bytes.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/grid/free_components.hpp"
+#include "voxroad/grid/occupancy_bits.hpp"
 #include "voxroad/version.hpp"
 
 namespace voxroad::mpi {
@@ -118,7 +120,8 @@ std::string mapBytes(const OccupancyGrid& grid) {
   return out;
 }
 
-OccupancyGrid mapOfBytes(const std::string& bytes) {
+// The map of mapBytes, kept as bits (a worker makes the grid of one tile's window at a time).
+OccupancyBits mapOfBytes(const std::string& bytes) {
   double header[7];
   VOXROAD_ASSERT(bytes.size() > sizeof header, "the map message has its header");
   std::copy(bytes.data(), bytes.data() + sizeof header, reinterpret_cast<char*>(header));
@@ -130,7 +133,7 @@ OccupancyGrid mapOfBytes(const std::string& bytes) {
   std::vector<std::uint64_t> bits((bytes.size() - at) / sizeof(std::uint64_t));
   VOXROAD_ASSERT(at + bits.size() * sizeof(std::uint64_t) == bytes.size(), "whole words");
   std::copy(bytes.data() + at, bytes.data() + bytes.size(), reinterpret_cast<char*>(bits.data()));
-  return unpackOccupancy(frame, bits);
+  return OccupancyBits(frame, std::move(bits));
 }
 
 // Tests make a rank fail on one tile: VOXROAD_MPI_TEST_FAIL_TILE=N (docs/distributed.md).
@@ -142,15 +145,17 @@ void failIfAsked(const std::vector<int>& batch) {
   }
 }
 
-// Covers a batch. A failure is thrown as std::runtime_error naming the batch's tiles; the rank's
-// main thread ends the job with it (abortJob adds the rank).
-CoveredTiles coverBatch(const OccupancyGrid& grid, const CoverOptions& options,
-                        const TileLayout& layout, const std::vector<int>& batch) {
+// Covers a batch of `map` (rank 0's grid, or a worker's bits). A failure is thrown as
+// std::runtime_error naming the batch's tiles; the rank's main thread ends the job with it
+// (abortJob adds the rank).
+template <class Map>
+CoveredTiles coverBatch(const Map& map, const CoverOptions& options, const TileLayout& layout,
+                        const std::vector<int>& batch) {
   CoveredTiles covered;
   covered.tiles = batch;
   try {
     failIfAsked(batch);
-    covered.regions = coverTiles(grid, options, layout, batch, &covered.stats);
+    covered.regions = coverTiles(map, options, layout, batch, &covered.stats);
   } catch (const std::exception& e) {
     std::string tiles;
     for (const int t : batch)
@@ -305,14 +310,15 @@ class Dispatcher {
   std::exception_ptr error_;  ///< the first failure (set before failed_)
 };
 
-// A worker rank: the prepared map, then tiles until rank 0 has none left.
+// A worker rank: the prepared map (held as bits), then tiles until rank 0 has none left.
 void work(const cli::BuildArgs& args) {
-  std::string map;
-  broadcastBytes(map);
-  if (map.empty()) return;
-  const OccupancyGrid grid = mapOfBytes(map);
+  std::string bytes;
+  broadcastBytes(bytes);
+  if (bytes.empty()) return;
+  const OccupancyBits map = mapOfBytes(bytes);
+  std::string().swap(bytes);
   CoverOptions options = cli::roadmapOptions(args.cover, args.threads).cover;
-  const TileLayout layout(options, grid.frame().dims());
+  const TileLayout layout(options, map.frame().dims());
   int wanted = std::max(1, options.threads);
   std::vector<int> batch;
   MPI_Send(&wanted, 1, MPI_INT, 0, kTagRequest, MPI_COMM_WORLD);
@@ -324,7 +330,7 @@ void work(const cli::BuildArgs& args) {
     batch.assign(static_cast<std::size_t>(count), 0);
     MPI_Recv(batch.data(), count, MPI_INT, 0, kTagTiles, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (batch.empty()) return;
-    sendBytes(encodeCoveredTiles(coverBatch(grid, options, layout, batch)), 0, kTagResult);
+    sendBytes(encodeCoveredTiles(coverBatch(map, options, layout, batch)), 0, kTagResult);
     MPI_Send(&wanted, 1, MPI_INT, 0, kTagRequest, MPI_COMM_WORLD);
   }
 }

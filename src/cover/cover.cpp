@@ -17,6 +17,7 @@
 #include "internal/run_on_threads.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/grid/distance_transform.hpp"
+#include "voxroad/grid/occupancy_bits.hpp"
 
 namespace voxroad {
 
@@ -662,11 +663,28 @@ OccupancyGrid cropGrid(const OccupancyGrid& grid, const VoxelBox& box) {
   if (grid.frame().isPlanar()) out.markPlanar();
   return out;
 }
+OccupancyGrid cropGrid(const OccupancyBits& bits, const VoxelBox& box) {
+  return bits.crop(box);
+}
 
-// A region grown on the crop of `grid` at `offset` as grown on `grid`: the same voxels and
-// shape, moved; its raw rows rebuilt from the shape in the map's frame, so they are the rows
-// the expansion makes there.
-Region moveRegion(Region r, const OccupancyGrid& crop, const OccupancyGrid& grid,
+std::int64_t freeVoxelsIn(const OccupancyGrid& grid, const VoxelBox& box) {
+  std::int64_t free = 0;
+  for (int z = box.lo.z; z <= box.hi.z; ++z)
+    for (int y = box.lo.y; y <= box.hi.y; ++y) {
+      const std::size_t row = grid.linearIndex(box.lo.x, y, z);
+      for (int x = 0; x <= box.hi.x - box.lo.x; ++x)
+        free += grid.at(row + static_cast<std::size_t>(x)) == kFree ? 1 : 0;
+    }
+  return free;
+}
+std::int64_t freeVoxelsIn(const OccupancyBits& bits, const VoxelBox& box) {
+  return static_cast<std::int64_t>(bits.countFree(box));
+}
+
+// A region grown on the crop of a map at `offset` as grown on the map of `frame`: the same
+// voxels and shape, moved; its raw rows rebuilt from the shape in the map's frame, so they are
+// the rows the expansion makes there.
+Region moveRegion(Region r, const OccupancyGrid& crop, const VoxelFrame& frame,
                   const Voxel& offset) {
   const auto move = [&](const Voxel& v) {
     return Voxel{v.x + offset.x, v.y + offset.y, v.z + offset.z};
@@ -676,7 +694,7 @@ Region moveRegion(Region r, const OccupancyGrid& crop, const OccupancyGrid& grid
   // A run of the crop may go on from one of its rows to the next: each row's part is moved.
   VoxelRuns moved;
   r.voxels.forEachRowPart(crop.nx(), [&](std::uint32_t first, std::uint32_t count) {
-    moved.appendRun(static_cast<std::uint32_t>(grid.linearIndex(move(crop.voxelOfIndex(first)))),
+    moved.appendRun(static_cast<std::uint32_t>(frame.linearIndex(move(crop.voxelOfIndex(first)))),
                     count);
     return true;
   });
@@ -690,7 +708,7 @@ Region moveRegion(Region r, const OccupancyGrid& crop, const OccupancyGrid& grid
     for (int k = 0; k < 2; ++k)
       c.anchor[static_cast<std::size_t>(k)] += off[chamferAxis(static_cast<int>(e), k)];
   }
-  r.polytope_raw = rawPolytopeOf(grid.frame(), r.box, *r.shape);
+  r.polytope_raw = rawPolytopeOf(frame, r.box, *r.shape);
   return r;
 }
 
@@ -744,16 +762,17 @@ int TileLayout::tileOf(const Voxel& v) const {
 
 namespace {
 
-void checkGridSize(const OccupancyGrid& grid) {
-  if (grid.size() > std::numeric_limits<std::uint32_t>::max()) {
-    throwInputError("coverFreeSpace: the grid has ", grid.size(),
+void checkGridSize(std::size_t voxels) {
+  if (voxels > std::numeric_limits<std::uint32_t>::max()) {
+    throwInputError("coverFreeSpace: the grid has ", voxels,
                     " voxels, more than the supported 2^32 - 1");
   }
 }
 
-// Tile `tile` of a layout of several: covered on the crop of its window on one thread, the
-// regions moved into the map and finished there.
-std::vector<Region> coverOneOfTiles(const OccupancyGrid& grid, const CoverOptions& options,
+// Tile `tile` of a layout of several: covered on the crop of its window of `map` (a grid or its
+// bits) on one thread, the regions moved into the map and finished there.
+template <class Map>
+std::vector<Region> coverOneOfTiles(const Map& map, const CoverOptions& options,
                                     const TileLayout& layout, int tile, CoverStats* stats) {
   CoverOptions tile_options = options;
   tile_options.threads = 1;
@@ -761,32 +780,22 @@ std::vector<Region> coverOneOfTiles(const OccupancyGrid& grid, const CoverOption
   const auto inWindow = [&](const Voxel& v) {
     return Voxel{v.x - window.lo.x, v.y - window.lo.y, v.z - window.lo.z};
   };
-  const OccupancyGrid crop = cropGrid(grid, window);
+  const OccupancyGrid crop = cropGrid(map, window);
   std::vector<Region> regions = coverGrid(
       crop, tile_options, VoxelBox{inWindow(core.lo), inWindow(core.hi)}, false, stats, {});
   for (Region& r : regions)
-    r = moveRegion(std::move(r), crop, grid, window.lo);
+    r = moveRegion(std::move(r), crop, map.frame(), window.lo);
   WorkerPool one(1);
-  finishRegions(one, options.decomposition, grid.frame(), regions);
+  finishRegions(one, options.decomposition, map.frame(), regions);
   return regions;
 }
 
-}  // namespace
-
-std::vector<std::size_t> largestTilesFirst(const OccupancyGrid& grid, const TileLayout& layout,
-                                           const std::vector<int>& tiles) {
+template <class Map>
+std::vector<std::size_t> largestFirst(const Map& map, const TileLayout& layout,
+                                      const std::vector<int>& tiles) {
   std::vector<std::pair<std::int64_t, std::size_t>> order(tiles.size());
-  for (std::size_t k = 0; k < tiles.size(); ++k) {
-    const VoxelBox core = layout.core(tiles[k]);
-    std::int64_t free = 0;
-    for (int z = core.lo.z; z <= core.hi.z; ++z)
-      for (int y = core.lo.y; y <= core.hi.y; ++y) {
-        const std::size_t row = grid.linearIndex(core.lo.x, y, z);
-        for (int x = 0; x <= core.hi.x - core.lo.x; ++x)
-          free += grid.at(row + static_cast<std::size_t>(x)) == kFree ? 1 : 0;
-      }
-    order[k] = {-free, k};
-  }
+  for (std::size_t k = 0; k < tiles.size(); ++k)
+    order[k] = {-freeVoxelsIn(map, layout.core(tiles[k])), k};
   std::sort(order.begin(), order.end());
   std::vector<std::size_t> positions(tiles.size());
   for (std::size_t k = 0; k < order.size(); ++k)
@@ -794,13 +803,28 @@ std::vector<std::size_t> largestTilesFirst(const OccupancyGrid& grid, const Tile
   return positions;
 }
 
-std::vector<std::vector<Region>> coverTiles(const OccupancyGrid& grid, const CoverOptions& options,
-                                            const TileLayout& layout, const std::vector<int>& tiles,
-                                            std::vector<CoverStats>* stats,
-                                            const std::function<void(double)>& progress) {
+// The untiled cover of the whole map.
+std::vector<Region> coverWhole(const OccupancyGrid& grid, const CoverOptions& options,
+                               CoverStats* stats, const std::function<void(double)>& progress) {
+  return coverGrid(grid, options, std::nullopt, true, stats, progress);
+}
+std::vector<Region> coverWhole(const OccupancyBits& bits, const CoverOptions& options,
+                               CoverStats* stats, const std::function<void(double)>& progress) {
+  const Vec3i d = bits.frame().dims();
+  const OccupancyGrid grid =
+      bits.crop(VoxelBox{Voxel{0, 0, 0}, Voxel{d.x() - 1, d.y() - 1, d.z() - 1}});
+  return coverGrid(grid, options, std::nullopt, true, stats, progress);
+}
+
+template <class Map>
+std::vector<std::vector<Region>> coverTilesOf(const Map& map, const CoverOptions& options,
+                                              const TileLayout& layout,
+                                              const std::vector<int>& tiles,
+                                              std::vector<CoverStats>* stats,
+                                              const std::function<void(double)>& progress) {
   options.validate();
-  checkGridSize(grid);
-  if (!(layout == TileLayout(options, grid.frame().dims()))) {
+  checkGridSize(map.size());
+  if (!(layout == TileLayout(options, map.frame().dims()))) {
     throwInputError("coverTiles: the tile layout is not that of this grid and these options");
   }
   std::vector<std::uint8_t> seen(static_cast<std::size_t>(layout.count()), 0);
@@ -813,19 +837,18 @@ std::vector<std::vector<Region>> coverTiles(const OccupancyGrid& grid, const Cov
   std::vector<std::vector<Region>> out(tiles.size());
   std::vector<CoverStats> figures(tiles.size());
   if (layout.count() == 1) {
-    if (!tiles.empty())
-      out[0] = coverGrid(grid, options, std::nullopt, true, &figures[0], progress);
+    if (!tiles.empty()) out[0] = coverWhole(map, options, &figures[0], progress);
   } else {
     // Each tile on one thread, the tiles on all of them, the largest first (the last tiles to
     // start are then the small ones, and no thread waits long for the others). The calling
     // thread reports the progress between its tiles.
-    const std::vector<std::size_t> order = largestTilesFirst(grid, layout, tiles);
+    const std::vector<std::size_t> order = largestFirst(map, layout, tiles);
     WorkerPool pool(resolveThreads(options.threads));
     std::atomic<int> done{0};
     const int count = static_cast<int>(tiles.size());
     pool.run(count, [&](int i, int thread) {
       const std::size_t k = order[static_cast<std::size_t>(i)];
-      out[k] = coverOneOfTiles(grid, options, layout, tiles[k], &figures[k]);
+      out[k] = coverOneOfTiles(map, options, layout, tiles[k], &figures[k]);
       const int finished = ++done;
       if (thread == 0 && progress) progress(0.99 * static_cast<double>(finished) / count);
     });
@@ -837,11 +860,32 @@ std::vector<std::vector<Region>> coverTiles(const OccupancyGrid& grid, const Cov
   return out;
 }
 
+}  // namespace
+
+std::vector<std::size_t> largestTilesFirst(const OccupancyGrid& grid, const TileLayout& layout,
+                                           const std::vector<int>& tiles) {
+  return largestFirst(grid, layout, tiles);
+}
+
+std::vector<std::vector<Region>> coverTiles(const OccupancyGrid& grid, const CoverOptions& options,
+                                            const TileLayout& layout, const std::vector<int>& tiles,
+                                            std::vector<CoverStats>* stats,
+                                            const std::function<void(double)>& progress) {
+  return coverTilesOf(grid, options, layout, tiles, stats, progress);
+}
+
+std::vector<std::vector<Region>> coverTiles(const OccupancyBits& bits, const CoverOptions& options,
+                                            const TileLayout& layout, const std::vector<int>& tiles,
+                                            std::vector<CoverStats>* stats,
+                                            const std::function<void(double)>& progress) {
+  return coverTilesOf(bits, options, layout, tiles, stats, progress);
+}
+
 std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions& options,
                                    CoverStats* stats, const std::function<void(double)>& progress,
                                    const TileCoverer& cover_tiles) {
   options.validate();
-  checkGridSize(grid);
+  checkGridSize(grid.size());
   const auto t0 = std::chrono::steady_clock::now();
   const TileLayout layout(options, grid.frame().dims());
   std::vector<int> all(static_cast<std::size_t>(layout.count()));

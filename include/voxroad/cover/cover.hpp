@@ -19,6 +19,7 @@
 
 #include "voxroad/decomp/convex_grid.hpp"
 #include "voxroad/decomp/region.hpp"
+#include "voxroad/grid/occupancy_bits.hpp"
 #include "voxroad/grid/occupancy_grid.hpp"
 
 namespace voxroad {
@@ -203,6 +204,14 @@ inline const std::vector<double>& coverCurveFractions() {
 /// or a tile is not one of its tiles.
 [[nodiscard]] std::vector<std::vector<Region>> coverTiles(
     const OccupancyGrid& grid, const CoverOptions& options, const TileLayout& layout,
+    const std::vector<int>& tiles, std::vector<CoverStats>* stats = nullptr,
+    const std::function<void(double)>& progress = {});
+
+/// coverTiles on a map held as bits (a distributed build's worker holds the whole map so, an
+/// eighth of the grid, and makes the grid of one tile's window at a time): the same regions and
+/// figures as coverTiles on the grid of those bits.
+[[nodiscard]] std::vector<std::vector<Region>> coverTiles(
+    const OccupancyBits& map, const CoverOptions& options, const TileLayout& layout,
     const std::vector<int>& tiles, std::vector<CoverStats>* stats = nullptr,
     const std::function<void(double)>& progress = {});
 
