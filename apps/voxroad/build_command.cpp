@@ -29,19 +29,24 @@ constexpr double kMaxVolumeLatticeCells = 1.5e9;
 
 }  // namespace
 
-double volumeCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions, int threads) {
-  const AlignedBox box{grid.cornerM(), grid.maxCornerM()};
+double volumeCoverage(const Roadmap& roadmap, int threads) {
+  const VoxelFrame& frame = roadmap.frame();
+  const AlignedBox box{frame.cornerM(), frame.maxCornerM()};
   const Vec3 extent = box.hi - box.lo;
-  double cell = std::min(kVolumeLatticeM, grid.resolutionM() / 2.0);
+  double cell = std::min(kVolumeLatticeM, frame.resolutionM() / 2.0);
   const double cells = extent.prod() / (cell * cell * cell);
   if (cells > kMaxVolumeLatticeCells) cell *= std::cbrt(cells / kMaxVolumeLatticeCells);
   std::vector<const HPolytope*> polys;
-  polys.reserve(regions.size());
-  for (const Region& r : regions)
+  polys.reserve(roadmap.regions().size());
+  for (const Region& r : roadmap.regions())
     polys.push_back(&r.polytope);
   const double covered = unionVolumeOnLattice(polys, box, cell, threads);
-  const double res = grid.resolutionM();
-  const double free_volume = static_cast<double>(grid.countFree()) * res * res * res;
+  // The free voxels from the roadmap's occupancy bits (no grid of a byte per voxel).
+  std::size_t occupied = 0;
+  for (const std::uint64_t word : roadmap.occupancyBits())
+    occupied += static_cast<std::size_t>(__builtin_popcountll(word));
+  const double res = frame.resolutionM();
+  const double free_volume = static_cast<double>(frame.voxelCount() - occupied) * res * res * res;
   return free_volume > 0.0 ? covered / free_volume : 1.0;
 }
 
@@ -137,7 +142,7 @@ json robotJson(const RobotBody& robot) {
 
 }  // namespace
 
-json statsJson(const RoadmapStats& s, const OccupancyGrid& grid, double volume_coverage,
+json statsJson(const RoadmapStats& s, const VoxelFrame& frame, double volume_coverage,
                const RobotBody& robot, const std::vector<std::string>& map_warnings) {
   json regions_at;
   const auto& fractions = coverCurveFractions();
@@ -170,9 +175,9 @@ json statsJson(const RoadmapStats& s, const OccupancyGrid& grid, double volume_c
           {"tiles", s.cover.tiles},
           {"tile_voxels", s.cover.tile_voxels},
           {"robot", robotJson(robot)},
-          {"dims", {grid.nx(), grid.ny(), grid.nz()}},
+          {"dims", {frame.dims().x(), frame.dims().y(), frame.dims().z()}},
           {"map_warnings", map_warnings},
-          {"resolution_m", grid.resolutionM()}};
+          {"resolution_m", frame.resolutionM()}};
 }
 
 // The options `build` and `update` share.
@@ -253,10 +258,9 @@ void runBuild(const BuildArgs& args, const GlobalOptions& global, const std::str
   }
   const Roadmap& rm = *built;
   progress.report("write", 0.0);
-  saveRoadmap(rm, args.out);
+  saveRoadmap(rm, args.out, options.cover.threads);
   progress.report("coverage", 0.0);
-  const OccupancyGrid grid = rm.occupancyGrid();
-  const double volume = volumeCoverage(grid, rm.regions(), options.cover.threads);
+  const double volume = volumeCoverage(rm, options.cover.threads);
   progress.end();
   std::cout << "map " << options.source << ": " << mapSizeText(frame) << "\n"
             << (old_path ? updateText(update) : std::string())
@@ -281,7 +285,7 @@ void runBuild(const BuildArgs& args, const GlobalOptions& global, const std::str
             << (hooks.summary ? hooks.summary(stats) : std::string()) << "wrote " << args.out
             << std::endl;
   if (!args.json.empty()) {
-    json j = statsJson(stats, grid, volume, options.robot, map_warnings);
+    json j = statsJson(stats, rm.frame(), volume, options.robot, map_warnings);
     j["file_bytes"] = std::filesystem::file_size(args.out);
     if (old_path) {
       j["update"] = {{"full_rebuild_reason", update.full_rebuild_reason},

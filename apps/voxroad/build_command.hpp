@@ -50,13 +50,13 @@ struct BuildArgs {
 void addBuildOptions(CLI::App& cmd, BuildArgs& args);
 
 /// Fraction of the free volume the regions' polytopes cover, on a lattice (docs/benchmarks.md).
-double volumeCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions, int threads);
+double volumeCoverage(const Roadmap& roadmap, int threads);
 
 /// "nx x ny x nz voxels of R m", or for a 2D map "nx x ny cells of R m (2D)".
 std::string mapSizeText(const VoxelFrame& frame);
 
 /// The figures of `build --json`.
-nlohmann::json statsJson(const RoadmapStats& s, const OccupancyGrid& grid, double volume_coverage,
+nlohmann::json statsJson(const RoadmapStats& s, const VoxelFrame& frame, double volume_coverage,
                          const RobotBody& robot, const std::vector<std::string>& map_warnings);
 
 /// What a distributed build changes in `build`.

@@ -322,8 +322,8 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       const Roadmap rm = buildRoadmap(map, roadmapOptions(cb->cover, 1), &one);
       (void)buildRoadmap(map, roadmapOptions(cb->cover, threads), &many);  // its stats only
       const OccupancyGrid grid = rm.occupancyGrid();
-      const double volume = volumeCoverage(grid, rm.regions(), resolveThreads(threads));
-      json j = statsJson(one, grid, volume, rm.map().robot, map_warnings);
+      const double volume = volumeCoverage(rm, resolveThreads(threads));
+      json j = statsJson(one, rm.frame(), volume, rm.map().robot, map_warnings);
       j["cover_ms_threads"] = many.cover_ms;
       j["graph_ms_threads"] = many.graph_ms + many.bridge_ms;
       j["graph_ms"] = one.graph_ms + one.bridge_ms;

@@ -17,6 +17,7 @@
 #include "internal/run_on_threads.hpp"
 #include "voxroad/error.hpp"
 #include "voxroad/grid/distance_transform.hpp"
+#include "voxroad/grid/free_components.hpp"
 #include "voxroad/grid/occupancy_bits.hpp"
 
 namespace voxroad {
@@ -810,9 +811,7 @@ std::vector<Region> coverWhole(const OccupancyGrid& grid, const CoverOptions& op
 }
 std::vector<Region> coverWhole(const OccupancyBits& bits, const CoverOptions& options,
                                CoverStats* stats, const std::function<void(double)>& progress) {
-  const Vec3i d = bits.frame().dims();
-  const OccupancyGrid grid =
-      bits.crop(VoxelBox{Voxel{0, 0, 0}, Voxel{d.x() - 1, d.y() - 1, d.z() - 1}});
+  const OccupancyGrid grid = unpackOccupancy(bits.frame(), bits.words());
   return coverGrid(grid, options, std::nullopt, true, stats, progress);
 }
 
@@ -903,10 +902,15 @@ std::vector<Region> coverFreeSpace(const OccupancyGrid& grid, const CoverOptions
     if (stats) *stats = std::move(tile_stats[0]);
     return std::move(per_tile[0]);
   }
+  std::size_t total = 0;
+  for (const std::vector<Region>& part : per_tile)
+    total += part.size();
   std::vector<Region> regions;
+  regions.reserve(total);
   for (std::vector<Region>& part : per_tile) {
     for (Region& r : part)
       regions.push_back(std::move(r));
+    std::vector<Region>().swap(part);  // the moved-from regions go now, not at the end
   }
   if (stats) {
     CoverStats s;

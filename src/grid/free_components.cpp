@@ -121,8 +121,7 @@ FreeComponentsOfVoxels freeComponentsOf(const OccupancyGrid& grid,
     if (row >= static_cast<std::size_t>(ny)) joinRows(row - static_cast<std::size_t>(ny), row);
   }
   if (count > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
-    throwInputError("countFreeComponents: the map has ", count,
-                    " free components, more than the supported 2^31 - 1");
+    throwInputError("the map has ", count, " free components, more than the supported 2^31 - 1");
   }
   FreeComponentsOfVoxels out;
   out.count = static_cast<int>(count);

@@ -46,21 +46,35 @@ std::uint64_t mortonKey(const VoxelBox& box) {
 
 // Regions in Z-order of their boxes (stable): regions close in space get close ids, so the
 // per-region arrays of the graph build and of the queries are read with locality. Returns the
-// old position of each region.
+// old position of each region. The regions are moved in place, cycle by cycle (a second array
+// of them would be 190 MB more at the cover's peak on the nav2 warehouse at 0.015 m).
 std::vector<std::size_t> sortSpatially(std::vector<Region>& regions) {
   std::vector<std::pair<std::uint64_t, std::size_t>> keys(regions.size());
   for (std::size_t i = 0; i < regions.size(); ++i)
     keys[i] = {mortonKey(regions[i].box), i};
   std::sort(keys.begin(), keys.end());
-  std::vector<Region> sorted;
-  sorted.reserve(regions.size());
   std::vector<std::size_t> order;
   order.reserve(regions.size());
-  for (const auto& k : keys) {
-    sorted.push_back(std::move(regions[k.second]));
+  for (const auto& k : keys)
     order.push_back(k.second);
+  std::vector<char> placed(regions.size(), 0);
+  for (std::size_t start = 0; start < regions.size(); ++start) {
+    if (placed[start]) continue;
+    // Position k takes the region at order[k]; the cycle through `start` ends where start's
+    // own region goes.
+    Region first = std::move(regions[start]);
+    std::size_t k = start;
+    for (;;) {
+      placed[k] = 1;
+      const std::size_t from = order[k];
+      if (from == start) {
+        regions[k] = std::move(first);
+        break;
+      }
+      regions[k] = std::move(regions[from]);
+      k = from;
+    }
   }
-  regions = std::move(sorted);
   return order;
 }
 
@@ -96,47 +110,71 @@ const char* toString(RoadmapStatus status) {
   return "unknown";
 }
 
-double centreCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions, int threads) {
+namespace {
+
+bool isFreeVoxel(const OccupancyGrid& grid, std::size_t v) {
+  return grid.at(v) == kFree;
+}
+bool isFreeVoxel(const OccupancyBits& bits, std::size_t v) {
+  return !bits.occupied(v);
+}
+
+// The fraction of the free voxels of `map` (a grid or its bits) that `covered` marks.
+template <class Map>
+double fractionOfFree(const Map& map, const std::vector<std::uint64_t>& covered) {
+  std::size_t count = 0, free = 0;
+  for (std::size_t v = 0; v < map.size(); ++v) {
+    if (!isFreeVoxel(map, v)) continue;
+    ++free;
+    if (testBit(covered, v)) ++count;
+  }
+  return free ? static_cast<double>(count) / static_cast<double>(free) : 1.0;
+}
+
+template <class Map>
+double centreCoverageOf(const Map& map, const std::vector<Region>& regions, int threads) {
   // Region by region, on contiguous ranges of regions: a centre counts once some polytope of a
   // grid holding its voxel contains it. A bit is only ever set, so the threads' races decide
   // nothing but who sets it.
-  std::vector<std::uint64_t> covered((grid.size() + 63) / 64, 0);
+  const VoxelFrame& frame = map.frame();
+  std::vector<std::uint64_t> covered((map.size() + 63) / 64, 0);
   runOnRanges(std::max(1, threads), regions.size(), [&](int, std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       const Region& r = regions[i];
       for (const std::uint32_t v : r.voxels) {
-        VOXROAD_ASSERT(v < grid.size(), "a grid voxel outside the map");
+        VOXROAD_ASSERT(v < map.size(), "a grid voxel outside the map");
         std::uint64_t* word = &covered[v / 64];
         const std::uint64_t bit = std::uint64_t{1} << (v % 64);
         if ((__atomic_load_n(word, __ATOMIC_RELAXED) & bit) ||
-            !r.polytope.contains(grid.centreOf(grid.voxelOfIndex(v))))
+            !r.polytope.contains(frame.centreOf(frame.voxelOfIndex(v))))
           continue;
         __atomic_fetch_or(word, bit, __ATOMIC_RELAXED);
       }
     }
   });
-  std::size_t count = 0;
-  for (std::size_t v = 0; v < grid.size(); ++v) {
-    if (grid.at(v) == kFree && testBit(covered, v)) ++count;
-  }
-  const std::size_t free = grid.countFree();
-  return free ? static_cast<double>(count) / static_cast<double>(free) : 1.0;
+  return fractionOfFree(map, covered);
 }
 
-double gridCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions) {
-  std::vector<std::uint64_t> covered((grid.size() + 63) / 64, 0);
+template <class Map>
+double gridCoverageOf(const Map& map, const std::vector<Region>& regions) {
+  std::vector<std::uint64_t> covered((map.size() + 63) / 64, 0);
   for (const Region& r : regions) {
     r.voxels.forEachRun([&](std::uint32_t first, std::uint32_t count) {
-      VOXROAD_ASSERT(first + std::uint64_t{count} <= grid.size(), "a grid voxel outside the map");
+      VOXROAD_ASSERT(first + std::uint64_t{count} <= map.size(), "a grid voxel outside the map");
       setBits(covered, first, first + std::uint64_t{count} - 1);
     });
   }
-  std::size_t count = 0;
-  for (std::size_t v = 0; v < grid.size(); ++v) {
-    if (grid.at(v) == kFree && testBit(covered, v)) ++count;
-  }
-  const std::size_t free = grid.countFree();
-  return free ? static_cast<double>(count) / static_cast<double>(free) : 1.0;
+  return fractionOfFree(map, covered);
+}
+
+}  // namespace
+
+double centreCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions, int threads) {
+  return centreCoverageOf(grid, regions, threads);
+}
+
+double gridCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions) {
+  return gridCoverageOf(grid, regions);
 }
 
 namespace {
@@ -144,20 +182,21 @@ namespace {
 // The axis box of two face-adjacent free voxels as a region. Its polytope contains both voxels'
 // boxes, so it intersects, with interior, every polytope that contains a point strictly inside
 // either box: the bridge that joins two graph components touching at that face.
-Region boxRegion(const OccupancyGrid& grid, std::size_t a, std::size_t b) {
+Region boxRegion(const VoxelFrame& frame, std::size_t a, std::size_t b) {
   Region r;
-  const Voxel va = grid.voxelOfIndex(a), vb = grid.voxelOfIndex(b);
+  const Voxel va = frame.voxelOfIndex(a), vb = frame.voxelOfIndex(b);
   r.seed = va;
   r.voxels = {static_cast<std::uint32_t>(std::min(a, b)),
               static_cast<std::uint32_t>(std::max(a, b))};
   r.box = VoxelBox{Voxel{std::min(va.x, vb.x), std::min(va.y, vb.y), std::min(va.z, vb.z)},
                    Voxel{std::max(va.x, vb.x), std::max(va.y, vb.y), std::max(va.z, vb.z)}};
   r.shape = RegionShape{};
-  r.polytope_raw = rawPolytopeOf(grid.frame(), r.box, *r.shape);
+  r.polytope_raw = rawPolytopeOf(frame, r.box, *r.shape);
   r.polytope = r.polytope_raw;
-  const AlignedBox wb = worldBox(grid, r.box);
-  r.interior_point_m = 0.5 * (wb.lo + wb.hi);
-  r.inscribed_radius_m = 0.5 * grid.resolutionM();
+  const Vec3 lo = frame.minCornerOf(r.box.lo);
+  const Vec3 hi = frame.minCornerOf(Voxel{r.box.hi.x + 1, r.box.hi.y + 1, r.box.hi.z + 1});
+  r.interior_point_m = 0.5 * (lo + hi);
+  r.inscribed_radius_m = 0.5 * frame.resolutionM();
   return r;
 }
 
@@ -229,10 +268,10 @@ Vec3 probePoint(const Vec3& lo, double res, const double (&f)[3]) {
 }
 
 // Whether polytope `r` contains a point strictly inside voxel v's box (one of kProbe).
-bool meetsVoxel(const OccupancyGrid& grid, const Region& r, std::size_t v) {
-  const Vec3 lo = grid.minCornerOf(grid.voxelOfIndex(v));
+bool meetsVoxel(const VoxelFrame& frame, const Region& r, std::size_t v) {
+  const Vec3 lo = frame.minCornerOf(frame.voxelOfIndex(v));
   for (const auto& f : kProbe) {
-    if (r.polytope.contains(probePoint(lo, grid.resolutionM(), f), 0.0)) return true;
+    if (r.polytope.contains(probePoint(lo, frame.resolutionM(), f), 0.0)) return true;
   }
   return false;
 }
@@ -264,13 +303,13 @@ RepairLabels repairLabels(const std::vector<int>& free_component, int free_compo
 // Repair label (RepairLabels) of a region whose polytope contains a point strictly inside the
 // voxel's box (so the polytope meets the box with interior), or -1: the probes in order, for
 // each the regions `at` in ascending order.
-int voxelComponent(const OccupancyGrid& grid, const std::vector<Region>& regions,
-                   VoxelRegionIndex::Span at, const ComponentLabels& components,
-                   const RepairLabels& labels, std::size_t v) {
+int voxelLabel(const VoxelFrame& frame, const std::vector<Region>& regions,
+               VoxelRegionIndex::Span at, const ComponentLabels& components,
+               const RepairLabels& labels, std::size_t v) {
   if (at.empty()) return -1;
-  const Vec3 lo = grid.minCornerOf(grid.voxelOfIndex(v));
+  const Vec3 lo = frame.minCornerOf(frame.voxelOfIndex(v));
   for (const auto& f : kProbe) {
-    const Vec3 p = probePoint(lo, grid.resolutionM(), f);
+    const Vec3 p = probePoint(lo, frame.resolutionM(), f);
     for (std::uint32_t r : at) {
       if (regions[r].polytope.contains(p, 0.0)) {
         return labels.of_component[static_cast<std::size_t>(components.component[r])];
@@ -281,15 +320,17 @@ int voxelComponent(const OccupancyGrid& grid, const std::vector<Region>& regions
 }
 
 // Pass 2 of bridgeRegionsWith: a breadth-first search from every labelled voxel through the
-// unlabelled free ones (`label`: a free voxel's component or -1, -2 for an occupied one); when
+// unlabelled free ones (`label`: a free voxel's repair label or -1, -2 for an occupied one); when
 // the search from one set of `sets` reaches a voxel of another set, the path becomes a chain of
 // bridges, appended to `bridges`.
 template <class Label>
-void bridgeThroughUnlabelled(const OccupancyGrid& grid, HugePageVector<Label>& label,
+void bridgeThroughUnlabelled(const OccupancyBits& map, HugePageVector<Label>& label,
                              DisjointSets& sets, std::vector<Region>& bridges) {
-  const std::size_t strides[3] = {1, static_cast<std::size_t>(grid.nx()),
-                                  static_cast<std::size_t>(grid.nx()) * grid.ny()};
-  const int dims[3] = {grid.nx(), grid.ny(), grid.nz()};
+  const Vec3i d = map.frame().dims();
+  const std::size_t strides[3] = {
+      1, static_cast<std::size_t>(d.x()),
+      static_cast<std::size_t>(d.x()) * static_cast<std::size_t>(d.y())};
+  const int dims[3] = {d.x(), d.y(), d.z()};
   // The set the search reached a voxel from: a labelled voxel's own label, so the labels'
   // storage is reused (-1: not reached, -2: occupied). The voxels it reaches are the unlabelled
   // ones, few (6,589 of the nav2 warehouse's 141 M free and occupied voxels), so the axis and
@@ -300,25 +341,27 @@ void bridgeThroughUnlabelled(const OccupancyGrid& grid, HugePageVector<Label>& l
   const auto forEachFreeNeighbour = [&](std::size_t v, int x, int y, int z, auto&& visit) {
     const int c[3] = {x, y, z};
     for (int axis = 0; axis < 3; ++axis) {
-      if (c[axis] > 0 && grid.at(v - strides[axis]) == kFree) visit(v - strides[axis]);
-      if (c[axis] + 1 < dims[axis] && grid.at(v + strides[axis]) == kFree) {
+      if (c[axis] > 0 && !map.occupied(v - strides[axis])) visit(v - strides[axis]);
+      if (c[axis] + 1 < dims[axis] && !map.occupied(v + strides[axis])) {
         visit(v + strides[axis]);
       }
     }
   };
   const auto forEachFreeNeighbourOf = [&](std::size_t v, auto&& visit) {
-    const Voxel c = grid.voxelOfIndex(v);
+    const Voxel c = map.frame().voxelOfIndex(v);
     forEachFreeNeighbour(v, c.x, c.y, c.z, visit);
   };
   // Pass 1 already joined every pair of face-adjacent labelled voxels, so the search starts
   // only from labelled voxels next to an unlabelled free one (in the same order; the others
-  // would find nothing to do).
+  // would find nothing to do), and not from label 0: its free components hold one graph
+  // component each, so their searches would find no other set (and the others' searches never
+  // enter them; skipping them changes no union and no bridge).
   {
     std::size_t v = 0;
-    for (int z = 0; z < grid.nz(); ++z)
-      for (int y = 0; y < grid.ny(); ++y)
-        for (int x = 0; x < grid.nx(); ++x, ++v) {
-          if (origin[v] < 0) continue;
+    for (int z = 0; z < d.z(); ++z)
+      for (int y = 0; y < d.y(); ++y)
+        for (int x = 0; x < d.x(); ++x, ++v) {
+          if (origin[v] <= 0) continue;
           bool next_to_unlabelled = false;
           forEachFreeNeighbour(v, x, y, z,
                                [&](std::size_t w) { next_to_unlabelled |= origin[w] < 0; });
@@ -339,7 +382,7 @@ void bridgeThroughUnlabelled(const OccupancyGrid& grid, HugePageVector<Label>& l
       const std::uint8_t step = it->second;
       const std::size_t stride = strides[(step - 1) / 2];
       const std::size_t p = step % 2 == 1 ? v - stride : v + stride;
-      bridges.push_back(boxRegion(grid, p, v));
+      bridges.push_back(boxRegion(map.frame(), p, v));
       v = p;
     }
   };
@@ -354,7 +397,7 @@ void bridgeThroughUnlabelled(const OccupancyGrid& grid, HugePageVector<Label>& l
                             static_cast<std::size_t>(origin[v]))) {
         chain(v);
         chain(w);
-        bridges.push_back(boxRegion(grid, v, w));
+        bridges.push_back(boxRegion(map.frame(), v, w));
       }
     });
   }
@@ -364,20 +407,20 @@ void bridgeThroughUnlabelled(const OccupancyGrid& grid, HugePageVector<Label>& l
 // (see boxRegion). Pass 1 bridges face-adjacent voxels whose boxes meet polytopes of different
 // components; pass 2 threads chains of bridges through voxels whose boxes meet no polytope.
 template <class Label>
-std::vector<Region> bridgeRegionsWith(const OccupancyGrid& grid, const std::vector<Region>& regions,
+std::vector<Region> bridgeRegionsWith(const OccupancyBits& map, const std::vector<Region>& regions,
                                       const ComponentLabels& components, const RepairLabels& labels,
                                       int free_components, int threads) {
-  // The one component of each voxel's regions: -1 for none or several, -2 for occupied; made
+  // The one repair label of each voxel's regions: -1 for none or several, -2 for occupied; made
   // region by region (kNone: no region yet).
   // The per-voxel arrays are hundreds of MB on large maps: huge pages make their first touch
   // several times cheaper (huge_page_allocator.hpp).
   constexpr Label kNone = -3;
-  HugePageVector<Label> uniform(grid.size(), -2);
-  for (std::size_t v = 0; v < grid.size(); ++v) {
-    if (grid.at(v) == kFree) uniform[v] = kNone;
+  HugePageVector<Label> uniform(map.size(), -2);
+  for (std::size_t v = 0; v < map.size(); ++v) {
+    if (!map.occupied(v)) uniform[v] = kNone;
   }
-  // On contiguous ranges of regions: a voxel's value only moves from kNone to a component to
-  // -1, whatever the order of the regions that update it.
+  // On contiguous ranges of regions: a voxel's value only moves from kNone to a label to -1,
+  // whatever the order of the regions that update it.
   threads = std::max(1, threads);
   runOnRanges(threads, regions.size(), [&](int, std::size_t begin, std::size_t end) {
     for (std::size_t r = begin; r < end; ++r) {
@@ -400,14 +443,16 @@ std::vector<Region> bridgeRegionsWith(const OccupancyGrid& grid, const std::vect
   for (Label& u : uniform) {
     if (u == kNone) u = -1;
   }
-  const std::size_t strides[3] = {1, static_cast<std::size_t>(grid.nx()),
-                                  static_cast<std::size_t>(grid.nx()) * grid.ny()};
-  const int dims[3] = {grid.nx(), grid.ny(), grid.nz()};
+  const Vec3i d = map.frame().dims();
+  const std::size_t strides[3] = {
+      1, static_cast<std::size_t>(d.x()),
+      static_cast<std::size_t>(d.x()) * static_cast<std::size_t>(d.y())};
+  const int dims[3] = {d.x(), d.y(), d.z()};
   auto forEachForwardPair = [&](auto&& visit) {
     std::size_t v = 0;
-    for (int z = 0; z < grid.nz(); ++z)
-      for (int y = 0; y < grid.ny(); ++y)
-        for (int x = 0; x < grid.nx(); ++x, ++v) {
+    for (int z = 0; z < d.z(); ++z)
+      for (int y = 0; y < d.y(); ++y)
+        for (int x = 0; x < d.x(); ++x, ++v) {
           if (uniform[v] == -2) continue;
           const int c[3] = {x, y, z};
           for (int axis = 0; axis < 3; ++axis) {
@@ -426,8 +471,8 @@ std::vector<Region> bridgeRegionsWith(const OccupancyGrid& grid, const std::vect
     // label c or none, so a pair of such voxels with the same c never needs a bridge. The voxels
     // that can be probed (those of the other pairs, and every voxel of several components) get
     // their regions listed (freed at the end of this block, before the search of pass 2).
-    std::vector<std::uint64_t> probed((grid.size() + 63) / 64, 0);
-    for (std::size_t v = 0; v < grid.size(); ++v) {
+    std::vector<std::uint64_t> probed((map.size() + 63) / 64, 0);
+    for (std::size_t v = 0; v < map.size(); ++v) {
       if (uniform[v] == -1) setBit(probed, v);
     }
     forEachForwardPair([&](std::size_t u, std::size_t v) {
@@ -435,7 +480,7 @@ std::vector<Region> bridgeRegionsWith(const OccupancyGrid& grid, const std::vect
       setBit(probed, u);
       setBit(probed, v);
     });
-    const SparseVoxelRegions at(grid.frame(), regions, probed);
+    const SparseVoxelRegions at(map.frame(), regions, probed);
     // The labels of the probed voxels (a small part of the map), by rank among them.
     std::vector<std::uint32_t> probed_before(probed.size() + 1, 0);
     for (std::size_t w = 0; w < probed.size(); ++w)
@@ -451,15 +496,17 @@ std::vector<Region> bridgeRegionsWith(const OccupancyGrid& grid, const std::vect
     auto labelOf = [&](std::size_t v) {
       Label& l = probed_label[rankOf(v)];
       if (l == kUnknown)
-        l = static_cast<Label>(voxelComponent(grid, regions, at.at(v), components, labels, v));
+        l = static_cast<Label>(voxelLabel(map.frame(), regions, at.at(v), components, labels, v));
       return l;
     };
     forEachForwardPair([&](std::size_t u, std::size_t v) {
       if (uniform[u] >= 0 && uniform[u] == uniform[v]) return;
       const int lu = labelOf(u), lv = lu >= 0 ? labelOf(v) : -1;
+      VOXROAD_ASSERT(lu < 0 || lv < 0 || (lu == 0) == (lv == 0),
+                     "a region of a graph component alone in its free component meets another");
       if (lu >= 0 && lv >= 0 &&
           sets.unite(static_cast<std::size_t>(lu), static_cast<std::size_t>(lv))) {
-        bridges.push_back(boxRegion(grid, u, v));
+        bridges.push_back(boxRegion(map.frame(), u, v));
         --set_count;
       }
     });
@@ -467,7 +514,7 @@ std::vector<Region> bridgeRegionsWith(const OccupancyGrid& grid, const std::vect
     // Pass 2 needs every free voxel's label first: the probed ones through their region lists;
     // any other has regions of one component c, so its label is c when one of them meets its box
     // (tested region by region), else none. The labels then replace `uniform` in place.
-    for (std::size_t v = 0; v < grid.size(); ++v) {
+    for (std::size_t v = 0; v < map.size(); ++v) {
       if (testBit(probed, v)) labelOf(v);
     }
     // On contiguous ranges of regions: a bit is only ever set.
@@ -478,15 +525,15 @@ std::vector<Region> bridgeRegionsWith(const OccupancyGrid& grid, const std::vect
           std::uint64_t* word = &meets[v / 64];
           const std::uint64_t bit = std::uint64_t{1} << (v % 64);
           if (testBit(probed, v) || (__atomic_load_n(word, __ATOMIC_RELAXED) & bit) ||
-              !meetsVoxel(grid, regions[r], v))
+              !meetsVoxel(map.frame(), regions[r], v))
             continue;
           __atomic_fetch_or(word, bit, __ATOMIC_RELAXED);
         }
       }
     });
     HugePageVector<Label>& label = uniform;
-    for (std::size_t v = 0; v < grid.size(); ++v) {
-      if (grid.at(v) != kFree) continue;
+    for (std::size_t v = 0; v < map.size(); ++v) {
+      if (map.occupied(v)) continue;
       if (testBit(probed, v)) {
         label[v] = probed_label[rankOf(v)];
       } else if (!testBit(meets, v)) {
@@ -494,24 +541,24 @@ std::vector<Region> bridgeRegionsWith(const OccupancyGrid& grid, const std::vect
       }
     }
   }
-  bridgeThroughUnlabelled(grid, uniform, sets, bridges);
+  bridgeThroughUnlabelled(map, uniform, sets, bridges);
   return bridges;
 }
 
 // bridgeRegionsWith on labels (RepairLabels) of a byte when they fit one, else of 16 or 32 bits
 // (the two per-voxel arrays are most of the repair's memory).
-std::vector<Region> bridgeRegions(const OccupancyGrid& grid, const std::vector<Region>& regions,
+std::vector<Region> bridgeRegions(const OccupancyBits& map, const std::vector<Region>& regions,
                                   const ComponentLabels& components, const RepairLabels& labels,
                                   int free_components, int threads) {
-  if (labels.count < std::numeric_limits<std::int8_t>::max()) {
-    return bridgeRegionsWith<std::int8_t>(grid, regions, components, labels, free_components,
+  if (labels.count - 1 <= std::numeric_limits<std::int8_t>::max()) {
+    return bridgeRegionsWith<std::int8_t>(map, regions, components, labels, free_components,
                                           threads);
   }
-  if (labels.count < std::numeric_limits<std::int16_t>::max()) {
-    return bridgeRegionsWith<std::int16_t>(grid, regions, components, labels, free_components,
+  if (labels.count - 1 <= std::numeric_limits<std::int16_t>::max()) {
+    return bridgeRegionsWith<std::int16_t>(map, regions, components, labels, free_components,
                                            threads);
   }
-  return bridgeRegionsWith<std::int32_t>(grid, regions, components, labels, free_components,
+  return bridgeRegionsWith<std::int32_t>(map, regions, components, labels, free_components,
                                          threads);
 }
 
@@ -634,10 +681,25 @@ void coverAndConnect(const OccupancyGrid& grid, const RoadmapOptions& options,
   s.graph_ms = msSince(t0);
 }
 
-// After the cover's edges: the bridges, the figures, the roadmap.
-Roadmap finishRoadmap(RoadmapContent content, const OccupancyGrid& grid,
-                      const RoadmapOptions& options, RoadmapStats& s, const StageReporter& report,
-                      Clock::time_point t_start) {
+// The free components of the map and that of each graph component: that of the seed of its
+// first region (a grid's voxels are free and face-connected, so they lie in one).
+FreeComponentsOfVoxels freeComponentOfEach(const OccupancyGrid& grid,
+                                           const std::vector<Region>& regions,
+                                           const ComponentLabels& components) {
+  std::vector<std::size_t> seeds(static_cast<std::size_t>(components.count),
+                                 std::numeric_limits<std::size_t>::max());
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    std::size_t& seed = seeds[static_cast<std::size_t>(components.component[r])];
+    if (seed == std::numeric_limits<std::size_t>::max()) seed = grid.linearIndex(regions[r].seed);
+  }
+  return freeComponentsOf(grid, seeds);
+}
+
+// After the cover's edges: the bridges, the figures, the roadmap. The grid is freed once the
+// free components are counted: the repair and the figures read the content's occupancy bits,
+// an eighth of it (1.13 GB of the nav2 warehouse at 0.015 m).
+Roadmap finishRoadmap(RoadmapContent content, OccupancyGrid grid, const RoadmapOptions& options,
+                      RoadmapStats& s, const StageReporter& report, Clock::time_point t_start) {
   auto t0 = Clock::now();
   const int threads = resolveThreads(options.cover.threads);
   std::vector<Region>& regions = content.regions;
@@ -647,16 +709,12 @@ Roadmap finishRoadmap(RoadmapContent content, const OccupancyGrid& grid,
   s.graph_ms += msSince(t0);
   report(BuildStage::kGraph, 1.0);
 
-  // The free component of each graph component: that of the seed of its first region.
-  std::vector<std::size_t> seeds(static_cast<std::size_t>(components.count),
-                                 std::numeric_limits<std::size_t>::max());
-  for (std::size_t r = 0; r < regions.size(); ++r) {
-    std::size_t& seed = seeds[static_cast<std::size_t>(components.component[r])];
-    if (seed == std::numeric_limits<std::size_t>::max()) seed = grid.linearIndex(regions[r].seed);
-  }
-  const FreeComponentsOfVoxels free = freeComponentsOf(grid, seeds);
+  const FreeComponentsOfVoxels free = freeComponentOfEach(grid, regions, components);
   const int free_components = free.count;
   s.free_components = free_components;
+  OccupancyBits map(grid.frame(), std::move(content.occupancy_bits));
+  grid = OccupancyGrid();
+  releaseFreeHeap();
 
   // Connectivity repair: regions of one free component that form several graph components are
   // joined by bridge regions where those components touch.
@@ -664,20 +722,20 @@ Roadmap finishRoadmap(RoadmapContent content, const OccupancyGrid& grid,
   report(BuildStage::kBridges, 0.0);
   if (components.count > free_components) {
     std::vector<Region> bridges =
-        bridgeRegions(grid, regions, components, repairLabels(free.component, free_components),
+        bridgeRegions(map, regions, components, repairLabels(free.component, free_components),
                       free_components, threads);
     s.bridge_regions = static_cast<int>(bridges.size());
     s.bridge_rounds = 1;
     const std::size_t first_bridge = regions.size();
-    std::vector<std::uint64_t> bridge_voxels((grid.size() + 63) / 64, 0);
+    std::vector<std::uint64_t> bridge_voxels((map.size() + 63) / 64, 0);
     for (Region& r : bridges) {
       for (const std::uint32_t v : r.voxels)
         setBit(bridge_voxels, v);
       regions.push_back(std::move(r));
     }
-    const SparseVoxelRegions at(grid.frame(), regions, bridge_voxels);
+    const SparseVoxelRegions at(map.frame(), regions, bridge_voxels);
     appendEdgesOf(
-        grid.frame(), regions, [&at](std::size_t v) { return at.at(v); }, first_bridge,
+        map.frame(), regions, [&at](std::size_t v) { return at.at(v); }, first_bridge,
         options.graph, edges, &s.graph);
     components = connectedComponents(regions.size(), edges);
   }
@@ -689,8 +747,9 @@ Roadmap finishRoadmap(RoadmapContent content, const OccupancyGrid& grid,
   s.regions = static_cast<int>(regions.size());
   s.edges = static_cast<std::int64_t>(edges.size());
   s.graph_components = components.count;
-  s.grid_coverage = gridCoverage(grid, regions);
-  s.centre_coverage = centreCoverage(grid, regions, threads);
+  s.grid_coverage = gridCoverageOf(map, regions);
+  s.centre_coverage = centreCoverageOf(map, regions, threads);
+  content.occupancy_bits = std::move(map).words();
   if (free_components == 0) {
     s.status = RoadmapStatus::kNoFreeSpace;
   } else {
@@ -719,10 +778,10 @@ Roadmap buildFrom(const OccupancyGrid& map, OccupancyGrid* consumed, const Roadm
   RoadmapStats local;
   RoadmapStats& s = stats ? *stats : local;
   s = RoadmapStats{};
-  const OccupancyGrid grid = preparedGrid(map, consumed, options, s, report);
+  OccupancyGrid grid = preparedGrid(map, consumed, options, s, report);
   RoadmapContent content = contentOf(grid, options);
   coverAndConnect(grid, options, content, s, report, cover_tiles);
-  return finishRoadmap(std::move(content), grid, options, s, report, t_start);
+  return finishRoadmap(std::move(content), std::move(grid), options, s, report, t_start);
 }
 
 }  // namespace
@@ -816,7 +875,7 @@ Roadmap updateRoadmap(RoadmapContent old, const OccupancyGrid& map, const Roadma
   UpdateStats local_update;
   UpdateStats& u = update ? *update : local_update;
   u = UpdateStats{};
-  const OccupancyGrid grid = preparedGrid(map, nullptr, options, s, report);
+  OccupancyGrid grid = preparedGrid(map, nullptr, options, s, report);
   RoadmapContent content = contentOf(grid, options);
   const TileLayout layout(options.cover, grid.frame().dims());
   u.tiles = layout.count();
@@ -828,7 +887,7 @@ Roadmap updateRoadmap(RoadmapContent old, const OccupancyGrid& map, const Roadma
     for (int t = 0; t < layout.count(); ++t)
       u.rebuilt_tiles.push_back(t);
     coverAndConnect(grid, options, content, s, report, {});
-    return finishRoadmap(std::move(content), grid, options, s, report, t_start);
+    return finishRoadmap(std::move(content), std::move(grid), options, s, report, t_start);
   }
 
   auto t0 = Clock::now();
@@ -922,7 +981,7 @@ Roadmap updateRoadmap(RoadmapContent old, const OccupancyGrid& map, const Roadma
   s.graph.candidate_pairs += u.edges_reused;
   s.graph.confirmed_edges += u.edges_reused;
   s.graph_ms = msSince(t0);
-  return finishRoadmap(std::move(content), grid, options, s, report, t_start);
+  return finishRoadmap(std::move(content), std::move(grid), options, s, report, t_start);
 }
 
 Roadmap updateRoadmap(const Roadmap& old, const OccupancyGrid& map, const RoadmapOptions& options,

@@ -18,6 +18,7 @@
 #include "graph/witness_lattice.hpp"
 #include "internal/atomic_file.hpp"
 #include "internal/bit_array.hpp"
+#include "internal/run_on_threads.hpp"
 #include "roadmap/file_codec.hpp"
 #include "roadmap/lazy_grids.hpp"
 #include "roadmap/roadmap_access.hpp"
@@ -522,28 +523,22 @@ Bytes deflateBytes(const Bytes& raw) {
   return out;
 }
 
+// The sections of a file, each deflated when that makes it smaller. Up to `threads` sections are
+// deflated at once (each on its own, so the bytes do not depend on the number); their raw bytes
+// are kept only until then.
 class SectionWriter {
  public:
-  void add(SectionKind kind, std::size_t items, const Bytes& raw) {
-    Section s;
-    s.kind = kind;
+  explicit SectionWriter(int threads) : threads_(static_cast<std::size_t>(std::max(1, threads))) {}
+
+  void add(SectionKind kind, std::size_t items, Bytes raw) {
     VOXROAD_ASSERT(items <= UINT32_MAX, "too many items in a section");
-    s.items = static_cast<std::uint32_t>(items);
-    s.decoded = raw.size();
-    Bytes packed = deflateBytes(raw);
-    if (packed.size() < raw.size()) {
-      s.encoding = Encoding::kDeflate;
-      bodies_.push_back(std::move(packed));
-    } else {
-      bodies_.push_back(raw);
-    }
-    s.stored = bodies_.back().size();
-    s.checksum = file_codec::fnv1a64(bodies_.back().data(), bodies_.back().size());
-    sections_.push_back(s);
+    pending_.push_back({kind, items, std::move(raw)});
+    if (pending_.size() >= threads_) flush();
   }
 
   /// The header, the table and the sections.
   Bytes finish(const Roadmap& roadmap) {
+    flush();
     Writer out;
     file_codec::writeHeader(out, roadmap, kRoadmapFormatVersion);
     out.u32(static_cast<std::uint32_t>(sections_.size()));
@@ -570,6 +565,40 @@ class SectionWriter {
   }
 
  private:
+  struct Pending {
+    SectionKind kind;
+    std::size_t items;
+    Bytes raw;
+  };
+
+  void flush() {
+    std::vector<Bytes> packed(pending_.size());
+    runOnRanges(static_cast<int>(threads_), pending_.size(),
+                [&](int, std::size_t begin, std::size_t end) {
+                  for (std::size_t i = begin; i < end; ++i)
+                    packed[i] = deflateBytes(pending_[i].raw);
+                });
+    for (std::size_t i = 0; i < pending_.size(); ++i) {
+      Pending& p = pending_[i];
+      Section s;
+      s.kind = p.kind;
+      s.items = static_cast<std::uint32_t>(p.items);
+      s.decoded = p.raw.size();
+      if (packed[i].size() < p.raw.size()) {
+        s.encoding = Encoding::kDeflate;
+        bodies_.push_back(std::move(packed[i]));
+      } else {
+        bodies_.push_back(std::move(p.raw));
+      }
+      s.stored = bodies_.back().size();
+      s.checksum = file_codec::fnv1a64(bodies_.back().data(), bodies_.back().size());
+      sections_.push_back(s);
+    }
+    pending_.clear();
+  }
+
+  std::size_t threads_;
+  std::vector<Pending> pending_;
   std::vector<Section> sections_;
   std::vector<Bytes> bodies_;
 };
@@ -922,36 +951,39 @@ void encodeSections(const Roadmap& roadmap, SectionWriter& sections) {
   {
     Writer out;
     file_codec::writeOccupancyRuns(out, roadmap);
-    sections.add(SectionKind::kOccupancy, 0, out.bytes());
+    sections.add(SectionKind::kOccupancy, 0, std::move(out.bytes()));
   }
   {
     Writer out;
     for (std::size_t id = 0; id < roadmap.regionCount(); ++id)
       writeRegion(out, id, roadmap.regions()[id], frame);
-    sections.add(SectionKind::kRegions, roadmap.regionCount(), out.bytes());
+    sections.add(SectionKind::kRegions, roadmap.regionCount(), std::move(out.bytes()));
   }
   {
     Writer out;
     const std::vector<RegionEdgeRecord> edges = roadmap.edges();
     writeEdges(out, edges, roadmap.regions(), frame);
-    sections.add(SectionKind::kEdges, edges.size(), out.bytes());
+    sections.add(SectionKind::kEdges, edges.size(), std::move(out.bytes()));
   }
   Writer block;
   std::size_t in_block = 0;
   for (std::size_t id = 0; id < roadmap.regionCount(); ++id) {
     writeGrid(block, id, roadmap.regions()[id], frame);
     if (++in_block == kGridBlockRegions || block.size() >= kGridBlockBytes) {
-      sections.add(SectionKind::kGrids, in_block, block.bytes());
+      sections.add(SectionKind::kGrids, in_block, std::move(block.bytes()));
       block = Writer();
       in_block = 0;
     }
   }
-  if (in_block > 0) sections.add(SectionKind::kGrids, in_block, block.bytes());
+  if (in_block > 0) sections.add(SectionKind::kGrids, in_block, std::move(block.bytes()));
 }
 
 }  // namespace
 
-void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
+void saveRoadmap(const Roadmap& roadmap, const std::string& path, int threads) {
+  if (threads < 0) {
+    throwInputError("saveRoadmap: threads must be >= 0 (0: every hardware thread), got ", threads);
+  }
   const VoxelFrame& frame = roadmap.frame();
   VOXROAD_ASSERT(roadmap.occupancyBits().size() == (frame.voxelCount() + 63) / 64,
                  "occupancy bits do not match the map size");
@@ -965,7 +997,7 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path) {
       throwInputError("roadmap file '", path, "': region ", id, " has no grid voxels");
     }
   }
-  SectionWriter sections;
+  SectionWriter sections(resolveThreads(threads));
   try {
     encodeSections(roadmap, sections);
   } catch (const InputError& e) {

@@ -1,6 +1,6 @@
 // Covered tiles as bytes: every field of every region survives the round trip bit for bit, a
 // build whose tiles go through bytes writes the same roadmap file, and malformed bytes are
-// refused.
+// refused. Tiles covered on a map's bits are those covered on its grid.
 #include "voxroad/cover/tile_bytes.hpp"
 
 #include <gtest/gtest.h>
@@ -88,6 +88,40 @@ TEST(TileBytes, RegionsAndFiguresSurviveBitForBit) {
     EXPECT_TRUE(sameBits(back.stats[k].centre_coverage, covered.stats[k].centre_coverage));
   }
   EXPECT_GT(regions, 20U);
+}
+
+// A worker of a distributed build covers its tiles on the map's bits: every field of every
+// region and the figures are those of the grid's cover, for a tiled layout and a one-tile one.
+TEST(TileBytes, CoverTilesOnBitsIsCoverTilesOnTheGrid) {
+  OccupancyGrid g = test::graphTestMap(4, 20, 17, 9, 0.1);
+  g.setCornerM(Vec3(-0.0, 1.25, -3.5));
+  const OccupancyBits bits(g);
+  for (const int tile_voxels : {8, 64}) {
+    SCOPED_TRACE(testing::Message() << "tiles of " << tile_voxels);
+    CoverOptions options;
+    options.tile_voxels = tile_voxels;
+    const TileLayout layout(options, g.frame().dims());
+    ASSERT_EQ(layout.count() > 1, tile_voxels == 8);
+    std::vector<int> tiles;
+    for (int t = layout.count() - 1; t >= 0; t -= 2)
+      tiles.push_back(t);
+    std::vector<CoverStats> want_stats, got_stats;
+    const auto want = coverTiles(g, options, layout, tiles, &want_stats);
+    const auto got = coverTiles(bits, options, layout, tiles, &got_stats);
+    ASSERT_EQ(got.size(), want.size());
+    std::size_t regions = 0;
+    for (std::size_t k = 0; k < want.size(); ++k) {
+      ASSERT_EQ(got[k].size(), want[k].size());
+      for (std::size_t i = 0; i < want[k].size(); ++i)
+        expectSameRegion(got[k][i], want[k][i]);
+      regions += want[k].size();
+      EXPECT_EQ(got_stats[k].free_voxels, want_stats[k].free_voxels);
+      EXPECT_EQ(got_stats[k].candidates_grown, want_stats[k].candidates_grown);
+      EXPECT_EQ(got_stats[k].regions_pruned, want_stats[k].regions_pruned);
+      EXPECT_TRUE(sameBits(got_stats[k].centre_coverage, want_stats[k].centre_coverage));
+    }
+    EXPECT_GT(regions, 10U);
+  }
 }
 
 TEST(TileBytes, ABuildThroughBytesWritesTheSameFile) {

@@ -236,26 +236,14 @@ TEST(TiledCover, CoverTilesGivesEachTilesPartOfTheCover) {
     ASSERT_EQ(visited, windows[v]) << v;
   }
   std::vector<std::vector<Region>> parts(static_cast<std::size_t>(layout.count()));
-  const OccupancyBits bits(g);
   for (const std::vector<int>& tiles : {std::vector<int>{5, 2, 17}, std::vector<int>{0, 1, 3, 4},
                                         std::vector<int>{6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16},
                                         std::vector<int>{23, 22, 21, 20, 19, 18}}) {
-    std::vector<CoverStats> stats, stats_of_bits;
+    std::vector<CoverStats> stats;
     std::vector<std::vector<Region>> got = coverTiles(g, options, layout, tiles, &stats);
-    const std::vector<std::vector<Region>> of_bits =
-        coverTiles(bits, options, layout, tiles, &stats_of_bits);
     ASSERT_EQ(got.size(), tiles.size());
     ASSERT_EQ(stats.size(), tiles.size());
-    ASSERT_EQ(of_bits.size(), tiles.size());
     for (std::size_t i = 0; i < tiles.size(); ++i) {
-      EXPECT_EQ(stats_of_bits[i].free_voxels, stats[i].free_voxels);
-      EXPECT_EQ(stats_of_bits[i].centre_coverage, stats[i].centre_coverage);
-      ASSERT_EQ(of_bits[i].size(), got[i].size());
-      for (std::size_t k = 0; k < got[i].size(); ++k) {
-        EXPECT_EQ(of_bits[i][k].voxels, got[i][k].voxels);
-        EXPECT_EQ(of_bits[i][k].polytope.A(), got[i][k].polytope.A());
-        EXPECT_EQ(of_bits[i][k].polytope.b(), got[i][k].polytope.b());
-      }
       EXPECT_EQ(stats[i].regions, static_cast<int>(got[i].size()));
       for (const Region& r : got[i])
         EXPECT_EQ(layout.tileOf(r.seed), tiles[i]);

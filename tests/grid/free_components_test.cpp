@@ -5,8 +5,6 @@
 
 #include <cstdint>
 #include <deque>
-#include <map>
-#include <set>
 #include <string>
 
 #include "test_maps.hpp"
@@ -57,8 +55,8 @@ void expectSame(const OccupancyGrid& g) {
   EXPECT_EQ(fast.voxel_count, ref.voxel_count);
   EXPECT_EQ(fast.label, ref.label);
   EXPECT_EQ(countFreeComponents(g), ref.count);
-  // The components of every free voxel, asked in reverse order: one id per component, numbered
-  // in the order the reverse list first meets them.
+  // The components of every free voxel, asked in reverse order: the ids follow the components'
+  // first runs, i.e. their first voxels, as the labels do.
   std::vector<std::size_t> free;
   for (std::size_t v = g.size(); v-- > 0;) {
     if (g.at(v) == kFree) free.push_back(v);
@@ -66,15 +64,15 @@ void expectSame(const OccupancyGrid& g) {
   const FreeComponentsOfVoxels of = freeComponentsOf(g, free);
   EXPECT_EQ(of.count, ref.count);
   ASSERT_EQ(of.component.size(), free.size());
-  std::map<int, int> id_of_label;
-  for (std::size_t i = 0; i < free.size(); ++i) {
-    const auto seen = id_of_label.emplace(ref.label[free[i]], of.component[i]);
-    ASSERT_EQ(seen.first->second, of.component[i]) << "voxel " << free[i];
+  for (std::size_t i = 0; i < free.size(); ++i)
+    ASSERT_EQ(of.component[i], ref.label[free[i]]) << "voxel " << free[i];
+  // Of a few voxels: the ids among those asked about.
+  if (free.size() >= 2) {
+    const std::vector<std::size_t> two{free.front(), free.back()};
+    const FreeComponentsOfVoxels some = freeComponentsOf(g, two);
+    const bool same = ref.label[two[0]] == ref.label[two[1]];
+    EXPECT_EQ(some.component, (std::vector<int>{same ? 0 : 1, 0}));
   }
-  std::set<int> ids;
-  for (const auto& [label, id] : id_of_label)
-    ids.insert(id);
-  EXPECT_EQ(ids.size(), id_of_label.size()) << "two components share an id";
 }
 
 TEST(FreeComponents, MatchesBruteForceOnRandomMaps) {

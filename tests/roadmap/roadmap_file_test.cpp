@@ -510,6 +510,16 @@ TEST_F(RoadmapFileTest, ManyGridBlocksAnswerAsTheEagerLoad) {
   const std::string path = (dir_ / "many.vrm").string();
   saveRoadmap(many, path);
   EXPECT_GE(SectionedFile(readBytes(path)).sections.size(), 3u + 3u);
+  // Sections deflated on several threads: the same bytes.
+  const Bytes one_thread = readBytes(path);
+  for (const int threads : {2, 3, 0}) {
+    const std::string other = (dir_ / ("many_" + std::to_string(threads) + ".vrm")).string();
+    saveRoadmap(many, other, threads);
+    EXPECT_EQ(readBytes(other), one_thread) << threads << " threads";
+  }
+  test::expectInputErrorWith(
+      [&] { saveRoadmap(many, path, -1); },
+      "saveRoadmap: threads must be >= 0 (0: every hardware thread), got -1");
   const Roadmap full = loadRoadmap(path);
   const Roadmap lean = loadRoadmap(path, nullptr, withoutVoxels());
   // Every 11th voxel (each lean answer decodes blocks): all blocks are visited.

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "voxroad/grid/occupancy_grid.hpp"
@@ -27,7 +28,9 @@ class OccupancyBits {
 
   const VoxelFrame& frame() const { return frame_; }
   std::size_t size() const { return frame_.voxelCount(); }
-  const std::vector<std::uint64_t>& words() const { return words_; }
+  const std::vector<std::uint64_t>& words() const& { return words_; }
+  /// The words of bits that are no longer needed, without a copy.
+  std::vector<std::uint64_t> words() && { return std::move(words_); }
   bool occupied(std::size_t linear) const { return (words_[linear / 64] >> (linear % 64)) & 1U; }
 
   /// The grid of voxel box `box` of the frame (a 2D map's crop stays one), its corner where the

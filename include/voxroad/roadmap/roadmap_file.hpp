@@ -18,10 +18,12 @@ namespace voxroad {
 /// in one checksummed block, versions 1-5 do not record the graph options and the bridge count).
 inline constexpr std::uint32_t kRoadmapFormatVersion = 6;
 
-/// Writes `roadmap` to `path` (overwriting it).
+/// Writes `roadmap` to `path` (overwriting it), its sections deflated on `threads` threads (0:
+/// every hardware thread); the bytes do not depend on the number.
 /// @throws InputError naming the path if the file cannot be written, if the roadmap was loaded
-/// without its grids (RoadmapLoadOptions::keep_voxels = false) or a region has no grid voxels.
-void saveRoadmap(const Roadmap& roadmap, const std::string& path);
+/// without its grids (RoadmapLoadOptions::keep_voxels = false) or a region has no grid voxels;
+/// or if threads < 0.
+void saveRoadmap(const Roadmap& roadmap, const std::string& path, int threads = 1);
 
 /// The format version of a roadmap file, from its first 12 bytes.
 /// @throws InputError as loadRoadmap does for a missing file, a wrong magic or a newer version.
