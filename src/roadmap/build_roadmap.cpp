@@ -1,9 +1,11 @@
 #include "voxroad/roadmap/build_roadmap.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -119,16 +121,36 @@ bool isFreeVoxel(const OccupancyBits& bits, std::size_t v) {
   return !bits.occupied(v);
 }
 
+// Calls part(begin, end) on `threads` threads for contiguous ranges of [0, voxels) that start
+// at multiples of 64, so that no word of a bit array over the voxels is shared by two parts.
+void onVoxelRanges(int threads, std::size_t voxels,
+                   const std::function<void(std::size_t, std::size_t)>& part) {
+  runOnRanges(std::max(1, threads), (voxels + 63) / 64,
+              [&](int, std::size_t first, std::size_t last) {
+                part(64 * first, std::min(voxels, 64 * last));
+              });
+}
+
 // The fraction of the free voxels of `map` (a grid or its bits) that `covered` marks.
 template <class Map>
-double fractionOfFree(const Map& map, const std::vector<std::uint64_t>& covered) {
-  std::size_t count = 0, free = 0;
-  for (std::size_t v = 0; v < map.size(); ++v) {
-    if (!isFreeVoxel(map, v)) continue;
-    ++free;
-    if (testBit(covered, v)) ++count;
+double fractionOfFree(const Map& map, const std::vector<std::uint64_t>& covered, int threads) {
+  std::vector<std::size_t> count(static_cast<std::size_t>(std::max(1, threads)), 0);
+  std::vector<std::size_t> free(count.size(), 0);
+  std::atomic<std::size_t> next_part{0};
+  onVoxelRanges(threads, map.size(), [&](std::size_t begin, std::size_t end) {
+    const std::size_t part = next_part++;
+    for (std::size_t v = begin; v < end; ++v) {
+      if (!isFreeVoxel(map, v)) continue;
+      ++free[part];
+      if (testBit(covered, v)) ++count[part];
+    }
+  });
+  std::size_t c = 0, f = 0;
+  for (std::size_t k = 0; k < count.size(); ++k) {
+    c += count[k];
+    f += free[k];
   }
-  return free ? static_cast<double>(count) / static_cast<double>(free) : 1.0;
+  return f ? static_cast<double>(c) / static_cast<double>(f) : 1.0;
 }
 
 template <class Map>
@@ -152,19 +174,33 @@ double centreCoverageOf(const Map& map, const std::vector<Region>& regions, int 
       }
     }
   });
-  return fractionOfFree(map, covered);
+  return fractionOfFree(map, covered, threads);
 }
 
 template <class Map>
-double gridCoverageOf(const Map& map, const std::vector<Region>& regions) {
+double gridCoverageOf(const Map& map, const std::vector<Region>& regions, int threads) {
+  // On contiguous ranges of regions: bits are only ever set (whole words stored as all ones).
   std::vector<std::uint64_t> covered((map.size() + 63) / 64, 0);
-  for (const Region& r : regions) {
-    r.voxels.forEachRun([&](std::uint32_t first, std::uint32_t count) {
-      VOXROAD_ASSERT(first + std::uint64_t{count} <= map.size(), "a grid voxel outside the map");
-      setBits(covered, first, first + std::uint64_t{count} - 1);
-    });
-  }
-  return fractionOfFree(map, covered);
+  runOnRanges(std::max(1, threads), regions.size(), [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      regions[i].voxels.forEachRun([&](std::uint32_t first, std::uint32_t count) {
+        VOXROAD_ASSERT(first + std::uint64_t{count} <= map.size(), "a grid voxel outside the map");
+        const std::uint64_t last = first + std::uint64_t{count} - 1;
+        const std::uint64_t w0 = first / 64, w1 = last / 64;
+        const std::uint64_t head = ~std::uint64_t{0} << (first % 64);
+        const std::uint64_t tail = ~std::uint64_t{0} >> (63 - last % 64);
+        if (w0 == w1) {
+          __atomic_fetch_or(&covered[w0], head & tail, __ATOMIC_RELAXED);
+          return;
+        }
+        __atomic_fetch_or(&covered[w0], head, __ATOMIC_RELAXED);
+        for (std::uint64_t w = w0 + 1; w < w1; ++w)
+          __atomic_store_n(&covered[w], ~std::uint64_t{0}, __ATOMIC_RELAXED);
+        __atomic_fetch_or(&covered[w1], tail, __ATOMIC_RELAXED);
+      });
+    }
+  });
+  return fractionOfFree(map, covered, threads);
 }
 
 }  // namespace
@@ -174,7 +210,7 @@ double centreCoverage(const OccupancyGrid& grid, const std::vector<Region>& regi
 }
 
 double gridCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions) {
-  return gridCoverageOf(grid, regions);
+  return gridCoverageOf(grid, regions, 1);
 }
 
 namespace {
@@ -415,13 +451,15 @@ std::vector<Region> bridgeRegionsWith(const OccupancyBits& map, const std::vecto
   // The per-voxel arrays are hundreds of MB on large maps: huge pages make their first touch
   // several times cheaper (huge_page_allocator.hpp).
   constexpr Label kNone = -3;
+  threads = std::max(1, threads);
   HugePageVector<Label> uniform(map.size(), -2);
-  for (std::size_t v = 0; v < map.size(); ++v) {
-    if (!map.occupied(v)) uniform[v] = kNone;
-  }
+  onVoxelRanges(threads, map.size(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v) {
+      if (!map.occupied(v)) uniform[v] = kNone;
+    }
+  });
   // On contiguous ranges of regions: a voxel's value only moves from kNone to a label to -1,
   // whatever the order of the regions that update it.
-  threads = std::max(1, threads);
   runOnRanges(threads, regions.size(), [&](int, std::size_t begin, std::size_t end) {
     for (std::size_t r = begin; r < end; ++r) {
       const auto c = static_cast<Label>(
@@ -440,27 +478,28 @@ std::vector<Region> bridgeRegionsWith(const OccupancyBits& map, const std::vecto
       }
     }
   });
-  for (Label& u : uniform) {
-    if (u == kNone) u = -1;
-  }
+  onVoxelRanges(threads, map.size(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v) {
+      if (uniform[v] == kNone) uniform[v] = -1;
+    }
+  });
   const Vec3i d = map.frame().dims();
   const std::size_t strides[3] = {
       1, static_cast<std::size_t>(d.x()),
       static_cast<std::size_t>(d.x()) * static_cast<std::size_t>(d.y())};
   const int dims[3] = {d.x(), d.y(), d.z()};
-  auto forEachForwardPair = [&](auto&& visit) {
-    std::size_t v = 0;
-    for (int z = 0; z < d.z(); ++z)
-      for (int y = 0; y < d.y(); ++y)
-        for (int x = 0; x < d.x(); ++x, ++v) {
-          if (uniform[v] == -2) continue;
-          const int c[3] = {x, y, z};
-          for (int axis = 0; axis < 3; ++axis) {
-            if (c[axis] + 1 >= dims[axis]) continue;
-            const std::size_t w = v + strides[axis];
-            if (uniform[w] != -2) visit(v, w);
-          }
-        }
+  // visit(v, w) for each free face neighbour w of free voxel v (at c) above it, by axis.
+  const auto forwardPairsOf = [&](std::size_t v, const Voxel& c, auto&& visit) {
+    const int at[3] = {c.x, c.y, c.z};
+    for (int axis = 0; axis < 3; ++axis) {
+      if (at[axis] + 1 >= dims[axis]) continue;
+      const std::size_t w = v + strides[axis];
+      if (uniform[w] != -2) visit(v, w);
+    }
+  };
+  // A pair of voxels whose regions all lie in one component c never needs a bridge.
+  const auto mayNeedBridge = [&](std::size_t u, std::size_t v) {
+    return uniform[u] < 0 || uniform[u] != uniform[v];
   };
   // Sets of labels; set_count counts those of the components.
   DisjointSets sets(static_cast<std::size_t>(labels.count));
@@ -471,14 +510,31 @@ std::vector<Region> bridgeRegionsWith(const OccupancyBits& map, const std::vecto
     // label c or none, so a pair of such voxels with the same c never needs a bridge. The voxels
     // that can be probed (those of the other pairs, and every voxel of several components) get
     // their regions listed (freed at the end of this block, before the search of pass 2).
+    // On ranges of voxels; a pair's upper voxel may lie in the next range, so the bits are set
+    // atomically (a bit is only ever set).
     std::vector<std::uint64_t> probed((map.size() + 63) / 64, 0);
-    for (std::size_t v = 0; v < map.size(); ++v) {
-      if (uniform[v] == -1) setBit(probed, v);
-    }
-    forEachForwardPair([&](std::size_t u, std::size_t v) {
-      if (uniform[u] >= 0 && uniform[u] == uniform[v]) return;
-      setBit(probed, u);
-      setBit(probed, v);
+    const auto probe = [&probed](std::size_t v) {
+      __atomic_fetch_or(&probed[v / 64], std::uint64_t{1} << (v % 64), __ATOMIC_RELAXED);
+    };
+    onVoxelRanges(threads, map.size(), [&](std::size_t begin, std::size_t end) {
+      Voxel c = map.frame().voxelOfIndex(begin);
+      for (std::size_t v = begin; v < end; ++v) {
+        if (uniform[v] != -2) {
+          if (uniform[v] == -1) probe(v);
+          forwardPairsOf(v, c, [&](std::size_t a, std::size_t b) {
+            if (!mayNeedBridge(a, b)) return;
+            probe(a);
+            probe(b);
+          });
+        }
+        if (++c.x == d.x()) {
+          c.x = 0;
+          if (++c.y == d.y()) {
+            c.y = 0;
+            ++c.z;
+          }
+        }
+      }
     });
     const SparseVoxelRegions at(map.frame(), regions, probed);
     // The labels of the probed voxels (a small part of the map), by rank among them.
@@ -499,24 +555,34 @@ std::vector<Region> bridgeRegionsWith(const OccupancyBits& map, const std::vecto
         l = static_cast<Label>(voxelLabel(map.frame(), regions, at.at(v), components, labels, v));
       return l;
     };
-    forEachForwardPair([&](std::size_t u, std::size_t v) {
-      if (uniform[u] >= 0 && uniform[u] == uniform[v]) return;
-      const int lu = labelOf(u), lv = lu >= 0 ? labelOf(v) : -1;
-      VOXROAD_ASSERT(lu < 0 || lv < 0 || (lu == 0) == (lv == 0),
-                     "a region of a graph component alone in its free component meets another");
-      if (lu >= 0 && lv >= 0 &&
-          sets.unite(static_cast<std::size_t>(lu), static_cast<std::size_t>(lv))) {
-        bridges.push_back(boxRegion(map.frame(), u, v));
-        --set_count;
+    // The pairs in the order of their lower voxels, then by axis: a pair that may need a
+    // bridge has both voxels probed, so only the probed voxels are visited.
+    for (std::size_t word = 0; word < probed.size(); ++word) {
+      for (std::uint64_t bits = probed[word]; bits != 0; bits &= bits - 1) {
+        const std::size_t p = 64 * word + static_cast<std::size_t>(__builtin_ctzll(bits));
+        forwardPairsOf(p, map.frame().voxelOfIndex(p), [&](std::size_t u, std::size_t v) {
+          if (!mayNeedBridge(u, v)) return;
+          const int lu = labelOf(u), lv = lu >= 0 ? labelOf(v) : -1;
+          VOXROAD_ASSERT(lu < 0 || lv < 0 || (lu == 0) == (lv == 0),
+                         "a region of a graph component alone in its free component meets another");
+          if (lu >= 0 && lv >= 0 &&
+              sets.unite(static_cast<std::size_t>(lu), static_cast<std::size_t>(lv))) {
+            bridges.push_back(boxRegion(map.frame(), u, v));
+            --set_count;
+          }
+        });
       }
-    });
+    }
     if (set_count <= free_components) return bridges;
     // Pass 2 needs every free voxel's label first: the probed ones through their region lists;
     // any other has regions of one component c, so its label is c when one of them meets its box
     // (tested region by region), else none. The labels then replace `uniform` in place.
-    for (std::size_t v = 0; v < map.size(); ++v) {
-      if (testBit(probed, v)) labelOf(v);
-    }
+    // Each probed voxel's label is its own entry, so they are made on all threads.
+    onVoxelRanges(threads, map.size(), [&](std::size_t begin, std::size_t end) {
+      for (std::size_t v = begin; v < end; ++v) {
+        if (testBit(probed, v)) labelOf(v);
+      }
+    });
     // On contiguous ranges of regions: a bit is only ever set.
     std::vector<std::uint64_t> meets(probed.size(), 0);
     runOnRanges(threads, regions.size(), [&](int, std::size_t begin, std::size_t end) {
@@ -532,14 +598,16 @@ std::vector<Region> bridgeRegionsWith(const OccupancyBits& map, const std::vecto
       }
     });
     HugePageVector<Label>& label = uniform;
-    for (std::size_t v = 0; v < map.size(); ++v) {
-      if (map.occupied(v)) continue;
-      if (testBit(probed, v)) {
-        label[v] = probed_label[rankOf(v)];
-      } else if (!testBit(meets, v)) {
-        label[v] = -1;
+    onVoxelRanges(threads, map.size(), [&](std::size_t begin, std::size_t end) {
+      for (std::size_t v = begin; v < end; ++v) {
+        if (map.occupied(v)) continue;
+        if (testBit(probed, v)) {
+          label[v] = probed_label[rankOf(v)];
+        } else if (!testBit(meets, v)) {
+          label[v] = -1;
+        }
       }
-    }
+    });
   }
   bridgeThroughUnlabelled(map, uniform, sets, bridges);
   return bridges;
@@ -747,7 +815,7 @@ Roadmap finishRoadmap(RoadmapContent content, OccupancyGrid grid, const RoadmapO
   s.regions = static_cast<int>(regions.size());
   s.edges = static_cast<std::int64_t>(edges.size());
   s.graph_components = components.count;
-  s.grid_coverage = gridCoverageOf(map, regions);
+  s.grid_coverage = gridCoverageOf(map, regions, threads);
   s.centre_coverage = centreCoverageOf(map, regions, threads);
   content.occupancy_bits = std::move(map).words();
   if (free_components == 0) {
