@@ -134,23 +134,18 @@ void onVoxelRanges(int threads, std::size_t voxels,
 // The fraction of the free voxels of `map` (a grid or its bits) that `covered` marks.
 template <class Map>
 double fractionOfFree(const Map& map, const std::vector<std::uint64_t>& covered, int threads) {
-  std::vector<std::size_t> count(static_cast<std::size_t>(std::max(1, threads)), 0);
-  std::vector<std::size_t> free(count.size(), 0);
-  std::atomic<std::size_t> next_part{0};
+  std::atomic<std::size_t> covered_free{0}, free{0};
   onVoxelRanges(threads, map.size(), [&](std::size_t begin, std::size_t end) {
-    const std::size_t part = next_part++;
+    std::size_t c = 0, f = 0;
     for (std::size_t v = begin; v < end; ++v) {
       if (!isFreeVoxel(map, v)) continue;
-      ++free[part];
-      if (testBit(covered, v)) ++count[part];
+      ++f;
+      if (testBit(covered, v)) ++c;
     }
+    covered_free += c;
+    free += f;
   });
-  std::size_t c = 0, f = 0;
-  for (std::size_t k = 0; k < count.size(); ++k) {
-    c += count[k];
-    f += free[k];
-  }
-  return f ? static_cast<double>(c) / static_cast<double>(f) : 1.0;
+  return free ? static_cast<double>(covered_free) / static_cast<double>(free) : 1.0;
 }
 
 template <class Map>
@@ -488,7 +483,8 @@ std::vector<Region> bridgeRegionsWith(const OccupancyBits& map, const std::vecto
       1, static_cast<std::size_t>(d.x()),
       static_cast<std::size_t>(d.x()) * static_cast<std::size_t>(d.y())};
   const int dims[3] = {d.x(), d.y(), d.z()};
-  // visit(v, w) for each free face neighbour w of free voxel v (at c) above it, by axis.
+  // visit(v, w) for each free face neighbour w above free voxel v (at c), by axis (v must be
+  // free: the callers test it, or pass probed voxels, which are).
   const auto forwardPairsOf = [&](std::size_t v, const Voxel& c, auto&& visit) {
     const int at[3] = {c.x, c.y, c.z};
     for (int axis = 0; axis < 3; ++axis) {
@@ -510,7 +506,7 @@ std::vector<Region> bridgeRegionsWith(const OccupancyBits& map, const std::vecto
     // label c or none, so a pair of such voxels with the same c never needs a bridge. The voxels
     // that can be probed (those of the other pairs, and every voxel of several components) get
     // their regions listed (freed at the end of this block, before the search of pass 2).
-    // On ranges of voxels; a pair's upper voxel may lie in the next range, so the bits are set
+    // On ranges of voxels; a pair's upper voxel may lie in a later range, so the bits are set
     // atomically (a bit is only ever set).
     std::vector<std::uint64_t> probed((map.size() + 63) / 64, 0);
     const auto probe = [&probed](std::size_t v) {
