@@ -105,15 +105,23 @@ Rgb colourAt(const Image& image, double x_m, double y_m) {
 constexpr Rgb kWhite{255, 255, 255};
 constexpr Rgb kGrey{128, 128, 128};
 
-TEST(PngExport, DrawsVoxelsBlendedRegionsOutlinesPathAndScaleBar) {
-  const Roadmap rm = test::handBuiltSliceRoadmap();
+// The slice at z = 0.5 of the hand-built roadmap, kWidthPx wide, with the path from `from` to
+// `to` drawn, written as `name` and read back.
+Image sliceWithPath(const Eigen::Vector3d& from, const Eigen::Vector3d& to, bool path_regions_only,
+                    const std::string& name) {
   PngOptions options;
   options.z_m = 0.5;
   options.width_px = kWidthPx;
-  options.path_m = {Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(3.5, 1.5, 0.5)};
-  const std::string path = (test::tempDir() / "slice.png").string();
-  writePng(rm, path, options);
-  const Image image = readPng(path);
+  options.path_m = {from, to};
+  options.path_regions_only = path_regions_only;
+  const std::string path = (test::tempDir() / name).string();
+  writePng(test::handBuiltSliceRoadmap(), path, options);
+  return readPng(path);
+}
+
+TEST(PngExport, DrawsVoxelsBlendedRegionsOutlinesPathAndScaleBar) {
+  const Image image = sliceWithPath(Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(3.5, 1.5, 0.5),
+                                    false, "slice.png");
   ASSERT_EQ(image.width, kWidthPx);
   ASSERT_EQ(image.height, 456);  // 432 * 4.56 / 4.32: the aspect ratio of the picture
   EXPECT_EQ(image.alpha(0, 0), 255);
@@ -167,23 +175,16 @@ TEST(PngExport, DrawsVoxelsBlendedRegionsOutlinesPathAndScaleBar) {
 // The start and goal discs in their colours; with path_regions_only region 1 (off the path)
 // is not drawn: its pixel shows white.
 TEST(PngExport, EndMarkersAndPathRegionsOnly) {
-  const Roadmap rm = test::handBuiltSliceRoadmap();
-  PngOptions options;
-  options.z_m = 0.5;
-  options.width_px = kWidthPx;
-  options.path_m = {Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(1.5, 2.5, 0.5)};
-  options.path_regions_only = true;
-  const std::string path = (test::tempDir() / "markers.png").string();
-  writePng(rm, path, options);
-  const Image image = readPng(path);
+  const Image image = sliceWithPath(Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(1.5, 2.5, 0.5),
+                                    true, "markers.png");
   const Rgb start = colourAt(image, 0.5, 0.5);
   const Rgb goal = colourAt(image, 1.5, 2.5);
   EXPECT_TRUE(near(start, Rgb{0x1a, 0x98, 0x50}, 0)) << show(start);
   EXPECT_TRUE(near(goal, Rgb{0xd7, 0x30, 0x27}, 0)) << show(goal);
   EXPECT_TRUE(near(colourAt(image, 3.5, 1.5), kWhite, 0)) << show(colourAt(image, 3.5, 1.5));
-  options.path_regions_only = false;
-  writePng(rm, path, options);
-  EXPECT_FALSE(near(colourAt(readPng(path), 3.5, 1.5), kWhite, 10));
+  const Image all = sliceWithPath(Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(1.5, 2.5, 0.5),
+                                  false, "markers_all.png");
+  EXPECT_FALSE(near(colourAt(all, 3.5, 1.5), kWhite, 10));
 }
 
 TEST(PngExport, UpperLayerShowsItsOwnVoxelsAndOnlyTheRegionsItCuts) {

@@ -123,6 +123,18 @@ TEST(RegionCorridor, RegionsWithinKHopsAndTheirEdges) {
   EXPECT_GT(checked, 20);
 }
 
+// The centres of the free voxels of `rm` that lie in no polytope, in voxel order.
+std::vector<Vec3> uncoveredFreeCentres(const Roadmap& rm) {
+  const OccupancyGrid occ = rm.occupancyGrid();
+  std::vector<Vec3> out;
+  for (std::size_t i = 0; i < occ.size(); ++i) {
+    if (occ.at(i) != kFree) continue;
+    const Vec3 p = occ.centreOf(occ.voxelOfIndex(i));
+    if (rm.locate(p).empty()) out.push_back(p);
+  }
+  return out;
+}
+
 // A start in no polytope, joined to a region by a segment: the corridor's start is that
 // segment's end, which its start regions hold.
 TEST(RegionCorridor, JoinedEndsConnectWhereTheSegmentEntersARegion) {
@@ -130,12 +142,9 @@ TEST(RegionCorridor, JoinedEndsConnectWhereTheSegmentEntersARegion) {
   for (std::uint64_t seed = 0; seed < 4 && joined < 10; ++seed) {
     const Roadmap rm = buildRoadmap(test::graphTestMap(seed, 16, 12, 8, 0.08), RoadmapOptions{});
     const RoadmapQuery query(rm);
-    const OccupancyGrid occ = rm.occupancyGrid();
     std::mt19937_64 rng(seed + 3);
-    for (std::size_t i = 0; i < occ.size() && joined < 10; ++i) {
-      if (occ.at(i) != kFree) continue;
-      const Vec3 p = occ.centreOf(occ.voxelOfIndex(i));
-      if (!rm.locate(p).empty()) continue;
+    for (const Vec3& p : uncoveredFreeCentres(rm)) {
+      if (joined >= 10) break;
       const PlanResult r = query.plan(p, test::randomFreeCentre(rm, rng), {});
       if (r.status != PlanStatus::kSolved || r.region_path_regions.size() < 3) continue;
       ASSERT_EQ(r.region_path_regions.front(), -1);
@@ -157,12 +166,9 @@ TEST(RegionCorridor, AnEndOnTheOtherEndsJoiningPointKeepsItsRegion) {
   for (std::uint64_t seed = 0; seed < 4 && checked < 8; ++seed) {
     const Roadmap rm = buildRoadmap(test::graphTestMap(seed, 16, 12, 8, 0.08), RoadmapOptions{});
     const RoadmapQuery query(rm);
-    const OccupancyGrid occ = rm.occupancyGrid();
     std::mt19937_64 rng(seed + 5);
-    for (std::size_t i = 0; i < occ.size() && checked < 8; ++i) {
-      if (occ.at(i) != kFree) continue;
-      const Vec3 p = occ.centreOf(occ.voxelOfIndex(i));
-      if (!rm.locate(p).empty()) continue;
+    for (const Vec3& p : uncoveredFreeCentres(rm)) {
+      if (checked >= 8) break;
       const PlanResult first = query.plan(p, test::randomFreeCentre(rm, rng), {});
       if (first.status != PlanStatus::kSolved) continue;
       const Vec3 joint = first.region_path[1];
