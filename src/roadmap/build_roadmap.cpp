@@ -48,8 +48,8 @@ std::uint64_t mortonKey(const VoxelBox& box) {
 
 // Regions in Z-order of their boxes (stable): regions close in space get close ids, so the
 // per-region arrays of the graph build and of the queries are read with locality. Returns the
-// old position of each region. The regions are moved in place, cycle by cycle (a second array
-// of them would be 190 MB more at the cover's peak on the nav2 warehouse at 0.015 m).
+// old position of each region. The regions are moved in place, cycle by cycle, so no second
+// array of them is held at the end of the cover (where the build's memory peaks).
 std::vector<std::size_t> sortSpatially(std::vector<Region>& regions) {
   std::vector<std::pair<std::uint64_t, std::size_t>> keys(regions.size());
   for (std::size_t i = 0; i < regions.size(); ++i)
