@@ -103,6 +103,9 @@ void addCoverOptions(CLI::App& app, CoverArgs& args) {
                  "else one tile; docs/cover.md)")
       ->capture_default_str()
       ->check(nonNegative());
+  app.add_flag("--no-contact-edges", args.no_contact_edges,
+               "Join only regions that overlap, not those side by side on a shared facet patch "
+               "(docs/planning.md, contact edges)");
 }
 
 RoadmapOptions roadmapOptions(const CoverArgs& args, int threads) {
@@ -122,6 +125,7 @@ RoadmapOptions roadmapOptions(const CoverArgs& args, int threads) {
   o.cover.tile_voxels = args.tile_voxels;
   o.cover.threads = resolveThreads(threads);
   o.graph.threads = o.cover.threads;
+  o.graph.contact_edges = !args.no_contact_edges;
   return o;
 }
 
@@ -156,6 +160,7 @@ json statsJson(const RoadmapStats& s, const VoxelFrame& frame, double volume_cov
           {"cover_regions", s.cover.regions},
           {"bridge_regions", s.bridge_regions},
           {"edges", s.edges},
+          {"contact_edges", s.graph.contact_edges},
           {"grid_coverage", s.grid_coverage},
           {"centre_coverage", s.centre_coverage},
           {"volume_coverage", volume_coverage},

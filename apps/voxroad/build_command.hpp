@@ -27,6 +27,7 @@ struct CoverArgs {
   int centre_repair_expansions = CoverOptions{}.centre_repair_expansions;
   double centre_goal = CoverOptions{}.centre_coverage_goal;
   int tile_voxels = 0;
+  bool no_contact_edges = false;
 };
 
 /// Adds the robot body and cover options.

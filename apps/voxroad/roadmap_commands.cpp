@@ -124,6 +124,9 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       irr += r.irredundantConstraints();
     }
     const double n = std::max<double>(1.0, static_cast<double>(rm.regions().size()));
+    std::size_t contacts = 0;
+    for (auto [it, end] = boost::edges(rm.graph()); it != end; ++it)
+      contacts += rm.graph()[*it].isContact() ? 1 : 0;
     std::string cover = version == 1 ? "not recorded (format version 1)" : "not recorded";
     if (rm.cover()) {
       const CoverOptions& c = *rm.cover();
@@ -157,12 +160,15 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
               << "cover: " << cover << "\n"
               << format("regions: %zu (constraints per region: %.2f raw, %.2f irredundant)\n",
                         rm.regions().size(), raw / n, irr / n)
-              << format("edges: %zu, graph components: %d\n", boost::num_edges(rm.graph()),
-                        rm.componentCount())
+              << format("edges: %zu (%zu contacts), graph components: %d\n",
+                        boost::num_edges(rm.graph()), contacts, rm.componentCount())
               << "build record: "
               << (rm.graphOptions() && rm.bridgeRegions()
-                      ? format("%zu bridge regions, edges need an overlap radius > %g m",
-                               *rm.bridgeRegions(), rm.graphOptions()->min_overlap_radius_m)
+                      ? format("%zu bridge regions, edges need an overlap radius > %g m%s",
+                               *rm.bridgeRegions(), rm.graphOptions()->min_overlap_radius_m,
+                               rm.graphOptions()->contact_edges
+                                   ? " or a contact (a shared facet patch)"
+                                   : "")
                       : std::string(version < 6 ? "not recorded (format version 5 or older)"
                                                 : "not recorded"))
               << "\n";

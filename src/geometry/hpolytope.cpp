@@ -902,4 +902,63 @@ std::optional<Witness> HPolytope::intersects(const HPolytope& other, double tol)
   return Witness{ball.centre, ball.radius};
 }
 
+namespace {
+
+/// Half-width of the slab that bounds the prism of discInPlane (metres): far above any region's
+/// size, so that it only caps the radius of an unbounded patch.
+constexpr double kDiscCap = 1e3;
+
+/// The largest disc in the plane m . x = c (the facet plane of row `skip_a` of `a` and, with
+/// the opposite normal, of row `skip_b` of `b`) inside the other rows of both. Each row
+/// n . x <= d restricted to the plane is (n - (n . m) m) . x <= d - (n . m) c: a prism along m,
+/// whose largest ball, in a slab around the plane, is the disc moved along m.
+std::optional<Witness> discInPlane(const HPolytope& a, int skip_a, const HPolytope& b, int skip_b,
+                                   double tol) {
+  const Vec3 m = a.A().row(skip_a).transpose();
+  const double c = a.b()[skip_a];
+  HPolytope::Matrix rows(a.rows() + b.rows(), 3);
+  Eigen::VectorXd rhs(a.rows() + b.rows());
+  int count = 0;
+  for (const HPolytope* p : {&a, &b}) {
+    const int skip = p == &a ? skip_a : skip_b;
+    for (int k = 0; k < p->rows(); ++k) {
+      if (k == skip) continue;
+      const Vec3 n = p->A().row(k).transpose();
+      const double along = n.dot(m);
+      const Vec3 in_plane = n - along * m;
+      const double offset = p->b()[k] - along * c;
+      if (in_plane.norm() < 1e-9) {
+        if (offset < -tol) return std::nullopt;  // a row parallel to the plane excludes it
+        continue;
+      }
+      rows.row(count) = in_plane.transpose();
+      rhs[count++] = offset;
+    }
+  }
+  rows.row(count) = m.transpose();
+  rhs[count++] = c + kDiscCap;
+  rows.row(count) = -m.transpose();
+  rhs[count++] = kDiscCap - c;
+  const ChebyshevBall ball = HPolytope(rows.topRows(count), rhs.head(count)).chebyshevCentre();
+  if (!(ball.radius_m > tol)) return std::nullopt;
+  const Vec3 point = ball.centre - (m.dot(ball.centre) - c) * m;
+  if (!a.contains(point, tol) || !b.contains(point, tol)) return std::nullopt;
+  return Witness{point, std::min(ball.radius_m, kDiscCap)};
+}
+
+}  // namespace
+
+std::optional<Witness> HPolytope::touches(const HPolytope& other, double tol) const {
+  for (int i = 0; i < rows(); ++i) {
+    for (int j = 0; j < other.rows(); ++j) {
+      if ((A_.row(i) + other.A_.row(j)).squaredNorm() > 1e-18 ||
+          std::abs(b_[i] + other.b_[j]) > tol) {
+        continue;
+      }
+      if (std::optional<Witness> disc = discInPlane(*this, i, other, j, tol)) return disc;
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace voxroad

@@ -116,9 +116,33 @@ class BoxBits {
       return true;
     });
   }
+  /// The voxels of r and their face neighbours, as bits over r's box grown by one voxel.
+  void assignDilated(const VoxelFrame& frame, const Region& r) {
+    box_ = VoxelBox{Voxel{r.box.lo.x - 1, r.box.lo.y - 1, r.box.lo.z - 1},
+                    Voxel{r.box.hi.x + 1, r.box.hi.y + 1, r.box.hi.z + 1}};
+    nx_ = box_.hi.x - box_.lo.x + 1;
+    ny_ = box_.hi.y - box_.lo.y + 1;
+    const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_) *
+                              static_cast<std::size_t>(box_.hi.z - box_.lo.z + 1);
+    bits_.assign((cells + 63) / 64, 0);
+    r.voxels.forEachRowPart(frame.dims().x(), [&](std::uint32_t first, std::uint32_t count) {
+      const Voxel at = frame.voxelOfIndex(first);
+      const auto row = [&](int x0, int x1, int y, int z) {
+        setBits(bits_, local(Voxel{x0, y, z}), local(Voxel{x1, y, z}));
+      };
+      const int last = at.x + static_cast<int>(count) - 1;
+      row(at.x - 1, last + 1, at.y, at.z);
+      row(at.x, last, at.y - 1, at.z);
+      row(at.x, last, at.y + 1, at.z);
+      row(at.x, last, at.y, at.z - 1);
+      row(at.x, last, at.y, at.z + 1);
+      return true;
+    });
+  }
   bool contains(const Voxel& v) const { return box_.contains(v) && testBit(bits_, local(v)); }
-  /// Whether a voxel x0..x1 (inclusive) of row (y, z) is set; the row lies in the box.
+  /// Whether a voxel x0..x1 (inclusive) of row (y, z) is set.
   bool anyInRow(int x0, int x1, int y, int z) const {
+    if (y < box_.lo.y || y > box_.hi.y || z < box_.lo.z || z > box_.hi.z) return false;
     x0 = std::max(x0, box_.lo.x);
     x1 = std::min(x1, box_.hi.x);
     if (x0 > x1) return false;
@@ -145,9 +169,13 @@ class BoxBits {
 /// about 130 times per pair on the forest maps.
 /// With `fresh` (a flag per region), only the pairs with a flagged end. On `threads` threads, by
 /// chunks of regions a, each with its own bit set; the pairs come out in the same order.
-std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
-    const OccupancyGrid& grid, const std::vector<Region>& regions, int threads,
-    const std::vector<std::uint8_t>* fresh = nullptr) {
+/// With `contacts`, also the pairs (a, b), a < b, sorted, that share no voxel but have a voxel
+/// each on the two sides of a voxel face (boxes overlapping or touching, then the face test
+/// against a's bits): the candidates of contact edges whose polytopes cannot overlap.
+using RegionPairs = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
+RegionPairs candidatePairs(const OccupancyGrid& grid, const std::vector<Region>& regions,
+                           int threads, const std::vector<std::uint8_t>* fresh = nullptr,
+                           RegionPairs* contacts = nullptr) {
   const std::size_t n = regions.size();
   const Vec3i dims = grid.dims();
   const int axis = dims.x() >= dims.y() && dims.x() >= dims.z() ? 0 : dims.y() >= dims.z() ? 1 : 2;
@@ -163,6 +191,8 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
   // array per coordinate, and both tests are branch-free: with a few hundred open boxes per
   // region, mispredicted branches made up most of the sweep's time.
   const int across[2] = {(axis + 1) % 3, (axis + 2) % 3};
+  // With contacts, boxes one voxel apart count too (a face between them).
+  const int reach = contacts ? 1 : 0;
   std::vector<int> open_hi(n), open_lo1(n), open_hi1(n), open_lo2(n), open_hi2(n);
   std::vector<std::uint32_t> open_id(n);
   std::size_t open = 0;
@@ -179,7 +209,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
       const int h = open_hi[k], l1 = open_lo1[k], h1 = open_hi1[k], l2 = open_lo2[k],
                 h2 = open_hi2[k];
       const std::uint32_t id = open_id[k];
-      const bool still_open = h >= begin;
+      const bool still_open = h + reach >= begin;
       open_hi[kept] = h;
       open_lo1[kept] = l1;
       open_hi1[kept] = h1;
@@ -189,7 +219,8 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
       kept += still_open;
       // Boxes opened earlier start at or before this one along the axis.
       overlapping[found] = {std::min(r, id), std::max(r, id)};
-      found += still_open & (l1 <= hi1) & (lo1 <= h1) & (l2 <= hi2) & (lo2 <= h2);
+      found += still_open & (l1 <= hi1 + reach) & (lo1 <= h1 + reach) & (l2 <= hi2 + reach) &
+               (lo2 <= h2 + reach);
     }
     open = kept;
     open_hi[open] = hi(r);
@@ -226,13 +257,54 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
   // Chunks of regions a on the threads, each with its pairs, joined in chunk order.
   constexpr std::size_t kChunkRegions = 256;
   const std::size_t chunks = (n + kChunkRegions - 1) / kChunkRegions;
-  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found_in(chunks);
+  std::vector<RegionPairs> found_in(chunks), touching_in(contacts ? chunks : 0);
   std::atomic<std::size_t> next_chunk{0};
-  // The partners b of region a that share a voxel with it, appended to `pairs`.
-  const auto testPartners = [&](std::size_t a, BoxBits& in_a,
-                                std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs) {
+  // Whether b's grid has a voxel in `box` (within b's box) with a voxel of a's bits in one of
+  // the rows `rows_of` lists for it, a row part of b at a time from the linear range of box.
+  const auto anyRowOf = [&](const Region& b, const VoxelBox& box, const auto& rows_of) {
+    bool hit = false;
+    const std::uint64_t last = grid.linearIndex(box.hi);
+    b.voxels.forEachRowPart(
+        grid.nx(),
+        [&](std::uint32_t part, std::uint32_t count) {
+          if (part > last) return false;
+          const Voxel at = grid.voxelOfIndex(part);
+          if (at.y >= box.lo.y && at.y <= box.hi.y && at.z >= box.lo.z && at.z <= box.hi.z) {
+            const int x0 = std::max(at.x, box.lo.x);
+            const int x1 = std::min(at.x + static_cast<int>(count) - 1, box.hi.x);
+            hit = x0 <= x1 && rows_of(x0, x1, at.y, at.z);
+          }
+          return !hit;
+        },
+        grid.linearIndex(box.lo));
+    return hit;
+  };
+  // Whether regions a (its bits in in_a) and b share a voxel; their boxes overlap in `shared`.
+  // First the voxel in the middle of the boxes' intersection (shared by most pairs; a grid that
+  // fills its box holds it without a search), then b's runs in the intersection against a's bits.
+  const auto sharesVoxel = [&](const BoxBits& in_a, const Region& b, const VoxelBox& shared) {
+    const Voxel middle{(shared.lo.x + shared.hi.x) / 2, (shared.lo.y + shared.hi.y) / 2,
+                       (shared.lo.z + shared.hi.z) / 2};
+    if (in_a.contains(middle) && (fillsBox(b) || b.voxels.contains(grid.linearIndex(middle)))) {
+      return true;
+    }
+    return anyRowOf(b, shared,
+                    [&](int x0, int x1, int y, int z) { return in_a.anyInRow(x0, x1, y, z); });
+  };
+  // Whether a voxel of b lies in a's voxels grown by their face neighbours (near_a), among b's
+  // voxels in `near` (a's box grown by one voxel); a and b share no voxel, so such a voxel and
+  // one of a lie on the two sides of a voxel face.
+  const auto faceAdjacent = [&](const BoxBits& near_a, const Region& b, const VoxelBox& near) {
+    return anyRowOf(b, near,
+                    [&](int x0, int x1, int y, int z) { return near_a.anyInRow(x0, x1, y, z); });
+  };
+  // The partners b of region a that share a voxel with it, appended to `pairs`; with
+  // `touching`, those that only have a face between voxels of both, appended to it.
+  const auto testPartners = [&](std::size_t a, BoxBits& in_a, BoxBits& near_a, RegionPairs& pairs,
+                                RegionPairs* touching) {
     const VoxelBox& box_a = regions[a].box;
     in_a.assign(grid.frame(), regions[a]);
+    bool near_made = false;
     const auto begin = partners.begin() + start[a];
     const auto end = partners.begin() + start[a + 1];
     std::sort(begin, end);
@@ -243,56 +315,57 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> candidatePairs(
                 std::max(box_a.lo.z, b.box.lo.z)},
           Voxel{std::min(box_a.hi.x, b.box.hi.x), std::min(box_a.hi.y, b.box.hi.y),
                 std::min(box_a.hi.z, b.box.hi.z)}};
-      // First the voxel in the middle of the boxes' intersection (shared by most pairs; a grid
-      // that fills its box holds it without a search), then b's runs in the linear range of the
-      // intersection, a row part at a time against a's bits.
-      const Voxel middle{(shared.lo.x + shared.hi.x) / 2, (shared.lo.y + shared.hi.y) / 2,
-                         (shared.lo.z + shared.hi.z) / 2};
-      if (in_a.contains(middle) && (fillsBox(b) || b.voxels.contains(grid.linearIndex(middle)))) {
+      // Axes on which the boxes overlap (the others: one voxel apart, with contacts only).
+      const int overlapping = (shared.lo.x <= shared.hi.x) + (shared.lo.y <= shared.hi.y) +
+                              (shared.lo.z <= shared.hi.z);
+      if (overlapping == 3 && sharesVoxel(in_a, b, shared)) {
         pairs.emplace_back(static_cast<std::uint32_t>(a), *it);
         continue;
       }
-      const std::uint64_t first = grid.linearIndex(shared.lo);
-      const std::uint64_t last = grid.linearIndex(shared.hi);
-      bool hit = false;
-      b.voxels.forEachRowPart(
-          grid.nx(),
-          [&](std::uint32_t part, std::uint32_t count) {
-            if (part > last) return false;
-            const Voxel at = grid.voxelOfIndex(part);
-            if (at.y >= shared.lo.y && at.y <= shared.hi.y && at.z >= shared.lo.z &&
-                at.z <= shared.hi.z) {
-              hit = in_a.anyInRow(std::max(at.x, shared.lo.x),
-                                  std::min(at.x + static_cast<int>(count) - 1, shared.hi.x), at.y,
-                                  at.z);
-            }
-            return !hit;
-          },
-          first);
-      if (hit) pairs.emplace_back(static_cast<std::uint32_t>(a), *it);
+      // Boxes that meet in an edge or a corner have no face between their voxels.
+      if (touching == nullptr || overlapping < 2) continue;
+      const VoxelBox near{
+          Voxel{std::max(box_a.lo.x - 1, b.box.lo.x), std::max(box_a.lo.y - 1, b.box.lo.y),
+                std::max(box_a.lo.z - 1, b.box.lo.z)},
+          Voxel{std::min(box_a.hi.x + 1, b.box.hi.x), std::min(box_a.hi.y + 1, b.box.hi.y),
+                std::min(box_a.hi.z + 1, b.box.hi.z)}};
+      if (!near_made) {
+        near_a.assignDilated(grid.frame(), regions[a]);
+        near_made = true;
+      }
+      if (faceAdjacent(near_a, b, near)) {
+        touching->emplace_back(static_cast<std::uint32_t>(a), *it);
+      }
     }
   };
   const auto workers = static_cast<int>(std::min<std::size_t>(
       static_cast<std::size_t>(std::max(threads, 1)), std::max<std::size_t>(chunks, 1)));
   runOnThreads(workers, [&](int) {
-    BoxBits in_a;  // region a's voxels (stays in the cache while its partners are tested)
+    BoxBits in_a;    // region a's voxels (stays in the cache while its partners are tested)
+    BoxBits near_a;  // and with their face neighbours, when a partner needs the face test
     for (std::size_t chunk; (chunk = next_chunk++) < chunks;) {
       for (std::size_t a = chunk * kChunkRegions; a < std::min(n, (chunk + 1) * kChunkRegions);
            ++a) {
-        if (start[a] != start[a + 1]) testPartners(a, in_a, found_in[chunk]);
+        if (start[a] != start[a + 1]) {
+          testPartners(a, in_a, near_a, found_in[chunk], contacts ? &touching_in[chunk] : nullptr);
+        }
       }
     }
   });
-  std::size_t total = 0;
-  for (const auto& f : found_in)
-    total += f.size();
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-  pairs.reserve(total);
-  for (auto& f : found_in) {
-    pairs.insert(pairs.end(), f.begin(), f.end());
-    std::vector<std::pair<std::uint32_t, std::uint32_t>>().swap(f);
-  }
-  return pairs;
+  const auto joined = [](std::vector<RegionPairs>& parts) {
+    std::size_t total = 0;
+    for (const auto& f : parts)
+      total += f.size();
+    RegionPairs pairs;
+    pairs.reserve(total);
+    for (auto& f : parts) {
+      pairs.insert(pairs.end(), f.begin(), f.end());
+      RegionPairs().swap(f);
+    }
+    return pairs;
+  };
+  if (contacts) *contacts = joined(touching_in);
+  return joined(found_in);
 }
 
 /// The edge record of regions u < v with the witness ball of their intersection.
@@ -311,25 +384,60 @@ RegionEdgeRecord edgeRecord(const VoxelFrame& frame, const std::vector<Region>& 
   return e;
 }
 
-// The pairs whose polytopes intersect with interior (LPs on options.threads threads, each on
-// its own contiguous slice of the pairs; the slices' records are joined in slice order, so the
-// result does not depend on the thread count).
+/// The edge record of regions u < v whose polytopes meet in the disc `exact` of a shared facet
+/// plane without overlapping: overlap radius 0, the witness on the map's witness lattice when the
+/// lattice point nearest to it is still in the disc and in both polytopes.
+RegionEdgeRecord contactRecord(const VoxelFrame& frame, const std::vector<Region>& regions,
+                               std::uint32_t u, std::uint32_t v, const Witness& exact) {
+  Eigen::Vector3d on_lattice;
+  for (int k = 0; k < 3; ++k)
+    on_lattice[k] = latticeCoordinate(frame, k, latticeStep(frame, k, exact.point[k]));
+  const bool snapped = (on_lattice - exact.point).norm() < exact.radius_m &&
+                       regions[u].polytope.contains(on_lattice) &&
+                       regions[v].polytope.contains(on_lattice);
+  RegionEdgeRecord e;
+  e.u = u;
+  e.v = v;
+  e.edge.witness_m = snapped ? on_lattice : exact.point;
+  e.edge.overlap_radius_m = 0.0;
+  e.edge.length_m = (regions[u].interior_point_m - regions[v].interior_point_m).norm();
+  return e;
+}
+
+/// What confirmPairs asks of a pair.
+enum class PairTest {
+  kOverlap,  ///< a shared voxel: an overlap, else (with contact edges) a contact
+  kContact,  ///< a face between voxels, no shared voxel: a contact only
+};
+
+// The pairs whose polytopes intersect with interior or, with options.contact_edges, meet in a
+// facet patch (LPs on options.threads threads, each on its own contiguous slice of the pairs; the
+// slices' records are joined in slice order, so the result does not depend on the thread count).
 std::vector<RegionEdgeRecord> confirmPairs(
     const VoxelFrame& frame, const std::vector<Region>& regions,
-    const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs,
-    const GraphOptions& options) {
+    const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs, const GraphOptions& options,
+    PairTest test = PairTest::kOverlap) {
   auto confirm = [&](std::size_t begin, std::size_t end, std::vector<RegionEdgeRecord>& out) {
     // Most candidate pairs intersect: room for all of them costs no page that is not written.
-    out.reserve(end - begin);
+    if (test == PairTest::kOverlap) out.reserve(end - begin);
     for (std::size_t i = begin; i < end; ++i) {
       const auto [u, v] = pairs[i];
       const Region& a = regions[u];
       const Region& b = regions[v];
-      // Sharing a voxel implies overlapping boxes; a failure means a corrupt region.
-      VOXROAD_ASSERT(a.box.overlaps(b.box), "regions share a voxel but not their boxes");
-      if (const std::optional<Witness> w =
-              a.polytope.intersects(b.polytope, options.min_overlap_radius_m))
-        out.push_back(edgeRecord(frame, regions, u, v, *w, options.min_overlap_radius_m));
+      if (test == PairTest::kOverlap) {
+        // Sharing a voxel implies overlapping boxes; a failure means a corrupt region.
+        VOXROAD_ASSERT(a.box.overlaps(b.box), "regions share a voxel but not their boxes");
+        if (const std::optional<Witness> w =
+                a.polytope.intersects(b.polytope, options.min_overlap_radius_m)) {
+          out.push_back(edgeRecord(frame, regions, u, v, *w, options.min_overlap_radius_m));
+          continue;
+        }
+        if (!options.contact_edges) continue;
+      }
+      if (const std::optional<Witness> disc =
+              a.polytope.touches(b.polytope, options.min_overlap_radius_m)) {
+        out.push_back(contactRecord(frame, regions, u, v, *disc));
+      }
     }
   };
   const std::size_t threads =
@@ -498,12 +606,28 @@ std::vector<RegionEdgeRecord> confirmedEdgesOf(const OccupancyGrid& grid,
                                                const GraphOptions& options, GraphStats* stats) {
   options.validate();
   const auto start = std::chrono::steady_clock::now();
-  const auto pairs = candidatePairs(grid, regions, options.threads, fresh);
+  RegionPairs touching;
+  const RegionPairs pairs = candidatePairs(grid, regions, options.threads, fresh,
+                                           options.contact_edges ? &touching : nullptr);
   std::vector<RegionEdgeRecord> edges = confirmPairs(grid.frame(), regions, pairs, options);
+  const std::vector<RegionEdgeRecord> contacts =
+      confirmPairs(grid.frame(), regions, touching, options, PairTest::kContact);
+  if (!contacts.empty()) {
+    const std::size_t before = edges.size();
+    edges.insert(edges.end(), contacts.begin(), contacts.end());
+    std::inplace_merge(edges.begin(), edges.begin() + static_cast<std::ptrdiff_t>(before),
+                       edges.end(), [](const RegionEdgeRecord& x, const RegionEdgeRecord& y) {
+                         return x.u != y.u ? x.u < y.u : x.v < y.v;
+                       });
+  }
   if (stats) {
     stats->candidate_pairs = static_cast<std::int64_t>(pairs.size());
+    stats->contact_candidates = static_cast<std::int64_t>(touching.size());
     stats->confirmed_edges = static_cast<std::int64_t>(edges.size());
-    stats->rejected_pairs = stats->candidate_pairs - stats->confirmed_edges;
+    stats->contact_edges = static_cast<std::int64_t>(std::count_if(
+        edges.begin(), edges.end(), [](const RegionEdgeRecord& e) { return e.edge.isContact(); }));
+    stats->rejected_pairs =
+        stats->candidate_pairs + stats->contact_candidates - stats->confirmed_edges;
     stats->graph_ms = msSince(start);
   }
   return edges;
@@ -540,8 +664,9 @@ void appendEdgesOf(const VoxelFrame& frame, const std::vector<Region>& regions,
                    std::size_t first_new, const GraphOptions& options,
                    std::vector<RegionEdgeRecord>& edges, GraphStats* stats) {
   options.validate();
-  // Pairs (r, b), r < b, with b new, in increasing b and then in voxel order of b.
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  // Pairs (r, b), r < b, with b new, in increasing b and then in voxel order of b; with contact
+  // edges, then the pairs of regions holding a face neighbour of b's voxels and none of them.
+  RegionPairs pairs, touching;
   std::vector<std::size_t> seen(regions.size(), SIZE_MAX);
   for (std::size_t b = first_new; b < regions.size(); ++b) {
     for (std::uint32_t voxel : regions[b].voxels) {
@@ -552,12 +677,33 @@ void appendEdgesOf(const VoxelFrame& frame, const std::vector<Region>& regions,
         pairs.emplace_back(r, static_cast<std::uint32_t>(b));
       }
     }
+    if (!options.contact_edges) continue;
+    for (std::uint32_t voxel : regions[b].voxels) {
+      const Voxel at = frame.voxelOfIndex(voxel);
+      for (int k = 0; k < 6; ++k) {
+        Voxel next = at;
+        (k / 2 == 0 ? next.x : k / 2 == 1 ? next.y : next.z) += k % 2 == 0 ? -1 : 1;
+        if (!frame.inside(next)) continue;
+        for (std::uint32_t r : regions_at(frame.linearIndex(next))) {
+          if (r == b || seen[r] == b) continue;
+          seen[r] = b;
+          if (r < b) touching.emplace_back(r, static_cast<std::uint32_t>(b));
+        }
+      }
+    }
   }
   std::vector<RegionEdgeRecord> added = confirmPairs(frame, regions, pairs, options);
+  const std::vector<RegionEdgeRecord> contacts =
+      confirmPairs(frame, regions, touching, options, PairTest::kContact);
+  added.insert(added.end(), contacts.begin(), contacts.end());
   if (stats) {
     stats->candidate_pairs += static_cast<std::int64_t>(pairs.size());
+    stats->contact_candidates += static_cast<std::int64_t>(touching.size());
     stats->confirmed_edges += static_cast<std::int64_t>(added.size());
-    stats->rejected_pairs += static_cast<std::int64_t>(pairs.size() - added.size());
+    stats->contact_edges += static_cast<std::int64_t>(std::count_if(
+        added.begin(), added.end(), [](const RegionEdgeRecord& e) { return e.edge.isContact(); }));
+    stats->rejected_pairs +=
+        static_cast<std::int64_t>(pairs.size() + touching.size() - added.size());
   }
   // A merge from the back into the grown vector: the few new edges move the old ones once,
   // without the temporary copy of the whole list that std::inplace_merge makes.

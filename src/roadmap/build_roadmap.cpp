@@ -884,6 +884,10 @@ std::string reuseRefusal(const RoadmapContent& old, const RoadmapContent& conten
   if (old.graph->min_overlap_radius_m != content.graph->min_overlap_radius_m) {
     return "its edges were confirmed with another min_overlap_radius_m";
   }
+  if (old.graph->contact_edges != content.graph->contact_edges) {
+    return old.graph->contact_edges ? "it has contact edges, this build has none"
+                                    : "it has no contact edges (a file before version 7)";
+  }
   return {};
 }
 
@@ -1029,6 +1033,7 @@ Roadmap updateRoadmap(RoadmapContent old, const OccupancyGrid& map, const Roadma
   report(BuildStage::kGraph, 0.0);
   std::vector<RegionEdgeRecord>& edges = content.edges;
   edges = confirmedEdgesTouching(grid, regions, fresh, options.graph, &s.graph);
+  std::int64_t contacts_reused = 0;
   for (RegionEdgeRecord e : old.edges) {
     if (e.v >= old_cover) continue;  // a bridge's
     const std::int64_t a = new_id[e.u], b = new_id[e.v];
@@ -1038,12 +1043,15 @@ Roadmap updateRoadmap(RoadmapContent old, const OccupancyGrid& map, const Roadma
     e.v = static_cast<std::uint32_t>(b);
     edges.push_back(e);
     ++u.edges_reused;
+    if (e.edge.isContact()) ++contacts_reused;
   }
   std::sort(edges.begin(), edges.end(), [](const RegionEdgeRecord& x, const RegionEdgeRecord& y) {
     return x.u != y.u ? x.u < y.u : x.v < y.v;
   });
-  s.graph.candidate_pairs += u.edges_reused;
+  s.graph.candidate_pairs += u.edges_reused - contacts_reused;
+  s.graph.contact_candidates += contacts_reused;
   s.graph.confirmed_edges += u.edges_reused;
+  s.graph.contact_edges += contacts_reused;
   s.graph_ms = msSince(t0);
   return finishRoadmap(std::move(content), std::move(grid), options, s, report, t_start);
 }

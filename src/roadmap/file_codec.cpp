@@ -12,20 +12,30 @@ namespace {
 /// normals normalised to rounding, ~1e-16).
 constexpr double kUnitNormalTolerance = 1e-9;
 
-// The version-6 build record: the graph options and the bridge count, each when recorded.
-void readBuildRecord(Reader& in, RoadmapContent& rm) {
+// The build record (version 6): the graph options and the bridge count, each when recorded;
+// version 7 adds the graph's option bits (contact edges), which version 6 keeps at 0.
+void readBuildRecord(Reader& in, std::uint32_t version, RoadmapContent& rm) {
   const std::uint8_t flags = in.u8("build record flags");
   if ((flags & ~(kRecordedGraph | kRecordedBridges)) != 0) {
     in.fail("build record flags must be below 4, got ", int{flags});
   }
-  for (int k = 0; k < 3; ++k) {
+  const std::uint8_t graph_bits = in.u8("graph option bits");
+  if (version < 7 && graph_bits != 0) in.fail("reserved build record bytes must be 0");
+  if ((graph_bits & ~kGraphContactEdges) != 0) {
+    in.fail("graph option bits must be below 2, got ", int{graph_bits});
+  }
+  for (int k = 0; k < 2; ++k) {
     if (in.u8("reserved build record byte") != 0) in.fail("reserved build record bytes must be 0");
   }
   const double min_overlap_radius_m = in.f64("graph min_overlap_radius_m");
   const std::uint32_t bridges = in.u32("bridge regions");
+  if ((flags & kRecordedGraph) == 0 && graph_bits != 0) {
+    in.fail("graph options not recorded but their bits are ", int{graph_bits});
+  }
   if ((flags & kRecordedGraph) != 0) {
     GraphOptions g;
     g.min_overlap_radius_m = min_overlap_radius_m;
+    g.contact_edges = (graph_bits & kGraphContactEdges) != 0;
     try {
       g.validate();
     } catch (const InputError& e) {
@@ -95,7 +105,7 @@ void writeHeader(Writer& out, const Roadmap& roadmap, std::uint32_t version) {
   const std::optional<GraphOptions>& g = roadmap.graphOptions();
   const std::optional<std::size_t>& bridges = roadmap.bridgeRegions();
   out.u8(static_cast<std::uint8_t>((g ? kRecordedGraph : 0) | (bridges ? kRecordedBridges : 0)));
-  out.u8(0);
+  out.u8(version >= 7 && g && g->contact_edges ? kGraphContactEdges : 0);
   out.u8(0);
   out.u8(0);
   out.f64(g ? g->min_overlap_radius_m : 0.0);
@@ -193,7 +203,7 @@ void readHeader(Reader& in, std::uint32_t version, RoadmapContent& rm) {
   c.centre_repair_expansions = in.i32("centre_repair_expansions");
   c.centre_coverage_goal = in.f64("centre_coverage_goal");
   const std::uint32_t tile_voxels = version >= 5 ? in.u32("cover tile_voxels") : 0;
-  if (version >= 6) readBuildRecord(in, rm);
+  if (version >= 6) readBuildRecord(in, version, rm);
   if (!recorded) {
     if (c.legacy_max_expansions != 0 || c.centre_repair_expansions != 0 ||
         c.centre_coverage_goal != 0.0 || tile_voxels != 0) {

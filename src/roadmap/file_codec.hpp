@@ -23,13 +23,15 @@ inline constexpr std::uint32_t kFlag2dMap = 1;
 /// Bytes of the header before its three strings (magic to the robot radius).
 inline constexpr std::size_t kHeaderFixedBytes = 68;
 /// Bytes of the header after the writer string: robot body, decomposition and cover options
-/// (version 5: and the cover's tile size; version 6: and the build record).
+/// (version 5: and the cover's tile size; version 6 on: and the build record).
 inline constexpr std::size_t kHeaderTailBytes = 36 + 8 + 20;
 inline constexpr std::size_t kHeaderTailBytesV5 = kHeaderTailBytes + 4;
 inline constexpr std::size_t kHeaderTailBytesV6 = kHeaderTailBytesV5 + 16;
 /// Flags of the version-6 build record: the graph options, the bridge count are recorded.
 inline constexpr std::uint8_t kRecordedGraph = 1;
 inline constexpr std::uint8_t kRecordedBridges = 2;
+/// Bit of the build record's graph option byte (version 7): the edges include contact edges.
+inline constexpr std::uint8_t kGraphContactEdges = 1;
 
 /// FNV-1a 64 of `size` bytes, continuing from `h`.
 inline std::uint64_t fnv1a64(const std::uint8_t* data, std::size_t size,

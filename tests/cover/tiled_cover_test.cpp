@@ -93,7 +93,7 @@ void expectContract(const OccupancyGrid& g, const Roadmap& rm, const RoadmapStat
   for (std::size_t a = 0; a < rm.regionCount(); ++a) {
     EXPECT_EQ(countPenetrations(g, rm.regions()[a]), 0) << a;
     for (std::size_t b = a + 1; b < rm.regionCount(); ++b) {
-      if (rm.regions()[a].polytope.intersects(rm.regions()[b].polytope))
+      if (test::regionsJoined(rm.regions()[a], rm.regions()[b]))
         brute.insert({static_cast<int>(a), static_cast<int>(b)});
     }
   }

@@ -683,6 +683,66 @@ TEST(HPolytope, IntersectsRespectsTheTolerance) {
   EXPECT_FALSE(a.intersectsBoxInterior(makeBox(Vec3(0.98, 0, 0), Vec3(2, 1, 1)), 0.011));
 }
 
+// ---- touches ----
+
+TEST(HPolytope, TouchesBoxesSideBySideAtTheLargestDisc) {
+  const HPolytope a = unitCube();
+  // [1, 3] x [0.5, 3] x [0, 1]: the shared face is [0.5, 1] x [0, 1] on x = 1, largest disc 0.25.
+  const HPolytope b = HPolytope::fromBox(makeBox(Vec3(1, 0.5, 0), Vec3(3, 3, 1)));
+  const auto w = a.touches(b);
+  ASSERT_TRUE(w.has_value());
+  EXPECT_NEAR(w->radius_m, 0.25, 1e-9);
+  EXPECT_NEAR(w->point.x(), 1.0, 1e-12);
+  EXPECT_NEAR(w->point.y(), 0.75, 1e-9);
+  EXPECT_TRUE(a.contains(w->point));
+  EXPECT_TRUE(b.contains(w->point));
+  const auto v = b.touches(a);
+  ASSERT_TRUE(v.has_value());
+  EXPECT_NEAR(v->radius_m, 0.25, 1e-9);
+}
+
+TEST(HPolytope, TouchesNeedsAPatchOfPositiveArea) {
+  const HPolytope a = unitCube();
+  // An edge, a corner, a gap, and a face patch thinner than the tolerance.
+  EXPECT_FALSE(a.touches(HPolytope::fromBox(makeBox(Vec3(1, 1, 0), Vec3(2, 2, 1)))));
+  EXPECT_FALSE(a.touches(HPolytope::fromBox(makeBox(Vec3(1, 1, 1), Vec3(2, 2, 2)))));
+  EXPECT_FALSE(a.touches(HPolytope::fromBox(makeBox(Vec3(1.5, 0, 0), Vec3(2, 1, 1)))));
+  EXPECT_FALSE(a.touches(HPolytope::fromBox(makeBox(Vec3(1, 1 - 1e-10, 0), Vec3(2, 2, 1)))));
+  const HPolytope thin = HPolytope::fromBox(makeBox(Vec3(1, 0.98, 0), Vec3(2, 2, 1)));
+  EXPECT_TRUE(a.touches(thin, 0.009).has_value());
+  EXPECT_FALSE(a.touches(thin, 0.011).has_value());
+  // A face of b whose rows leave x = 1 empty: b lies beyond a chamfer that cuts the plane off.
+  HPolytope cut = HPolytope::fromBox(makeBox(Vec3(1, 0, 0), Vec3(2, 1, 1)));
+  cut.addHalfspace(Vec3(-1, 0, 0), -1.5);
+  EXPECT_FALSE(a.touches(cut));
+}
+
+TEST(HPolytope, TouchesAlongAChamferPlane) {
+  // Two halves of a cube sharing the plane x + y = 1: a rectangle of sqrt(2) x 1.
+  HPolytope lower = unitCube();
+  lower.addHalfspace(Vec3(1, 1, 0), 1.0);
+  HPolytope upper = unitCube();
+  upper.addHalfspace(Vec3(-1, -1, 0), -1.0);
+  const auto w = lower.touches(upper);
+  ASSERT_TRUE(w.has_value());
+  EXPECT_NEAR(w->radius_m, 0.5, 1e-9);
+  EXPECT_NEAR(w->point.x() + w->point.y(), 1.0, 1e-12);
+  EXPECT_NEAR(w->point.z(), 0.5, 1e-9);
+  EXPECT_TRUE(lower.contains(w->point));
+  EXPECT_TRUE(upper.contains(w->point));
+  // Far from the origin, the same.
+  const Vec3 far(2048.5, 1024.25, -512.0);
+  HPolytope lower_far = HPolytope::fromBox(makeBox(far, far + Vec3(1, 1, 1)));
+  lower_far.addHalfspace(Vec3(1, 1, 0), 1.0 + far.x() + far.y());
+  HPolytope upper_far = HPolytope::fromBox(makeBox(far, far + Vec3(1, 1, 1)));
+  upper_far.addHalfspace(Vec3(-1, -1, 0), -1.0 - far.x() - far.y());
+  const auto f = lower_far.touches(upper_far);
+  ASSERT_TRUE(f.has_value());
+  EXPECT_NEAR(f->radius_m, 0.5, 1e-9);
+  EXPECT_TRUE(lower_far.contains(f->point));
+  EXPECT_TRUE(upper_far.contains(f->point));
+}
+
 TEST(HPolytope, IntersectsManyRowsUseTheHeapPath) {
   // Two 90-row polytopes circumscribing unit spheres 1.5 apart: the largest common ball has
   // radius between 0.25 (the lens) and 1.

@@ -35,4 +35,10 @@ inline std::vector<Region> graphTestRegions(const OccupancyGrid& g, std::uint64_
   return regions;
 }
 
+/// The edge rule of the region graph with its default options, by brute force: the polytopes
+/// overlap with interior or touch in a patch of a facet plane (a contact edge).
+inline bool regionsJoined(const Region& a, const Region& b) {
+  return a.polytope.intersects(b.polytope) || a.polytope.touches(b.polytope).has_value();
+}
+
 }  // namespace voxroad::test

@@ -1,6 +1,7 @@
 // Region graph properties against brute force on small random maps (fixed seeds): edge <=>
-// exact polytope intersection, witnesses inside both polytopes, the voxel index, point location
-// (including points on voxel faces, edges and corners), components and thread independence.
+// exact polytope intersection or contact, witnesses inside both polytopes, the voxel index, point
+// location (including points on voxel faces, edges and corners), components and thread
+// independence.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -45,6 +46,22 @@ std::vector<EdgeRecord> edgeList(const RegionGraph& g) {
 bool shareVoxel(const Region& a, const Region& b) {
   for (const std::uint32_t v : a.voxels) {
     if (b.voxels.contains(v)) return true;
+  }
+  return false;
+}
+
+// A voxel of a and a voxel of b on the two sides of a voxel face.
+bool faceNeighbours(const OccupancyGrid& grid, const Region& a, const Region& b) {
+  for (const std::uint32_t v : a.voxels) {
+    const Voxel at = grid.voxelOfIndex(v);
+    for (int k = 0; k < 6; ++k) {
+      Voxel next = at;
+      (k / 2 == 0 ? next.x : k / 2 == 1 ? next.y : next.z) += k % 2 == 0 ? -1 : 1;
+      if (grid.frame().inside(next) &&
+          b.voxels.contains(static_cast<std::uint32_t>(grid.linearIndex(next)))) {
+        return true;
+      }
+    }
   }
   return false;
 }
@@ -98,31 +115,64 @@ TEST_P(RegionGraphTest, EdgesEqualBruteForceIntersections) {
     EXPECT_EQ(graph[i].region, static_cast<int>(i));
 
   const std::vector<EdgeRecord> edges = edgeList(graph);
-  std::set<std::pair<int, int>> got;
-  for (const EdgeRecord& r : edges)
+  std::set<std::pair<int, int>> got, got_contacts;
+  for (const EdgeRecord& r : edges) {
     got.insert({r.u, r.v});
+    if (r.e.isContact()) got_contacts.insert({r.u, r.v});
+  }
   EXPECT_EQ(got.size(), edges.size()) << "duplicate edges";
 
-  std::set<std::pair<int, int>> expected;
-  std::int64_t sharing = 0;
+  std::set<std::pair<int, int>> expected, contacts;
+  std::int64_t sharing = 0, face_only = 0;
   const int n = static_cast<int>(regions_.size());
   for (int a = 0; a < n; ++a) {
     for (int b = a + 1; b < n; ++b) {
       const bool share = shareVoxel(regions_[a], regions_[b]);
+      const bool faces = !share && faceNeighbours(grid_, regions_[a], regions_[b]);
       sharing += share ? 1 : 0;
+      face_only += faces ? 1 : 0;
       if (regions_[a].polytope.intersects(regions_[b].polytope)) {
         expected.insert({a, b});
         // Completeness of the candidate set: intersecting polytopes share a grid voxel.
         EXPECT_TRUE(share) << "regions " << a << " and " << b
                            << " intersect without sharing a voxel";
+      } else if (regions_[a].polytope.touches(regions_[b].polytope)) {
+        expected.insert({a, b});
+        contacts.insert({a, b});
+        // ... and touching ones share one or hold the two voxels of a face.
+        EXPECT_TRUE(share || faces)
+            << "regions " << a << " and " << b << " touch without a voxel or a face between voxels";
       }
     }
   }
   EXPECT_EQ(got, expected);
+  EXPECT_EQ(got_contacts, contacts);
+  EXPECT_FALSE(contacts.empty()) << "no contact edge tested";
   EXPECT_EQ(stats.candidate_pairs, sharing);
+  EXPECT_EQ(stats.contact_candidates, face_only);
   EXPECT_EQ(stats.confirmed_edges, static_cast<std::int64_t>(expected.size()));
-  EXPECT_EQ(stats.rejected_pairs, sharing - static_cast<std::int64_t>(expected.size()));
+  EXPECT_EQ(stats.contact_edges, static_cast<std::int64_t>(contacts.size()));
+  EXPECT_EQ(stats.rejected_pairs, sharing + face_only - static_cast<std::int64_t>(expected.size()));
   EXPECT_GT(stats.graph_ms, 0.0);
+}
+
+TEST_P(RegionGraphTest, WithoutContactEdgesOnlyOverlapsAreEdges) {
+  GraphOptions options;
+  options.contact_edges = false;
+  GraphStats stats;
+  const RegionGraph graph = buildRegionGraph(grid_, regions_, options, &stats);
+  std::set<std::pair<int, int>> got, expected;
+  for (const EdgeRecord& r : edgeList(graph))
+    got.insert({r.u, r.v});
+  const int n = static_cast<int>(regions_.size());
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      if (regions_[a].polytope.intersects(regions_[b].polytope)) expected.insert({a, b});
+    }
+  }
+  EXPECT_EQ(got, expected);
+  EXPECT_EQ(stats.contact_candidates, 0);
+  EXPECT_EQ(stats.contact_edges, 0);
 }
 
 TEST_P(RegionGraphTest, EdgesAreSortedWithValidWitnesses) {
@@ -136,12 +186,17 @@ TEST_P(RegionGraphTest, EdgesAreSortedWithValidWitnesses) {
   for (const EdgeRecord& r : edges) {
     const Region& a = regions_[static_cast<std::size_t>(r.u)];
     const Region& b = regions_[static_cast<std::size_t>(r.v)];
-    EXPECT_GT(r.e.overlap_radius_m, kGeometryTolerance);
     EXPECT_TRUE(a.polytope.contains(r.e.witness_m));
     EXPECT_TRUE(b.polytope.contains(r.e.witness_m));
+    EXPECT_DOUBLE_EQ(r.e.length_m, (a.interior_point_m - b.interior_point_m).norm());
+    if (r.e.isContact()) {
+      EXPECT_FALSE(a.polytope.intersects(b.polytope));
+      EXPECT_TRUE(a.polytope.touches(b.polytope));
+      continue;
+    }
+    EXPECT_GT(r.e.overlap_radius_m, kGeometryTolerance);
     EXPECT_TRUE(ballInside(a.polytope, r.e.witness_m, r.e.overlap_radius_m, 1e-9));
     EXPECT_TRUE(ballInside(b.polytope, r.e.witness_m, r.e.overlap_radius_m, 1e-9));
-    EXPECT_DOUBLE_EQ(r.e.length_m, (a.interior_point_m - b.interior_point_m).norm());
   }
 }
 
@@ -151,8 +206,14 @@ TEST_P(RegionGraphTest, LargerMinimumOverlapDropsThinEdges) {
   const RegionGraph graph = buildRegionGraph(grid_, regions_, options);
   const std::size_t all = boost::num_edges(buildRegionGraph(grid_, regions_));
   EXPECT_LE(boost::num_edges(graph), all);
-  for (const EdgeRecord& r : edgeList(graph))
-    EXPECT_GT(r.e.overlap_radius_m, 0.1);
+  for (const EdgeRecord& r : edgeList(graph)) {
+    if (r.e.isContact()) {
+      EXPECT_TRUE(regions_[static_cast<std::size_t>(r.u)].polytope.touches(
+          regions_[static_cast<std::size_t>(r.v)].polytope, 0.1));
+    } else {
+      EXPECT_GT(r.e.overlap_radius_m, 0.1);
+    }
+  }
 }
 
 // Every voxel's ids equal the regions (ascending) whose voxel list holds it.
@@ -308,7 +369,8 @@ TEST_P(RegionGraphTest, EdgeListFunctionsAgreeWithTheGraph) {
   const auto new_edges = std::count_if(all.begin(), all.end(),
                                        [&](const RegionEdgeRecord& e) { return e.v >= first_new; });
   EXPECT_EQ(stats.confirmed_edges, new_edges);
-  EXPECT_EQ(stats.candidate_pairs, stats.confirmed_edges + stats.rejected_pairs);
+  EXPECT_EQ(stats.candidate_pairs + stats.contact_candidates,
+            stats.confirmed_edges + stats.rejected_pairs);
   for (std::size_t i = 0; i < all.size(); ++i) {
     EXPECT_EQ(edges[i].u, all[i].u);
     EXPECT_EQ(edges[i].v, all[i].v);

@@ -60,11 +60,11 @@ void expectContract(const OccupancyGrid& g, const Roadmap& rm, const RoadmapStat
   EXPECT_EQ(s.free_components, free.count);
   EXPECT_EQ(s.graph_components, free.count);
   EXPECT_EQ(rm.componentCount(), free.count);
-  // Brute force: edges are exactly the pairs of polytopes that intersect with interior.
+  // Brute force: edges are exactly the pairs of polytopes that intersect with interior or touch.
   EdgeSet brute;
   for (std::size_t a = 0; a < rm.regions().size(); ++a) {
     for (std::size_t b = a + 1; b < rm.regions().size(); ++b) {
-      if (rm.regions()[a].polytope.intersects(rm.regions()[b].polytope)) {
+      if (test::regionsJoined(rm.regions()[a], rm.regions()[b])) {
         brute.insert({static_cast<int>(a), static_cast<int>(b)});
       }
     }
@@ -72,9 +72,12 @@ void expectContract(const OccupancyGrid& g, const Roadmap& rm, const RoadmapStat
   EXPECT_EQ(edgesOf(rm.graph()), brute);
   for (auto [it, end] = boost::edges(rm.graph()); it != end; ++it) {
     const auto& e = rm.graph()[*it];
-    EXPECT_TRUE(rm.regions()[boost::source(*it, rm.graph())].polytope.contains(e.witness_m));
-    EXPECT_TRUE(rm.regions()[boost::target(*it, rm.graph())].polytope.contains(e.witness_m));
-    EXPECT_GT(e.overlap_radius_m, 0.0);
+    const HPolytope& a = rm.regions()[boost::source(*it, rm.graph())].polytope;
+    const HPolytope& b = rm.regions()[boost::target(*it, rm.graph())].polytope;
+    EXPECT_TRUE(a.contains(e.witness_m));
+    EXPECT_TRUE(b.contains(e.witness_m));
+    // A contact edge (radius 0) joins polytopes that touch without overlapping.
+    EXPECT_EQ(e.isContact(), !a.intersects(b).has_value());
   }
   for (const Region& r : rm.regions())
     EXPECT_EQ(countPenetrations(g, r), 0);

@@ -1,4 +1,4 @@
-// Roadmap file, version 6: a save -> load round trip is exact (every row, witness and grid bit
+// Roadmap file, version 7: a save -> load round trip is exact (every row, witness and grid bit
 // for bit) and deterministic; every error path (wrong magic, newer version, truncation,
 // flipped bytes, a corrupt section table, structural errors inside each section behind valid
 // checksums) is an InputError naming the file and the problem, in both ways of loading.
@@ -251,8 +251,8 @@ TEST_F(RoadmapFileTest, WrongMagicAndNewerVersion) {
   expectLoadError(variant("magic.vrm", b), "wrong magic");
   expectLoadError(variant("empty.vrm", {}), "wrong magic");
   b = bytes_;
-  putLe(b, 8, 7, 4);
-  expectLoadError(variant("newer.vrm", b), "newer version 7, this build reads up to 6");
+  putLe(b, 8, 8, 4);
+  expectLoadError(variant("newer.vrm", b), "newer version 8, this build reads up to 7");
 }
 
 TEST_F(RoadmapFileTest, EveryTruncationThrows) {
@@ -295,6 +295,27 @@ TEST_F(RoadmapFileTest, VersionFiveLoadsWithoutTheBuildRecord) {
   }
 }
 
+// Version 6 is version 7 without contact edges: its graph option byte is reserved (0), and its
+// graph options load with contact_edges false.
+TEST_F(RoadmapFileTest, VersionSixHasNoContactEdges) {
+  ASSERT_TRUE(roadmap_.graphOptions().has_value());
+  EXPECT_TRUE(roadmap_.graphOptions()->contact_edges);
+  SectionedFile f(bytes_);
+  const std::size_t record = f.head.size() - 16;
+  EXPECT_EQ(f.head[record + 1], 1);
+  putLe(f.head, 8, 6, 4);
+  f.head[record + 1] = 0;
+  const std::string path = variant("v6.vrm", f.assemble());
+  std::uint32_t version = 0;
+  const Roadmap loaded = loadRoadmap(path, &version);
+  EXPECT_EQ(version, 6u);
+  ASSERT_TRUE(loaded.graphOptions().has_value());
+  EXPECT_FALSE(loaded.graphOptions()->contact_edges);
+  EXPECT_EQ(loaded.edges().size(), roadmap_.edges().size());
+  f.head[record + 1] = 1;
+  expectLoadError(variant("v6_bit.vrm", f.assemble()), "reserved build record bytes must be 0");
+}
+
 // The build record's fields are checked: its flags, its reserved bytes, a radius or a count
 // that is not recorded, an invalid radius, more bridges than regions.
 TEST_F(RoadmapFileTest, CorruptBuildRecord) {
@@ -312,8 +333,16 @@ TEST_F(RoadmapFileTest, CorruptBuildRecord) {
   expectLoadError(withRecord("radius.vrm",
                              [&](Bytes& h) {
                                h[record] = 2;  // bridges only
+                               h[record + 1] = 0;
                              }),
                   "graph options not recorded but min_overlap_radius_m is 2e-06");
+  expectLoadError(withRecord("bits.vrm",
+                             [&](Bytes& h) {
+                               h[record] = 2;  // bridges only, contact edges still set
+                             }),
+                  "graph options not recorded but their bits are 1");
+  expectLoadError(withRecord("unknown_bit.vrm", [&](Bytes& h) { h[record + 1] = 3; }),
+                  "graph option bits must be below 2, got 3");
   expectLoadError(withRecord("count.vrm",
                              [&](Bytes& h) {
                                h[record] = 1;  // graph options only

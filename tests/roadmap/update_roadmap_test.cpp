@@ -176,13 +176,17 @@ TEST(UpdateRoadmap, CorridorsCutAndJoinedAndBridgesMadeAgain) {
   expectUpdateIsTheBuild(map, cut, tiledOptions(5));
   expectUpdateIsTheBuild(cut, map, tiledOptions(5));
   // A map whose tiled cover needs many bridges: the old bridge tail is dropped and the
-  // bridges made again, edits removing or adding some.
+  // bridges made again, edits removing or adding some. Contact edges join the regions this
+  // cover leaves side by side, so that it needs none: without them, it needs many.
   const OccupancyGrid cluttered = test::graphTestMap(1, 26, 20, 10, 0.3);
-  ASSERT_GT(*buildRoadmap(cluttered, tiledOptions()).bridgeRegions(), 10u);
+  RoadmapOptions no_contacts = tiledOptions();
+  no_contacts.graph.contact_edges = false;
+  ASSERT_GT(*buildRoadmap(cluttered, no_contacts).bridgeRegions(), 10u);
   for (const std::uint8_t value : {kOccupied, kFree}) {
     OccupancyGrid edited = cluttered;
     paint(edited, VoxelBox{{12, 8, 4}, {14, 10, 6}}, value);
     expectUpdateIsTheBuild(cluttered, edited, tiledOptions());
+    expectUpdateIsTheBuild(cluttered, edited, no_contacts);
   }
 }
 

@@ -116,6 +116,14 @@ class HPolytope {
   /// one (radius >= 1e7 m) rather than infinity.
   std::optional<Witness> intersects(const HPolytope& other, double tol = kGeometryTolerance) const;
 
+  /// Exact test for polytopes that meet without overlapping: a facet plane of this polytope is
+  /// a facet plane of `other` with the opposite normal (normals opposite to 1e-9, offsets equal
+  /// to tol), and the two polytopes' closed sets meet in that plane in a patch holding a disc of
+  /// radius > tol. Returns the centre of the largest such disc (on the plane, inside both
+  /// polytopes to tol) and its radius (capped at 1e3 m). Polytopes that intersect with interior
+  /// may also share such a plane; callers ask intersects() first.
+  std::optional<Witness> touches(const HPolytope& other, double tol = kGeometryTolerance) const;
+
  private:
   Matrix A_ = Matrix(0, 3);
   Eigen::VectorXd b_ = Eigen::VectorXd(0);

@@ -1,7 +1,8 @@
 /// @file
 /// The region graph: one vertex per region, one edge per pair of regions whose polytopes
-/// intersect with interior, plus the voxel -> region index that point location
-/// (region_locator.hpp) and the connectivity bridges use.
+/// intersect with interior or, with contact edges, share a patch of a facet plane; plus the
+/// voxel -> region index that point location (region_locator.hpp) and the connectivity bridges
+/// use.
 ///
 /// Candidate pairs are the pairs of regions whose convex grids share a voxel, found by a sweep
 /// over the regions' boxes and a bit test of their voxels (not through the index). This set
@@ -10,6 +11,12 @@
 /// also have convex grids sharing a voxel. Voxel sharing is not sufficient (benchmarks.md §2:
 /// 2-13 % of the voxel-sharing pairs do not intersect), so every candidate is confirmed exactly
 /// with HPolytope::intersects, which also gives the edge's witness point.
+///
+/// Contact candidates are those rejected pairs and the pairs whose grids share no voxel but
+/// hold the two voxels of a voxel face (boxes overlapping or one voxel apart). The set is
+/// complete for the same reason: a disc of a shared plane lies in voxel boxes of both grids, so
+/// it crosses a voxel both hold or lies on a face between a voxel of each. Each is confirmed
+/// with HPolytope::touches.
 #pragma once
 
 #include <Eigen/Core>
@@ -81,11 +88,15 @@ struct RegionVertex {
   int region = -1;
 };
 
-/// Edge property of two intersecting regions.
+/// Edge property of two intersecting regions: an overlap (a ball inside both polytopes) or a
+/// contact (the polytopes do not overlap but share a patch of a facet plane, crossed there).
 struct RegionEdge {
   Eigen::Vector3d witness_m = Eigen::Vector3d::Zero();  ///< a point inside both polytopes
-  double overlap_radius_m = 0.0;  ///< radius of a ball around witness_m inside both polytopes
-  double length_m = 0.0;          ///< distance between the two regions' interior points
+  /// Radius of a ball around witness_m inside both polytopes; 0 for a contact edge, whose
+  /// witness is the centre of the largest disc of the shared patch (HPolytope::touches).
+  double overlap_radius_m = 0.0;
+  double length_m = 0.0;  ///< distance between the two regions' interior points
+  bool isContact() const { return overlap_radius_m == 0.0; }
 };
 
 /// Undirected region graph; vertex i is region i. Edges are stored sorted by (u, v), u < v, in
@@ -99,6 +110,10 @@ using RegionGraph =
 struct GraphOptions {
   /// An edge needs a ball of radius > min_overlap_radius_m (metres) inside both polytopes.
   double min_overlap_radius_m = kGeometryTolerance;
+  /// Contact edges: also join regions whose polytopes do not overlap but share a patch of a
+  /// facet plane holding a disc of radius > min_overlap_radius_m (two boxes side by side, say).
+  /// A path crosses there instead of going round (docs/planning.md, "Contact edges").
+  bool contact_edges = true;
   /// Threads confirming candidate pairs (>= 1). The output does not depend on it.
   int threads = 1;
 
@@ -108,10 +123,12 @@ struct GraphOptions {
 
 /// Summary of one buildRegionGraph call.
 struct GraphStats {
-  std::int64_t candidate_pairs = 0;  ///< region pairs sharing at least one convex-grid voxel
-  std::int64_t confirmed_edges = 0;  ///< candidates whose polytopes intersect with interior
-  std::int64_t rejected_pairs = 0;   ///< candidates that do not
-  double graph_ms = 0.0;             ///< total wall time of the call, index included
+  std::int64_t candidate_pairs = 0;     ///< region pairs sharing at least one convex-grid voxel
+  std::int64_t contact_candidates = 0;  ///< pairs with a face between voxels, none shared
+  std::int64_t confirmed_edges = 0;     ///< candidates that are edges, contacts included
+  std::int64_t contact_edges = 0;       ///< of which contact edges
+  std::int64_t rejected_pairs = 0;      ///< candidates that are not edges
+  double graph_ms = 0.0;                ///< total wall time of the call, index included
 };
 
 /// One confirmed edge between regions u < v.

@@ -15,8 +15,9 @@ namespace voxroad {
 /// Version written by saveRoadmap and the newest one loadRoadmap reads (it reads every older
 /// one too; version 1 has no cover options, versions 1-2 record only a sphere radius, versions
 /// 1-3 have no 2D maps, versions 1-4 store every row as numbers and every grid as a voxel list
-/// in one checksummed block, versions 1-5 do not record the graph options and the bridge count).
-inline constexpr std::uint32_t kRoadmapFormatVersion = 6;
+/// in one checksummed block, versions 1-5 do not record the graph options and the bridge count,
+/// versions 1-6 have no contact edges).
+inline constexpr std::uint32_t kRoadmapFormatVersion = 7;
 
 /// Writes `roadmap` to `path` (overwriting it), its sections deflated on `threads` threads (0:
 /// every hardware thread); the bytes do not depend on the number.
