@@ -543,6 +543,7 @@ void runPlanBench(const PlanBenchArgs& args, const GlobalOptions& global) {
               {"crop_margin_voxels", args.map.crop_margin_voxels},
               {"voxroad_options",
                {{"alternatives", args.alternatives},
+                {"short_search_expansions", args.short_search_expansions},
                 {"heuristic_weight", args.heuristic_weight},
                 {"exact_transition_search", args.exact_search},
                 {"choose_direction", !args.forward_only},
@@ -599,6 +600,7 @@ void runPlanBench(const PlanBenchArgs& args, const GlobalOptions& global) {
     MethodRun vox{"voxroad", "voxroad", false, 0.0, {}};
     PlannerOptions po;
     po.alternatives = args.alternatives;
+    po.short_search_expansions = args.short_search_expansions;
     po.heuristic_weight = args.heuristic_weight;
     po.exact_transition_search = args.exact_search;
     po.choose_direction = !args.forward_only;

@@ -25,6 +25,7 @@ struct PlanBenchArgs {
   double robot_radius_m = 0.0;
   std::vector<std::string> planners;  ///< empty: all
   int alternatives = PlannerOptions{}.alternatives;
+  int short_search_expansions = PlannerOptions{}.short_search_expansions;
   double heuristic_weight = PlannerOptions{}.heuristic_weight;
   bool exact_search = false;
   bool forward_only = false;

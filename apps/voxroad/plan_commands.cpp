@@ -219,6 +219,11 @@ void registerPlanBench(CLI::App& bench, const GlobalOptions& global) {
                  "voxroad: re-searches with refined transition points")
       ->capture_default_str()
       ->check(nonNegative());
+  bp->add_option("--short-search-expansions", a->short_search_expansions,
+                 "voxroad: with --alternatives 0, also search in the other direction when the "
+                 "first search expanded at most this many regions (0: never)")
+      ->capture_default_str()
+      ->check(nonNegative());
   bp->add_option("--heuristic-weight", a->heuristic_weight,
                  "voxroad: weight >= 1 on the search heuristic (1: plain A*)")
       ->capture_default_str();

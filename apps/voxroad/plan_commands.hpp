@@ -14,7 +14,7 @@ namespace voxroad::cli {
 /// [--alternatives K]`. Also registers `voxroad bench plan` on `bench`.
 void registerPlanCommands(CLI::App& app, CLI::App& bench, const GlobalOptions& global);
 
-/// The planner options of `voxroad plan` without its flags: PlannerOptions with 3 alternatives.
+/// The planner options of `voxroad plan` without its flags: the library's defaults.
 PlannerOptions commandPlannerOptions();
 
 /// The query of `voxroad plan` from `from` (given to --from) to `to` (--to), solved or not.

@@ -145,7 +145,11 @@ PlanResult QueryRun::run() {
   // costs.
   std::vector<std::vector<int>> tried;
   Candidate current = first;
-  for (int round = 0; round <= options_.alternatives; ++round) {
+  const bool short_search = !options_.exact_transition_search &&
+                            options_.short_search_expansions > 0 &&
+                            result_.search_expansions <= options_.short_search_expansions;
+  const int alternatives = options_.alternatives > 0 ? options_.alternatives : short_search ? 1 : 0;
+  for (int round = 0; round <= alternatives; ++round) {
     if (round > 0) {
       if (stop_()) break;
       const bool other_direction = round == 1 && !options_.exact_transition_search;

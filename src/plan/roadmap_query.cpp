@@ -18,6 +18,10 @@ void PlannerOptions::validate() const {
     throwInputError("planner option time_limit_s: expected a finite value > 0, got ", time_limit_s);
   if (alternatives < 0)
     throwInputError("planner option alternatives: expected >= 0, got ", alternatives);
+  if (short_search_expansions < 0) {
+    throwInputError("planner option short_search_expansions: expected >= 0, got ",
+                    short_search_expansions);
+  }
   if (!(std::isfinite(heuristic_weight) && heuristic_weight >= 1.0))
     throwInputError("planner option heuristic_weight: expected a finite value >= 1, got ",
                     heuristic_weight);

@@ -456,6 +456,46 @@ TEST(RoadmapQuery, UnreachableAndBadEnds) {
   bad.heuristic_weight = 0.9;
   test::expectInputErrorWith([&] { bad.validate(); },
                              "heuristic_weight: expected a finite value >= 1, got 0.9");
+  bad = PlannerOptions{};
+  bad.short_search_expansions = -1;
+  test::expectInputErrorWith([&] { bad.validate(); },
+                             "short_search_expansions: expected >= 0, got -1");
+}
+
+// A short first search also tries the other direction: with no bound on "short", every query
+// is the query with one alternative; with 0, the query without any; the default does one or the
+// other by the first search's expansions.
+TEST(RoadmapQuery, ShortSearchesTryTheOtherDirection) {
+  const OccupancyGrid map = test::graphTestMap(5, 24, 16, 8, 0.1);
+  const Roadmap rm = buildOn(map);
+  const RoadmapQuery query(rm);
+  PlannerOptions always, never, one;
+  always.short_search_expansions = 1 << 30;
+  never.short_search_expansions = 0;
+  one.alternatives = 1;
+  one.short_search_expansions = 0;
+  std::mt19937_64 rng(23);
+  int differ = 0, compared = 0;
+  for (int i = 0; i < 40; ++i) {
+    const Vec3 a = test::randomFreeCentre(rm, rng);
+    const Vec3 b = test::randomFreeCentre(rm, rng);
+    const PlanResult r_always = query.plan(a, b, always);
+    const PlanResult r_one = query.plan(a, b, one);
+    const PlanResult r_never = query.plan(a, b, never);
+    const PlanResult r_default = query.plan(a, b, PlannerOptions{});
+    ASSERT_EQ(r_always.status, r_one.status);
+    if (r_always.status != PlanStatus::kSolved) continue;
+    ++compared;
+    EXPECT_EQ(r_always.waypoints, r_one.waypoints) << "query " << i;
+    // The better sequence in the regions (the straightening of either may then differ).
+    EXPECT_LE(r_always.region_path_length_m, r_never.region_path_length_m + 1e-12) << "query " << i;
+    differ += r_always.waypoints != r_never.waypoints ? 1 : 0;
+    const bool short_search = r_never.search_expansions <= PlannerOptions{}.short_search_expansions;
+    EXPECT_EQ(r_default.waypoints, short_search ? r_one.waypoints : r_never.waypoints)
+        << "query " << i;
+  }
+  EXPECT_GT(compared, 20);
+  EXPECT_GT(differ, 0) << "the other direction never gave another path";
 }
 
 // A roadmap loaded without its grids plans exactly as the whole one: the grid blocks it keeps
@@ -628,9 +668,11 @@ TEST(RoadmapQuery, SequenceSearchNearBruteForceOnSmallRoadmaps) {
   one.heuristic_weight = 1.0;
   PlannerOptions unweighted;
   unweighted.heuristic_weight = 1.0;
+  unweighted.short_search_expansions = 0;
   PlannerOptions plain;
   plain.pull_transitions = false;
   plain.alternatives = 0;
+  plain.short_search_expansions = 0;
   plain.heuristic_weight = 1.0;
   for (std::uint64_t seed = 0; seed < 6; ++seed) {
     const OccupancyGrid g = test::graphTestMap(seed + 40, 10, 8, 4, 0.1);
@@ -662,8 +704,9 @@ TEST(RoadmapQuery, SequenceSearchNearBruteForceOnSmallRoadmaps) {
   // Measured with contact edges (weight 1): one alternative 63 / 72 within 1 mm, worst 2.2 %
   // above; the witness search without alternatives (straight-line walk and shortcuts
   // included): 55 / 72; no alternative: 60 / 72, worst 2.4 % above. The default (weight 1.05,
-  // no alternative): 61 / 72 within 1 mm, worst 2.2 % above. Without contact edges, whose
-  // sequences the brute force also gains: 65, 55, 63 (worst 2.7 %) and 63 (worst 1.6 %).
+  // no alternative but the other direction after a short search): 63 / 72 within 1 mm, worst
+  // 2.2 % above (61 without the short-search rule). Without contact edges, whose sequences the
+  // brute force also gains: 65, 55, 63 (worst 2.7 %) and 63 (worst 1.6 %).
   EXPECT_GE(near_one, static_cast<int>(0.85 * queries)) << near_one << "/" << queries;
   EXPECT_LE(worst_ratio, 1.025);
   EXPECT_GT(near_one, near_plain + queries / 10) << "plain " << near_plain << "/" << queries;

@@ -37,8 +37,13 @@ struct PlannerOptions {
   /// direction (region-level search only), the others re-search with every
   /// refined transition point so far as the edges' costs. Each costs about one more search.
   /// Default 0: alternatives rarely shorten the paths of the benchmark scenarios
-  /// (docs/planning.md); `voxroad plan` uses 3.
+  /// (docs/planning.md), except on short searches (short_search_expansions).
   int alternatives = 0;
+  /// With alternatives = 0: when the first region search expanded at most this many regions,
+  /// the search in the other direction is tried too, as alternatives = 1 would (>= 0; 0:
+  /// never). A short search costs microseconds, and on open maps of regions side by side the
+  /// two directions often find different sequences (docs/planning.md, "Contact edges").
+  int short_search_expansions = 8;
   /// Weight w >= 1 on the A* heuristic (weighted A*): the search then settles for a region
   /// sequence whose search cost is within w of the best one's and expands far fewer regions
   /// on long queries. 1 = plain A*. Refinement removes most of the difference (default 1.05,
