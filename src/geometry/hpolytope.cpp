@@ -908,6 +908,45 @@ namespace {
 /// size, so that it only caps the radius of an unbounded patch.
 constexpr double kDiscCap = 1e3;
 
+/// Without an LP, for a plane m . x = c normal to an axis: the disc at the centre of the
+/// rectangle that the rows along the plane's two axes bound, of the largest radius the other
+/// (in-plane) rows leave it. nullopt when the rows do not bound such a rectangle or the disc is
+/// not larger than tol (the LP then decides). Side by side boxes, most contacts, end here.
+std::optional<Witness> axisPlaneDisc(const Vec3& m, double c, const HPolytope::Matrix& rows,
+                                     const Eigen::VectorXd& rhs, double tol) {
+  int axis = -1;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(m[k]) == 1.0) axis = k;
+  }
+  if (axis < 0) return std::nullopt;
+  Vec3 lo = Vec3::Constant(-std::numeric_limits<double>::infinity());
+  Vec3 hi = Vec3::Constant(std::numeric_limits<double>::infinity());
+  for (int i = 0; i < rows.rows(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const double n = rows(i, k);
+      if (k == axis || std::abs(n) != 1.0) continue;
+      if (n > 0.0) {
+        hi[k] = std::min(hi[k], rhs[i]);
+      } else {
+        lo[k] = std::max(lo[k], -rhs[i]);
+      }
+    }
+  }
+  Vec3 point = 0.5 * (lo + hi);
+  point[axis] = c * m[axis];
+  double radius = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    if (k != axis) radius = std::min(radius, 0.5 * (hi[k] - lo[k]));
+  }
+  if (!std::isfinite(radius)) return std::nullopt;
+  for (int i = 0; i < rows.rows() && radius > tol; ++i) {
+    const Vec3 n = rows.row(i).transpose();
+    radius = std::min(radius, (rhs[i] - n.dot(point)) / n.norm());
+  }
+  if (!(radius > tol)) return std::nullopt;
+  return Witness{point, radius};
+}
+
 /// The largest disc in the plane m . x = c (the facet plane of row `skip_a` of `a` and, with
 /// the opposite normal, of row `skip_b` of `b`) inside the other rows of both. Each row
 /// n . x <= d restricted to the plane is (n - (n . m) m) . x <= d - (n . m) c: a prism along m,
@@ -934,6 +973,10 @@ std::optional<Witness> discInPlane(const HPolytope& a, int skip_a, const HPolyto
       rows.row(count) = in_plane.transpose();
       rhs[count++] = offset;
     }
+  }
+  if (std::optional<Witness> disc =
+          axisPlaneDisc(m, c, rows.topRows(count), rhs.head(count), tol)) {
+    if (a.contains(disc->point, tol) && b.contains(disc->point, tol)) return disc;
   }
   rows.row(count) = m.transpose();
   rhs[count++] = c + kDiscCap;

@@ -717,6 +717,20 @@ TEST(HPolytope, TouchesNeedsAPatchOfPositiveArea) {
   EXPECT_FALSE(a.touches(cut));
 }
 
+TEST(HPolytope, TouchesFindsTheLargestDiscWhenTheBoundsCentreIsCutOff) {
+  // On x = 1, the patch is the triangle y + z <= 0.5, y, z >= 0 of b's chamfer: the centre of
+  // its bounds lies outside it, and the LP finds the inscribed disc, radius 0.5 / (2 + sqrt 2).
+  const HPolytope a = unitCube();
+  HPolytope b = HPolytope::fromBox(makeBox(Vec3(1, 0, 0), Vec3(2, 1, 1)));
+  b.addHalfspace(Vec3(0, 1, 1), 0.5);
+  const auto w = a.touches(b);
+  ASSERT_TRUE(w.has_value());
+  EXPECT_NEAR(w->radius_m, 0.5 / (2.0 + std::sqrt(2.0)), 1e-9);
+  EXPECT_NEAR(w->point.x(), 1.0, 1e-12);
+  EXPECT_TRUE(a.contains(w->point));
+  EXPECT_TRUE(b.contains(w->point));
+}
+
 TEST(HPolytope, TouchesAlongAChamferPlane) {
   // Two halves of a cube sharing the plane x + y = 1: a rectangle of sqrt(2) x 1.
   HPolytope lower = unitCube();
