@@ -104,12 +104,7 @@ void fillIndex(const std::vector<Region>& regions, std::size_t grid_voxels,
 class BoxBits {
  public:
   void assign(const VoxelFrame& frame, const Region& r) {
-    box_ = r.box;
-    nx_ = box_.hi.x - box_.lo.x + 1;
-    ny_ = box_.hi.y - box_.lo.y + 1;
-    const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_) *
-                              static_cast<std::size_t>(box_.hi.z - box_.lo.z + 1);
-    bits_.assign((cells + 63) / 64, 0);
+    clear(r.box);
     r.voxels.forEachRowPart(frame.dims().x(), [&](std::uint32_t first, std::uint32_t count) {
       const std::size_t at = local(frame.voxelOfIndex(first));
       setBits(bits_, at, at + count - 1);
@@ -118,13 +113,8 @@ class BoxBits {
   }
   /// The voxels of r and their face neighbours, as bits over r's box grown by one voxel.
   void assignDilated(const VoxelFrame& frame, const Region& r) {
-    box_ = VoxelBox{Voxel{r.box.lo.x - 1, r.box.lo.y - 1, r.box.lo.z - 1},
-                    Voxel{r.box.hi.x + 1, r.box.hi.y + 1, r.box.hi.z + 1}};
-    nx_ = box_.hi.x - box_.lo.x + 1;
-    ny_ = box_.hi.y - box_.lo.y + 1;
-    const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_) *
-                              static_cast<std::size_t>(box_.hi.z - box_.lo.z + 1);
-    bits_.assign((cells + 63) / 64, 0);
+    clear(VoxelBox{Voxel{r.box.lo.x - 1, r.box.lo.y - 1, r.box.lo.z - 1},
+                   Voxel{r.box.hi.x + 1, r.box.hi.y + 1, r.box.hi.z + 1}});
     r.voxels.forEachRowPart(frame.dims().x(), [&](std::uint32_t first, std::uint32_t count) {
       const Voxel at = frame.voxelOfIndex(first);
       const auto row = [&](int x0, int x1, int y, int z) {
@@ -151,6 +141,15 @@ class BoxBits {
   }
 
  private:
+  // No bit set, over `box`.
+  void clear(const VoxelBox& box) {
+    box_ = box;
+    nx_ = box_.hi.x - box_.lo.x + 1;
+    ny_ = box_.hi.y - box_.lo.y + 1;
+    const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_) *
+                              static_cast<std::size_t>(box_.hi.z - box_.lo.z + 1);
+    bits_.assign((cells + 63) / 64, 0);
+  }
   std::size_t local(const Voxel& v) const {
     return static_cast<std::size_t>(v.x - box_.lo.x) +
            static_cast<std::size_t>(nx_) *
