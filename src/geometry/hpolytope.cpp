@@ -932,18 +932,22 @@ std::optional<Witness> axisPlaneDisc(const Vec3& m, double c, const HPolytope::M
       }
     }
   }
+  // Irredundant rows need not hold both axis rows of an axis: then the LP decides.
+  for (int k = 0; k < 3; ++k) {
+    if (k != axis && !(std::isfinite(lo[k]) && std::isfinite(hi[k]))) return std::nullopt;
+  }
   Vec3 point = 0.5 * (lo + hi);
   point[axis] = c * m[axis];
   double radius = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 3; ++k) {
     if (k != axis) radius = std::min(radius, 0.5 * (hi[k] - lo[k]));
   }
-  if (!std::isfinite(radius)) return std::nullopt;
   for (int i = 0; i < rows.rows() && radius > tol; ++i) {
     const Vec3 n = rows.row(i).transpose();
     radius = std::min(radius, (rhs[i] - n.dot(point)) / n.norm());
   }
   if (!(radius > tol)) return std::nullopt;
+  VOXROAD_ASSERT(point.allFinite(), "axisPlaneDisc: a disc centre that is not finite");
   return Witness{point, radius};
 }
 

@@ -111,6 +111,8 @@ std::optional<std::int64_t> radiusStepOf(const VoxelFrame& frame, double r) {
 /// A point and a radius: a tag byte (bit k: coordinate k is a lattice step from 256 lo_k; bit 3:
 /// the radius is a radius step), then the three coordinates and the radius.
 void writeBall(Writer& out, const VoxelFrame& frame, const Voxel& lo, const Vec3& p, double r) {
+  // The reader refuses what is not finite: a roadmap that has it is a bug of its builder.
+  VOXROAD_ASSERT(p.allFinite() && std::isfinite(r), "a witness or interior ball is not finite");
   const int lo_k[3] = {lo.x, lo.y, lo.z};
   std::optional<std::int64_t> q[3];
   std::uint8_t tags = 0;

@@ -731,6 +731,32 @@ TEST(HPolytope, TouchesFindsTheLargestDiscWhenTheBoundsCentreIsCutOff) {
   EXPECT_TRUE(b.contains(w->point));
 }
 
+TEST(HPolytope, TouchesWithoutAxisRowsAlongThePlane) {
+  // Neither polytope has a y row: chamfers bound y on the plane x = 1 (0 <= y <= 1 for both),
+  // so the patch has no axis bounds along y and the disc comes from the LP, finite.
+  HPolytope a;  // 0 <= x <= 1, 0 <= z <= 1, x - 1 <= y <= 2 - x
+  a.addHalfspace(Vec3(1, 0, 0), 1.0);
+  a.addHalfspace(Vec3(-1, 0, 0), 0.0);
+  a.addHalfspace(Vec3(0, 0, 1), 1.0);
+  a.addHalfspace(Vec3(0, 0, -1), 0.0);
+  a.addHalfspace(Vec3(1, 1, 0), 2.0);
+  a.addHalfspace(Vec3(1, -1, 0), 1.0);
+  HPolytope b;  // 1 <= x <= 2, 0 <= z <= 1, 1 - x <= y <= x
+  b.addHalfspace(Vec3(-1, 0, 0), -1.0);
+  b.addHalfspace(Vec3(1, 0, 0), 2.0);
+  b.addHalfspace(Vec3(0, 0, 1), 1.0);
+  b.addHalfspace(Vec3(0, 0, -1), 0.0);
+  b.addHalfspace(Vec3(-1, 1, 0), 0.0);
+  b.addHalfspace(Vec3(-1, -1, 0), -1.0);
+  const auto w = a.touches(b);
+  ASSERT_TRUE(w.has_value());
+  EXPECT_TRUE(w->point.allFinite());
+  EXPECT_NEAR(w->radius_m, 0.5, 1e-9);
+  EXPECT_NEAR(w->point.x(), 1.0, 1e-12);
+  EXPECT_TRUE(a.contains(w->point));
+  EXPECT_TRUE(b.contains(w->point));
+}
+
 TEST(HPolytope, TouchesAlongAChamferPlane) {
   // Two halves of a cube sharing the plane x + y = 1: a rectangle of sqrt(2) x 1.
   HPolytope lower = unitCube();

@@ -186,6 +186,7 @@ TEST_P(RegionGraphTest, EdgesAreSortedWithValidWitnesses) {
   for (const EdgeRecord& r : edges) {
     const Region& a = regions_[static_cast<std::size_t>(r.u)];
     const Region& b = regions_[static_cast<std::size_t>(r.v)];
+    EXPECT_TRUE(r.e.witness_m.allFinite());  // contains() is true for NaN coordinates
     EXPECT_TRUE(a.polytope.contains(r.e.witness_m));
     EXPECT_TRUE(b.polytope.contains(r.e.witness_m));
     EXPECT_DOUBLE_EQ(r.e.length_m, (a.interior_point_m - b.interior_point_m).norm());

@@ -74,6 +74,7 @@ void expectContract(const OccupancyGrid& g, const Roadmap& rm, const RoadmapStat
     const auto& e = rm.graph()[*it];
     const HPolytope& a = rm.regions()[boost::source(*it, rm.graph())].polytope;
     const HPolytope& b = rm.regions()[boost::target(*it, rm.graph())].polytope;
+    EXPECT_TRUE(e.witness_m.allFinite());
     EXPECT_TRUE(a.contains(e.witness_m));
     EXPECT_TRUE(b.contains(e.witness_m));
     // A contact edge (radius 0) joins polytopes that touch without overlapping.
