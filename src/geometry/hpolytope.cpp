@@ -911,9 +911,10 @@ constexpr double kDiscCap = 1e3;
 /// Without an LP, for a plane m . x = c normal to an axis: the disc at the centre of the
 /// rectangle that the rows along the plane's two axes bound, of the largest radius the other
 /// (in-plane) rows leave it. nullopt when the rows do not bound such a rectangle or the disc is
-/// not larger than tol (the LP then decides). Side by side boxes, most contacts, end here.
+/// not larger than min_radius_m (the LP then decides). Side by side boxes, most contacts, end
+/// here.
 std::optional<Witness> axisPlaneDisc(const Vec3& m, double c, const HPolytope::Matrix& rows,
-                                     const Eigen::VectorXd& rhs, double tol) {
+                                     const Eigen::VectorXd& rhs, double min_radius_m) {
   int axis = -1;
   for (int k = 0; k < 3; ++k) {
     if (std::abs(m[k]) == 1.0) axis = k;
@@ -942,11 +943,11 @@ std::optional<Witness> axisPlaneDisc(const Vec3& m, double c, const HPolytope::M
   for (int k = 0; k < 3; ++k) {
     if (k != axis) radius = std::min(radius, 0.5 * (hi[k] - lo[k]));
   }
-  for (int i = 0; i < rows.rows() && radius > tol; ++i) {
+  for (int i = 0; i < rows.rows() && radius > min_radius_m; ++i) {
     const Vec3 n = rows.row(i).transpose();
     radius = std::min(radius, (rhs[i] - n.dot(point)) / n.norm());
   }
-  if (!(radius > tol)) return std::nullopt;
+  if (!(radius > min_radius_m)) return std::nullopt;
   VOXROAD_ASSERT(point.allFinite(), "axisPlaneDisc: a disc centre that is not finite");
   return Witness{point, radius};
 }
@@ -956,7 +957,8 @@ std::optional<Witness> axisPlaneDisc(const Vec3& m, double c, const HPolytope::M
 /// n . x <= d restricted to the plane is (n - (n . m) m) . x <= d - (n . m) c: a prism along m,
 /// whose largest ball, in a slab around the plane, is the disc moved along m.
 std::optional<Witness> discInPlane(const HPolytope& a, int skip_a, const HPolytope& b, int skip_b,
-                                   double tol) {
+                                   double min_radius_m) {
+  constexpr double tol = kGeometryTolerance;
   const Vec3 m = a.A().row(skip_a).transpose();
   const double c = a.b()[skip_a];
   HPolytope::Matrix rows(a.rows() + b.rows(), 3);
@@ -979,7 +981,7 @@ std::optional<Witness> discInPlane(const HPolytope& a, int skip_a, const HPolyto
     }
   }
   if (std::optional<Witness> disc =
-          axisPlaneDisc(m, c, rows.topRows(count), rhs.head(count), tol)) {
+          axisPlaneDisc(m, c, rows.topRows(count), rhs.head(count), min_radius_m)) {
     if (a.contains(disc->point, tol) && b.contains(disc->point, tol)) return disc;
   }
   rows.row(count) = m.transpose();
@@ -987,7 +989,7 @@ std::optional<Witness> discInPlane(const HPolytope& a, int skip_a, const HPolyto
   rows.row(count) = -m.transpose();
   rhs[count++] = kDiscCap - c;
   const ChebyshevBall ball = HPolytope(rows.topRows(count), rhs.head(count)).chebyshevCentre();
-  if (!(ball.radius_m > tol)) return std::nullopt;
+  if (!(ball.radius_m > min_radius_m)) return std::nullopt;
   const Vec3 point = ball.centre - (m.dot(ball.centre) - c) * m;
   if (!a.contains(point, tol) || !b.contains(point, tol)) return std::nullopt;
   return Witness{point, std::min(ball.radius_m, kDiscCap)};
@@ -995,14 +997,16 @@ std::optional<Witness> discInPlane(const HPolytope& a, int skip_a, const HPolyto
 
 }  // namespace
 
-std::optional<Witness> HPolytope::touches(const HPolytope& other, double tol) const {
+std::optional<Witness> HPolytope::touches(const HPolytope& other, double min_radius_m) const {
   for (int i = 0; i < rows(); ++i) {
     for (int j = 0; j < other.rows(); ++j) {
       if ((A_.row(i) + other.A_.row(j)).squaredNorm() > 1e-18 ||
-          std::abs(b_[i] + other.b_[j]) > tol) {
+          std::abs(b_[i] + other.b_[j]) > kGeometryTolerance) {
         continue;
       }
-      if (std::optional<Witness> disc = discInPlane(*this, i, other, j, tol)) return disc;
+      if (std::optional<Witness> disc = discInPlane(*this, i, other, j, min_radius_m)) {
+        return disc;
+      }
     }
   }
   return std::nullopt;

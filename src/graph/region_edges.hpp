@@ -20,7 +20,7 @@ void appendEdgesOf(const VoxelFrame& frame, const std::vector<Region>& regions,
                    GraphStats* stats = nullptr);
 
 /// The same with the regions holding a voxel given by `regions_at` (ascending ids; only the
-/// voxels of the new regions are asked).
+/// voxels of the new regions are asked and, with options.contact_edges, their face neighbours).
 void appendEdgesOf(const VoxelFrame& frame, const std::vector<Region>& regions,
                    const std::function<VoxelRegionIndex::Span(std::size_t)>& regions_at,
                    std::size_t first_new, const GraphOptions& options,

@@ -679,9 +679,8 @@ void appendEdgesOf(const VoxelFrame& frame, const std::vector<Region>& regions,
     if (!options.contact_edges) continue;
     for (std::uint32_t voxel : regions[b].voxels) {
       const Voxel at = frame.voxelOfIndex(voxel);
-      for (int k = 0; k < 6; ++k) {
-        Voxel next = at;
-        (k / 2 == 0 ? next.x : k / 2 == 1 ? next.y : next.z) += k % 2 == 0 ? -1 : 1;
+      for (int face = 0; face < 6; ++face) {
+        const Voxel next = faceNeighbour(at, face);
         if (!frame.inside(next)) continue;
         for (std::uint32_t r : regions_at(frame.linearIndex(next))) {
           if (r == b || seen[r] == b) continue;

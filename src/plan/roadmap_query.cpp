@@ -106,15 +106,17 @@ std::vector<Eigen::Vector4d> bandRows(const QueryEngineOptions& options) {
 
 // A point of regions u and v inside the band: the edge's witness moved to the band's nearest
 // height when both cut regions hold it, otherwise the Chebyshev centre of the cut
-// intersection; none when the cut regions do not meet.
+// intersection, or the centre of a disc of their shared facet patch in the band (a contact);
+// none when the cut regions do not meet.
 std::optional<Vec3> bandWitness(const QueryEngine& engine, const Roadmap& roadmap, int u, int v,
                                 const std::array<double, 2>& band, const Vec3& witness) {
   Vec3 w = witness;
   w.z() = std::clamp(w.z(), band[0], band[1]);
   if (engine.packed.of(u).contains(w) && engine.packed.of(v).contains(w)) return w;
   const HPolytope cut = cutToBand(roadmap.regions()[static_cast<std::size_t>(u)].polytope, band);
-  const std::optional<Witness> meet =
-      cut.intersects(roadmap.regions()[static_cast<std::size_t>(v)].polytope, kGeometryTolerance);
+  const HPolytope& other = roadmap.regions()[static_cast<std::size_t>(v)].polytope;
+  std::optional<Witness> meet = cut.intersects(other, kGeometryTolerance);
+  if (!meet) meet = cut.touches(other);
   if (!meet) return std::nullopt;
   return meet->point;
 }

@@ -791,10 +791,18 @@ Roadmap finishRoadmap(RoadmapContent content, OccupancyGrid grid, const RoadmapO
     s.bridge_regions = static_cast<int>(bridges.size());
     s.bridge_rounds = 1;
     const std::size_t first_bridge = regions.size();
+    // The regions at the bridges' voxels and, for contact edges, at their face neighbours.
     std::vector<std::uint64_t> bridge_voxels((map.size() + 63) / 64, 0);
     for (Region& r : bridges) {
-      for (const std::uint32_t v : r.voxels)
+      for (const std::uint32_t v : r.voxels) {
         setBit(bridge_voxels, v);
+        if (!options.graph.contact_edges) continue;
+        const Voxel at = map.frame().voxelOfIndex(v);
+        for (int face = 0; face < 6; ++face) {
+          const Voxel next = faceNeighbour(at, face);
+          if (map.frame().inside(next)) setBit(bridge_voxels, map.frame().linearIndex(next));
+        }
+      }
       regions.push_back(std::move(r));
     }
     const SparseVoxelRegions at(map.frame(), regions, bridge_voxels);
@@ -885,8 +893,10 @@ std::string reuseRefusal(const RoadmapContent& old, const RoadmapContent& conten
     return "its edges were confirmed with another min_overlap_radius_m";
   }
   if (old.graph->contact_edges != content.graph->contact_edges) {
-    return old.graph->contact_edges ? "it has contact edges, this build has none"
-                                    : "it has no contact edges (a file before version 7)";
+    return old.graph->contact_edges
+               ? "it has contact edges, this build has none"
+               : "it has no contact edges (built with --no-contact-edges, or a file before "
+                 "version 7)";
   }
   return {};
 }

@@ -483,9 +483,11 @@ void writeEdges(Writer& out, const std::vector<RegionEdgeRecord>& edges,
   }
 }
 
+// `contacts`: whether the recorded graph options allow contact edges (radius 0); true when
+// the options are not recorded.
 std::vector<RegionEdgeRecord> readEdges(Reader& in, std::size_t count,
-                                        const std::vector<Region>& regions,
-                                        const VoxelFrame& frame) {
+                                        const std::vector<Region>& regions, const VoxelFrame& frame,
+                                        bool contacts) {
   std::vector<RegionEdgeRecord> edges;
   edges.reserve(count);
   const std::uint64_t n = regions.size();
@@ -507,6 +509,9 @@ std::vector<RegionEdgeRecord> readEdges(Reader& in, std::size_t count,
     e.v = static_cast<std::uint32_t>(v);
     readBall(in, frame, regions[e.u].box.lo, e.edge.witness_m, e.edge.overlap_radius_m,
              "edge witness");
+    if (!contacts && e.edge.isContact()) {
+      in.fail("edge ", i, " is a contact edge (radius 0), but the graph has none");
+    }
     e.edge.length_m = (regions[e.u].interior_point_m - regions[e.v].interior_point_m).norm();
     if (!std::isfinite(e.edge.length_m)) in.fail("edge ", i, " has a length that is not finite");
   }
@@ -843,7 +848,7 @@ RoadmapContent decodeSectioned(const std::string& path, FileSource& src, std::ui
     if (s.items > bytes.size() / kMinEdgeBytes) {
       edges.fail("edge count ", s.items, " does not fit the section's ", bytes.size(), " bytes");
     }
-    rm.edges = readEdges(edges, s.items, rm.regions, frame);
+    rm.edges = readEdges(edges, s.items, rm.regions, frame, !rm.graph || rm.graph->contact_edges);
     if (edges.remaining() != 0) edges.fail(edges.remaining(), " bytes after the last edge");
   }
   std::size_t next = 0;

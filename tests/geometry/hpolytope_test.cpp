@@ -711,6 +711,8 @@ TEST(HPolytope, TouchesNeedsAPatchOfPositiveArea) {
   const HPolytope thin = HPolytope::fromBox(makeBox(Vec3(1, 0.98, 0), Vec3(2, 2, 1)));
   EXPECT_TRUE(a.touches(thin, 0.009).has_value());
   EXPECT_FALSE(a.touches(thin, 0.011).has_value());
+  // The radius asked for does not loosen the plane: a gap of 0.05 is a gap with 0.1 too.
+  EXPECT_FALSE(a.touches(HPolytope::fromBox(makeBox(Vec3(1.05, 0, 0), Vec3(2, 1, 1))), 0.1));
   // A face of b whose rows leave x = 1 empty: b lies beyond a chamfer that cuts the plane off.
   HPolytope cut = HPolytope::fromBox(makeBox(Vec3(1, 0, 0), Vec3(2, 1, 1)));
   cut.addHalfspace(Vec3(-1, 0, 0), -1.5);

@@ -54,9 +54,8 @@ bool shareVoxel(const Region& a, const Region& b) {
 bool faceNeighbours(const OccupancyGrid& grid, const Region& a, const Region& b) {
   for (const std::uint32_t v : a.voxels) {
     const Voxel at = grid.voxelOfIndex(v);
-    for (int k = 0; k < 6; ++k) {
-      Voxel next = at;
-      (k / 2 == 0 ? next.x : k / 2 == 1 ? next.y : next.z) += k % 2 == 0 ? -1 : 1;
+    for (int face = 0; face < 6; ++face) {
+      const Voxel next = faceNeighbour(at, face);
       if (grid.frame().inside(next) &&
           b.voxels.contains(static_cast<std::uint32_t>(grid.linearIndex(next)))) {
         return true;

@@ -109,6 +109,39 @@ TEST(BuildRoadmap, PocketsAndOneVoxelHoleKeepTheConnectivityContract) {
   expectContract(g, rm, s);
 }
 
+// Bridges get their edges like the cover's regions, contact edges included: a cover region
+// side by side with a bridge on a face is joined to it (maps that still need a bridge with
+// contact edges, found by a scan of the random test maps).
+TEST(BuildRoadmap, BridgesGetTheirContactEdges) {
+  struct Case {
+    std::uint64_t seed;
+    double fill;
+    int tile_voxels;
+  };
+  int contacts_of_bridges = 0;
+  for (const Case& c : {Case{5, 0.3, 0}, Case{13, 0.3, 6}, Case{24, 0.2, 6}}) {
+    const OccupancyGrid g = test::graphTestMap(c.seed, 20, 16, 8, c.fill);
+    RoadmapOptions options;
+    options.cover.tile_voxels = c.tile_voxels;
+    RoadmapStats s;
+    const Roadmap rm = buildRoadmap(g, options, &s);
+    ASSERT_GT(s.bridge_regions, 0) << "seed " << c.seed;
+    EdgeSet brute;
+    const std::size_t first_bridge = rm.regionCount() - static_cast<std::size_t>(s.bridge_regions);
+    for (std::size_t a = 0; a < rm.regionCount(); ++a) {
+      for (std::size_t b = a + 1; b < rm.regionCount(); ++b) {
+        if (!test::regionsJoined(rm.regions()[a], rm.regions()[b])) continue;
+        brute.insert({static_cast<int>(a), static_cast<int>(b)});
+        if (b >= first_bridge && !rm.regions()[a].polytope.intersects(rm.regions()[b].polytope)) {
+          ++contacts_of_bridges;
+        }
+      }
+    }
+    EXPECT_EQ(edgesOf(rm.graph()), brute) << "seed " << c.seed;
+  }
+  EXPECT_GT(contacts_of_bridges, 0) << "no bridge touched a region on a face";
+}
+
 TEST(BuildRoadmap, RandomMapsKeepTheConnectivityContract) {
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     SCOPED_TRACE(seed);

@@ -295,25 +295,42 @@ TEST_F(RoadmapFileTest, VersionFiveLoadsWithoutTheBuildRecord) {
   }
 }
 
-// Version 6 is version 7 without contact edges: its graph option byte is reserved (0), and its
-// graph options load with contact_edges false.
+// Version 6 is version 7 without contact edges: its graph option byte is reserved (0), its
+// graph options load with contact_edges false, and a contact edge (radius 0) in it is an error.
 TEST_F(RoadmapFileTest, VersionSixHasNoContactEdges) {
   ASSERT_TRUE(roadmap_.graphOptions().has_value());
   EXPECT_TRUE(roadmap_.graphOptions()->contact_edges);
-  SectionedFile f(bytes_);
-  const std::size_t record = f.head.size() - 16;
-  EXPECT_EQ(f.head[record + 1], 1);
-  putLe(f.head, 8, 6, 4);
-  f.head[record + 1] = 0;
-  const std::string path = variant("v6.vrm", f.assemble());
+  const std::vector<RegionEdgeRecord> edges = roadmap_.edges();
+  ASSERT_TRUE(std::any_of(edges.begin(), edges.end(),
+                          [](const RegionEdgeRecord& e) { return e.edge.isContact(); }));
+  const auto asVersionSix = [](const Bytes& bytes, std::uint8_t bits) {
+    SectionedFile f(bytes);
+    const std::size_t record = f.head.size() - 16;
+    putLe(f.head, 8, 6, 4);
+    f.head[record + 1] = bits;
+    return f.assemble();
+  };
+  EXPECT_EQ(SectionedFile(bytes_).head[SectionedFile(bytes_).head.size() - 15], 1);
+  expectLoadError(variant("v6_contacts.vrm", asVersionSix(bytes_, 0)),
+                  "is a contact edge (radius 0), but the graph has none");
+  expectLoadError(variant("v6_bit.vrm", asVersionSix(bytes_, 1)),
+                  "reserved build record bytes must be 0");
+  // The same roadmap without its contact edges, saved (bit 0 clear) and marked version 6.
+  RoadmapContent content = roadmap_.content();
+  content.graph->contact_edges = false;
+  content.edges.erase(std::remove_if(content.edges.begin(), content.edges.end(),
+                                     [](const RegionEdgeRecord& e) { return e.edge.isContact(); }),
+                      content.edges.end());
+  const std::string v7 = variant("no_contacts.vrm", {});
+  saveRoadmap(Roadmap(content), v7);
+  const Bytes no_contacts = readBytes(v7);
+  EXPECT_EQ(SectionedFile(no_contacts).head[SectionedFile(no_contacts).head.size() - 15], 0);
   std::uint32_t version = 0;
-  const Roadmap loaded = loadRoadmap(path, &version);
+  const Roadmap loaded = loadRoadmap(variant("v6.vrm", asVersionSix(no_contacts, 0)), &version);
   EXPECT_EQ(version, 6u);
   ASSERT_TRUE(loaded.graphOptions().has_value());
   EXPECT_FALSE(loaded.graphOptions()->contact_edges);
-  EXPECT_EQ(loaded.edges().size(), roadmap_.edges().size());
-  f.head[record + 1] = 1;
-  expectLoadError(variant("v6_bit.vrm", f.assemble()), "reserved build record bytes must be 0");
+  EXPECT_EQ(loaded.edges().size(), content.edges.size());
 }
 
 // The build record's fields are checked: its flags, its reserved bytes, a radius or a count

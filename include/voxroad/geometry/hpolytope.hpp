@@ -118,13 +118,14 @@ class HPolytope {
 
   /// Exact test for polytopes that meet without overlapping: a facet plane of this polytope is
   /// a facet plane of `other` with the opposite normal (normals opposite to 1e-9, offsets equal
-  /// to tol), and the two polytopes' closed sets meet in that plane in a patch holding a disc of
-  /// radius > tol. Returns the centre of such a disc (on the plane, inside both polytopes to
-  /// tol) and its radius: in a plane normal to an axis, the disc at the centre of the patch's
-  /// axis-aligned bounds when it is larger than tol (no LP; side by side boxes), else the
-  /// largest disc (an LP; radius capped at 1e3 m). Polytopes that intersect with interior may
-  /// also share such a plane; callers ask intersects() first.
-  std::optional<Witness> touches(const HPolytope& other, double tol = kGeometryTolerance) const;
+  /// to kGeometryTolerance), and the two polytopes' closed sets meet in that plane in a patch
+  /// holding a disc of radius > min_radius_m. Returns the centre of such a disc (on the plane,
+  /// inside both polytopes to kGeometryTolerance) and its radius: in a plane normal to an axis,
+  /// the disc at the centre of the patch's axis-aligned bounds when it is large enough (no LP;
+  /// side by side boxes), else the largest disc (an LP; radius capped at 1e3 m). Polytopes that
+  /// intersect with interior may also share such a plane; callers ask intersects() first.
+  std::optional<Witness> touches(const HPolytope& other,
+                                 double min_radius_m = kGeometryTolerance) const;
 
  private:
   Matrix A_ = Matrix(0, 3);

@@ -93,7 +93,7 @@ struct RegionVertex {
 struct RegionEdge {
   Eigen::Vector3d witness_m = Eigen::Vector3d::Zero();  ///< a point inside both polytopes
   /// Radius of a ball around witness_m inside both polytopes; 0 for a contact edge, whose
-  /// witness is the centre of the largest disc of the shared patch (HPolytope::touches).
+  /// witness is the centre of a disc of the shared patch (HPolytope::touches).
   double overlap_radius_m = 0.0;
   double length_m = 0.0;  ///< distance between the two regions' interior points
   bool isContact() const { return overlap_radius_m == 0.0; }

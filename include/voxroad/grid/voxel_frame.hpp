@@ -25,6 +25,13 @@ struct Voxel {
   friend bool operator!=(const Voxel& a, const Voxel& b) { return !(a == b); }
 };
 
+/// The voxel across face `face` (0 to 5: -x, +x, -y, +y, -z, +z) of `v`.
+inline Voxel faceNeighbour(const Voxel& v, int face) {
+  Voxel n = v;
+  (face / 2 == 0 ? n.x : face / 2 == 1 ? n.y : n.z) += face % 2 == 0 ? -1 : 1;
+  return n;
+}
+
 /// Inclusive integer voxel box [lo, hi].
 struct VoxelBox {
   Voxel lo;
