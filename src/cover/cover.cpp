@@ -13,6 +13,7 @@
 #include <optional>
 #include <thread>
 
+#include "internal/bit_array.hpp"
 #include "internal/huge_page_allocator.hpp"
 #include "internal/run_on_threads.hpp"
 #include "voxroad/error.hpp"
@@ -450,17 +451,21 @@ void regionFigures(const std::vector<Region>& regions, std::size_t voxels,
                    const std::vector<std::uint8_t>& outside, std::int64_t centres, CoverStats& s) {
   const std::vector<double>& fractions = coverCurveFractions();
   s.regions_at_grid_coverage.assign(fractions.size(), -1);
-  std::vector<std::uint8_t> grid_covered(voxels, 0);
+  // A bit per voxel, set for the covered voxels and, from the start, for those outside: a run's
+  // newly covered voxels are its clear bits.
+  std::vector<std::uint64_t> grid_covered((voxels + 63) / 64, 0);
+  for (std::size_t v = 0; v < outside.size(); ++v) {
+    if (outside[v]) setBit(grid_covered, v);
+  }
   std::int64_t covered = 0;
   std::size_t next = 0;
   double raw_rows = 0.0, rows = 0.0;
   for (std::size_t r = 0; r < regions.size(); ++r) {
-    for (const std::uint32_t v : regions[r].voxels) {
-      if (!grid_covered[v] && (outside.empty() || !outside[v])) {
-        grid_covered[v] = 1;
-        ++covered;
-      }
-    }
+    regions[r].voxels.forEachRun([&](std::uint32_t first, std::uint32_t count) {
+      VOXROAD_ASSERT(first + std::uint64_t{count} <= voxels, "a grid voxel outside the map");
+      covered += static_cast<std::int64_t>(
+          setBitsCountingClear(grid_covered, first, first + std::uint64_t{count} - 1));
+    });
     while (next < fractions.size() &&
            static_cast<double>(covered) >= fractions[next] * static_cast<double>(s.free_voxels)) {
       s.regions_at_grid_coverage[next++] = static_cast<int>(r) + 1;

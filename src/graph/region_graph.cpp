@@ -192,45 +192,87 @@ RegionPairs candidatePairs(const OccupancyGrid& grid, const std::vector<Region>&
   const int across[2] = {(axis + 1) % 3, (axis + 2) % 3};
   // With contacts, boxes one voxel apart count too (a face between them).
   const int reach = contacts ? 1 : 0;
-  std::vector<int> open_hi(n), open_lo1(n), open_hi1(n), open_lo2(n), open_hi2(n);
-  std::vector<std::uint32_t> open_id(n);
-  std::size_t open = 0;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping;
-  std::size_t found = 0;
-  for (const std::uint32_t r : order) {
-    const VoxelBox& box = regions[r].box;
-    const int begin = lo(r);
-    const int lo1 = at(box.lo, across[0]), hi1 = at(box.hi, across[0]);
-    const int lo2 = at(box.lo, across[1]), hi2 = at(box.hi, across[1]);
-    if (overlapping.size() < found + open) overlapping.resize(2 * (found + open));
-    std::size_t kept = 0;
-    for (std::size_t k = 0; k < open; ++k) {
-      const int h = open_hi[k], l1 = open_lo1[k], h1 = open_hi1[k], l2 = open_lo2[k],
-                h2 = open_hi2[k];
-      const std::uint32_t id = open_id[k];
-      const bool still_open = h + reach >= begin;
-      open_hi[kept] = h;
-      open_lo1[kept] = l1;
-      open_hi1[kept] = h1;
-      open_lo2[kept] = l2;
-      open_hi2[kept] = h2;
-      open_id[kept] = id;
-      kept += still_open;
-      // Boxes opened earlier start at or before this one along the axis.
-      overlapping[found] = {std::min(r, id), std::max(r, id)};
-      found += still_open & (l1 <= hi1 + reach) & (lo1 <= h1 + reach) & (l2 <= hi2 + reach) &
-               (lo2 <= h2 + reach);
+  // The pairs of the boxes at positions [first, last) of the order with those before them.
+  // A box before `first` is still open there if it reaches the first box's start, so segments
+  // of the order can be swept on their own; the pairs are a set (grouped and sorted below), so
+  // the result does not depend on how the order is cut.
+  const auto sweep = [&](std::size_t first, std::size_t last) {
+    std::vector<int> open_hi, open_lo1, open_hi1, open_lo2, open_hi2;
+    std::vector<std::uint32_t> open_id;
+    const auto keep = [&](std::uint32_t r) {
+      const VoxelBox& box = regions[r].box;
+      open_hi.push_back(hi(r));
+      open_lo1.push_back(at(box.lo, across[0]));
+      open_hi1.push_back(at(box.hi, across[0]));
+      open_lo2.push_back(at(box.lo, across[1]));
+      open_hi2.push_back(at(box.hi, across[1]));
+      open_id.push_back(r);
+    };
+    if (first < last) {
+      for (std::size_t k = 0; k < first; ++k) {
+        if (hi(order[k]) + reach >= lo(order[first])) keep(order[k]);
+      }
     }
-    open = kept;
-    open_hi[open] = hi(r);
-    open_lo1[open] = lo1;
-    open_hi1[open] = hi1;
-    open_lo2[open] = lo2;
-    open_hi2[open] = hi2;
-    open_id[open] = r;
-    ++open;
+    std::size_t open = open_id.size();
+    const std::size_t room = open + (last - first);
+    for (auto* v : {&open_hi, &open_lo1, &open_hi1, &open_lo2, &open_hi2})
+      v->resize(room);
+    open_id.resize(room);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping;
+    std::size_t found = 0;
+    for (std::size_t position = first; position < last; ++position) {
+      const std::uint32_t r = order[position];
+      const VoxelBox& box = regions[r].box;
+      const int begin = lo(r);
+      const int lo1 = at(box.lo, across[0]), hi1 = at(box.hi, across[0]);
+      const int lo2 = at(box.lo, across[1]), hi2 = at(box.hi, across[1]);
+      if (overlapping.size() < found + open) overlapping.resize(2 * (found + open));
+      std::size_t kept = 0;
+      for (std::size_t k = 0; k < open; ++k) {
+        const int h = open_hi[k], l1 = open_lo1[k], h1 = open_hi1[k], l2 = open_lo2[k],
+                  h2 = open_hi2[k];
+        const std::uint32_t id = open_id[k];
+        const bool still_open = h + reach >= begin;
+        open_hi[kept] = h;
+        open_lo1[kept] = l1;
+        open_hi1[kept] = h1;
+        open_lo2[kept] = l2;
+        open_hi2[kept] = h2;
+        open_id[kept] = id;
+        kept += still_open;
+        // Boxes opened earlier start at or before this one along the axis.
+        overlapping[found] = {std::min(r, id), std::max(r, id)};
+        found += still_open & (l1 <= hi1 + reach) & (lo1 <= h1 + reach) & (l2 <= hi2 + reach) &
+                 (lo2 <= h2 + reach);
+      }
+      open = kept;
+      open_hi[open] = hi(r);
+      open_lo1[open] = lo1;
+      open_hi1[open] = hi1;
+      open_lo2[open] = lo2;
+      open_hi2[open] = hi2;
+      open_id[open] = r;
+      ++open;
+    }
+    overlapping.resize(found);
+    return overlapping;
+  };
+  const std::size_t segments = std::min<std::size_t>(
+      4 * static_cast<std::size_t>(std::max(threads, 1)), std::max<std::size_t>(n, 1));
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> swept(segments);
+  runEach(threads, segments,
+          [&](std::size_t k) { swept[k] = sweep(n * k / segments, n * (k + 1) / segments); });
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping;
+  {
+    std::size_t total = 0;
+    for (const auto& part : swept)
+      total += part.size();
+    overlapping.reserve(total);
+    for (auto& part : swept) {
+      overlapping.insert(overlapping.end(), part.begin(), part.end());
+      std::vector<std::pair<std::uint32_t, std::uint32_t>>().swap(part);
+    }
   }
-  overlapping.resize(found);
   if (fresh) {
     overlapping.erase(
         std::remove_if(overlapping.begin(), overlapping.end(),
@@ -410,8 +452,8 @@ enum class PairTest {
 };
 
 // The pairs whose polytopes intersect with interior or, with options.contact_edges, meet in a
-// facet patch (LPs on options.threads threads, each on its own contiguous slice of the pairs; the
-// slices' records are joined in slice order, so the result does not depend on the thread count).
+// facet patch (LPs on options.threads threads, each taking the next chunk of the pairs; the
+// chunks' records are joined in chunk order, so the result does not depend on the thread count).
 std::vector<RegionEdgeRecord> confirmPairs(
     const VoxelFrame& frame, const std::vector<Region>& regions,
     const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs, const GraphOptions& options,
@@ -439,24 +481,26 @@ std::vector<RegionEdgeRecord> confirmPairs(
       }
     }
   };
-  const std::size_t threads =
-      std::min<std::size_t>(static_cast<std::size_t>(options.threads), pairs.size());
+  // Chunks of pairs that the threads take in turn, joined in chunk order.
+  constexpr std::size_t kChunkPairs = 4096;
+  const std::size_t chunks = (pairs.size() + kChunkPairs - 1) / kChunkPairs;
   std::vector<RegionEdgeRecord> edges;
-  if (threads <= 1) {
+  if (options.threads <= 1 || chunks <= 1) {
     confirm(0, pairs.size(), edges);
     return edges;
   }
-  std::vector<std::vector<RegionEdgeRecord>> slices(threads);
-  runOnRanges(static_cast<int>(threads), pairs.size(),
-              [&](int t, std::size_t begin, std::size_t end) {
-                confirm(begin, end, slices[static_cast<std::size_t>(t)]);
-              });
+  std::vector<std::vector<RegionEdgeRecord>> slices(chunks);
+  runEach(options.threads, chunks, [&](std::size_t k) {
+    confirm(k * kChunkPairs, std::min(pairs.size(), (k + 1) * kChunkPairs), slices[k]);
+  });
   std::size_t total = 0;
   for (const auto& slice : slices)
     total += slice.size();
   edges.reserve(total);
-  for (const auto& slice : slices)
+  for (auto& slice : slices) {
     edges.insert(edges.end(), slice.begin(), slice.end());
+    std::vector<RegionEdgeRecord>().swap(slice);
+  }
   return edges;
 }
 

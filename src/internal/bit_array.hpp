@@ -32,6 +32,27 @@ inline void setBits(std::vector<std::uint64_t>& bits, std::uint64_t first, std::
   bits[w1] |= tail;
 }
 
+/// Sets bits first..last (inclusive), a word at a time, and returns how many were clear.
+inline std::uint64_t setBitsCountingClear(std::vector<std::uint64_t>& bits, std::uint64_t first,
+                                          std::uint64_t last) {
+  const auto fill = [&bits](std::uint64_t w, std::uint64_t mask) {
+    const std::uint64_t clear = mask & ~bits[w];
+    bits[w] |= mask;
+    // Whole words are mostly all clear or all set: no bit count for them.
+    if (clear == 0 || clear == ~std::uint64_t{0}) return clear & 64;
+    return static_cast<std::uint64_t>(__builtin_popcountll(clear));
+  };
+  const std::uint64_t w0 = first >> 6;
+  const std::uint64_t w1 = last >> 6;
+  const std::uint64_t head = ~std::uint64_t{0} << (first & 63);
+  const std::uint64_t tail = ~std::uint64_t{0} >> (63 - (last & 63));
+  if (w0 == w1) return fill(w0, head & tail);
+  std::uint64_t count = fill(w0, head);
+  for (std::uint64_t w = w0 + 1; w < w1; ++w)
+    count += fill(w, ~std::uint64_t{0});
+  return count + fill(w1, tail);
+}
+
 /// The first set bit in [first, end), a word at a time; none if all are clear.
 inline std::optional<std::uint64_t> firstSetBit(const std::vector<std::uint64_t>& bits,
                                                 std::uint64_t first, std::uint64_t end) {

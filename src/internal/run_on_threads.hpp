@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <exception>
 #include <functional>
@@ -64,6 +65,17 @@ inline void runOnRanges(int threads, std::size_t count,
   runOnThreads(parts, [&](int t) {
     const auto i = static_cast<std::size_t>(t), n = static_cast<std::size_t>(parts);
     part(t, count * i / n, count * (i + 1) / n);
+  });
+}
+
+/// Calls job(i) for every i in [0, count) on rangeParts(threads, count) threads, each taking the
+/// next unclaimed item when it is done with one (for items of unequal cost); same exception
+/// behaviour as runOnThreads.
+inline void runEach(int threads, std::size_t count, const std::function<void(std::size_t)>& job) {
+  std::atomic<std::size_t> next{0};
+  runOnThreads(rangeParts(threads, count), [&](int) {
+    for (std::size_t i = next++; i < count; i = next++)
+      job(i);
   });
 }
 

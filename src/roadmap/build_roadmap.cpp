@@ -150,13 +150,14 @@ double fractionOfFree(const Map& map, const std::vector<std::uint64_t>& covered,
 
 template <class Map>
 double centreCoverageOf(const Map& map, const std::vector<Region>& regions, int threads) {
-  // Region by region, on contiguous ranges of regions: a centre counts once some polytope of a
-  // grid holding its voxel contains it. A bit is only ever set, so the threads' races decide
-  // nothing but who sets it.
+  // Region by region, in chunks of regions that the threads take in turn (the regions' sizes
+  // vary along the list): a centre counts once some polytope of a grid holding its voxel
+  // contains it. A bit is only ever set, so the threads' races decide nothing but who sets it.
   const VoxelFrame& frame = map.frame();
   std::vector<std::uint64_t> covered((map.size() + 63) / 64, 0);
-  runOnRanges(std::max(1, threads), regions.size(), [&](int, std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
+  constexpr std::size_t kChunk = 256;
+  runEach(std::max(1, threads), (regions.size() + kChunk - 1) / kChunk, [&](std::size_t chunk) {
+    for (std::size_t i = chunk * kChunk; i < std::min(regions.size(), (chunk + 1) * kChunk); ++i) {
       const Region& r = regions[i];
       for (const std::uint32_t v : r.voxels) {
         VOXROAD_ASSERT(v < map.size(), "a grid voxel outside the map");

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -470,10 +471,12 @@ void skipGrid(Reader& in, std::size_t id, const Region& r) {
 // ---------------------------------------------------------------------------------------------
 // Edges: endpoints as differences, witness balls on the lattice.
 
-void writeEdges(Writer& out, const std::vector<RegionEdgeRecord>& edges,
-                const std::vector<Region>& regions, const VoxelFrame& frame) {
-  std::uint32_t prev_u = 0, prev_v = 0;
-  for (std::size_t i = 0; i < edges.size(); ++i) {
+// Edges [begin, end) of the section (each coded against the edge before it).
+void writeEdges(Writer& out, const std::vector<RegionEdgeRecord>& edges, std::size_t begin,
+                std::size_t end, const std::vector<Region>& regions, const VoxelFrame& frame) {
+  std::uint32_t prev_u = begin > 0 ? edges[begin - 1].u : 0;
+  std::uint32_t prev_v = begin > 0 ? edges[begin - 1].v : 0;
+  for (std::size_t i = begin; i < end; ++i) {
     const RegionEdgeRecord& e = edges[i];
     out.varint(e.u - prev_u);
     out.varint(i > 0 && e.u == prev_u ? e.v - prev_v : e.v - e.u);
@@ -530,85 +533,70 @@ Bytes deflateBytes(const Bytes& raw) {
   return out;
 }
 
-// The sections of a file, each deflated when that makes it smaller. Up to `threads` sections are
-// deflated at once (each on its own, so the bytes do not depend on the number); their raw bytes
-// are kept only until then.
-class SectionWriter {
- public:
-  explicit SectionWriter(int threads) : threads_(static_cast<std::size_t>(std::max(1, threads))) {}
-
-  void add(SectionKind kind, std::size_t items, Bytes raw) {
-    VOXROAD_ASSERT(items <= UINT32_MAX, "too many items in a section");
-    pending_.push_back({kind, items, std::move(raw)});
-    if (pending_.size() >= threads_) flush();
-  }
-
-  /// The header, the table and the sections.
-  Bytes finish(const Roadmap& roadmap) {
-    flush();
-    Writer out;
-    file_codec::writeHeader(out, roadmap, kRoadmapFormatVersion);
-    out.u32(static_cast<std::uint32_t>(sections_.size()));
-    std::uint64_t offset = out.size() + kSectionEntryBytes * sections_.size() + kChecksumBytes;
-    std::uint64_t total = offset;
-    for (Section& s : sections_) {
-      s.offset = offset;
-      offset += s.stored;
-      total += s.stored;
-      out.u8(static_cast<std::uint8_t>(s.kind));
-      out.u8(static_cast<std::uint8_t>(s.encoding));
-      out.u16(0);
-      out.u32(s.items);
-      out.u64(s.offset);
-      out.u64(s.stored);
-      out.u64(s.decoded);
-      out.u64(s.checksum);
-    }
-    out.u64(file_codec::fnv1a64(out.bytes().data(), out.size()));
-    out.reserveMore(static_cast<std::size_t>(total - out.size()));
-    for (const Bytes& body : bodies_)
-      out.append(body.data(), body.size());
-    return std::move(out.bytes());
-  }
-
- private:
-  struct Pending {
-    SectionKind kind;
-    std::size_t items;
-    Bytes raw;
-  };
-
-  void flush() {
-    std::vector<Bytes> packed(pending_.size());
-    runOnRanges(static_cast<int>(threads_), pending_.size(),
-                [&](int, std::size_t begin, std::size_t end) {
-                  for (std::size_t i = begin; i < end; ++i)
-                    packed[i] = deflateBytes(pending_[i].raw);
-                });
-    for (std::size_t i = 0; i < pending_.size(); ++i) {
-      Pending& p = pending_[i];
-      Section s;
-      s.kind = p.kind;
-      s.items = static_cast<std::uint32_t>(p.items);
-      s.decoded = p.raw.size();
-      if (packed[i].size() < p.raw.size()) {
-        s.encoding = Encoding::kDeflate;
-        bodies_.push_back(std::move(packed[i]));
-      } else {
-        bodies_.push_back(std::move(p.raw));
-      }
-      s.stored = bodies_.back().size();
-      s.checksum = file_codec::fnv1a64(bodies_.back().data(), bodies_.back().size());
-      sections_.push_back(s);
-    }
-    pending_.clear();
-  }
-
-  std::size_t threads_;
-  std::vector<Pending> pending_;
-  std::vector<Section> sections_;
-  std::vector<Bytes> bodies_;
+/// A section's raw bytes, before the choice of its encoding.
+struct RawSection {
+  SectionKind kind;
+  std::size_t items;
+  Bytes raw;
 };
+
+/// The file of `roadmap` with these sections: each is deflated when that makes it smaller, on up
+/// to `threads` threads at once, the largest first (each on its own, so the bytes do not depend
+/// on the number); a section's raw bytes are freed once its body is chosen.
+Bytes assembleFile(const Roadmap& roadmap, std::vector<RawSection> raw, int threads) {
+  for (const RawSection& r : raw)
+    VOXROAD_ASSERT(r.items <= UINT32_MAX, "too many items in a section");
+  std::vector<std::size_t> order(raw.size());
+  for (std::size_t i = 0; i < order.size(); ++i)
+    order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+    return raw[x].raw.size() > raw[y].raw.size();
+  });
+  std::vector<Section> sections(raw.size());
+  std::vector<Bytes> bodies(raw.size());
+  runEach(threads, raw.size(), [&](std::size_t k) {
+    const std::size_t i = order[k];
+    Section& s = sections[i];
+    s.kind = raw[i].kind;
+    s.items = static_cast<std::uint32_t>(raw[i].items);
+    s.decoded = raw[i].raw.size();
+    Bytes packed = deflateBytes(raw[i].raw);
+    if (packed.size() < raw[i].raw.size()) {
+      s.encoding = Encoding::kDeflate;
+      bodies[i] = std::move(packed);
+      Bytes().swap(raw[i].raw);
+    } else {
+      bodies[i] = std::move(raw[i].raw);
+    }
+    s.stored = bodies[i].size();
+    s.checksum = file_codec::fnv1a64(bodies[i].data(), bodies[i].size());
+  });
+  Writer out;
+  file_codec::writeHeader(out, roadmap, kRoadmapFormatVersion);
+  out.u32(static_cast<std::uint32_t>(sections.size()));
+  std::uint64_t offset = out.size() + kSectionEntryBytes * sections.size() + kChecksumBytes;
+  std::uint64_t total = offset;
+  for (Section& s : sections) {
+    s.offset = offset;
+    offset += s.stored;
+    total += s.stored;
+    out.u8(static_cast<std::uint8_t>(s.kind));
+    out.u8(static_cast<std::uint8_t>(s.encoding));
+    out.u16(0);
+    out.u32(s.items);
+    out.u64(s.offset);
+    out.u64(s.stored);
+    out.u64(s.decoded);
+    out.u64(s.checksum);
+  }
+  out.u64(file_codec::fnv1a64(out.bytes().data(), out.size()));
+  out.reserveMore(static_cast<std::size_t>(total - out.size()));
+  for (Bytes& body : bodies) {
+    out.append(body.data(), body.size());
+    Bytes().swap(body);
+  }
+  return std::move(out.bytes());
+}
 
 /// A roadmap file opened for reading ranges of it; a stream that cannot seek (a pipe) is read
 /// whole at once.
@@ -952,37 +940,101 @@ std::vector<int> LazyGrids::holding(const Roadmap& roadmap, const std::vector<in
 
 namespace {
 
-// The sections of `roadmap`. @throws InputError naming the region a file cannot hold.
-void encodeSections(const Roadmap& roadmap, SectionWriter& sections) {
+/// Consecutive items of a section (regions, edges or grids), encoded one after the other, with
+/// where each grid ends.
+struct SectionChunk {
+  Bytes bytes;
+  std::vector<std::size_t> grid_ends;
+};
+constexpr std::size_t kRegionChunkItems = 1024;
+constexpr std::size_t kEdgeChunkItems = 16384;
+
+/// The chunks of `items` items, `per_chunk` each (the last one fewer).
+std::size_t chunksOf(std::size_t items, std::size_t per_chunk) {
+  return (items + per_chunk - 1) / per_chunk;
+}
+
+/// The bytes of `chunks`, one after the other; each chunk's are freed once copied.
+Bytes joined(std::vector<SectionChunk>::iterator first, std::vector<SectionChunk>::iterator last) {
+  std::size_t size = 0;
+  for (auto it = first; it != last; ++it)
+    size += it->bytes.size();
+  Writer out;
+  out.reserveMore(size);
+  for (auto it = first; it != last; ++it) {
+    out.append(it->bytes.data(), it->bytes.size());
+    Bytes().swap(it->bytes);
+  }
+  return std::move(out.bytes());
+}
+
+// The raw sections of `roadmap`, made on up to `threads` threads in chunks of regions and edges
+// (the grids then cut into blocks in order). @throws InputError naming the region a file cannot
+// hold (the first chunk's error in file order, whatever the number of threads).
+std::vector<RawSection> encodeSections(const Roadmap& roadmap, int threads) {
   const VoxelFrame& frame = roadmap.frame();
-  {
-    Writer out;
-    file_codec::writeOccupancyRuns(out, roadmap);
-    sections.add(SectionKind::kOccupancy, 0, std::move(out.bytes()));
+  const std::vector<Region>& regions = roadmap.regions();
+  const std::vector<RegionEdgeRecord> edges = roadmap.edges();
+  // Jobs: the occupancy, then the chunks of the regions, of the edges and of the grids.
+  const std::size_t region_chunks = chunksOf(regions.size(), kRegionChunkItems);
+  const std::size_t edge_chunks = chunksOf(edges.size(), kEdgeChunkItems);
+  const std::size_t first_edges = 1 + region_chunks;
+  const std::size_t first_grids = first_edges + edge_chunks;
+  std::vector<SectionChunk> chunks(first_grids + region_chunks);
+  std::vector<std::exception_ptr> failures(chunks.size());
+  runEach(threads, chunks.size(), [&](std::size_t job) {
+    const auto range = [](std::size_t k, std::size_t per_chunk, std::size_t items) {
+      return std::make_pair(k * per_chunk, std::min(items, (k + 1) * per_chunk));
+    };
+    try {
+      Writer out;
+      SectionChunk& chunk = chunks[job];
+      if (job == 0) {
+        file_codec::writeOccupancyRuns(out, roadmap);
+      } else if (job < first_edges) {
+        const auto [begin, end] = range(job - 1, kRegionChunkItems, regions.size());
+        for (std::size_t id = begin; id < end; ++id)
+          writeRegion(out, id, regions[id], frame);
+      } else if (job < first_grids) {
+        const auto [begin, end] = range(job - first_edges, kEdgeChunkItems, edges.size());
+        writeEdges(out, edges, begin, end, regions, frame);
+      } else {
+        const auto [begin, end] = range(job - first_grids, kRegionChunkItems, regions.size());
+        for (std::size_t id = begin; id < end; ++id) {
+          writeGrid(out, id, regions[id], frame);
+          chunk.grid_ends.push_back(out.size());
+        }
+      }
+      chunk.bytes = std::move(out.bytes());
+    } catch (const InputError&) {
+      failures[job] = std::current_exception();
+    }
+  });
+  for (const std::exception_ptr& failure : failures) {
+    if (failure) std::rethrow_exception(failure);
   }
-  {
-    Writer out;
-    for (std::size_t id = 0; id < roadmap.regionCount(); ++id)
-      writeRegion(out, id, roadmap.regions()[id], frame);
-    sections.add(SectionKind::kRegions, roadmap.regionCount(), std::move(out.bytes()));
-  }
-  {
-    Writer out;
-    const std::vector<RegionEdgeRecord> edges = roadmap.edges();
-    writeEdges(out, edges, roadmap.regions(), frame);
-    sections.add(SectionKind::kEdges, edges.size(), std::move(out.bytes()));
-  }
+  const auto at = [&](std::size_t k) { return chunks.begin() + static_cast<std::ptrdiff_t>(k); };
+  std::vector<RawSection> sections;
+  sections.push_back({SectionKind::kOccupancy, 0, std::move(chunks[0].bytes)});
+  sections.push_back({SectionKind::kRegions, regions.size(), joined(at(1), at(first_edges))});
+  sections.push_back({SectionKind::kEdges, edges.size(), joined(at(first_edges), at(first_grids))});
   Writer block;
   std::size_t in_block = 0;
-  for (std::size_t id = 0; id < roadmap.regionCount(); ++id) {
-    writeGrid(block, id, roadmap.regions()[id], frame);
-    if (++in_block == kGridBlockRegions || block.size() >= kGridBlockBytes) {
-      sections.add(SectionKind::kGrids, in_block, std::move(block.bytes()));
-      block = Writer();
-      in_block = 0;
+  for (auto chunk = at(first_grids); chunk != chunks.end(); ++chunk) {
+    std::size_t from = 0;
+    for (const std::size_t end : chunk->grid_ends) {
+      block.append(chunk->bytes.data() + from, end - from);
+      from = end;
+      if (++in_block == kGridBlockRegions || block.size() >= kGridBlockBytes) {
+        sections.push_back({SectionKind::kGrids, in_block, std::move(block.bytes())});
+        block = Writer();
+        in_block = 0;
+      }
     }
+    Bytes().swap(chunk->bytes);
   }
-  if (in_block > 0) sections.add(SectionKind::kGrids, in_block, std::move(block.bytes()));
+  if (in_block > 0) sections.push_back({SectionKind::kGrids, in_block, std::move(block.bytes())});
+  return sections;
 }
 
 }  // namespace
@@ -1004,13 +1056,14 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path, int threads) {
       throwInputError("roadmap file '", path, "': region ", id, " has no grid voxels");
     }
   }
-  SectionWriter sections(resolveThreads(threads));
+  const int workers = resolveThreads(threads);
+  std::vector<RawSection> sections;
   try {
-    encodeSections(roadmap, sections);
+    sections = encodeSections(roadmap, workers);
   } catch (const InputError& e) {
     throwInputError("roadmap file '", path, "': ", e.what());
   }
-  const Bytes bytes = sections.finish(roadmap);
+  const Bytes bytes = assembleFile(roadmap, std::move(sections), workers);
   detail::writeFileAtomically(path, "roadmap file", bytes.data(), bytes.size());
 }
 
