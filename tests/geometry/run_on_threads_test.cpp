@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <mutex>
 #include <stdexcept>
 #include <vector>
 
@@ -70,6 +71,40 @@ TEST(RunOnRanges, PartsAreContiguousInOrderAndCoverEveryItemOnce) {
     }
   }
   EXPECT_EQ(rangeParts(0, 10), 0);
+}
+
+TEST(RunEach, EveryItemRunsOnceOnAtMostOneThreadPerItem) {
+  for (const int threads : {1, 2, 3, 7}) {
+    for (const std::size_t count :
+         {std::size_t{0}, std::size_t{1}, std::size_t{5}, std::size_t{100}}) {
+      std::vector<std::atomic<int>> seen(count);
+      std::mutex ids_mutex;
+      std::vector<std::thread::id> ids;
+      runEach(threads, count, [&](std::size_t i) {
+        ++seen[i];
+        const std::lock_guard<std::mutex> lock(ids_mutex);
+        if (std::find(ids.begin(), ids.end(), std::this_thread::get_id()) == ids.end())
+          ids.push_back(std::this_thread::get_id());
+      });
+      for (const auto& s : seen)
+        EXPECT_EQ(s.load(), 1) << threads << " threads, " << count << " items";
+      EXPECT_LE(ids.size(), static_cast<std::size_t>(rangeParts(threads, count)));
+    }
+  }
+}
+
+TEST(RunEach, RethrowsAJobsExceptionAfterTheOtherItemsRan) {
+  std::atomic<int> finished{0};
+  try {
+    runEach(2, 10, [&](std::size_t i) {
+      if (i == 3) throw std::runtime_error("item 3 failed");
+      ++finished;
+    });
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "item 3 failed");
+  }
+  EXPECT_GE(finished.load(), 1);
 }
 
 }  // namespace

@@ -574,6 +574,28 @@ TEST_F(RoadmapFileTest, ManyGridBlocksAnswerAsTheEagerLoad) {
 }
 
 // A 2D map's regions are prisms; they are stored by their shapes too and come back exactly.
+// More regions and edges than a chunk of the writer holds (1,024 regions, 16,384 edges): the
+// sections, encoded in chunks on threads, read back exactly and do not depend on the threads.
+TEST_F(RoadmapFileTest, SectionsInManyChunksRoundTripExactly) {
+  const OccupancyGrid grid = test::graphTestMap(5, 40, 36, 12, 0.1);
+  RoadmapContent rm;
+  rm.setMapFrom(grid);
+  rm.graph = GraphOptions{};
+  rm.regions = test::graphTestRegions(grid, 5, 3000);
+  rm.edges = confirmedEdges(grid, rm.regions, *rm.graph);
+  ASSERT_GT(rm.edges.size(), 3u * 16384u);
+  const Roadmap many(std::move(rm));
+  const std::string path = (dir_ / "chunks.vrm").string();
+  saveRoadmap(many, path, 1);
+  const Bytes one_thread = readBytes(path);
+  for (const int threads : {2, 3}) {
+    const std::string other = (dir_ / ("chunks_" + std::to_string(threads) + ".vrm")).string();
+    saveRoadmap(many, other, threads);
+    EXPECT_EQ(readBytes(other), one_thread) << threads << " threads";
+  }
+  expectSameRoadmap(loadRoadmap(path), many);
+}
+
 TEST_F(RoadmapFileTest, The2DMapRoundTrips) {
   OccupancyGrid plan(12, 9, 1, 0.1, Vec3(1.0, 2.0, 0.5));
   plan.set({5, 4, 0}, kOccupied);
