@@ -64,10 +64,13 @@ double unionVolumeOnLattice(const std::vector<const HPolytope*>& polytopes, cons
     }
   });
   // Slab t of the lattice holds the layers [k_begin, k_end) with bits of its own, so that
-  // threads never share a word; the count does not depend on the number of slabs.
+  // threads never share a word; the count does not depend on the number of slabs. Four slabs per
+  // thread, taken in turn: the polytopes crowd some layers more than others.
   const auto layers = static_cast<std::size_t>(n[2]);
-  std::vector<std::uint64_t> counts(static_cast<std::size_t>(rangeParts(threads, layers)), 0);
-  runOnRanges(threads, layers, [&](int t, std::size_t first_layer, std::size_t end_layer) {
+  const std::size_t slabs = std::min(layers, 4 * static_cast<std::size_t>(threads));
+  std::vector<std::uint64_t> counts(slabs, 0);
+  runEach(threads, slabs, [&](std::size_t t) {
+    const std::size_t first_layer = layers * t / slabs, end_layer = layers * (t + 1) / slabs;
     const auto k_begin = static_cast<std::int64_t>(first_layer);
     const auto k_end = static_cast<std::int64_t>(end_layer);
     const std::uint64_t cells = static_cast<std::uint64_t>(n[0] * n[1] * (k_end - k_begin));
@@ -117,7 +120,7 @@ double unionVolumeOnLattice(const std::vector<const HPolytope*>& polytopes, cons
     std::uint64_t count = 0;
     for (std::uint64_t w : bits)
       count += static_cast<std::uint64_t>(__builtin_popcountll(w));
-    counts[static_cast<std::size_t>(t)] = count;
+    counts[t] = count;
   });
   std::uint64_t count = 0;
   for (std::uint64_t c : counts)

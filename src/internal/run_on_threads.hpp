@@ -79,4 +79,12 @@ inline void runEach(int threads, std::size_t count, const std::function<void(std
   });
 }
 
+/// Splits [0, count) into chunks of `chunk` items (the last one fewer) and calls part(begin, end)
+/// for each on runEach: for items whose cost varies along the range.
+inline void runOnChunks(int threads, std::size_t count, std::size_t chunk,
+                        const std::function<void(std::size_t, std::size_t)>& part) {
+  runEach(threads, (count + chunk - 1) / chunk,
+          [&](std::size_t k) { part(k * chunk, std::min(count, (k + 1) * chunk)); });
+}
+
 }  // namespace voxroad

@@ -121,6 +121,10 @@ bool isFreeVoxel(const OccupancyBits& bits, std::size_t v) {
   return !bits.occupied(v);
 }
 
+/// Regions per chunk of the passes over the regions' voxels (regions vary in size along the
+/// list, so the threads take chunks in turn).
+constexpr std::size_t kRegionChunk = 256;
+
 // Calls part(begin, end) on `threads` threads for contiguous ranges of [0, voxels) that start
 // at multiples of 64, so that no word of a bit array over the voxels is shared by two parts.
 void onVoxelRanges(int threads, std::size_t voxels,
@@ -155,47 +159,49 @@ double centreCoverageOf(const Map& map, const std::vector<Region>& regions, int 
   // contains it. A bit is only ever set, so the threads' races decide nothing but who sets it.
   const VoxelFrame& frame = map.frame();
   std::vector<std::uint64_t> covered((map.size() + 63) / 64, 0);
-  constexpr std::size_t kChunk = 256;
-  runEach(std::max(1, threads), (regions.size() + kChunk - 1) / kChunk, [&](std::size_t chunk) {
-    for (std::size_t i = chunk * kChunk; i < std::min(regions.size(), (chunk + 1) * kChunk); ++i) {
-      const Region& r = regions[i];
-      for (const std::uint32_t v : r.voxels) {
-        VOXROAD_ASSERT(v < map.size(), "a grid voxel outside the map");
-        std::uint64_t* word = &covered[v / 64];
-        const std::uint64_t bit = std::uint64_t{1} << (v % 64);
-        if ((__atomic_load_n(word, __ATOMIC_RELAXED) & bit) ||
-            !r.polytope.contains(frame.centreOf(frame.voxelOfIndex(v))))
-          continue;
-        __atomic_fetch_or(word, bit, __ATOMIC_RELAXED);
-      }
-    }
-  });
+  runOnChunks(std::max(1, threads), regions.size(), kRegionChunk,
+              [&](std::size_t begin, std::size_t end) {
+                for (std::size_t i = begin; i < end; ++i) {
+                  const Region& r = regions[i];
+                  for (const std::uint32_t v : r.voxels) {
+                    VOXROAD_ASSERT(v < map.size(), "a grid voxel outside the map");
+                    std::uint64_t* word = &covered[v / 64];
+                    const std::uint64_t bit = std::uint64_t{1} << (v % 64);
+                    if ((__atomic_load_n(word, __ATOMIC_RELAXED) & bit) ||
+                        !r.polytope.contains(frame.centreOf(frame.voxelOfIndex(v))))
+                      continue;
+                    __atomic_fetch_or(word, bit, __ATOMIC_RELAXED);
+                  }
+                }
+              });
   return fractionOfFree(map, covered, threads);
 }
 
 template <class Map>
 double gridCoverageOf(const Map& map, const std::vector<Region>& regions, int threads) {
-  // On contiguous ranges of regions: bits are only ever set (whole words stored as all ones).
+  // In chunks of regions: bits are only ever set (whole words stored as all ones).
   std::vector<std::uint64_t> covered((map.size() + 63) / 64, 0);
-  runOnRanges(std::max(1, threads), regions.size(), [&](int, std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      regions[i].voxels.forEachRun([&](std::uint32_t first, std::uint32_t count) {
-        VOXROAD_ASSERT(first + std::uint64_t{count} <= map.size(), "a grid voxel outside the map");
-        const std::uint64_t last = first + std::uint64_t{count} - 1;
-        const std::uint64_t w0 = first / 64, w1 = last / 64;
-        const std::uint64_t head = ~std::uint64_t{0} << (first % 64);
-        const std::uint64_t tail = ~std::uint64_t{0} >> (63 - last % 64);
-        if (w0 == w1) {
-          __atomic_fetch_or(&covered[w0], head & tail, __ATOMIC_RELAXED);
-          return;
-        }
-        __atomic_fetch_or(&covered[w0], head, __ATOMIC_RELAXED);
-        for (std::uint64_t w = w0 + 1; w < w1; ++w)
-          __atomic_store_n(&covered[w], ~std::uint64_t{0}, __ATOMIC_RELAXED);
-        __atomic_fetch_or(&covered[w1], tail, __ATOMIC_RELAXED);
-      });
-    }
-  });
+  runOnChunks(std::max(1, threads), regions.size(), kRegionChunk,
+              [&](std::size_t begin, std::size_t end) {
+                for (std::size_t i = begin; i < end; ++i) {
+                  regions[i].voxels.forEachRun([&](std::uint32_t first, std::uint32_t count) {
+                    VOXROAD_ASSERT(first + std::uint64_t{count} <= map.size(),
+                                   "a grid voxel outside the map");
+                    const std::uint64_t last = first + std::uint64_t{count} - 1;
+                    const std::uint64_t w0 = first / 64, w1 = last / 64;
+                    const std::uint64_t head = ~std::uint64_t{0} << (first % 64);
+                    const std::uint64_t tail = ~std::uint64_t{0} >> (63 - last % 64);
+                    if (w0 == w1) {
+                      __atomic_fetch_or(&covered[w0], head & tail, __ATOMIC_RELAXED);
+                      return;
+                    }
+                    __atomic_fetch_or(&covered[w0], head, __ATOMIC_RELAXED);
+                    for (std::uint64_t w = w0 + 1; w < w1; ++w)
+                      __atomic_store_n(&covered[w], ~std::uint64_t{0}, __ATOMIC_RELAXED);
+                    __atomic_fetch_or(&covered[w1], tail, __ATOMIC_RELAXED);
+                  });
+                }
+              });
   return fractionOfFree(map, covered, threads);
 }
 
@@ -354,10 +360,10 @@ int voxelLabel(const VoxelFrame& frame, const std::vector<Region>& regions,
 // Pass 2 of bridgeRegionsWith: a breadth-first search from every labelled voxel through the
 // unlabelled free ones (`label`: a free voxel's repair label or -1, -2 for an occupied one); when
 // the search from one set of `sets` reaches a voxel of another set, the path becomes a chain of
-// bridges, appended to `bridges`.
+// bridges, appended to `bridges`. Its start voxels are found on `threads` threads.
 template <class Label>
 void bridgeThroughUnlabelled(const OccupancyBits& map, HugePageVector<Label>& label,
-                             DisjointSets& sets, std::vector<Region>& bridges) {
+                             DisjointSets& sets, std::vector<Region>& bridges, int threads) {
   const Vec3i d = map.frame().dims();
   const std::size_t strides[3] = {
       1, static_cast<std::size_t>(d.x()),
@@ -388,17 +394,28 @@ void bridgeThroughUnlabelled(const OccupancyBits& map, HugePageVector<Label>& la
   // would find nothing to do), and not from label 0: its free components hold one graph
   // component each, so their searches would find no other set (and the others' searches never
   // enter them; skipping them changes no union and no bridge).
+  // Found on all threads in chunks of map rows, joined in row order.
   {
-    std::size_t v = 0;
-    for (int z = 0; z < d.z(); ++z)
-      for (int y = 0; y < d.y(); ++y)
+    constexpr std::size_t kChunkRows = 64;
+    const std::size_t rows = static_cast<std::size_t>(d.y()) * static_cast<std::size_t>(d.z());
+    std::vector<std::vector<std::size_t>> starts((rows + kChunkRows - 1) / kChunkRows);
+    runEach(threads, starts.size(), [&](std::size_t chunk) {
+      for (std::size_t row = chunk * kChunkRows; row < std::min(rows, (chunk + 1) * kChunkRows);
+           ++row) {
+        const int y = static_cast<int>(row % static_cast<std::size_t>(d.y()));
+        const int z = static_cast<int>(row / static_cast<std::size_t>(d.y()));
+        std::size_t v = row * static_cast<std::size_t>(d.x());
         for (int x = 0; x < d.x(); ++x, ++v) {
           if (origin[v] <= 0) continue;
           bool next_to_unlabelled = false;
           forEachFreeNeighbour(v, x, y, z,
                                [&](std::size_t w) { next_to_unlabelled |= origin[w] < 0; });
-          if (next_to_unlabelled) queue.push_back(v);
+          if (next_to_unlabelled) starts[chunk].push_back(v);
         }
+      }
+    });
+    for (const std::vector<std::size_t>& part : starts)
+      queue.insert(queue.end(), part.begin(), part.end());
   }
   // came_from: 1 + 2 * axis for the voxel below on that axis, 2 + 2 * axis for the one above.
   const auto cameFrom = [&](std::size_t w, std::size_t v) {
@@ -454,9 +471,9 @@ std::vector<Region> bridgeRegionsWith(const OccupancyBits& map, const std::vecto
       if (!map.occupied(v)) uniform[v] = kNone;
     }
   });
-  // On contiguous ranges of regions: a voxel's value only moves from kNone to a label to -1,
+  // In chunks of regions: a voxel's value only moves from kNone to a label to -1,
   // whatever the order of the regions that update it.
-  runOnRanges(threads, regions.size(), [&](int, std::size_t begin, std::size_t end) {
+  runOnChunks(threads, regions.size(), kRegionChunk, [&](std::size_t begin, std::size_t end) {
     for (std::size_t r = begin; r < end; ++r) {
       const auto c = static_cast<Label>(
           labels.of_component[static_cast<std::size_t>(components.component[r])]);
@@ -552,37 +569,54 @@ std::vector<Region> bridgeRegionsWith(const OccupancyBits& map, const std::vecto
         l = static_cast<Label>(voxelLabel(map.frame(), regions, at.at(v), components, labels, v));
       return l;
     };
+    // Every probed voxel's label first, on all threads: each is its own entry and depends on
+    // the voxel only. In chunks of words of the probed bits, which the threads take in turn (the
+    // probed voxels cluster).
+    constexpr std::size_t kChunkWords = 1024;
+    const std::size_t chunks = (probed.size() + kChunkWords - 1) / kChunkWords;
+    const auto forProbedIn = [&](std::size_t chunk, auto&& f) {
+      for (std::size_t word = chunk * kChunkWords;
+           word < std::min(probed.size(), (chunk + 1) * kChunkWords); ++word) {
+        for (std::uint64_t bits = probed[word]; bits != 0; bits &= bits - 1)
+          f(64 * word + static_cast<std::size_t>(__builtin_ctzll(bits)));
+      }
+    };
+    runEach(threads, chunks, [&](std::size_t chunk) { forProbedIn(chunk, labelOf); });
     // The pairs in the order of their lower voxels, then by axis: a pair that may need a
-    // bridge has both voxels probed, so only the probed voxels are visited.
-    for (std::size_t word = 0; word < probed.size(); ++word) {
-      for (std::uint64_t bits = probed[word]; bits != 0; bits &= bits - 1) {
-        const std::size_t p = 64 * word + static_cast<std::size_t>(__builtin_ctzll(bits));
+    // bridge has both voxels probed, so only the probed voxels are visited. Only pairs of two
+    // different labels can join two sets: they are listed on all threads, chunk by chunk, and
+    // then joined in that order.
+    struct Join {
+      std::size_t u, v;
+      int lu, lv;
+    };
+    std::vector<std::vector<Join>> joins(chunks);
+    runEach(threads, chunks, [&](std::size_t chunk) {
+      forProbedIn(chunk, [&](std::size_t p) {
         forwardPairsOf(p, map.frame().voxelOfIndex(p), [&](std::size_t u, std::size_t v) {
           if (!mayNeedBridge(u, v)) return;
           const int lu = labelOf(u), lv = lu >= 0 ? labelOf(v) : -1;
           VOXROAD_ASSERT(lu < 0 || lv < 0 || (lu == 0) == (lv == 0),
                          "a region of a graph component alone in its free component meets another");
-          if (lu >= 0 && lv >= 0 &&
-              sets.unite(static_cast<std::size_t>(lu), static_cast<std::size_t>(lv))) {
-            bridges.push_back(boxRegion(map.frame(), u, v));
-            --set_count;
-          }
+          if (lu >= 0 && lv >= 0 && lu != lv) joins[chunk].push_back({u, v, lu, lv});
         });
+      });
+    });
+    for (const std::vector<Join>& chunk : joins) {
+      for (const Join& j : chunk) {
+        if (sets.unite(static_cast<std::size_t>(j.lu), static_cast<std::size_t>(j.lv))) {
+          bridges.push_back(boxRegion(map.frame(), j.u, j.v));
+          --set_count;
+        }
       }
     }
     if (set_count <= free_components) return bridges;
-    // Pass 2 needs every free voxel's label first: the probed ones through their region lists;
-    // any other has regions of one component c, so its label is c when one of them meets its box
+    // Pass 2 needs every free voxel's label first: the probed ones have theirs (above); any
+    // other has regions of one component c, so its label is c when one of them meets its box
     // (tested region by region), else none. The labels then replace `uniform` in place.
-    // Each probed voxel's label is its own entry, so they are made on all threads.
-    onVoxelRanges(threads, map.size(), [&](std::size_t begin, std::size_t end) {
-      for (std::size_t v = begin; v < end; ++v) {
-        if (testBit(probed, v)) labelOf(v);
-      }
-    });
-    // On contiguous ranges of regions: a bit is only ever set.
+    // In chunks of regions: a bit is only ever set.
     std::vector<std::uint64_t> meets(probed.size(), 0);
-    runOnRanges(threads, regions.size(), [&](int, std::size_t begin, std::size_t end) {
+    runOnChunks(threads, regions.size(), kRegionChunk, [&](std::size_t begin, std::size_t end) {
       for (std::size_t r = begin; r < end; ++r) {
         for (const std::uint32_t v : regions[r].voxels) {
           std::uint64_t* word = &meets[v / 64];
@@ -606,7 +640,7 @@ std::vector<Region> bridgeRegionsWith(const OccupancyBits& map, const std::vecto
       }
     });
   }
-  bridgeThroughUnlabelled(map, uniform, sets, bridges);
+  bridgeThroughUnlabelled(map, uniform, sets, bridges, threads);
   return bridges;
 }
 

@@ -107,6 +107,7 @@ class Writer {
   void append(const std::uint8_t* data, std::size_t size) {
     bytes_.insert(bytes_.end(), data, data + size);
   }
+  void zeros(std::size_t count) { bytes_.resize(bytes_.size() + count, 0); }
   /// Starts a length-prefixed (u64) block: returns where its length goes (endBlock fills it).
   std::size_t beginBlock() {
     u64(0);

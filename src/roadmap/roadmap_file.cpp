@@ -327,14 +327,25 @@ Region readRegion(Reader& in, std::size_t id, const VoxelFrame& frame) {
 // ---------------------------------------------------------------------------------------------
 // Grids: per region, the x interval of every (y, z) row of its box, or the voxel list.
 
-void writeGrid(Writer& out, std::size_t id, const Region& r, const VoxelFrame& frame) {
+/// Per-row arrays of writeGrid, kept from one grid to the next.
+struct GridRowScratch {
+  std::vector<std::int64_t> first, last, count;
+};
+
+void writeGrid(Writer& out, std::size_t id, const Region& r, const VoxelFrame& frame,
+               GridRowScratch& scratch) {
   const VoxelBox& box = r.box;
   const std::int64_t nx = box.hi.x - box.lo.x + 1;
   const std::int64_t ny = box.hi.y - box.lo.y + 1;
   const std::int64_t nz = box.hi.z - box.lo.z + 1;
   const auto rows = static_cast<std::size_t>(ny * nz);
   // Per row: first and last x (relative), and the voxel count.
-  std::vector<std::int64_t> first(rows, nx), last(rows, -1), count(rows, 0);
+  std::vector<std::int64_t>& first = scratch.first;
+  std::vector<std::int64_t>& last = scratch.last;
+  std::vector<std::int64_t>& count = scratch.count;
+  first.assign(rows, nx);
+  last.assign(rows, -1);
+  count.assign(rows, 0);
   // Run by run, each split where it leaves a map row (only a box as wide as the map has such).
   r.voxels.forEachRowPart(frame.dims().x(), [&](std::uint32_t v, std::uint32_t part) {
     const Voxel at = frame.voxelOfIndex(v);
@@ -354,9 +365,17 @@ void writeGrid(Writer& out, std::size_t id, const Region& r, const VoxelFrame& f
     count[row] += static_cast<std::int64_t>(part);
     return true;
   });
-  bool intervals = true;
-  for (std::size_t row = 0; row < rows && intervals; ++row)
+  bool intervals = true, whole = true;
+  for (std::size_t row = 0; row < rows && intervals; ++row) {
     intervals = count[row] == 0 || count[row] == last[row] - first[row] + 1;
+    whole = whole && count[row] == nx;
+  }
+  if (whole) {
+    // Every row is the box's: each (a, b) below is (0, 0), as is its difference, one byte each.
+    out.u8(kGridRows);
+    out.zeros(2 * rows);
+    return;
+  }
   if (!intervals) {
     out.u8(kGridList);
     out.varint(r.voxels.size());
@@ -370,7 +389,10 @@ void writeGrid(Writer& out, std::size_t id, const Region& r, const VoxelFrame& f
   out.u8(kGridRows);
   // Row (a, b): a voxels missing at the low end, b at the high end; an empty row is (nx, 0).
   // Each is stored as its difference to the row one z below, else one y below.
-  std::vector<std::int64_t> a(rows), b(rows);
+  // a and b replace first and last in place: a row's first and last are read only for its own
+  // a and b.
+  std::vector<std::int64_t>& a = first;
+  std::vector<std::int64_t>& b = last;
   for (std::size_t row = 0; row < rows; ++row) {
     a[row] = count[row] == 0 ? nx : first[row];
     b[row] = count[row] == 0 ? 0 : nx - 1 - last[row];
@@ -1000,8 +1022,9 @@ std::vector<RawSection> encodeSections(const Roadmap& roadmap, int threads) {
         writeEdges(out, edges, begin, end, regions, frame);
       } else {
         const auto [begin, end] = range(job - first_grids, kRegionChunkItems, regions.size());
+        GridRowScratch scratch;
         for (std::size_t id = begin; id < end; ++id) {
-          writeGrid(out, id, regions[id], frame);
+          writeGrid(out, id, regions[id], frame, scratch);
           chunk.grid_ends.push_back(out.size());
         }
       }
