@@ -798,10 +798,11 @@ std::vector<Region> coverOneOfTiles(const Map& map, const CoverOptions& options,
 
 template <class Map>
 std::vector<std::size_t> largestFirst(const Map& map, const TileLayout& layout,
-                                      const std::vector<int>& tiles) {
+                                      const std::vector<int>& tiles, int threads) {
   std::vector<std::pair<std::int64_t, std::size_t>> order(tiles.size());
-  for (std::size_t k = 0; k < tiles.size(); ++k)
+  runEach(threads, tiles.size(), [&](std::size_t k) {
     order[k] = {-freeVoxelsIn(map, layout.core(tiles[k])), k};
+  });
   std::sort(order.begin(), order.end());
   std::vector<std::size_t> positions(tiles.size());
   for (std::size_t k = 0; k < order.size(); ++k)
@@ -846,8 +847,9 @@ std::vector<std::vector<Region>> coverTilesOf(const Map& map, const CoverOptions
     // Each tile on one thread, the tiles on all of them, the largest first (the last tiles to
     // start are then the small ones, and no thread waits long for the others). The calling
     // thread reports the progress between its tiles.
-    const std::vector<std::size_t> order = largestFirst(map, layout, tiles);
-    WorkerPool pool(resolveThreads(options.threads));
+    const int threads = resolveThreads(options.threads);
+    const std::vector<std::size_t> order = largestFirst(map, layout, tiles, threads);
+    WorkerPool pool(threads);
     std::atomic<int> done{0};
     const int count = static_cast<int>(tiles.size());
     pool.run(count, [&](int i, int thread) {
@@ -868,7 +870,7 @@ std::vector<std::vector<Region>> coverTilesOf(const Map& map, const CoverOptions
 
 std::vector<std::size_t> largestTilesFirst(const OccupancyGrid& grid, const TileLayout& layout,
                                            const std::vector<int>& tiles) {
-  return largestFirst(grid, layout, tiles);
+  return largestFirst(grid, layout, tiles, 1);
 }
 
 std::vector<std::vector<Region>> coverTiles(const OccupancyGrid& grid, const CoverOptions& options,

@@ -300,9 +300,9 @@ RegionPairs candidatePairs(const OccupancyGrid& grid, const std::vector<Region>&
   const std::size_t chunks = (n + kChunkRegions - 1) / kChunkRegions;
   std::vector<RegionPairs> found_in(chunks), touching_in(contacts ? chunks : 0);
   std::atomic<std::size_t> next_chunk{0};
-  // Whether b's grid has a voxel in `box` (within b's box) with a voxel of a's bits in one of
-  // the rows `rows_of` lists for it, a row part of b at a time from the linear range of box.
-  const auto anyRowOf = [&](const Region& b, const VoxelBox& box, const auto& rows_of) {
+  // Whether b's grid has a voxel in `box` (within b's box) that `bits` holds, a row part of b
+  // at a time from the linear range of box.
+  const auto meetsBits = [&](const BoxBits& bits, const Region& b, const VoxelBox& box) {
     bool hit = false;
     const std::uint64_t last = grid.linearIndex(box.hi);
     b.voxels.forEachRowPart(
@@ -311,9 +311,8 @@ RegionPairs candidatePairs(const OccupancyGrid& grid, const std::vector<Region>&
           if (part > last) return false;
           const Voxel at = grid.voxelOfIndex(part);
           if (at.y >= box.lo.y && at.y <= box.hi.y && at.z >= box.lo.z && at.z <= box.hi.z) {
-            const int x0 = std::max(at.x, box.lo.x);
-            const int x1 = std::min(at.x + static_cast<int>(count) - 1, box.hi.x);
-            hit = x0 <= x1 && rows_of(x0, x1, at.y, at.z);
+            hit = bits.anyInRow(std::max(at.x, box.lo.x),
+                                std::min(at.x + static_cast<int>(count) - 1, box.hi.x), at.y, at.z);
           }
           return !hit;
         },
@@ -329,15 +328,7 @@ RegionPairs candidatePairs(const OccupancyGrid& grid, const std::vector<Region>&
     if (in_a.contains(middle) && (fillsBox(b) || b.voxels.contains(grid.linearIndex(middle)))) {
       return true;
     }
-    return anyRowOf(b, shared,
-                    [&](int x0, int x1, int y, int z) { return in_a.anyInRow(x0, x1, y, z); });
-  };
-  // Whether a voxel of b lies in a's voxels grown by their face neighbours (near_a), among b's
-  // voxels in `near` (a's box grown by one voxel); a and b share no voxel, so such a voxel and
-  // one of a lie on the two sides of a voxel face.
-  const auto faceAdjacent = [&](const BoxBits& near_a, const Region& b, const VoxelBox& near) {
-    return anyRowOf(b, near,
-                    [&](int x0, int x1, int y, int z) { return near_a.anyInRow(x0, x1, y, z); });
+    return meetsBits(in_a, b, shared);
   };
   // The partners b of region a that share a voxel with it, appended to `pairs`; with
   // `touching`, those that only have a face between voxels of both, appended to it.
@@ -374,7 +365,9 @@ RegionPairs candidatePairs(const OccupancyGrid& grid, const std::vector<Region>&
         near_a.assignDilated(grid.frame(), regions[a]);
         near_made = true;
       }
-      if (faceAdjacent(near_a, b, near)) {
+      // a and b share no voxel: a voxel of b among a's voxels grown by their face neighbours
+      // lies across a voxel face from one of a.
+      if (meetsBits(near_a, b, near)) {
         touching->emplace_back(static_cast<std::uint32_t>(a), *it);
       }
     }
