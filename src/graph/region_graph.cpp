@@ -260,35 +260,31 @@ RegionPairs candidatePairs(const OccupancyGrid& grid, const std::vector<Region>&
   const std::size_t segments = std::min<std::size_t>(
       4 * static_cast<std::size_t>(std::max(threads, 1)), std::max<std::size_t>(n, 1));
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> swept(segments);
-  runEach(threads, segments,
-          [&](std::size_t k) { swept[k] = sweep(n * k / segments, n * (k + 1) / segments); });
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping;
-  {
-    std::size_t total = 0;
-    for (const auto& part : swept)
-      total += part.size();
-    overlapping.reserve(total);
-    for (auto& part : swept) {
-      overlapping.insert(overlapping.end(), part.begin(), part.end());
-      std::vector<std::pair<std::uint32_t, std::uint32_t>>().swap(part);
+  runEach(threads, segments, [&](std::size_t k) {
+    swept[k] = sweep(n * k / segments, n * (k + 1) / segments);
+    if (fresh) {
+      swept[k].erase(
+          std::remove_if(swept[k].begin(), swept[k].end(),
+                         [&](const auto& p) { return !(*fresh)[p.first] && !(*fresh)[p.second]; }),
+          swept[k].end());
     }
-  }
-  if (fresh) {
-    overlapping.erase(
-        std::remove_if(overlapping.begin(), overlapping.end(),
-                       [&](const auto& p) { return !(*fresh)[p.first] && !(*fresh)[p.second]; }),
-        overlapping.end());
-  }
+  });
+  // The partners of each region a, from the segments' pairs (each segment freed once read).
   std::vector<std::uint32_t> start(n + 1, 0);
-  for (const auto& p : overlapping)
-    ++start[p.first + 1];
+  for (const auto& part : swept) {
+    for (const auto& p : part)
+      ++start[p.first + 1];
+  }
   for (std::size_t r = 0; r < n; ++r)
     start[r + 1] += start[r];
-  std::vector<std::uint32_t> partners(overlapping.size());
+  std::vector<std::uint32_t> partners(start[n]);
   {
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (const auto& p : overlapping)
-      partners[fill[p.first]++] = p.second;
+    for (auto& part : swept) {
+      for (const auto& p : part)
+        partners[fill[p.first]++] = p.second;
+      std::vector<std::pair<std::uint32_t, std::uint32_t>>().swap(part);
+    }
   }
   const auto fillsBox = [](const Region& r) {
     return r.voxels.size() == static_cast<std::size_t>(r.box.hi.x - r.box.lo.x + 1) *
@@ -482,17 +478,17 @@ std::vector<RegionEdgeRecord> confirmPairs(
     confirm(0, pairs.size(), edges);
     return edges;
   }
-  std::vector<std::vector<RegionEdgeRecord>> slices(chunks);
+  std::vector<std::vector<RegionEdgeRecord>> confirmed(chunks);
   runEach(options.threads, chunks, [&](std::size_t k) {
-    confirm(k * kChunkPairs, std::min(pairs.size(), (k + 1) * kChunkPairs), slices[k]);
+    confirm(k * kChunkPairs, std::min(pairs.size(), (k + 1) * kChunkPairs), confirmed[k]);
   });
   std::size_t total = 0;
-  for (const auto& slice : slices)
-    total += slice.size();
+  for (const auto& part : confirmed)
+    total += part.size();
   edges.reserve(total);
-  for (auto& slice : slices) {
-    edges.insert(edges.end(), slice.begin(), slice.end());
-    std::vector<RegionEdgeRecord>().swap(slice);
+  for (auto& part : confirmed) {
+    edges.insert(edges.end(), part.begin(), part.end());
+    std::vector<RegionEdgeRecord>().swap(part);
   }
   return edges;
 }

@@ -32,6 +32,24 @@ inline void setBits(std::vector<std::uint64_t>& bits, std::uint64_t first, std::
   bits[w1] |= tail;
 }
 
+/// Sets bits first..last (inclusive), a word at a time, atomically: other threads may set other
+/// bits of the same words (bits are only ever set).
+inline void setBitsAtomically(std::vector<std::uint64_t>& bits, std::uint64_t first,
+                              std::uint64_t last) {
+  const std::uint64_t w0 = first >> 6;
+  const std::uint64_t w1 = last >> 6;
+  const std::uint64_t head = ~std::uint64_t{0} << (first & 63);
+  const std::uint64_t tail = ~std::uint64_t{0} >> (63 - (last & 63));
+  if (w0 == w1) {
+    __atomic_fetch_or(&bits[w0], head & tail, __ATOMIC_RELAXED);
+    return;
+  }
+  __atomic_fetch_or(&bits[w0], head, __ATOMIC_RELAXED);
+  for (std::uint64_t w = w0 + 1; w < w1; ++w)
+    __atomic_store_n(&bits[w], ~std::uint64_t{0}, __ATOMIC_RELAXED);
+  __atomic_fetch_or(&bits[w1], tail, __ATOMIC_RELAXED);
+}
+
 /// Sets bits first..last (inclusive), a word at a time, and returns how many were clear.
 inline std::uint64_t setBitsCountingClear(std::vector<std::uint64_t>& bits, std::uint64_t first,
                                           std::uint64_t last) {

@@ -11,6 +11,8 @@
 #include <thread>
 #include <vector>
 
+#include "voxroad/error.hpp"
+
 namespace voxroad {
 
 /// The number of threads an options field asks for: `threads` when positive, else (0) every
@@ -68,12 +70,14 @@ inline void runOnRanges(int threads, std::size_t count,
   });
 }
 
-/// Calls job(i) for every i in [0, count) on rangeParts(threads, count) threads, each taking the
-/// next unclaimed item when it is done with one (for items of unequal cost); same exception
-/// behaviour as runOnThreads.
+/// Calls job(i) for every i in [0, count) on rangeParts(threads, count) threads (at least one
+/// thread when count > 0, whatever `threads`), each taking the next unclaimed item when it is
+/// done with one (for items of unequal cost). Rethrows the first exception a job threw, once
+/// every thread has stopped; a thread whose job threw takes no further item, so items may be
+/// left unrun when jobs fail.
 inline void runEach(int threads, std::size_t count, const std::function<void(std::size_t)>& job) {
   std::atomic<std::size_t> next{0};
-  runOnThreads(rangeParts(threads, count), [&](int) {
+  runOnThreads(rangeParts(std::max(1, threads), count), [&](int) {
     for (std::size_t i = next++; i < count; i = next++)
       job(i);
   });
@@ -83,6 +87,7 @@ inline void runEach(int threads, std::size_t count, const std::function<void(std
 /// for each on runEach: for items whose cost varies along the range.
 inline void runOnChunks(int threads, std::size_t count, std::size_t chunk,
                         const std::function<void(std::size_t, std::size_t)>& part) {
+  VOXROAD_ASSERT(chunk > 0, "runOnChunks: chunks of at least one item");
   runEach(threads, (count + chunk - 1) / chunk,
           [&](std::size_t k) { part(k * chunk, std::min(count, (k + 1) * chunk)); });
 }

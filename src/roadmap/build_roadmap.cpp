@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 
 #include "graph/region_edges.hpp"
@@ -152,28 +153,104 @@ double fractionOfFree(const Map& map, const std::vector<std::uint64_t>& covered,
   return free ? static_cast<double>(covered_free) / static_cast<double>(free) : 1.0;
 }
 
+/// The voxels x0..x1 of map row (y, z) whose centres `polytope` contains (HPolytope::contains,
+/// its default tolerance), as calls inside(x0', x1') for runs of them that are certain and
+/// test(x) for single voxels to test one by one. The centres of a row inside a convex polytope
+/// are an interval, and so are those that contains() accepts (each row's computed value grows
+/// with x); a voxel whose centre is farther from a row's plane than that row's rounding margin
+/// is decided by the interval's ends, the few others are tested.
+template <class Inside, class Test>
+void centresOfRowInside(const HPolytope& polytope, const VoxelFrame& frame, int x0, int x1, int y,
+                        int z, Inside&& inside, Test&& test) {
+  const Vec3 first = frame.centreOf(Voxel{x0, y, z});
+  const double res = frame.resolutionM();
+  // Index bounds of the centres every row accepts for sure (inner) and of those some row may
+  // accept (outer), as doubles clamped to the row part.
+  double inner_lo = x0, inner_hi = x1, outer_lo = x0, outer_hi = x1;
+  for (int i = 0; i < polytope.rows(); ++i) {
+    const double ax = polytope.A()(i, 0), ay = polytope.A()(i, 1), az = polytope.A()(i, 2);
+    const double rest = polytope.b()[i] + kGeometryTolerance - ay * first.y() - az * first.z();
+    if (ax == 0.0) {
+      // The row's value is the same at every centre of the row part (contains() adds the x
+      // term, a zero, to the same two products).
+      if (ay * first.y() + az * first.z() > polytope.b()[i] + kGeometryTolerance) return;
+      continue;
+    }
+    // Centre index where the row's plane crosses the row, and the margin, in voxels.
+    const double cross = ((rest / ax - frame.cornerM().x()) / res) - 0.5;
+    const double margin = 1e-9 *
+                              (1.0 + std::abs(polytope.b()[i]) + std::abs(ay * first.y()) +
+                               std::abs(az * first.z()) + std::abs(ax * first.x())) /
+                              (std::abs(ax) * res) +
+                          1e-9;
+    if (!std::isfinite(cross) || !std::isfinite(margin)) {
+      // A row almost along the x axis: no interval to trust, every voxel is tested.
+      for (int x = x0; x <= x1; ++x)
+        test(x);
+      return;
+    }
+    if (ax > 0.0) {
+      inner_hi = std::min(inner_hi, cross - margin);
+      outer_hi = std::min(outer_hi, cross + margin);
+    } else {
+      inner_lo = std::max(inner_lo, cross + margin);
+      outer_lo = std::max(outer_lo, cross - margin);
+    }
+  }
+  const int lo = static_cast<int>(std::ceil(std::clamp(outer_lo, double(x0), double(x1) + 1)));
+  const int hi = static_cast<int>(std::floor(std::clamp(outer_hi, double(x0) - 1, double(x1))));
+  if (lo > hi) return;
+  const int sure_lo = static_cast<int>(std::ceil(std::clamp(inner_lo, double(lo), double(hi) + 1)));
+  const int sure_hi =
+      static_cast<int>(std::floor(std::clamp(inner_hi, double(lo) - 1, double(hi))));
+  if (sure_lo > sure_hi) {
+    for (int x = lo; x <= hi; ++x)
+      test(x);
+    return;
+  }
+  for (int x = lo; x < sure_lo; ++x)
+    test(x);
+  inside(sure_lo, sure_hi);
+  for (int x = sure_hi + 1; x <= hi; ++x)
+    test(x);
+}
+
 template <class Map>
 double centreCoverageOf(const Map& map, const std::vector<Region>& regions, int threads) {
   // Region by region, in chunks of regions that the threads take in turn (the regions' sizes
-  // vary along the list): a centre counts once some polytope of a grid holding its voxel
-  // contains it. A bit is only ever set, so the threads' races decide nothing but who sets it.
+  // vary along the list), a row part of its grid at a time: a centre counts once some polytope
+  // of a grid holding its voxel contains it. A bit is only ever set, so the threads' races
+  // decide nothing but who sets it.
   const VoxelFrame& frame = map.frame();
+  const int nx = frame.dims().x();
   std::vector<std::uint64_t> covered((map.size() + 63) / 64, 0);
-  runOnChunks(std::max(1, threads), regions.size(), kRegionChunk,
-              [&](std::size_t begin, std::size_t end) {
-                for (std::size_t i = begin; i < end; ++i) {
-                  const Region& r = regions[i];
-                  for (const std::uint32_t v : r.voxels) {
-                    VOXROAD_ASSERT(v < map.size(), "a grid voxel outside the map");
-                    std::uint64_t* word = &covered[v / 64];
-                    const std::uint64_t bit = std::uint64_t{1} << (v % 64);
-                    if ((__atomic_load_n(word, __ATOMIC_RELAXED) & bit) ||
-                        !r.polytope.contains(frame.centreOf(frame.voxelOfIndex(v))))
-                      continue;
-                    __atomic_fetch_or(word, bit, __ATOMIC_RELAXED);
-                  }
-                }
-              });
+  runOnChunks(
+      std::max(1, threads), regions.size(), kRegionChunk, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+          const Region& r = regions[i];
+          r.voxels.forEachRowPart(nx, [&](std::uint32_t v, std::uint32_t count) {
+            VOXROAD_ASSERT(v + std::uint64_t{count} <= map.size(), "a grid voxel outside the map");
+            const Voxel at = frame.voxelOfIndex(v);
+            const std::uint64_t row = v - static_cast<std::uint64_t>(at.x);
+            centresOfRowInside(
+                r.polytope, frame, at.x, at.x + static_cast<int>(count) - 1, at.y, at.z,
+                [&](int a, int b) {
+                  setBitsAtomically(covered, row + static_cast<std::uint64_t>(a),
+                                    row + static_cast<std::uint64_t>(b));
+                },
+                [&](int x) {
+                  const std::uint64_t u = row + static_cast<std::uint64_t>(x);
+                  std::uint64_t* word = &covered[u / 64];
+                  const std::uint64_t bit = std::uint64_t{1} << (u % 64);
+                  if ((__atomic_load_n(word, __ATOMIC_RELAXED) & bit) ||
+                      !r.polytope.contains(frame.centreOf(Voxel{x, at.y, at.z})))
+                    return;
+                  __atomic_fetch_or(word, bit, __ATOMIC_RELAXED);
+                });
+            return true;
+          });
+        }
+      });
   return fractionOfFree(map, covered, threads);
 }
 
@@ -187,18 +264,7 @@ double gridCoverageOf(const Map& map, const std::vector<Region>& regions, int th
                   regions[i].voxels.forEachRun([&](std::uint32_t first, std::uint32_t count) {
                     VOXROAD_ASSERT(first + std::uint64_t{count} <= map.size(),
                                    "a grid voxel outside the map");
-                    const std::uint64_t last = first + std::uint64_t{count} - 1;
-                    const std::uint64_t w0 = first / 64, w1 = last / 64;
-                    const std::uint64_t head = ~std::uint64_t{0} << (first % 64);
-                    const std::uint64_t tail = ~std::uint64_t{0} >> (63 - last % 64);
-                    if (w0 == w1) {
-                      __atomic_fetch_or(&covered[w0], head & tail, __ATOMIC_RELAXED);
-                      return;
-                    }
-                    __atomic_fetch_or(&covered[w0], head, __ATOMIC_RELAXED);
-                    for (std::uint64_t w = w0 + 1; w < w1; ++w)
-                      __atomic_store_n(&covered[w], ~std::uint64_t{0}, __ATOMIC_RELAXED);
-                    __atomic_fetch_or(&covered[w1], tail, __ATOMIC_RELAXED);
+                    setBitsAtomically(covered, first, first + std::uint64_t{count} - 1);
                   });
                 }
               });
@@ -585,20 +651,25 @@ std::vector<Region> bridgeRegionsWith(const OccupancyBits& map, const std::vecto
     // The pairs in the order of their lower voxels, then by axis: a pair that may need a
     // bridge has both voxels probed, so only the probed voxels are visited. Only pairs of two
     // different labels can join two sets: they are listed on all threads, chunk by chunk, and
-    // then joined in that order.
+    // then joined in that order. A chunk lists a pair of labels once: after its first pair the
+    // two labels are in one set, so a later pair of them joins nothing.
     struct Join {
       std::size_t u, v;
       int lu, lv;
     };
     std::vector<std::vector<Join>> joins(chunks);
     runEach(threads, chunks, [&](std::size_t chunk) {
+      std::unordered_set<std::uint64_t> listed;
       forProbedIn(chunk, [&](std::size_t p) {
         forwardPairsOf(p, map.frame().voxelOfIndex(p), [&](std::size_t u, std::size_t v) {
           if (!mayNeedBridge(u, v)) return;
           const int lu = labelOf(u), lv = lu >= 0 ? labelOf(v) : -1;
           VOXROAD_ASSERT(lu < 0 || lv < 0 || (lu == 0) == (lv == 0),
                          "a region of a graph component alone in its free component meets another");
-          if (lu >= 0 && lv >= 0 && lu != lv) joins[chunk].push_back({u, v, lu, lv});
+          if (lu < 0 || lv < 0 || lu == lv) return;
+          const auto key = static_cast<std::uint64_t>(std::min(lu, lv)) << 32 |
+                           static_cast<std::uint32_t>(std::max(lu, lv));
+          if (listed.insert(key).second) joins[chunk].push_back({u, v, lu, lv});
         });
       });
     });

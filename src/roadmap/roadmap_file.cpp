@@ -493,7 +493,7 @@ void skipGrid(Reader& in, std::size_t id, const Region& r) {
 // ---------------------------------------------------------------------------------------------
 // Edges: endpoints as differences, witness balls on the lattice.
 
-// Edges [begin, end) of the section (each coded against the edge before it).
+/// Edges [begin, end) of the section (each coded against the edge before it).
 void writeEdges(Writer& out, const std::vector<RegionEdgeRecord>& edges, std::size_t begin,
                 std::size_t end, const std::vector<Region>& regions, const VoxelFrame& frame) {
   std::uint32_t prev_u = begin > 0 ? edges[begin - 1].u : 0;
@@ -562,63 +562,88 @@ struct RawSection {
   Bytes raw;
 };
 
-/// The file of `roadmap` with these sections: each is deflated when that makes it smaller, on up
-/// to `threads` threads at once, the largest first (each on its own, so the bytes do not depend
-/// on the number); a section's raw bytes are freed once its body is chosen.
-Bytes assembleFile(const Roadmap& roadmap, std::vector<RawSection> raw, int threads) {
-  for (const RawSection& r : raw)
-    VOXROAD_ASSERT(r.items <= UINT32_MAX, "too many items in a section");
-  std::vector<std::size_t> order(raw.size());
-  for (std::size_t i = 0; i < order.size(); ++i)
-    order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
-    return raw[x].raw.size() > raw[y].raw.size();
-  });
-  std::vector<Section> sections(raw.size());
-  std::vector<Bytes> bodies(raw.size());
-  runEach(threads, raw.size(), [&](std::size_t k) {
-    const std::size_t i = order[k];
-    Section& s = sections[i];
-    s.kind = raw[i].kind;
-    s.items = static_cast<std::uint32_t>(raw[i].items);
-    s.decoded = raw[i].raw.size();
-    Bytes packed = deflateBytes(raw[i].raw);
-    if (packed.size() < raw[i].raw.size()) {
-      s.encoding = Encoding::kDeflate;
-      bodies[i] = std::move(packed);
-      Bytes().swap(raw[i].raw);
-    } else {
-      bodies[i] = std::move(raw[i].raw);
+/// The sections of a file as stored, in file order: each deflated when that makes it smaller.
+/// Sections are queued raw and packed in batches on up to `threads` threads, the largest first
+/// (each on its own, so the bytes do not depend on the number); a batch's raw bytes are freed
+/// once packed, so that only the queued ones are held raw.
+class SectionBodies {
+ public:
+  explicit SectionBodies(int threads) : threads_(std::max(1, threads)) {}
+
+  void add(RawSection raw) {
+    VOXROAD_ASSERT(raw.items <= UINT32_MAX, "too many items in a section");
+    pending_.push_back(std::move(raw));
+  }
+
+  /// Deflates the queued sections.
+  void pack() {
+    const std::size_t first = sections_.size(), count = pending_.size();
+    std::vector<std::size_t> order(count);
+    for (std::size_t i = 0; i < count; ++i)
+      order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+      return pending_[x].raw.size() > pending_[y].raw.size();
+    });
+    sections_.resize(first + count);
+    bodies_.resize(first + count);
+    runEach(threads_, count, [&](std::size_t k) {
+      const std::size_t i = order[k];
+      RawSection& raw = pending_[i];
+      Section& s = sections_[first + i];
+      Bytes& body = bodies_[first + i];
+      s.kind = raw.kind;
+      s.items = static_cast<std::uint32_t>(raw.items);
+      s.decoded = raw.raw.size();
+      Bytes packed = deflateBytes(raw.raw);
+      if (packed.size() < raw.raw.size()) {
+        s.encoding = Encoding::kDeflate;
+        body = std::move(packed);
+      } else {
+        body = std::move(raw.raw);
+      }
+      Bytes().swap(raw.raw);
+      s.stored = body.size();
+      s.checksum = file_codec::fnv1a64(body.data(), body.size());
+    });
+    pending_.clear();
+  }
+
+  /// The header, the table and the sections.
+  Bytes finish(const Roadmap& roadmap) {
+    pack();
+    Writer out;
+    file_codec::writeHeader(out, roadmap, kRoadmapFormatVersion);
+    out.u32(static_cast<std::uint32_t>(sections_.size()));
+    std::uint64_t offset = out.size() + kSectionEntryBytes * sections_.size() + kChecksumBytes;
+    std::uint64_t total = offset;
+    for (Section& s : sections_) {
+      s.offset = offset;
+      offset += s.stored;
+      total += s.stored;
+      out.u8(static_cast<std::uint8_t>(s.kind));
+      out.u8(static_cast<std::uint8_t>(s.encoding));
+      out.u16(0);
+      out.u32(s.items);
+      out.u64(s.offset);
+      out.u64(s.stored);
+      out.u64(s.decoded);
+      out.u64(s.checksum);
     }
-    s.stored = bodies[i].size();
-    s.checksum = file_codec::fnv1a64(bodies[i].data(), bodies[i].size());
-  });
-  Writer out;
-  file_codec::writeHeader(out, roadmap, kRoadmapFormatVersion);
-  out.u32(static_cast<std::uint32_t>(sections.size()));
-  std::uint64_t offset = out.size() + kSectionEntryBytes * sections.size() + kChecksumBytes;
-  std::uint64_t total = offset;
-  for (Section& s : sections) {
-    s.offset = offset;
-    offset += s.stored;
-    total += s.stored;
-    out.u8(static_cast<std::uint8_t>(s.kind));
-    out.u8(static_cast<std::uint8_t>(s.encoding));
-    out.u16(0);
-    out.u32(s.items);
-    out.u64(s.offset);
-    out.u64(s.stored);
-    out.u64(s.decoded);
-    out.u64(s.checksum);
+    out.u64(file_codec::fnv1a64(out.bytes().data(), out.size()));
+    out.reserveMore(static_cast<std::size_t>(total - out.size()));
+    for (Bytes& body : bodies_) {
+      out.append(body.data(), body.size());
+      Bytes().swap(body);
+    }
+    return std::move(out.bytes());
   }
-  out.u64(file_codec::fnv1a64(out.bytes().data(), out.size()));
-  out.reserveMore(static_cast<std::size_t>(total - out.size()));
-  for (Bytes& body : bodies) {
-    out.append(body.data(), body.size());
-    Bytes().swap(body);
-  }
-  return std::move(out.bytes());
-}
+
+ private:
+  int threads_;
+  std::vector<RawSection> pending_;
+  std::vector<Section> sections_;
+  std::vector<Bytes> bodies_;
+};
 
 /// A roadmap file opened for reading ranges of it; a stream that cannot seek (a pipe) is read
 /// whole at once.
@@ -990,74 +1015,92 @@ Bytes joined(std::vector<SectionChunk>::iterator first, std::vector<SectionChunk
   return std::move(out.bytes());
 }
 
-// The raw sections of `roadmap`, made on up to `threads` threads in chunks of regions and edges
-// (the grids then cut into blocks in order). @throws InputError naming the region a file cannot
-// hold (the first chunk's error in file order, whatever the number of threads).
-std::vector<RawSection> encodeSections(const Roadmap& roadmap, int threads) {
-  const VoxelFrame& frame = roadmap.frame();
-  const std::vector<Region>& regions = roadmap.regions();
-  const std::vector<RegionEdgeRecord> edges = roadmap.edges();
-  // Jobs: the occupancy, then the chunks of the regions, of the edges and of the grids.
-  const std::size_t region_chunks = chunksOf(regions.size(), kRegionChunkItems);
-  const std::size_t edge_chunks = chunksOf(edges.size(), kEdgeChunkItems);
-  const std::size_t first_edges = 1 + region_chunks;
-  const std::size_t first_grids = first_edges + edge_chunks;
-  std::vector<SectionChunk> chunks(first_grids + region_chunks);
-  std::vector<std::exception_ptr> failures(chunks.size());
-  runEach(threads, chunks.size(), [&](std::size_t job) {
-    const auto range = [](std::size_t k, std::size_t per_chunk, std::size_t items) {
-      return std::make_pair(k * per_chunk, std::min(items, (k + 1) * per_chunk));
-    };
-    try {
-      Writer out;
-      SectionChunk& chunk = chunks[job];
-      if (job == 0) {
-        file_codec::writeOccupancyRuns(out, roadmap);
-      } else if (job < first_edges) {
-        const auto [begin, end] = range(job - 1, kRegionChunkItems, regions.size());
-        for (std::size_t id = begin; id < end; ++id)
-          writeRegion(out, id, regions[id], frame);
-      } else if (job < first_grids) {
-        const auto [begin, end] = range(job - first_edges, kEdgeChunkItems, edges.size());
-        writeEdges(out, edges, begin, end, regions, frame);
-      } else {
-        const auto [begin, end] = range(job - first_grids, kRegionChunkItems, regions.size());
-        GridRowScratch scratch;
-        for (std::size_t id = begin; id < end; ++id) {
-          writeGrid(out, id, regions[id], frame, scratch);
-          chunk.grid_ends.push_back(out.size());
-        }
-      }
-      chunk.bytes = std::move(out.bytes());
-    } catch (const InputError&) {
-      failures[job] = std::current_exception();
-    }
-  });
+/// Rethrows the first of `failures` (in file order), if any.
+void rethrowFirst(const std::vector<std::exception_ptr>& failures) {
   for (const std::exception_ptr& failure : failures) {
     if (failure) std::rethrow_exception(failure);
   }
-  const auto at = [&](std::size_t k) { return chunks.begin() + static_cast<std::ptrdiff_t>(k); };
-  std::vector<RawSection> sections;
-  sections.push_back({SectionKind::kOccupancy, 0, std::move(chunks[0].bytes)});
-  sections.push_back({SectionKind::kRegions, regions.size(), joined(at(1), at(first_edges))});
-  sections.push_back({SectionKind::kEdges, edges.size(), joined(at(first_edges), at(first_grids))});
+}
+
+/// The sections of `roadmap`, into `bodies`, made on up to `threads` threads in chunks of regions
+/// and edges; the grids in waves of chunks, each wave cut into blocks in order and packed with
+/// what is queued before the next (so that the raw grids in memory are a wave's).
+/// @throws InputError naming the region a file cannot hold (the first such error in file order,
+/// whatever the number of threads).
+void encodeSections(const Roadmap& roadmap, int threads, SectionBodies& bodies) {
+  const VoxelFrame& frame = roadmap.frame();
+  const std::vector<Region>& regions = roadmap.regions();
+  const auto range = [](std::size_t k, std::size_t per_chunk, std::size_t items) {
+    return std::make_pair(k * per_chunk, std::min(items, (k + 1) * per_chunk));
+  };
+  {
+    const std::vector<RegionEdgeRecord> edges = roadmap.edges();
+    // Jobs: the occupancy, then the chunks of the regions and of the edges.
+    const std::size_t first_edges = 1 + chunksOf(regions.size(), kRegionChunkItems);
+    std::vector<SectionChunk> chunks(first_edges + chunksOf(edges.size(), kEdgeChunkItems));
+    std::vector<std::exception_ptr> failures(chunks.size());
+    runEach(threads, chunks.size(), [&](std::size_t job) {
+      try {
+        Writer out;
+        if (job == 0) {
+          file_codec::writeOccupancyRuns(out, roadmap);
+        } else if (job < first_edges) {
+          const auto [begin, end] = range(job - 1, kRegionChunkItems, regions.size());
+          for (std::size_t id = begin; id < end; ++id)
+            writeRegion(out, id, regions[id], frame);
+        } else {
+          const auto [begin, end] = range(job - first_edges, kEdgeChunkItems, edges.size());
+          writeEdges(out, edges, begin, end, regions, frame);
+        }
+        chunks[job].bytes = std::move(out.bytes());
+      } catch (const InputError&) {
+        failures[job] = std::current_exception();
+      }
+    });
+    rethrowFirst(failures);
+    const auto at = [&](std::size_t k) { return chunks.begin() + static_cast<std::ptrdiff_t>(k); };
+    bodies.add({SectionKind::kOccupancy, 0, std::move(chunks[0].bytes)});
+    bodies.add({SectionKind::kRegions, regions.size(), joined(at(1), at(first_edges))});
+    bodies.add({SectionKind::kEdges, edges.size(), joined(at(first_edges), chunks.end())});
+  }
+  const std::size_t grid_chunks = chunksOf(regions.size(), kRegionChunkItems);
+  const std::size_t wave = 4 * static_cast<std::size_t>(std::max(1, threads));
   Writer block;
   std::size_t in_block = 0;
-  for (auto chunk = at(first_grids); chunk != chunks.end(); ++chunk) {
-    std::size_t from = 0;
-    for (const std::size_t end : chunk->grid_ends) {
-      block.append(chunk->bytes.data() + from, end - from);
-      from = end;
-      if (++in_block == kGridBlockRegions || block.size() >= kGridBlockBytes) {
-        sections.push_back({SectionKind::kGrids, in_block, std::move(block.bytes())});
-        block = Writer();
-        in_block = 0;
+  for (std::size_t first = 0; first < grid_chunks; first += wave) {
+    std::vector<SectionChunk> chunks(std::min(wave, grid_chunks - first));
+    std::vector<std::exception_ptr> failures(chunks.size());
+    runEach(threads, chunks.size(), [&](std::size_t k) {
+      try {
+        Writer out;
+        GridRowScratch scratch;
+        const auto [begin, end] = range(first + k, kRegionChunkItems, regions.size());
+        for (std::size_t id = begin; id < end; ++id) {
+          writeGrid(out, id, regions[id], frame, scratch);
+          chunks[k].grid_ends.push_back(out.size());
+        }
+        chunks[k].bytes = std::move(out.bytes());
+      } catch (const InputError&) {
+        failures[k] = std::current_exception();
       }
+    });
+    rethrowFirst(failures);
+    for (SectionChunk& chunk : chunks) {
+      std::size_t from = 0;
+      for (const std::size_t end : chunk.grid_ends) {
+        block.append(chunk.bytes.data() + from, end - from);
+        from = end;
+        if (++in_block == kGridBlockRegions || block.size() >= kGridBlockBytes) {
+          bodies.add({SectionKind::kGrids, in_block, std::move(block.bytes())});
+          block = Writer();
+          in_block = 0;
+        }
+      }
+      Bytes().swap(chunk.bytes);
     }
-    Bytes().swap(chunk->bytes);
+    bodies.pack();
   }
-  if (in_block > 0) sections.push_back({SectionKind::kGrids, in_block, std::move(block.bytes())});
-  return sections;
+  if (in_block > 0) bodies.add({SectionKind::kGrids, in_block, std::move(block.bytes())});
 }
 
 }  // namespace
@@ -1079,14 +1122,13 @@ void saveRoadmap(const Roadmap& roadmap, const std::string& path, int threads) {
       throwInputError("roadmap file '", path, "': region ", id, " has no grid voxels");
     }
   }
-  const int workers = resolveThreads(threads);
-  std::vector<RawSection> sections;
+  SectionBodies bodies(resolveThreads(threads));
   try {
-    sections = encodeSections(roadmap, workers);
+    encodeSections(roadmap, resolveThreads(threads), bodies);
   } catch (const InputError& e) {
     throwInputError("roadmap file '", path, "': ", e.what());
   }
-  const Bytes bytes = assembleFile(roadmap, std::move(sections), workers);
+  const Bytes bytes = bodies.finish(roadmap);
   detail::writeFileAtomically(path, "roadmap file", bytes.data(), bytes.size());
 }
 

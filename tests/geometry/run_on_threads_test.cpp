@@ -6,6 +6,7 @@
 #include <atomic>
 #include <mutex>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 namespace voxroad {
@@ -104,7 +105,8 @@ TEST(RunEach, RethrowsAJobsExceptionAfterTheOtherItemsRan) {
   } catch (const std::runtime_error& e) {
     EXPECT_STREQ(e.what(), "item 3 failed");
   }
-  EXPECT_GE(finished.load(), 1);
+  // The other thread runs every item the failed one did not claim.
+  EXPECT_EQ(finished.load(), 9);
 }
 
 }  // namespace

@@ -10,8 +10,8 @@ namespace voxroad {
 namespace {
 
 // Against a bit at a time, on ranges within a word, across words and over whole words, on
-// random bits.
-TEST(BitArray, SetBitsCountingClearCountsTheClearBitsItSets) {
+// random bits: the bits set and the count of those that were clear.
+TEST(BitArray, SetBitsCountingClearAndSetBitsAtomicallySetTheRange) {
   std::mt19937_64 rng(7);
   for (int trial = 0; trial < 2000; ++trial) {
     std::vector<std::uint64_t> bits(6);
@@ -25,8 +25,11 @@ TEST(BitArray, SetBitsCountingClearCountsTheClearBitsItSets) {
       clear += testBit(expected, i) ? 0 : 1;
       setBit(expected, i);
     }
+    std::vector<std::uint64_t> atomically = bits;
     EXPECT_EQ(setBitsCountingClear(bits, first, last), clear) << first << ".." << last;
     EXPECT_EQ(bits, expected) << first << ".." << last;
+    setBitsAtomically(atomically, first, last);
+    EXPECT_EQ(atomically, expected) << first << ".." << last;
   }
 }
 

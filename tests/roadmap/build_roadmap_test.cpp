@@ -154,6 +154,43 @@ TEST(BuildRoadmap, RandomMapsKeepTheConnectivityContract) {
   }
 }
 
+// The centre coverage against a voxel at a time: the free voxels whose centre some polytope of
+// a grid holding the voxel contains, on 1 to 3 threads (it decides most voxels of a grid row by
+// the ends of the row's interval inside the polytope).
+TEST(BuildRoadmap, CentreCoverageIsTheCentresInsideTheirGridsPolytopes) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    SCOPED_TRACE(seed);
+    const OccupancyGrid g = test::graphTestMap(seed, 24, 16, 12, 0.08 + 0.04 * seed);
+    RoadmapStats s;
+    const Roadmap rm = buildRoadmap(g, RoadmapOptions{}, &s);
+    std::vector<char> inside(g.size(), 0);
+    for (const Region& r : rm.regions()) {
+      for (const std::uint32_t v : r.voxels)
+        inside[v] |= r.polytope.contains(g.frame().centreOf(g.voxelOfIndex(v))) ? 1 : 0;
+    }
+    std::size_t free = 0, covered = 0;
+    for (std::size_t v = 0; v < g.size(); ++v) {
+      if (g.at(v) != kFree) continue;
+      ++free;
+      covered += inside[v] ? 1 : 0;
+    }
+    ASSERT_LT(covered, free) << "no centre is cut off: the test would not see a wrong interval";
+    const double expected = static_cast<double>(covered) / static_cast<double>(free);
+    EXPECT_EQ(s.centre_coverage, expected);
+    for (const int threads : {1, 2, 3})
+      EXPECT_EQ(centreCoverage(g, rm.regions(), threads), expected) << threads << " threads";
+    // Region by region, where no other polytope hides a centre counted wrongly.
+    for (std::size_t i = 0; i < rm.regionCount(); ++i) {
+      const Region& r = rm.regions()[i];
+      std::size_t own = 0;
+      for (const std::uint32_t v : r.voxels)
+        own += r.polytope.contains(g.frame().centreOf(g.voxelOfIndex(v))) ? 1 : 0;
+      ASSERT_EQ(centreCoverage(g, {r}, 1), static_cast<double>(own) / static_cast<double>(free))
+          << "region " << i;
+    }
+  }
+}
+
 TEST(BuildRoadmap, RobotRadiusInflatesFirstAndThreadsDoNotChangeTheOutput) {
   const OccupancyGrid g = test::graphTestMap(9, 22, 18, 12, 0.04);
   RoadmapOptions one;

@@ -573,15 +573,15 @@ TEST_F(RoadmapFileTest, ManyGridBlocksAnswerAsTheEagerLoad) {
     ASSERT_EQ(lean.regionsHolding(v), full.regionsHolding(v)) << v;
 }
 
-// A 2D map's regions are prisms; they are stored by their shapes too and come back exactly.
-// More regions and edges than a chunk of the writer holds (1,024 regions, 16,384 edges): the
-// sections, encoded in chunks on threads, read back exactly and do not depend on the threads.
+// More regions and edges than a chunk of the writer holds (1,024 regions, 16,384 edges), and
+// more grid chunks than a wave of one thread (4): the sections, encoded in chunks on threads,
+// read back exactly and do not depend on the threads.
 TEST_F(RoadmapFileTest, SectionsInManyChunksRoundTripExactly) {
   const OccupancyGrid grid = test::graphTestMap(5, 40, 36, 12, 0.1);
   RoadmapContent rm;
   rm.setMapFrom(grid);
   rm.graph = GraphOptions{};
-  rm.regions = test::graphTestRegions(grid, 5, 3000);
+  rm.regions = test::graphTestRegions(grid, 5, 5000);
   rm.edges = confirmedEdges(grid, rm.regions, *rm.graph);
   ASSERT_GT(rm.edges.size(), 3u * 16384u);
   const Roadmap many(std::move(rm));
@@ -596,6 +596,7 @@ TEST_F(RoadmapFileTest, SectionsInManyChunksRoundTripExactly) {
   expectSameRoadmap(loadRoadmap(path), many);
 }
 
+// A 2D map's regions are prisms; they are stored by their shapes too and come back exactly.
 TEST_F(RoadmapFileTest, The2DMapRoundTrips) {
   OccupancyGrid plan(12, 9, 1, 0.1, Vec3(1.0, 2.0, 0.5));
   plan.set({5, 4, 0}, kOccupied);
