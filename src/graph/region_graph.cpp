@@ -15,6 +15,7 @@
 #include "graph/witness_lattice.hpp"
 #include "internal/bit_array.hpp"
 #include "internal/disjoint_sets.hpp"
+#include "internal/free_heap.hpp"
 #include "internal/huge_page_allocator.hpp"
 #include "internal/run_on_threads.hpp"
 #include "voxroad/error.hpp"
@@ -641,7 +642,12 @@ std::vector<RegionEdgeRecord> confirmedEdgesOf(const OccupancyGrid& grid,
   RegionPairs touching;
   const RegionPairs pairs = candidatePairs(grid, regions, options.threads, fresh,
                                            options.contact_edges ? &touching : nullptr);
+  // The sweep's and the confirmation's blocks are freed by now; on a large map glibc keeps them
+  // in the threads' arenas, resident under the edges and the contacts' merge (0.015 m warehouse:
+  // the graph stage's peak was above the cover's).
+  releaseFreeHeap();
   std::vector<RegionEdgeRecord> edges = confirmPairs(grid.frame(), regions, pairs, options);
+  releaseFreeHeap();
   const std::vector<RegionEdgeRecord> contacts =
       confirmPairs(grid.frame(), regions, touching, options, PairTest::kContact);
   if (!contacts.empty()) {

@@ -158,9 +158,12 @@ std::vector<RegionEdgeRecord> Roadmap::edges() const {
     if (u > v) std::swap(u, v);
     out.push_back({u, v, (*graph_)[*it]});
   }
-  std::sort(out.begin(), out.end(), [](const RegionEdgeRecord& a, const RegionEdgeRecord& b) {
+  // The graph keeps its edges in the order they were given, which is sorted for every graph a
+  // build or a file makes: then the check is all the sort costs.
+  const auto byEnds = [](const RegionEdgeRecord& a, const RegionEdgeRecord& b) {
     return std::make_pair(a.u, a.v) < std::make_pair(b.u, b.v);
-  });
+  };
+  if (!std::is_sorted(out.begin(), out.end(), byEnds)) std::sort(out.begin(), out.end(), byEnds);
   return out;
 }
 
