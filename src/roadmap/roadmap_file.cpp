@@ -572,7 +572,14 @@ class SectionBodies {
 
   void add(RawSection raw) {
     VOXROAD_ASSERT(raw.items <= UINT32_MAX, "too many items in a section");
+    pending_bytes_ += raw.raw.size();
     pending_.push_back(std::move(raw));
+  }
+
+  /// Deflates the queued sections once their raw bytes reach `bytes`: batches large enough
+  /// that the threads' shares even out (the edge section alone is 15 MB on the nav2 warehouse).
+  void packFrom(std::size_t bytes) {
+    if (pending_bytes_ >= bytes) pack();
   }
 
   /// Deflates the queued sections.
@@ -606,6 +613,7 @@ class SectionBodies {
       s.checksum = file_codec::fnv1a64(body.data(), body.size());
     });
     pending_.clear();
+    pending_bytes_ = 0;
   }
 
   /// The header, the table and the sections.
@@ -641,6 +649,7 @@ class SectionBodies {
  private:
   int threads_;
   std::vector<RawSection> pending_;
+  std::size_t pending_bytes_ = 0;
   std::vector<Section> sections_;
   std::vector<Bytes> bodies_;
 };
@@ -995,6 +1004,8 @@ struct SectionChunk {
 };
 constexpr std::size_t kRegionChunkItems = 1024;
 constexpr std::size_t kEdgeChunkItems = 16384;
+/// Raw section bytes the writer queues before it deflates them.
+constexpr std::size_t kRawBytesInFlight = std::size_t{64} << 20;
 
 /// The chunks of `items` items, `per_chunk` each (the last one fewer).
 std::size_t chunksOf(std::size_t items, std::size_t per_chunk) {
@@ -1023,8 +1034,9 @@ void rethrowFirst(const std::vector<std::exception_ptr>& failures) {
 }
 
 /// The sections of `roadmap`, into `bodies`, made on up to `threads` threads in chunks of regions
-/// and edges; the grids in waves of chunks, each wave cut into blocks in order and packed with
-/// what is queued before the next (so that the raw grids in memory are a wave's).
+/// and edges; the grids in waves of chunks, each wave cut into blocks in order, the queued
+/// sections packed once they hold kRawBytesInFlight (so that the raw bytes in memory are
+/// bounded by that and a wave's).
 /// @throws InputError naming the region a file cannot hold (the first such error in file order,
 /// whatever the number of threads).
 void encodeSections(const Roadmap& roadmap, int threads, SectionBodies& bodies) {
@@ -1098,7 +1110,7 @@ void encodeSections(const Roadmap& roadmap, int threads, SectionBodies& bodies) 
       }
       Bytes().swap(chunk.bytes);
     }
-    bodies.pack();
+    bodies.packFrom(kRawBytesInFlight);
   }
   if (in_block > 0) bodies.add({SectionKind::kGrids, in_block, std::move(block.bytes())});
 }
