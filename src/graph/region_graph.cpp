@@ -480,8 +480,8 @@ std::vector<RegionEdgeRecord> confirmPairs(
     return edges;
   }
   std::vector<std::vector<RegionEdgeRecord>> confirmed(chunks);
-  runEach(options.threads, chunks, [&](std::size_t k) {
-    confirm(k * kChunkPairs, std::min(pairs.size(), (k + 1) * kChunkPairs), confirmed[k]);
+  runOnChunks(options.threads, pairs.size(), kChunkPairs, [&](std::size_t begin, std::size_t end) {
+    confirm(begin, end, confirmed[begin / kChunkPairs]);
   });
   std::size_t total = 0;
   for (const auto& part : confirmed)
@@ -642,9 +642,9 @@ std::vector<RegionEdgeRecord> confirmedEdgesOf(const OccupancyGrid& grid,
   RegionPairs touching;
   const RegionPairs pairs = candidatePairs(grid, regions, options.threads, fresh,
                                            options.contact_edges ? &touching : nullptr);
-  // The sweep's and the confirmation's blocks are freed by now; on a large map glibc keeps them
-  // in the threads' arenas, resident under the edges and the contacts' merge (0.015 m warehouse:
-  // the graph stage's peak was above the cover's).
+  // The sweep's blocks (here) and the confirmation's (below) are freed; on a large map glibc
+  // keeps them in the threads' arenas, resident under the edges and the contacts' merge
+  // (0.015 m warehouse: the graph stage's peak was above the cover's without these calls).
   releaseFreeHeap();
   std::vector<RegionEdgeRecord> edges = confirmPairs(grid.frame(), regions, pairs, options);
   releaseFreeHeap();

@@ -16,59 +16,56 @@ inline void setBit(std::vector<std::uint64_t>& bits, std::uint64_t i) {
   bits[i / 64] |= std::uint64_t{1} << (i % 64);
 }
 
-/// Sets bits first..last (inclusive), a word at a time.
-inline void setBits(std::vector<std::uint64_t>& bits, std::uint64_t first, std::uint64_t last) {
+/// Calls f(w, mask) for each word w that holds bits first..last (inclusive), with the mask of
+/// those bits in it (all ones for the words in between).
+template <class F>
+void forEachWordOfRange(std::uint64_t first, std::uint64_t last, F&& f) {
   const std::uint64_t w0 = first >> 6;
   const std::uint64_t w1 = last >> 6;
   const std::uint64_t head = ~std::uint64_t{0} << (first & 63);
   const std::uint64_t tail = ~std::uint64_t{0} >> (63 - (last & 63));
   if (w0 == w1) {
-    bits[w0] |= head & tail;
+    f(w0, head & tail);
     return;
   }
-  bits[w0] |= head;
+  f(w0, head);
   for (std::uint64_t w = w0 + 1; w < w1; ++w)
-    bits[w] = ~std::uint64_t{0};
-  bits[w1] |= tail;
+    f(w, ~std::uint64_t{0});
+  f(w1, tail);
+}
+
+/// Sets bits first..last (inclusive), a word at a time.
+inline void setBits(std::vector<std::uint64_t>& bits, std::uint64_t first, std::uint64_t last) {
+  forEachWordOfRange(first, last,
+                     [&bits](std::uint64_t w, std::uint64_t mask) { bits[w] |= mask; });
 }
 
 /// Sets bits first..last (inclusive), a word at a time, atomically: other threads may set other
-/// bits of the same words (bits are only ever set).
+/// bits of the same words (bits are only ever set, so a whole word is stored).
 inline void setBitsAtomically(std::vector<std::uint64_t>& bits, std::uint64_t first,
                               std::uint64_t last) {
-  const std::uint64_t w0 = first >> 6;
-  const std::uint64_t w1 = last >> 6;
-  const std::uint64_t head = ~std::uint64_t{0} << (first & 63);
-  const std::uint64_t tail = ~std::uint64_t{0} >> (63 - (last & 63));
-  if (w0 == w1) {
-    __atomic_fetch_or(&bits[w0], head & tail, __ATOMIC_RELAXED);
-    return;
-  }
-  __atomic_fetch_or(&bits[w0], head, __ATOMIC_RELAXED);
-  for (std::uint64_t w = w0 + 1; w < w1; ++w)
-    __atomic_store_n(&bits[w], ~std::uint64_t{0}, __ATOMIC_RELAXED);
-  __atomic_fetch_or(&bits[w1], tail, __ATOMIC_RELAXED);
+  forEachWordOfRange(first, last, [&bits](std::uint64_t w, std::uint64_t mask) {
+    if (mask == ~std::uint64_t{0}) {
+      __atomic_store_n(&bits[w], mask, __ATOMIC_RELAXED);
+    } else {
+      __atomic_fetch_or(&bits[w], mask, __ATOMIC_RELAXED);
+    }
+  });
 }
 
 /// Sets bits first..last (inclusive), a word at a time, and returns how many were clear.
 inline std::uint64_t setBitsCountingClear(std::vector<std::uint64_t>& bits, std::uint64_t first,
                                           std::uint64_t last) {
-  const auto fill = [&bits](std::uint64_t w, std::uint64_t mask) {
+  std::uint64_t count = 0;
+  forEachWordOfRange(first, last, [&](std::uint64_t w, std::uint64_t mask) {
     const std::uint64_t clear = mask & ~bits[w];
     bits[w] |= mask;
     // Whole words are mostly all clear or all set: no bit count for them.
-    if (clear == 0 || clear == ~std::uint64_t{0}) return clear & 64;
-    return static_cast<std::uint64_t>(__builtin_popcountll(clear));
-  };
-  const std::uint64_t w0 = first >> 6;
-  const std::uint64_t w1 = last >> 6;
-  const std::uint64_t head = ~std::uint64_t{0} << (first & 63);
-  const std::uint64_t tail = ~std::uint64_t{0} >> (63 - (last & 63));
-  if (w0 == w1) return fill(w0, head & tail);
-  std::uint64_t count = fill(w0, head);
-  for (std::uint64_t w = w0 + 1; w < w1; ++w)
-    count += fill(w, ~std::uint64_t{0});
-  return count + fill(w1, tail);
+    count += clear == 0 || clear == ~std::uint64_t{0}
+                 ? clear & 64
+                 : static_cast<std::uint64_t>(__builtin_popcountll(clear));
+  });
+  return count;
 }
 
 /// The first set bit in [first, end), a word at a time; none if all are clear.

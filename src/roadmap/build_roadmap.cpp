@@ -465,9 +465,9 @@ void bridgeThroughUnlabelled(const OccupancyBits& map, HugePageVector<Label>& la
     constexpr std::size_t kChunkRows = 64;
     const std::size_t rows = static_cast<std::size_t>(d.y()) * static_cast<std::size_t>(d.z());
     std::vector<std::vector<std::size_t>> starts((rows + kChunkRows - 1) / kChunkRows);
-    runEach(threads, starts.size(), [&](std::size_t chunk) {
-      for (std::size_t row = chunk * kChunkRows; row < std::min(rows, (chunk + 1) * kChunkRows);
-           ++row) {
+    runOnChunks(threads, rows, kChunkRows, [&](std::size_t first_row, std::size_t end_row) {
+      std::vector<std::size_t>& found = starts[first_row / kChunkRows];
+      for (std::size_t row = first_row; row < end_row; ++row) {
         const int y = static_cast<int>(row % static_cast<std::size_t>(d.y()));
         const int z = static_cast<int>(row / static_cast<std::size_t>(d.y()));
         std::size_t v = row * static_cast<std::size_t>(d.x());
@@ -476,7 +476,7 @@ void bridgeThroughUnlabelled(const OccupancyBits& map, HugePageVector<Label>& la
           bool next_to_unlabelled = false;
           forEachFreeNeighbour(v, x, y, z,
                                [&](std::size_t w) { next_to_unlabelled |= origin[w] < 0; });
-          if (next_to_unlabelled) starts[chunk].push_back(v);
+          if (next_to_unlabelled) found.push_back(v);
         }
       }
     });
