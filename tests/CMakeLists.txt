@@ -207,7 +207,7 @@ if(TARGET voxroad)
                    reachable forest.vrm --from 3 6 66)
   voxroad_cli_case(locate_finds_region 0 "region [0-9]+: component 0" locate forest.vrm 3 6 6)
   voxroad_cli_case(info_describes 0
-                   "format version 7, written by voxroad [0-9]+\\.[0-9]+\\.[0-9]+\\).*robot: point.*cover: seeding max_clearance, selection, centre repair n = 8, centre goal 0.997.*regions: [0-9]+ .*edges: [0-9]+ \\([0-9]+ contacts\\), graph components: [0-9]+.*build record: [0-9]+ bridge regions, edges need an overlap radius > 1e-09 m"
+                   "format version 8, written by voxroad [0-9]+\\.[0-9]+\\.[0-9]+\\).*robot: point.*cover: seeding max_clearance, selection, centre repair n = 8, centre goal 0.997.*regions: [0-9]+ .*edges: [0-9]+ \\([0-9]+ contacts\\), graph components: [0-9]+.*build record: [0-9]+ bridge regions, edges need an overlap radius > 1e-09 m"
                    info forest.vrm)
   # update: the same map reuses every region and writes the bytes of the build; other options
   # build everything again and say why; the map is required.

@@ -99,8 +99,8 @@ void addCoverOptions(CLI::App& app, CoverArgs& args) {
                  "Fraction of the free voxel centres the selected regions must contain")
       ->capture_default_str();
   app.add_option("--tile-voxels", args.tile_voxels,
-                 "Side of a tile's core in voxels (0: automatic, 256 on maps above 2^24 voxels, "
-                 "else one tile; docs/cover.md)")
+                 "Side of a tile's core in voxels (0: automatic: one tile up to 2^24 voxels, else "
+                 "256, or 384 on maps with a side of at most 128; docs/cover.md)")
       ->capture_default_str()
       ->check(nonNegative());
   app.add_flag("--no-contact-edges", args.no_contact_edges,

@@ -135,8 +135,12 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       std::string tiles;
       if (c.tile_voxels >= rm.frame().dims().maxCoeff()) {
         tiles = ", one tile";
+      } else if (rm.cubicTiles()) {
+        tiles = format(", tiles: cubes of %d voxels", c.tile_voxels);
       } else if (c.tile_voxels > 0) {
-        tiles = format(", tiles of %d voxels", c.tile_voxels);
+        const Vec3i n = TileLayout(c, rm.frame().dims()).tilesPerAxis();
+        tiles =
+            format(", %d x %d x %d tiles of at most %d voxels", n.x(), n.y(), n.z(), c.tile_voxels);
       }
       cover = format("seeding %s, %s, centre repair %s, centre goal %g%s%s", toString(c.seeding),
                      c.prune_redundant ? "selection" : "no selection", repair.c_str(),

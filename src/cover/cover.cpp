@@ -94,7 +94,9 @@ int resolveTileVoxels(const CoverOptions& options, const Vec3i& dims) {
   const int largest = dims.maxCoeff();
   if (options.tile_voxels > 0) return std::min(options.tile_voxels, largest);
   const std::int64_t voxels = static_cast<std::int64_t>(dims.x()) * dims.y() * dims.z();
-  return voxels > kUntiledMaxVoxels ? std::min(kAutoTileVoxels, largest) : largest;
+  if (voxels <= kUntiledMaxVoxels) return largest;
+  const int side = dims.minCoeff() <= kAutoThinSideVoxels ? kAutoThinTileVoxels : kAutoTileVoxels;
+  return std::min(side, largest);
 }
 
 int tileHaloVoxels(const CoverOptions& options) {
@@ -748,8 +750,8 @@ VoxelBox TileLayout::core(int tile) const {
                      tile / (tiles_.x() * tiles_.y())};
   int lo[3], hi[3];
   for (int k = 0; k < 3; ++k) {
-    lo[k] = at[k] * tile_voxels_;
-    hi[k] = std::min(dims_[k], (at[k] + 1) * tile_voxels_) - 1;
+    lo[k] = coreStart(k, at[k]);
+    hi[k] = coreStart(k, at[k] + 1) - 1;
   }
   return VoxelBox{Voxel{lo[0], lo[1], lo[2]}, Voxel{hi[0], hi[1], hi[2]}};
 }
@@ -760,10 +762,6 @@ VoxelBox TileLayout::window(int tile) const {
   return VoxelBox{Voxel{std::max(0, c.lo.x - h), std::max(0, c.lo.y - h), std::max(0, c.lo.z - h)},
                   Voxel{std::min(dims_.x() - 1, c.hi.x + h), std::min(dims_.y() - 1, c.hi.y + h),
                         std::min(dims_.z() - 1, c.hi.z + h)}};
-}
-
-int TileLayout::tileOf(const Voxel& v) const {
-  return v.x / tile_voxels_ + tiles_.x() * (v.y / tile_voxels_ + tiles_.y() * (v.z / tile_voxels_));
 }
 
 namespace {

@@ -989,6 +989,7 @@ std::string reuseRefusal(const RoadmapContent& old, const RoadmapContent& conten
     return "it was written by " + old.writer + ", this is " + writer;
   }
   if (!(old.map.frame == content.map.frame)) return "its map has another size, voxel or corner";
+  if (old.cubic_tiles) return "its tiles were cubes (a file before version 8)";
   const CoverOptions &a = *old.cover, &b = *content.cover;
   if (a.tile_voxels != b.tile_voxels) {
     return "it was covered in tiles of " + std::to_string(a.tile_voxels) +

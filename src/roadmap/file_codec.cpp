@@ -227,6 +227,9 @@ void readHeader(Reader& in, std::uint32_t version, RoadmapContent& rm) {
     in.fail("invalid cover options: ", e.what());
   }
   rm.cover = c;
+  // Version 8 cuts each axis into equal cores; the versions before cut cubes of tile_voxels.
+  rm.cubic_tiles =
+      version < 8 && c.tile_voxels > 0 && c.tile_voxels < rm.map.frame.dims().maxCoeff();
 }
 
 void writeOccupancyRuns(Writer& out, const Roadmap& roadmap) {

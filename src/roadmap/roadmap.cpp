@@ -103,6 +103,7 @@ void Roadmap::adopt(RoadmapContent& content) {
   assignRegionGraph(n, content.edges, *graph_);
   regions_ = std::move(content.regions);
   writer_ = std::move(content.writer);
+  cubic_tiles_ = content.cubic_tiles;
 }
 
 Roadmap::Roadmap(const Roadmap& other)
@@ -119,7 +120,8 @@ Roadmap::Roadmap(const Roadmap& other)
       lazy_grids_(other.lazy_grids_),
       components_(other.components_),
       has_grids_(other.has_grids_),
-      writer_(other.writer_) {}
+      writer_(other.writer_),
+      cubic_tiles_(other.cubic_tiles_) {}
 
 Roadmap& Roadmap::operator=(const Roadmap& other) {
   if (this != &other) *this = Roadmap(other);
@@ -178,6 +180,7 @@ RoadmapContent Roadmap::content() const {
   c.regions = regions_;
   c.edges = edges();
   c.writer = writer_;
+  c.cubic_tiles = cubic_tiles_;
   return c;
 }
 

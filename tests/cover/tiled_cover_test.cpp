@@ -37,10 +37,11 @@ CoverOptions tiled(int tile_voxels, int threads = 1) {
   return o;
 }
 
-// A 1-voxel corridor along the tile boundaries of cores of 8 voxels: x = 7 and x = 8 (the last
-// and first columns of two cores), then y = 16, then x = 23, on one layer of a solid block.
+// A 1-voxel corridor along the tile boundaries of cores of 8 (and 4) voxels: x = 7 and x = 8
+// (the last and first columns of two cores), then y = 16, then x = 23, on one layer of a solid
+// block whose sides are cut into cores of exactly 8 (and 4).
 OccupancyGrid seamCorridorMap() {
-  OccupancyGrid g(26, 26, 5, 0.1, Vec3(0.0, 0.0, 0.0));
+  OccupancyGrid g(32, 32, 5, 0.1, Vec3(0.0, 0.0, 0.0));
   for (std::size_t i = 0; i < g.size(); ++i)
     g.set(i, kOccupied);
   for (int y = 1; y <= 20; ++y)
@@ -56,10 +57,11 @@ OccupancyGrid seamCorridorMap() {
   return g;
 }
 
-// A square spiral of 1-voxel corridors around the tile corner (8, 8), crossing it on every turn,
-// in two layers joined by one shaft, plus a sealed pocket at another corner.
+// A square spiral of 1-voxel corridors around the tile corner (8, 8) of cores of 8 (and 4),
+// crossing it on every turn, in two layers joined by one shaft, plus a sealed pocket at another
+// corner.
 OccupancyGrid cornerSpiralMap() {
-  OccupancyGrid g(18, 18, 4, 0.1, Vec3(-1.0, 2.0, 0.5));
+  OccupancyGrid g(24, 24, 4, 0.1, Vec3(-1.0, 2.0, 0.5));
   for (std::size_t i = 0; i < g.size(); ++i)
     g.set(i, kOccupied);
   for (int z : {1, 2}) {
@@ -155,6 +157,9 @@ TEST(TiledCover, CorridorsAlongSeamsAndSpiralsThroughCornersStayConnected) {
   for (const OccupancyGrid& g : {seamCorridorMap(), cornerSpiralMap()}) {
     for (const int tile : {4, 8}) {
       SCOPED_TRACE(tile);
+      const TileLayout layout(tiled(tile), g.dims());
+      ASSERT_EQ(layout.core(0).hi.x, tile - 1);
+      ASSERT_EQ(layout.core(1).lo.x, tile);
       RoadmapStats s;
       const Roadmap rm = buildTiled(g, tile, &s);
       expectContract(g, rm, s);
@@ -186,10 +191,30 @@ TEST(TiledCover, OutputIsTheSameForAnyThreadCount) {
 TEST(TiledCover, TheAutomaticChoiceAndTheStats) {
   const CoverOptions automatic;
   EXPECT_EQ(resolveTileVoxels(automatic, Vec3i(300, 200, 100)), 300);
-  EXPECT_EQ(resolveTileVoxels(automatic, Vec3i(1000, 1000, 50)), kAutoTileVoxels);
-  EXPECT_EQ(resolveTileVoxels(automatic, Vec3i(4000, 100, 100)), kAutoTileVoxels);
+  EXPECT_EQ(resolveTileVoxels(automatic, Vec3i(1000, 1000, 129)), kAutoTileVoxels);
+  EXPECT_EQ(resolveTileVoxels(automatic, Vec3i(600, 300, 300)), kAutoTileVoxels);
+  EXPECT_EQ(resolveTileVoxels(automatic, Vec3i(1000, 1000, 128)), kAutoThinTileVoxels);
+  EXPECT_EQ(resolveTileVoxels(automatic, Vec3i(1000, 1000, 50)), kAutoThinTileVoxels);
+  EXPECT_EQ(resolveTileVoxels(automatic, Vec3i(4000, 100, 100)), kAutoThinTileVoxels);
+  EXPECT_EQ(resolveTileVoxels(automatic, Vec3i(300, 60000, 1)), kAutoThinTileVoxels);
+  EXPECT_EQ(resolveTileVoxels(automatic, Vec3i(300, 100, 1000)), kAutoThinTileVoxels);
   EXPECT_EQ(resolveTileVoxels(tiled(500), Vec3i(1000, 1000, 50)), 500);
   EXPECT_EQ(resolveTileVoxels(tiled(5000), Vec3i(1000, 1000, 50)), 1000);
+  // The larger cores of thin maps read no more voxels per tile than the cubes of 3D maps.
+  const auto largestWindow = [&](const Vec3i& dims) {
+    const TileLayout layout(automatic, dims);
+    std::int64_t most = 0;
+    for (int t = 0; t < layout.count(); ++t) {
+      const VoxelBox w = layout.window(t);
+      most = std::max(
+          most, std::int64_t{w.hi.x - w.lo.x + 1} * (w.hi.y - w.lo.y + 1) * (w.hi.z - w.lo.z + 1));
+    }
+    return most;
+  };
+  const std::int64_t cube = largestWindow(Vec3i(1024, 1024, 1024));
+  EXPECT_EQ(cube, 280LL * 280 * 280);
+  EXPECT_LE(largestWindow(Vec3i(1000, 1000, kAutoThinSideVoxels)), cube);
+  EXPECT_LE(largestWindow(Vec3i(1006, 1674, 84)), cube);
   const OccupancyGrid g = test::graphTestMap(2, 24, 24, 10, 0.05);
   CoverStats one, tiles;
   (void)coverFreeSpace(g, tiled(0), &one);
@@ -212,6 +237,22 @@ TEST(TiledCover, CoverTilesGivesEachTilesPartOfTheCover) {
   const TileLayout layout(options, g.dims());
   EXPECT_EQ(layout.tilesPerAxis(), Vec3i(4, 3, 2));
   EXPECT_EQ(layout.haloVoxels(), tileHaloVoxels(options));
+  // Each axis is cut into equal cores (to one voxel): 23 = 5 + 6 + 6 + 6, 17 = 5 + 6 + 6, 9 = 4
+  // + 5.
+  const auto lengths = [&](int k) {
+    std::multiset<int> got;
+    const Vec3i& n = layout.tilesPerAxis();
+    for (int i = 0; i < n[k]; ++i) {
+      const VoxelBox core = layout.core(k == 0 ? i : k == 1 ? n.x() * i : n.x() * n.y() * i);
+      got.insert(k == 0   ? core.hi.x - core.lo.x + 1
+                 : k == 1 ? core.hi.y - core.lo.y + 1
+                          : core.hi.z - core.lo.z + 1);
+    }
+    return got;
+  };
+  EXPECT_EQ(lengths(0), (std::multiset<int>{5, 6, 6, 6}));
+  EXPECT_EQ(lengths(1), (std::multiset<int>{5, 6, 6}));
+  EXPECT_EQ(lengths(2), (std::multiset<int>{4, 5}));
   std::vector<int> cores(g.size(), 0);
   std::vector<std::set<int>> windows(g.size());
   for (int t = 0; t < layout.count(); ++t) {

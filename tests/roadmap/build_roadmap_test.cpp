@@ -119,7 +119,7 @@ TEST(BuildRoadmap, BridgesGetTheirContactEdges) {
     int tile_voxels;
   };
   int contacts_of_bridges = 0;
-  for (const Case& c : {Case{5, 0.3, 0}, Case{13, 0.3, 6}, Case{24, 0.2, 6}}) {
+  for (const Case& c : {Case{5, 0.3, 0}, Case{13, 0.3, 6}, Case{35, 0.2, 6}}) {
     const OccupancyGrid g = test::graphTestMap(c.seed, 20, 16, 8, c.fill);
     RoadmapOptions options;
     options.cover.tile_voxels = c.tile_voxels;

@@ -1,4 +1,4 @@
-// Roadmap file, version 7: a save -> load round trip is exact (every row, witness and grid bit
+// Roadmap file, version 8: a save -> load round trip is exact (every row, witness and grid bit
 // for bit) and deterministic; every error path (wrong magic, newer version, truncation,
 // flipped bytes, a corrupt section table, structural errors inside each section behind valid
 // checksums) is an InputError naming the file and the problem, in both ways of loading.
@@ -251,8 +251,8 @@ TEST_F(RoadmapFileTest, WrongMagicAndNewerVersion) {
   expectLoadError(variant("magic.vrm", b), "wrong magic");
   expectLoadError(variant("empty.vrm", {}), "wrong magic");
   b = bytes_;
-  putLe(b, 8, 8, 4);
-  expectLoadError(variant("newer.vrm", b), "newer version 8, this build reads up to 7");
+  putLe(b, 8, 9, 4);
+  expectLoadError(variant("newer.vrm", b), "newer version 9, this build reads up to 8");
 }
 
 TEST_F(RoadmapFileTest, EveryTruncationThrows) {
@@ -331,6 +331,36 @@ TEST_F(RoadmapFileTest, VersionSixHasNoContactEdges) {
   ASSERT_TRUE(loaded.graphOptions().has_value());
   EXPECT_FALSE(loaded.graphOptions()->contact_edges);
   EXPECT_EQ(loaded.edges().size(), content.edges.size());
+}
+
+// Version 8 cuts each axis into equal cores (TileLayout); a tiled cover of a file before it
+// had cubes of tile_voxels, which the loaded roadmap says (cubicTiles), so that `update` does
+// not reuse its tiles. One tile is the same layout in every version.
+TEST_F(RoadmapFileTest, VersionsBeforeEightHadCubicTiles) {
+  const auto asVersion = [](const Bytes& bytes, std::uint32_t version) {
+    SectionedFile f(bytes);
+    putLe(f.head, 8, version, 4);
+    return f.assemble();
+  };
+  ASSERT_EQ(roadmap_.cover()->tile_voxels, roadmap_.frame().dims().maxCoeff());
+  EXPECT_FALSE(loadRoadmap(variant("v7_one_tile.vrm", asVersion(bytes_, 7))).cubicTiles());
+  RoadmapContent content = roadmap_.content();
+  content.cover->tile_voxels = 8;
+  const std::string tiled = variant("tiled.vrm", {});
+  saveRoadmap(Roadmap(content), tiled);
+  const Bytes v8 = readBytes(tiled);
+  std::uint32_t version = 0;
+  EXPECT_FALSE(loadRoadmap(tiled, &version).cubicTiles());
+  EXPECT_EQ(version, 8u);
+  for (const bool keep : {true, false}) {
+    RoadmapLoadOptions options;
+    options.keep_voxels = keep;
+    const Roadmap v7 = loadRoadmap(variant("v7_tiled.vrm", asVersion(v8, 7)), &version, options);
+    EXPECT_EQ(version, 7u);
+    EXPECT_TRUE(v7.cubicTiles());
+    EXPECT_TRUE(v7.content().cubic_tiles);
+    EXPECT_TRUE(Roadmap(v7).cubicTiles());
+  }
 }
 
 // The build record's fields are checked: its flags, its reserved bytes, a radius or a count

@@ -257,6 +257,9 @@ TEST(UpdateRoadmap, WhatCannotBeReusedIsBuiltAgain) {
   RoadmapContent foreign = old.content();
   foreign.writer = "voxroad 0.0.1";
   expectFullBuild(Roadmap(foreign), map, tiledOptions(), "written by voxroad 0.0.1, this is");
+  RoadmapContent cubic = old.content();
+  cubic.cubic_tiles = true;
+  expectFullBuild(Roadmap(cubic), map, tiledOptions(), "its tiles were cubes");
   RoadmapContent shuffled = old.content();
   std::swap(shuffled.regions[1], shuffled.regions[shuffled.regions.size() / 2]);
   shuffled.edges.clear();

@@ -74,8 +74,9 @@ struct CoverOptions {
   int threads = 1;
   /// Tiles: the map is cut into cubes of this many voxels per side (the cores), and each core
   /// is covered on its own, on the occupancy of the core and a halo around it, so that its
-  /// regions depend on nothing else (docs/cover.md, "Tiles"). 0 (default): automatic,
-  /// kAutoTileVoxels on maps of more than kUntiledMaxVoxels voxels, one tile for smaller maps;
+  /// regions depend on nothing else (docs/cover.md, "Tiles"). 0 (default): automatic
+  /// (resolveTileVoxels): one tile for maps of at most kUntiledMaxVoxels voxels, else
+  /// kAutoTileVoxels, or kAutoThinTileVoxels on maps with a side of at most kAutoThinSideVoxels;
   /// a value at least the map's largest side is one tile, the untiled cover. Tiles are covered on
   /// `threads` threads; the result does not depend on the number.
   int tile_voxels = 0;
@@ -96,12 +97,17 @@ struct CoverOptions {
 };
 
 /// The automatic tiles (CoverOptions::tile_voxels = 0): maps of more voxels than this are tiled
-/// with cores of kAutoTileVoxels per side.
+/// with cores of kAutoTileVoxels per side,
 inline constexpr std::int64_t kUntiledMaxVoxels = std::int64_t{1} << 24;
 inline constexpr int kAutoTileVoxels = 256;
+/// or of kAutoThinTileVoxels if a side of the map is at most kAutoThinSideVoxels (an extruded
+/// floor plan, a thin slab): fewer seams, and a window of such a core (at most 408 x 408 x 128
+/// voxels with the default halo) holds no more voxels than the window of a cube of 256 (280^3).
+inline constexpr int kAutoThinTileVoxels = 384;
+inline constexpr int kAutoThinSideVoxels = 128;
 
 /// The core side the cover of a map of `dims` uses with `options`: tile_voxels, or the automatic
-/// choice; the map's largest side when it is one tile.
+/// choice (above); the map's largest side when it is one tile.
 int resolveTileVoxels(const CoverOptions& options, const Vec3i& dims);
 
 /// Voxels around a core that its cover reads: a region grown from a seed in the core, with at
@@ -109,17 +115,18 @@ int resolveTileVoxels(const CoverOptions& options, const Vec3i& dims);
 /// its rules look at beyond its faces.
 int tileHaloVoxels(const CoverOptions& options);
 
-/// The tiles of a cover of a map of `dims` voxels with `options`: cores of tileVoxels() voxels per
-/// side (the last along an axis smaller), numbered x fastest, then y, then z. A tile's regions
-/// are grown from seeds in its core on the occupancy of its window, the core with
-/// haloVoxels() around it clipped to the map, and depend on nothing else (docs/cover.md,
-/// "Tiles"). One tile (count() = 1) is the untiled cover, its window the whole map.
+/// The tiles of a cover of a map of `dims` voxels with `options`: each axis of the map is cut
+/// into the fewest cores of at most tileVoxels() voxels, of equal length to one voxel, numbered x
+/// fastest, then y, then z. A tile's regions are grown from seeds in its core on the occupancy of
+/// its window, the core with haloVoxels() around it clipped to the map, and depend on nothing else
+/// (docs/cover.md, "Tiles"). One tile (count() = 1) is the untiled cover, its window the whole map.
 class TileLayout {
  public:
   /// @throws InputError if the options are invalid, a side of `dims` is not positive or the
   /// options make more than 2^22 tiles.
   TileLayout(const CoverOptions& options, const Vec3i& dims);
 
+  /// The longest a core may be along an axis (resolveTileVoxels).
   int tileVoxels() const { return tile_voxels_; }
   int haloVoxels() const { return halo_voxels_; }
   const Vec3i& dims() const { return dims_; }
@@ -131,7 +138,9 @@ class TileLayout {
   /// The window of tile `tile`: its core and the halo, clipped to the map.
   VoxelBox window(int tile) const;
   /// The tile whose core holds voxel `v` (inside the map).
-  int tileOf(const Voxel& v) const;
+  int tileOf(const Voxel& v) const {
+    return alongAxis(0, v.x) + tiles_.x() * (alongAxis(1, v.y) + tiles_.y() * alongAxis(2, v.z));
+  }
   /// Calls visit(tile) for every tile whose window holds voxel `v` (inside the map): the tiles
   /// whose occupancy changes when that voxel's does.
   template <class Visit>
@@ -139,8 +148,8 @@ class TileLayout {
     const int c[3] = {v.x, v.y, v.z};
     int lo[3], hi[3];
     for (int k = 0; k < 3; ++k) {
-      lo[k] = std::max(0, c[k] - halo_voxels_) / tile_voxels_;
-      hi[k] = std::min(dims_[k] - 1, c[k] + halo_voxels_) / tile_voxels_;
+      lo[k] = alongAxis(k, std::max(0, c[k] - halo_voxels_));
+      hi[k] = alongAxis(k, std::min(dims_[k] - 1, c[k] + halo_voxels_));
     }
     for (int z = lo[2]; z <= hi[2]; ++z)
       for (int y = lo[1]; y <= hi[1]; ++y)
@@ -154,6 +163,15 @@ class TileLayout {
   }
 
  private:
+  // Core i along axis k starts at floor(i * dims_[k] / tiles_[k]).
+  int coreStart(int k, int i) const {
+    return static_cast<int>(std::int64_t{i} * dims_[k] / tiles_[k]);
+  }
+  // The core along axis k that holds coordinate c (in [0, dims_[k])).
+  int alongAxis(int k, int c) const {
+    return static_cast<int>(((std::int64_t{c} + 1) * tiles_[k] - 1) / dims_[k]);
+  }
+
   Vec3i dims_;
   Vec3i tiles_;
   int tile_voxels_ = 0;

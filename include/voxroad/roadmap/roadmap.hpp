@@ -64,6 +64,10 @@ struct RoadmapContent {
   /// The program that wrote the file the roadmap was loaded from ("voxroad 0.2.0"); empty for
   /// a roadmap built in memory or read from a version 1-2 file.
   std::string writer;
+  /// True for a roadmap read from a file before version 8 whose cover has more than one tile:
+  /// its cores were cubes of CoverOptions::tile_voxels from the map's corner (the last along an
+  /// axis shorter), not the equal cores of TileLayout, so `update` does not reuse its tiles.
+  bool cubic_tiles = false;
 
   /// Sets `map.frame` and `occupancy_bits` from a grid (source, policy and body are left as
   /// they are).
@@ -127,6 +131,8 @@ class Roadmap {
   /// The occupancy bits (see RoadmapContent::occupancy_bits).
   const std::vector<std::uint64_t>& occupancyBits() const { return occupancy_bits_; }
   const std::string& writer() const { return writer_; }
+  /// RoadmapContent::cubic_tiles.
+  bool cubicTiles() const { return cubic_tiles_; }
 
   /// False for a roadmap loaded without its grids (RoadmapLoadOptions::keep_voxels = false): no
   /// Region::voxels and no index; locate() then tests the regions whose box holds the point
@@ -204,6 +210,7 @@ class Roadmap {
   ComponentLabels components_;
   bool has_grids_ = true;
   std::string writer_;
+  bool cubic_tiles_ = false;
 };
 
 }  // namespace voxroad

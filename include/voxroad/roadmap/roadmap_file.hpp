@@ -17,7 +17,7 @@ namespace voxroad {
 /// 1-3 have no 2D maps, versions 1-4 store every row as numbers and every grid as a voxel list
 /// in one checksummed block, versions 1-5 do not record the graph options and the bridge count,
 /// versions 1-6 have no contact edges).
-inline constexpr std::uint32_t kRoadmapFormatVersion = 7;
+inline constexpr std::uint32_t kRoadmapFormatVersion = 8;
 
 /// Writes `roadmap` to `path` (overwriting it), its sections deflated on `threads` threads (0:
 /// every hardware thread); the bytes do not depend on the number.
