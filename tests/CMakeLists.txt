@@ -229,7 +229,9 @@ if(TARGET voxroad)
                    "built everything again: the old roadmap cannot be reused \\(it was covered in tiles of 64 voxels, this build uses 384"
                    update tb3.vrm ${tb3} -o tb3_untiled.vrm)
   voxroad_cli_case(update_without_map nonzero "map is required" update tb3.vrm -o x.vrm -q)
-  set_tests_properties(cli_update_other_options cli_update_without_map
+  voxroad_cli_case(info_tiles 0 "centre goal 0.997, 6 x 6 x 1 tiles of at most 64 voxels"
+                   info tb3.vrm)
+  set_tests_properties(cli_update_other_options cli_update_without_map cli_info_tiles
                        PROPERTIES FIXTURES_REQUIRED tb3_roadmap)
   voxroad_cli_case(update_missing_old nonzero "roadmap file 'none.vrm'"
                    update none.vrm ${tb3} -o none_updated.vrm -q)

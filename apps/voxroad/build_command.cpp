@@ -98,9 +98,10 @@ void addCoverOptions(CLI::App& app, CoverArgs& args) {
   app.add_option("--centre-goal", args.centre_goal,
                  "Fraction of the free voxel centres the selected regions must contain")
       ->capture_default_str();
-  app.add_option("--tile-voxels", args.tile_voxels,
-                 "Side of a tile's core in voxels (0: automatic: one tile up to 2^24 voxels, else "
-                 "256, or 384 on maps with a side of at most 128; docs/cover.md)")
+  app.add_option(
+         "--tile-voxels", args.tile_voxels,
+         "Longest side of a tile's core in voxels (0: automatic: one tile up to 2^24 voxels, else "
+         "256, or 384 on maps with a side of at most 128; docs/cover.md)")
       ->capture_default_str()
       ->check(nonNegative());
   app.add_flag("--no-contact-edges", args.no_contact_edges,

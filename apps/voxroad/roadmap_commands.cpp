@@ -138,9 +138,10 @@ void registerRoadmapCommands(CLI::App& app, CLI::App& bench, const GlobalOptions
       } else if (rm.cubicTiles()) {
         tiles = format(", tiles: cubes of %d voxels", c.tile_voxels);
       } else if (c.tile_voxels > 0) {
-        const Vec3i n = TileLayout(c, rm.frame().dims()).tilesPerAxis();
-        tiles =
-            format(", %d x %d x %d tiles of at most %d voxels", n.x(), n.y(), n.z(), c.tile_voxels);
+        const Vec3i& d = rm.frame().dims();
+        const auto along = [&](int k) { return (d[k] + c.tile_voxels - 1) / c.tile_voxels; };
+        tiles = format(", %d x %d x %d tiles of at most %d voxels", along(0), along(1), along(2),
+                       c.tile_voxels);
       }
       cover = format("seeding %s, %s, centre repair %s, centre goal %g%s%s", toString(c.seeding),
                      c.prune_redundant ? "selection" : "no selection", repair.c_str(),

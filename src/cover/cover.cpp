@@ -93,7 +93,9 @@ bool CoverOptions::sameResultAs(const CoverOptions& o) const {
 int resolveTileVoxels(const CoverOptions& options, const Vec3i& dims) {
   const int largest = dims.maxCoeff();
   if (options.tile_voxels > 0) return std::min(options.tile_voxels, largest);
-  const std::int64_t voxels = static_cast<std::int64_t>(dims.x()) * dims.y() * dims.z();
+  std::int64_t voxels = 1;
+  for (int k = 0; k < 3 && voxels <= kUntiledMaxVoxels; ++k)
+    voxels *= dims[k];
   if (voxels <= kUntiledMaxVoxels) return largest;
   const int side = dims.minCoeff() <= kAutoThinSideVoxels ? kAutoThinTileVoxels : kAutoTileVoxels;
   return std::min(side, largest);
@@ -729,17 +731,17 @@ TileLayout::TileLayout(const CoverOptions& options, const Vec3i& dims) : dims_(d
                     " x ", dims.z());
   }
   tile_voxels_ = resolveTileVoxels(options, dims);
+  // Tiles smaller than a region's reach only repeat their halos' work.
+  constexpr std::int64_t kMaxTiles = std::int64_t{1} << 22;
   std::int64_t total = 1;
   for (int k = 0; k < 3; ++k) {
     tiles_[k] =
         static_cast<int>((static_cast<std::int64_t>(dims[k]) + tile_voxels_ - 1) / tile_voxels_);
-    total *= tiles_[k];
+    total = std::min(total * tiles_[k], kMaxTiles + 1);
   }
-  // Tiles smaller than a region's reach only repeat their halos' work.
-  constexpr std::int64_t kMaxTiles = std::int64_t{1} << 22;
   if (total > kMaxTiles) {
-    throwInputError("CoverOptions.tile_voxels: ", tile_voxels_, " makes ", total,
-                    " tiles of this map, more than 2^22");
+    throwInputError("CoverOptions.tile_voxels: ", tile_voxels_,
+                    " makes more than 2^22 tiles of this map");
   }
   halo_voxels_ = total == 1 ? 0 : tileHaloVoxels(options);
 }
@@ -759,9 +761,11 @@ VoxelBox TileLayout::core(int tile) const {
 VoxelBox TileLayout::window(int tile) const {
   const VoxelBox c = core(tile);
   const int h = halo_voxels_;
+  const auto upTo = [&](int k, int v) {
+    return static_cast<int>(std::min<std::int64_t>(dims_[k] - 1, std::int64_t{v} + h));
+  };
   return VoxelBox{Voxel{std::max(0, c.lo.x - h), std::max(0, c.lo.y - h), std::max(0, c.lo.z - h)},
-                  Voxel{std::min(dims_.x() - 1, c.hi.x + h), std::min(dims_.y() - 1, c.hi.y + h),
-                        std::min(dims_.z() - 1, c.hi.z + h)}};
+                  Voxel{upTo(0, c.hi.x), upTo(1, c.hi.y), upTo(2, c.hi.z)}};
 }
 
 namespace {

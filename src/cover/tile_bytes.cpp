@@ -13,9 +13,10 @@
 namespace voxroad {
 namespace {
 
-// The tag: the format of these bytes and the voxroad version that wrote them.
+// The tag: the format of these bytes and the voxroad version that wrote them (3: the tiles are
+// TileLayout's equal cores).
 std::string tag() {
-  return std::string("voxroad tiles 2 ") + kVersion;
+  return std::string("voxroad tiles 3 ") + kVersion;
 }
 
 class Writer {

@@ -12,8 +12,19 @@ namespace {
 /// normals normalised to rounding, ~1e-16).
 constexpr double kUnitNormalTolerance = 1e-9;
 
+// True if cubes of `tile_voxels` from the map's corner (the tiles of files before version 8)
+// are not the equal cores of TileLayout: along some axis longer than a cube and not a multiple.
+bool cubesDifferFromEqualCores(int tile_voxels, const Vec3i& dims) {
+  if (tile_voxels <= 0) return false;
+  for (int k = 0; k < 3; ++k) {
+    if (dims[k] > tile_voxels && dims[k] % tile_voxels != 0) return true;
+  }
+  return false;
+}
+
 // The build record (version 6): the graph options and the bridge count, each when recorded;
-// version 7 adds the graph's option bits (contact edges), which version 6 keeps at 0.
+// version 7 adds the graph's option bits (contact edges), which version 6 keeps at 0; version 8
+// whether the cover's tiles are the cubes of an earlier file (RoadmapContent::cubic_tiles).
 void readBuildRecord(Reader& in, std::uint32_t version, RoadmapContent& rm) {
   const std::uint8_t flags = in.u8("build record flags");
   if ((flags & ~(kRecordedGraph | kRecordedBridges)) != 0) {
@@ -24,9 +35,11 @@ void readBuildRecord(Reader& in, std::uint32_t version, RoadmapContent& rm) {
   if ((graph_bits & ~kGraphContactEdges) != 0) {
     in.fail("graph option bits must be below 2, got ", int{graph_bits});
   }
-  for (int k = 0; k < 2; ++k) {
-    if (in.u8("reserved build record byte") != 0) in.fail("reserved build record bytes must be 0");
-  }
+  const std::uint8_t layout = in.u8("tile layout");
+  if (version < 8 && layout != 0) in.fail("reserved build record bytes must be 0");
+  if (layout > 1) in.fail("tile layout must be 0 (equal cores) or 1 (cubes), got ", int{layout});
+  rm.cubic_tiles = layout == 1;
+  if (in.u8("reserved build record byte") != 0) in.fail("reserved build record bytes must be 0");
   const double min_overlap_radius_m = in.f64("graph min_overlap_radius_m");
   const std::uint32_t bridges = in.u32("bridge regions");
   if ((flags & kRecordedGraph) == 0 && graph_bits != 0) {
@@ -106,7 +119,7 @@ void writeHeader(Writer& out, const Roadmap& roadmap, std::uint32_t version) {
   const std::optional<std::size_t>& bridges = roadmap.bridgeRegions();
   out.u8(static_cast<std::uint8_t>((g ? kRecordedGraph : 0) | (bridges ? kRecordedBridges : 0)));
   out.u8(version >= 7 && g && g->contact_edges ? kGraphContactEdges : 0);
-  out.u8(0);
+  out.u8(version >= 8 && roadmap.cubicTiles() ? 1 : 0);
   out.u8(0);
   out.f64(g ? g->min_overlap_radius_m : 0.0);
   out.u32(bridges ? static_cast<std::uint32_t>(*bridges) : 0);
@@ -204,6 +217,7 @@ void readHeader(Reader& in, std::uint32_t version, RoadmapContent& rm) {
   c.centre_coverage_goal = in.f64("centre_coverage_goal");
   const std::uint32_t tile_voxels = version >= 5 ? in.u32("cover tile_voxels") : 0;
   if (version >= 6) readBuildRecord(in, version, rm);
+  if (!recorded && rm.cubic_tiles) in.fail("tile layout 1 (cubes) but no cover options recorded");
   if (!recorded) {
     if (c.legacy_max_expansions != 0 || c.centre_repair_expansions != 0 ||
         c.centre_coverage_goal != 0.0 || tile_voxels != 0) {
@@ -228,8 +242,13 @@ void readHeader(Reader& in, std::uint32_t version, RoadmapContent& rm) {
   }
   rm.cover = c;
   // Version 8 cuts each axis into equal cores; the versions before cut cubes of tile_voxels.
-  rm.cubic_tiles =
-      version < 8 && c.tile_voxels > 0 && c.tile_voxels < rm.map.frame.dims().maxCoeff();
+  const bool cubes_differ = cubesDifferFromEqualCores(c.tile_voxels, rm.map.frame.dims());
+  if (version < 8) {
+    rm.cubic_tiles = cubes_differ;
+  } else if (rm.cubic_tiles && !cubes_differ) {
+    in.fail("tile layout 1 (cubes), but cubes of ", c.tile_voxels,
+            " voxels are the equal cores of this map");
+  }
 }
 
 void writeOccupancyRuns(Writer& out, const Roadmap& roadmap) {

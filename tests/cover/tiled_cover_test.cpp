@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <set>
 #include <string>
 #include <utility>
@@ -213,6 +214,9 @@ TEST(TiledCover, TheAutomaticChoiceAndTheStats) {
   };
   const std::int64_t cube = largestWindow(Vec3i(1024, 1024, 1024));
   EXPECT_EQ(cube, 280LL * 280 * 280);
+  const std::int64_t thin = largestWindow(Vec3i(1152, 1152, kAutoThinSideVoxels));
+  EXPECT_EQ(thin, 408LL * 408 * kAutoThinSideVoxels);
+  EXPECT_LE(thin, cube);
   EXPECT_LE(largestWindow(Vec3i(1000, 1000, kAutoThinSideVoxels)), cube);
   EXPECT_LE(largestWindow(Vec3i(1006, 1674, 84)), cube);
   const OccupancyGrid g = test::graphTestMap(2, 24, 24, 10, 0.05);
@@ -314,6 +318,26 @@ TEST(TiledCover, CoverTilesGivesEachTilesPartOfTheCover) {
                              "not that of this grid and these options");
   test::expectInputErrorWith([&] { (void)TileLayout(options, Vec3i(4, 0, 2)); },
                              "sides must be positive, got 4 x 0 x 2");
+  // Coordinates near 2^31: the cores still meet end to end and name their own tile.
+  const int most = std::numeric_limits<int>::max();
+  const TileLayout huge(tiled(1 << 20), Vec3i(most, 3, 1));
+  ASSERT_EQ(huge.tilesPerAxis(), Vec3i(2048, 1, 1));
+  int next = 0;
+  for (int t = 0; t < huge.count(); ++t) {
+    const VoxelBox core = huge.core(t);
+    ASSERT_EQ(core.lo.x, next);
+    ASSERT_LE(core.hi.x - core.lo.x + 1, 1 << 20);
+    ASSERT_EQ(huge.tileOf(core.lo), t);
+    ASSERT_EQ(huge.tileOf(core.hi), t);
+    next = core.hi.x + 1;
+  }
+  EXPECT_EQ(next - 1, most - 1);
+  EXPECT_EQ(huge.window(huge.count() - 1).hi.x, most - 1);
+  std::set<int> last;
+  huge.forEachWindowHolding(Voxel{most - 1, 0, 0}, [&](int t) { last.insert(t); });
+  EXPECT_EQ(last, (std::set<int>{huge.count() - 1}));
+  test::expectInputErrorWith([&] { (void)TileLayout(tiled(1), Vec3i(most, most, most)); },
+                             "makes more than 2^22 tiles");
   const TileLayout one(tiled(0), g.dims());
   EXPECT_EQ(one.count(), 1);
   EXPECT_EQ(one.haloVoxels(), 0);

@@ -335,7 +335,8 @@ TEST_F(RoadmapFileTest, VersionSixHasNoContactEdges) {
 
 // Version 8 cuts each axis into equal cores (TileLayout); a tiled cover of a file before it
 // had cubes of tile_voxels, which the loaded roadmap says (cubicTiles), so that `update` does
-// not reuse its tiles. One tile is the same layout in every version.
+// not reuse its tiles, and which its file says when it is saved again. One tile, or sides that
+// are multiples of the cubes', is the same layout in every version.
 TEST_F(RoadmapFileTest, VersionsBeforeEightHadCubicTiles) {
   const auto asVersion = [](const Bytes& bytes, std::uint32_t version) {
     SectionedFile f(bytes);
@@ -344,6 +345,7 @@ TEST_F(RoadmapFileTest, VersionsBeforeEightHadCubicTiles) {
   };
   ASSERT_EQ(roadmap_.cover()->tile_voxels, roadmap_.frame().dims().maxCoeff());
   EXPECT_FALSE(loadRoadmap(variant("v7_one_tile.vrm", asVersion(bytes_, 7))).cubicTiles());
+  ASSERT_EQ(roadmap_.frame().dims(), Vec3i(16, 11, 9));
   RoadmapContent content = roadmap_.content();
   content.cover->tile_voxels = 8;
   const std::string tiled = variant("tiled.vrm", {});
@@ -360,7 +362,23 @@ TEST_F(RoadmapFileTest, VersionsBeforeEightHadCubicTiles) {
     EXPECT_TRUE(v7.cubicTiles());
     EXPECT_TRUE(v7.content().cubic_tiles);
     EXPECT_TRUE(Roadmap(v7).cubicTiles());
+    if (!keep) continue;  // a lean roadmap cannot be saved
+    // Saved again (version 8), it is still a roadmap of cubic tiles.
+    const std::string again = variant("v7_saved.vrm", {});
+    saveRoadmap(v7, again);
+    EXPECT_TRUE(loadRoadmap(again, &version).cubicTiles());
+    EXPECT_EQ(version, 8u);
+    const Bytes saved = readBytes(again);
+    SectionedFile f(saved);
+    EXPECT_EQ(f.head[f.head.size() - 14], 1);
+    EXPECT_TRUE(loadRoadmapContent(again).cubic_tiles);
   }
+  // Cubes of 11 on 16 x 11 x 9 are not the equal cores either (16 = 8 + 8, not 11 + 5).
+  content.cover->tile_voxels = 11;
+  saveRoadmap(Roadmap(content), tiled);
+  const Bytes eleven = readBytes(tiled);
+  EXPECT_EQ(SectionedFile(eleven).head[SectionedFile(eleven).head.size() - 14], 0);
+  EXPECT_TRUE(loadRoadmap(variant("v7_11.vrm", asVersion(eleven, 7))).cubicTiles());
 }
 
 // The build record's fields are checked: its flags, its reserved bytes, a radius or a count
@@ -375,8 +393,12 @@ TEST_F(RoadmapFileTest, CorruptBuildRecord) {
   };
   expectLoadError(withRecord("flags.vrm", [&](Bytes& h) { h[record] = 4; }),
                   "build record flags must be below 4, got 4");
-  expectLoadError(withRecord("reserved.vrm", [&](Bytes& h) { h[record + 2] = 1; }),
+  expectLoadError(withRecord("reserved.vrm", [&](Bytes& h) { h[record + 3] = 1; }),
                   "reserved build record bytes must be 0");
+  expectLoadError(withRecord("layout.vrm", [&](Bytes& h) { h[record + 2] = 2; }),
+                  "tile layout must be 0 (equal cores) or 1 (cubes), got 2");
+  expectLoadError(withRecord("cubes.vrm", [&](Bytes& h) { h[record + 2] = 1; }),
+                  "tile layout 1 (cubes), but cubes of 16 voxels are the equal cores of this map");
   expectLoadError(withRecord("radius.vrm",
                              [&](Bytes& h) {
                                h[record] = 2;  // bridges only

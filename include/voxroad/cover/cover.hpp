@@ -72,13 +72,13 @@ struct CoverOptions {
   /// accepted in the sequential order. Default 1: the speculative growths that are wasted make
   /// two threads slower on a 2-core machine (docs/cover.md).
   int threads = 1;
-  /// Tiles: the map is cut into cubes of this many voxels per side (the cores), and each core
-  /// is covered on its own, on the occupancy of the core and a halo around it, so that its
-  /// regions depend on nothing else (docs/cover.md, "Tiles"). 0 (default): automatic
-  /// (resolveTileVoxels): one tile for maps of at most kUntiledMaxVoxels voxels, else
-  /// kAutoTileVoxels, or kAutoThinTileVoxels on maps with a side of at most kAutoThinSideVoxels;
-  /// a value at least the map's largest side is one tile, the untiled cover. Tiles are covered on
-  /// `threads` threads; the result does not depend on the number.
+  /// Tiles: each axis of the map is cut into equal parts of at most this many voxels (the
+  /// cores, TileLayout), and each core is covered on its own, on the occupancy of the core and a
+  /// halo around it, so that its regions depend on nothing else (docs/cover.md, "Tiles"). 0
+  /// (default): automatic (resolveTileVoxels): one tile for maps of at most kUntiledMaxVoxels
+  /// voxels, else kAutoTileVoxels, or kAutoThinTileVoxels on maps with a side of at most
+  /// kAutoThinSideVoxels; a value at least the map's largest side is one tile, the untiled cover.
+  /// Tiles are covered on `threads` threads; the result does not depend on the number.
   int tile_voxels = 0;
 
   /// @throws InputError naming the first invalid field and its value.
@@ -97,17 +97,18 @@ struct CoverOptions {
 };
 
 /// The automatic tiles (CoverOptions::tile_voxels = 0): maps of more voxels than this are tiled
-/// with cores of kAutoTileVoxels per side,
+/// with cores of at most kAutoTileVoxels a side,
 inline constexpr std::int64_t kUntiledMaxVoxels = std::int64_t{1} << 24;
 inline constexpr int kAutoTileVoxels = 256;
-/// or of kAutoThinTileVoxels if a side of the map is at most kAutoThinSideVoxels (an extruded
-/// floor plan, a thin slab): fewer seams, and a window of such a core (at most 408 x 408 x 128
-/// voxels with the default halo) holds no more voxels than the window of a cube of 256 (280^3).
+/// or of at most kAutoThinTileVoxels if a side of the map is at most kAutoThinSideVoxels (an
+/// extruded floor plan, a thin slab): fewer seams, and a window of such a core (at most 408 x 408
+/// x 128 voxels with the default halo) holds no more voxels than the window of a core of 256
+/// (280^3).
 inline constexpr int kAutoThinTileVoxels = 384;
 inline constexpr int kAutoThinSideVoxels = 128;
 
-/// The core side the cover of a map of `dims` uses with `options`: tile_voxels, or the automatic
-/// choice (above); the map's largest side when it is one tile.
+/// The longest core side the cover of a map of `dims` uses with `options`: tile_voxels, or the
+/// automatic choice (above); the map's largest side when it is one tile.
 int resolveTileVoxels(const CoverOptions& options, const Vec3i& dims);
 
 /// Voxels around a core that its cover reads: a region grown from a seed in the core, with at
@@ -149,7 +150,8 @@ class TileLayout {
     int lo[3], hi[3];
     for (int k = 0; k < 3; ++k) {
       lo[k] = alongAxis(k, std::max(0, c[k] - halo_voxels_));
-      hi[k] = alongAxis(k, std::min(dims_[k] - 1, c[k] + halo_voxels_));
+      hi[k] = alongAxis(k, static_cast<int>(std::min<std::int64_t>(
+                               dims_[k] - 1, std::int64_t{c[k]} + halo_voxels_)));
     }
     for (int z = lo[2]; z <= hi[2]; ++z)
       for (int y = lo[1]; y <= hi[1]; ++y)
@@ -204,7 +206,7 @@ struct CoverStats {
   double mean_irredundant_constraints = 0.0;  ///< mean polytope rows
   double cover_ms = 0.0;                      ///< wall time of coverFreeSpace
   int tiles = 1;                              ///< tiles covered (1: untiled)
-  int tile_voxels = 0;                        ///< core side used (resolveTileVoxels)
+  int tile_voxels = 0;                        ///< longest core side (resolveTileVoxels)
 };
 
 /// The grid-coverage fractions of CoverStats::regions_at_grid_coverage.

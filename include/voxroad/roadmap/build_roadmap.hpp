@@ -126,7 +126,8 @@ struct UpdateStats {
 /// their edges confirmed, and the bridges, which depend on the whole map, are made again. The
 /// result is the one buildRoadmap gives, field for field (saveRoadmap writes the same bytes).
 /// Needs `old` to record its cover and graph options (equal to `options`' but for the threads)
-/// and its bridge count (a file of version 6 on), to be written by this version of voxroad (or
+/// and its bridge count (a file of version 6 on), a tiled cover in TileLayout's equal cores (not
+/// RoadmapContent::cubic_tiles), to be written by this version of voxroad (or
 /// built in memory), on the same frame, with its regions in the order a build makes; else it
 /// builds everything, and says why in `update`. `stats` is as buildRoadmap's, except for
 /// stats->cover: its grown candidates and pruned regions are those of the rebuilt tiles, and its

@@ -64,9 +64,10 @@ struct RoadmapContent {
   /// The program that wrote the file the roadmap was loaded from ("voxroad 0.2.0"); empty for
   /// a roadmap built in memory or read from a version 1-2 file.
   std::string writer;
-  /// True for a roadmap read from a file before version 8 whose cover has more than one tile:
+  /// True for a roadmap whose cover was tiled by a file version before 8 (and saved since):
   /// its cores were cubes of CoverOptions::tile_voxels from the map's corner (the last along an
-  /// axis shorter), not the equal cores of TileLayout, so `update` does not reuse its tiles.
+  /// axis shorter), which are not the equal cores of TileLayout on this map, so `update` does
+  /// not reuse its tiles.
   bool cubic_tiles = false;
 
   /// Sets `map.frame` and `occupancy_bits` from a grid (source, policy and body are left as

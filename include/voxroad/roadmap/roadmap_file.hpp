@@ -16,7 +16,7 @@ namespace voxroad {
 /// one too; version 1 has no cover options, versions 1-2 record only a sphere radius, versions
 /// 1-3 have no 2D maps, versions 1-4 store every row as numbers and every grid as a voxel list
 /// in one checksummed block, versions 1-5 do not record the graph options and the bridge count,
-/// versions 1-6 have no contact edges).
+/// versions 1-6 have no contact edges, the tiles of versions 5-7 were cubes).
 inline constexpr std::uint32_t kRoadmapFormatVersion = 8;
 
 /// Writes `roadmap` to `path` (overwriting it), its sections deflated on `threads` threads (0:
