@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <random>
 #include <set>
 #include <string>
 #include <utility>
@@ -165,6 +166,57 @@ TEST(TiledCover, CorridorsAlongSeamsAndSpiralsThroughCornersStayConnected) {
       const Roadmap rm = buildTiled(g, tile, &s);
       expectContract(g, rm, s);
     }
+  }
+}
+
+// Layouts of many small maps against brute force: along each axis the cores meet end to end,
+// are at most tile_voxels long and differ by at most one voxel, and are as few as that allows;
+// tileOf names the core of every voxel; forEachWindowHolding names exactly the windows holding
+// it.
+TEST(TiledCover, LayoutsOfSmallMapsAgainstBruteForce) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 300; ++trial) {
+    const Vec3i dims(1 + static_cast<int>(rng() % 17), 1 + static_cast<int>(rng() % 13),
+                     1 + static_cast<int>(rng() % 9));
+    CoverOptions options = tiled(1 + static_cast<int>(rng() % 7));
+    options.decomposition.max_expansions = 1 + static_cast<int>(rng() % 30);
+    const TileLayout layout(options, dims);
+    SCOPED_TRACE(testing::Message() << dims.transpose() << " tiles of " << options.tile_voxels);
+    const Vec3i n = layout.tilesPerAxis();
+    for (int k = 0; k < 3; ++k) {
+      const int side = std::min(options.tile_voxels, dims.maxCoeff());
+      EXPECT_EQ(n[k], (dims[k] + side - 1) / side);
+    }
+    for (int t = 0; t < layout.count(); ++t) {
+      const VoxelBox core = layout.core(t), window = layout.window(t);
+      const int lo[3] = {core.lo.x, core.lo.y, core.lo.z},
+                hi[3] = {core.hi.x, core.hi.y, core.hi.z};
+      for (int k = 0; k < 3; ++k) {
+        const int length = hi[k] - lo[k] + 1;
+        EXPECT_GE(length, dims[k] / n[k]);
+        EXPECT_LE(length, (dims[k] + n[k] - 1) / n[k]);
+      }
+      const int h = layout.haloVoxels();
+      EXPECT_EQ(window.lo.x, std::max(0, core.lo.x - h));
+      EXPECT_EQ(window.hi.y, std::min(dims.y() - 1, core.hi.y + h));
+      EXPECT_EQ(window.hi.z, std::min(dims.z() - 1, core.hi.z + h));
+    }
+    for (int z = 0; z < dims.z(); ++z)
+      for (int y = 0; y < dims.y(); ++y)
+        for (int x = 0; x < dims.x(); ++x) {
+          const Voxel v{x, y, z};
+          int holding = 0;
+          std::set<int> windows;
+          for (int t = 0; t < layout.count(); ++t) {
+            holding += layout.core(t).contains(v) ? 1 : 0;
+            if (layout.window(t).contains(v)) windows.insert(t);
+          }
+          ASSERT_EQ(holding, 1);
+          ASSERT_TRUE(layout.core(layout.tileOf(v)).contains(v));
+          std::set<int> visited;
+          layout.forEachWindowHolding(v, [&](int t) { visited.insert(t); });
+          ASSERT_EQ(visited, windows);
+        }
   }
 }
 
