@@ -41,14 +41,18 @@ inline void setBits(std::vector<std::uint64_t>& bits, std::uint64_t first, std::
 }
 
 /// Sets bits first..last (inclusive), a word at a time, atomically: other threads may set other
-/// bits of the same words (bits are only ever set, so a whole word is stored).
+/// bits of the same words (bits are only ever set, so a whole word is stored). A word whose bits
+/// are set already is only read, so that threads setting the same bits (overlapping regions)
+/// do not take its cache line from each other.
 inline void setBitsAtomically(std::vector<std::uint64_t>& bits, std::uint64_t first,
                               std::uint64_t last) {
   forEachWordOfRange(first, last, [&bits](std::uint64_t w, std::uint64_t mask) {
+    std::uint64_t* word = &bits[w];
+    if ((__atomic_load_n(word, __ATOMIC_RELAXED) & mask) == mask) return;
     if (mask == ~std::uint64_t{0}) {
-      __atomic_store_n(&bits[w], mask, __ATOMIC_RELAXED);
+      __atomic_store_n(word, mask, __ATOMIC_RELAXED);
     } else {
-      __atomic_fetch_or(&bits[w], mask, __ATOMIC_RELAXED);
+      __atomic_fetch_or(word, mask, __ATOMIC_RELAXED);
     }
   });
 }

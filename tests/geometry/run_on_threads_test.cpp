@@ -109,5 +109,46 @@ TEST(RunEach, RethrowsAJobsExceptionAfterTheOtherItemsRan) {
   EXPECT_EQ(finished.load(), 9);
 }
 
+// Every item lies in exactly one chunk, a chunk is [k * chunk, min(count, (k + 1) * chunk)),
+// and the shares of the threads are helped with: every chunk runs though threads stop at once.
+TEST(RunOnChunks, EveryChunkRunsOnceAndTheSharesAreHelped) {
+  for (const int threads : {1, 2, 3, 7}) {
+    for (const std::size_t count :
+         {std::size_t{0}, std::size_t{1}, std::size_t{5}, std::size_t{100}, std::size_t{1001}}) {
+      for (const std::size_t chunk : {std::size_t{1}, std::size_t{7}, std::size_t{256}}) {
+        std::vector<std::atomic<int>> seen(count);
+        std::atomic<int> calls{0};
+        runOnChunks(threads, count, chunk, [&](std::size_t begin, std::size_t end) {
+          ++calls;
+          EXPECT_EQ(begin % chunk, 0u);
+          EXPECT_EQ(end, std::min(count, begin + chunk));
+          for (std::size_t i = begin; i < end; ++i)
+            ++seen[i];
+        });
+        for (const auto& s : seen)
+          EXPECT_EQ(s.load(), 1) << threads << " threads, " << count << " items";
+        EXPECT_EQ(calls.load(), static_cast<int>((count + chunk - 1) / chunk));
+      }
+    }
+  }
+  // One thread stops at its first chunk: the other runs all the rest, its share's too.
+  std::atomic<int> finished{0};
+  std::atomic<bool> failed{false};
+  try {
+    runOnChunks(2, 10, 1, [&](std::size_t begin, std::size_t) {
+      if (begin == 0) {
+        failed = true;
+        throw std::runtime_error("chunk 0 failed");
+      }
+      ++finished;
+    });
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "chunk 0 failed");
+  }
+  EXPECT_TRUE(failed.load());
+  EXPECT_EQ(finished.load(), 9);
+}
+
 }  // namespace
 }  // namespace voxroad
