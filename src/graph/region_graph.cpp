@@ -442,8 +442,8 @@ enum class PairTest {
 };
 
 // The pairs whose polytopes intersect with interior or, with options.contact_edges, meet in a
-// facet patch (LPs on options.threads threads, each taking the next chunk of the pairs; the
-// chunks' records are joined in chunk order, so the result does not depend on the thread count).
+// facet patch (LPs on options.threads threads, in chunks of the pairs (runOnChunks); the chunks'
+// records are joined in chunk order, so the result does not depend on the thread count).
 std::vector<RegionEdgeRecord> confirmPairs(
     const VoxelFrame& frame, const std::vector<Region>& regions,
     const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs, const GraphOptions& options,
@@ -471,7 +471,7 @@ std::vector<RegionEdgeRecord> confirmPairs(
       }
     }
   };
-  // Chunks of pairs that the threads take in turn, joined in chunk order.
+  // Chunks of pairs on the threads (runOnChunks), joined in chunk order.
   constexpr std::size_t kChunkPairs = 4096;
   const std::size_t chunks = (pairs.size() + kChunkPairs - 1) / kChunkPairs;
   std::vector<RegionEdgeRecord> edges;

@@ -123,7 +123,7 @@ bool isFreeVoxel(const OccupancyBits& bits, std::size_t v) {
 }
 
 /// Regions per chunk of the passes over the regions' voxels (regions vary in size along the
-/// list, so the threads take chunks in turn).
+/// list, so the threads take chunks, runOnChunks).
 constexpr std::size_t kRegionChunk = 256;
 
 // Calls part(begin, end) on `threads` threads for contiguous ranges of [0, voxels) that start
@@ -217,7 +217,7 @@ void centresOfRowInside(const HPolytope& polytope, const VoxelFrame& frame, int 
 
 template <class Map>
 double centreCoverageOf(const Map& map, const std::vector<Region>& regions, int threads) {
-  // Region by region, in chunks of regions that the threads take in turn (the regions' sizes
+  // Region by region, in chunks of regions on the threads (runOnChunks; the regions' sizes
   // vary along the list), a row part of its grid at a time: a centre counts once some polytope
   // of a grid holding its voxel contains it. A bit is only ever set, so the threads' races
   // decide nothing but who sets it.

@@ -112,7 +112,7 @@ TEST(RunEach, RethrowsAJobsExceptionAfterTheOtherItemsRan) {
 // Every item lies in exactly one chunk, a chunk is [k * chunk, min(count, (k + 1) * chunk)),
 // and the shares of the threads are helped with: every chunk runs though threads stop at once.
 TEST(RunOnChunks, EveryChunkRunsOnceAndTheSharesAreHelped) {
-  for (const int threads : {1, 2, 3, 7}) {
+  for (const int threads : {-1, 0, 1, 2, 3, 7}) {
     for (const std::size_t count :
          {std::size_t{0}, std::size_t{1}, std::size_t{5}, std::size_t{100}, std::size_t{1001}}) {
       for (const std::size_t chunk : {std::size_t{1}, std::size_t{7}, std::size_t{256}}) {
