@@ -84,34 +84,12 @@ inline void runEach(int threads, std::size_t count, const std::function<void(std
 }
 
 /// Splits [0, count) into chunks of `chunk` items (the last one fewer) and calls part(begin, end)
-/// once for each, on rangeParts(threads, chunks) threads (at least one when count > 0): for items
-/// whose cost varies along the range. Thread t takes the chunks of its own contiguous share of
-/// the range in order and then helps the others with theirs, so that threads work on items far
-/// apart (items near each other in the range, such as regions sorted in space, often write the
-/// same cache lines). Exceptions as runEach: a thread whose part threw takes no further chunk.
+/// once for each on runEach: for items whose cost varies along the range.
 inline void runOnChunks(int threads, std::size_t count, std::size_t chunk,
                         const std::function<void(std::size_t, std::size_t)>& part) {
   VOXROAD_ASSERT(chunk > 0, "runOnChunks: chunks of at least one item");
-  const std::size_t chunks = (count + chunk - 1) / chunk;
-  const int parts = rangeParts(std::max(1, threads), chunks);
-  if (parts == 0) return;
-  // Share s holds the chunks [chunks * s / parts, chunks * (s + 1) / parts); next[s] is its
-  // first unclaimed one.
-  const auto shareBegin = [&](int s) {
-    return chunks * static_cast<std::size_t>(s) / static_cast<std::size_t>(parts);
-  };
-  std::vector<std::atomic<std::size_t>> next(static_cast<std::size_t>(parts));
-  for (int s = 0; s < parts; ++s)
-    next[static_cast<std::size_t>(s)] = shareBegin(s);
-  runOnThreads(parts, [&](int t) {
-    for (int j = 0; j < parts; ++j) {
-      const int s = (t + j) % parts;
-      const std::size_t end = shareBegin(s + 1);
-      for (std::size_t k = next[static_cast<std::size_t>(s)]++; k < end;
-           k = next[static_cast<std::size_t>(s)]++)
-        part(k * chunk, std::min(count, (k + 1) * chunk));
-    }
-  });
+  runEach(threads, (count + chunk - 1) / chunk,
+          [&](std::size_t k) { part(k * chunk, std::min(count, (k + 1) * chunk)); });
 }
 
 }  // namespace voxroad

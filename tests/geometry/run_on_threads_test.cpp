@@ -110,7 +110,7 @@ TEST(RunEach, RethrowsAJobsExceptionAfterTheOtherItemsRan) {
 }
 
 // Every item lies in exactly one chunk, a chunk is [k * chunk, min(count, (k + 1) * chunk)),
-// and the shares of the threads are helped with: every chunk runs though threads stop at once.
+// and a thread that stops leaves the other chunks to the others.
 TEST(RunOnChunks, EveryChunkRunsOnceAndTheSharesAreHelped) {
   for (const int threads : {-1, 0, 1, 2, 3, 7}) {
     for (const std::size_t count :
@@ -131,7 +131,7 @@ TEST(RunOnChunks, EveryChunkRunsOnceAndTheSharesAreHelped) {
       }
     }
   }
-  // One thread stops at its first chunk: the other runs all the rest, its share's too.
+  // One thread stops at its first chunk: the other runs all the rest.
   std::atomic<int> finished{0};
   std::atomic<bool> failed{false};
   try {
