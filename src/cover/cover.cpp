@@ -294,55 +294,64 @@ std::vector<std::size_t> selectCover(const std::deque<Candidate>& accepted, std:
                                      std::int64_t required_centres,
                                      const std::vector<std::uint8_t>& outside) {
   required_centres = std::min(required_centres, coverable);
-  constexpr std::uint8_t kGridDone = 1, kCentreDone = 2;
-  // Voxels outside the core being covered count as done from the start.
-  std::vector<std::uint8_t> done(voxels, 0);
-  for (std::size_t v = 0; v < outside.size(); ++v)
-    done[v] = outside[v] ? kGridDone | kCentreDone : 0;
+  // Bits of the voxels whose grid voxel, and whose centre, the selection holds; voxels outside
+  // the core being covered count as held from the start.
+  std::vector<std::uint64_t> grid_done((voxels + 63) / 64, 0), centre_done(grid_done.size(), 0);
+  for (std::size_t v = 0; v < outside.size(); ++v) {
+    if (outside[v]) {
+      setBit(grid_done, v);
+      setBit(centre_done, v);
+    }
+  }
   std::int64_t grid_left = free_voxels, centres_have = 0;
   bool centres_count = centres_have < required_centres;
   // Lazy greedy: the heap holds an upper bound of each region's gain (gains only fall), and
   // the region on top is recounted; it is chosen if its gain still reaches its key, which makes
   // it the largest gain, ties to the smaller index, else it goes back with the recounted gain.
-  // A recount reads only the entries that still counted at the previous one: alive[r] holds
-  // (voxel << 1 | centre inside; grids have < 2^31 voxels) of those grid voxels of r, built
-  // at r's first recount from its grid and compacted at every later one, so each entry is
-  // dropped once. (Keeping every gain current through voxel -> region lists instead costs a
-  // scattered write per (region, voxel) pair to build them: 1.4-1.9x slower, measured.)
+  // The gain is the new grid voxels plus, while centres count, the new centres, counted a word
+  // of bits at a time over the runs of the grid and of the centres. A recount reads only the
+  // runs that still counted at the previous one (alive[r], copied at r's first recount and
+  // compacted at every later one), so each run is dropped once; once centres no longer count
+  // (they never count again), the centre runs go. (Keeping every gain current through
+  // voxel -> region lists instead costs a scattered write per (region, voxel) pair to build
+  // them: 1.4-1.9x slower than the same greedy on a byte per voxel, measured.)
+  struct AliveRuns {
+    std::vector<VoxelRuns::Run> grid, centres;
+  };
   const std::size_t n = accepted.size();
-  std::vector<std::vector<std::uint32_t>> alive(n);
+  std::vector<AliveRuns> alive(n);
   std::vector<std::uint8_t> listed(n, 0);
-  const auto recount = [&](std::size_t r) {
+  const auto clearIn = [](const std::vector<std::uint64_t>& bits, const VoxelRuns::Run& run) {
+    return static_cast<std::int64_t>(countClearBits(bits, run.first, run.end() - 1));
+  };
+  // Sums clearIn over `runs`, dropping the runs with none clear.
+  const auto gainOf = [&](std::vector<VoxelRuns::Run>& runs,
+                          const std::vector<std::uint64_t>& bits) {
     std::int64_t gain = 0;
-    const std::uint8_t centre_flag = centres_count ? kCentreDone : 0;
-    // The gain an entry adds: 1 for a new grid voxel, 1 for a new centre while they count.
-    const auto adds = [&](std::uint32_t e) {
-      const std::uint8_t d = done[e >> 1];
-      return static_cast<int>(!(d & kGridDone)) +
-             static_cast<int>((e & 1U) && centre_flag && !(d & kCentreDone));
-    };
-    std::vector<std::uint32_t>& list = alive[r];
+    std::size_t w = 0;
+    for (const VoxelRuns::Run& run : runs) {
+      const std::int64_t g = clearIn(bits, run);
+      runs[w] = run;
+      w += g > 0 ? 1 : 0;
+      gain += g;
+    }
+    runs.resize(w);
+    return gain;
+  };
+  const auto recount = [&](std::size_t r) {
+    AliveRuns& a = alive[r];
     const bool first = !listed[r];
     if (first) {
       listed[r] = 1;
-      const Candidate& c = accepted[r];
-      list.reserve(c.region.voxels.size());
-      auto centre = c.centres.begin();
-      for (const std::uint32_t v : c.region.voxels) {
-        const bool inside = centre != c.centres.end() && *centre == v;
-        if (inside) ++centre;
-        list.push_back(v << 1 | (inside ? 1U : 0U));
-      }
+      a.grid = accepted[r].region.voxels.runs();
+      if (centres_count) a.centres = accepted[r].centres.runs();
     }
-    std::size_t w = 0;
-    for (const std::uint32_t e : list) {
-      const int a = adds(e);
-      list[w] = e;
-      w += a > 0 ? 1 : 0;
-      gain += a;
+    if (!centres_count) std::vector<VoxelRuns::Run>().swap(a.centres);
+    const std::int64_t gain = gainOf(a.grid, grid_done) + gainOf(a.centres, centre_done);
+    if (first) {
+      a.grid.shrink_to_fit();
+      a.centres.shrink_to_fit();
     }
-    list.resize(w);
-    if (first) list.shrink_to_fit();
     return gain;
   };
   std::vector<std::pair<std::int64_t, std::int64_t>> heap;
@@ -363,28 +372,23 @@ std::vector<std::size_t> selectCover(const std::deque<Candidate>& accepted, std:
     heap.pop_back();
     const std::size_t r = static_cast<std::size_t>(-top.second);
     const std::int64_t gain = recount(r);
-    if (gain == 0) {
-      std::vector<std::uint32_t>().swap(alive[r]);
-      continue;
-    }
-    if (gain < top.first) {
+    if (gain > 0 && gain < top.first) {
       heap.emplace_back(gain, top.second);
       std::push_heap(heap.begin(), heap.end());
       continue;
     }
-    selected.push_back(r);
-    for (const std::uint32_t e : alive[r]) {
-      std::uint8_t& d = done[e >> 1];
-      grid_left -= (d & kGridDone) ? 0 : 1;
-      d |= kGridDone;
-      if ((e & 1U) && !(d & kCentreDone)) {
-        d |= kCentreDone;
-        ++centres_have;
-      }
+    if (gain > 0) {
+      selected.push_back(r);
+      for (const VoxelRuns::Run& run : alive[r].grid)
+        grid_left -=
+            static_cast<std::int64_t>(setBitsCountingClear(grid_done, run.first, run.end() - 1));
+      for (const VoxelRuns::Run& run : alive[r].centres)
+        centres_have +=
+            static_cast<std::int64_t>(setBitsCountingClear(centre_done, run.first, run.end() - 1));
     }
-    std::vector<std::uint32_t>().swap(alive[r]);
+    alive[r] = AliveRuns();
   }
-  std::vector<std::vector<std::uint32_t>>().swap(alive);
+  std::vector<AliveRuns>().swap(alive);
   // Reverse deletion over the selection's own voxel counts (huge pages: fresh memory costs a
   // page fault per 4 KiB page, about 12 us on the benchmark VM).
   HugePageVector<std::uint32_t> per_voxel(2 * voxels, 0);

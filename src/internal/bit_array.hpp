@@ -72,6 +72,16 @@ inline std::uint64_t setBitsCountingClear(std::vector<std::uint64_t>& bits, std:
   return count;
 }
 
+/// How many of bits first..last (inclusive) are clear, a word at a time.
+inline std::uint64_t countClearBits(const std::vector<std::uint64_t>& bits, std::uint64_t first,
+                                    std::uint64_t last) {
+  std::uint64_t count = 0;
+  forEachWordOfRange(first, last, [&](std::uint64_t w, std::uint64_t mask) {
+    count += static_cast<std::uint64_t>(__builtin_popcountll(mask & ~bits[w]));
+  });
+  return count;
+}
+
 /// The first set bit in [first, end), a word at a time; none if all are clear.
 inline std::optional<std::uint64_t> firstSetBit(const std::vector<std::uint64_t>& bits,
                                                 std::uint64_t first, std::uint64_t end) {
