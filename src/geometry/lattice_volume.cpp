@@ -80,6 +80,7 @@ double unionVolumeOnLattice(const std::vector<const HPolytope*>& polytopes, cons
       double ax, ay, az, c;
     };
     std::vector<Row> upper, lower, flat;
+    std::vector<std::int64_t> layers_in;  // of a polytope whose x intervals do not depend on z
     for (std::size_t p = 0; p < polytopes.size(); ++p) {
       const Extent& e = extents[p];
       const std::int64_t z0 = std::max(e.z0, k_begin), z1 = std::min(e.z1, k_end - 1);
@@ -89,31 +90,59 @@ double unionVolumeOnLattice(const std::vector<const HPolytope*>& polytopes, cons
       upper.clear();
       lower.clear();
       flat.clear();
+      // Whether every row with a z coefficient is a plane of constant z: then a lattice row's
+      // interval depends on y only (and the layer on those planes only), as for any prism
+      // standing on the floor of an extruded floor plan.
+      bool prism = true;
       for (int r = 0; r < polytopes[p]->rows(); ++r) {
         const Row row{A(r, 0), A(r, 1), A(r, 2), b[r] + kGeometryTolerance};
         (row.ax > 0.0 ? upper : row.ax < 0.0 ? lower : flat).push_back(row);
+        prism &= row.az == 0.0 || (row.ax == 0.0 && row.ay == 0.0);
+      }
+      // The interval of x indices of lattice row (j, k), or none.
+      const auto interval = [&](double y, double z, std::int64_t& i0, std::int64_t& i1) {
+        for (const Row& r : flat) {
+          if (r.c - r.ay * y - r.az * z < 0.0) return false;
+        }
+        double xlo = -std::numeric_limits<double>::infinity();
+        double xhi = std::numeric_limits<double>::infinity();
+        for (const Row& r : upper)
+          xhi = std::min(xhi, (r.c - r.ay * y - r.az * z) / r.ax);
+        for (const Row& r : lower)
+          xlo = std::max(xlo, (r.c - r.ay * y - r.az * z) / r.ax);
+        if (xlo > xhi) return false;
+        i0 = firstIndexAtOrAbove(0, xlo);
+        i1 = lastIndexAtOrBelow(0, xhi);
+        return i0 <= i1;
+      };
+      const auto setRow = [&](std::int64_t j, std::int64_t k, std::int64_t i0, std::int64_t i1) {
+        const std::int64_t base = n[0] * (j + n[1] * (k - k_begin));
+        setBits(bits, static_cast<std::uint64_t>(base + i0), static_cast<std::uint64_t>(base + i1));
+      };
+      std::int64_t i0 = 0, i1 = -1;
+      if (prism) {
+        // The same bits as the loop below: a zero z coefficient times z adds an exact zero.
+        layers_in.clear();
+        for (std::int64_t k = z0; k <= z1; ++k) {
+          const double z = centre(2, k);
+          const bool inside = std::all_of(flat.begin(), flat.end(), [&](const Row& r) {
+            return r.ay != 0.0 || r.c - r.az * z >= 0.0;
+          });
+          if (inside) layers_in.push_back(k);
+        }
+        if (layers_in.empty()) continue;
+        const double z = centre(2, layers_in.front());
+        for (std::int64_t j = e.y0; j <= e.y1; ++j) {
+          if (!interval(centre(1, j), z, i0, i1)) continue;
+          for (const std::int64_t k : layers_in)
+            setRow(j, k, i0, i1);
+        }
+        continue;
       }
       for (std::int64_t k = z0; k <= z1; ++k) {
         const double z = centre(2, k);
         for (std::int64_t j = e.y0; j <= e.y1; ++j) {
-          const double y = centre(1, j);
-          bool empty = false;
-          for (const Row& r : flat)
-            empty |= r.c - r.ay * y - r.az * z < 0.0;
-          if (empty) continue;
-          double xlo = -std::numeric_limits<double>::infinity();
-          double xhi = std::numeric_limits<double>::infinity();
-          for (const Row& r : upper)
-            xhi = std::min(xhi, (r.c - r.ay * y - r.az * z) / r.ax);
-          for (const Row& r : lower)
-            xlo = std::max(xlo, (r.c - r.ay * y - r.az * z) / r.ax);
-          if (xlo > xhi) continue;
-          const std::int64_t i0 = firstIndexAtOrAbove(0, xlo);
-          const std::int64_t i1 = lastIndexAtOrBelow(0, xhi);
-          if (i0 > i1) continue;
-          const std::int64_t base = n[0] * (j + n[1] * (k - k_begin));
-          setBits(bits, static_cast<std::uint64_t>(base + i0),
-                  static_cast<std::uint64_t>(base + i1));
+          if (interval(centre(1, j), z, i0, i1)) setRow(j, k, i0, i1);
         }
       }
     }

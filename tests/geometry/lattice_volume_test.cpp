@@ -62,6 +62,51 @@ TEST(LatticeVolume, UnionMatchesBruteForceCellCount) {
   }
 }
 
+// A box cut by `cuts` random vertical planes (no z coefficient): the extruded floor plans'
+// regions, whose lattice rows take the path that finds a row's interval once for all layers.
+HPolytope randomPrism(std::mt19937& rng, const Vec3& offset, int cuts) {
+  std::uniform_real_distribution<double> extent(0.25, 3.0), unit(-1.0, 1.0), depth(0.05, 0.6);
+  AlignedBox box{offset, offset + Vec3(extent(rng), extent(rng), extent(rng))};
+  const HPolytope cube = HPolytope::fromBox(box);
+  HPolytope::Matrix A(cube.rows() + cuts, 3);
+  Eigen::VectorXd b(cube.rows() + cuts);
+  A.topRows(cube.rows()) = cube.A();
+  b.head(cube.rows()) = cube.b();
+  for (int c = 0; c < cuts; ++c) {
+    const Vec3 n(unit(rng), unit(rng), 0.0);
+    double support = 0.0;
+    for (int k = 0; k < 2; ++k)
+      support += n[k] * (n[k] > 0 ? box.hi[k] : box.lo[k]);
+    A.row(cube.rows() + c) = n.transpose();
+    b[cube.rows() + c] = support - depth(rng) * n.head<2>().norm();
+  }
+  return HPolytope(A, b);
+}
+
+TEST(LatticeVolume, PrismsAndChamferedBoxesMatchBruteForce) {
+  // Prisms (some cut off at or beyond the clip box's z faces) mixed with boxes chamfered in z.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> where(-0.5, 3.5), low(-0.6, 0.4);
+  const AlignedBox clip{Vec3::Zero(), Vec3(4.85, 2.5, 2.0)};
+  const double cell = 0.05;
+  for (int trial = 0; trial < 6; ++trial) {
+    std::vector<HPolytope> polytopes;
+    for (int i = 0; i < 5; ++i)
+      polytopes.push_back(randomPrism(rng, Vec3(where(rng), where(rng) - 1.0, low(rng)), i % 3));
+    if (trial % 2 == 1) {
+      polytopes.push_back(test::randomChamferedBox(rng, Vec3(where(rng), 0.0, 0.0), 3));
+    }
+    std::vector<const HPolytope*> pointers;
+    for (const HPolytope& p : polytopes)
+      pointers.push_back(&p);
+    const double volume = unionVolumeOnLattice(pointers, clip, cell);
+    const std::int64_t cells = bruteForceCells(polytopes, clip, cell);
+    EXPECT_GT(cells, 0);
+    EXPECT_NEAR(volume, static_cast<double>(cells) * cell * cell * cell, 1e-9) << trial;
+    EXPECT_EQ(unionVolumeOnLattice(pointers, clip, cell, 3), volume) << trial;
+  }
+}
+
 TEST(LatticeVolume, BoxFillingWholeWordsAndErrors) {
   // A box covering exactly 128 cells per row: whole words, no partial ones.
   const AlignedBox clip{Vec3::Zero(), Vec3(6.4, 0.2, 0.1)};
