@@ -118,9 +118,6 @@ namespace {
 bool isFreeVoxel(const OccupancyGrid& grid, std::size_t v) {
   return grid.at(v) == kFree;
 }
-bool isFreeVoxel(const OccupancyBits& bits, std::size_t v) {
-  return !bits.occupied(v);
-}
 
 /// Regions per chunk of the passes over the regions' voxels (regions vary in size along the
 /// list, so the threads take chunks, runOnChunks).
@@ -136,7 +133,7 @@ void onVoxelRanges(int threads, std::size_t voxels,
               });
 }
 
-// The fraction of the free voxels of `map` (a grid or its bits) that `covered` marks.
+// The fraction of the free voxels of `map` (a grid here, its bits below) that `covered` marks.
 template <class Map>
 double fractionOfFree(const Map& map, const std::vector<std::uint64_t>& covered, int threads) {
   std::atomic<std::size_t> covered_free{0}, free{0};
@@ -150,6 +147,28 @@ double fractionOfFree(const Map& map, const std::vector<std::uint64_t>& covered,
     covered_free += c;
     free += f;
   });
+  return free ? static_cast<double>(covered_free) / static_cast<double>(free) : 1.0;
+}
+// The same, a word of the occupancy bits at a time.
+double fractionOfFree(const OccupancyBits& map, const std::vector<std::uint64_t>& covered,
+                      int threads) {
+  const std::vector<std::uint64_t>& occupied = map.words();
+  const std::size_t voxels = map.size();
+  std::atomic<std::size_t> covered_free{0}, free{0};
+  runOnRanges(std::max(1, threads), (voxels + 63) / 64,
+              [&](int, std::size_t first, std::size_t last) {
+                std::size_t c = 0, f = 0;
+                for (std::size_t w = first; w < last; ++w) {
+                  const std::size_t bits = std::min<std::size_t>(64, voxels - 64 * w);
+                  const std::uint64_t in_map =
+                      bits == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << bits) - 1;
+                  const std::uint64_t free_bits = ~occupied[w] & in_map;
+                  f += static_cast<std::size_t>(__builtin_popcountll(free_bits));
+                  c += static_cast<std::size_t>(__builtin_popcountll(free_bits & covered[w]));
+                }
+                covered_free += c;
+                free += f;
+              });
   return free ? static_cast<double>(covered_free) / static_cast<double>(free) : 1.0;
 }
 
