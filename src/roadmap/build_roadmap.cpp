@@ -172,15 +172,20 @@ double fractionOfFree(const OccupancyBits& map, const std::vector<std::uint64_t>
   return free ? static_cast<double>(covered_free) / static_cast<double>(free) : 1.0;
 }
 
-/// The voxels x0..x1 of map row (y, z) whose centres `polytope` contains (HPolytope::contains,
-/// its default tolerance), as calls inside(x0', x1') for runs of them that are certain and
-/// test(x) for single voxels to test one by one. The centres of a row inside a convex polytope
-/// are an interval, and so are those that contains() accepts (each row's computed value grows
-/// with x); a voxel whose centre is farther from a row's plane than that row's rounding margin
-/// is decided by the interval's ends, the few others are tested.
-template <class Inside, class Test>
-void centresOfRowInside(const HPolytope& polytope, const VoxelFrame& frame, int x0, int x1, int y,
-                        int z, Inside&& inside, Test&& test) {
+/// Which of the voxels x0..x1 of map row (y, z) have their centres in a polytope
+/// (HPolytope::contains, its default tolerance): none when lo > hi; else those of sure_lo..sure_hi
+/// for certain, and those of lo..hi outside it (all of lo..hi when sure_lo > sure_hi) to be tested
+/// one by one.
+struct RowCentres {
+  int lo = 0, hi = -1, sure_lo = 0, sure_hi = -1;
+};
+
+/// The centres of a row inside a convex polytope are an interval, and so are those that
+/// contains() accepts (each row's computed value grows with x); a voxel whose centre is farther
+/// from a row's plane than that row's rounding margin is decided by the interval's ends, the few
+/// others are tested.
+RowCentres rowCentresInside(const HPolytope& polytope, const VoxelFrame& frame, int x0, int x1,
+                            int y, int z) {
   const Vec3 first = frame.centreOf(Voxel{x0, y, z});
   const double res = frame.resolutionM();
   // Index bounds of the centres every row accepts for sure (inner) and of those some row may
@@ -192,7 +197,7 @@ void centresOfRowInside(const HPolytope& polytope, const VoxelFrame& frame, int 
     if (ax == 0.0) {
       // The row's value is the same at every centre of the row part (contains() adds the x
       // term, a zero, to the same two products).
-      if (ay * first.y() + az * first.z() > polytope.b()[i] + kGeometryTolerance) return;
+      if (ay * first.y() + az * first.z() > polytope.b()[i] + kGeometryTolerance) return {};
       continue;
     }
     // Centre index where the row's plane crosses the row, and the margin, in voxels.
@@ -202,12 +207,8 @@ void centresOfRowInside(const HPolytope& polytope, const VoxelFrame& frame, int 
                                std::abs(az * first.z()) + std::abs(ax * first.x())) /
                               (std::abs(ax) * res) +
                           1e-9;
-    if (!std::isfinite(cross) || !std::isfinite(margin)) {
-      // A row almost along the x axis: no interval to trust, every voxel is tested.
-      for (int x = x0; x <= x1; ++x)
-        test(x);
-      return;
-    }
+    // A row almost along the x axis: no interval to trust, every voxel is tested.
+    if (!std::isfinite(cross) || !std::isfinite(margin)) return {x0, x1, x0, x0 - 1};
     if (ax > 0.0) {
       inner_hi = std::min(inner_hi, cross - margin);
       outer_hi = std::min(outer_hi, cross + margin);
@@ -216,23 +217,89 @@ void centresOfRowInside(const HPolytope& polytope, const VoxelFrame& frame, int 
       outer_lo = std::max(outer_lo, cross - margin);
     }
   }
-  const int lo = static_cast<int>(std::ceil(std::clamp(outer_lo, double(x0), double(x1) + 1)));
-  const int hi = static_cast<int>(std::floor(std::clamp(outer_hi, double(x0) - 1, double(x1))));
-  if (lo > hi) return;
-  const int sure_lo = static_cast<int>(std::ceil(std::clamp(inner_lo, double(lo), double(hi) + 1)));
-  const int sure_hi =
-      static_cast<int>(std::floor(std::clamp(inner_hi, double(lo) - 1, double(hi))));
-  if (sure_lo > sure_hi) {
-    for (int x = lo; x <= hi; ++x)
+  RowCentres out;
+  out.lo = static_cast<int>(std::ceil(std::clamp(outer_lo, double(x0), double(x1) + 1)));
+  out.hi = static_cast<int>(std::floor(std::clamp(outer_hi, double(x0) - 1, double(x1))));
+  if (out.lo > out.hi) return {};
+  out.sure_lo =
+      static_cast<int>(std::ceil(std::clamp(inner_lo, double(out.lo), double(out.hi) + 1)));
+  out.sure_hi =
+      static_cast<int>(std::floor(std::clamp(inner_hi, double(out.lo) - 1, double(out.hi))));
+  return out;
+}
+
+/// inside(a, b) for the certain run of `row` and test(x) for its voxels to test.
+template <class Inside, class Test>
+void forRowCentres(const RowCentres& row, Inside&& inside, Test&& test) {
+  if (row.lo > row.hi) return;
+  if (row.sure_lo > row.sure_hi) {
+    for (int x = row.lo; x <= row.hi; ++x)
       test(x);
     return;
   }
-  for (int x = lo; x < sure_lo; ++x)
+  for (int x = row.lo; x < row.sure_lo; ++x)
     test(x);
-  inside(sure_lo, sure_hi);
-  for (int x = sure_hi + 1; x <= hi; ++x)
+  inside(row.sure_lo, row.sure_hi);
+  for (int x = row.sure_hi + 1; x <= row.hi; ++x)
     test(x);
 }
+
+/// rowCentresInside for the row parts of one polytope, remembering, when the polytope is a prism
+/// (every row with a z coefficient is a plane of constant z, as for the regions of an extruded
+/// floor plan), the last result of each map row y: a prism's result for a row part depends on z
+/// only through those planes, and a zero z coefficient times z adds an exact zero, so the
+/// remembered result is the one rowCentresInside returns.
+class PrismRows {
+ public:
+  PrismRows(const HPolytope& polytope, const VoxelFrame& frame, const VoxelBox& box)
+      : polytope_(polytope), frame_(frame), y0_(box.lo.y) {
+    const auto& A = polytope.A();
+    for (int i = 0; i < polytope.rows() && prism_; ++i)
+      prism_ = A(i, 2) == 0.0 || (A(i, 0) == 0.0 && A(i, 1) == 0.0);
+    if (prism_) last_.resize(static_cast<std::size_t>(box.hi.y - box.lo.y + 1));
+  }
+
+  RowCentres at(int x0, int x1, int y, int z) {
+    if (!prism_) return rowCentresInside(polytope_, frame_, x0, x1, y, z);
+    if (z != z_) {
+      z_ = z;
+      z_inside_ = layerInside(z);
+    }
+    if (!z_inside_) return {};
+    VOXROAD_ASSERT(y >= y0_ && y - y0_ < static_cast<int>(last_.size()),
+                   "a row part of a grid lies in the grid's box");
+    Last& last = last_[static_cast<std::size_t>(y - y0_)];
+    if (!last.valid || last.x0 != x0 || last.x1 != x1) {
+      last = Last{true, x0, x1, rowCentresInside(polytope_, frame_, x0, x1, y, z)};
+    }
+    return last.row;
+  }
+
+ private:
+  // Whether layer z's centres meet the planes of constant z (as rowCentresInside tests them).
+  bool layerInside(int z) const {
+    const double cz = frame_.centreOf(Voxel{0, 0, z}).z();
+    for (int i = 0; i < polytope_.rows(); ++i) {
+      const double ax = polytope_.A()(i, 0), ay = polytope_.A()(i, 1), az = polytope_.A()(i, 2);
+      if (ax != 0.0 || ay != 0.0) continue;
+      if (az * cz > polytope_.b()[i] + kGeometryTolerance) return false;
+    }
+    return true;
+  }
+
+  struct Last {
+    bool valid = false;
+    int x0 = 0, x1 = -1;
+    RowCentres row;
+  };
+  const HPolytope& polytope_;
+  const VoxelFrame& frame_;
+  int y0_;
+  bool prism_ = true;
+  int z_ = -1;
+  bool z_inside_ = false;
+  std::vector<Last> last_;
+};
 
 template <class Map>
 double centreCoverageOf(const Map& map, const std::vector<Region>& regions, int threads) {
@@ -247,12 +314,13 @@ double centreCoverageOf(const Map& map, const std::vector<Region>& regions, int 
       std::max(1, threads), regions.size(), kRegionChunk, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
           const Region& r = regions[i];
+          PrismRows rows(r.polytope, frame, r.box);
           r.voxels.forEachRowPart(nx, [&](std::uint32_t v, std::uint32_t count) {
             VOXROAD_ASSERT(v + std::uint64_t{count} <= map.size(), "a grid voxel outside the map");
             const Voxel at = frame.voxelOfIndex(v);
             const std::uint64_t row = v - static_cast<std::uint64_t>(at.x);
-            centresOfRowInside(
-                r.polytope, frame, at.x, at.x + static_cast<int>(count) - 1, at.y, at.z,
+            forRowCentres(
+                rows.at(at.x, at.x + static_cast<int>(count) - 1, at.y, at.z),
                 [&](int a, int b) {
                   setBitsAtomically(covered, row + static_cast<std::uint64_t>(a),
                                     row + static_cast<std::uint64_t>(b));
