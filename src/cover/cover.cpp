@@ -312,9 +312,8 @@ std::vector<std::size_t> selectCover(const std::deque<Candidate>& accepted, std:
   // of bits at a time over the runs of the grid and of the centres. A recount reads only the
   // runs that still counted at the previous one (alive[r], copied at r's first recount and
   // compacted at every later one), so each run is dropped once; once centres no longer count
-  // (they never count again), the centre runs go. (Keeping every gain current through
-  // voxel -> region lists instead costs a scattered write per (region, voxel) pair to build
-  // them: 1.4-1.9x slower than the same greedy on a byte per voxel, measured.)
+  // (they never count again), the centre runs go. (Other ways of counting, measured:
+  // docs/cover.md, *Findings*.)
   struct AliveRuns {
     std::vector<VoxelRuns::Run> grid, centres;
   };

@@ -13,14 +13,6 @@ int RegionShape::rows() const {
   return n;
 }
 
-bool isPrism(const HPolytope& polytope) {
-  for (int r = 0; r < polytope.rows(); ++r) {
-    const bool horizontal = polytope.A()(r, 0) == 0.0 && polytope.A()(r, 1) == 0.0;
-    if (!isVerticalRow(polytope, r) && !horizontal) return false;
-  }
-  return true;
-}
-
 ChebyshevBall interiorBall(const HPolytope& polytope, const VoxelFrame& frame) {
   if (!frame.isPlanar()) return polytope.chebyshevCentre();
   // The vertical rows, between a floor and a ceiling far enough apart that no disc inside the

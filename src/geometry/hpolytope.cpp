@@ -1012,4 +1012,13 @@ std::optional<Witness> HPolytope::touches(const HPolytope& other, double min_rad
   return std::nullopt;
 }
 
+bool isPrism(const HPolytope& polytope) {
+  for (int r = 0; r < polytope.rows(); ++r) {
+    const bool vertical = polytope.A()(r, 2) == 0.0;
+    const bool horizontal = polytope.A()(r, 0) == 0.0 && polytope.A()(r, 1) == 0.0;
+    if (!vertical && !horizontal) return false;
+  }
+  return true;
+}
+
 }  // namespace voxroad

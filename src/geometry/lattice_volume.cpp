@@ -90,14 +90,9 @@ double unionVolumeOnLattice(const std::vector<const HPolytope*>& polytopes, cons
       upper.clear();
       lower.clear();
       flat.clear();
-      // Whether every row with a z coefficient is a plane of constant z: then a lattice row's
-      // interval depends on y only (and the layer on those planes only), as for any prism
-      // standing on the floor of an extruded floor plan.
-      bool prism = true;
       for (int r = 0; r < polytopes[p]->rows(); ++r) {
         const Row row{A(r, 0), A(r, 1), A(r, 2), b[r] + kGeometryTolerance};
         (row.ax > 0.0 ? upper : row.ax < 0.0 ? lower : flat).push_back(row);
-        prism &= row.az == 0.0 || (row.ax == 0.0 && row.ay == 0.0);
       }
       // The interval of x indices of lattice row (j, k), or none.
       const auto interval = [&](double y, double z, std::int64_t& i0, std::int64_t& i1) {
@@ -120,13 +115,15 @@ double unionVolumeOnLattice(const std::vector<const HPolytope*>& polytopes, cons
         setBits(bits, static_cast<std::uint64_t>(base + i0), static_cast<std::uint64_t>(base + i1));
       };
       std::int64_t i0 = 0, i1 = -1;
-      if (prism) {
-        // The same bits as the loop below: a zero z coefficient times z adds an exact zero.
+      if (isPrism(*polytopes[p])) {
+        // Every row with a z coefficient is a plane of constant z: a lattice row's interval
+        // depends on y only, and whether a layer is inside on those planes only. The same bits
+        // as the loop below: a zero z coefficient times z adds an exact zero.
         layers_in.clear();
         for (std::int64_t k = z0; k <= z1; ++k) {
           const double z = centre(2, k);
           const bool inside = std::all_of(flat.begin(), flat.end(), [&](const Row& r) {
-            return r.ay != 0.0 || r.c - r.az * z >= 0.0;
+            return r.ay != 0.0 || !(r.c - r.az * z < 0.0);
           });
           if (inside) layers_in.push_back(k);
         }

@@ -72,7 +72,7 @@ inline std::uint64_t setBitsCountingClear(std::vector<std::uint64_t>& bits, std:
   return count;
 }
 
-/// How many of bits first..last (inclusive) are clear, a word at a time.
+/// How many of bits first..last (inclusive, first <= last) are clear, a word at a time.
 inline std::uint64_t countClearBits(const std::vector<std::uint64_t>& bits, std::uint64_t first,
                                     std::uint64_t last) {
   std::uint64_t count = 0;

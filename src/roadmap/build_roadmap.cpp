@@ -244,30 +244,28 @@ void forRowCentres(const RowCentres& row, Inside&& inside, Test&& test) {
     test(x);
 }
 
-/// rowCentresInside for the row parts of one polytope, remembering, when the polytope is a prism
-/// (every row with a z coefficient is a plane of constant z, as for the regions of an extruded
-/// floor plan), the last result of each map row y: a prism's result for a row part depends on z
-/// only through those planes, and a zero z coefficient times z adds an exact zero, so the
-/// remembered result is the one rowCentresInside returns.
+/// rowCentresInside for the row parts of one region's polytope, remembering, when the polytope is
+/// a prism (isPrism: every row with a z coefficient is a plane of constant z, as for most regions
+/// of an extruded floor plan), the last result of each map row y of the region's box: a prism's
+/// result for a row part depends on z only through those planes, and a zero z coefficient times
+/// z adds an exact zero, so the remembered result sets the bits rowCentresInside's would.
 class PrismRows {
  public:
   PrismRows(const HPolytope& polytope, const VoxelFrame& frame, const VoxelBox& box)
       : polytope_(polytope), frame_(frame), y0_(box.lo.y) {
-    const auto& A = polytope.A();
-    for (int i = 0; i < polytope.rows() && prism_; ++i)
-      prism_ = A(i, 2) == 0.0 || (A(i, 0) == 0.0 && A(i, 1) == 0.0);
-    if (prism_) last_.resize(static_cast<std::size_t>(box.hi.y - box.lo.y + 1));
+    if (isPrism(polytope))
+      last_.resize(static_cast<std::size_t>(std::max(0, box.hi.y - box.lo.y + 1)));
   }
 
   RowCentres at(int x0, int x1, int y, int z) {
-    if (!prism_) return rowCentresInside(polytope_, frame_, x0, x1, y, z);
+    // Not a prism, or a row outside the box (a grid of a roadmap put together by hand).
+    if (y < y0_ || y - y0_ >= static_cast<int>(last_.size()))
+      return rowCentresInside(polytope_, frame_, x0, x1, y, z);
     if (z != z_) {
       z_ = z;
       z_inside_ = layerInside(z);
     }
     if (!z_inside_) return {};
-    VOXROAD_ASSERT(y >= y0_ && y - y0_ < static_cast<int>(last_.size()),
-                   "a row part of a grid lies in the grid's box");
     Last& last = last_[static_cast<std::size_t>(y - y0_)];
     if (!last.valid || last.x0 != x0 || last.x1 != x1) {
       last = Last{true, x0, x1, rowCentresInside(polytope_, frame_, x0, x1, y, z)};
@@ -295,8 +293,7 @@ class PrismRows {
   const HPolytope& polytope_;
   const VoxelFrame& frame_;
   int y0_;
-  bool prism_ = true;
-  int z_ = -1;
+  int z_ = std::numeric_limits<int>::min();  // the layer z_inside_ is of (none yet)
   bool z_inside_ = false;
   std::vector<Last> last_;
 };

@@ -67,10 +67,6 @@ inline bool isVerticalRow(const HPolytope& polytope, int row) {
   return polytope.A()(row, 2) == 0.0;
 }
 
-/// True if every row is vertical or horizontal (a = (0, 0, +-1)): a prism, as every region of a
-/// 2D map is (the expansion makes such rows exactly, and a file stores them exactly).
-bool isPrism(const HPolytope& polytope);
-
 /// The region's interior point and inscribed radius (Region::interior_point_m,
 /// inscribed_radius_m) for `polytope` on a map of `frame`: the Chebyshev ball. On a 2D map
 /// (VoxelFrame::isPlanar) the polytope is a prism over the layer and the ball is the polygon's

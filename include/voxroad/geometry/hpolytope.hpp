@@ -132,4 +132,9 @@ class HPolytope {
   Eigen::VectorXd b_ = Eigen::VectorXd(0);
 };
 
+/// True if every row is vertical (a_z = 0) or horizontal (a = (0, 0, a_z)): a prism standing on
+/// the xy plane, as every region of a 2D map is and most regions of an extruded floor plan are
+/// (the expansion makes such rows exactly, and a file stores them exactly).
+bool isPrism(const HPolytope& polytope);
+
 }  // namespace voxroad
