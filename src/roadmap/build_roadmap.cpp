@@ -5,10 +5,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <unordered_map>
 #include <unordered_set>
 #include <utility>
@@ -602,6 +604,42 @@ void bridgeThroughUnlabelled(const OccupancyBits& map, HugePageVector<Label>& la
   }
 }
 
+// Merges label c of a region into the labels of its grid voxels first..last (a run): a voxel's
+// label moves from `none` to c, and from another label to -1 (several components); -2
+// (occupied) stays. A 64-bit word of labels at a time, atomically (other threads merge other
+// regions into the same words): most words already hold c in every lane of the run, which one
+// load and a compare tell. `labels` has room for whole words (padding lanes are never merged).
+template <class Label>
+void mergeRunLabel(Label* labels, std::size_t first, std::size_t last, Label c, Label none) {
+  using Word = std::uint64_t __attribute__((may_alias));
+  constexpr std::size_t kLanes = sizeof(Word) / sizeof(Label);
+  constexpr int kLaneBits = 8 * static_cast<int>(sizeof(Label));
+  using Lane = std::make_unsigned_t<Label>;
+  Word* const words = reinterpret_cast<Word*>(labels);
+  Word all_c = 0;
+  for (std::size_t k = 0; k < kLanes; ++k)
+    all_c |= static_cast<Word>(static_cast<Lane>(c)) << (kLaneBits * k);
+  for (std::size_t w = first / kLanes; w <= last / kLanes; ++w) {
+    const std::size_t lo = std::max(first, w * kLanes) - w * kLanes;
+    const std::size_t hi = std::min(last, w * kLanes + kLanes - 1) - w * kLanes;
+    const std::size_t span = kLaneBits * (hi - lo + 1);
+    const Word mask = (span == 64 ? ~Word{0} : (Word{1} << span) - 1) << (kLaneBits * lo);
+    Word now = __atomic_load_n(&words[w], __ATOMIC_RELAXED);
+    while (((now ^ all_c) & mask) != 0) {
+      Label lanes[kLanes];
+      std::memcpy(lanes, &now, sizeof(Word));
+      for (std::size_t k = lo; k <= hi; ++k) {
+        if (lanes[k] != -2) lanes[k] = lanes[k] == none || lanes[k] == c ? c : Label{-1};
+      }
+      Word next;
+      std::memcpy(&next, lanes, sizeof(Word));
+      if (next == now || __atomic_compare_exchange_n(&words[w], &now, next, true, __ATOMIC_RELAXED,
+                                                     __ATOMIC_RELAXED))
+        break;
+    }
+  }
+}
+
 // Joins graph components that lie in one free-space component with box regions of two voxels
 // (see boxRegion). Pass 1 bridges face-adjacent voxels whose boxes meet polytopes of different
 // components; pass 2 threads chains of bridges through voxels whose boxes meet no polytope.
@@ -615,7 +653,10 @@ std::vector<Region> bridgeRegionsWith(const OccupancyBits& map, const std::vecto
   // several times cheaper (huge_page_allocator.hpp).
   constexpr Label kNone = -3;
   threads = std::max(1, threads);
-  HugePageVector<Label> uniform(map.size(), -2);
+  // Whole words of labels for mergeRunLabel.
+  constexpr std::size_t kLabelsPerWord = sizeof(std::uint64_t) / sizeof(Label);
+  HugePageVector<Label> uniform((map.size() + kLabelsPerWord - 1) / kLabelsPerWord * kLabelsPerWord,
+                                -2);
   onVoxelRanges(threads, map.size(), [&](std::size_t begin, std::size_t end) {
     for (std::size_t v = begin; v < end; ++v) {
       if (!map.occupied(v)) uniform[v] = kNone;
@@ -627,18 +668,10 @@ std::vector<Region> bridgeRegionsWith(const OccupancyBits& map, const std::vecto
     for (std::size_t r = begin; r < end; ++r) {
       const auto c = static_cast<Label>(
           labels.of_component[static_cast<std::size_t>(components.component[r])]);
-      for (const std::uint32_t v : regions[r].voxels) {
-        VOXROAD_ASSERT(v < uniform.size(), "a grid voxel outside the map");
-        Label* u = &uniform[v];
-        Label now = __atomic_load_n(u, __ATOMIC_RELAXED);
-        for (;;) {
-          if (now == -2) break;  // occupied: no grid holds such a voxel
-          const Label next = now == kNone || now == c ? c : Label{-1};
-          if (next == now ||
-              __atomic_compare_exchange_n(u, &now, next, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED))
-            break;
-        }
-      }
+      regions[r].voxels.forEachRun([&](std::uint32_t first, std::uint32_t count) {
+        VOXROAD_ASSERT(first + std::uint64_t{count} <= map.size(), "a grid voxel outside the map");
+        mergeRunLabel(uniform.data(), first, first + std::size_t{count} - 1, c, kNone);
+      });
     }
   });
   onVoxelRanges(threads, map.size(), [&](std::size_t begin, std::size_t end) {
