@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <initializer_list>
 #include <random>
 #include <vector>
 
@@ -34,6 +35,23 @@ std::int64_t bruteForceCells(const std::vector<HPolytope>& polytopes, const Alig
   return count;
 }
 
+// The union volume of `polytopes` on the lattice equals the brute-force cell count (and is
+// found at all), on one thread and on each of `threads`.
+void expectBruteForceVolume(const std::vector<HPolytope>& polytopes, const AlignedBox& clip,
+                            double cell, int trial, std::initializer_list<int> threads) {
+  std::vector<const HPolytope*> pointers;
+  for (const HPolytope& p : polytopes)
+    pointers.push_back(&p);
+  const double volume = unionVolumeOnLattice(pointers, clip, cell);
+  const std::int64_t cells = bruteForceCells(polytopes, clip, cell);
+  EXPECT_GT(cells, 0);
+  EXPECT_NEAR(volume, static_cast<double>(cells) * cell * cell * cell, 1e-9) << trial;
+  for (const int t : threads) {
+    EXPECT_EQ(unionVolumeOnLattice(pointers, clip, cell, t), volume)
+        << trial << ", " << t << " threads";
+  }
+}
+
 TEST(LatticeVolume, UnionMatchesBruteForceCellCount) {
   // Overlapping chamfered boxes, some reaching out of the clip box; the lattice rows (97 cells)
   // are not a multiple of 64, so runs of set cells start, end and cross inside words.
@@ -46,19 +64,9 @@ TEST(LatticeVolume, UnionMatchesBruteForceCellCount) {
     for (int i = 0; i < 6; ++i)
       polytopes.push_back(
           test::randomChamferedBox(rng, Vec3(where(rng), where(rng) - 1.0, 0.0), 3));
-    std::vector<const HPolytope*> pointers;
-    for (const HPolytope& p : polytopes)
-      pointers.push_back(&p);
-    const double volume = unionVolumeOnLattice(pointers, clip, cell);
-    const std::int64_t cells = bruteForceCells(polytopes, clip, cell);
-    EXPECT_GT(cells, 0);
-    EXPECT_NEAR(volume, static_cast<double>(cells) * cell * cell * cell, 1e-9) << trial;
     // Slabs of layers per thread: 40 layers in 3 and 7 uneven slabs, and more threads than
     // layers.
-    for (const int threads : {3, 7, 64}) {
-      EXPECT_EQ(unionVolumeOnLattice(pointers, clip, cell, threads), volume)
-          << trial << ", " << threads << " threads";
-    }
+    expectBruteForceVolume(polytopes, clip, cell, trial, {3, 7, 64});
   }
 }
 
@@ -96,14 +104,7 @@ TEST(LatticeVolume, PrismsAndChamferedBoxesMatchBruteForce) {
     if (trial % 2 == 1) {
       polytopes.push_back(test::randomChamferedBox(rng, Vec3(where(rng), 0.0, 0.0), 3));
     }
-    std::vector<const HPolytope*> pointers;
-    for (const HPolytope& p : polytopes)
-      pointers.push_back(&p);
-    const double volume = unionVolumeOnLattice(pointers, clip, cell);
-    const std::int64_t cells = bruteForceCells(polytopes, clip, cell);
-    EXPECT_GT(cells, 0);
-    EXPECT_NEAR(volume, static_cast<double>(cells) * cell * cell * cell, 1e-9) << trial;
-    EXPECT_EQ(unionVolumeOnLattice(pointers, clip, cell, 3), volume) << trial;
+    expectBruteForceVolume(polytopes, clip, cell, trial, {3});
   }
 }
 
