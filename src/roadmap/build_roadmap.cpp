@@ -613,17 +613,24 @@ template <class Label>
 void mergeRunLabel(Label* labels, std::size_t first, std::size_t last, Label c, Label none) {
   using Word = std::uint64_t __attribute__((may_alias));
   constexpr std::size_t kLanes = sizeof(Word) / sizeof(Label);
-  constexpr int kLaneBits = 8 * static_cast<int>(sizeof(Label));
   using Lane = std::make_unsigned_t<Label>;
+  VOXROAD_ASSERT(first <= last, "a run of a grid is not empty");
+  VOXROAD_ASSERT(reinterpret_cast<std::uintptr_t>(labels) % alignof(std::uint64_t) == 0,
+                 "labels are aligned for whole words");
   Word* const words = reinterpret_cast<Word*>(labels);
-  Word all_c = 0;
-  for (std::size_t k = 0; k < kLanes; ++k)
-    all_c |= static_cast<Word>(static_cast<Lane>(c)) << (kLaneBits * k);
+  Label all_lanes[kLanes];
+  std::fill_n(all_lanes, kLanes, c);
+  Word all_c;
+  std::memcpy(&all_c, all_lanes, sizeof(Word));
   for (std::size_t w = first / kLanes; w <= last / kLanes; ++w) {
     const std::size_t lo = std::max(first, w * kLanes) - w * kLanes;
     const std::size_t hi = std::min(last, w * kLanes + kLanes - 1) - w * kLanes;
-    const std::size_t span = kLaneBits * (hi - lo + 1);
-    const Word mask = (span == 64 ? ~Word{0} : (Word{1} << span) - 1) << (kLaneBits * lo);
+    // The mask of lanes lo..hi laid out as the lanes are (memcpy): no assumption on byte order.
+    Lane in_run[kLanes] = {};
+    for (std::size_t k = lo; k <= hi; ++k)
+      in_run[k] = static_cast<Lane>(~Lane{0});
+    Word mask;
+    std::memcpy(&mask, in_run, sizeof(Word));
     Word now = __atomic_load_n(&words[w], __ATOMIC_RELAXED);
     while (((now ^ all_c) & mask) != 0) {
       Label lanes[kLanes];
