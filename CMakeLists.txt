@@ -19,6 +19,8 @@ endif()
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+find_package(Libdeflate REQUIRED)  # reading roadmap sections (docs/roadmap-format.md)
 find_package(PNG REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -63,7 +65,8 @@ target_include_directories(voxroad_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(voxroad_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:voxroad_internal>)
 
-# ---- voxroad::roadmap: cover, region graph, roadmap file (adds Boost.Graph, header-only; zlib) ----
+# ---- voxroad::roadmap: cover, region graph, roadmap file (adds Boost.Graph, header-only; zlib,
+# libdeflate) ----
 add_library(voxroad_roadmap
   src/cover/cover.cpp
   src/cover/cover_bound.cpp
@@ -80,7 +83,8 @@ add_library(voxroad::roadmap ALIAS voxroad_roadmap)
 set_target_properties(voxroad_roadmap PROPERTIES EXPORT_NAME roadmap OUTPUT_NAME voxroad_roadmap
                                                  POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(voxroad_roadmap PUBLIC voxroad_core Boost::headers
-                                      PRIVATE ZLIB::ZLIB $<BUILD_INTERFACE:voxroad_internal>)
+                                      PRIVATE ZLIB::ZLIB Libdeflate::Libdeflate
+                                              $<BUILD_INTERFACE:voxroad_internal>)
 
 # ---- voxroad::plan: queries on a roadmap (end points, region search, refinement; no OMPL) ----
 add_library(voxroad_plan
@@ -175,5 +179,5 @@ configure_package_config_file(cmake/voxroadConfig.cmake.in
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/voxroadConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/voxroadConfig.cmake
-  ${CMAKE_CURRENT_BINARY_DIR}/voxroadConfigVersion.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/voxroadConfigVersion.cmake cmake/FindLibdeflate.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/voxroad)

@@ -24,7 +24,7 @@ group() {
 }
 
 group toolchain build-essential cmake ccache pkg-config                # compiler, build tools
-group core      libeigen3-dev zlib1g-dev                               # voxroad::core, voxroad::io
+group core      libeigen3-dev zlib1g-dev libdeflate-dev                # voxroad::core, io, roadmap files
 group tests     libgtest-dev libgmock-dev libbenchmark-dev libcgal-dev # tests/, benchmarks, exact checks
 group apps      libboost-graph-dev nlohmann-json3-dev libcli11-dev     # graph, JSON, apps/ CLI
 group dev       clang-format                                           # formatting (.clang-format)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "internal/bit_array.hpp"
 #include "voxroad/version.hpp"
 
 namespace voxroad::file_codec {
@@ -284,11 +285,7 @@ void readOccupancyRuns(Reader& in, std::size_t limit, RoadmapContent& rm) {
     const std::uint64_t run = in.varint(limit, "occupancy runs");
     if (run > voxel_count - filled) in.fail("occupancy runs exceed the map size");
     if (run == 0 && !first) in.fail("occupancy has an empty run after the first");
-    if (occupied) {
-      for (std::uint64_t i = filled; i < filled + run; ++i) {
-        rm.occupancy_bits[static_cast<std::size_t>(i / 64)] |= std::uint64_t{1} << (i % 64);
-      }
-    }
+    if (occupied && run > 0) setBits(rm.occupancy_bits, filled, filled + run - 1);
     filled += run;
     occupied = !occupied;
     first = false;

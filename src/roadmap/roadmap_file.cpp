@@ -3,6 +3,7 @@
 // deflated when that is smaller. Regions are stored as the integers they were made of.
 #include "voxroad/roadmap/roadmap_file.hpp"
 
+#include <libdeflate.h>
 #include <zlib.h>
 #include <cerrno>
 
@@ -12,6 +13,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <memory>
+#include <new>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -794,42 +797,35 @@ Bytes storedBytes(FileSource& src, const std::string& path, const Section& s) {
 /// Inflates the stored bytes of section `kind` at `offset` to exactly `decoded` bytes. The
 /// buffer grows as the output arrives, so a decoded length the data does not back costs no
 /// memory.
+// libdeflate, not zlib's inflate: the decoded size is known, so the stream is decoded in one
+// call into a buffer of that size (docs/roadmap-format.md, "Compression"). The section table
+// has refused sizes the stored bytes cannot hold before anything is allocated.
 Bytes inflateBytes(const std::string& path, SectionKind kind, std::uint64_t offset,
                    const std::uint8_t* stored, std::size_t stored_size, std::uint64_t decoded) {
-  const auto fail = [&](int status) {
+  const auto fail = [&](const char* why) {
     throwInputError("roadmap file '", path, "': the ", sectionName(kind),
                     " section at byte offset ", offset, " does not inflate to its ", decoded,
-                    " bytes (zlib status ", status, ")");
+                    " bytes (", why, ")");
   };
-  z_stream zs{};
-  if (inflateInit(&zs) != Z_OK) fail(Z_MEM_ERROR);
-  zs.next_in = const_cast<Bytef*>(stored);
-  zs.avail_in = static_cast<uInt>(stored_size);
-  constexpr std::uint64_t kFirstChunk = 1 << 16;
-  Bytes out;
-  int status = Z_OK;
-  while (status == Z_OK) {
-    const std::uint64_t have = out.size();
-    if (have == decoded) {
-      // Everything claimed is in: the stream must end here.
-      std::uint8_t probe = 0;
-      zs.next_out = &probe;
-      zs.avail_out = 1;
-      status = inflate(&zs, Z_NO_FLUSH);
-      if (status == Z_STREAM_END && zs.avail_out == 1) break;
-      inflateEnd(&zs);
-      fail(status == Z_STREAM_END ? Z_DATA_ERROR : status);
-    }
-    const std::uint64_t grown = std::min(decoded, std::max(kFirstChunk, 2 * have));
-    out.resize(static_cast<std::size_t>(grown));
-    zs.next_out = out.data() + have;
-    zs.avail_out = static_cast<uInt>(std::min<std::uint64_t>(grown - have, UINT32_MAX));
-    status = inflate(&zs, Z_NO_FLUSH);
-    out.resize(static_cast<std::size_t>(zs.total_out));
-    if (status == Z_BUF_ERROR && zs.avail_in == 0) break;  // the data ended early
+  VOXROAD_ASSERT(decoded <= kMaxInflateRatio * stored_size + 64,
+                 "the section table bounds a section's decoded size");
+  const std::unique_ptr<libdeflate_decompressor, void (*)(libdeflate_decompressor*)> d(
+      libdeflate_alloc_decompressor(), &libdeflate_free_decompressor);
+  if (!d) throw std::bad_alloc();
+  Bytes out(static_cast<std::size_t>(decoded));
+  switch (
+      libdeflate_zlib_decompress(d.get(), stored, stored_size, out.data(), out.size(), nullptr)) {
+    case LIBDEFLATE_SUCCESS:
+      return out;
+    case LIBDEFLATE_SHORT_OUTPUT:
+      fail("the stream ends early");
+      break;
+    case LIBDEFLATE_INSUFFICIENT_SPACE:
+      fail("the stream holds more");
+      break;
+    default:
+      fail("the stream is not valid zlib data");
   }
-  inflateEnd(&zs);
-  if (status != Z_STREAM_END || out.size() != decoded) fail(status);
   return out;
 }
 
