@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 
+#include "internal/float_steps.hpp"
 #include "plan/query_engine.hpp"
 #include "plan/query_run.hpp"
 #include "voxroad/error.hpp"
@@ -187,9 +188,8 @@ RoadmapQuery::RoadmapQuery(const Roadmap& roadmap, const QueryEngineOptions& opt
     Eigen::Vector3f lo_f;
     Eigen::Vector3f hi_f;
     for (int k3 = 0; k3 < 3; ++k3) {
-      lo_f[k3] =
-          std::nextafter(static_cast<float>(lo[k3]), -std::numeric_limits<float>::infinity());
-      hi_f[k3] = std::nextafter(static_cast<float>(hi[k3]), std::numeric_limits<float>::infinity());
+      lo_f[k3] = floatBelow(static_cast<float>(lo[k3]));
+      hi_f[k3] = floatAbove(static_cast<float>(hi[k3]));
     }
     impl_->arcs[fill[static_cast<std::size_t>(u)]++] = {v, e, lo_f, hi_f};
     impl_->arcs[fill[static_cast<std::size_t>(v)]++] = {u, e, lo_f, hi_f};
