@@ -794,39 +794,101 @@ Bytes storedBytes(FileSource& src, const std::string& path, const Section& s) {
   return stored;
 }
 
-/// Inflates the stored bytes of section `kind` at `offset` to exactly `decoded` bytes. The
-/// buffer grows as the output arrives, so a decoded length the data does not back costs no
-/// memory.
-// libdeflate, not zlib's inflate: the decoded size is known, so the stream is decoded in one
-// call into a buffer of that size (docs/roadmap-format.md, "Compression"). The section table
-// has refused sizes the stored bytes cannot hold before anything is allocated.
-Bytes inflateBytes(const std::string& path, SectionKind kind, std::uint64_t offset,
-                   const std::uint8_t* stored, std::size_t stored_size, std::uint64_t decoded) {
-  const auto fail = [&](const char* why) {
-    throwInputError("roadmap file '", path, "': the ", sectionName(kind),
-                    " section at byte offset ", offset, " does not inflate to its ", decoded,
-                    " bytes (", why, ")");
-  };
-  VOXROAD_ASSERT(decoded <= kMaxInflateRatio * stored_size + 64,
-                 "the section table bounds a section's decoded size");
+/// Decoded lengths up to this, or up to kOneCallRatio times the stored bytes, are inflated by
+/// libdeflate in one call into a buffer of that length; longer claims by zlib, whose buffer
+/// grows as the output arrives. So a length the data does not back allocates at most
+/// max(16 MiB, 8 x the stored bytes, which are in memory already) before it is refused. The
+/// sections of the shared maps stay within both bounds (grid blocks close at 256 KiB; the
+/// warehouse's edges deflate 6.4 to 1).
+constexpr std::uint64_t kOneCallBytes = std::uint64_t{16} << 20;
+constexpr std::uint64_t kOneCallRatio = 8;
+
+[[noreturn]] void failInflate(const std::string& path, SectionKind kind, std::uint64_t offset,
+                              std::uint64_t decoded, const std::string& why) {
+  throwInputError("roadmap file '", path, "': the ", sectionName(kind), " section at byte offset ",
+                  offset, " does not inflate to its ", decoded, " bytes (", why, ")");
+}
+
+// libdeflate: about half of zlib's instructions for the same stream (docs/roadmap-format.md,
+// "Section table").
+Bytes inflateInOneCall(const std::string& path, SectionKind kind, std::uint64_t offset,
+                       const std::uint8_t* stored, std::size_t stored_size, std::uint64_t decoded) {
   const std::unique_ptr<libdeflate_decompressor, void (*)(libdeflate_decompressor*)> d(
       libdeflate_alloc_decompressor(), &libdeflate_free_decompressor);
   if (!d) throw std::bad_alloc();
   Bytes out(static_cast<std::size_t>(decoded));
-  switch (
-      libdeflate_zlib_decompress(d.get(), stored, stored_size, out.data(), out.size(), nullptr)) {
+  std::size_t used = 0;
+  switch (libdeflate_zlib_decompress_ex(d.get(), stored, stored_size, out.data(), out.size(), &used,
+                                        nullptr)) {
     case LIBDEFLATE_SUCCESS:
+      if (used != stored_size) {
+        failInflate(path, kind, offset, decoded,
+                    "the stream ends " + std::to_string(stored_size - used) +
+                        " bytes before its stored bytes");
+      }
       return out;
     case LIBDEFLATE_SHORT_OUTPUT:
-      fail("the stream ends early");
-      break;
+      failInflate(path, kind, offset, decoded, "the stream ends early");
     case LIBDEFLATE_INSUFFICIENT_SPACE:
-      fail("the stream holds more");
-      break;
+      failInflate(path, kind, offset, decoded, "the stream holds more");
     default:
-      fail("the stream is not valid zlib data");
+      failInflate(path, kind, offset, decoded, "the stream is not valid zlib data");
+  }
+}
+
+// zlib, the buffer grown as the output arrives.
+Bytes inflateGrowing(const std::string& path, SectionKind kind, std::uint64_t offset,
+                     const std::uint8_t* stored, std::size_t stored_size, std::uint64_t decoded) {
+  const auto fail = [&](int status) {
+    failInflate(path, kind, offset, decoded, "zlib status " + std::to_string(status));
+  };
+  z_stream zs{};
+  if (inflateInit(&zs) != Z_OK) fail(Z_MEM_ERROR);
+  zs.next_in = const_cast<Bytef*>(stored);
+  zs.avail_in = static_cast<uInt>(stored_size);
+  constexpr std::uint64_t kFirstChunk = 1 << 16;
+  Bytes out;
+  int status = Z_OK;
+  while (status == Z_OK) {
+    const std::uint64_t have = out.size();
+    if (have == decoded) {
+      // Everything claimed is in: the stream must end here.
+      std::uint8_t probe = 0;
+      zs.next_out = &probe;
+      zs.avail_out = 1;
+      status = inflate(&zs, Z_NO_FLUSH);
+      if (status == Z_STREAM_END && zs.avail_out == 1) break;
+      inflateEnd(&zs);
+      fail(status == Z_STREAM_END ? Z_DATA_ERROR : status);
+    }
+    const std::uint64_t grown = std::min(decoded, std::max(kFirstChunk, 2 * have));
+    out.resize(static_cast<std::size_t>(grown));
+    zs.next_out = out.data() + have;
+    zs.avail_out = static_cast<uInt>(std::min<std::uint64_t>(grown - have, UINT32_MAX));
+    status = inflate(&zs, Z_NO_FLUSH);
+    out.resize(static_cast<std::size_t>(zs.total_out));
+    if (status == Z_BUF_ERROR && zs.avail_in == 0) break;  // the data ended early
+  }
+  const std::size_t left = zs.avail_in;
+  inflateEnd(&zs);
+  if (status != Z_STREAM_END || out.size() != decoded) fail(status);
+  if (left != 0) {
+    failInflate(path, kind, offset, decoded,
+                "the stream ends " + std::to_string(left) + " bytes before its stored bytes");
   }
   return out;
+}
+
+/// Inflates the stored bytes of section `kind` at `offset` to exactly `decoded` bytes (the
+/// section table has bounded `decoded` by what deflate can expand the stored bytes to).
+Bytes inflateBytes(const std::string& path, SectionKind kind, std::uint64_t offset,
+                   const std::uint8_t* stored, std::size_t stored_size, std::uint64_t decoded) {
+  VOXROAD_ASSERT(decoded <= kMaxInflateRatio * stored_size + 64,
+                 "the section table bounds a section's decoded size");
+  if (decoded <= kOneCallBytes || decoded / kOneCallRatio <= stored_size) {
+    return inflateInOneCall(path, kind, offset, stored, stored_size, decoded);
+  }
+  return inflateGrowing(path, kind, offset, stored, stored_size, decoded);
 }
 
 /// A section's bytes, checksummed and decoded.

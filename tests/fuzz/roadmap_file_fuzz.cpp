@@ -1,8 +1,9 @@
-// Fuzz target: the roadmap file loader, both ways of loading; a version 5-6 input is also loaded
+// Fuzz target: the roadmap file loader, both ways of loading; a version 5-8 input is also loaded
 // with its deflated sections inflated and its checksums recomputed, so that mutations reach
 // the section decoders behind the checksums.
 #include <zlib.h>
 
+#include <algorithm>
 #include <optional>
 #include <vector>
 
@@ -25,14 +26,14 @@ void putLe(std::uint8_t* p, std::uint64_t v, int bytes) {
     p[i] = static_cast<std::uint8_t>(v >> (8 * i));
 }
 
-// The input as a version 5-6 file with every section stored and every checksum right; nullopt
-// when its header or section table does not have the layout of those versions.
+// The input as a version 5-8 file with every section stored and every checksum right; nullopt
+// when its header or section table does not have the layout of those versions (6-8 share it).
 std::optional<Bytes> resealed(const std::uint8_t* data, std::size_t size) {
   constexpr std::size_t kMaxSections = 64;
   constexpr std::uint64_t kMaxDecoded = 1 << 20;
   if (size < 72) return std::nullopt;
   const std::uint64_t version = getLe(data + 8, 4);
-  if (version != 5 && version != 6) return std::nullopt;
+  if (version < 5 || version > 8) return std::nullopt;
   std::size_t at = 68;
   for (int s = 0; s < 3; ++s) {
     if (at + 4 > size) return std::nullopt;
@@ -76,12 +77,22 @@ std::optional<Bytes> resealed(const std::uint8_t* data, std::size_t size) {
   return out;
 }
 
+// Loads the file with and without its grids; without them, also asks for the regions at a few
+// seeds, which decodes kept grid blocks.
 void loadBothWays(const std::string& path) {
   for (const bool keep : {true, false}) {
     voxroad::RoadmapLoadOptions options;
     options.keep_voxels = keep;
-    voxroad::fuzz::expectOnlyInputErrors(
-        [&] { (void)voxroad::loadRoadmap(path, nullptr, options); });
+    voxroad::fuzz::expectOnlyInputErrors([&] {
+      const voxroad::Roadmap roadmap = voxroad::loadRoadmap(path, nullptr, options);
+      if (keep) return;
+      const std::vector<voxroad::Region>& regions = roadmap.regions();
+      const std::size_t asked = std::min<std::size_t>(regions.size(), 8);
+      for (std::size_t k = 0; k < asked; ++k) {
+        const voxroad::Voxel& seed = regions[k * regions.size() / asked].seed;
+        (void)roadmap.regionsHolding(roadmap.frame().linearIndex(seed));
+      }
+    });
   }
 }
 

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -55,6 +56,10 @@ struct SectionedFile {
     std::uint8_t kind = 0;
     std::uint32_t items = 0;
     Bytes decoded;
+    // When set: the section is written deflated, as these bytes, claiming `claimed` decoded
+    // bytes.
+    std::optional<Bytes> deflated;
+    std::uint64_t claimed = 0;
   };
   Bytes head;  // magic to the build record
   std::vector<Section> sections;
@@ -96,17 +101,21 @@ struct SectionedFile {
     for (std::size_t i = 0; i < sections.size(); ++i) {
       const std::size_t e = table + 4 + 40 * i;
       const Section& s = sections[i];
+      const Bytes& stored = s.deflated ? *s.deflated : s.decoded;
       out[e] = s.kind;
+      out[e + 1] = s.deflated ? 1 : 0;
       putLe(out, e + 4, s.items, 4);
       putLe(out, e + 8, offset, 8);
-      putLe(out, e + 16, s.decoded.size(), 8);
-      putLe(out, e + 24, s.decoded.size(), 8);
-      putLe(out, e + 32, file_codec::fnv1a64(s.decoded.data(), s.decoded.size()), 8);
-      offset += s.decoded.size();
+      putLe(out, e + 16, stored.size(), 8);
+      putLe(out, e + 24, s.deflated ? s.claimed : s.decoded.size(), 8);
+      putLe(out, e + 32, file_codec::fnv1a64(stored.data(), stored.size()), 8);
+      offset += stored.size();
     }
     putLe(out, out.size() - 8, file_codec::fnv1a64(out.data(), out.size() - 8), 8);
-    for (const Section& s : sections)
-      out.insert(out.end(), s.decoded.begin(), s.decoded.end());
+    for (const Section& s : sections) {
+      const Bytes& stored = s.deflated ? *s.deflated : s.decoded;
+      out.insert(out.end(), stored.begin(), stored.end());
+    }
     return out;
   }
 };
@@ -492,8 +501,8 @@ TEST_F(RoadmapFileTest, CorruptSectionTable) {
     expectLoadError(variant("claims.vrm", b), "claims 1125899906842624 decoded bytes");
   }
   {
-    // The file as written (its regions deflated), claiming 500 times its decoded length: the
-    // data does not back it, and the reader allocates only what inflates.
+    // The file as written (its regions deflated), claiming 500 times its stored length: the
+    // data does not back it.
     Bytes b = bytes_;
     const std::size_t table = file.head.size() + 4;
     ASSERT_EQ(b[table + 40 + 1], 1) << "the regions section is deflated";
@@ -513,6 +522,52 @@ TEST_F(RoadmapFileTest, CorruptSectionTable) {
     SectionedFile f = file;
     f.sections.pop_back();
     expectLoadError(variant("blocks.vrm", f.assemble()), "grids for", false);
+  }
+}
+
+// A deflated section, inflated in one call (short claims) or into a growing buffer (claims
+// above 16 MiB and 8 times the stored bytes): the same stream decodes the same way, and a
+// stream that ends early, holds more, or is followed by stray bytes is an error either way.
+TEST_F(RoadmapFileTest, DeflatedSectionsInBothWaysOfInflating) {
+  const auto deflated = [](const Bytes& raw) {
+    uLongf size = compressBound(static_cast<uLong>(raw.size()));
+    Bytes out(size);
+    EXPECT_EQ(compress2(out.data(), &size, raw.data(), static_cast<uLong>(raw.size()), 6), Z_OK);
+    out.resize(size);
+    return out;
+  };
+  const SectionedFile file(bytes_);
+  const Bytes regions = file.sections[1].decoded;
+  Bytes padded = regions;
+  padded.resize(regions.size() + (std::size_t{20} << 20), 0);  // 20 MiB of zeros
+  const std::string padding_error =
+      std::to_string(std::size_t{20} << 20) + " bytes after the last region";
+  int n = 0;
+  for (const Bytes* raw : std::vector<const Bytes*>{&regions, &padded}) {
+    SCOPED_TRACE(raw == &regions ? "one call" : "growing");
+    // The path of the file with the regions section deflated as `stored`, claiming `claimed`.
+    const auto load = [&](const Bytes& stored, std::uint64_t claimed) {
+      SectionedFile f = file;
+      f.sections[1].deflated = stored;
+      f.sections[1].claimed = claimed;
+      return variant("deflated" + std::to_string(n++) + ".vrm", f.assemble());
+    };
+    const Bytes stored = deflated(*raw);
+    if (raw == &padded) {
+      ASSERT_GT(raw->size(), std::size_t{16} << 20);
+      ASSERT_GT(raw->size() / 8, stored.size()) << "the claim takes the growing buffer";
+      expectLoadError(load(stored, raw->size()), padding_error);
+    } else {
+      expectSameRoadmap(loadRoadmap(load(stored, raw->size())), roadmap_);
+    }
+    const std::string inflate_error = "does not inflate to its ";
+    expectLoadError(load(stored, raw->size() + 1), inflate_error);
+    expectLoadError(load(stored, raw->size() - 1), inflate_error);
+    Bytes stray = stored;
+    stray.insert(stray.end(), {7, 7, 7});
+    expectLoadError(load(stray, raw->size()), "the stream ends 3 bytes before its stored bytes");
+    Bytes cut(stored.begin(), stored.end() - 6);
+    expectLoadError(load(cut, raw->size()), inflate_error);
   }
 }
 
