@@ -300,14 +300,22 @@ class PrismRows {
   std::vector<Last> last_;
 };
 
+/// The grid coverage and the centre coverage of a cover.
+struct CoverageFigures {
+  double grid = 0.0;
+  double centre = 0.0;
+};
+
 template <class Map>
-double centreCoverageOf(const Map& map, const std::vector<Region>& regions, int threads) {
+CoverageFigures coverageOf(const Map& map, const std::vector<Region>& regions, int threads) {
   // Region by region, in chunks of regions on the threads (runOnChunks; the regions' sizes
-  // vary along the list), a row part of its grid at a time: a centre counts once some polytope
-  // of a grid holding its voxel contains it. A bit is only ever set, so the threads' races
-  // decide nothing but who sets it.
+  // vary along the list), a row part of its grid at a time, in one pass for both figures: the
+  // part's voxels are in the grid cover, and a centre counts once some polytope of a grid
+  // holding its voxel contains it. Bits are only ever set, so the threads' races decide nothing
+  // but who sets them.
   const VoxelFrame& frame = map.frame();
   const int nx = frame.dims().x();
+  std::vector<std::uint64_t> in_grid((map.size() + 63) / 64, 0);
   std::vector<std::uint64_t> covered((map.size() + 63) / 64, 0);
   runOnChunks(
       std::max(1, threads), regions.size(), kRegionChunk, [&](std::size_t begin, std::size_t end) {
@@ -316,6 +324,7 @@ double centreCoverageOf(const Map& map, const std::vector<Region>& regions, int 
           PrismRows rows(r.polytope, frame, r.box);
           r.voxels.forEachRowPart(nx, [&](std::uint32_t v, std::uint32_t count) {
             VOXROAD_ASSERT(v + std::uint64_t{count} <= map.size(), "a grid voxel outside the map");
+            setBitsAtomically(in_grid, v, v + std::uint64_t{count} - 1);
             const Voxel at = frame.voxelOfIndex(v);
             const std::uint64_t row = v - static_cast<std::uint64_t>(at.x);
             forRowCentres(
@@ -337,34 +346,17 @@ double centreCoverageOf(const Map& map, const std::vector<Region>& regions, int 
           });
         }
       });
-  return fractionOfFree(map, covered, threads);
-}
-
-template <class Map>
-double gridCoverageOf(const Map& map, const std::vector<Region>& regions, int threads) {
-  // In chunks of regions: bits are only ever set (whole words stored as all ones).
-  std::vector<std::uint64_t> covered((map.size() + 63) / 64, 0);
-  runOnChunks(std::max(1, threads), regions.size(), kRegionChunk,
-              [&](std::size_t begin, std::size_t end) {
-                for (std::size_t i = begin; i < end; ++i) {
-                  regions[i].voxels.forEachRun([&](std::uint32_t first, std::uint32_t count) {
-                    VOXROAD_ASSERT(first + std::uint64_t{count} <= map.size(),
-                                   "a grid voxel outside the map");
-                    setBitsAtomically(covered, first, first + std::uint64_t{count} - 1);
-                  });
-                }
-              });
-  return fractionOfFree(map, covered, threads);
+  return {fractionOfFree(map, in_grid, threads), fractionOfFree(map, covered, threads)};
 }
 
 }  // namespace
 
 double centreCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions, int threads) {
-  return centreCoverageOf(grid, regions, threads);
+  return coverageOf(grid, regions, threads).centre;
 }
 
-double gridCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions) {
-  return gridCoverageOf(grid, regions, 1);
+double gridCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions, int threads) {
+  return coverageOf(grid, regions, threads).grid;
 }
 
 namespace {
@@ -1049,8 +1041,9 @@ Roadmap finishRoadmap(RoadmapContent content, OccupancyGrid grid, const RoadmapO
   s.regions = static_cast<int>(regions.size());
   s.edges = static_cast<std::int64_t>(edges.size());
   s.graph_components = components.count;
-  s.grid_coverage = gridCoverageOf(map, regions, threads);
-  s.centre_coverage = centreCoverageOf(map, regions, threads);
+  const CoverageFigures coverage = coverageOf(map, regions, threads);
+  s.grid_coverage = coverage.grid;
+  s.centre_coverage = coverage.centre;
   content.occupancy_bits = std::move(map).words();
   if (free_components == 0) {
     s.status = RoadmapStatus::kNoFreeSpace;

@@ -156,7 +156,7 @@ TEST(BuildRoadmap, RandomMapsKeepTheConnectivityContract) {
 
 // The centre coverage against a voxel at a time: the free voxels whose centre some polytope of
 // a grid holding the voxel contains, on 1 to 3 threads (it decides most voxels of a grid row by
-// the ends of the row's interval inside the polytope).
+// the ends of the row's interval inside the polytope); and the grid coverage of the same pass.
 TEST(BuildRoadmap, CentreCoverageIsTheCentresInsideTheirGridsPolytopes) {
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     SCOPED_TRACE(seed);
@@ -179,6 +179,26 @@ TEST(BuildRoadmap, CentreCoverageIsTheCentresInsideTheirGridsPolytopes) {
     EXPECT_EQ(s.centre_coverage, expected);
     for (const int threads : {1, 2, 3})
       EXPECT_EQ(centreCoverage(g, rm.regions(), threads), expected) << threads << " threads";
+    // The grid coverage, counted in the same pass: of every other region (so that some free
+    // voxels are in no grid and a wrong count shows), against a voxel at a time.
+    std::vector<Region> half;
+    for (std::size_t i = 0; i < rm.regionCount(); i += 2)
+      half.push_back(rm.regions()[i]);
+    std::vector<char> in_half(g.size(), 0);
+    for (const Region& r : half) {
+      for (const std::uint32_t v : r.voxels)
+        in_half[v] = 1;
+    }
+    std::size_t in_grid = 0;
+    for (std::size_t v = 0; v < g.size(); ++v)
+      in_grid += g.at(v) == kFree && in_half[v] ? 1 : 0;
+    ASSERT_LT(in_grid, free) << "the half leaves free voxels out";
+    EXPECT_EQ(s.grid_coverage, 1.0);
+    for (const int threads : {1, 2, 3}) {
+      EXPECT_EQ(gridCoverage(g, half, threads),
+                static_cast<double>(in_grid) / static_cast<double>(free))
+          << threads << " threads";
+    }
     // Region by region, where no other polytope hides a centre counted wrongly.
     for (std::size_t i = 0; i < rm.regionCount(); ++i) {
       const Region& r = rm.regions()[i];

@@ -154,7 +154,8 @@ struct UpdateStats {
 double centreCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions,
                       int threads = 1);
 
-/// Fraction of free voxels of `grid` that lie in at least one region's convex grid.
-double gridCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions);
+/// Fraction of free voxels of `grid` that lie in at least one region's convex grid, on
+/// `threads` threads (the result does not depend on it).
+double gridCoverage(const OccupancyGrid& grid, const std::vector<Region>& regions, int threads = 1);
 
 }  // namespace voxroad
