@@ -34,26 +34,63 @@ void clipToRow(const Vec3& n, double offset, const Vec3& o, const Vec3& d, doubl
 /// Scratch arrays of a polytope pair's rows stay on the stack up to this many rows.
 constexpr int kStackRows = 48;
 
+constexpr double kKktResidual = 1e-9;
+
+/// Whether g, the negative gradient of f, is a non-negative combination of the normals
+/// picked[0 .. size) alone (to kKktResidual; at most three, linearly independent to the
+/// tests below), with the multipliers times the rows' slacks at most 1e-8 m in all.
+bool multipliersFit(const Vec3* normal, const double* slack, const int* picked, int size,
+                    const Vec3& g) {
+  constexpr double kMaxGap = 1e-8;
+  Eigen::Matrix3d basis = Eigen::Matrix3d::Zero();
+  for (int k = 0; k < size; ++k)
+    basis.col(k) = normal[picked[k]];
+  Vec3 lambda = Vec3::Zero();
+  if (size == 1) {
+    lambda.x() = g.dot(basis.col(0));
+  } else if (size == 2) {
+    const Eigen::Matrix2d gram = basis.leftCols<2>().transpose() * basis.leftCols<2>();
+    const double det = gram.determinant();
+    if (det < 1e-12) return false;
+    lambda.head<2>() = gram.inverse() * (basis.leftCols<2>().transpose() * g);
+  } else if (size == 3) {
+    const double det = basis.determinant();
+    if (std::abs(det) < 1e-6) return false;
+    lambda = basis.inverse() * g;
+  }
+  if ((lambda.array() < -kKktResidual).any()) return false;
+  if ((basis * lambda - g).norm() > kKktResidual) return false;
+  // The rows count as active up to 1e-9 m of slack; lambda . slack bounds what that costs
+  // (large multipliers come with nearly opposite or coplanar normals).
+  double gap = 0.0;
+  for (int k = 0; k < size; ++k)
+    gap += std::abs(lambda[k] * slack[picked[k]]);
+  return gap <= kMaxGap;
+}
+
 /// Karush-Kuhn-Tucker test for min |x - a| + |x - c| over the rows (unit normal, offset) at a
 /// feasible x: the negative gradient is a non-negative combination of the normals of the rows
 /// active at x (to 1e-9), and the multipliers times the rows' slacks stay below 1e-8 m (the
-/// most x can then be above the optimum, the problem being convex). false when more than three
-/// distinct planes are active or their normals are nearly dependent (the caller then keeps
-/// enumerating).
+/// most x can then be above the optimum, the problem being convex). When the active normals
+/// are dependent (at most kMaxActive of them; e.g. two box faces and the chamfer between them
+/// on their shared edge, three normals in one plane) the combination is sought on one, two
+/// or three of them, which suffices (Caratheodory). false when more distinct planes are
+/// active or no combination fits (the caller then keeps enumerating).
 bool isSubproblemOptimal(const Eigen::Vector4d* rows, int n, const Vec3& a, const Vec3& c,
                          const Vec3& x) {
   constexpr double kActive = 1e-9;
-  constexpr double kResidual = 1e-9;
-  constexpr double kMaxGap = 1e-8;
+  constexpr int kMaxActive = 6;
   const Vec3 xa = x - a;
   const Vec3 xc = x - c;
   const double la = xa.norm();
   const double lc = xc.norm();
   if (la < 1e-12 || lc < 1e-12) return true;  // f(x) = |a - c|, the unconstrained minimum
   const Vec3 g = -(xa / la + xc / lc);
-  if (g.squaredNorm() < kResidual * kResidual) return true;  // on the segment a -> c
-  Vec3 normal[3];
-  double slack[3];
+  if (g.squaredNorm() < kKktResidual * kKktResidual) return true;  // on the segment a -> c
+  Vec3 normal[kMaxActive];
+  double slack[kMaxActive] = {};
+  for (Vec3& v : normal)
+    v.setZero();
   int active = 0;
   for (int i = 0; i < n; ++i) {
     const Vec3 ni = rows[i].head<3>();
@@ -64,34 +101,35 @@ bool isSubproblemOptimal(const Eigen::Vector4d* rows, int n, const Vec3& a, cons
     for (int k = 0; k < active; ++k)
       repeated |= normal[k].dot(ni) > 1.0 - 1e-12;
     if (repeated) continue;
-    if (active == 3) return false;
+    if (active == kMaxActive) return false;
     slack[active] = si;
     normal[active++] = ni;
   }
-  Eigen::Matrix3d basis = Eigen::Matrix3d::Zero();
-  for (int k = 0; k < active; ++k)
-    basis.col(k) = normal[k];
-  Vec3 lambda = Vec3::Zero();
-  if (active == 1) {
-    lambda.x() = g.dot(normal[0]);
-  } else if (active == 2) {
-    const Eigen::Matrix2d gram = basis.leftCols<2>().transpose() * basis.leftCols<2>();
-    const double det = gram.determinant();
-    if (det < 1e-12) return false;
-    lambda.head<2>() = gram.inverse() * (basis.leftCols<2>().transpose() * g);
-  } else if (active == 3) {
-    const double det = basis.determinant();
-    if (std::abs(det) < 1e-6) return false;
-    lambda = basis.inverse() * g;
+  constexpr int kAll[3] = {0, 1, 2};
+  if (active <= 3) {
+    if (multipliersFit(normal, slack, kAll, active, g)) return true;
+    // Independent normals represent -g in one way only, so no subset can do better.
+    const bool dependent =
+        (active == 2 && normal[0].cross(normal[1]).squaredNorm() < 1e-12) ||
+        (active == 3 && std::abs(normal[0].cross(normal[1]).dot(normal[2])) < 1e-6);
+    if (!dependent) return false;
   }
-  if ((lambda.array() < -kResidual).any()) return false;
-  if ((basis * lambda - g).norm() > kResidual) return false;
-  // The rows count as active up to kActive of slack; lambda . slack bounds what that costs
-  // (large multipliers come with nearly opposite or coplanar normals).
-  double gap = 0.0;
-  for (int k = 0; k < active; ++k)
-    gap += std::abs(lambda[k] * slack[k]);
-  return gap <= kMaxGap;
+  const int subsets = std::min(active - (active <= 3 ? 1 : 0), 3);
+  for (int size = 1; size <= subsets; ++size) {
+    int picked[3] = {0, 1, 2};
+    while (true) {
+      if (multipliersFit(normal, slack, picked, size, g)) return true;
+      // The next subset of this size in lexicographic order.
+      int k = size - 1;
+      while (k >= 0 && picked[k] == active - size + k)
+        --k;
+      if (k < 0) break;
+      ++picked[k];
+      for (int j = k + 1; j < size; ++j)
+        picked[j] = picked[j - 1] + 1;
+    }
+  }
+  return false;
 }
 
 /// min |x - a| + |x - c| subject to x in P ∩ Q, from the feasible point x0; exact.
@@ -152,19 +190,76 @@ Vec3 solveWaypoint(const RowSpan& p, const RowSpan& q, const Vec3& a, const Vec3
     }
     return false;
   };
-  // Per plane: its minimiser's value, a lower bound of f on the plane and so on every edge in
-  // it; an edge whose two planes' bounds are not below the best value so far is skipped.
-  SmallBuffer<double, kStackRows> bound_buffer(m);
-  double* bound = bound_buffer.data();
-  for (int i = 0; i < n; ++i) {
+  // The minimiser over row i's plane (false: none, a parallel to the plane) and its value,
+  // a lower bound of f on the plane and so on every edge in it.
+  const auto facetCandidate = [&](int i, Vec3& x, double& value) {
     const Vec3 ni = rows[i].head<3>();
     const double da = ni.dot(a) - rows[i].w();
     const double dc = ni.dot(c) - rows[i].w();
     // Mirror c to a's side; the segment a -> c' crosses the plane at the plane's minimiser.
     const Vec3 cm = (da * dc > 0.0) ? Vec3(c - 2.0 * dc * ni) : c;
     const double dcm = ni.dot(cm) - rows[i].w();
-    bound[i] = (cm - a).norm();
-    if (std::abs(da - dcm) > 1e-15) offer(a + (da / (da - dcm)) * (cm - a));
+    value = (cm - a).norm();
+    if (!(std::abs(da - dcm) > 1e-15)) return false;
+    x = a + (da / (da - dcm)) * (cm - a);
+    return true;
+  };
+  // The minimiser over the line where the planes of rows i and j meet, clamped to the line's
+  // piece inside P ∩ Q (false: parallel planes or no such piece).
+  const auto edgeCandidate = [&](int i, int j, Vec3& x) {
+    const Vec3 ni = rows[i].head<3>();
+    const Vec3 nj = rows[j].head<3>();
+    Vec3 u = ni.cross(nj);
+    const double un = u.norm();
+    if (un < 1e-9) return false;  // parallel planes
+    u /= un;
+    // The point of the line nearest to x0: ni.o = bi, nj.o = bj, u.o = u.x0.
+    Eigen::Matrix3d m3;
+    m3.row(0) = ni.transpose();
+    m3.row(1) = nj.transpose();
+    m3.row(2) = u.transpose();
+    const Vec3 o = m3.inverse() * Vec3(rows[i].w(), rows[j].w(), u.dot(x0));
+    const auto [lo, hi] = clipLine(o, u, -std::numeric_limits<double>::infinity(),
+                                   std::numeric_limits<double>::infinity(), i, j);
+    if (!(lo <= hi)) return false;
+    const double ta = (a - o).dot(u);
+    const double tc = (c - o).dot(u);
+    const double ra = (a - o - ta * u).norm();
+    const double rc = (c - o - tc * u).norm();
+    const double t = ra + rc > 1e-15 ? ta + (tc - ta) * ra / (ra + rc) : 0.5 * (ta + tc);
+    x = o + std::clamp(t, lo, hi) * u;
+    return true;
+  };
+  // Warm start: between sweeps the optimum usually stays on the facet or the edge that x0
+  // lies on, so that one's candidate is tried first.
+  {
+    const auto samePlane = [&](int i, int j) {
+      return rows[i].head<3>().dot(rows[j].head<3>()) > 1.0 - 1e-12;
+    };
+    // The distinct planes through x0, counted up to three (a vertex: no warm candidate).
+    int on[2] = {-1, -1};
+    int planes = 0;
+    for (int i = 0; i < n && planes <= 2; ++i) {
+      if (rows[i].w() - rows[i].head<3>().dot(x0) > 1e-7) continue;
+      // A plane both polytopes share counts once.
+      if ((planes >= 1 && samePlane(on[0], i)) || (planes == 2 && samePlane(on[1], i))) continue;
+      if (planes < 2) on[planes] = i;
+      ++planes;
+    }
+    Vec3 x;
+    double value = 0.0;
+    const bool found = planes == 1   ? facetCandidate(on[0], x, value)
+                       : planes == 2 ? edgeCandidate(on[0], on[1], x)
+                                     : false;
+    if (found && offer(x) && isSubproblemOptimal(rows, n, a, c, best)) return best;
+  }
+  // Per plane: its minimiser, and its value as a bound; an edge whose two planes' bounds are
+  // not below the best value so far is skipped.
+  SmallBuffer<double, kStackRows> bound_buffer(m);
+  double* bound = bound_buffer.data();
+  for (int i = 0; i < n; ++i) {
+    Vec3 x;
+    if (facetCandidate(i, x, bound[i])) offer(x);
   }
   if (isSubproblemOptimal(rows, n, a, c, best)) return best;
   // Rows active at x0 first (their edges usually hold the optimum), then the others; each pair
@@ -184,30 +279,11 @@ Vec3 solveWaypoint(const RowSpan& p, const RowSpan& q, const Vec3& a, const Vec3
   for (int ii = 0; ii < n; ++ii) {
     const int i = rank[ii];
     if (bound[i] >= best_f) continue;
-    const Vec3 ni = rows[i].head<3>();
     for (int jj = ii + 1; jj < n; ++jj) {
       const int j = rank[jj];
       if (bound[j] >= best_f) continue;
-      const Vec3 nj = rows[j].head<3>();
-      Vec3 u = ni.cross(nj);
-      const double un = u.norm();
-      if (un < 1e-9) continue;  // parallel planes
-      u /= un;
-      // The point of the line nearest to x0: ni.o = bi, nj.o = bj, u.o = u.x0.
-      Eigen::Matrix3d m3;
-      m3.row(0) = ni.transpose();
-      m3.row(1) = nj.transpose();
-      m3.row(2) = u.transpose();
-      const Vec3 o = m3.inverse() * Vec3(rows[i].w(), rows[j].w(), u.dot(x0));
-      const auto [lo, hi] = clipLine(o, u, -std::numeric_limits<double>::infinity(),
-                                     std::numeric_limits<double>::infinity(), i, j);
-      if (!(lo <= hi)) continue;
-      const double ta = (a - o).dot(u);
-      const double tc = (c - o).dot(u);
-      const double ra = (a - o - ta * u).norm();
-      const double rc = (c - o - tc * u).norm();
-      const double t = ra + rc > 1e-15 ? ta + (tc - ta) * ra / (ra + rc) : 0.5 * (ta + tc);
-      if (offer(o + std::clamp(t, lo, hi) * u) && isSubproblemOptimal(rows, n, a, c, best))
+      Vec3 x;
+      if (edgeCandidate(i, j, x) && offer(x) && isSubproblemOptimal(rows, n, a, c, best))
         return best;
     }
   }

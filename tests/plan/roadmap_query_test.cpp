@@ -746,6 +746,28 @@ TEST(Refinement, CornerOptimumOfTwoBoxes) {
   EXPECT_NEAR((w[0] - Vec3(0.5, 1, 0.5)).norm(), 0.0, 1e-3);
 }
 
+// The least length of s -> x -> g over x in both regions: a 41^3 grid over [0, 3] x [0, 2] x
+// [0, 2] and the intersection's vertices (the optimum is often one).
+double bruteForceOneWaypoint(const std::vector<Region>& rm, const Vec3& s, const Vec3& g) {
+  const int n = 40;
+  const Vec3 lo(0, 0, 0);
+  const Vec3 hi(3, 2, 2);
+  double brute = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j)
+      for (int l = 0; l <= n; ++l) {
+        const Vec3 x = lo + (hi - lo).cwiseProduct(Vec3(i, j, l) / n);
+        if (rm[0].polytope.contains(x) && rm[1].polytope.contains(x))
+          brute = std::min(brute, length(s, {x}, g));
+      }
+  HPolytope both = rm[0].polytope;
+  for (int i = 0; i < rm[1].polytope.rows(); ++i)
+    both.addHalfspace(rm[1].polytope.A().row(i).transpose(), rm[1].polytope.b()[i]);
+  for (const Vec3& v : both.vertices())
+    brute = std::min(brute, length(s, {v}, g));
+  return brute;
+}
+
 TEST(Refinement, OneWaypointMatchesBruteForce) {
   // Two boxes, each cut by two random oblique planes, and random ends: the single waypoint's
   // subproblem is solved exactly, so the refined length is never above any feasible sample of
@@ -786,23 +808,7 @@ TEST(Refinement, OneWaypointMatchesBruteForce) {
     refineWaypoints(rm, {0, 1}, s, g, w, o);
     ASSERT_TRUE(rm[0].polytope.contains(w[0]) && rm[1].polytope.contains(w[0]));
     const double refined = length(s, w, g);
-    const int n = 40;
-    const Vec3 lo(0, 0, 0);
-    const Vec3 hi(3, 2, 2);
-    double brute = std::numeric_limits<double>::infinity();
-    for (int i = 0; i <= n; ++i)
-      for (int j = 0; j <= n; ++j)
-        for (int l = 0; l <= n; ++l) {
-          const Vec3 x = lo + (hi - lo).cwiseProduct(Vec3(i, j, l) / n);
-          if (rm[0].polytope.contains(x) && rm[1].polytope.contains(x))
-            brute = std::min(brute, length(s, {x}, g));
-        }
-    // The intersection's vertices too (the optimum is often one).
-    HPolytope both = rm[0].polytope;
-    for (int i = 0; i < rm[1].polytope.rows(); ++i)
-      both.addHalfspace(rm[1].polytope.A().row(i).transpose(), rm[1].polytope.b()[i]);
-    for (const Vec3& v : both.vertices())
-      brute = std::min(brute, length(s, {v}, g));
+    const double brute = bruteForceOneWaypoint(rm, s, g);
     ASSERT_TRUE(std::isfinite(brute));
     EXPECT_LE(refined, brute + 1e-9) << "trial " << trial;
     // f is 2-Lipschitz and the grid's half diagonal is 0.052; a thin corner of the intersection
@@ -813,6 +819,59 @@ TEST(Refinement, OneWaypointMatchesBruteForce) {
   }
   EXPECT_GE(checked, 40);
   EXPECT_GE(bent, 10);
+}
+
+TEST(Refinement, OneWaypointOnDegenerateEdgesMatchesBruteForce) {
+  // As convex-grid regions on a lattice often are: region 0's x face, region 1's y face and a
+  // chamfer of region 1 through the line where the two faces meet, three normals in one
+  // plane; the optimum lies on that line when the straight segment passes beside it. The
+  // subproblem's optimality test then works on subsets of the active normals; it must accept
+  // the optimum there and no other point. A random lattice chamfer in each region varies the
+  // rest.
+  std::mt19937_64 rng(17);
+  std::uniform_int_distribution<int> coin(0, 1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const std::vector<Vec3> normals = {Vec3(1, 1, 0), Vec3(1, 0, 1),  Vec3(0, 1, 1),
+                                     Vec3(1, 1, 1), Vec3(0, 1, -1), Vec3(1, 0, -1)};
+  std::uniform_int_distribution<std::size_t> pick(0, normals.size() - 1);
+  int checked = 0;
+  int on_line = 0;  // trials whose refined waypoint lies on the line of the three planes
+  for (int trial = 0; trial < 120; ++trial) {
+    const double x_face = 2.0;  // region 0's x <= 2
+    const double y_face = 0.5;  // region 1's y >= 0.5
+    std::vector<Region> rm =
+        boxRegions({{Vec3(0, 0, 0), Vec3(x_face, 1.5, 1 + 0.5 * coin(rng))},
+                    {Vec3(1 + 0.5 * coin(rng), y_face, 0), Vec3(3, 2, 1.5 + 0.5 * coin(rng))}});
+    const Vec3 apex = Vec3(-1, -1, 0).normalized();
+    rm[1].polytope.addHalfspace(apex, apex.dot(Vec3(x_face, y_face, 0)));
+    // A lattice chamfer away from the line: region 0's far corner, region 1's top.
+    const Vec3 n0 = -normals[pick(rng)].normalized();
+    rm[0].polytope.addHalfspace(n0, n0.dot(Vec3(0.5 * coin(rng), 0, 0)));
+    const Vec3 n1 = normals[pick(rng)].normalized();
+    rm[1].polytope.addHalfspace(n1, n1.dot(Vec3(3, 2, 1.5 + 0.5 * coin(rng))));
+    Vec3 s(-1, 0, 0);
+    Vec3 g(-1, 0, 0);
+    for (int tries = 0; tries < 100 && !rm[0].polytope.contains(s); ++tries)
+      s = Vec3(0.1 + 0.8 * u(rng), 0.3 * u(rng), u(rng));
+    for (int tries = 0; tries < 100 && !rm[1].polytope.contains(g); ++tries)
+      g = Vec3(2.1 + 0.8 * u(rng), 0.5 + 0.3 * u(rng), 1.5 * u(rng));
+    if (!rm[0].polytope.contains(s) || !rm[1].polytope.contains(g)) continue;
+    const auto witness = rm[0].polytope.intersects(rm[1].polytope);
+    if (!witness) continue;
+    std::vector<Vec3> w = {witness->point};
+    PlannerOptions o;
+    o.refine_tolerance_m = 1e-9;
+    refineWaypoints(rm, {0, 1}, s, g, w, o);
+    ASSERT_TRUE(rm[0].polytope.contains(w[0]) && rm[1].polytope.contains(w[0]));
+    const double refined = length(s, w, g);
+    const double brute = bruteForceOneWaypoint(rm, s, g);
+    ASSERT_TRUE(std::isfinite(brute));
+    EXPECT_LE(refined, brute + 1e-9) << "trial " << trial;
+    ++checked;
+    on_line += std::abs(w[0].x() - x_face) < 1e-9 && std::abs(w[0].y() - y_face) < 1e-9 ? 1 : 0;
+  }
+  EXPECT_GE(checked, 100) << on_line;
+  EXPECT_GE(on_line, 25) << checked;
 }
 
 TEST(Refinement, StraightCorridorInFewSweeps) {
