@@ -68,14 +68,8 @@ bool multipliersFit(const Vec3* normal, const double* slack, const int* picked, 
   return gap <= kMaxGap;
 }
 
-/// Karush-Kuhn-Tucker test for min |x - a| + |x - c| over the rows (unit normal, offset) at a
-/// feasible x: the negative gradient is a non-negative combination of the normals of the rows
-/// active at x (to 1e-9), and the multipliers times the rows' slacks stay below 1e-8 m (the
-/// most x can then be above the optimum, the problem being convex). When the active normals
-/// are dependent (at most kMaxActive of them; e.g. two box faces and the chamfer between them
-/// on their shared edge, three normals in one plane) the combination is sought on one, two
-/// or three of them, which suffices (Caratheodory). false when more distinct planes are
-/// active or no combination fits (the caller then keeps enumerating).
+}  // namespace
+
 bool isSubproblemOptimal(const Eigen::Vector4d* rows, int n, const Vec3& a, const Vec3& c,
                          const Vec3& x) {
   constexpr double kActive = 1e-9;
@@ -106,14 +100,10 @@ bool isSubproblemOptimal(const Eigen::Vector4d* rows, int n, const Vec3& a, cons
     normal[active++] = ni;
   }
   constexpr int kAll[3] = {0, 1, 2};
-  if (active <= 3) {
-    if (multipliersFit(normal, slack, kAll, active, g)) return true;
-    // Independent normals represent -g in one way only, so no subset can do better.
-    const bool dependent =
-        (active == 2 && normal[0].cross(normal[1]).squaredNorm() < 1e-12) ||
-        (active == 3 && std::abs(normal[0].cross(normal[1]).dot(normal[2])) < 1e-6);
-    if (!dependent) return false;
-  }
+  if (active <= 3 && multipliersFit(normal, slack, kAll, active, g)) return true;
+  // Then the proper subsets: in exact arithmetic they cannot fit where independent normals
+  // failed, but near the determinants' thresholds they can, and a few fits of three vectors
+  // cost less than the enumeration they may save.
   const int subsets = std::min(active - (active <= 3 ? 1 : 0), 3);
   for (int size = 1; size <= subsets; ++size) {
     int picked[3] = {0, 1, 2};
@@ -132,6 +122,8 @@ bool isSubproblemOptimal(const Eigen::Vector4d* rows, int n, const Vec3& a, cons
   return false;
 }
 
+namespace {
+
 /// min |x - a| + |x - c| subject to x in P ∩ Q, from the feasible point x0; exact.
 ///
 /// If the segment a -> c meets P ∩ Q the optimum is |a - c| and the point of that piece nearest
@@ -145,9 +137,10 @@ bool isSubproblemOptimal(const Eigen::Vector4d* rows, int n, const Vec3& a, cons
 ///   x* inside an edge and, through the clamp, at a vertex.
 /// The feasible candidate of least cost is x* (up to rounding). The search stops early at a
 /// candidate that satisfies the optimality conditions (isSubproblemOptimal; sufficient, the
-/// problem being convex): the facets are tried first, then the edges of rows active at x0,
-/// where the optimum usually stays from one sweep to the next. Never returns a point worse than
-/// x0. At most about 100 closed-form candidates for two 7-row polytopes, no LP.
+/// problem being convex): the candidate of the facet or edge that x0 lies on is tried first
+/// (the optimum usually stays there from one sweep to the next), then the facets, then the
+/// edges of rows active at x0, then the rest. Never returns a point worse than x0. At most
+/// about 100 closed-form candidates for two 7-row polytopes, no LP.
 Vec3 solveWaypoint(const RowSpan& p, const RowSpan& q, const Vec3& a, const Vec3& c, const Vec3& x0,
                    bool& on_segment) {
   on_segment = false;

@@ -92,6 +92,20 @@ class PackedRows {
   std::vector<std::size_t> begin_;  ///< region r owns rows_[begin_[r] .. begin_[r + 1])
 };
 
+/// Karush-Kuhn-Tucker test for min |x - a| + |x - c| over `rows` (n of them: unit normal,
+/// offset) at a feasible x: the negative gradient of the sum is a non-negative combination of
+/// the normals of the rows active at x (slack at most 1e-9 m), to 1e-9, with the multipliers
+/// times those rows' slacks at most 1e-8 m in all (then f(x) exceeds the minimum by at most
+/// about 1e-8 m plus 1e-9 times the polytope's diameter, the problem being convex). The
+/// multipliers are sought on all the active normals when they are at most three and
+/// independent, and otherwise on every subset of one, two or three of them (Caratheodory:
+/// in R^3 a vector in the cone of k vectors is in the cone of at most three independent ones of
+/// them); e.g. two faces and a chamfer through the line where they meet, three normals in one
+/// plane. false when more than six distinct planes are active or no combination fits (up to
+/// the determinant thresholds: a missed certificate only costs the enumeration).
+bool isSubproblemOptimal(const Eigen::Vector4d* rows, int n, const Vec3& a, const Vec3& c,
+                         const Vec3& x);
+
 /// The piece [lo, hi] of o + t d, t in [lo, hi], inside the polytope (lo > hi: empty).
 void clipToPolytope(const RowSpan& poly, const Vec3& o, const Vec3& d, double& lo, double& hi);
 

@@ -821,6 +821,83 @@ TEST(Refinement, OneWaypointMatchesBruteForce) {
   EXPECT_GE(bent, 10);
 }
 
+// Rows (unit normal, offset) through the origin, and ends a = x + u, c = x + v for unit u, v:
+// the negative gradient of |x - a| + |x - c| at x = 0 is u + v.
+std::vector<Eigen::Vector4d> rowsThroughOrigin(const std::vector<Vec3>& normals) {
+  std::vector<Eigen::Vector4d> rows;
+  for (const Vec3& n : normals) {
+    const Vec3 unit = n.normalized();
+    rows.emplace_back(unit.x(), unit.y(), unit.z(), 0.0);
+  }
+  return rows;
+}
+
+bool optimalAtOrigin(const std::vector<Eigen::Vector4d>& rows, const Vec3& u, const Vec3& v) {
+  return isSubproblemOptimal(rows.data(), static_cast<int>(rows.size()), u.normalized(),
+                             v.normalized(), Vec3::Zero());
+}
+
+TEST(Refinement, OptimalityTestOnDependentNormals) {
+  // Two faces and the chamfer through their shared edge (the z axis): three normals in one
+  // plane. The negative gradient inside their cone: optimal; outside it: not.
+  const auto edge = rowsThroughOrigin({Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0)});
+  EXPECT_TRUE(optimalAtOrigin(edge, Vec3(1, 0, 0), Vec3(0, 1, 0)));
+  EXPECT_TRUE(optimalAtOrigin(edge, Vec3(1, 0.2, 0), Vec3(1, 0.3, 0)));
+  EXPECT_FALSE(optimalAtOrigin(edge, Vec3(1, -1, 0), Vec3(1, -0.5, 0)));
+  EXPECT_FALSE(optimalAtOrigin(edge, Vec3(1, 0, 0), Vec3(0, 1, 1)));  // z is free on the edge
+  // Just outside the cone (a multiplier of -2e-4) and just off the edge's plane (a residual of
+  // 2e-4): not optimal either, the tolerances being 1e-9.
+  EXPECT_FALSE(optimalAtOrigin(edge, Vec3(1, -1e-4, 0), Vec3(1, -1e-4, 0)));
+  EXPECT_FALSE(optimalAtOrigin(edge, Vec3(1, 1, 1e-4), Vec3(1, 1, 1e-4)));
+  // A vertex where five planes meet (a corner and two chamfers through it).
+  const auto corner = rowsThroughOrigin(
+      {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), Vec3(1, 1, 0), Vec3(1, 1, 1)});
+  EXPECT_TRUE(optimalAtOrigin(corner, Vec3(1, 1, 0), Vec3(0, 0.5, 1)));
+  EXPECT_FALSE(optimalAtOrigin(corner, Vec3(-1, 0, 0), Vec3(0, 1, 0)));  // the cone: x, y, z >= 0
+  // Seven distinct planes: beyond what the test looks at, so no certificate.
+  const auto many = rowsThroughOrigin({Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), Vec3(1, 1, 0),
+                                       Vec3(1, 0, 1), Vec3(0, 1, 1), Vec3(1, 1, 1)});
+  EXPECT_FALSE(optimalAtOrigin(many, Vec3(1, 1, 1), Vec3(1, 1, 1)));
+  // Nearly dependent (determinant 7e-6, above the threshold of independence): the negative
+  // gradient is in the cone of the first two; the three together give a negative multiplier.
+  const auto near = rowsThroughOrigin({Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 1e-5)});
+  EXPECT_TRUE(optimalAtOrigin(near, Vec3(1, 0, 0), Vec3(0, 1, 0)));
+}
+
+// The least length of s -> x -> g over x on the line o + t d inside both regions (golden-section
+// search of the convex function over the line's piece); infinity when the line misses them.
+double bestOnLine(const std::vector<Region>& rm, const Vec3& o, const Vec3& d, const Vec3& s,
+                  const Vec3& g) {
+  double lo = -10.0;
+  double hi = 10.0;
+  for (const Region& r : rm) {
+    for (int i = 0; i < r.polytope.rows(); ++i) {
+      const double nd = r.polytope.A().row(i).dot(d);
+      const double slack = r.polytope.b()[i] - r.polytope.A().row(i).dot(o);
+      if (std::abs(nd) < 1e-15) {
+        if (slack < 0.0) return std::numeric_limits<double>::infinity();
+      } else if (nd > 0.0) {
+        hi = std::min(hi, slack / nd);
+      } else {
+        lo = std::max(lo, slack / nd);
+      }
+    }
+  }
+  if (!(lo <= hi)) return std::numeric_limits<double>::infinity();
+  const auto cost = [&](double t) { return length(s, {Vec3(o + t * d)}, g); };
+  const double ratio = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int it = 0; it < 200 && hi - lo > 1e-13; ++it) {
+    const double t1 = hi - ratio * (hi - lo);
+    const double t2 = lo + ratio * (hi - lo);
+    if (cost(t1) <= cost(t2)) {
+      hi = t2;
+    } else {
+      lo = t1;
+    }
+  }
+  return cost(0.5 * (lo + hi));
+}
+
 TEST(Refinement, OneWaypointOnDegenerateEdgesMatchesBruteForce) {
   // As convex-grid regions on a lattice often are: region 0's x face, region 1's y face and a
   // chamfer of region 1 through the line where the two faces meet, three normals in one
@@ -864,7 +941,9 @@ TEST(Refinement, OneWaypointOnDegenerateEdgesMatchesBruteForce) {
     refineWaypoints(rm, {0, 1}, s, g, w, o);
     ASSERT_TRUE(rm[0].polytope.contains(w[0]) && rm[1].polytope.contains(w[0]));
     const double refined = length(s, w, g);
-    const double brute = bruteForceOneWaypoint(rm, s, g);
+    // The line itself too, exactly: a grid misses its points, where the optimum often lies.
+    const double brute = std::min(bruteForceOneWaypoint(rm, s, g),
+                                  bestOnLine(rm, Vec3(x_face, y_face, 0), Vec3(0, 0, 1), s, g));
     ASSERT_TRUE(std::isfinite(brute));
     EXPECT_LE(refined, brute + 1e-9) << "trial " << trial;
     ++checked;
