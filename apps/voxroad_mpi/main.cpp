@@ -9,8 +9,8 @@
 // them and sends their regions back with its next request, while rank 0's own threads take tiles
 // from the same queue. The regions are merged in the single-process build's tile order, so the
 // roadmap is that build's, byte for byte. The graph, the bridges and the file are rank 0's. A
-// rank that fails ends the job (MPI_Abort) after naming itself and its tiles; the output is
-// written only at the end, atomically.
+// rank that fails ends the job (it exits at once and mpirun stops the others) after naming
+// itself and its tiles; the output is written only at the end, atomically.
 #include <mpi.h>
 
 #include <CLI/CLI.hpp>
@@ -61,11 +61,19 @@ int worldSize() {
   return size;
 }
 
+// Ends the job from a rank that cannot go on: the process exits at once with `code`, and
+// mpirun, seeing a rank end without MPI_Finalize, stops the others and exits non-zero. Not
+// MPI_Abort: Open MPI 4.1's abort path races inside mpirun (PMIx, the relayed help message),
+// which crashed or hung mpirun in about 1 of 50 failing jobs on this project's machines.
+[[noreturn]] void endJob(int code) {
+  std::fflush(stdout);
+  std::fflush(stderr);
+  std::_Exit(code);
+}
+
 [[noreturn]] void abortJob(const std::string& what) {
   std::fprintf(stderr, "voxroad-mpi: rank %d: error: %s\n", worldRank(), what.c_str());
-  std::fflush(stderr);
-  MPI_Abort(MPI_COMM_WORLD, cli::kExitInternalError);
-  std::abort();
+  endJob(cli::kExitInternalError);
 }
 
 // Bytes of any length: their size, then chunks that an int count can give.
@@ -398,7 +406,7 @@ int run(int argc, char** argv) {
   } catch (const InputError& e) {
     std::fprintf(stderr, "voxroad-mpi: error: %s\n", e.what());
     std::fflush(stderr);
-    if (ranks > 1) MPI_Abort(MPI_COMM_WORLD, cli::kExitBadInput);
+    if (ranks > 1) endJob(cli::kExitBadInput);
     return cli::kExitBadInput;
   } catch (const std::exception& e) {
     abortJob(e.what());
@@ -417,7 +425,7 @@ int main(int argc, char** argv) {
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
   if (provided < MPI_THREAD_FUNNELED) {
     std::fprintf(stderr, "voxroad-mpi: error: the MPI library gives no MPI_THREAD_FUNNELED\n");
-    MPI_Abort(MPI_COMM_WORLD, 1);
+    voxroad::mpi::endJob(1);
   }
   const int code = voxroad::mpi::run(argc, argv);
   MPI_Finalize();

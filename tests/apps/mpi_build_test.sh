@@ -47,19 +47,26 @@ else
   echo "shared maps not found (${shared}): 2 cases skipped"
 fi
 
+# A job that fails must end, within a bound (Open MPI's own abort path could hang mpirun).
+failing_mpi() {  # EXPECTED_CODE OUT ARGS...
+  local expected=$1 out=$2; shift 2
+  local code=0
+  timeout 120 mpirun --oversubscribe --bind-to none -n 2 "${mpi_tool}" "$@" > "${out}" 2>&1 ||
+    code=$?
+  [[ ${code} -ne 124 ]] || { echo "FAIL: the failing job did not end in 120 s: $*"; exit 1; }
+  [[ ${code} -eq ${expected} ]] ||
+    { echo "FAIL: exit code ${code}, expected ${expected}: $*"; cat "${out}"; exit 1; }
+}
+
 # Bad input on every rank: rank 0 says what, exit code 2, no output.
-if mpi 2 build --mode fancy -o bad.vrm -q > bad.txt 2>&1; then
-  echo "FAIL: a bad option did not fail the job"; exit 1
-fi
+failing_mpi 2 bad.txt build --mode fancy -o bad.vrm -q
 grep -q "voxroad-mpi: error: mode: expected 'legacy' or 'shape_aware', got 'fancy'" bad.txt ||
   { echo "FAIL: the bad option is not named"; cat bad.txt; exit 1; }
 [[ ! -e bad.vrm ]] || { echo "FAIL: a failed job left bad.vrm"; exit 1; }
 
 rm -f failed.vrm
-if VOXROAD_MPI_TEST_FAIL_TILE=5 mpi 2 build --tile-voxels 32 --threads 1 -o failed.vrm -q \
-     > failed.txt 2>&1; then
-  echo "FAIL: a failing rank did not fail the job"; exit 1
-fi
+VOXROAD_MPI_TEST_FAIL_TILE=5 failing_mpi 1 failed.txt build --tile-voxels 32 --threads 1 \
+  -o failed.vrm -q
 grep -Eq "voxroad-mpi: rank [01]: error: tile 5: failure asked for" failed.txt ||
   { echo "FAIL: the failure does not name the rank and the tile"; cat failed.txt; exit 1; }
 [[ ! -e failed.vrm ]] || { echo "FAIL: a failed job left failed.vrm"; exit 1; }
