@@ -10,6 +10,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <random>
 #include <thread>
 #include <utility>
@@ -768,6 +769,19 @@ double bruteForceOneWaypoint(const std::vector<Region>& rm, const Vec3& s, const
   return brute;
 }
 
+// The one waypoint between s (in region 0) and g (in region 1), refined from the regions'
+// witness to a tolerance of 1e-9 m; none when the regions do not meet.
+std::optional<Vec3> refinedOneWaypoint(const std::vector<Region>& rm, const Vec3& s,
+                                       const Vec3& g) {
+  const auto witness = rm[0].polytope.intersects(rm[1].polytope);
+  if (!witness) return std::nullopt;
+  std::vector<Vec3> w = {witness->point};
+  PlannerOptions o;
+  o.refine_tolerance_m = 1e-9;
+  refineWaypoints(rm, {0, 1}, s, g, w, o);
+  return w[0];
+}
+
 TEST(Refinement, OneWaypointMatchesBruteForce) {
   // Two boxes, each cut by two random oblique planes, and random ends: the single waypoint's
   // subproblem is solved exactly, so the refined length is never above any feasible sample of
@@ -800,14 +814,10 @@ TEST(Refinement, OneWaypointMatchesBruteForce) {
     for (int tries = 0; tries < 100 && !rm[1].polytope.contains(g); ++tries)
       g = Vec3(2.1 + 0.8 * u(rng), 1.2 + 0.8 * u(rng), u(rng));
     if (!rm[0].polytope.contains(s) || !rm[1].polytope.contains(g)) continue;
-    const auto witness = rm[0].polytope.intersects(rm[1].polytope);
-    ASSERT_TRUE(witness.has_value());
-    std::vector<Vec3> w = {witness->point};
-    PlannerOptions o;
-    o.refine_tolerance_m = 1e-9;
-    refineWaypoints(rm, {0, 1}, s, g, w, o);
-    ASSERT_TRUE(rm[0].polytope.contains(w[0]) && rm[1].polytope.contains(w[0]));
-    const double refined = length(s, w, g);
+    const std::optional<Vec3> x = refinedOneWaypoint(rm, s, g);
+    ASSERT_TRUE(x.has_value());
+    ASSERT_TRUE(rm[0].polytope.contains(*x) && rm[1].polytope.contains(*x));
+    const double refined = length(s, {*x}, g);
     const double brute = bruteForceOneWaypoint(rm, s, g);
     ASSERT_TRUE(std::isfinite(brute));
     EXPECT_LE(refined, brute + 1e-9) << "trial " << trial;
@@ -933,21 +943,17 @@ TEST(Refinement, OneWaypointOnDegenerateEdgesMatchesBruteForce) {
     for (int tries = 0; tries < 100 && !rm[1].polytope.contains(g); ++tries)
       g = Vec3(2.1 + 0.8 * u(rng), 0.5 + 0.3 * u(rng), 1.5 * u(rng));
     if (!rm[0].polytope.contains(s) || !rm[1].polytope.contains(g)) continue;
-    const auto witness = rm[0].polytope.intersects(rm[1].polytope);
-    if (!witness) continue;
-    std::vector<Vec3> w = {witness->point};
-    PlannerOptions o;
-    o.refine_tolerance_m = 1e-9;
-    refineWaypoints(rm, {0, 1}, s, g, w, o);
-    ASSERT_TRUE(rm[0].polytope.contains(w[0]) && rm[1].polytope.contains(w[0]));
-    const double refined = length(s, w, g);
+    const std::optional<Vec3> x = refinedOneWaypoint(rm, s, g);
+    if (!x) continue;
+    ASSERT_TRUE(rm[0].polytope.contains(*x) && rm[1].polytope.contains(*x));
+    const double refined = length(s, {*x}, g);
     // The line itself too, exactly: a grid misses its points, where the optimum often lies.
     const double brute = std::min(bruteForceOneWaypoint(rm, s, g),
                                   bestOnLine(rm, Vec3(x_face, y_face, 0), Vec3(0, 0, 1), s, g));
     ASSERT_TRUE(std::isfinite(brute));
     EXPECT_LE(refined, brute + 1e-9) << "trial " << trial;
     ++checked;
-    on_line += std::abs(w[0].x() - x_face) < 1e-9 && std::abs(w[0].y() - y_face) < 1e-9 ? 1 : 0;
+    on_line += std::abs(x->x() - x_face) < 1e-9 && std::abs(x->y() - y_face) < 1e-9 ? 1 : 0;
   }
   EXPECT_GE(checked, 100) << on_line;
   EXPECT_GE(on_line, 25) << checked;
