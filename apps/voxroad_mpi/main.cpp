@@ -64,7 +64,8 @@ int worldSize() {
 // Ends the job from a rank that cannot go on: the process exits at once with `code`, and
 // mpirun, seeing a rank end without MPI_Finalize, stops the others and exits non-zero. Not
 // MPI_Abort: Open MPI 4.1's abort path races inside mpirun (PMIx, the relayed help message),
-// which crashed or hung mpirun in about 1 of 50 failing jobs on this project's machines.
+// which crashed mpirun in 1 of 70 failing jobs here and hung it once in the tests
+// (docs/distributed.md, *Failures*).
 [[noreturn]] void endJob(int code) {
   std::fflush(stdout);
   std::fflush(stderr);
@@ -405,7 +406,6 @@ int run(int argc, char** argv) {
     cli::runBuild(args, global, nullptr, hooks);
   } catch (const InputError& e) {
     std::fprintf(stderr, "voxroad-mpi: error: %s\n", e.what());
-    std::fflush(stderr);
     if (ranks > 1) endJob(cli::kExitBadInput);
     return cli::kExitBadInput;
   } catch (const std::exception& e) {
